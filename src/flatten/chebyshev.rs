@@ -1,0 +1,297 @@
+//! The Chebyshev local step: the closest Chebyshev Jacobian Y ∈ 𝔅 to a face Jacobian B
+//! (paper Eq. 8), computed exactly (DESIGN.md §2).
+//!
+//! 𝔅 = { R Σ Vᵀ : R = R_{π/4}, Σ = diag(λ1, λ2), 1/λ1² + 1/λ2² = 2, V ∈ SO(2) }. With
+//! 1/λ1 = √2 cos θ, 1/λ2 = √2 sin θ the yarn angle is α = 2θ. For fixed α the best V is a
+//! closed-form Procrustes rotation; substituting it leaves a function of α alone:
+//!
+//!   ‖B − Y(α)‖² = ‖B‖² + F(α),  F(α) = 2/sin²α − (2/sin α)·√(P + Q cos α + D sin α),
+//!
+//! where C = Rᵀ B, P = ‖B‖², Q = ‖C row 2‖² − ‖C row 1‖², D = 2 det B. F → +∞ at α → 0, π,
+//! so the projection is a 1-D minimisation over the allowed yarn angles [α0, π − α0]
+//! (the shear limit, Sec. 5.2), solved by safeguarded Newton with a bisection fallback to
+//! machine precision. The result is never worse than the warm start (the previous α), which
+//! is what makes the local–global objective non-increasing.
+
+use crate::linalg::{small, Mat2};
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
+
+/// Smallest yarn angle considered when no shear limit is set (radians).
+pub const MIN_YARN_ANGLE: f64 = 1e-8;
+
+/// Per-face constants of F(α).
+#[derive(Debug, Clone, Copy)]
+struct Coeffs {
+    p: f64,
+    q: f64,
+    d: f64,
+}
+
+impl Coeffs {
+    fn new(b: &Mat2) -> Coeffs {
+        let c = rt_times(b);
+        let r1 = c[0] * c[0] + c[1] * c[1];
+        let r2 = c[2] * c[2] + c[3] * c[3];
+        Coeffs { p: r1 + r2, q: r2 - r1, d: 2.0 * (b[0] * b[3] - b[1] * b[2]) }
+    }
+
+    /// F(α).
+    fn value(&self, alpha: f64) -> f64 {
+        self.eval(alpha).0
+    }
+
+    /// (F(α), F'(α), F''(α)); F'' is NaN where √g has no derivative (g = 0).
+    #[inline]
+    fn eval(&self, alpha: f64) -> (f64, f64, f64) {
+        let (s, c) = alpha.sin_cos();
+        let g = (self.p + self.q * c + self.d * s).max(0.0);
+        let g1 = -self.q * s + self.d * c;
+        let g2 = self.p - g;
+        let h = g.sqrt();
+        let x = 1.0 / s;
+        let x1 = -c * x * x;
+        let x2 = (1.0 + c * c) * x * x * x;
+        let f = 2.0 * x * x - 2.0 * x * h;
+        if h <= f64::MIN_POSITIVE.sqrt() {
+            return (f, 4.0 * x * x1, f64::NAN);
+        }
+        let h1 = g1 / (2.0 * h);
+        let h2 = (g2 - 2.0 * h1 * h1) / (2.0 * h);
+        let f1 = 4.0 * x * x1 - 2.0 * (x1 * h + x * h1);
+        let f2 = 4.0 * (x1 * x1 + x * x2) - 2.0 * (x2 * h + 2.0 * x1 * h1 + x * h2);
+        (f, f1, f2)
+    }
+}
+
+/// C = R_{π/4}ᵀ B.
+#[inline]
+fn rt_times(b: &Mat2) -> Mat2 {
+    let k = FRAC_1_SQRT_2;
+    [k * (b[0] + b[2]), k * (b[1] + b[3]), k * (b[2] - b[0]), k * (b[3] - b[1])]
+}
+
+/// The result of projecting one face Jacobian.
+#[derive(Debug, Clone, Copy)]
+pub struct Projection {
+    /// The closest Chebyshev Jacobian.
+    pub target: Mat2,
+    /// Its yarn angle α (radians).
+    pub alpha: f64,
+    /// ‖B − Y‖²_F.
+    pub distance_sq: f64,
+}
+
+/// Projects `b` onto 𝔅 restricted to yarn angles in `[lo, hi]`. `warm` is the previous α
+/// of this face (NaN when there is none: the interval is then scanned for the best basin).
+pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
+    let k = Coeffs::new(b);
+    let start = if warm.is_finite() { warm.clamp(lo, hi) } else { scan_start(&k, lo, hi) };
+    let alpha = minimise(&k, start, lo, hi);
+    let target = target_for(b, alpha);
+    // Measured directly: ‖B‖² + F(α) loses digits to cancellation near a perfect fit.
+    Projection { target, alpha, distance_sq: small::frobenius_sq(&small::sub(b, &target)) }
+}
+
+/// Y(α) = R Σ Vᵀ with the Procrustes-optimal V for this α.
+pub fn target_for(b: &Mat2, alpha: f64) -> Mat2 {
+    let (st, ct) = (0.5 * alpha).sin_cos();
+    let l1 = FRAC_1_SQRT_2 / ct;
+    let l2 = FRAC_1_SQRT_2 / st;
+    let c = rt_times(b);
+    let phi = (c[1] * l1 - c[2] * l2).atan2(c[0] * l1 + c[3] * l2);
+    let (sp, cp) = phi.sin_cos();
+    let k = FRAC_1_SQRT_2;
+    [
+        k * (l1 * cp + l2 * sp),
+        k * (l1 * sp - l2 * cp),
+        k * (l1 * cp - l2 * sp),
+        k * (l1 * sp + l2 * cp),
+    ]
+}
+
+/// The best of a coarse grid over [lo, hi]: a start in the basin of the global minimum
+/// for the first iteration, when no warm start exists.
+fn scan_start(k: &Coeffs, lo: f64, hi: f64) -> f64 {
+    const SAMPLES: usize = 33;
+    let (a, b) = (lo.max(0.02), hi.min(PI - 0.02));
+    let (a, b) = if a < b { (a, b) } else { (lo, hi) };
+    let mut best = (f64::INFINITY, 0.5 * (a + b));
+    for i in 0..SAMPLES {
+        let alpha = a + (b - a) * (i as f64) / ((SAMPLES - 1) as f64);
+        let f = k.value(alpha);
+        if f < best.0 {
+            best = (f, alpha);
+        }
+    }
+    best.1
+}
+
+/// Minimises F on [lo, hi] starting at `start`: follows the descent direction to a
+/// bracketed stationary point (Newton, falling back to bisection when a Newton step leaves
+/// the bracket or does not shrink fast enough) and returns that point unless `start`
+/// itself has the lower F — so the result is never worse than the warm start.
+fn minimise(k: &Coeffs, start: f64, lo: f64, hi: f64) -> f64 {
+    let (f0, d0, d2) = k.eval(start);
+    if d0 == 0.0 || !d0.is_finite() {
+        return start;
+    }
+    let end = if d0 < 0.0 { hi } else { lo };
+    if end == start {
+        return start;
+    }
+    // Without a shear limit the ends sit where F → +∞, so F' changes sign on the way; at a
+    // clamped end it may not, and then the end is the best point of the bracket.
+    let clamped = lo > MIN_YARN_ANGLE || hi < PI - MIN_YARN_ANGLE;
+    if clamped {
+        let (f_end, d_end, _) = k.eval(end);
+        if d_end.is_finite() && (d_end < 0.0) == (d0 < 0.0) {
+            return if f_end < f0 { end } else { start };
+        }
+    }
+    let (x, fx) = root_of_derivative(k, start, (d0, d2), end);
+    if fx < f0 {
+        x
+    } else {
+        start
+    }
+}
+
+/// Newton on F' from `x` towards `end`, where F' has the opposite sign; returns the root
+/// found and F there.
+fn root_of_derivative(k: &Coeffs, mut x: f64, (mut d1, mut d2): (f64, f64), end: f64) -> (f64, f64) {
+    let (mut neg, mut pos) = if d1 < 0.0 { (x, end) } else { (end, x) };
+    let mut last_step = (pos - neg).abs();
+    let mut fx = f64::INFINITY;
+    for _ in 0..60 {
+        if d1 < 0.0 {
+            neg = x;
+        } else {
+            pos = x;
+        }
+        let newton = x - d1 / d2;
+        let newton_ok = d2 > 0.0
+            && (newton - neg) * (newton - pos) < 0.0
+            && (newton - x).abs() < 0.5 * last_step;
+        let next = if newton_ok { newton } else { 0.5 * (neg + pos) };
+        let step = (next - x).abs();
+        last_step = step;
+        x = next;
+        let e = k.eval(x);
+        (fx, d1, d2) = e;
+        // Newton converges quadratically: after a step this small the next is below one ulp.
+        if d1 == 0.0 || step <= 1e-9 * x.abs() || (pos - neg).abs() <= 4.0 * f64::EPSILON * x {
+            break;
+        }
+    }
+    (x, fx)
+}
+
+/// The closest rotation (ARAP's local step), with its squared distance.
+pub fn project_rotation(b: &Mat2) -> (Mat2, f64) {
+    let r = small::closest_rotation(b);
+    (r, small::frobenius_sq(&small::sub(b, &r)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dist_sq(b: &Mat2, y: &Mat2) -> f64 {
+        (0..4).map(|i| (b[i] - y[i]).powi(2)).sum()
+    }
+
+    fn in_target_set(y: &Mat2) -> bool {
+        // J = Y⁻¹ has unit columns and positive determinant.
+        let d = y[0] * y[3] - y[1] * y[2];
+        let j = [y[3] / d, -y[1] / d, -y[2] / d, y[0] / d];
+        let c1 = (j[0] * j[0] + j[2] * j[2]).sqrt();
+        let c2 = (j[1] * j[1] + j[3] * j[3]).sqrt();
+        d > 0.0 && (c1 - 1.0).abs() < 1e-12 && (c2 - 1.0).abs() < 1e-12
+    }
+
+    fn brute_force_min(b: &Mat2, lo: f64, hi: f64) -> f64 {
+        // Dense scan over α and φ directly in the definition of 𝔅.
+        let mut best = f64::INFINITY;
+        let (na, np) = (2000, 720);
+        for i in 0..=na {
+            let alpha = lo + (hi - lo) * i as f64 / na as f64;
+            let (st, ct) = (0.5 * alpha).sin_cos();
+            let (l1, l2) = (FRAC_1_SQRT_2 / ct, FRAC_1_SQRT_2 / st);
+            for j in 0..np {
+                let phi = 2.0 * PI * j as f64 / np as f64;
+                let (sp, cp) = phi.sin_cos();
+                let k = FRAC_1_SQRT_2;
+                let y = [
+                    k * (l1 * cp + l2 * sp),
+                    k * (l1 * sp - l2 * cp),
+                    k * (l1 * cp - l2 * sp),
+                    k * (l1 * sp + l2 * cp),
+                ];
+                best = best.min(dist_sq(b, &y));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn identity_is_its_own_projection() {
+        let p = project(&[1.0, 0.0, 0.0, 1.0], f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE);
+        assert!(p.distance_sq < 1e-24, "{}", p.distance_sq);
+        assert!((p.alpha - PI / 2.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn chebyshev_jacobians_are_fixed_points() {
+        for &(alpha, phi) in &[(0.7, 0.3), (2.1, -1.2), (1.2, 2.9), (0.3, 0.0)] {
+            let y = {
+                let b0 = [1.0, 0.0, 0.0, 1.0];
+                let _ = b0;
+                let (st, ct) = (0.5f64 * alpha).sin_cos();
+                let (l1, l2) = (FRAC_1_SQRT_2 / ct, FRAC_1_SQRT_2 / st);
+                let (sp, cp) = f64::sin_cos(phi);
+                let k = FRAC_1_SQRT_2;
+                [k * (l1 * cp + l2 * sp), k * (l1 * sp - l2 * cp), k * (l1 * cp - l2 * sp), k * (l1 * sp + l2 * cp)]
+            };
+            assert!(in_target_set(&y));
+            let p = project(&y, f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE);
+            assert!(p.distance_sq < 1e-20, "alpha {alpha}: {}", p.distance_sq);
+            assert!((p.alpha - alpha).abs() < 1e-7);
+        }
+    }
+
+    #[test]
+    fn projection_matches_brute_force_and_its_own_distance() {
+        let cases: [Mat2; 6] = [
+            [1.3, 0.2, -0.4, 0.8],
+            [0.2, 0.1, 0.05, 0.3],
+            [3.0, 1.0, 2.0, 4.0],
+            [1.0, 2.0, 3.0, -1.0], // flipped
+            [0.0, 0.0, 0.0, 0.0],
+            [10.0, 0.0, 0.0, 10.0],
+        ];
+        for b in &cases {
+            let (lo, hi) = (0.05, PI - 0.05);
+            let p = project(b, f64::NAN, lo, hi);
+            assert!(in_target_set(&p.target), "{b:?}");
+            let direct = dist_sq(b, &p.target);
+            assert!((direct - p.distance_sq).abs() < 1e-10 * (1.0 + direct), "{b:?}");
+            let brute = brute_force_min(b, lo, hi);
+            assert!(p.distance_sq <= brute + 1e-9 * (1.0 + brute), "{b:?}: {} > {brute}", p.distance_sq);
+            assert!(p.distance_sq >= brute - 2e-3 * (1.0 + brute), "{b:?}: brute force beat by too much");
+        }
+    }
+
+    #[test]
+    fn shear_limit_is_respected_and_never_worse_than_warm_start() {
+        let b = [2.0, 1.5, 0.1, 0.4];
+        let (lo, hi) = (PI / 4.0, 3.0 * PI / 4.0);
+        for &warm in &[0.8, 1.0, 1.5, 2.3, f64::NAN] {
+            let p = project(&b, warm, lo, hi);
+            assert!(p.alpha >= lo && p.alpha <= hi);
+            if warm.is_finite() {
+                let k = Coeffs::new(&b);
+                assert!(k.value(p.alpha) <= k.value(warm.clamp(lo, hi)) + 1e-15);
+            }
+        }
+    }
+}

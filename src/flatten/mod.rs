@@ -1,0 +1,33 @@
+//! Flattening: LSCM start, ARAP baseline and the Chebyshev local–global solver.
+//!
+//! - local step: [`chebyshev`] (exact projection onto Chebyshev Jacobians)
+//! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
+//! - the loop and the step API: [`solver`]
+
+pub mod chebyshev;
+pub mod global;
+pub mod layout;
+pub mod lscm;
+mod options;
+pub mod pins;
+mod solver;
+
+pub use lscm::LscmWeighting;
+pub use options::{Method, Report, SolverOptions};
+pub use solver::Solver;
+
+use crate::constraints::Constraints;
+use crate::error::Result;
+use crate::mesh::Mesh;
+
+/// One call: flattens `mesh` with `options` and no constraints; returns the uv
+/// (`#V by 2`), the report and the error summary.
+pub fn flatten(
+    mesh: &Mesh,
+    options: &SolverOptions,
+) -> Result<(Vec<[f64; 2]>, Report, crate::metrics::ErrorSummary)> {
+    let mut solver = Solver::new(mesh, &Constraints::new(), options)?;
+    let report = solver.flatten()?;
+    let summary = solver.error();
+    Ok((solver.uv().to_vec(), report, summary))
+}

@@ -1,0 +1,111 @@
+//! Options and reports of the flattening solvers.
+
+use super::lscm::LscmWeighting;
+use crate::error::{Error, Result};
+
+/// Which energy the iterations minimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Chebyshev-net flattening (the paper): yarns keep their length, the weave may shear.
+    #[default]
+    Chebyshev,
+    /// As-rigid-as-possible (Liu et al. 2008): the isometric baseline.
+    Arap,
+    /// Least-squares conformal map only (no iterations).
+    Lscm,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Chebyshev => "chebyshev",
+            Method::Arap => "arap",
+            Method::Lscm => "lscm",
+        }
+    }
+}
+
+/// Solver options; `Default` gives the paper's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverOptions {
+    pub method: Method,
+    /// Most iterations one `flatten()` call runs (default 1000).
+    pub max_iterations: u32,
+    /// Stop when ‖UV_k − UV_{k−1}‖_F / ‖UV_{k−1} − centroid‖_F falls below this
+    /// (default 1e-4, the paper's rule; 0 disables it).
+    pub tolerance: f64,
+    /// Stop when the objective's relative decrease in one iteration falls below this
+    /// (default 0 = off).
+    pub energy_tolerance: f64,
+    /// Smallest allowed yarn angle α0 in degrees (paper Sec. 5.2): yarn angles are kept in
+    /// [α0, 180° − α0], i.e. shear at most 90° − α0. 0 = no limit; at most 90.
+    pub shear_limit_deg: f64,
+    /// Face weighting of the LSCM start.
+    pub lscm_weighting: LscmWeighting,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            method: Method::Chebyshev,
+            max_iterations: 1000,
+            tolerance: 1e-4,
+            energy_tolerance: 0.0,
+            shear_limit_deg: 0.0,
+            lscm_weighting: LscmWeighting::Area,
+        }
+    }
+}
+
+impl SolverOptions {
+    /// Refuses values outside their documented ranges (NaN included).
+    pub fn check(&self) -> Result<()> {
+        if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
+            return Err(Error::invalid_argument(format!(
+                "tolerance must be a finite number >= 0, got {}",
+                self.tolerance
+            )));
+        }
+        if !(self.energy_tolerance >= 0.0 && self.energy_tolerance.is_finite()) {
+            return Err(Error::invalid_argument(format!(
+                "energy tolerance must be a finite number >= 0, got {}",
+                self.energy_tolerance
+            )));
+        }
+        if !(0.0..=90.0).contains(&self.shear_limit_deg) {
+            return Err(Error::invalid_argument(format!(
+                "shear limit (smallest yarn angle) must be between 0 and 90 degrees, got {}",
+                self.shear_limit_deg
+            )));
+        }
+        if self.max_iterations == 0 && self.method != Method::Lscm {
+            return Err(Error::invalid_argument(
+                "max_iterations must be at least 1 (use method lscm for no iterations)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The allowed yarn-angle interval in radians.
+    pub fn yarn_angle_range(&self) -> (f64, f64) {
+        use super::chebyshev::MIN_YARN_ANGLE;
+        let a0 = self.shear_limit_deg.to_radians().max(MIN_YARN_ANGLE);
+        (a0, std::f64::consts::PI - a0)
+    }
+}
+
+/// What one `step` or `flatten` call did.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Report {
+    /// Iterations run by this call.
+    pub iterations: u32,
+    /// Whether a stop rule was met.
+    pub converged: bool,
+    /// The local–global objective Σ A_t ‖B_t − Y_t‖² after the last iteration's local step.
+    pub objective: f64,
+    /// Σ A_t D²_t / Σ A_t of the current uv.
+    pub error_avg: f64,
+    /// Wall time of the call.
+    pub seconds: f64,
+}

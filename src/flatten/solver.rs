@@ -1,0 +1,276 @@
+//! The local–global loop (paper Sec. 4) with a precompute/solve split and a step API.
+//!
+//! `Solver::new` validates the mesh and the constraints and precomputes the per-face
+//! geometry; the global system is factored once, on the first iteration. Each iteration:
+//! local step (per face, in parallel: project B_t onto the method's target set, warm-started
+//! from the previous yarn angle), then the global solve. The objective recorded for
+//! iteration k is Σ A_t ‖B_t(uv_k) − Y_t‖² right after the local step; both steps never
+//! increase it, so the history is non-increasing.
+
+use super::chebyshev::{project, project_rotation};
+use super::global::GlobalStep;
+use super::layout::AxisLayout;
+use super::lscm::lscm;
+use super::options::{Method, Report, SolverOptions};
+use crate::constraints::Constraints;
+use crate::error::{Error, ErrorKind, Result};
+use crate::geometry::FaceGeometry;
+use crate::linalg::{deterministic_sum, Mat2, CHUNK};
+use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
+use crate::mesh::{Mesh, Topology};
+use rayon::prelude::*;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+/// A flattening in progress. One solver is used by one thread at a time; distinct solvers
+/// are independent.
+pub struct Solver {
+    mesh: Mesh,
+    topology: Topology,
+    geometry: FaceGeometry,
+    constraints: Constraints,
+    options: SolverOptions,
+    global: Option<GlobalStep>,
+    uv: Vec<[f64; 2]>,
+    has_uv: bool,
+    previous_uv: Vec<[f64; 2]>,
+    alpha: Vec<f64>,
+    targets: Vec<Mat2>,
+    distance: Vec<f64>,
+    history: Vec<f64>,
+    iterations: u32,
+}
+
+impl Solver {
+    /// Checks the mesh (it must be a valid disk), the constraints and the options.
+    pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
+        options.check()?;
+        if let Some(e) = mesh.validate().first_error() {
+            return Err(e);
+        }
+        let topology = Topology::new(mesh);
+        let geometry = FaceGeometry::new(mesh);
+        let n = mesh.vertex_count();
+        let f = mesh.triangle_count();
+        let solver = Solver {
+            mesh: mesh.clone(),
+            topology,
+            geometry,
+            constraints: constraints.clone(),
+            options: options.clone(),
+            global: None,
+            uv: vec![[0.0; 2]; n],
+            has_uv: false,
+            previous_uv: vec![[0.0; 2]; n],
+            alpha: vec![f64::NAN; f],
+            targets: vec![[0.0; 4]; f],
+            distance: vec![0.0; f],
+            history: Vec::new(),
+            iterations: 0,
+        };
+        solver.layouts()?; // contradictions in the constraints surface here, not mid-run
+        Ok(solver)
+    }
+
+    fn layouts(&self) -> Result<[AxisLayout; 2]> {
+        let anchor = self.topology.referenced.iter().position(|&r| r).unwrap_or(0) as u32;
+        let r = &self.topology.referenced;
+        Ok([
+            AxisLayout::new(0, r, &self.constraints, &[], anchor)?,
+            AxisLayout::new(1, r, &self.constraints, &[], anchor)?,
+        ])
+    }
+
+    /// Starts from the LSCM flattening (honouring the constraints).
+    pub fn init_lscm(&mut self) -> Result<()> {
+        let uv = lscm(
+            &self.mesh,
+            &self.geometry,
+            &self.topology,
+            &self.constraints,
+            self.options.lscm_weighting,
+        )?;
+        self.start_from(uv);
+        Ok(())
+    }
+
+    /// Starts from a given uv (`#V by 2`), e.g. a previous result (warm start).
+    pub fn set_uv(&mut self, uv: &[[f64; 2]]) -> Result<()> {
+        if uv.len() != self.mesh.vertex_count() {
+            return Err(Error::invalid_argument(format!(
+                "uv has {} rows, the mesh has {} vertices",
+                uv.len(),
+                self.mesh.vertex_count()
+            )));
+        }
+        if let Some(v) = uv.iter().position(|w| !(w[0].is_finite() && w[1].is_finite())) {
+            return Err(Error::invalid_argument(format!("uv of vertex {v} is not finite"))
+                .at_vertex(v as u32));
+        }
+        self.start_from(uv.to_vec());
+        Ok(())
+    }
+
+    fn start_from(&mut self, uv: Vec<[f64; 2]>) {
+        self.uv = uv;
+        self.has_uv = true;
+        self.alpha.iter_mut().for_each(|a| *a = f64::NAN);
+        self.history.clear();
+        self.iterations = 0;
+    }
+
+    /// Runs up to `k` iterations, fewer when a stop rule is met. Starts from LSCM when no
+    /// uv has been set.
+    pub fn step(&mut self, k: u32) -> Result<Report> {
+        self.step_with_progress(k, &mut |_, _| ControlFlow::Continue(()))
+    }
+
+    /// Iterates until a stop rule holds or `max_iterations` iterations have run.
+    pub fn flatten(&mut self) -> Result<Report> {
+        self.flatten_with_progress(&mut |_, _| ControlFlow::Continue(()))
+    }
+
+    /// `flatten` calling `progress(iteration, objective)` after every iteration; returning
+    /// `Break` stops with `ErrorKind::Cancelled`, the solver keeping the last completed uv.
+    pub fn flatten_with_progress(
+        &mut self,
+        progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
+    ) -> Result<Report> {
+        self.step_with_progress(self.options.max_iterations, progress)
+    }
+
+    /// `step` with a progress callback (see `flatten_with_progress`).
+    pub fn step_with_progress(
+        &mut self,
+        k: u32,
+        progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
+    ) -> Result<Report> {
+        let start = Instant::now();
+        if !self.has_uv {
+            self.init_lscm()?;
+        }
+        let mut report = Report { converged: self.options.method == Method::Lscm, ..Report::default() };
+        if self.options.method != Method::Lscm {
+            for _ in 0..k {
+                let (objective, change) = self.iterate()?;
+                report.iterations += 1;
+                report.objective = objective;
+                if progress(self.iterations, objective).is_break() {
+                    return Err(Error::new(
+                        ErrorKind::Cancelled,
+                        format!("cancelled by the progress callback after iteration {}", self.iterations),
+                    ));
+                }
+                if self.stop_rule_met(change) {
+                    report.converged = true;
+                    break;
+                }
+            }
+        }
+        report.error_avg = self.error().error_avg;
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    fn stop_rule_met(&self, change: f64) -> bool {
+        let o = &self.options;
+        let h = &self.history;
+        let energy_stalled = o.energy_tolerance > 0.0
+            && h.len() >= 2
+            && (h[h.len() - 2] - h[h.len() - 1]) <= o.energy_tolerance * h[h.len() - 2];
+        change < o.tolerance || energy_stalled
+    }
+
+    /// One local–global iteration; returns (objective, relative uv change).
+    fn iterate(&mut self) -> Result<(f64, f64)> {
+        if self.global.is_none() {
+            let layouts = self.layouts()?;
+            self.global = Some(GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts)?);
+        }
+        let t0 = std::time::Instant::now();
+        let objective = self.local_step();
+        let t1 = t0.elapsed().as_secs_f64();
+        self.previous_uv.copy_from_slice(&self.uv);
+        let global = self.global.as_mut().expect("built above");
+        global.solve(&self.geometry, &self.topology, &self.targets, &mut self.uv)?;
+        if std::env::var("WEFT_TIMING").is_ok() { eprintln!("local {:.3}ms global {:.3}ms", t1*1e3, (t0.elapsed().as_secs_f64()-t1)*1e3); }
+        self.history.push(objective);
+        self.iterations += 1;
+        Ok((objective, relative_change(&self.previous_uv, &self.uv)))
+    }
+
+    /// Projects every face Jacobian onto the method's target set, in parallel over fixed
+    /// chunks of faces; returns Σ A_t ‖B_t − Y_t‖².
+    fn local_step(&mut self) -> f64 {
+        let (lo, hi) = self.options.yarn_angle_range();
+        let method = self.options.method;
+        let (tris, geo, uv) = (self.mesh.triangles(), &self.geometry, &self.uv);
+        self.targets
+            .par_chunks_mut(CHUNK)
+            .zip(self.alpha.par_chunks_mut(CHUNK))
+            .zip(self.distance.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, ((targets, alphas), dists))| {
+                for i in 0..targets.len() {
+                    let t = c * CHUNK + i;
+                    let b = geo.jacobian(t, &tris[t], uv);
+                    if method == Method::Arap {
+                        (targets[i], dists[i]) = project_rotation(&b);
+                    } else {
+                        let p = project(&b, alphas[i], lo, hi);
+                        (targets[i], alphas[i], dists[i]) = (p.target, p.alpha, p.distance_sq);
+                    }
+                }
+            });
+        let (area, dist) = (&self.geometry.area, &self.distance);
+        deterministic_sum(dist.len(), |t| area[t] * dist[t])
+    }
+
+    /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)).
+    pub fn uv(&self) -> &[[f64; 2]] {
+        &self.uv
+    }
+
+    /// The objective of every iteration since the last start.
+    pub fn objective_history(&self) -> &[f64] {
+        &self.history
+    }
+
+    /// Iterations since the last start (LSCM or `set_uv`).
+    pub fn iterations(&self) -> u32 {
+        self.iterations
+    }
+
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+
+    /// Per-face fabric measures of the current uv.
+    pub fn face_metrics(&self) -> Vec<FaceMetrics> {
+        face_metrics(&self.mesh, &self.geometry, &self.uv)
+    }
+
+    /// The Chebyshev error summary of the current uv.
+    pub fn error(&self) -> ErrorSummary {
+        summarize(&self.geometry, &self.face_metrics())
+    }
+}
+
+/// ‖new − old‖_F / ‖old − centroid(old)‖_F: the paper's stop rule, made independent of
+/// where the piece sits in the plane.
+fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]]) -> f64 {
+    let n = old.len();
+    let cu = deterministic_sum(n, |i| old[i][0]) / n as f64;
+    let cv = deterministic_sum(n, |i| old[i][1]) / n as f64;
+    let num = deterministic_sum(n, |i| (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2));
+    let den = deterministic_sum(n, |i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2));
+    if den > 0.0 {
+        (num / den).sqrt()
+    } else {
+        f64::INFINITY
+    }
+}

@@ -1,0 +1,30 @@
+//! weft: flattening and deformation of triangle meshes as woven fabric.
+//!
+//! Woven yarns barely stretch while the weave shears, so the map from a flat piece to the
+//! surface should be a Chebyshev net: unit length along warp (u) and weft (v), any angle
+//! between them. weft computes such flattenings by local–global optimisation (LSCM start,
+//! an exact per-face projection onto Chebyshev Jacobians, one prefactored sparse solve per
+//! iteration).
+//!
+//! ```no_run
+//! use weft::{Mesh, Solver, SolverOptions, Constraints};
+//! let mesh = Mesh::from_file("piece.obj")?;
+//! let mut solver = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default())?;
+//! let report = solver.flatten()?;
+//! println!("{} iterations, error_avg {:e}", report.iterations, solver.error().error_avg);
+//! # Ok::<(), weft::Error>(())
+//! ```
+
+pub mod constraints;
+pub mod error;
+pub mod flatten;
+pub mod geometry;
+pub mod linalg;
+pub mod mesh;
+pub mod metrics;
+
+pub use constraints::Constraints;
+pub use error::{Error, ErrorKind, Result};
+pub use flatten::{flatten, LscmWeighting, Method, Report, Solver, SolverOptions};
+pub use mesh::{Mesh, ValidationReport};
+pub use metrics::{ErrorSummary, FaceMetrics};

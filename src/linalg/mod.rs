@@ -1,0 +1,26 @@
+//! Linear algebra: the sparse Cholesky wrapper, 2x2 matrix helpers and deterministic
+//! parallel reductions.
+
+mod cholesky;
+pub mod small;
+
+pub use cholesky::SparseCholesky;
+pub use small::Mat2;
+
+use rayon::prelude::*;
+
+/// Faces (or vertices) per parallel work item. Fixed, so that reductions add the same
+/// partial sums in the same order whatever the number of threads.
+pub const CHUNK: usize = 2048;
+
+/// Σ f(i) for i in 0..len, bit-identical for any thread count: per-chunk partial sums in
+/// parallel, then added in chunk order.
+pub fn deterministic_sum(len: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
+    let chunks = len.div_ceil(CHUNK);
+    let partial: Vec<f64> = (0..chunks)
+        .into_par_iter()
+        .map(|c| (c * CHUNK..((c + 1) * CHUNK).min(len)).map(&f).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+

@@ -1,0 +1,590 @@
+//! Reading meshes from Wavefront OBJ (through `tobj`) and OFF (hand-written).
+//!
+//! Output: a [`Mesh`] with positions `#V by 3` in the file's vertex order and count, including
+//! vertices no face uses, and triangles `#F by 3` in file order (polygons fan-triangulated).
+//! `read_obj_with_uv` also returns per-vertex uv (`#V by 2`) when every corner of each vertex
+//! refers to one and the same `vt`.
+//!
+//! Why OBJ input is rewritten before `tobj` sees it: `tobj` renumbers vertices per model in
+//! first-use order, drops vertices no face uses, starts a new model (with its own vertex
+//! numbering) at every `o`/`g`/`usemtl`, and gives errors without line numbers. We therefore
+//! (1) drop `o`/`g`/`usemtl`/`mtllib` lines so there is a single model, (2) prepend one
+//! synthetic polygon `f 1 2 ... N` so first use equals file order and no vertex is unused,
+//! then discard its triangles, and (3) on a `tobj` error rescan the text to name the line.
+//!
+//! Errors: a missing/unreadable file is `Io` naming the path; anything malformed (invalid
+//! UTF-8, garbage, truncated lines, bad counts, indices out of range) is `InvalidMesh` naming
+//! the line. No input makes these functions panic.
+
+use super::Mesh;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Reads an OBJ file (see the module docs for vertex order and errors).
+pub fn read_obj(path: &Path) -> Result<Mesh> {
+    read_obj_with_uv(path).map(|(mesh, _)| mesh)
+}
+
+/// Reads OBJ text.
+pub fn read_obj_str(text: &str) -> Result<Mesh> {
+    read_obj_with_uv_str(text).map(|(mesh, _)| mesh)
+}
+
+/// Reads an OBJ file and, when consistent, its per-vertex uv (see [`read_obj_with_uv_str`]).
+pub fn read_obj_with_uv(path: &Path) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
+    let text = read_text(path)?;
+    read_obj_with_uv_str(&text).map_err(|e| prefix_path(e, path))
+}
+
+/// Reads OBJ text plus per-vertex uv: `Some` when the file has `vt`, every face corner names
+/// one, and all corners of each vertex name the same `vt` (as in `f a/a b/b c/c`); vertices
+/// no face uses get NaN uv. `None` otherwise.
+pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
+    let scan = scan_obj(text)?;
+    let model = load_with_tobj(text, &scan)?;
+    let injected = 3 * injected_triangles(scan.vertex_lines.len());
+    if model.positions.len() != 3 * scan.vertex_lines.len() || model.indices.len() < injected {
+        return Err(Error::invalid_mesh(format!(
+            "OBJ: read {} vertices where the file has {} 'v' lines",
+            model.positions.len() / 3,
+            scan.vertex_lines.len()
+        )));
+    }
+    let positions: Vec<[f64; 3]> = model
+        .positions
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let corners = &model.indices[injected..];
+    let triangles: Vec<[u32; 3]> = corners
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let uv = if scan.all_corners_have_vt {
+        per_vertex_uv(&model, injected)
+    } else {
+        None
+    };
+    let mesh = Mesh::new(positions, triangles).map_err(|e| explain_empty(e, &scan))?;
+    Ok((mesh, uv))
+}
+
+/// Reads an OFF file (optional `OFF` header, counts, vertices, polygons; `#` comments).
+pub fn read_off(path: &Path) -> Result<Mesh> {
+    let text = read_text(path)?;
+    read_off_str(&text).map_err(|e| prefix_path(e, path))
+}
+
+/// Reads OFF text; polygons are fan-triangulated, extra per-line values (colours) ignored.
+pub fn read_off_str(text: &str) -> Result<Mesh> {
+    let mut tokens = Tokens::new(text);
+    let (nv, nf) = read_off_header(&mut tokens)?;
+    let (positions, vertex_lines) = read_off_vertices(&mut tokens, nv)?;
+    let triangles = read_off_faces(&mut tokens, nf, nv)?;
+    Mesh::new(positions, triangles).map_err(|e| with_vertex_line(e, &vertex_lines))
+}
+
+// ---------------------------------------------------------------------------------------
+// shared helpers
+
+fn read_text(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
+        Error::invalid_mesh(format!(
+            "{}: line {line}: not valid UTF-8 text (not a mesh file?)",
+            path.display()
+        ))
+    })
+}
+
+fn prefix_path(mut e: Error, path: &Path) -> Error {
+    e.message = format!("{}: {}", path.display(), e.message);
+    e
+}
+
+fn parse_error(line: usize, what: impl std::fmt::Display) -> Error {
+    Error::invalid_mesh(format!("line {line}: {what}"))
+}
+
+/// Adds the line of the offending vertex to an error from `Mesh::new`.
+fn with_vertex_line(mut e: Error, vertex_lines: &[usize]) -> Error {
+    if let Some(&line) = e.vertex.and_then(|v| vertex_lines.get(v as usize)) {
+        e.message = format!("line {line}: {}", e.message);
+    }
+    e
+}
+
+// ---------------------------------------------------------------------------------------
+// OBJ
+
+/// What a first pass over the OBJ text learns, plus the text handed to `tobj`.
+struct ObjScan {
+    /// Line number of each `v` statement, in order.
+    vertex_lines: Vec<usize>,
+    /// The OBJ body without `o`/`g`/`usemtl`/`mtllib`, comments and vertex colours.
+    body: String,
+    all_corners_have_vt: bool,
+    /// First line that is no OBJ statement, to explain a file without vertices.
+    first_unknown: Option<(usize, String)>,
+}
+
+const OBJ_KEYWORDS: &[&str] = &[
+    "v",
+    "vt",
+    "vn",
+    "vp",
+    "f",
+    "l",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "lod",
+    "shadow_obj",
+    "trace_obj",
+    "ctech",
+    "stech",
+    "call",
+    "csh",
+    "maplib",
+    "usemap",
+];
+
+fn scan_obj(text: &str) -> Result<ObjScan> {
+    let mut scan = ObjScan {
+        vertex_lines: Vec::new(),
+        body: String::with_capacity(text.len() + 16),
+        all_corners_have_vt: true,
+        first_unknown: None,
+    };
+    for (i, raw) in text.lines().enumerate() {
+        scan_obj_line(i + 1, raw, &mut scan)?;
+    }
+    Ok(scan)
+}
+
+fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
+    let line = raw.split('#').next().unwrap_or("");
+    let mut words = line.split_whitespace();
+    let Some(key) = words.next() else {
+        return Ok(());
+    };
+    match key {
+        // These would split tobj's output into separately numbered models.
+        "o" | "g" | "usemtl" | "mtllib" => return Ok(()),
+        "v" => {
+            scan.vertex_lines.push(line_no);
+            let rest: Vec<&str> = words.collect();
+            if rest.len() == 6 {
+                // x y z r g b: drop the colours, which tobj would require on every vertex.
+                scan.body
+                    .push_str(&format!("v {} {} {}\n", rest[0], rest[1], rest[2]));
+                return Ok(());
+            }
+        }
+        "f" => scan_face(line_no, words, scan)?,
+        _ if OBJ_KEYWORDS.contains(&key) => {}
+        _ => {
+            if scan.first_unknown.is_none() {
+                let shown: String = key.chars().take(20).collect();
+                scan.first_unknown = Some((line_no, shown));
+            }
+        }
+    }
+    scan.body.push_str(line);
+    scan.body.push('\n');
+    Ok(())
+}
+
+fn scan_face<'a>(
+    line_no: usize,
+    words: impl Iterator<Item = &'a str>,
+    scan: &mut ObjScan,
+) -> Result<()> {
+    let mut n = 0;
+    for w in words {
+        n += 1;
+        let has_vt = w.split('/').nth(1).is_some_and(|t| !t.is_empty());
+        scan.all_corners_have_vt &= has_vt;
+    }
+    if n < 3 {
+        return Err(parse_error(
+            line_no,
+            format!("a face needs at least 3 vertices, found {n}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Triangles produced by the synthetic ordering polygon (padded to 3 corners when short).
+fn injected_triangles(n: usize) -> usize {
+    match n {
+        0 => 0,
+        1..=3 => 1,
+        _ => n - 2,
+    }
+}
+
+/// `f 1 2 ... N` (first use = file order), padded by repeating the last index if N < 3.
+fn ordering_polygon(n: usize) -> String {
+    if n == 0 {
+        return String::new();
+    }
+    let mut s = String::with_capacity(8 * n + 8);
+    s.push('f');
+    for i in 1..=n.max(3) {
+        s.push_str(&format!(" {}", i.min(n)));
+    }
+    s.push('\n');
+    s
+}
+
+fn load_with_tobj(text: &str, scan: &ObjScan) -> Result<tobj::Mesh> {
+    let mut input = ordering_polygon(scan.vertex_lines.len());
+    input.push_str(&scan.body);
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: false,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    // mtllib lines were removed, so the material loader is never called.
+    let loaded = tobj::load_obj_buf(&mut input.as_bytes(), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    });
+    match loaded {
+        Ok((models, _)) => Ok(models
+            .into_iter()
+            .next()
+            .map(|m| m.mesh)
+            .unwrap_or_default()),
+        Err(e) => Err(locate_obj_error(text, e)),
+    }
+}
+
+/// Per-vertex uv from tobj's per-corner texcoord indices, if each vertex has one.
+fn per_vertex_uv(model: &tobj::Mesh, injected: usize) -> Option<Vec<[f64; 2]>> {
+    if model.texcoords.is_empty() || model.texcoord_indices.len() != model.indices.len() {
+        return None;
+    }
+    let nv = model.positions.len() / 3;
+    let mut tex = vec![u32::MAX; nv];
+    for (&v, &t) in model
+        .indices
+        .iter()
+        .zip(&model.texcoord_indices)
+        .skip(injected)
+    {
+        let slot = tex.get_mut(v as usize)?;
+        if *slot != u32::MAX && *slot != t {
+            return None;
+        }
+        *slot = t;
+    }
+    let uv_of = |t: u32| -> Option<[f64; 2]> {
+        if t == u32::MAX {
+            return Some([f64::NAN; 2]);
+        }
+        let t = t as usize;
+        Some([
+            *model.texcoords.get(2 * t)?,
+            *model.texcoords.get(2 * t + 1)?,
+        ])
+    };
+    tex.into_iter().map(uv_of).collect()
+}
+
+/// An empty result from text that is not OBJ at all is better explained by its first line.
+fn explain_empty(e: Error, scan: &ObjScan) -> Error {
+    let e = with_vertex_line(e, &scan.vertex_lines);
+    match (&scan.first_unknown, scan.vertex_lines.is_empty()) {
+        (Some((line, word)), true) => parse_error(
+            *line,
+            format!("'{word}' is not an OBJ statement, and the file has no vertices"),
+        ),
+        _ => e,
+    }
+}
+
+/// Rescans the text for the first line that explains `tobj`'s error.
+fn locate_obj_error(text: &str, err: tobj::LoadError) -> Error {
+    let totals = count_elements(text);
+    let mut seen = [0usize; 3];
+    let bounds_error = matches!(
+        err,
+        tobj::LoadError::FaceVertexOutOfBounds
+            | tobj::LoadError::FaceTexCoordOutOfBounds
+            | tobj::LoadError::FaceNormalOutOfBounds
+    );
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("");
+        if let Some((is_bounds, what)) = check_obj_line(line, &mut seen, &totals) {
+            if is_bounds == bounds_error {
+                return parse_error(i + 1, what);
+            }
+        }
+    }
+    Error::invalid_mesh(format!("OBJ: {err}"))
+}
+
+/// Numbers of `v`, `vt`, `vn` statements.
+fn count_elements(text: &str) -> [usize; 3] {
+    let mut n = [0usize; 3];
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => n[0] += 1,
+            Some("vt") => n[1] += 1,
+            Some("vn") => n[2] += 1,
+            _ => {}
+        }
+    }
+    n
+}
+
+/// Mirrors tobj's rules for one line: `Some((is_bounds_error, description))` on a problem.
+fn check_obj_line(
+    line: &str,
+    seen: &mut [usize; 3],
+    totals: &[usize; 3],
+) -> Option<(bool, String)> {
+    let mut words = line.split_whitespace();
+    let key = words.next()?;
+    let rest: Vec<&str> = words.collect();
+    let (slot, need) = match key {
+        "v" => (0, 3),
+        "vt" => (1, 2),
+        "vn" => (2, 3),
+        "f" => return check_face_refs(&rest, seen, totals),
+        _ => return None,
+    };
+    seen[slot] += 1;
+    check_numbers(key, &rest, need)
+}
+
+fn check_numbers(key: &str, rest: &[&str], need: usize) -> Option<(bool, String)> {
+    if rest.len() < need {
+        let msg = format!(
+            "'{key}' needs {need} numbers, found {} (truncated line?)",
+            rest.len()
+        );
+        return Some((false, msg));
+    }
+    let bad = rest.iter().take(need).find(|w| w.parse::<f64>().is_err());
+    if let Some(w) = bad {
+        return Some((false, format!("'{key}': '{}' is not a number", shorten(w))));
+    }
+    if key == "v" && (rest.len() == 5 || rest.len() > 6 || (rest.len() == 4 && !valid_w(rest[3]))) {
+        return Some((
+            false,
+            format!("'v' has {} values; expected 3, 4 or 6", rest.len()),
+        ));
+    }
+    None
+}
+
+fn valid_w(w: &str) -> bool {
+    w.parse::<f64>().is_ok_and(|x| x != 0.0)
+}
+
+fn shorten(w: &str) -> String {
+    w.chars().take(20).collect()
+}
+
+const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+
+fn check_face_refs(
+    rest: &[&str],
+    seen: &[usize; 3],
+    totals: &[usize; 3],
+) -> Option<(bool, String)> {
+    for w in rest {
+        let parts: Vec<&str> = w.split('/').collect();
+        if parts.len() > 3 {
+            return Some((false, format!("bad face corner '{}'", shorten(w))));
+        }
+        for (slot, part) in parts.iter().enumerate() {
+            if part.is_empty() {
+                if slot == 0 {
+                    return Some((true, format!("face corner '{}' has no vertex", shorten(w))));
+                }
+                continue;
+            }
+            let Ok(x) = part.parse::<i64>() else {
+                return Some((false, format!("bad face corner '{}'", shorten(w))));
+            };
+            // vt/vn references are ignored by tobj when the file has none of them.
+            if slot > 0 && totals[slot] == 0 {
+                continue;
+            }
+            let idx = if x < 0 { seen[slot] as i64 + x } else { x - 1 };
+            if idx < 0 || idx >= totals[slot] as i64 {
+                let msg = format!(
+                    "face refers to {} {x}, but the file has {} of them",
+                    ELEMENT_NAMES[slot], totals[slot]
+                );
+                return Some((true, msg));
+            }
+        }
+    }
+    None
+}
+
+// ---------------------------------------------------------------------------------------
+// OFF
+
+/// Whitespace tokens with their line numbers; `#` starts a comment.
+struct Tokens<'a> {
+    lines: std::iter::Enumerate<std::str::Lines<'a>>,
+    current: std::str::SplitWhitespace<'a>,
+    line: usize,
+}
+
+impl<'a> Tokens<'a> {
+    fn new(text: &'a str) -> Tokens<'a> {
+        Tokens {
+            lines: text.lines().enumerate(),
+            current: "".split_whitespace(),
+            line: 0,
+        }
+    }
+
+    fn next_token(&mut self) -> Option<&'a str> {
+        loop {
+            if let Some(t) = self.current.next() {
+                return Some(t);
+            }
+            let (i, raw) = self.lines.next()?;
+            self.line = i + 1;
+            self.current = raw.split('#').next().unwrap_or("").split_whitespace();
+        }
+    }
+
+    /// Drops what is left of the current line (colours, normals, the edge count).
+    fn skip_line(&mut self) {
+        self.current = "".split_whitespace();
+    }
+
+    /// The next token or an error saying what the truncated file lacks.
+    fn expect(&mut self, what: &str) -> Result<&'a str> {
+        self.next_token().ok_or_else(|| {
+            parse_error(
+                self.line.max(1),
+                format!("the file ends where {what} was expected (truncated?)"),
+            )
+        })
+    }
+
+    fn number<T: std::str::FromStr>(&mut self, what: &str) -> Result<T> {
+        let t = self.expect(what)?;
+        t.parse().map_err(|_| {
+            parse_error(
+                self.line,
+                format!("expected {what}, found '{}'", shorten(t)),
+            )
+        })
+    }
+}
+
+fn read_off_header(tokens: &mut Tokens) -> Result<(usize, usize)> {
+    let first = tokens.expect("the OFF header")?;
+    let nv_token = if first.ends_with("OFF") {
+        if first.contains('4') || first.starts_with('n') {
+            return Err(parse_error(
+                tokens.line,
+                format!("unsupported OFF variant '{}'", shorten(first)),
+            ));
+        }
+        tokens.expect("the vertex count")?
+    } else {
+        first
+    };
+    let nv: usize = nv_token.parse().map_err(|_| {
+        parse_error(
+            tokens.line,
+            format!(
+                "expected 'OFF' or the vertex count, found '{}'",
+                shorten(nv_token)
+            ),
+        )
+    })?;
+    let nf: usize = tokens.number("the face count")?;
+    if nv > u32::MAX as usize || nf > u32::MAX as usize {
+        return Err(parse_error(
+            tokens.line,
+            format!("counts {nv} vertices / {nf} faces are too large"),
+        ));
+    }
+    tokens.skip_line();
+    Ok((nv, nf))
+}
+
+/// Positions and the line of each vertex; capacity is bounded by the text so a lying count
+/// cannot allocate more than the file could hold.
+fn read_off_vertices(tokens: &mut Tokens, nv: usize) -> Result<(Vec<[f64; 3]>, Vec<usize>)> {
+    let mut positions = Vec::with_capacity(nv.min(1 << 20));
+    let mut lines = Vec::with_capacity(nv.min(1 << 20));
+    for v in 0..nv {
+        let what = format!("coordinate of vertex {v} (of {nv})");
+        let p = [
+            tokens.number(&what)?,
+            tokens.number(&what)?,
+            tokens.number(&what)?,
+        ];
+        positions.push(p);
+        lines.push(tokens.line);
+        tokens.skip_line();
+    }
+    Ok((positions, lines))
+}
+
+fn read_off_faces(tokens: &mut Tokens, nf: usize, nv: usize) -> Result<Vec<[u32; 3]>> {
+    let mut triangles = Vec::with_capacity(nf.min(1 << 20));
+    let mut corners = Vec::new();
+    for f in 0..nf {
+        let n: usize = tokens.number(&format!("the corner count of face {f} (of {nf})"))?;
+        if n < 3 {
+            return Err(parse_error(
+                tokens.line,
+                format!("face {f} has {n} corners; at least 3 needed"),
+            ));
+        }
+        corners.clear();
+        for _ in 0..n {
+            let i: usize = tokens.number(&format!("a vertex index of face {f}"))?;
+            if i >= nv {
+                return Err(parse_error(
+                    tokens.line,
+                    format!("face {f} refers to vertex {i}, but the file has {nv} vertices"),
+                ));
+            }
+            corners.push(i as u32);
+        }
+        triangles.extend((1..n - 1).map(|k| [corners[0], corners[k], corners[k + 1]]));
+        tokens.skip_line();
+    }
+    Ok(triangles)
+}

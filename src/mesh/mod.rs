@@ -1,0 +1,97 @@
+//! Triangle meshes: storage, construction from flat arrays and files, validation and topology.
+//!
+//! A [`Mesh`] holds `#V by 3` f64 positions and `#F by 3` u32 corner indices. Construction
+//! refuses only what makes the arrays unusable (empty, index out of range, non-finite
+//! coordinates); everything topological (degenerate, duplicate, non-manifold, orientation,
+//! disk-ness, components) is reported by [`validate`] and enforced by the solvers.
+
+mod io;
+mod topology;
+mod validate;
+
+pub use io::{
+    read_obj, read_obj_str, read_obj_with_uv, read_obj_with_uv_str, read_off, read_off_str,
+};
+pub use topology::Topology;
+pub use validate::{validate, Problem, ProblemKind, ValidationReport};
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// A triangle mesh: positions `#V by 3`, triangles `#F by 3` (counter-clockwise corners
+/// define the outward normal).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    positions: Vec<[f64; 3]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Builds a mesh, refusing an empty mesh, an index out of range or a non-finite
+    /// coordinate (the error names the face or vertex).
+    pub fn new(positions: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Mesh> {
+        validate::check_arrays(&positions, &triangles)?;
+        Ok(Mesh {
+            positions,
+            triangles,
+        })
+    }
+
+    /// Builds a mesh from flat arrays: `positions.len() == 3 * #V`, `triangles.len() == 3 * #F`.
+    pub fn from_flat(positions: &[f64], triangles: &[u32]) -> Result<Mesh> {
+        if positions.len() % 3 != 0 || triangles.len() % 3 != 0 {
+            return Err(Error::invalid_argument(format!(
+                "flat arrays must hold whole rows: {} position values and {} triangle indices \
+                 are not multiples of 3",
+                positions.len(),
+                triangles.len()
+            )));
+        }
+        let p = positions
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        let t = triangles
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        Mesh::new(p, t)
+    }
+
+    /// Reads an OBJ or OFF file, chosen by extension (`.obj`, `.off`; anything else is tried as OBJ).
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Mesh> {
+        let path = path.as_ref();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        match ext.as_str() {
+            "off" => read_off(path),
+            _ => read_obj(path),
+        }
+    }
+
+    /// Vertex positions, `#V by 3`.
+    pub fn positions(&self) -> &[[f64; 3]] {
+        &self.positions
+    }
+
+    /// Triangles, `#F by 3` vertex indices.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The validation report of this mesh (see [`validate`]).
+    pub fn validate(&self) -> ValidationReport {
+        validate(self)
+    }
+}
