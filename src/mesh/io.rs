@@ -265,6 +265,8 @@ fn ordering_polygon(n: usize) -> String {
 fn load_with_tobj(text: &str, scan: &ObjScan) -> Result<tobj::Mesh> {
     let mut input = ordering_polygon(scan.vertex_lines.len());
     input.push_str(&scan.body);
+    // tobj's optional `merging`/`reordering` features add fields; keep the default fill.
+    #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,

@@ -44,7 +44,10 @@ pub(crate) fn check_arrays(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Re
 
 fn check_coordinates(positions: &[[f64; 3]]) -> Result<()> {
     for (v, p) in positions.iter().enumerate() {
-        if let Some(c) = p.iter().find(|c| !(c.abs() <= MAX_COORDINATE)) {
+        if let Some(c) = p
+            .iter()
+            .find(|c| !c.is_finite() || c.abs() > MAX_COORDINATE)
+        {
             let what = if c.is_finite() {
                 "too large (|x| > 1e150)"
             } else {
