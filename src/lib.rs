@@ -17,7 +17,9 @@
 
 pub mod constraints;
 pub mod error;
+pub mod export;
 pub mod flatten;
+pub mod generate;
 pub mod geometry;
 pub mod linalg;
 pub mod mesh;

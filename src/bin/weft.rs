@@ -1,1 +1,117 @@
-fn main(){}
+//! `weft`: the command-line tool. Flattens triangle-mesh patches into pieces of woven fabric
+//! (Chebyshev nets), checks meshes, and benchmarks the solver.
+//!
+//! Exit status: 0 success, 2 bad input (unreadable or malformed mesh, a mesh that is not a
+//! disk, an option out of range; the message names the problem and the vertex or face),
+//! 1 any other failure. A bug never prints a panic message or backtrace: the panic hook
+//! prints one line and exits 1.
+
+// The modules live in src/bin/weft/ (a file directly in src/bin/ would be a binary of its own).
+#[path = "weft/bench.rs"]
+mod bench;
+#[path = "weft/check.rs"]
+mod check;
+#[path = "weft/flatten.rs"]
+mod flatten;
+#[path = "weft/pipeline.rs"]
+mod pipeline;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "weft",
+    version,
+    about = "Flatten 3D triangle-mesh patches into 2D pieces the way woven fabric behaves",
+    long_about = "Flatten 3D triangle-mesh patches into 2D pieces the way woven fabric behaves.\n\n\
+        The flattening's inverse is as close as possible to a Chebyshev net: unit length along \
+        the warp (u) and the weft (v), shear allowed. uv is written at true scale (3D units).\n\n\
+        Exit status: 0 success, 2 bad input, 1 any other failure."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Flatten a disk-topology mesh and write OBJ with v = 3D positions, vt = uv
+    Flatten(flatten::FlattenArgs),
+    /// Print the validation report of a mesh (exit 0 valid, 2 invalid)
+    Check(check::CheckArgs),
+    /// Time the whole pipeline and the flattening on test meshes; markdown table on stdout
+    Bench(bench::BenchArgs),
+}
+
+/// A failure the binary reports: the exit status and a one-line message.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: u8,
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input: exit status 2.
+    pub fn input(message: impl Into<String>) -> Failure {
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
+    }
+
+    /// Any other failure: exit status 1.
+    pub fn other(message: impl Into<String>) -> Failure {
+        Failure {
+            code: 1,
+            message: message.into(),
+        }
+    }
+
+    /// Maps a library error: argument, mesh and topology errors are bad input (2),
+    /// everything else (solve failures, output I/O, cancellation) is 1.
+    pub fn from_weft(e: &weft::Error) -> Failure {
+        use weft::ErrorKind::*;
+        match e.kind {
+            InvalidArgument | InvalidMesh | NotDisk => Failure::input(e.message.clone()),
+            _ => Failure::other(e.message.clone()),
+        }
+    }
+}
+
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".to_string());
+        let place = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "weft: internal error{place}: {} (this is a bug in weft; please report it)",
+            what.replace('\n', " ")
+        );
+        std::process::exit(1);
+    }));
+}
+
+fn main() -> ExitCode {
+    install_panic_hook();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Flatten(args) => flatten::run(&args),
+        Command::Check(args) => check::run(&args),
+        Command::Bench(args) => bench::run(&args),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(f) => {
+            eprintln!("weft: error: {}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -98,8 +98,10 @@ pub fn target_for(b: &Mat2, alpha: f64) -> Mat2 {
     let l1 = FRAC_1_SQRT_2 / ct;
     let l2 = FRAC_1_SQRT_2 / st;
     let c = rt_times(b);
-    let phi = (c[1] * l1 - c[2] * l2).atan2(c[0] * l1 + c[3] * l2);
-    let (sp, cp) = phi.sin_cos();
+    // V = rotation by φ with (cos φ, sin φ) ∝ (c11 λ1 + c22 λ2, c12 λ1 − c21 λ2).
+    let (x, y) = (c[0] * l1 + c[3] * l2, c[1] * l1 - c[2] * l2);
+    let r = x.hypot(y);
+    let (cp, sp) = if r > 0.0 { (x / r, y / r) } else { (1.0, 0.0) };
     let k = FRAC_1_SQRT_2;
     [
         k * (l1 * cp + l2 * sp),

@@ -4,6 +4,7 @@
 //! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
 //! - the loop and the step API: [`solver`]
 
+mod anderson;
 pub mod chebyshev;
 pub mod global;
 pub mod layout;
@@ -14,7 +15,7 @@ mod solver;
 
 pub use lscm::LscmWeighting;
 pub use options::{Method, Report, SolverOptions};
-pub use solver::Solver;
+pub use solver::{Solver, Timings};
 
 use crate::constraints::Constraints;
 use crate::error::Result;

@@ -43,6 +43,8 @@ pub struct SolverOptions {
     pub shear_limit_deg: f64,
     /// Face weighting of the LSCM start.
     pub lscm_weighting: LscmWeighting,
+    /// Anderson acceleration history length (0 = plain local–global iterations).
+    pub anderson_history: u32,
 }
 
 impl Default for SolverOptions {
@@ -54,6 +56,7 @@ impl Default for SolverOptions {
             energy_tolerance: 0.0,
             shear_limit_deg: 0.0,
             lscm_weighting: LscmWeighting::Area,
+            anderson_history: 5,
         }
     }
 }
@@ -77,6 +80,12 @@ impl SolverOptions {
             return Err(Error::invalid_argument(format!(
                 "shear limit (smallest yarn angle) must be between 0 and 90 degrees, got {}",
                 self.shear_limit_deg
+            )));
+        }
+        if self.anderson_history > 50 {
+            return Err(Error::invalid_argument(format!(
+                "anderson_history must be at most 50, got {}",
+                self.anderson_history
             )));
         }
         if self.max_iterations == 0 && self.method != Method::Lscm {

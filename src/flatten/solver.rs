@@ -3,10 +3,12 @@
 //! `Solver::new` validates the mesh and the constraints and precomputes the per-face
 //! geometry; the global system is factored once, on the first iteration. Each iteration:
 //! local step (per face, in parallel: project B_t onto the method's target set, warm-started
-//! from the previous yarn angle), then the global solve. The objective recorded for
-//! iteration k is Σ A_t ‖B_t(uv_k) − Y_t‖² right after the local step; both steps never
-//! increase it, so the history is non-increasing.
+//! from the previous yarn angle), then the global solve, optionally Anderson-accelerated
+//! behind an energy safeguard. The objective of uv_k is Σ A_t ‖B_t(uv_k) − Y_t‖² right
+//! after its local step; neither step nor the safeguarded acceleration increases it, so
+//! the history is non-increasing.
 
+use super::anderson::Anderson;
 use super::chebyshev::{project, project_rotation};
 use super::global::GlobalStep;
 use super::layout::AxisLayout;
@@ -37,6 +39,13 @@ pub struct Solver {
     alpha: Vec<f64>,
     targets: Vec<Mat2>,
     distance: Vec<f64>,
+    /// Objective of `uv` with the current targets; NaN until the first local step.
+    energy: f64,
+    anderson: Option<Anderson>,
+    plain: Vec<[f64; 2]>,
+    accelerated: Vec<[f64; 2]>,
+    saved_alpha: Vec<f64>,
+    timings: Timings,
     history: Vec<f64>,
     iterations: u32,
 }
@@ -65,6 +74,13 @@ impl Solver {
             alpha: vec![f64::NAN; f],
             targets: vec![[0.0; 4]; f],
             distance: vec![0.0; f],
+            energy: f64::NAN,
+            anderson: (options.anderson_history > 0)
+                .then(|| Anderson::new(options.anderson_history as usize, 2 * n)),
+            plain: vec![[0.0; 2]; n],
+            accelerated: vec![[0.0; 2]; n],
+            saved_alpha: vec![f64::NAN; f],
+            timings: Timings::default(),
             history: Vec::new(),
             iterations: 0,
         };
@@ -83,6 +99,7 @@ impl Solver {
 
     /// Starts from the LSCM flattening (honouring the constraints).
     pub fn init_lscm(&mut self) -> Result<()> {
+        let t = Instant::now();
         let uv = lscm(
             &self.mesh,
             &self.geometry,
@@ -90,6 +107,7 @@ impl Solver {
             &self.constraints,
             self.options.lscm_weighting,
         )?;
+        self.timings.lscm += t.elapsed().as_secs_f64();
         self.start_from(uv);
         Ok(())
     }
@@ -115,6 +133,10 @@ impl Solver {
         self.uv = uv;
         self.has_uv = true;
         self.alpha.iter_mut().for_each(|a| *a = f64::NAN);
+        self.energy = f64::NAN;
+        if let Some(a) = &mut self.anderson {
+            a.reset();
+        }
         self.history.clear();
         self.iterations = 0;
     }
@@ -184,27 +206,65 @@ impl Solver {
     /// One local–global iteration; returns (objective, relative uv change).
     fn iterate(&mut self) -> Result<(f64, f64)> {
         if self.global.is_none() {
+            let t = Instant::now();
             let layouts = self.layouts()?;
             self.global = Some(GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts)?);
+            self.timings.factor += t.elapsed().as_secs_f64();
         }
-        let t0 = std::time::Instant::now();
-        let objective = self.local_step();
-        let t1 = t0.elapsed().as_secs_f64();
+        if self.energy.is_nan() {
+            self.energy = self.local_step_at(Candidate::Current);
+            self.history.push(self.energy);
+        }
+        let t = Instant::now();
         self.previous_uv.copy_from_slice(&self.uv);
+        self.plain.copy_from_slice(&self.uv);
         let global = self.global.as_mut().expect("built above");
-        global.solve(&self.geometry, &self.topology, &self.targets, &mut self.uv)?;
-        if std::env::var("WEFT_TIMING").is_ok() { eprintln!("local {:.3}ms global {:.3}ms", t1*1e3, (t0.elapsed().as_secs_f64()-t1)*1e3); }
-        self.history.push(objective);
+        global.solve(&self.geometry, &self.topology, &self.targets, &mut self.plain)?;
+        self.timings.global += t.elapsed().as_secs_f64();
+        self.energy = match self.anderson.is_some() {
+            true => self.accept_accelerated_or_plain(),
+            false => {
+                std::mem::swap(&mut self.uv, &mut self.plain);
+                self.local_step_at(Candidate::Current)
+            }
+        };
+        self.history.push(self.energy);
         self.iterations += 1;
-        Ok((objective, relative_change(&self.previous_uv, &self.uv)))
+        Ok((self.energy, relative_change(&self.previous_uv, &self.uv)))
     }
 
-    /// Projects every face Jacobian onto the method's target set, in parallel over fixed
-    /// chunks of faces; returns Σ A_t ‖B_t − Y_t‖².
-    fn local_step(&mut self) -> f64 {
+    /// The energy safeguard: keep the Anderson point only if it lowers the objective; else
+    /// take the plain step (never worse, from the saved warm start) and clear the history.
+    fn accept_accelerated_or_plain(&mut self) -> f64 {
+        let aa = self.anderson.as_mut().expect("checked by the caller");
+        aa.extrapolate(
+            self.uv.as_flattened(),
+            self.plain.as_flattened(),
+            self.accelerated.as_flattened_mut(),
+        );
+        self.saved_alpha.copy_from_slice(&self.alpha);
+        let e = self.local_step_at(Candidate::Accelerated);
+        if e < self.energy {
+            std::mem::swap(&mut self.uv, &mut self.accelerated);
+            return e;
+        }
+        self.anderson.as_mut().expect("checked above").reset();
+        self.alpha.copy_from_slice(&self.saved_alpha);
+        std::mem::swap(&mut self.uv, &mut self.plain);
+        self.local_step_at(Candidate::Current)
+    }
+
+    /// Projects every face Jacobian of the chosen uv onto the method's target set, in
+    /// parallel over fixed chunks of faces; returns Σ A_t ‖B_t − Y_t‖².
+    fn local_step_at(&mut self, which: Candidate) -> f64 {
+        let start = Instant::now();
         let (lo, hi) = self.options.yarn_angle_range();
         let method = self.options.method;
-        let (tris, geo, uv) = (self.mesh.triangles(), &self.geometry, &self.uv);
+        let uv = match which {
+            Candidate::Current => &self.uv,
+            Candidate::Accelerated => &self.accelerated,
+        };
+        let (tris, geo) = (self.mesh.triangles(), &self.geometry);
         self.targets
             .par_chunks_mut(CHUNK)
             .zip(self.alpha.par_chunks_mut(CHUNK))
@@ -223,7 +283,19 @@ impl Solver {
                 }
             });
         let (area, dist) = (&self.geometry.area, &self.distance);
-        deterministic_sum(dist.len(), |t| area[t] * dist[t])
+        let e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
+        self.timings.local += start.elapsed().as_secs_f64();
+        self.timings.local_steps += 1;
+        if e.is_finite() {
+            e
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Seconds spent per phase over the solver's life.
+    pub fn timings(&self) -> Timings {
+        self.timings
     }
 
     /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)).
@@ -231,7 +303,8 @@ impl Solver {
         &self.uv
     }
 
-    /// The objective of every iteration since the last start.
+    /// The local–global objective Σ A_t ‖B_t − Y_t‖² of the start uv (entry 0) and after
+    /// every iteration since (entry k); non-increasing.
     pub fn objective_history(&self) -> &[f64] {
         &self.history
     }
@@ -258,6 +331,28 @@ impl Solver {
     pub fn error(&self) -> ErrorSummary {
         summarize(&self.geometry, &self.face_metrics())
     }
+}
+
+/// Cumulative wall time per phase, for benchmarks.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct Timings {
+    /// LSCM start (assembly, factorisation, solve).
+    pub lscm: f64,
+    /// Assembly and factorisation of the global system.
+    pub factor: f64,
+    /// All local steps.
+    pub local: f64,
+    /// Number of local steps (one per iteration, two when an accelerated point is rejected).
+    pub local_steps: u32,
+    /// All global solves (right-hand side, triangular solves, write-back).
+    pub global: f64,
+}
+
+/// Which uv buffer a local step reads.
+#[derive(Clone, Copy)]
+enum Candidate {
+    Current,
+    Accelerated,
 }
 
 /// ‖new − old‖_F / ‖old − centroid(old)‖_F: the paper's stop rule, made independent of

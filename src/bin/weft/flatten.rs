@@ -1,0 +1,276 @@
+//! `weft flatten`: flatten one mesh, write OBJ, report on stderr (and JSON on stdout).
+
+use crate::pipeline::{self, Outcome};
+use crate::Failure;
+use clap::{Args, ValueEnum};
+use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use weft::{Method, SolverOptions};
+
+/// The mesh `weft flatten` uses when no INPUT is given, relative to the repository root.
+pub const BUNDLED_MESH: &str = "examples/data/saddle.obj";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Chebyshev net: yarns keep their length, the weave may shear (the default)
+    Chebyshev,
+    /// As-rigid-as-possible: the isometric baseline
+    Arap,
+    /// Least-squares conformal map only (no iterations)
+    Lscm,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Chebyshev => Method::Chebyshev,
+            MethodArg::Arap => Method::Arap,
+            MethodArg::Lscm => Method::Lscm,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct FlattenArgs {
+    /// Mesh to flatten (.obj or .off, one disk-topology piece) [default: the bundled
+    /// examples/data/saddle.obj]
+    pub input: Option<PathBuf>,
+    /// Output OBJ: v = the 3D positions unchanged, vt = uv (3D units), f a/a b/b c/c
+    #[arg(short, long, value_name = "OUT.obj", default_value = "flattened.obj")]
+    pub output: PathBuf,
+    /// Energy to minimise
+    #[arg(long, value_enum, default_value_t = MethodArg::Chebyshev)]
+    pub method: MethodArg,
+    /// Smallest allowed yarn angle α0 in degrees (0..=90): yarn angles stay in
+    /// [α0, 180° − α0], i.e. shear at most 90° − α0; 0 = no limit
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub shear_limit: f64,
+    /// Most iterations
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub max_iters: u32,
+    /// Stop when the relative uv change of one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T
+    /// (0 = run all iterations)
+    #[arg(long, value_name = "T", default_value_t = 1e-4, allow_negative_numbers = true)]
+    pub tol: f64,
+    /// Also stop when the objective's relative decrease in one iteration is below E (0 = off)
+    #[arg(long, value_name = "E", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub energy_tol: f64,
+    /// Print one JSON object with the results on stdout
+    #[arg(long)]
+    pub json: bool,
+    /// No summary on stderr (errors are still printed)
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Where the bundled mesh may be: under the current directory, then under the source tree
+/// this binary was built from.
+pub fn bundled_mesh() -> Result<PathBuf, Failure> {
+    let mut looked = Vec::new();
+    let candidates = [
+        std::env::current_dir().ok().map(|d| d.join(BUNDLED_MESH)),
+        Some(Path::new(env!("CARGO_MANIFEST_DIR")).join(BUNDLED_MESH)),
+    ];
+    for c in candidates.into_iter().flatten() {
+        if c.is_file() {
+            return Ok(c);
+        }
+        looked.push(c.display().to_string());
+    }
+    Err(Failure::input(format!(
+        "no INPUT given and the bundled mesh {BUNDLED_MESH} is missing (looked for {}); \
+         create it with `cargo run --example make_data` or pass a mesh: weft flatten piece.obj",
+        looked.join(" and ")
+    )))
+}
+
+pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
+    let options = SolverOptions {
+        method: args.method.into(),
+        max_iterations: args.max_iters,
+        tolerance: args.tol,
+        energy_tolerance: args.energy_tol,
+        shear_limit_deg: args.shear_limit,
+        ..SolverOptions::default()
+    };
+    options.check().map_err(|e| Failure::from_weft(&e))?;
+    let input = match &args.input {
+        Some(p) => p.clone(),
+        None => bundled_mesh()?,
+    };
+    let mut progress = Progress::new(args.max_iters, options.method != Method::Lscm);
+    let result = pipeline::run(&input, &args.output, &options, &mut |k, objective| {
+        progress.update(k, objective);
+        ControlFlow::Continue(())
+    });
+    progress.finish();
+    let outcome = result?;
+    if !args.quiet {
+        eprint!("{}", summary(&input, &args.output, &options, &outcome));
+    }
+    if args.json {
+        let json = serde_json::to_string(&JsonReport::new(&input, &args.output, &options, &outcome))
+            .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "{json}")
+            .and_then(|_| out.flush())
+            .map_err(|e| Failure::other(format!("cannot write the JSON report to stdout: {e}")))?;
+    }
+    Ok(0)
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn new(max_iterations: u32, iterates: bool) -> Progress {
+        if !(iterates && std::io::stderr().is_terminal()) {
+            return Progress { bar: None };
+        }
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(max_iterations as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "weft: {elapsed_precise} iteration {pos}/{len} (stops earlier on convergence), objective {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Progress { bar: Some(bar) }
+    }
+
+    fn update(&mut self, iteration: u32, objective: f64) {
+        if let Some(bar) = &self.bar {
+            bar.set_position(iteration as u64);
+            bar.set_message(format!("{objective:.6e}"));
+        }
+    }
+
+    fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+fn stop_reason(options: &SolverOptions, outcome: &Outcome) -> String {
+    let r = &outcome.report;
+    if options.method == Method::Lscm {
+        "no iterations (lscm)".to_string()
+    } else if r.converged {
+        format!("converged after {} iterations", r.iterations)
+    } else {
+        format!(
+            "NOT converged: stopped at the cap of {} iterations (raise --max-iters or --tol)",
+            r.iterations
+        )
+    }
+}
+
+fn summary(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) -> String {
+    let e = &o.error;
+    let t = &o.timings;
+    let shear_limit = if options.shear_limit_deg > 0.0 {
+        format!(", yarn angle >= {}°", options.shear_limit_deg)
+    } else {
+        String::new()
+    };
+    let unref = if o.unreferenced > 0 {
+        format!(" ({} unreferenced, ignored; their uv is (0, 0))", o.unreferenced)
+    } else {
+        String::new()
+    };
+    let mut s = String::new();
+    s += &format!("weft: {} -> {}\n", input.display(), output.display());
+    s += &format!("  mesh            {} vertices{unref}, {} faces\n", o.vertices, o.faces);
+    s += &format!("  method          {}{shear_limit}\n", options.method.name());
+    s += &format!("  iterations      {}\n", o.report.iterations);
+    s += &format!("  converged       {} ({})\n", o.report.converged, stop_reason(options, o));
+    s += &format!(
+        "  seconds         {:.3} (read {:.3}, setup {:.3}, LSCM {:.3}, iterations {:.3}, write {:.3})\n",
+        t.total, t.read, t.setup, t.lscm, t.iterate, t.write
+    );
+    s += &format!(
+        "  error_avg       {:.4e}  (Σ A·D² / Σ A; LSCM start {:.4e})\n",
+        e.error_avg, o.lscm_error.error_avg
+    );
+    s += &format!("  error_sum       {:.4e}\n", e.error_sum);
+    s += &format!("  face_error_max  {:.4e}\n", e.face_max);
+    s += &format!("  flipped         {}\n", e.flipped);
+    s += &format!("  max shear       {:.2}°\n", e.max_shear_deg);
+    s
+}
+
+/// The `--json` object (one line on stdout).
+#[derive(serde::Serialize)]
+struct JsonReport {
+    weft_version: &'static str,
+    input: String,
+    output: String,
+    method: Method,
+    vertices: usize,
+    faces: usize,
+    unreferenced_vertices: usize,
+    iterations: u32,
+    converged: bool,
+    /// Whole run: read, validate, LSCM, iterate, write.
+    seconds: f64,
+    seconds_read: f64,
+    seconds_setup: f64,
+    seconds_lscm: f64,
+    seconds_iterations: f64,
+    seconds_write: f64,
+    error_sum: f64,
+    error_avg: f64,
+    face_error_min: f64,
+    face_error_max: f64,
+    flipped: u32,
+    max_shear_deg: f64,
+    lscm_error_avg: f64,
+    lscm_flipped: u32,
+    objective: Option<f64>,
+    objective_initial: Option<f64>,
+    shear_limit_deg: f64,
+    tolerance: f64,
+    max_iterations: u32,
+}
+
+impl JsonReport {
+    fn new(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) -> JsonReport {
+        let t = &o.timings;
+        JsonReport {
+            weft_version: env!("CARGO_PKG_VERSION"),
+            input: input.display().to_string(),
+            output: output.display().to_string(),
+            method: options.method,
+            vertices: o.vertices,
+            faces: o.faces,
+            unreferenced_vertices: o.unreferenced,
+            iterations: o.report.iterations,
+            converged: o.report.converged,
+            seconds: t.total,
+            seconds_read: t.read,
+            seconds_setup: t.setup,
+            seconds_lscm: t.lscm,
+            seconds_iterations: t.iterate,
+            seconds_write: t.write,
+            error_sum: o.error.error_sum,
+            error_avg: o.error.error_avg,
+            face_error_min: o.error.face_min,
+            face_error_max: o.error.face_max,
+            flipped: o.error.flipped,
+            max_shear_deg: o.error.max_shear_deg,
+            lscm_error_avg: o.lscm_error.error_avg,
+            lscm_flipped: o.lscm_error.flipped,
+            objective: o.objective_last,
+            objective_initial: o.objective_first,
+            shear_limit_deg: options.shear_limit_deg,
+            tolerance: options.tolerance,
+            max_iterations: options.max_iterations,
+        }
+    }
+}

@@ -1,0 +1,453 @@
+//! Deterministic generators of the test-mesh catalogue (DESIGN.md §6).
+//!
+//! Every generator returns a disk-topology [`Mesh`] whose triangles are counter-clockwise
+//! seen from the side the normal points to ("outward" for the hemisphere, cylinder and
+//! cone, "up" (+z) for the height fields), and, where one is known, a ground-truth uv
+//! (`#V by 2`, same vertex order) that is a Chebyshev net of the mesh:
+//!
+//! | generator | ground truth | its Chebyshev error |
+//! |---|---|---|
+//! | [`plane`], [`sheared_square`] | the parameter domain | 0 (up to rounding) |
+//! | [`cylinder_patch`], [`cone_patch`], [`wavy_plane`] | the exact development | 0 (up to rounding): the cells are planar |
+//! | [`translational`] | the arc lengths (s, t) | O(h⁴ κ⁴): chords are shorter than arcs |
+//! | [`saddle`], [`egg_crate`], [`hemisphere`] | none (doubly curved, not a known net) | — |
+//!
+//! Grid meshes ([`grid`]) number vertex (i, j), i along s, j along t, as `j * (nx + 1) + i`
+//! (see [`grid_index`]); cell (i, j) is split by the diagonal from (i+1, j) to (i, j+1).
+//! Randomness ([`noisy`], [`irregular`], [`shuffle_vertices`]) comes from [`SplitMix64`]
+//! seeded by the caller, so every output is a pure function of the arguments.
+//!
+//! The generators panic on nonsensical parameters (zero cells, non-positive sizes): they
+//! build test data, not user input.
+
+use crate::mesh::Mesh;
+use std::f64::consts::PI;
+
+/// The SplitMix64 generator (Steele, Lea, Flood 2014): tiny, fast, and good enough for
+/// test jitter. Fully determined by its seed.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub fn new(seed: u64) -> Self {
+        SplitMix64(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [-1, 1).
+    pub fn symmetric(&mut self) -> f64 {
+        2.0 * self.next_f64() - 1.0
+    }
+
+    /// Uniform in 0..n (n > 0), by rejection (no modulo bias).
+    pub fn below(&mut self, n: u64) -> u64 {
+        assert!(n > 0);
+        let zone = u64::MAX - u64::MAX % n;
+        loop {
+            let x = self.next_u64();
+            if x < zone {
+                return x % n;
+            }
+        }
+    }
+}
+
+/// Index of grid vertex (i, j), `0 <= i <= nx`, `0 <= j <= ny`.
+pub fn grid_index(nx: usize, i: usize, j: usize) -> u32 {
+    (j * (nx + 1) + i) as u32
+}
+
+/// The parameters (s, t) ∈ [0, 1]² of the `(nx + 1) * (ny + 1)` grid vertices.
+pub fn grid_params(nx: usize, ny: usize) -> Vec<[f64; 2]> {
+    assert!(nx > 0 && ny > 0, "a grid needs at least one cell each way");
+    let mut st = Vec::with_capacity((nx + 1) * (ny + 1));
+    for j in 0..=ny {
+        for i in 0..=nx {
+            st.push([i as f64 / nx as f64, j as f64 / ny as f64]);
+        }
+    }
+    st
+}
+
+/// The `2 * nx * ny` triangles of the grid, counter-clockwise in (s, t).
+pub fn grid_triangles(nx: usize, ny: usize) -> Vec<[u32; 3]> {
+    let mut t = Vec::with_capacity(2 * nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let (a, b) = (grid_index(nx, i, j), grid_index(nx, i + 1, j));
+            let (c, d) = (grid_index(nx, i, j + 1), grid_index(nx, i + 1, j + 1));
+            t.push([a, b, c]);
+            t.push([b, d, c]);
+        }
+    }
+    t
+}
+
+fn mesh_from(positions: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Mesh {
+    Mesh::new(positions, triangles).expect("generated arrays are well formed")
+}
+
+/// The unit square [0, 1]² cut into `nx × ny` cells of two triangles each, mapped to 3-D by
+/// `f(s, t)`. The normal is ∂f/∂s × ∂f/∂t. Vertex numbering: [`grid_index`].
+pub fn grid(nx: usize, ny: usize, f: impl Fn(f64, f64) -> [f64; 3]) -> Mesh {
+    let positions = grid_params(nx, ny).iter().map(|p| f(p[0], p[1])).collect();
+    mesh_from(positions, grid_triangles(nx, ny))
+}
+
+/// The flat rectangle [0, width] × [0, height] in z = 0, `nx × ny` cells, normal +z;
+/// ground truth uv = (x, y).
+pub fn plane(nx: usize, ny: usize, width: f64, height: f64) -> (Mesh, Vec<[f64; 2]>) {
+    assert!(width > 0.0 && height > 0.0);
+    let mesh = grid(nx, ny, |s, t| [s * width, t * height, 0.0]);
+    let uv = mesh.positions().iter().map(|p| [p[0], p[1]]).collect();
+    (mesh, uv)
+}
+
+/// A planar parallelogram ("sheared square", paper Fig. 7) with unit-length sides
+/// e1 = (1, 0, 0) and e2 = (cos α, sin α, 0), α = `angle_deg` the yarn angle (so the shear
+/// angle is 90° − α), `n × n` cells aligned with the sides. Ground truth uv = (s, t): the
+/// Chebyshev net whose yarns run along the sides, with error 0. Vertex (i, j) sits at
+/// s e1 + t e2; the corner triangle `[0, 1, n + 1]` has one side along each yarn.
+pub fn sheared_square(n: usize, angle_deg: f64) -> (Mesh, Vec<[f64; 2]>) {
+    assert!(angle_deg > 0.0 && angle_deg < 180.0);
+    let a = angle_deg.to_radians();
+    let (c, s) = (a.cos(), a.sin());
+    let mesh = grid(n, n, |u, v| [u + v * c, v * s, 0.0]);
+    (mesh, grid_params(n, n))
+}
+
+/// The hyperbolic paraboloid ("pringle") z = k (x² − y²) / 2 over the square
+/// [−size/2, size/2]², `n × n` cells, normal up. Gaussian curvature −k² at the centre.
+pub fn saddle(n: usize, size: f64, k: f64) -> Mesh {
+    grid(n, n, |s, t| {
+        let (x, y) = ((s - 0.5) * size, (t - 0.5) * size);
+        [x, y, 0.5 * k * (x * x - y * y)]
+    })
+}
+
+/// A doubly curved bumpy sheet z = A sin(2π w x) sin(2π w y) over the unit square
+/// (`amplitude` A, `waves` w), `n × n` cells, normal up. Neither developable nor a known net.
+pub fn egg_crate(n: usize, amplitude: f64, waves: f64) -> Mesh {
+    grid(n, n, |x, y| [x, y, amplitude * (2.0 * PI * waves * x).sin() * (2.0 * PI * waves * y).sin()])
+}
+
+/// A corrugated sheet z = A sin(2π w x) over the unit square (`amplitude` A, `waves` w),
+/// `nx × ny` cells, normal up. It is developable (ruled along y) and, since every cell lies
+/// between two rulings, the mesh is exactly developable: the ground truth uv unrolls it
+/// (u = chord length along x from x = 0, v = y), error 0.
+pub fn wavy_plane(nx: usize, ny: usize, amplitude: f64, waves: f64) -> (Mesh, Vec<[f64; 2]>) {
+    let z = |x: f64| amplitude * (2.0 * PI * waves * x).sin();
+    let mesh = grid(nx, ny, |x, y| [x, y, z(x)]);
+    let mut u = vec![0.0; nx + 1];
+    for i in 1..=nx {
+        let (x0, x1) = ((i - 1) as f64 / nx as f64, i as f64 / nx as f64);
+        u[i] = u[i - 1] + (x1 - x0).hypot(z(x1) - z(x0));
+    }
+    let uv = (0..(nx + 1) * (ny + 1))
+        .map(|v| [u[v % (nx + 1)], mesh.positions()[v][1]])
+        .collect();
+    (mesh, uv)
+}
+
+/// A patch of the cylinder of radius `radius` around the y axis: angle φ ∈
+/// [−sweep/2, sweep/2] (radians, measured from +z) times y ∈ [0, height], `nx × ny` cells,
+/// normal outward (away from the axis). Exactly developable (cells are planar); ground
+/// truth uv = (chord length along φ from the φ = −sweep/2 edge, y), error 0.
+pub fn cylinder_patch(
+    nx: usize,
+    ny: usize,
+    radius: f64,
+    sweep: f64,
+    height: f64,
+) -> (Mesh, Vec<[f64; 2]>) {
+    assert!(radius > 0.0 && sweep > 0.0 && sweep < 2.0 * PI && height > 0.0);
+    let phi = |s: f64| (s - 0.5) * sweep;
+    let mesh = grid(nx, ny, |s, t| {
+        let p = phi(s);
+        [radius * p.sin(), t * height, radius * p.cos()]
+    });
+    let chord = 2.0 * radius * (0.5 * sweep / nx as f64).sin();
+    let uv = (0..(nx + 1) * (ny + 1))
+        .map(|v| [(v % (nx + 1)) as f64 * chord, mesh.positions()[v][1]])
+        .collect();
+    (mesh, uv)
+}
+
+/// A patch of the cone with apex at the origin opening along +z, half opening angle
+/// `half_angle` (radians): points r (sin β cos φ, sin β sin φ, cos β) with φ ∈ [0, sweep],
+/// r ∈ [r0, r1] (distance from the apex along the ruling), `nx × ny` cells (i along φ),
+/// normal outward (away from the axis). Every cell lies in the plane of two rulings, so the
+/// mesh is exactly developable; ground truth uv = r (cos ψ_i, sin ψ_i) with ψ_i the
+/// unrolled angle of ruling i (the accumulated 3-D angles between consecutive rulings),
+/// taken clockwise (ψ_i ≤ 0) so that the development keeps the orientation. Error 0.
+pub fn cone_patch(
+    nx: usize,
+    ny: usize,
+    half_angle: f64,
+    r0: f64,
+    r1: f64,
+    sweep: f64,
+) -> (Mesh, Vec<[f64; 2]>) {
+    assert!(half_angle > 0.0 && half_angle < 0.5 * PI && 0.0 < r0 && r0 < r1 && sweep > 0.0);
+    assert!(sweep < 2.0 * PI);
+    let (sb, cb) = half_angle.sin_cos();
+    let ruling = |s: f64| {
+        let p = s * sweep;
+        [sb * p.cos(), sb * p.sin(), cb]
+    };
+    let mesh = grid(nx, ny, |s, t| {
+        let (d, r) = (ruling(s), r0 + t * (r1 - r0));
+        [r * d[0], r * d[1], r * d[2]]
+    });
+    // Unrolled angles: the angle between consecutive rulings, accumulated clockwise so the
+    // development is orientation-preserving (d/dφ × d/dr is the outward normal, and in the
+    // plane (ψ, r) must map to a counter-clockwise pair).
+    let mut psi = vec![0.0; nx + 1];
+    for i in 1..=nx {
+        let (a, b) = (ruling((i - 1) as f64 / nx as f64), ruling(i as f64 / nx as f64));
+        let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let cross = cross3(a, b);
+        psi[i] = psi[i - 1] - norm3(cross).atan2(dot);
+    }
+    let uv = (0..(nx + 1) * (ny + 1))
+        .map(|v| {
+            let (i, j) = (v % (nx + 1), v / (nx + 1));
+            let r = r0 + (j as f64 / ny as f64) * (r1 - r0);
+            [r * psi[i].cos(), r * psi[i].sin()]
+        })
+        .collect();
+    (mesh, uv)
+}
+
+/// The upper hemisphere of radius `radius` centred at the origin, as a disk open at the
+/// equator: a pole vertex (index 0) and `rings` latitude rings of `4 * rings` vertices at
+/// polar angles k π / (2 rings), k = 1..=rings (ring k, longitude j has index
+/// 1 + (k − 1) · 4 rings + j); a triangle fan around the pole, two triangles per cell
+/// elsewhere: `4 rings (2 rings − 1)` faces, `1 + 4 rings²` vertices. Normals point
+/// outward. The cells near the pole are thin (width ∝ sin of the polar angle).
+pub fn hemisphere(rings: usize, radius: f64) -> Mesh {
+    assert!(rings > 0 && radius > 0.0);
+    let seg = 4 * rings;
+    let mut p = vec![[0.0, 0.0, radius]];
+    for k in 1..=rings {
+        let th = k as f64 * 0.5 * PI / rings as f64;
+        for j in 0..seg {
+            let ph = j as f64 * 2.0 * PI / seg as f64;
+            p.push([radius * th.sin() * ph.cos(), radius * th.sin() * ph.sin(), radius * th.cos()]);
+        }
+    }
+    let idx = |k: usize, j: usize| (1 + (k - 1) * seg + j % seg) as u32;
+    let mut t = Vec::new();
+    for j in 0..seg {
+        t.push([0, idx(1, j), idx(1, j + 1)]);
+    }
+    for k in 1..rings {
+        for j in 0..seg {
+            let (a, b, c, d) = (idx(k, j), idx(k + 1, j), idx(k + 1, j + 1), idx(k, j + 1));
+            t.push([a, b, c]);
+            t.push([a, c, d]);
+        }
+    }
+    mesh_from(p, t)
+}
+
+/// The translational surface f(s, t) = a(s) + b(t) − a(0) − b(0) over [0, 1]², `n × n`
+/// cells. When a and b are unit-speed curves ([`arc`]), (s, t) are arc lengths and the
+/// surface is an exact Chebyshev net (the s- and t-lines are translates of a and b);
+/// the returned ground truth uv is (s, t). Its discrete Chebyshev error is not 0 but
+/// O(h⁴ κ⁴) per face (mesh edges are chords, shorter than the arcs by h³κ²/24).
+pub fn translational(
+    n: usize,
+    a: impl Fn(f64) -> [f64; 3],
+    b: impl Fn(f64) -> [f64; 3],
+) -> (Mesh, Vec<[f64; 2]>) {
+    let (a0, b0) = (a(0.0), b(0.0));
+    let mesh = grid(n, n, |s, t| {
+        let (p, q) = (a(s), b(t));
+        [p[0] + q[0] - a0[0] - b0[0], p[1] + q[1] - a0[1] - b0[1], p[2] + q[2] - a0[2] - b0[2]]
+    });
+    (mesh, grid_params(n, n))
+}
+
+/// A unit-speed circular arc through the origin with unit tangent `tangent` there, bending
+/// towards the unit vector `normal` (perpendicular to `tangent`) with radius `radius`
+/// (negative bends away from `normal`; infinite gives the straight line):
+/// c(s) = R sin(s/R) T + R (1 − cos(s/R)) N.
+pub fn arc(radius: f64, tangent: [f64; 3], normal: [f64; 3]) -> impl Fn(f64) -> [f64; 3] {
+    move |s| {
+        let (x, y) = if radius.is_infinite() {
+            (s, 0.0)
+        } else {
+            (radius * (s / radius).sin(), radius * (1.0 - (s / radius).cos()))
+        };
+        [
+            x * tangent[0] + y * normal[0],
+            x * tangent[1] + y * normal[1],
+            x * tangent[2] + y * normal[2],
+        ]
+    }
+}
+
+/// The doubly curved translational net of two circular arcs in orthogonal planes: a(s)
+/// in the xz plane (tangent +x) and b(t) in the yz plane (tangent +y), with radii `ra`
+/// and `rb`, both bending towards −z for positive radii (a dome; opposite signs give a
+/// saddle). Normal up. See [`translational`].
+pub fn translational_arcs(n: usize, ra: f64, rb: f64) -> (Mesh, Vec<[f64; 2]>) {
+    translational(n, arc(ra, [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]), arc(rb, [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]))
+}
+
+/// An irregular grid: the `nx × ny` grid of [`grid`] with every interior vertex moved in the
+/// parameter domain by up to `jitter` cell sizes in s and in t (uniform, `jitter` ≤ 0.5),
+/// then mapped by `f`. A move that would leave an incident triangle with less than a
+/// quarter of its nominal parameter area is redrawn (up to 16 times, else the vertex
+/// stays), so triangle sizes vary but none degenerates. Returns the mesh and the jittered
+/// parameters (s, t) per vertex (the ground truth uv when `f` is a Chebyshev net in (s, t)).
+pub fn irregular(
+    nx: usize,
+    ny: usize,
+    jitter: f64,
+    seed: u64,
+    f: impl Fn(f64, f64) -> [f64; 3],
+) -> (Mesh, Vec<[f64; 2]>) {
+    assert!((0.0..=0.5).contains(&jitter));
+    let mut st = grid_params(nx, ny);
+    let tris = grid_triangles(nx, ny);
+    let mut incident = vec![Vec::new(); st.len()];
+    for (t, tri) in tris.iter().enumerate() {
+        for &v in tri {
+            incident[v as usize].push(t);
+        }
+    }
+    let (hx, hy) = (1.0 / nx as f64, 1.0 / ny as f64);
+    let min_area = 0.25 * 0.5 * hx * hy;
+    let mut rng = SplitMix64::new(seed);
+    for j in 1..ny {
+        for i in 1..nx {
+            let v = grid_index(nx, i, j) as usize;
+            let home = st[v];
+            for _ in 0..16 {
+                st[v] = [home[0] + jitter * hx * rng.symmetric(), home[1] + jitter * hy * rng.symmetric()];
+                if incident[v].iter().all(|&t| signed_area2(&st, &tris[t]) >= min_area) {
+                    break;
+                }
+                st[v] = home;
+            }
+        }
+    }
+    let positions = st.iter().map(|p| f(p[0], p[1])).collect();
+    (mesh_from(positions, tris), st)
+}
+
+fn signed_area2(p: &[[f64; 2]], t: &[u32; 3]) -> f64 {
+    let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+}
+
+fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn norm3(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+/// Area-weighted unit vertex normals (zero for unreferenced vertices).
+pub fn vertex_normals(mesh: &Mesh) -> Vec<[f64; 3]> {
+    let p = mesh.positions();
+    let mut n = vec![[0.0; 3]; p.len()];
+    for t in mesh.triangles() {
+        let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+        let w = cross3(sub3(b, a), sub3(c, a));
+        for &v in t {
+            for k in 0..3 {
+                n[v as usize][k] += w[k];
+            }
+        }
+    }
+    for m in &mut n {
+        let l = norm3(*m);
+        if l > 0.0 {
+            *m = [m[0] / l, m[1] / l, m[2] / l];
+        }
+    }
+    n
+}
+
+/// `mesh` with every vertex moved along its (area-weighted) normal by a uniform random
+/// amount in [−amplitude, amplitude); same triangles.
+pub fn noisy(mesh: &Mesh, amplitude: f64, seed: u64) -> Mesh {
+    let normals = vertex_normals(mesh);
+    let mut rng = SplitMix64::new(seed);
+    let positions = mesh
+        .positions()
+        .iter()
+        .zip(&normals)
+        .map(|(p, n)| {
+            let d = amplitude * rng.symmetric();
+            [p[0] + d * n[0], p[1] + d * n[1], p[2] + d * n[2]]
+        })
+        .collect();
+    mesh_from(positions, mesh.triangles().to_vec())
+}
+
+/// `mesh` with its vertices renumbered by a random permutation (Fisher–Yates); returns the
+/// new mesh and `old_to_new` (vertex `v` of `mesh` is vertex `old_to_new[v]` of the result).
+/// The triangles keep their order and corner order.
+pub fn shuffle_vertices(mesh: &Mesh, seed: u64) -> (Mesh, Vec<u32>) {
+    let n = mesh.vertex_count();
+    let mut old_to_new: Vec<u32> = (0..n as u32).collect();
+    let mut rng = SplitMix64::new(seed);
+    for i in (1..n).rev() {
+        let j = rng.below(i as u64 + 1) as usize;
+        old_to_new.swap(i, j);
+    }
+    let mut positions = vec![[0.0; 3]; n];
+    for (v, p) in mesh.positions().iter().enumerate() {
+        positions[old_to_new[v] as usize] = *p;
+    }
+    let triangles = mesh
+        .triangles()
+        .iter()
+        .map(|t| t.map(|v| old_to_new[v as usize]))
+        .collect();
+    (mesh_from(positions, triangles), old_to_new)
+}
+
+/// `mesh` moved rigidly: rotated by `angle` radians about the unit direction of `axis`
+/// through the origin (Rodrigues), then translated by `translation`.
+pub fn rigid_motion(mesh: &Mesh, axis: [f64; 3], angle: f64, translation: [f64; 3]) -> Mesh {
+    let l = norm3(axis);
+    assert!(l > 0.0, "the rotation axis must not be zero");
+    let k = [axis[0] / l, axis[1] / l, axis[2] / l];
+    let (s, c) = angle.sin_cos();
+    let positions = mesh
+        .positions()
+        .iter()
+        .map(|&p| {
+            let kxp = cross3(k, p);
+            let kp = k[0] * p[0] + k[1] * p[1] + k[2] * p[2];
+            let mut q = [0.0; 3];
+            for i in 0..3 {
+                q[i] = p[i] * c + kxp[i] * s + k[i] * kp * (1.0 - c) + translation[i];
+            }
+            q
+        })
+        .collect();
+    mesh_from(positions, mesh.triangles().to_vec())
+}
