@@ -19,6 +19,9 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 /// Smallest yarn angle considered when no shear limit is set (radians).
 pub const MIN_YARN_ANGLE: f64 = 1e-8;
 
+#[cfg(test)]
+thread_local!(static EVALS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) });
+
 /// Per-face constants of F(α).
 #[derive(Debug, Clone, Copy)]
 struct Coeffs {
@@ -37,13 +40,15 @@ impl Coeffs {
 
     /// F(α).
     fn value(&self, alpha: f64) -> f64 {
-        self.eval(alpha).0
+        self.eval(&Angle::new(alpha)).0
     }
 
     /// (F(α), F'(α), F''(α)); F'' is NaN where √g has no derivative (g = 0).
     #[inline]
-    fn eval(&self, alpha: f64) -> (f64, f64, f64) {
-        let (s, c) = alpha.sin_cos();
+    fn eval(&self, angle: &Angle) -> (f64, f64, f64) {
+        #[cfg(test)]
+        EVALS.with(|e| e.set(e.get() + 1));
+        let (s, c) = (angle.sin, angle.cos);
         let g = (self.p + self.q * c + self.d * s).max(0.0);
         let g1 = -self.q * s + self.d * c;
         let g2 = self.p - g;
@@ -60,6 +65,39 @@ impl Coeffs {
         let f1 = 4.0 * x * x1 - 2.0 * (x1 * h + x * h1);
         let f2 = 4.0 * (x1 * x1 + x * x2) - 2.0 * (x2 * h + 2.0 * x1 * h1 + x * h2);
         (f, f1, f2)
+    }
+}
+
+/// An angle with its sine and cosine, so Newton steps can rotate them instead of calling
+/// `sin_cos` again (the local step's cost is dominated by trigonometry).
+#[derive(Debug, Clone, Copy)]
+struct Angle {
+    rad: f64,
+    sin: f64,
+    cos: f64,
+}
+
+impl Angle {
+    fn new(rad: f64) -> Angle {
+        let (sin, cos) = rad.sin_cos();
+        Angle { rad, sin, cos }
+    }
+
+    /// The angle `to`, reached from `self` by a rotation when the step is small (Taylor
+    /// series of the step's sine and cosine, exact to rounding for |δ| < 1e-2).
+    fn moved_to(&self, to: f64) -> Angle {
+        let d = to - self.rad;
+        if d.abs() >= 1e-2 {
+            return Angle::new(to);
+        }
+        let d2 = d * d;
+        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+        Angle {
+            rad: to,
+            sin: self.sin * cd + self.cos * sd,
+            cos: self.cos * cd - self.sin * sd,
+        }
     }
 }
 
@@ -86,21 +124,34 @@ pub struct Projection {
 pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
     let k = Coeffs::new(b);
     let start = if warm.is_finite() { warm.clamp(lo, hi) } else { scan_start(&k, lo, hi) };
-    let alpha = minimise(&k, start, lo, hi);
-    let target = target_for(b, alpha);
+    let angle = minimise(&k, Angle::new(start), lo, hi);
+    let target = target_at(b, &angle);
     // Measured directly: ‖B‖² + F(α) loses digits to cancellation near a perfect fit.
-    Projection { target, alpha, distance_sq: small::frobenius_sq(&small::sub(b, &target)) }
+    Projection { target, alpha: angle.rad, distance_sq: small::frobenius_sq(&small::sub(b, &target)) }
 }
 
 /// Y(α) = R Σ Vᵀ with the Procrustes-optimal V for this α.
 pub fn target_for(b: &Mat2, alpha: f64) -> Mat2 {
-    let (st, ct) = (0.5 * alpha).sin_cos();
+    target_at(b, &Angle::new(alpha))
+}
+
+fn target_at(b: &Mat2, angle: &Angle) -> Mat2 {
+    // Half-angle formulas, each branch on the side where it does not cancel.
+    let (s, c) = (angle.sin, angle.cos);
+    let (st, ct) = if c >= 0.0 {
+        let ct = (0.5 * (1.0 + c)).sqrt();
+        (s / (2.0 * ct), ct)
+    } else {
+        let st = (0.5 * (1.0 - c)).sqrt();
+        (st, s / (2.0 * st))
+    };
     let l1 = FRAC_1_SQRT_2 / ct;
     let l2 = FRAC_1_SQRT_2 / st;
     let c = rt_times(b);
     // V = rotation by φ with (cos φ, sin φ) ∝ (c11 λ1 + c22 λ2, c12 λ1 − c21 λ2).
     let (x, y) = (c[0] * l1 + c[3] * l2, c[1] * l1 - c[2] * l2);
-    let r = x.hypot(y);
+    let r = (x * x + y * y).sqrt();
+    let r = if r.is_finite() { r } else { x.hypot(y) };
     let (cp, sp) = if r > 0.0 { (x / r, y / r) } else { (1.0, 0.0) };
     let k = FRAC_1_SQRT_2;
     [
@@ -132,26 +183,27 @@ fn scan_start(k: &Coeffs, lo: f64, hi: f64) -> f64 {
 /// bracketed stationary point (Newton, falling back to bisection when a Newton step leaves
 /// the bracket or does not shrink fast enough) and returns that point unless `start`
 /// itself has the lower F — so the result is never worse than the warm start.
-fn minimise(k: &Coeffs, start: f64, lo: f64, hi: f64) -> f64 {
-    let (f0, d0, d2) = k.eval(start);
+fn minimise(k: &Coeffs, start: Angle, lo: f64, hi: f64) -> Angle {
+    let (f0, d0, d2) = k.eval(&start);
     if d0 == 0.0 || !d0.is_finite() {
         return start;
     }
     let end = if d0 < 0.0 { hi } else { lo };
-    if end == start {
+    if end == start.rad {
         return start;
     }
     // Without a shear limit the ends sit where F → +∞, so F' changes sign on the way; at a
     // clamped end it may not, and then the end is the best point of the bracket.
     let clamped = lo > MIN_YARN_ANGLE || hi < PI - MIN_YARN_ANGLE;
     if clamped {
-        let (f_end, d_end, _) = k.eval(end);
+        let end_angle = Angle::new(end);
+        let (f_end, d_end, _) = k.eval(&end_angle);
         if d_end.is_finite() && (d_end < 0.0) == (d0 < 0.0) {
-            return if f_end < f0 { end } else { start };
+            return if f_end < f0 { end_angle } else { start };
         }
     }
-    let (x, fx) = root_of_derivative(k, start, (d0, d2), end);
-    if fx < f0 {
+    let (x, fx) = root_of_derivative(k, start, (f0, d0, d2), end);
+    if fx <= f0 {
         x
     } else {
         start
@@ -159,29 +211,36 @@ fn minimise(k: &Coeffs, start: f64, lo: f64, hi: f64) -> f64 {
 }
 
 /// Newton on F' from `x` towards `end`, where F' has the opposite sign; returns the root
-/// found and F there.
-fn root_of_derivative(k: &Coeffs, mut x: f64, (mut d1, mut d2): (f64, f64), end: f64) -> (f64, f64) {
-    let (mut neg, mut pos) = if d1 < 0.0 { (x, end) } else { (end, x) };
+/// found and F there (for a final step below 1e-9 rad, F before it: the step changes F by
+/// O(step³) beyond the decrease Newton predicts, far below rounding).
+fn root_of_derivative(
+    k: &Coeffs,
+    mut x: Angle,
+    (mut fx, mut d1, mut d2): (f64, f64, f64),
+    end: f64,
+) -> (Angle, f64) {
+    let (mut neg, mut pos) = if d1 < 0.0 { (x.rad, end) } else { (end, x.rad) };
     let mut last_step = (pos - neg).abs();
-    let mut fx = f64::INFINITY;
     for _ in 0..60 {
         if d1 < 0.0 {
-            neg = x;
+            neg = x.rad;
         } else {
-            pos = x;
+            pos = x.rad;
         }
-        let newton = x - d1 / d2;
+        let newton = x.rad - d1 / d2;
         let newton_ok = d2 > 0.0
             && (newton - neg) * (newton - pos) < 0.0
-            && (newton - x).abs() < 0.5 * last_step;
+            && (newton - x.rad).abs() < 0.5 * last_step;
         let next = if newton_ok { newton } else { 0.5 * (neg + pos) };
-        let step = (next - x).abs();
+        let step = (next - x.rad).abs();
         last_step = step;
-        x = next;
-        let e = k.eval(x);
-        (fx, d1, d2) = e;
-        // Newton converges quadratically: after a step this small the next is below one ulp.
-        if d1 == 0.0 || step <= 1e-9 * x.abs() || (pos - neg).abs() <= 4.0 * f64::EPSILON * x {
+        x = x.moved_to(next);
+        // Quadratic convergence: after a Newton step this small α is exact to rounding.
+        if newton_ok && step <= 1e-9 * x.rad {
+            break;
+        }
+        (fx, d1, d2) = k.eval(&x);
+        if d1 == 0.0 || (pos - neg).abs() <= 4.0 * f64::EPSILON * x.rad {
             break;
         }
     }
@@ -295,5 +354,31 @@ mod tests {
                 assert!(k.value(p.alpha) <= k.value(warm.clamp(lo, hi)) + 1e-15);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod speed {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn projection_speed() {
+        let mut seed = 1u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let bs: Vec<Mat2> = (0..200_000)
+            .map(|_| [0.8 + 0.4 * rnd(), 0.3 * rnd() - 0.15, 0.3 * rnd() - 0.15, 0.8 + 0.4 * rnd()])
+            .collect();
+        let warm: Vec<f64> = bs.iter().map(|b| project(b, f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE).alpha + 1e-3).collect();
+        EVALS.with(|e| e.set(0));
+        let t = std::time::Instant::now();
+        let mut acc = 0.0;
+        for (b, w) in bs.iter().zip(&warm) {
+            acc += project(b, *w, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE).distance_sq;
+        }
+        eprintln!("{} evals", EVALS.with(|e| e.get()) as f64 / bs.len() as f64);
+        eprintln!("{:.1} ns per projection ({acc})", t.elapsed().as_secs_f64() * 1e9 / bs.len() as f64);
     }
 }
