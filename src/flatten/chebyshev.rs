@@ -35,7 +35,11 @@ impl Coeffs {
         let c = rt_times(b);
         let r1 = c[0] * c[0] + c[1] * c[1];
         let r2 = c[2] * c[2] + c[3] * c[3];
-        Coeffs { p: r1 + r2, q: r2 - r1, d: 2.0 * (b[0] * b[3] - b[1] * b[2]) }
+        Coeffs {
+            p: r1 + r2,
+            q: r2 - r1,
+            d: 2.0 * (b[0] * b[3] - b[1] * b[2]),
+        }
     }
 
     /// F(α).
@@ -105,7 +109,12 @@ impl Angle {
 #[inline]
 fn rt_times(b: &Mat2) -> Mat2 {
     let k = FRAC_1_SQRT_2;
-    [k * (b[0] + b[2]), k * (b[1] + b[3]), k * (b[2] - b[0]), k * (b[3] - b[1])]
+    [
+        k * (b[0] + b[2]),
+        k * (b[1] + b[3]),
+        k * (b[2] - b[0]),
+        k * (b[3] - b[1]),
+    ]
 }
 
 /// The result of projecting one face Jacobian.
@@ -123,11 +132,19 @@ pub struct Projection {
 /// of this face (NaN when there is none: the interval is then scanned for the best basin).
 pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
     let k = Coeffs::new(b);
-    let start = if warm.is_finite() { warm.clamp(lo, hi) } else { scan_start(&k, lo, hi) };
+    let start = if warm.is_finite() {
+        warm.clamp(lo, hi)
+    } else {
+        scan_start(&k, lo, hi)
+    };
     let angle = minimise(&k, Angle::new(start), lo, hi);
     let target = target_at(b, &angle);
     // Measured directly: ‖B‖² + F(α) loses digits to cancellation near a perfect fit.
-    Projection { target, alpha: angle.rad, distance_sq: small::frobenius_sq(&small::sub(b, &target)) }
+    Projection {
+        target,
+        alpha: angle.rad,
+        distance_sq: small::frobenius_sq(&small::sub(b, &target)),
+    }
 }
 
 /// Y(α) = R Σ Vᵀ with the Procrustes-optimal V for this α.
@@ -296,7 +313,12 @@ mod tests {
 
     #[test]
     fn identity_is_its_own_projection() {
-        let p = project(&[1.0, 0.0, 0.0, 1.0], f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE);
+        let p = project(
+            &[1.0, 0.0, 0.0, 1.0],
+            f64::NAN,
+            MIN_YARN_ANGLE,
+            PI - MIN_YARN_ANGLE,
+        );
         assert!(p.distance_sq < 1e-24, "{}", p.distance_sq);
         assert!((p.alpha - PI / 2.0).abs() < 1e-7);
     }
@@ -311,7 +333,12 @@ mod tests {
                 let (l1, l2) = (FRAC_1_SQRT_2 / ct, FRAC_1_SQRT_2 / st);
                 let (sp, cp) = f64::sin_cos(phi);
                 let k = FRAC_1_SQRT_2;
-                [k * (l1 * cp + l2 * sp), k * (l1 * sp - l2 * cp), k * (l1 * cp - l2 * sp), k * (l1 * sp + l2 * cp)]
+                [
+                    k * (l1 * cp + l2 * sp),
+                    k * (l1 * sp - l2 * cp),
+                    k * (l1 * cp - l2 * sp),
+                    k * (l1 * sp + l2 * cp),
+                ]
             };
             assert!(in_target_set(&y));
             let p = project(&y, f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE);
@@ -335,10 +362,20 @@ mod tests {
             let p = project(b, f64::NAN, lo, hi);
             assert!(in_target_set(&p.target), "{b:?}");
             let direct = dist_sq(b, &p.target);
-            assert!((direct - p.distance_sq).abs() < 1e-10 * (1.0 + direct), "{b:?}");
+            assert!(
+                (direct - p.distance_sq).abs() < 1e-10 * (1.0 + direct),
+                "{b:?}"
+            );
             let brute = brute_force_min(b, lo, hi);
-            assert!(p.distance_sq <= brute + 1e-9 * (1.0 + brute), "{b:?}: {} > {brute}", p.distance_sq);
-            assert!(p.distance_sq >= brute - 2e-3 * (1.0 + brute), "{b:?}: brute force beat by too much");
+            assert!(
+                p.distance_sq <= brute + 1e-9 * (1.0 + brute),
+                "{b:?}: {} > {brute}",
+                p.distance_sq
+            );
+            assert!(
+                p.distance_sq >= brute - 2e-3 * (1.0 + brute),
+                "{b:?}: brute force beat by too much"
+            );
         }
     }
 
@@ -365,13 +402,25 @@ mod speed {
     fn projection_speed() {
         let mut seed = 1u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let bs: Vec<Mat2> = (0..200_000)
-            .map(|_| [0.8 + 0.4 * rnd(), 0.3 * rnd() - 0.15, 0.3 * rnd() - 0.15, 0.8 + 0.4 * rnd()])
+            .map(|_| {
+                [
+                    0.8 + 0.4 * rnd(),
+                    0.3 * rnd() - 0.15,
+                    0.3 * rnd() - 0.15,
+                    0.8 + 0.4 * rnd(),
+                ]
+            })
             .collect();
-        let warm: Vec<f64> = bs.iter().map(|b| project(b, f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE).alpha + 1e-3).collect();
+        let warm: Vec<f64> = bs
+            .iter()
+            .map(|b| project(b, f64::NAN, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE).alpha + 1e-3)
+            .collect();
         EVALS.with(|e| e.set(0));
         let t = std::time::Instant::now();
         let mut acc = 0.0;
@@ -379,6 +428,9 @@ mod speed {
             acc += project(b, *w, MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE).distance_sq;
         }
         eprintln!("{} evals", EVALS.with(|e| e.get()) as f64 / bs.len() as f64);
-        eprintln!("{:.1} ns per projection ({acc})", t.elapsed().as_secs_f64() * 1e9 / bs.len() as f64);
+        eprintln!(
+            "{:.1} ns per projection ({acc})",
+            t.elapsed().as_secs_f64() * 1e9 / bs.len() as f64
+        );
     }
 }

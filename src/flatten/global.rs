@@ -36,8 +36,11 @@ impl GlobalStep {
         layouts: [AxisLayout; 2],
     ) -> Result<GlobalStep> {
         let laplacian = geometry.laplacian_triplets(triangles, |_| 1.0);
-        let groups: Vec<Vec<usize>> =
-            if layouts[0].slots == layouts[1].slots { vec![vec![0, 1]] } else { vec![vec![0], vec![1]] };
+        let groups: Vec<Vec<usize>> = if layouts[0].slots == layouts[1].slots {
+            vec![vec![0, 1]]
+        } else {
+            vec![vec![0], vec![1]]
+        };
         let mut blocks = Vec::new();
         for axes in groups {
             let layout = &layouts[axes[0]];
@@ -47,10 +50,19 @@ impl GlobalStep {
             }
             let chol = SparseCholesky::factor(layout.free_count, asm.upper, axes.len())?;
             let rhs = vec![0.0; layout.free_count * axes.len()];
-            blocks.push(Block { chol, axes, coupling: asm.coupling, rhs });
+            blocks.push(Block {
+                chol,
+                axes,
+                coupling: asm.coupling,
+                rhs,
+            });
         }
         let n = layouts[0].slots.len();
-        Ok(GlobalStep { layouts, blocks, vertex_rhs: vec![[0.0; 2]; n] })
+        Ok(GlobalStep {
+            layouts,
+            blocks,
+            vertex_rhs: vec![[0.0; 2]; n],
+        })
     }
 
     /// Solves for the uv best matching `targets` (one Y_t per face) and writes it into
@@ -80,7 +92,9 @@ impl GlobalStep {
                 let l = &self.layouts[axis];
                 apply_coupling(rhs, &block.coupling, [l, l]);
             }
-            block.chol.solve_in_place(&mut block.rhs, block.axes.len())?;
+            block
+                .chol
+                .solve_in_place(&mut block.rhs, block.axes.len())?;
         }
         for block in &self.blocks {
             let m = self.layouts[block.axes[0]].free_count;
@@ -106,19 +120,21 @@ fn gather_rhs(
     targets: &[Mat2],
     out: &mut [[f64; 2]],
 ) {
-    out.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
-        for (k, b) in chunk.iter_mut().enumerate() {
-            let v = (c * CHUNK + k) as u32;
-            let mut acc = [0.0; 2];
-            for &corner in topology.corners_of_vertex(v) {
-                let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
-                let g = geometry.grad[t][k];
-                let y = &targets[t];
-                let a = geometry.area[t];
-                acc[0] += a * (y[0] * g[0] + y[1] * g[1]);
-                acc[1] += a * (y[2] * g[0] + y[3] * g[1]);
+    out.par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(c, chunk)| {
+            for (k, b) in chunk.iter_mut().enumerate() {
+                let v = (c * CHUNK + k) as u32;
+                let mut acc = [0.0; 2];
+                for &corner in topology.corners_of_vertex(v) {
+                    let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
+                    let g = geometry.grad[t][k];
+                    let y = &targets[t];
+                    let a = geometry.area[t];
+                    acc[0] += a * (y[0] * g[0] + y[1] * g[1]);
+                    acc[1] += a * (y[2] * g[0] + y[3] * g[1]);
+                }
+                *b = acc;
             }
-            *b = acc;
-        }
-    });
+        });
 }

@@ -92,7 +92,12 @@ impl AxisLayout {
             };
         }
         let slots = (0..n).map(|v| class_slot[class[v] as usize]).collect();
-        Ok(AxisLayout { slots, free_count: free as usize, fixed_values, anchor: anchor_slot })
+        Ok(AxisLayout {
+            slots,
+            free_count: free as usize,
+            fixed_values,
+            anchor: anchor_slot,
+        })
     }
 
     /// Sets the anchor's fixed value to the current coordinate of its vertices (keeps the
@@ -221,7 +226,11 @@ impl<'a> ReducedAssembly<'a> {
 }
 
 /// Applies the couplings to a right-hand side.
-pub fn apply_coupling(rhs: &mut [f64], coupling: &[(u32, u8, u32, f64)], layouts: [&AxisLayout; 2]) {
+pub fn apply_coupling(
+    rhs: &mut [f64],
+    coupling: &[(u32, u8, u32, f64)],
+    layouts: [&AxisLayout; 2],
+) {
     for &(row, axis, slot, w) in coupling {
         rhs[row as usize] -= w * layouts[axis as usize].fixed_values[slot as usize];
     }

@@ -8,13 +8,14 @@
 //! lines are eliminated as in the global step, so the start already satisfies them.
 //! Precondition: a validated disk mesh.
 
-use super::layout::{apply_coupling, AxisLayout, ReducedAssembly};
+use super::layout::{apply_coupling, AxisLayout, ReducedAssembly, Slot};
 use super::pins::{far_boundary_pair, farthest_boundary_vertex};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::{uv_signed_area, FaceGeometry};
 use crate::linalg::SparseCholesky;
 use crate::mesh::{Mesh, Topology};
+use faer::c64;
 
 /// How LSCM weights each face's conformal energy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -35,11 +36,19 @@ pub fn lscm(
     weighting: LscmWeighting,
 ) -> Result<Vec<[f64; 2]>> {
     let pins = default_pins(mesh, topology, constraints);
-    let layouts = match pins.iter().find_map(|p| layouts_with(topology, constraints, p).ok()) {
+    let layouts = match pins
+        .iter()
+        .find_map(|p| layouts_with(topology, constraints, p).ok())
+    {
         Some(l) => l,
         None => layouts_with(topology, constraints, &pins[0])?,
     };
-    let mut uv = solve(geometry, mesh.triangles(), &layouts, weighting)?;
+    let hermitian = weighting == LscmWeighting::Area && layouts[0].slots == layouts[1].slots;
+    let mut uv = if hermitian {
+        solve_hermitian(geometry, mesh.triangles(), &layouts)?
+    } else {
+        solve(geometry, mesh.triangles(), &layouts, weighting)?
+    };
     let uv_area = signed_area(mesh, &uv);
     if !(uv_area > 0.0) {
         return Err(Error::solve_failed(format!(
@@ -62,7 +71,10 @@ fn default_pins(mesh: &Mesh, topology: &Topology, c: &Constraints) -> Vec<Vec<(u
     match pinned.len() {
         0 => {
             let (a, b, d) = far_boundary_pair(mesh, topology);
-            vec![vec![(a, [0.0, 0.0]), (b, [d, 0.0])], vec![(a, [0.0, 0.0]), (b, [0.0, d])]]
+            vec![
+                vec![(a, [0.0, 0.0]), (b, [d, 0.0])],
+                vec![(a, [0.0, 0.0]), (b, [0.0, d])],
+            ]
         }
         1 => {
             let (v, at) = c.pins()[0];
@@ -83,11 +95,15 @@ fn layouts_with(
     let lu = AxisLayout::new(0, r, constraints, extra, anchor)?;
     let lv = AxisLayout::new(1, r, constraints, extra, anchor)?;
     if lu.free_count + lv.free_count == 0 {
-        return Err(Error::new(ErrorKind::InvalidArgument, "every vertex is fixed: nothing to solve"));
+        return Err(Error::new(
+            ErrorKind::InvalidArgument,
+            "every vertex is fixed: nothing to solve",
+        ));
     }
     Ok([lu, lv])
 }
 
+/// The real coupled system over (u, v): any weighting, any yarn lines.
 fn solve(
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],
@@ -124,7 +140,64 @@ fn solve(
     chol.solve_in_place(&mut x, 1)?;
     let (xu, xv) = x.split_at(nu as usize);
     let uv = (0..layouts[0].slots.len())
-        .map(|v| [layouts[0].value(v, xu).unwrap_or(0.0), layouts[1].value(v, xv).unwrap_or(0.0)])
+        .map(|v| {
+            [
+                layouts[0].value(v, xu).unwrap_or(0.0),
+                layouts[1].value(v, xv).unwrap_or(0.0),
+            ]
+        })
+        .collect();
+    Ok(uv)
+}
+
+/// The same minimisation as one complex Hermitian system in z = u + iv, half the unknowns
+/// and a quarter of the entries of the real one: E = zᴴ H z with H = L − iK, L the
+/// cotangent Laplacian and K the antisymmetric area coupling (non-zero on boundary edges
+/// only). Requires u and v to share their slots (pins only, no yarn lines).
+fn solve_hermitian(
+    geometry: &FaceGeometry,
+    triangles: &[[u32; 3]],
+    layouts: &[AxisLayout; 2],
+) -> Result<Vec<[f64; 2]>> {
+    let slots = &layouts[0].slots;
+    let fixed = |k: u32| {
+        c64::new(
+            layouts[0].fixed_values[k as usize],
+            layouts[1].fixed_values[k as usize],
+        )
+    };
+    let n = layouts[0].free_count;
+    let mut rhs = vec![c64::new(0.0, 0.0); n];
+    let mut upper = Vec::with_capacity(triangles.len() * 6);
+    for (t, tri) in triangles.iter().enumerate() {
+        let w = geometry.area[t];
+        let g = &geometry.grad[t];
+        for i in 0..3 {
+            for j in i..3 {
+                let l = w * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
+                let k = w * (g[i][1] * g[j][0] - g[i][0] * g[j][1]);
+                // H[a][b] for a = tri[i], b = tri[j]; H[b][a] is its conjugate.
+                let h_ab = c64::new(l, -k);
+                match (slots[tri[i] as usize], slots[tri[j] as usize]) {
+                    (Slot::Free(a), Slot::Free(b)) if a <= b => upper.push((a, b, h_ab)),
+                    (Slot::Free(a), Slot::Free(b)) => upper.push((b, a, h_ab.conj())),
+                    (Slot::Free(a), Slot::Fixed(f)) if i != j => rhs[a as usize] -= h_ab * fixed(f),
+                    (Slot::Fixed(f), Slot::Free(b)) if i != j => {
+                        rhs[b as usize] -= h_ab.conj() * fixed(f)
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    let mut chol = SparseCholesky::<c64>::factor(n, upper, 1)?;
+    chol.solve_in_place(&mut rhs, 1)?;
+    let uv = (0..slots.len())
+        .map(|v| match slots[v] {
+            Slot::Free(k) => [rhs[k as usize].re, rhs[k as usize].im],
+            Slot::Fixed(f) => [fixed(f).re, fixed(f).im],
+            Slot::Unused => [0.0, 0.0],
+        })
         .collect();
     Ok(uv)
 }
@@ -133,4 +206,30 @@ fn solve(
 pub fn signed_area(mesh: &Mesh, uv: &[[f64; 2]]) -> f64 {
     let tris = mesh.triangles();
     crate::linalg::deterministic_sum(tris.len(), |t| uv_signed_area(&tris[t], uv))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate;
+
+    #[test]
+    fn hermitian_and_real_systems_agree() {
+        let mesh = generate::noisy(&generate::saddle(12, 1.0, 0.8), 0.01, 7);
+        let geometry = FaceGeometry::new(&mesh);
+        let topology = Topology::new(&mesh);
+        let c = Constraints::new();
+        let pins = default_pins(&mesh, &topology, &c);
+        let layouts = layouts_with(&topology, &c, &pins[0]).unwrap();
+        let a = solve_hermitian(&geometry, mesh.triangles(), &layouts).unwrap();
+        let b = solve(&geometry, mesh.triangles(), &layouts, LscmWeighting::Area).unwrap();
+        let scale = a
+            .iter()
+            .map(|w| w[0].abs().max(w[1].abs()))
+            .fold(0.0, f64::max);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x[0] - y[0]).abs() < 1e-12 * scale && (x[1] - y[1]).abs() < 1e-12 * scale);
+        }
+        assert!(signed_area(&mesh, &a) > 0.0);
+    }
 }

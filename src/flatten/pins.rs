@@ -59,7 +59,12 @@ pub fn farthest_boundary_vertex(mesh: &Mesh, topology: &Topology, source: u32) -
 
 /// Two boundary vertices far apart (a double sweep) and their edge-path distance.
 pub fn far_boundary_pair(mesh: &Mesh, topology: &Topology) -> (u32, u32, f64) {
-    let first = topology.boundary_loops.first().and_then(|l| l.first()).copied().unwrap_or(0);
+    let first = topology
+        .boundary_loops
+        .first()
+        .and_then(|l| l.first())
+        .copied()
+        .unwrap_or(0);
     let (a, _) = farthest_boundary_vertex(mesh, topology, first);
     let (b, d) = farthest_boundary_vertex(mesh, topology, a);
     (a, b, d)

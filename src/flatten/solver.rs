@@ -18,8 +18,8 @@ use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
-use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use crate::mesh::{Mesh, Topology};
+use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -89,7 +89,12 @@ impl Solver {
     }
 
     fn layouts(&self) -> Result<[AxisLayout; 2]> {
-        let anchor = self.topology.referenced.iter().position(|&r| r).unwrap_or(0) as u32;
+        let anchor = self
+            .topology
+            .referenced
+            .iter()
+            .position(|&r| r)
+            .unwrap_or(0) as u32;
         let r = &self.topology.referenced;
         Ok([
             AxisLayout::new(0, r, &self.constraints, &[], anchor)?,
@@ -121,9 +126,14 @@ impl Solver {
                 self.mesh.vertex_count()
             )));
         }
-        if let Some(v) = uv.iter().position(|w| !(w[0].is_finite() && w[1].is_finite())) {
-            return Err(Error::invalid_argument(format!("uv of vertex {v} is not finite"))
-                .at_vertex(v as u32));
+        if let Some(v) = uv
+            .iter()
+            .position(|w| !(w[0].is_finite() && w[1].is_finite()))
+        {
+            return Err(
+                Error::invalid_argument(format!("uv of vertex {v} is not finite"))
+                    .at_vertex(v as u32),
+            );
         }
         self.start_from(uv.to_vec());
         Ok(())
@@ -171,7 +181,10 @@ impl Solver {
         if !self.has_uv {
             self.init_lscm()?;
         }
-        let mut report = Report { converged: self.options.method == Method::Lscm, ..Report::default() };
+        let mut report = Report {
+            converged: self.options.method == Method::Lscm,
+            ..Report::default()
+        };
         if self.options.method != Method::Lscm {
             for _ in 0..k {
                 let (objective, change) = self.iterate()?;
@@ -180,7 +193,10 @@ impl Solver {
                 if progress(self.iterations, objective).is_break() {
                     return Err(Error::new(
                         ErrorKind::Cancelled,
-                        format!("cancelled by the progress callback after iteration {}", self.iterations),
+                        format!(
+                            "cancelled by the progress callback after iteration {}",
+                            self.iterations
+                        ),
                     ));
                 }
                 if self.stop_rule_met(change) {
@@ -208,7 +224,11 @@ impl Solver {
         if self.global.is_none() {
             let t = Instant::now();
             let layouts = self.layouts()?;
-            self.global = Some(GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts)?);
+            self.global = Some(GlobalStep::new(
+                &self.geometry,
+                self.mesh.triangles(),
+                layouts,
+            )?);
             self.timings.factor += t.elapsed().as_secs_f64();
         }
         if self.energy.is_nan() {
@@ -219,7 +239,12 @@ impl Solver {
         self.previous_uv.copy_from_slice(&self.uv);
         self.plain.copy_from_slice(&self.uv);
         let global = self.global.as_mut().expect("built above");
-        global.solve(&self.geometry, &self.topology, &self.targets, &mut self.plain)?;
+        global.solve(
+            &self.geometry,
+            &self.topology,
+            &self.targets,
+            &mut self.plain,
+        )?;
         self.timings.global += t.elapsed().as_secs_f64();
         self.energy = match self.anderson.is_some() {
             true => self.accept_accelerated_or_plain(),
@@ -361,7 +386,9 @@ fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]]) -> f64 {
     let n = old.len();
     let cu = deterministic_sum(n, |i| old[i][0]) / n as f64;
     let cv = deterministic_sum(n, |i| old[i][1]) / n as f64;
-    let num = deterministic_sum(n, |i| (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2));
+    let num = deterministic_sum(n, |i| {
+        (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2)
+    });
     let den = deterministic_sum(n, |i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2));
     if den > 0.0 {
         (num / den).sqrt()

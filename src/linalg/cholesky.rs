@@ -1,4 +1,6 @@
-//! Sparse symmetric positive-definite factorisation: the one place faer is called.
+//! Sparse symmetric (or Hermitian) positive-definite factorisation: the one place faer is
+//! called. Real for the global step; complex Hermitian for LSCM, whose 2n real unknowns
+//! (u, v) are n complex ones u + iv.
 //!
 //! Input: an `n by n` SPD matrix given as triplets of its upper triangle (duplicates are
 //! summed, in a fixed order so the values are bit-identical for any thread count).
@@ -14,20 +16,48 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::traits::ComplexField;
+use faer::{c64, Conj, MatMut, Par, Side};
 use rayon::prelude::*;
+use std::ops::AddAssign;
 
-/// A factored SPD matrix with a workspace sized for solves with up to `max_rhs` columns.
-pub struct SparseCholesky {
+/// The scalar types we factor: f64 and c64.
+pub trait Scalar: ComplexField + Copy + Send + Sync + AddAssign + 'static {
+    fn is_finite_value(&self) -> bool;
+    fn zero_value() -> Self;
+}
+
+impl Scalar for f64 {
+    fn is_finite_value(&self) -> bool {
+        self.is_finite()
+    }
+    fn zero_value() -> Self {
+        0.0
+    }
+}
+
+impl Scalar for c64 {
+    fn is_finite_value(&self) -> bool {
+        self.re.is_finite() && self.im.is_finite()
+    }
+    fn zero_value() -> Self {
+        c64::new(0.0, 0.0)
+    }
+}
+
+/// A factored SPD (Hermitian PD) matrix with a workspace sized for solves with up to
+/// `max_rhs` columns.
+pub struct SparseCholesky<T: Scalar = f64> {
     symbolic: SymbolicCholesky<u32>,
-    values: Vec<f64>,
+    values: Vec<T>,
     workspace: MemBuffer,
     max_rhs: usize,
 }
 
-impl SparseCholesky {
-    /// Factors the matrix whose upper-triangle entries are `(row, col, value)` with `row <= col`.
-    pub fn factor(n: usize, upper: Vec<(u32, u32, f64)>, max_rhs: usize) -> Result<Self> {
+impl<T: Scalar> SparseCholesky<T> {
+    /// Factors the matrix whose upper-triangle entries are `(row, col, value)` with
+    /// `row <= col` (for a Hermitian matrix, the entry of row `row`, column `col`).
+    pub fn factor(n: usize, upper: Vec<(u32, u32, T)>, max_rhs: usize) -> Result<Self> {
         if n == 0 {
             return Err(Error::solve_failed("the linear system has no unknowns"));
         }
@@ -40,13 +70,13 @@ impl SparseCholesky {
             Default::default(),
         )
         .map_err(|e| Error::solve_failed(format!("symbolic factorisation failed: {e:?}")))?;
-        let mut values = vec![0.0; symbolic.len_val()];
+        let mut values = vec![T::zero_value(); symbolic.len_val()];
         let matrix = SparseColMatRef::new(pattern, &vals);
-        let factor_req = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let factor_req = symbolic.factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default());
         let mut factor_mem = MemBuffer::try_new(factor_req)
             .map_err(|_| Error::solve_failed("out of memory for the factorisation workspace"))?;
         symbolic
-            .factorize_numeric_llt::<f64>(
+            .factorize_numeric_llt::<T>(
                 &mut values,
                 matrix,
                 Side::Upper,
@@ -61,10 +91,15 @@ impl SparseCholesky {
                      connected to any pinned vertex"
                 ))
             })?;
-        let solve_req = symbolic.solve_in_place_scratch::<f64>(max_rhs, Par::Seq);
+        let solve_req = symbolic.solve_in_place_scratch::<T>(max_rhs, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
             .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
-        Ok(SparseCholesky { symbolic, values, workspace, max_rhs })
+        Ok(SparseCholesky {
+            symbolic,
+            values,
+            workspace,
+            max_rhs,
+        })
     }
 
     /// Number of unknowns.
@@ -74,7 +109,7 @@ impl SparseCholesky {
 
     /// Solves `A X = B` in place; `rhs` holds `ncols` column-major columns of length `dim()`.
     /// Fails (leaving garbage in `rhs`) when the result is not finite.
-    pub fn solve_in_place(&mut self, rhs: &mut [f64], ncols: usize) -> Result<()> {
+    pub fn solve_in_place(&mut self, rhs: &mut [T], ncols: usize) -> Result<()> {
         let n = self.dim();
         assert!(ncols <= self.max_rhs && rhs.len() == n * ncols);
         let x = MatMut::from_column_major_slice_mut(rhs, n, ncols);
@@ -84,21 +119,26 @@ impl SparseCholesky {
             Par::Seq,
             MemStack::new(&mut self.workspace),
         );
-        if rhs.iter().all(|v| v.is_finite()) {
+        if rhs.iter().all(|v| v.is_finite_value()) {
             Ok(())
         } else {
-            Err(Error::solve_failed("the linear solve produced non-finite values"))
+            Err(Error::solve_failed(
+                "the linear solve produced non-finite values",
+            ))
         }
     }
 }
 
 /// Sums duplicate triplets and builds CSC arrays of the upper triangle. The stable sort
 /// keeps duplicates in input order, so the sums do not depend on the thread count.
-fn compress_upper(n: usize, mut upper: Vec<(u32, u32, f64)>) -> (Vec<u32>, Vec<u32>, Vec<f64>) {
+fn compress_upper<T: Scalar>(
+    n: usize,
+    mut upper: Vec<(u32, u32, T)>,
+) -> (Vec<u32>, Vec<u32>, Vec<T>) {
     upper.par_sort_by_key(|&(r, c, _)| ((c as u64) << 32) | r as u64);
     let mut col_ptr = vec![0u32; n + 1];
     let mut row_idx = Vec::with_capacity(upper.len() / 2);
-    let mut vals: Vec<f64> = Vec::with_capacity(upper.len() / 2);
+    let mut vals: Vec<T> = Vec::with_capacity(upper.len() / 2);
     let mut last: Option<(u32, u32)> = None;
     for (r, c, v) in upper {
         debug_assert!(r <= c);
@@ -132,7 +172,7 @@ mod tests {
                 t.push((i, i + 1, -1.0));
             }
         }
-        let mut chol = SparseCholesky::factor(n, t, 2).unwrap();
+        let mut chol = SparseCholesky::<f64>::factor(n, t, 2).unwrap();
         let x: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut b = vec![0.0; 2 * n];
         for c in 0..2 {
@@ -155,9 +195,27 @@ mod tests {
     }
 
     #[test]
+    fn solves_a_hermitian_system() {
+        // H = [[2, i], [-i, 2]] (upper entry (0,1) = i), x = (1 + 2i, -1), b = H x.
+        let i = c64::new(0.0, 1.0);
+        let t = vec![
+            (0, 0, c64::new(2.0, 0.0)),
+            (0, 1, i),
+            (1, 1, c64::new(2.0, 0.0)),
+        ];
+        let mut chol = SparseCholesky::<c64>::factor(2, t, 1).unwrap();
+        let x = [c64::new(1.0, 2.0), c64::new(-1.0, 0.0)];
+        let mut b = [x[0] * 2.0 + i * x[1], -i * x[0] + x[1] * 2.0];
+        chol.solve_in_place(&mut b, 1).unwrap();
+        for k in 0..2 {
+            assert!((b[k] - x[k]).norm() < 1e-14, "{:?}", b);
+        }
+    }
+
+    #[test]
     fn refuses_an_indefinite_matrix() {
         let t = vec![(0, 0, 1.0), (0, 1, 2.0), (1, 1, 1.0)];
-        let e = SparseCholesky::factor(2, t, 1).err().unwrap();
+        let e = SparseCholesky::<f64>::factor(2, t, 1).err().unwrap();
         assert_eq!(e.kind, crate::ErrorKind::SolveFailed);
     }
 }

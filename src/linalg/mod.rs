@@ -4,7 +4,7 @@
 mod cholesky;
 pub mod small;
 
-pub use cholesky::SparseCholesky;
+pub use cholesky::{Scalar, SparseCholesky};
 pub use small::Mat2;
 
 use rayon::prelude::*;
@@ -23,4 +23,3 @@ pub fn deterministic_sum(len: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
         .collect();
     partial.iter().sum()
 }
-
