@@ -18,7 +18,7 @@ use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
-use crate::mesh::{Mesh, Topology};
+use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
@@ -54,10 +54,10 @@ impl Solver {
     /// Checks the mesh (it must be a valid disk), the constraints and the options.
     pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
         options.check()?;
-        if let Some(e) = mesh.validate().first_error() {
+        let topology = Topology::new(mesh);
+        if let Some(e) = validate_with(mesh, &topology).first_error() {
             return Err(e);
         }
-        let topology = Topology::new(mesh);
         let geometry = FaceGeometry::new(mesh);
         let n = mesh.vertex_count();
         let f = mesh.triangle_count();

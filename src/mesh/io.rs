@@ -38,7 +38,7 @@ pub fn read_obj_with_uv(path: &Path) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
 
 /// Reads OBJ text plus per-vertex uv: `Some` when the file has `vt`, every face corner names
 /// one, and all corners of each vertex name the same `vt` (as in `f a/a b/b c/c`); vertices
-/// no face uses get NaN uv. `None` otherwise.
+/// no face uses get uv (0, 0). `None` otherwise.
 pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
     let scan = scan_obj(text)?;
     let model = load_with_tobj(text, &scan)?;
@@ -309,7 +309,7 @@ fn per_vertex_uv(model: &tobj::Mesh, injected: usize) -> Option<Vec<[f64; 2]>> {
     }
     let uv_of = |t: u32| -> Option<[f64; 2]> {
         if t == u32::MAX {
-            return Some([f64::NAN; 2]);
+            return Some([0.0; 2]); // an unreferenced vertex: ignored, like the solvers do
         }
         let t = t as usize;
         Some([

@@ -13,7 +13,7 @@ pub use io::{
     read_obj, read_obj_str, read_obj_with_uv, read_obj_with_uv_str, read_off, read_off_str,
 };
 pub use topology::Topology;
-pub use validate::{validate, Problem, ProblemKind, ValidationReport};
+pub use validate::{validate, validate_with, Problem, ProblemKind, ValidationReport};
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -281,7 +281,12 @@ impl Collector {
 /// non-manifold edges and vertices, inconsistent orientation, several components and
 /// non-disk topology (the last two only when all edges are manifold).
 pub fn validate(mesh: &Mesh) -> ValidationReport {
-    let topo = Topology::new(mesh);
+    validate_with(mesh, &Topology::new(mesh))
+}
+
+/// [`validate`] with an already built topology (the solvers need it anyway).
+pub fn validate_with(mesh: &Mesh, topo: &Topology) -> ValidationReport {
+    let topo = topo;
     let tris = mesh.triangles();
     let mut c = Collector::new();
     check_repeated_corners(tris, &mut c);
