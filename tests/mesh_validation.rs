@@ -500,7 +500,7 @@ fn obj_with_uv() {
         (uv[0], uv[1], uv[2], uv[4]),
         ([0.0, 0.0], [0.5, 0.0], [0.5, 0.5], [0.0, 0.5])
     );
-    assert!(uv[3][0].is_nan()); // unreferenced vertex 3 has no corner to take a vt from
+    assert_eq!(uv[3], [0.0, 0.0]); // unreferenced vertex 3 has no corner to take a vt from: (0, 0)
 
     // Vertex 1 (index 0) takes two different vt: no per-vertex uv.
     let split = text.replace("f 1/1 3/3 5/5", "f 1/4 3/3 5/5");
