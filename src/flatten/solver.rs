@@ -246,6 +246,9 @@ impl Solver {
             &mut self.plain,
         )?;
         self.timings.global += t.elapsed().as_secs_f64();
+        // The stop rule measures one plain local–global step, G(x) − x, whether or not the
+        // accelerated point is taken: an accelerated step can be short far from the optimum.
+        let change = relative_change(&self.previous_uv, &self.plain);
         self.energy = match self.anderson.is_some() {
             true => self.accept_accelerated_or_plain(),
             false => {
@@ -255,7 +258,7 @@ impl Solver {
         };
         self.history.push(self.energy);
         self.iterations += 1;
-        Ok((self.energy, relative_change(&self.previous_uv, &self.uv)))
+        Ok((self.energy, change))
     }
 
     /// The energy safeguard: keep the Anderson point only if it lowers the objective; else
