@@ -132,12 +132,11 @@ pub struct Projection {
 /// of this face (NaN when there is none: the interval is then scanned for the best basin).
 pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
     let k = Coeffs::new(b);
-    let start = if warm.is_finite() {
-        warm.clamp(lo, hi)
+    let angle = if warm.is_finite() {
+        minimise(&k, Angle::new(warm.clamp(lo, hi)), lo, hi)
     } else {
-        scan_start(&k, lo, hi)
+        global_minimum(&k, lo, hi)
     };
-    let angle = minimise(&k, Angle::new(start), lo, hi);
     let target = target_at(b, &angle);
     // Measured directly: ‖B‖² + F(α) loses digits to cancellation near a perfect fit.
     Projection {
@@ -179,66 +178,109 @@ fn target_at(b: &Mat2, angle: &Angle) -> Mat2 {
     ]
 }
 
-/// The best of a coarse grid over [lo, hi]: a start in the basin of the global minimum
-/// for the first iteration, when no warm start exists.
-fn scan_start(k: &Coeffs, lo: f64, hi: f64) -> f64 {
-    const SAMPLES: usize = 33;
+/// Without a warm start (first iteration): F has at most a few basins over the allowed
+/// angles, so sample a coarse grid, refine the two lowest sampled local minima by Newton
+/// and keep the better.
+fn global_minimum(k: &Coeffs, lo: f64, hi: f64) -> Angle {
+    const SAMPLES: usize = 13;
     let (a, b) = (lo.max(0.02), hi.min(PI - 0.02));
     let (a, b) = if a < b { (a, b) } else { (lo, hi) };
-    let mut best = (f64::INFINITY, 0.5 * (a + b));
+    let at = |i: usize| a + (b - a) * (i as f64) / ((SAMPLES - 1) as f64);
+    let f: [f64; SAMPLES] = std::array::from_fn(|i| k.value(at(i)));
+    let mut best = [(f64::INFINITY, 0usize); 2];
     for i in 0..SAMPLES {
-        let alpha = a + (b - a) * (i as f64) / ((SAMPLES - 1) as f64);
-        let f = k.value(alpha);
-        if f < best.0 {
-            best = (f, alpha);
+        let is_local_min = (i == 0 || f[i] <= f[i - 1]) && (i + 1 == SAMPLES || f[i] <= f[i + 1]);
+        if is_local_min && f[i] < best[1].0 {
+            best[1] = (f[i], i);
+            if best[1].0 < best[0].0 {
+                best.swap(0, 1);
+            }
         }
     }
-    best.1
+    let first = minimise(k, Angle::new(at(best[0].1)), lo, hi);
+    if best[1].0.is_infinite() {
+        return first;
+    }
+    let second = minimise(k, Angle::new(at(best[1].1)), lo, hi);
+    if k.eval(&second).0 < k.eval(&first).0 {
+        second
+    } else {
+        first
+    }
 }
 
-/// Minimises F on [lo, hi] starting at `start`: follows the descent direction to a
-/// bracketed stationary point (Newton, falling back to bisection when a Newton step leaves
-/// the bracket or does not shrink fast enough) and returns that point unless `start`
-/// itself has the lower F — so the result is never worse than the warm start.
+/// Minimises F on [lo, hi] from `start`, going downhill to the nearest local minimum:
+/// Newton steps while F' keeps its sign (widening the step when Newton is unusable), and
+/// once a step crosses the minimum, safeguarded Newton inside that tight bracket. F
+/// decreases along the way, so the result is never worse than `start` (checked anyway).
 fn minimise(k: &Coeffs, start: Angle, lo: f64, hi: f64) -> Angle {
     let (f0, d0, d2) = k.eval(&start);
     if d0 == 0.0 || !d0.is_finite() {
         return start;
     }
-    let end = if d0 < 0.0 { hi } else { lo };
-    if end == start.rad {
-        return start;
-    }
-    // Without a shear limit the ends sit where F → +∞, so F' changes sign on the way; at a
-    // clamped end it may not, and then the end is the best point of the bracket.
-    let clamped = lo > MIN_YARN_ANGLE || hi < PI - MIN_YARN_ANGLE;
-    if clamped {
-        let end_angle = Angle::new(end);
-        let (f_end, d_end, _) = k.eval(&end_angle);
-        if d_end.is_finite() && (d_end < 0.0) == (d0 < 0.0) {
-            return if f_end < f0 { end_angle } else { start };
+    let (dir, bound) = if d0 < 0.0 { (1.0, hi) } else { (-1.0, lo) };
+    let mut step = if d2 > 0.0 { (d0 / d2).abs() } else { 0.05 };
+    let (mut a, mut fa, mut da) = (start, f0, d0);
+    for _ in 0..200 {
+        let target = (a.rad + dir * step).clamp(lo, hi);
+        let x = a.moved_to(target);
+        let tiny = (target - a.rad).abs() <= 1e-9 * a.rad;
+        if tiny && d2 > 0.0 {
+            return x; // a converged Newton step: x is exact to rounding
         }
+        let (fx, dx, d2x) = k.eval(&x);
+        if !(fx.is_finite() && dx.is_finite()) {
+            step *= 0.25;
+            continue;
+        }
+        if (dx < 0.0) != (da < 0.0) {
+            let (x, fx) = root_of_derivative(k, (a, fa, da), (x, fx, dx, d2x));
+            return if fx <= f0 { x } else { start };
+        }
+        if fx > fa {
+            step *= 0.5; // overshot into the next basin without crossing a minimum's slope
+            continue;
+        }
+        if target == bound {
+            return x; // F' keeps its sign up to the end of the allowed interval
+        }
+        step = if d2x > 0.0 {
+            (dx / d2x).abs().max(1e-12 * x.rad)
+        } else {
+            2.0 * step
+        };
+        (a, fa, da) = (x, fx, dx);
     }
-    let (x, fx) = root_of_derivative(k, start, (f0, d0, d2), end);
-    if fx <= f0 {
-        x
+    if fa <= f0 {
+        a
     } else {
         start
     }
 }
 
-/// Newton on F' from `x` towards `end`, where F' has the opposite sign; returns the root
-/// found and F there (for a final step below 1e-9 rad, F before it: the step changes F by
-/// O(step³) beyond the decrease Newton predicts, far below rounding).
+/// A minimum of F between `a` and `b`, whose F' have opposite signs: Newton from the
+/// lower of the two, bisection when Newton leaves the bracket or stalls.
+/// Returns the point and F there (for a final step below 1e-9 rad, F before it: the step
+/// changes F by O(step³) beyond the decrease Newton predicts, far below rounding).
 fn root_of_derivative(
     k: &Coeffs,
-    mut x: Angle,
-    (mut fx, mut d1, mut d2): (f64, f64, f64),
-    end: f64,
+    (a, fa, da): (Angle, f64, f64),
+    (b, fb, db, d2b): (Angle, f64, f64, f64),
 ) -> (Angle, f64) {
-    let (mut neg, mut pos) = if d1 < 0.0 { (x.rad, end) } else { (end, x.rad) };
+    // F' < 0 at `neg`, > 0 at `pos`.
+    let (mut neg, mut pos) = if da < 0.0 {
+        (a.rad, b.rad)
+    } else {
+        (b.rad, a.rad)
+    };
+    let (mut x, mut fx, mut d1, mut d2) = if fb < fa {
+        (b, fb, db, d2b)
+    } else {
+        let (f, d, dd) = k.eval(&a);
+        (a, f, d, dd)
+    };
     let mut last_step = (pos - neg).abs();
-    for _ in 0..60 {
+    for _ in 0..100 {
         if d1 < 0.0 {
             neg = x.rad;
         } else {
@@ -252,7 +294,6 @@ fn root_of_derivative(
         let step = (next - x.rad).abs();
         last_step = step;
         x = x.moved_to(next);
-        // Quadratic convergence: after a Newton step this small α is exact to rounding.
         if newton_ok && step <= 1e-9 * x.rad {
             break;
         }
@@ -432,5 +473,44 @@ mod speed {
             "{:.1} ns per projection ({acc})",
             t.elapsed().as_secs_f64() * 1e9 / bs.len() as f64
         );
+    }
+}
+#[cfg(test)]
+mod basin_check {
+    use super::*;
+
+    /// The first-iteration projection (no warm start) against 200 Newton descents spread
+    /// over (0, π): it must find the global minimum of F for random Jacobians, flipped and
+    /// degenerate ones included.
+    #[test]
+    fn coarse_scan_finds_the_global_minimum() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (lo, hi) = (MIN_YARN_ANGLE, PI - MIN_YARN_ANGLE);
+        let mut worse = 0;
+        for _ in 0..5000 {
+            let s = 3.0 * rnd();
+            let b = [
+                s * (rnd() - 0.3),
+                s * (rnd() - 0.5),
+                s * (rnd() - 0.5),
+                s * (rnd() - 0.3),
+            ];
+            let k = Coeffs::new(&b);
+            let fast = k.eval(&global_minimum(&k, lo, hi)).0;
+            let dense = (1..200)
+                .map(|i| minimise(&k, Angle::new(PI * i as f64 / 200.0), lo, hi))
+                .map(|a| k.eval(&a).0)
+                .fold(f64::INFINITY, f64::min);
+            if fast > dense + 1e-12 * (1.0 + dense.abs()) {
+                worse += 1;
+            }
+        }
+        assert_eq!(worse, 0);
     }
 }
