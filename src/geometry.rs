@@ -28,7 +28,7 @@ pub struct FaceGeometry {
 impl FaceGeometry {
     pub fn new(mesh: &Mesh) -> FaceGeometry {
         let p = mesh.positions();
-        let per_face: Vec<(f64, [[f64; 2]; 3], [[f64; 2]; 3])> = mesh
+        let per_face: Vec<FaceFrame> = mesh
             .triangles()
             .par_iter()
             .map(|t| face_frame(p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]))
@@ -85,7 +85,10 @@ impl FaceGeometry {
     }
 }
 
-fn face_frame(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> (f64, [[f64; 2]; 3], [[f64; 2]; 3]) {
+/// (area, gradient operator, local corner coordinates) of one face.
+type FaceFrame = (f64, [[f64; 2]; 3], [[f64; 2]; 3]);
+
+fn face_frame(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> FaceFrame {
     let e1 = sub3(p1, p0);
     let e2 = sub3(p2, p0);
     let l1 = norm3(e1);
@@ -112,7 +115,11 @@ pub(crate) fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 pub(crate) fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 pub(crate) fn norm3(a: [f64; 3]) -> f64 {
     dot3(a, a).sqrt()

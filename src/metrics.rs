@@ -30,12 +30,15 @@ pub struct FaceMetrics {
 impl FaceMetrics {
     /// Shear angle |π/2 − α| in degrees.
     pub fn shear_deg(&self) -> f64 {
-        (std::f64::consts::FRAC_PI_2 - self.yarn_angle).abs().to_degrees()
+        (std::f64::consts::FRAC_PI_2 - self.yarn_angle)
+            .abs()
+            .to_degrees()
     }
 
     /// Measures a face from its flattening Jacobian B.
     pub fn from_jacobian(b: &Mat2) -> FaceMetrics {
-        let flipped = !(small::det(b) > 0.0);
+        let det = small::det(b);
+        let flipped = det.is_nan() || det <= 0.0;
         let Some(j) = small::inverse(b) else {
             return FaceMetrics {
                 error: f64::INFINITY,

@@ -58,9 +58,10 @@ impl Anderson {
         }
         if self.has_prev {
             let slot = self.next;
+            let (df, dg) = (&mut self.df[slot], &mut self.dg[slot]);
             for i in 0..x.len() {
-                self.df[slot][i] = self.f[i] - self.f_prev[i];
-                self.dg[slot][i] = g[i] - self.g_prev[i];
+                df[i] = self.f[i] - self.f_prev[i];
+                dg[i] = g[i] - self.g_prev[i];
             }
             self.next = (slot + 1) % self.m;
             self.len = (self.len + 1).min(self.m);

@@ -75,8 +75,8 @@ impl GlobalStep {
         uv: &mut [[f64; 2]],
     ) -> Result<()> {
         gather_rhs(geometry, topology, targets, &mut self.vertex_rhs);
-        for axis in 0..2 {
-            self.layouts[axis].follow_anchor(|v| uv[v as usize][axis]);
+        for (axis, layout) in self.layouts.iter_mut().enumerate() {
+            layout.follow_anchor(|v| uv[v as usize][axis]);
         }
         for block in &mut self.blocks {
             let layout = &self.layouts[block.axes[0]];

@@ -75,8 +75,8 @@ impl AxisLayout {
         }
         let mut class_slot = vec![Slot::Unused; n];
         let (mut free, mut fixed_values) = (0u32, Vec::new());
-        for v in 0..n {
-            let c = class[v] as usize;
+        for &c in &class {
+            let c = c as usize;
             if class_slot[c] != Slot::Unused || !(used[c] || class_value[c].is_some()) {
                 continue;
             }

@@ -50,7 +50,7 @@ pub fn lscm(
         solve(geometry, mesh.triangles(), &layouts, weighting)?
     };
     let uv_area = signed_area(mesh, &uv);
-    if !(uv_area > 0.0) {
+    if uv_area.is_nan() || uv_area <= 0.0 {
         return Err(Error::solve_failed(format!(
             "LSCM produced a degenerate or inverted flattening (uv area {uv_area:e})"
         )));

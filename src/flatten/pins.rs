@@ -57,15 +57,33 @@ pub fn farthest_boundary_vertex(mesh: &Mesh, topology: &Topology, source: u32) -
     best
 }
 
-/// Two boundary vertices far apart (a double sweep) and their edge-path distance.
+/// The boundary vertex farthest from the vertex centroid (lowest index on ties): a vertex
+/// chosen by the geometry, not by how the vertices are numbered. It starts the pin search
+/// and anchors the translation of the global step, so relabelling a mesh does not change
+/// the iterations.
+pub fn geometric_anchor(mesh: &Mesh, topology: &Topology) -> u32 {
+    let p = mesh.positions();
+    let used: Vec<usize> = (0..p.len()).filter(|&v| topology.referenced[v]).collect();
+    let mut centroid = [0.0; 3];
+    for &v in &used {
+        for k in 0..3 {
+            centroid[k] += p[v][k] / used.len() as f64;
+        }
+    }
+    let mut best = (used.first().copied().unwrap_or(0) as u32, -1.0);
+    for v in topology.boundary_loops.iter().flatten().copied() {
+        let d = norm3(sub3(p[v as usize], centroid));
+        if d > best.1 || (d == best.1 && v < best.0) {
+            best = (v, d);
+        }
+    }
+    best.0
+}
+
+/// Two boundary vertices far apart (a double sweep from [`geometric_anchor`]) and their
+/// edge-path distance.
 pub fn far_boundary_pair(mesh: &Mesh, topology: &Topology) -> (u32, u32, f64) {
-    let first = topology
-        .boundary_loops
-        .first()
-        .and_then(|l| l.first())
-        .copied()
-        .unwrap_or(0);
-    let (a, _) = farthest_boundary_vertex(mesh, topology, first);
+    let (a, _) = farthest_boundary_vertex(mesh, topology, geometric_anchor(mesh, topology));
     let (b, d) = farthest_boundary_vertex(mesh, topology, a);
     (a, b, d)
 }

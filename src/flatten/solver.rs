@@ -14,6 +14,7 @@ use super::global::GlobalStep;
 use super::layout::AxisLayout;
 use super::lscm::lscm;
 use super::options::{Method, Report, SolverOptions};
+use super::pins::geometric_anchor;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
@@ -89,12 +90,7 @@ impl Solver {
     }
 
     fn layouts(&self) -> Result<[AxisLayout; 2]> {
-        let anchor = self
-            .topology
-            .referenced
-            .iter()
-            .position(|&r| r)
-            .unwrap_or(0) as u32;
+        let anchor = geometric_anchor(&self.mesh, &self.topology);
         let r = &self.topology.referenced;
         Ok([
             AxisLayout::new(0, r, &self.constraints, &[], anchor)?,

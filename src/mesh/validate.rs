@@ -286,16 +286,15 @@ pub fn validate(mesh: &Mesh) -> ValidationReport {
 
 /// [`validate`] with an already built topology (the solvers need it anyway).
 pub fn validate_with(mesh: &Mesh, topo: &Topology) -> ValidationReport {
-    let topo = topo;
     let tris = mesh.triangles();
     let mut c = Collector::new();
     check_repeated_corners(tris, &mut c);
     check_zero_area(mesh, &mut c);
-    check_duplicates(&topo, tris, &mut c);
-    check_edges(&topo, tris, &mut c);
-    check_vertex_fans(&topo, tris, &mut c);
+    check_duplicates(topo, tris, &mut c);
+    check_edges(topo, tris, &mut c);
+    check_vertex_fans(topo, tris, &mut c);
     if c.count(ProblemKind::NonManifoldEdge) == 0 {
-        check_global(&topo, &mut c);
+        check_global(topo, &mut c);
     }
     ValidationReport {
         vertex_count: mesh.vertex_count(),
