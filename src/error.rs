@@ -34,7 +34,12 @@ pub struct Error {
 
 impl Error {
     pub fn new(kind: ErrorKind, message: impl Into<String>) -> Self {
-        Error { kind, message: message.into(), vertex: None, face: None }
+        Error {
+            kind,
+            message: message.into(),
+            vertex: None,
+            face: None,
+        }
     }
     pub fn invalid_argument(message: impl Into<String>) -> Self {
         Self::new(ErrorKind::InvalidArgument, message)

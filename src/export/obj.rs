@@ -38,8 +38,7 @@ pub fn write_obj(path: impl AsRef<Path>, mesh: &Mesh, uv: &[[f64; 2]]) -> Result
 /// A failed write is `Io`.
 pub fn write_obj_to_writer<W: Write>(writer: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> Result<()> {
     check_uv(mesh, uv)?;
-    write_lines(writer, mesh, uv)
-        .map_err(|e| Error::io(format!("cannot write OBJ output: {e}")))
+    write_lines(writer, mesh, uv).map_err(|e| Error::io(format!("cannot write OBJ output: {e}")))
 }
 
 /// The OBJ text of `mesh` and `uv` as a string.
@@ -57,7 +56,10 @@ fn check_uv(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<()> {
             mesh.vertex_count()
         )));
     }
-    if let Some(v) = uv.iter().position(|w| !(w[0].is_finite() && w[1].is_finite())) {
+    if let Some(v) = uv
+        .iter()
+        .position(|w| !(w[0].is_finite() && w[1].is_finite()))
+    {
         return Err(Error::invalid_argument(format!(
             "uv of vertex {v} is not finite ({}, {})",
             uv[v][0], uv[v][1]
@@ -151,12 +153,12 @@ mod tests {
             -2.0 / 7.0,
             1e-300,
             -4.9e-12,
-            123456789.123456789,
+            1.234_567_891_234_567_9e8,
             3.0e17,
             -0.0,
             0.1 + 0.2,
             f64::MIN_POSITIVE,
-            9.999999999999999e15,
+            9_999_999_999_999_998.0,
             1e-5,
             f64::EPSILON,
         ];
@@ -215,7 +217,12 @@ mod tests {
     #[test]
     fn unreferenced_vertices_keep_their_place() {
         // Vertex 1 is used by no face: its `v` line must still be there, in order.
-        let p = vec![[0.0, 0.0, 0.0], [9.0, 9.0, 9.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.5]];
+        let p = vec![
+            [0.0, 0.0, 0.0],
+            [9.0, 9.0, 9.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.5],
+        ];
         let mesh = Mesh::new(p.clone(), vec![[0, 2, 3]]).unwrap();
         let uv = [[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [0.0, 1.25]];
         let text = to_obj_string(&mesh, &uv).unwrap();
@@ -247,13 +254,20 @@ mod tests {
         assert_eq!(short.kind, ErrorKind::InvalidArgument);
         uv[4][1] = f64::NAN;
         let nan = write_obj_to_writer(&mut Vec::new(), &mesh, &uv).unwrap_err();
-        assert_eq!((nan.kind, nan.vertex), (ErrorKind::InvalidArgument, Some(4)));
+        assert_eq!(
+            (nan.kind, nan.vertex),
+            (ErrorKind::InvalidArgument, Some(4))
+        );
         uv[4][1] = 0.0;
         let dir = unique_dir("unwritable");
         let path = dir.join("no-such-folder").join("out.obj");
         let e = write_obj(&path, &mesh, &uv).unwrap_err();
         assert_eq!(e.kind, ErrorKind::Io);
-        assert!(e.message.contains(&path.display().to_string()), "{}", e.message);
+        assert!(
+            e.message.contains(&path.display().to_string()),
+            "{}",
+            e.message
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

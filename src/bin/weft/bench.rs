@@ -19,7 +19,7 @@ pub const DEFAULT_MESHES: &str = "../shared/meshes";
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Runs per mesh; the table shows medians
-    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
     pub runs: u32,
     /// Directory of *.obj meshes [default: ../shared/meshes when it exists]
     #[arg(long, value_name = "DIR")]
@@ -28,11 +28,24 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = crate::flatten::MethodArg::Chebyshev)]
     pub method: crate::flatten::MethodArg,
     /// Most iterations per run
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1000,
+        allow_negative_numbers = true
+    )]
     pub max_iters: u32,
     /// Stop rule: relative uv change below T
-    #[arg(long, value_name = "T", default_value_t = 1e-4, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "T",
+        default_value_t = 1e-4,
+        allow_negative_numbers = true
+    )]
     pub tol: f64,
+    /// Anderson acceleration history (0 = plain local–global iterations)
+    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
+    pub anderson: u32,
     /// Leave out the generated meshes
     #[arg(long)]
     pub no_generated: bool,
@@ -70,12 +83,16 @@ pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
         method: args.method.into(),
         max_iterations: args.max_iters,
         tolerance: args.tol,
+        anderson_history: args.anderson,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
     let scratch = std::env::temp_dir().join(format!("weft-bench-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).map_err(|e| {
-        Failure::other(format!("cannot create the scratch folder {}: {e}", scratch.display()))
+        Failure::other(format!(
+            "cannot create the scratch folder {}: {e}",
+            scratch.display()
+        ))
     })?;
     let result = bench_in(args, &options, &scratch);
     let _ = std::fs::remove_dir_all(&scratch);
@@ -171,11 +188,7 @@ fn shared_cases(dir: Option<&Path>) -> Result<(Option<PathBuf>, Vec<Case>), Fail
         .map_err(|e| Failure::input(format!("cannot list {}: {e}", dir.display())))?;
     let mut paths: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.is_file()
-                && p.extension()
-                    .is_some_and(|x| x.eq_ignore_ascii_case("obj"))
-        })
+        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x.eq_ignore_ascii_case("obj")))
         .collect();
     paths.sort();
     let cases = paths
@@ -203,11 +216,23 @@ fn generated_meshes() -> Vec<(&'static str, Mesh)> {
     vec![
         ("saddle 64x64", generate::saddle(64, 1.0, 2.0)),
         ("hemisphere 32 rings", generate::hemisphere(32, 1.0)),
-        ("dome (translational arcs) 64x64", generate::translational_arcs(64, 1.5, 1.5).0),
+        (
+            "dome (translational arcs) 64x64",
+            generate::translational_arcs(64, 1.5, 1.5).0,
+        ),
         ("egg crate 64x64", generate::egg_crate(64, 0.05, 1.0)),
-        ("cylinder patch 96x32", generate::cylinder_patch(96, 32, 1.0, PI, 1.0).0),
-        ("cone patch 64x32", generate::cone_patch(64, 32, PI / 6.0, 0.5, 1.5, PI).0),
-        ("irregular saddle 64x64", generate::irregular(64, 64, 0.35, 7, saddle_fn).0),
+        (
+            "cylinder patch 96x32",
+            generate::cylinder_patch(96, 32, 1.0, PI, 1.0).0,
+        ),
+        (
+            "cone patch 64x32",
+            generate::cone_patch(64, 32, PI / 6.0, 0.5, 1.5, PI).0,
+        ),
+        (
+            "irregular saddle 64x64",
+            generate::irregular(64, 64, 0.35, 7, saddle_fn).0,
+        ),
         ("saddle 256x256", generate::saddle(256, 1.0, 2.0)),
     ]
 }
@@ -240,13 +265,18 @@ fn median(xs: &mut [f64]) -> f64 {
 fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &[Row]) -> String {
     let mut s = String::new();
     s += "## weft bench\n\n";
-    s += &format!("- weft {} ({} build)\n", env!("CARGO_PKG_VERSION"), build_profile());
+    s += &format!(
+        "- weft {} ({} build)\n",
+        env!("CARGO_PKG_VERSION"),
+        build_profile()
+    );
     s += &format!("- machine: {}\n", machine());
     s += &format!("- command: `{}`\n", command_line());
     s += &format!("- date (UTC): {}\n", utc_date());
     s += &format!(
-        "- method {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s)\n",
+        "- method {}, Anderson history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s)\n",
         options.method.name(),
+        options.anderson_history,
         options.tolerance,
         options.max_iterations,
         args.runs
@@ -319,7 +349,10 @@ fn machine() -> String {
         .and_then(|l| l.split_once(':'))
         .map(|(_, m)| m.trim().to_string())
         .unwrap_or_else(|| "unknown CPU".to_string());
-    let logical = cpuinfo.lines().filter(|l| l.starts_with("processor")).count();
+    let logical = cpuinfo
+        .lines()
+        .filter(|l| l.starts_with("processor"))
+        .count();
     let available = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
@@ -340,12 +373,17 @@ fn command_line() -> String {
     args.join(" ")
 }
 
-/// Today's date (UTC) as YYYY-MM-DD, from the system clock (civil-from-days).
+/// Today's date (UTC) as YYYY-MM-DD, from the system clock.
 fn utc_date() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs() as i64)
         .unwrap_or(0);
+    date_of(secs)
+}
+
+/// The UTC date of a Unix time (Howard Hinnant's civil-from-days).
+fn date_of(secs: i64) -> String {
     let z = secs.div_euclid(86_400) + 719_468;
     let era = z.div_euclid(146_097);
     let doe = z - era * 146_097;
@@ -356,4 +394,32 @@ fn utc_date() -> String {
     let month = if mp < 10 { mp + 3 } else { mp - 9 };
     let year = yoe + era * 400 + i64::from(month <= 2);
     format!("{year:04}-{month:02}-{day:02}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert_eq!(median(&mut [7.0]), 7.0);
+    }
+
+    #[test]
+    fn dates_from_unix_time() {
+        assert_eq!(date_of(0), "1970-01-01");
+        assert_eq!(date_of(951_782_400), "2000-02-29");
+        assert_eq!(date_of(1_709_251_199), "2024-02-29");
+        assert_eq!(date_of(1_735_689_600), "2025-01-01");
+    }
+
+    #[test]
+    fn generated_meshes_are_valid_disks() {
+        for (name, mesh) in generated_meshes() {
+            let report = mesh.validate();
+            assert!(report.is_valid(), "{name}: {report}");
+        }
+    }
 }

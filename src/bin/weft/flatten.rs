@@ -44,18 +44,41 @@ pub struct FlattenArgs {
     pub method: MethodArg,
     /// Smallest allowed yarn angle α0 in degrees (0..=90): yarn angles stay in
     /// [α0, 180° − α0], i.e. shear at most 90° − α0; 0 = no limit
-    #[arg(long, value_name = "DEG", default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub shear_limit: f64,
     /// Most iterations
-    #[arg(long, value_name = "N", default_value_t = 1000)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 1000,
+        allow_negative_numbers = true
+    )]
     pub max_iters: u32,
     /// Stop when the relative uv change of one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T
     /// (0 = run all iterations)
-    #[arg(long, value_name = "T", default_value_t = 1e-4, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "T",
+        default_value_t = 1e-4,
+        allow_negative_numbers = true
+    )]
     pub tol: f64,
     /// Also stop when the objective's relative decrease in one iteration is below E (0 = off)
-    #[arg(long, value_name = "E", default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "E",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub energy_tol: f64,
+    /// Anderson acceleration history (0 = plain local–global iterations; 0..=50)
+    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
+    pub anderson: u32,
     /// Print one JSON object with the results on stdout
     #[arg(long)]
     pub json: bool,
@@ -92,6 +115,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         tolerance: args.tol,
         energy_tolerance: args.energy_tol,
         shear_limit_deg: args.shear_limit,
+        anderson_history: args.anderson,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
@@ -110,8 +134,9 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         eprint!("{}", summary(&input, &args.output, &options, &outcome));
     }
     if args.json {
-        let json = serde_json::to_string(&JsonReport::new(&input, &args.output, &options, &outcome))
-            .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
+        let json =
+            serde_json::to_string(&JsonReport::new(&input, &args.output, &options, &outcome))
+                .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
         let mut out = std::io::stdout().lock();
         writeln!(out, "{json}")
             .and_then(|_| out.flush())
@@ -135,18 +160,19 @@ impl Progress {
             indicatif::ProgressDrawTarget::stderr(),
         );
         bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "weft: {elapsed_precise} iteration {pos}/{len} (stops earlier on convergence), objective {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template("weft: {msg} [{elapsed}]")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         Progress { bar: Some(bar) }
     }
 
     fn update(&mut self, iteration: u32, objective: f64) {
         if let Some(bar) = &self.bar {
-            bar.set_position(iteration as u64);
-            bar.set_message(format!("{objective:.6e}"));
+            // One message per iteration: one redraw (indicatif also rate-limits them).
+            bar.set_message(format!(
+                "iteration {iteration} of at most {}, objective {objective:.6e}",
+                bar.length().unwrap_or(0)
+            ));
         }
     }
 
@@ -160,12 +186,12 @@ impl Progress {
 fn stop_reason(options: &SolverOptions, outcome: &Outcome) -> String {
     let r = &outcome.report;
     if options.method == Method::Lscm {
-        "no iterations (lscm)".to_string()
+        "lscm: no iterations".to_string()
     } else if r.converged {
-        format!("converged after {} iterations", r.iterations)
+        "a stop rule was met".to_string()
     } else {
         format!(
-            "NOT converged: stopped at the cap of {} iterations (raise --max-iters or --tol)",
+            "stopped at the iteration cap {}; raise --max-iters or --tol",
             r.iterations
         )
     }
@@ -180,16 +206,26 @@ fn summary(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) ->
         String::new()
     };
     let unref = if o.unreferenced > 0 {
-        format!(" ({} unreferenced, ignored; their uv is (0, 0))", o.unreferenced)
+        format!(
+            " ({} unreferenced, ignored; their uv is (0, 0))",
+            o.unreferenced
+        )
     } else {
         String::new()
     };
     let mut s = String::new();
     s += &format!("weft: {} -> {}\n", input.display(), output.display());
-    s += &format!("  mesh            {} vertices{unref}, {} faces\n", o.vertices, o.faces);
+    s += &format!(
+        "  mesh            {} vertices{unref}, {} faces\n",
+        o.vertices, o.faces
+    );
     s += &format!("  method          {}{shear_limit}\n", options.method.name());
     s += &format!("  iterations      {}\n", o.report.iterations);
-    s += &format!("  converged       {} ({})\n", o.report.converged, stop_reason(options, o));
+    s += &format!(
+        "  converged       {} ({})\n",
+        o.report.converged,
+        stop_reason(options, o)
+    );
     s += &format!(
         "  seconds         {:.3} (read {:.3}, setup {:.3}, LSCM {:.3}, iterations {:.3}, write {:.3})\n",
         t.total, t.read, t.setup, t.lscm, t.iterate, t.write
@@ -237,6 +273,7 @@ struct JsonReport {
     shear_limit_deg: f64,
     tolerance: f64,
     max_iterations: u32,
+    anderson_history: u32,
 }
 
 impl JsonReport {
@@ -271,6 +308,7 @@ impl JsonReport {
             shear_limit_deg: options.shear_limit_deg,
             tolerance: options.tolerance,
             max_iterations: options.max_iterations,
+            anderson_history: options.anderson_history,
         }
     }
 }

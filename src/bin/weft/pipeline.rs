@@ -65,8 +65,7 @@ pub fn run(
     let t_read = start.elapsed().as_secs_f64();
     let mut outcome = flatten_mesh(&mesh, input, options, progress)?;
     let t_write = Instant::now();
-    weft::export::write_obj(output, &mesh, &outcome.uv)
-        .map_err(|e| Failure::from_weft(&e))?;
+    weft::export::write_obj(output, &mesh, &outcome.uv).map_err(|e| Failure::from_weft(&e))?;
     outcome.timings.read = t_read;
     outcome.timings.write = t_write.elapsed().as_secs_f64();
     outcome.timings.total = start.elapsed().as_secs_f64();

@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# The one test command of weft, for a fresh Debian/Ubuntu machine with Rust (rustup or a
+# distribution toolchain):
+#
+#   bash scripts/test-all.sh
+#
+# 1. system packages: installs the missing ones with apt-get when run as root (running
+#    `apt-get update` once, only if something is missing); otherwise names them and stops;
+# 2. cargo fmt --check;  3. cargo clippy --all-targets -- -D warnings;
+# 4. cargo test --release --no-fail-fast (every test binary runs even after a failure);
+# 5. bash tests/c/run.sh when it exists (the C/C++ tests).
+# Prints a summary with the time of every step. Budget: under 15 minutes on 2 cores.
+#
+# Extra Debian packages for the C/C++ tests may be listed, one per line (# comments
+# allowed), in tests/c/packages.txt; they are checked and installed the same way.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+steps=()
+started=$(date +%s)
+current=""
+
+summary() {
+    local status=$?
+    echo
+    echo "== summary =="
+    local s
+    for s in "${steps[@]}"; do
+        echo "  $s"
+    done
+    if [ "$status" -ne 0 ] && [ -n "$current" ]; then
+        echo "  FAILED  $current (exit status $status)"
+    fi
+    echo "  total $(( $(date +%s) - started )) s"
+    if [ "$status" -eq 0 ]; then
+        echo "ALL TESTS PASSED"
+    else
+        echo "TESTS FAILED"
+    fi
+}
+trap summary EXIT
+
+step() {
+    current="$1"
+    shift
+    echo
+    echo "== $current: $* =="
+    local t0
+    t0=$(date +%s)
+    "$@"
+    steps+=("ok      $current ($(( $(date +%s) - t0 )) s)")
+    current=""
+}
+
+# --- 1. system packages -----------------------------------------------------------------
+# The Rust build needs a C toolchain (linker, the `cc` crate); the C tests need CMake too.
+required=(gcc g++ make pkg-config)
+if [ -f tests/c/run.sh ] || [ -d cmake ]; then
+    required+=(cmake)
+fi
+if [ -f tests/c/packages.txt ]; then
+    while read -r pkg _; do
+        case "$pkg" in ''|'#'*) continue ;; esac
+        required+=("$pkg")
+    done < tests/c/packages.txt
+fi
+
+is_installed() {
+    if command -v dpkg-query >/dev/null 2>&1; then
+        dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"
+    else
+        command -v "$1" >/dev/null 2>&1
+    fi
+}
+
+check_packages() {
+    local missing=() pkg
+    for pkg in "${required[@]}"; do
+        is_installed "$pkg" || missing+=("$pkg")
+    done
+    if [ ${#missing[@]} -eq 0 ]; then
+        echo "all present: ${required[*]}"
+        return 0
+    fi
+    echo "missing system packages: ${missing[*]}"
+    if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
+        export DEBIAN_FRONTEND=noninteractive
+        apt-get update
+        apt-get install -y --no-install-recommends "${missing[@]}"
+    else
+        echo "run as root to install them, or install them yourself:" >&2
+        echo "  sudo apt-get install -y ${missing[*]}" >&2
+        return 1
+    fi
+}
+
+check_rust() {
+    if ! command -v cargo >/dev/null 2>&1; then
+        echo "cargo not found: install Rust (https://rustup.rs) first" >&2
+        return 1
+    fi
+    local comp
+    for comp in rustfmt clippy; do
+        local probe=fmt
+        [ "$comp" = clippy ] && probe=clippy
+        if ! cargo "$probe" --version >/dev/null 2>&1; then
+            if command -v rustup >/dev/null 2>&1; then
+                rustup component add "$comp"
+            else
+                echo "cargo $probe is missing: install the Rust component $comp" \
+                     "(rustup component add $comp, or apt-get install rust-$comp)" >&2
+                return 1
+            fi
+        fi
+    done
+    cargo --version
+}
+
+step "system packages" check_packages
+step "rust toolchain" check_rust
+
+# --- 2.-4. Rust -----------------------------------------------------------------------------
+step "format" cargo fmt --check
+step "clippy" cargo clippy --all-targets -- -D warnings
+step "rust tests" cargo test --release --no-fail-fast
+
+# --- 5. C / C++ ---------------------------------------------------------------------------
+if [ -f tests/c/run.sh ]; then
+    step "C tests" bash tests/c/run.sh
+else
+    steps+=("skipped C tests (tests/c/run.sh not present)")
+fi

@@ -1,0 +1,486 @@
+//! The `weft` command as users run it: the built binary in a fresh temporary folder.
+//! Exit status 0 success, 2 bad input, 1 other failure; a readable summary on stderr; one
+//! JSON object on stdout with `--json`; no panic text ever.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use weft::{Constraints, Mesh, Solver, SolverOptions};
+
+const BIN: &str = env!("CARGO_BIN_EXE_weft");
+
+fn bundled() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/data/saddle.obj")
+}
+
+/// A fresh, empty folder under the system temp dir, removed when dropped.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        use std::sync::atomic::{AtomicU32, Ordering};
+        static N: AtomicU32 = AtomicU32::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .subsec_nanos();
+        let dir = std::env::temp_dir().join(format!(
+            "weft-cli-{tag}-{}-{}-{nanos}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.0.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn weft(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("the weft binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited, not killed by a signal")
+}
+
+/// No panic message, no backtrace, whatever happened.
+fn assert_no_panic_text(o: &Output) {
+    let all = format!("{}{}", stdout(o), stderr(o));
+    for bad in [
+        "panicked",
+        "RUST_BACKTRACE",
+        "stack backtrace",
+        "thread 'main'",
+    ] {
+        assert!(!all.contains(bad), "output contains {bad:?}:\n{all}");
+    }
+}
+
+/// Runs `weft flatten ARGS --json` and returns the parsed object; stdout must hold exactly
+/// one JSON object on one line.
+fn flatten_json(dir: &Path, args: &[&str]) -> Value {
+    let mut all = vec!["flatten"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let o = weft(dir, &all);
+    assert_eq!(code(&o), 0, "stderr: {}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(
+        out.lines().count(),
+        1,
+        "one line of JSON on stdout, got:\n{out}"
+    );
+    let v: Value = serde_json::from_str(out.trim()).expect("stdout is JSON");
+    assert!(v.is_object());
+    v
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v.get(key)
+        .unwrap_or_else(|| panic!("JSON lacks {key}: {v}"))
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number: {v}"))
+}
+
+/// The Chebyshev error summary of a uv, computed by the library (independently of the CLI).
+fn library_error(mesh: &Mesh, uv: &[[f64; 2]]) -> weft::ErrorSummary {
+    let mut s = Solver::new(mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    s.set_uv(uv).unwrap();
+    s.error()
+}
+
+#[test]
+fn flatten_without_input_writes_the_bundled_piece() {
+    let dir = TempDir::new("default");
+    let o = weft(dir.path(), &["flatten"]);
+    assert_eq!(code(&o), 0, "stderr: {}", stderr(&o));
+    assert!(stdout(&o).is_empty(), "no --json: nothing on stdout");
+    assert_no_panic_text(&o);
+    let input = Mesh::from_file(bundled()).unwrap();
+    let out_path = dir.path().join("flattened.obj");
+    let text = std::fs::read_to_string(&out_path).expect("flattened.obj in the current folder");
+    // v lines: the input positions, bit for bit, in input order.
+    let (out, uv) = weft::mesh::read_obj_with_uv(&out_path).unwrap();
+    assert_eq!(out.vertex_count(), input.vertex_count());
+    for (k, (a, b)) in out.positions().iter().zip(input.positions()).enumerate() {
+        for c in 0..3 {
+            assert_eq!(a[c].to_bits(), b[c].to_bits(), "vertex {k}: {a:?} != {b:?}");
+        }
+    }
+    assert_eq!(out.triangles(), input.triangles());
+    let vt = text.lines().filter(|l| l.starts_with("vt ")).count();
+    assert_eq!(vt, input.vertex_count());
+    let faces = text.lines().filter(|l| l.starts_with("f ")).count();
+    assert_eq!(faces, input.triangle_count());
+    // The written uv is a real Chebyshev flattening, far better than the LSCM start.
+    let uv = uv.expect("f a/a b/b c/c gives per-vertex uv");
+    let e = library_error(&input, &uv);
+    assert_eq!(e.flipped, 0);
+    assert!(e.error_avg < 1e-3, "error_avg {}", e.error_avg);
+    // The summary on stderr names every quantity.
+    let err = stderr(&o);
+    for key in [
+        "vertices",
+        "faces",
+        "chebyshev",
+        "iterations",
+        "converged",
+        "seconds",
+        "error_avg",
+        "error_sum",
+        "face_error_max",
+        "flipped",
+        "max shear",
+    ] {
+        assert!(err.contains(key), "summary lacks {key}:\n{err}");
+    }
+    // stderr is not a terminal here: no progress bar.
+    assert!(
+        !err.contains("iteration 1/"),
+        "progress shown off a terminal:\n{err}"
+    );
+}
+
+#[test]
+fn json_report_has_every_field_and_matches_the_written_file() {
+    let dir = TempDir::new("json");
+    let v = flatten_json(dir.path(), &["-o", "piece.obj"]);
+    let mesh = Mesh::from_file(bundled()).unwrap();
+    assert_eq!(v["vertices"].as_u64(), Some(mesh.vertex_count() as u64));
+    assert_eq!(v["faces"].as_u64(), Some(mesh.triangle_count() as u64));
+    assert_eq!(v["converged"].as_bool(), Some(true));
+    assert_eq!(v["method"].as_str(), Some("chebyshev"));
+    assert_eq!(v["output"].as_str(), Some("piece.obj"));
+    let iterations = v["iterations"].as_u64().expect("iterations is an integer");
+    assert!((1..1000).contains(&iterations), "iterations {iterations}");
+    assert_eq!(v["flipped"].as_u64(), Some(0));
+    let seconds = num(&v, "seconds");
+    assert!(seconds > 0.0 && seconds < 60.0, "seconds {seconds}");
+    let (avg, sum, max) = (
+        num(&v, "error_avg"),
+        num(&v, "error_sum"),
+        num(&v, "face_error_max"),
+    );
+    assert!(avg > 0.0 && avg.is_finite());
+    assert!(sum > 0.0 && sum.is_finite());
+    assert!(max >= avg, "face max {max} below the average {avg}");
+    let shear = num(&v, "max_shear_deg");
+    assert!((0.0..90.0).contains(&shear));
+    // The numbers describe the file that was written.
+    let (_, uv) = weft::mesh::read_obj_with_uv(&dir.path().join("piece.obj")).unwrap();
+    let e = library_error(&mesh, &uv.unwrap());
+    assert!(
+        (e.error_avg - avg).abs() <= 1e-12 * avg,
+        "{} vs {avg}",
+        e.error_avg
+    );
+    assert!((e.error_sum - sum).abs() <= 1e-12 * sum);
+    assert!((e.face_max - max).abs() <= 1e-12 * max);
+    // Better than the LSCM start, by the report and by an LSCM-only run.
+    assert!(avg < num(&v, "lscm_error_avg"));
+    let lscm = flatten_json(dir.path(), &["--method", "lscm", "-o", "lscm.obj"]);
+    assert_eq!(lscm["iterations"].as_u64(), Some(0));
+    assert!(
+        avg < num(&lscm, "error_avg") / 10.0,
+        "{avg} vs LSCM {}",
+        lscm["error_avg"]
+    );
+    // The objective went down.
+    assert!(num(&v, "objective") < num(&v, "objective_initial"));
+}
+
+#[test]
+fn methods_lscm_and_arap_work_and_chebyshev_beats_both_on_its_own_error() {
+    let dir = TempDir::new("methods");
+    let cheb = flatten_json(dir.path(), &["-o", "c.obj"]);
+    let arap = flatten_json(dir.path(), &["--method", "arap", "-o", "a.obj"]);
+    let lscm = flatten_json(dir.path(), &["--method", "lscm", "-o", "l.obj"]);
+    assert_eq!(arap["method"].as_str(), Some("arap"));
+    assert_eq!(lscm["method"].as_str(), Some("lscm"));
+    assert!(arap["iterations"].as_u64().unwrap() >= 1);
+    for (v, file) in [(&arap, "a.obj"), (&lscm, "l.obj")] {
+        assert_eq!(v["flipped"].as_u64(), Some(0));
+        let text = std::fs::read_to_string(dir.path().join(file)).unwrap();
+        let vt = text.lines().filter(|l| l.starts_with("vt ")).count();
+        assert_eq!(vt as u64, v["vertices"].as_u64().unwrap());
+    }
+    assert!(num(&cheb, "error_avg") < num(&arap, "error_avg"));
+    assert!(num(&arap, "error_avg") < num(&lscm, "error_avg"));
+}
+
+#[test]
+fn iteration_cap_and_shear_limit_are_honoured() {
+    let dir = TempDir::new("options");
+    let capped = flatten_json(dir.path(), &["--max-iters", "2"]);
+    assert_eq!(capped["iterations"].as_u64(), Some(2));
+    assert_eq!(capped["converged"].as_bool(), Some(false));
+    let free = flatten_json(dir.path(), &[]);
+    // Anderson acceleration (default history 5) needs fewer iterations than plain steps.
+    let plain = flatten_json(dir.path(), &["--anderson", "0"]);
+    assert_eq!(plain["anderson_history"].as_u64(), Some(0));
+    assert_eq!(plain["converged"].as_bool(), Some(true));
+    assert!(
+        free["iterations"].as_u64() < plain["iterations"].as_u64(),
+        "accelerated {} vs plain {}",
+        free["iterations"],
+        plain["iterations"]
+    );
+    let limited = flatten_json(dir.path(), &["--shear-limit", "85"]);
+    assert!(
+        num(&limited, "max_shear_deg") < num(&free, "max_shear_deg") - 1.0,
+        "limit 85° (shear ≤ 5° targeted): {} vs free {}",
+        limited["max_shear_deg"],
+        free["max_shear_deg"]
+    );
+    assert!(num(&limited, "error_avg") > num(&free, "error_avg"));
+}
+
+#[test]
+fn explicit_input_and_off_files_are_read() {
+    let dir = TempDir::new("off");
+    // A bent strip (two planar quads folded along x = 1): developable, error ~ 0.
+    let off = "OFF\n6 4 0\n0 0 0\n1 0 0\n2 0 1\n0 1 0\n1 1 0\n2 1 1\n3 0 1 4\n3 0 4 3\n3 1 2 5\n3 1 5 4\n";
+    dir.write("strip.off", off);
+    let v = flatten_json(dir.path(), &["strip.off", "-o", "strip.obj"]);
+    assert_eq!(v["vertices"].as_u64(), Some(6));
+    assert_eq!(v["faces"].as_u64(), Some(4));
+    assert!(
+        num(&v, "error_avg") < 1e-10,
+        "developable strip: {}",
+        v["error_avg"]
+    );
+    assert!(dir.path().join("strip.obj").is_file());
+}
+
+#[test]
+fn missing_input_file_is_bad_input() {
+    let dir = TempDir::new("missing");
+    let o = weft(dir.path(), &["flatten", "no-such-mesh.obj"]);
+    assert_eq!(code(&o), 2);
+    let err = stderr(&o);
+    assert!(err.starts_with("weft: error: "), "{err}");
+    assert!(err.contains("no-such-mesh.obj"), "{err}");
+    assert!(!dir.path().join("flattened.obj").exists());
+    assert_no_panic_text(&o);
+}
+
+#[test]
+fn out_of_range_index_is_bad_input_naming_the_vertex() {
+    let dir = TempDir::new("range");
+    dir.write(
+        "bad.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 9\n",
+    );
+    for sub in ["flatten", "check"] {
+        let o = weft(dir.path(), &[sub, "bad.obj"]);
+        assert_eq!(code(&o), 2, "{sub}");
+        let err = stderr(&o);
+        assert!(err.starts_with("weft: error: "), "{err}");
+        assert!(err.contains("vertex 9"), "{sub}: {err}");
+        assert!(err.contains("bad.obj"), "{sub}: {err}");
+        assert_no_panic_text(&o);
+    }
+}
+
+#[test]
+fn non_manifold_edge_is_bad_input_naming_edge_and_faces() {
+    let dir = TempDir::new("nonmanifold");
+    // Three faces on the edge 0-1.
+    let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+    dir.write("fin.obj", text);
+    let o = weft(dir.path(), &["flatten", "fin.obj"]);
+    assert_eq!(code(&o), 2);
+    let err = stderr(&o);
+    assert!(err.contains("fin.obj"), "{err}");
+    assert!(
+        err.contains("edge 0-1") && err.contains("faces (0, 1, 2)"),
+        "{err}"
+    );
+    assert_no_panic_text(&o);
+    let c = weft(dir.path(), &["check", "fin.obj"]);
+    assert_eq!(code(&c), 2);
+    assert!(stdout(&c).contains("non_manifold_edge"), "{}", stdout(&c));
+}
+
+#[test]
+fn several_pieces_and_closed_surfaces_are_refused() {
+    let dir = TempDir::new("topology");
+    let two = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nf 1 2 3\nf 4 5 6\n";
+    dir.write("two.obj", two);
+    let o = weft(dir.path(), &["flatten", "two.obj"]);
+    assert_eq!(code(&o), 2);
+    let err = stderr(&o);
+    assert!(
+        err.contains("2 connected components") && err.contains("vertex 3"),
+        "{err}"
+    );
+    let tetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+    dir.write("tetra.obj", tetra);
+    let o = weft(dir.path(), &["flatten", "tetra.obj"]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("not a topological disk"),
+        "{}",
+        stderr(&o)
+    );
+    assert_no_panic_text(&o);
+}
+
+#[test]
+fn check_exit_codes() {
+    let dir = TempDir::new("check");
+    let bundled = bundled();
+    let ok = weft(dir.path(), &["check", bundled.to_str().unwrap()]);
+    assert_eq!(code(&ok), 0, "{}", stderr(&ok));
+    let out = stdout(&ok);
+    assert!(
+        out.contains("valid") && out.contains("no problems"),
+        "{out}"
+    );
+    dir.write("dup.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3\n");
+    let bad = weft(dir.path(), &["check", "dup.obj"]);
+    assert_eq!(code(&bad), 2);
+    assert!(stdout(&bad).contains("duplicate_face"), "{}", stdout(&bad));
+    let missing = weft(dir.path(), &["check", "nothing.obj"]);
+    assert_eq!(code(&missing), 2);
+    assert_no_panic_text(&missing);
+}
+
+#[test]
+fn invalid_options_are_bad_input() {
+    let dir = TempDir::new("args");
+    let cases: [(&[&str], &str); 7] = [
+        (&["flatten", "--tol", "-1"], "tolerance"),
+        (&["flatten", "--tol=-1"], "tolerance"),
+        (&["flatten", "--tol", "NaN"], "tolerance"),
+        (&["flatten", "--shear-limit", "120"], "shear limit"),
+        (&["flatten", "--method", "conformal"], "conformal"),
+        (&["flatten", "--max-iters", "-3"], "-3"),
+        (&["flatten", "--anderson", "51"], "anderson"),
+    ];
+    for (args, needle) in cases {
+        let o = weft(dir.path(), args);
+        assert_eq!(code(&o), 2, "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert_no_panic_text(&o);
+    }
+    assert!(!dir.path().join("flattened.obj").exists());
+}
+
+#[test]
+fn unwritable_output_is_a_failure_not_bad_input() {
+    let dir = TempDir::new("unwritable");
+    let o = weft(dir.path(), &["flatten", "-o", "no/such/folder/out.obj"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no/such/folder/out.obj"),
+        "{}",
+        stderr(&o)
+    );
+    assert_no_panic_text(&o);
+}
+
+#[test]
+fn help_and_version_exit_zero() {
+    let dir = TempDir::new("help");
+    let h = weft(dir.path(), &["flatten", "--help"]);
+    assert_eq!(code(&h), 0);
+    for flag in [
+        "--output",
+        "--method",
+        "--shear-limit",
+        "--max-iters",
+        "--tol",
+        "--json",
+    ] {
+        assert!(stdout(&h).contains(flag), "help lacks {flag}");
+    }
+    let v = weft(dir.path(), &["--version"]);
+    assert_eq!(code(&v), 0);
+    assert!(stdout(&v).contains(env!("CARGO_PKG_VERSION")));
+}
+
+#[test]
+fn bench_prints_a_table_row_per_mesh() {
+    let dir = TempDir::new("bench");
+    let meshes = dir.path().join("meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    std::fs::copy(bundled(), meshes.join("saddle_copy.obj")).unwrap();
+    let o = weft(
+        dir.path(),
+        &[
+            "bench",
+            "--runs",
+            "1",
+            "--no-generated",
+            "--meshes",
+            "meshes",
+        ],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("machine:") && out.contains("command: `weft bench"),
+        "{out}"
+    );
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("| saddle_copy |"))
+        .unwrap_or_else(|| panic!("no row for the mesh:\n{out}"));
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert_eq!(cells[3], "2048", "faces: {row}");
+    assert_eq!(cells[5], "yes", "converged: {row}");
+    let avg: f64 = cells[9].parse().unwrap();
+    assert!(avg > 0.0 && avg < 1e-3, "{row}");
+    let missing = weft(dir.path(), &["bench", "--meshes", "nowhere"]);
+    assert_eq!(code(&missing), 2);
+}
+
+#[test]
+fn closed_stdout_is_a_failure_without_panic_text() {
+    // `weft flatten --json | true`: the reader is gone before the JSON is written.
+    let dir = TempDir::new("epipe");
+    let mut child = Command::new(BIN)
+        .args(["flatten", "--json", "-q"])
+        .current_dir(dir.path())
+        .env("RUST_BACKTRACE", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cannot write the JSON report"),
+        "{}",
+        stderr(&o)
+    );
+    assert_no_panic_text(&o);
+}
