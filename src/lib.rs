@@ -17,6 +17,7 @@
 
 pub mod constraints;
 pub mod error;
+pub mod ffi;
 pub mod flatten;
 pub mod geometry;
 pub mod linalg;

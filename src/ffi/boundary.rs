@@ -1,0 +1,267 @@
+//! The panic boundary every exported body runs in, the failure type it converts to a status,
+//! and the checked pointer → reference/slice conversions.
+//!
+//! A panic must never unwind into C (that is undefined behaviour) and must never abort the
+//! host program: [`ffi_call`] and [`ffi_value`] catch it, record its message as the thread's
+//! last error and return `WEFT_ERR_PANIC` (or a documented fallback value). While a weft
+//! call runs, the panic hook records the message instead of printing it: the library never
+//! writes to stdout or stderr. Outside weft calls the previously installed hook runs as
+//! before.
+
+use super::last_error;
+use super::status::weft_status;
+use std::cell::{Cell, RefCell};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
+
+/// A failed call: the status to return and the message for `weft_last_error_message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub status: weft_status,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn new(status: weft_status, message: impl Into<String>) -> Failure {
+        Failure {
+            status,
+            message: message.into(),
+        }
+    }
+
+    /// A required pointer argument `what` was NULL.
+    pub fn null(what: &str) -> Failure {
+        Failure::new(
+            weft_status::WEFT_ERR_NULL_ARGUMENT,
+            format!("argument `{what}` is NULL"),
+        )
+    }
+
+    pub fn invalid(message: impl Into<String>) -> Failure {
+        Failure::new(weft_status::WEFT_ERR_INVALID_ARGUMENT, message)
+    }
+}
+
+impl From<crate::Error> for Failure {
+    /// Maps the kind to its status and keeps the message, making sure it names the
+    /// offending vertex / face the error carries.
+    fn from(e: crate::Error) -> Failure {
+        let mut message = e.message.clone();
+        if let Some(v) = e.vertex {
+            if !message.contains(&format!("vertex {v}")) {
+                message.push_str(&format!(" (vertex {v})"));
+            }
+        }
+        if let Some(f) = e.face {
+            if !message.contains(&format!("face {f}")) {
+                message.push_str(&format!(" (face {f})"));
+            }
+        }
+        Failure::new(e.kind.into(), message)
+    }
+}
+
+thread_local! {
+    /// How many weft calls are running on this thread (a progress callback may call back in).
+    static DEPTH: Cell<u32> = const { Cell::new(0) };
+    /// The message the panic hook captured for the panic being unwound.
+    static PANIC_MESSAGE: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+static HOOK: Once = Once::new();
+
+fn install_hook() {
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            let inside = DEPTH.try_with(|d| d.get() > 0).unwrap_or(false);
+            if !inside {
+                return previous(info);
+            }
+            let payload = info.payload();
+            let text = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown payload".to_string());
+            let location = info
+                .location()
+                .map(|l| format!(" at {}:{}", l.file(), l.line()))
+                .unwrap_or_default();
+            let _ = PANIC_MESSAGE.try_with(|m| *m.borrow_mut() = Some(format!("{text}{location}")));
+        }));
+    });
+}
+
+struct DepthGuard;
+
+impl DepthGuard {
+    fn enter() -> DepthGuard {
+        DEPTH.with(|d| d.set(d.get() + 1));
+        DepthGuard
+    }
+}
+
+impl Drop for DepthGuard {
+    fn drop(&mut self) {
+        let _ = DEPTH.try_with(|d| d.set(d.get().saturating_sub(1)));
+    }
+}
+
+/// Runs `body` inside the panic boundary; the `Err` or panic is recorded as the last error.
+fn guarded<T>(body: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
+    install_hook();
+    let outcome = {
+        let _depth = DepthGuard::enter();
+        catch_unwind(AssertUnwindSafe(body))
+    };
+    let result = match outcome {
+        Ok(result) => result,
+        Err(_) => {
+            let captured = PANIC_MESSAGE.with(|m| m.borrow_mut().take());
+            Err(Failure::new(
+                weft_status::WEFT_ERR_PANIC,
+                format!(
+                    "internal error (panic) caught at the API boundary: {}",
+                    captured.unwrap_or_else(|| "no message".to_string())
+                ),
+            ))
+        }
+    };
+    if let Err(f) = &result {
+        last_error::set(&f.message);
+    }
+    result
+}
+
+/// The body of every status-returning export: `WEFT_OK` on `Ok`, the failure's status
+/// otherwise (message recorded), `WEFT_ERR_PANIC` when `body` panics.
+pub fn ffi_call(body: impl FnOnce() -> Result<(), Failure>) -> weft_status {
+    match guarded(body) {
+        Ok(()) => weft_status::WEFT_OK,
+        Err(f) => f.status,
+    }
+}
+
+/// The body of an export that returns a value instead of a status (counts, names, `_free`):
+/// `fallback` when `body` panics (the panic message is recorded as the last error).
+pub fn ffi_value<T>(fallback: T, body: impl FnOnce() -> T) -> T {
+    guarded(|| Ok(body())).unwrap_or(fallback)
+}
+
+/// `ptr` as a shared reference; NULL is `WEFT_ERR_NULL_ARGUMENT`.
+///
+/// # Safety
+/// `ptr` is NULL or points to a live `T` not mutated during `'a`.
+pub unsafe fn reference<'a, T>(ptr: *const T, what: &str) -> Result<&'a T, Failure> {
+    // SAFETY: non-null checked; validity is the caller's contract.
+    unsafe { ptr.as_ref() }.ok_or_else(|| Failure::null(what))
+}
+
+/// `ptr` as an exclusive reference; NULL is `WEFT_ERR_NULL_ARGUMENT`.
+///
+/// # Safety
+/// `ptr` is NULL or points to a live `T` not accessed elsewhere during `'a`.
+pub unsafe fn reference_mut<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
+    // SAFETY: as for `reference`.
+    unsafe { ptr.as_mut() }.ok_or_else(|| Failure::null(what))
+}
+
+/// An output pointer: checked for NULL (and alignment) before any work, written on success.
+pub fn output<T>(ptr: *mut T, what: &str) -> Result<*mut T, Failure> {
+    if ptr.is_null() {
+        return Err(Failure::null(what));
+    }
+    if !ptr.is_aligned() {
+        return Err(Failure::invalid(format!("argument `{what}` is misaligned")));
+    }
+    Ok(ptr)
+}
+
+fn check_array<T>(ptr: *const T, len: usize, what: &str) -> Result<(), Failure> {
+    if ptr.is_null() {
+        return Err(Failure::null(what));
+    }
+    if !ptr.is_aligned() {
+        return Err(Failure::invalid(format!("argument `{what}` is misaligned")));
+    }
+    if len
+        .checked_mul(std::mem::size_of::<T>())
+        .map_or(true, |bytes| bytes > isize::MAX as usize)
+    {
+        return Err(Failure::invalid(format!(
+            "argument `{what}`: length {len} is too large"
+        )));
+    }
+    Ok(())
+}
+
+/// `len` elements at `ptr` as a slice; NULL is `WEFT_ERR_NULL_ARGUMENT` (even for `len == 0`).
+///
+/// # Safety
+/// `ptr` is NULL or points to `len` initialised `T`s not mutated during `'a`.
+pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a [T], Failure> {
+    check_array(ptr, len, what)?;
+    // SAFETY: non-null, aligned, size fits isize; validity is the caller's contract.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+}
+
+/// `len` elements at `ptr` as a mutable slice (output buffer).
+///
+/// # Safety
+/// `ptr` is NULL or points to `len` writable `T`s not accessed elsewhere during `'a`.
+pub unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    len: usize,
+    what: &str,
+) -> Result<&'a mut [T], Failure> {
+    check_array(ptr, len, what)?;
+    // SAFETY: as for `slice`; `T` here is always a plain number type, so any bits are valid.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+}
+
+/// `WEFT_ERR_BUFFER_TOO_SMALL` unless `capacity >= needed`; the message says what is needed.
+pub fn check_capacity(
+    capacity: usize,
+    needed: usize,
+    what: &str,
+    unit: &str,
+) -> Result<(), Failure> {
+    if capacity < needed {
+        return Err(Failure::new(
+            weft_status::WEFT_ERR_BUFFER_TOO_SMALL,
+            format!("buffer `{what}` holds {capacity} {unit}, {needed} are needed"),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_becomes_weft_err_panic_with_its_message() {
+        let status = ffi_call(|| panic!("boom {}", 42));
+        assert_eq!(status, weft_status::WEFT_ERR_PANIC);
+        let msg = unsafe { std::ffi::CStr::from_ptr(last_error::get()) }
+            .to_str()
+            .unwrap()
+            .to_owned();
+        assert!(
+            msg.contains("boom 42") && msg.contains("boundary.rs"),
+            "{msg}"
+        );
+        assert_eq!(ffi_value(7usize, || panic!("x")), 7);
+        assert_eq!(ffi_call(|| Ok(())), weft_status::WEFT_OK);
+    }
+
+    #[test]
+    fn null_and_short_buffers_are_failures() {
+        let r = unsafe { slice::<f64>(std::ptr::null(), 0, "uv") };
+        assert_eq!(r.unwrap_err().status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        let e = check_capacity(3, 5, "uv_out", "vertices").unwrap_err();
+        assert_eq!(e.status, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
+        assert!(e.message.contains('5'));
+    }
+}

@@ -1,0 +1,188 @@
+//! `weft_mesh`: construction from flat arrays and files, queries, validation.
+
+use super::boundary::{
+    check_capacity, ffi_call, ffi_value, output, reference, slice, slice_mut, Failure,
+};
+use super::status::weft_status;
+use crate::Mesh;
+use std::ffi::{c_char, CStr};
+use std::path::PathBuf;
+
+/// An immutable triangle mesh: `vertex_count x 3` double positions and
+/// `triangle_count x 3` uint32 corner indices (counter-clockwise corners give the outward
+/// normal). Create with `weft_mesh_new` / `weft_mesh_from_obj`, release with `weft_mesh_free`.
+#[allow(non_camel_case_types)]
+pub struct weft_mesh {
+    pub(crate) inner: Mesh,
+}
+
+fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
+    let handle = Box::into_raw(Box::new(weft_mesh { inner: mesh }));
+    // SAFETY: `out` was checked non-null and aligned by `output` before any work.
+    unsafe { out.write(handle) };
+}
+
+/// Builds a mesh from `positions` (`vertex_count x 3` doubles, x y z per vertex) and
+/// `triangles` (`triangle_count x 3` vertex indices). The arrays are copied. Refused with
+/// `WEFT_ERR_INVALID_MESH`: an empty mesh, an index out of range, a non-finite or huge
+/// coordinate (the message names the face or vertex). Topological problems (degenerate,
+/// non-manifold, not a disk) are reported by `weft_mesh_validate` and `weft_solver_new`.
+/// On success `*out` receives a new handle to free with `weft_mesh_free`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_new(
+    positions: *const f64,
+    vertex_count: usize,
+    triangles: *const u32,
+    triangle_count: usize,
+    out: *mut *mut weft_mesh,
+) -> weft_status {
+    ffi_call(|| {
+        let out = output(out, "out")?;
+        let nv = vertex_count
+            .checked_mul(3)
+            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
+        let nt = triangle_count
+            .checked_mul(3)
+            .ok_or_else(|| Failure::invalid("triangle_count is too large"))?;
+        let positions = unsafe { slice(positions, nv, "positions") }?;
+        let triangles = unsafe { slice(triangles, nt, "triangles") }?;
+        mesh_out(Mesh::from_flat(positions, triangles)?, out);
+        Ok(())
+    })
+}
+
+fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {
+    // SAFETY: non-null checked; the caller passes a NUL-terminated string.
+    let bytes = unsafe {
+        reference(path, "path")?;
+        CStr::from_ptr(path)
+    }
+    .to_bytes();
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        Ok(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
+    }
+    #[cfg(not(unix))]
+    {
+        std::str::from_utf8(bytes)
+            .map(PathBuf::from)
+            .map_err(|_| Failure::invalid("path is not valid UTF-8"))
+    }
+}
+
+/// Reads a Wavefront OBJ file (NUL-terminated path; polygons are fan-triangulated, vertex
+/// order is the file's). `WEFT_ERR_IO` when the file cannot be read, `WEFT_ERR_INVALID_MESH`
+/// when it is malformed (the message names the line). On success `*out` receives a new
+/// handle to free with `weft_mesh_free`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_from_obj(
+    path: *const c_char,
+    out: *mut *mut weft_mesh,
+) -> weft_status {
+    ffi_call(|| {
+        let out = output(out, "out")?;
+        let path = path_from(path)?;
+        mesh_out(crate::mesh::read_obj(&path)?, out);
+        Ok(())
+    })
+}
+
+/// Reads an OBJ or OFF file, chosen by the extension (`.off` is OFF, anything else OBJ);
+/// otherwise as `weft_mesh_from_obj`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_from_file(
+    path: *const c_char,
+    out: *mut *mut weft_mesh,
+) -> weft_status {
+    ffi_call(|| {
+        let out = output(out, "out")?;
+        let path = path_from(path)?;
+        mesh_out(Mesh::from_file(&path)?, out);
+        Ok(())
+    })
+}
+
+/// Releases a mesh. NULL is a no-op. Solvers built from the mesh stay valid (they own a copy).
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_free(mesh: *mut weft_mesh) {
+    ffi_value((), || {
+        if !mesh.is_null() {
+            // SAFETY: a non-null handle came from `Box::into_raw` in this module.
+            drop(unsafe { Box::from_raw(mesh) });
+        }
+    })
+}
+
+/// The number of vertices; 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_vertex_count(mesh: *const weft_mesh) -> usize {
+    ffi_value(0, || {
+        unsafe { mesh.as_ref() }.map_or(0, |m| m.inner.vertex_count())
+    })
+}
+
+/// The number of triangles; 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_triangle_count(mesh: *const weft_mesh) -> usize {
+    ffi_value(0, || {
+        unsafe { mesh.as_ref() }.map_or(0, |m| m.inner.triangle_count())
+    })
+}
+
+/// Checks that the mesh can be flattened: `WEFT_OK` for a valid disk; otherwise the status
+/// of the first problem (`WEFT_ERR_INVALID_MESH` for degenerate, duplicate, non-manifold or
+/// inconsistently oriented elements, `WEFT_ERR_NOT_DISK` for other topology) with a message
+/// naming the offending vertex or face. Unreferenced vertices are allowed.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_validate(mesh: *const weft_mesh) -> weft_status {
+    ffi_call(|| {
+        let mesh = unsafe { reference(mesh, "mesh") }?;
+        match mesh.inner.validate().first_error() {
+            Some(e) => Err(e.into()),
+            None => Ok(()),
+        }
+    })
+}
+
+/// Copies the positions into `positions_out`, which holds `vertex_capacity x 3` doubles;
+/// `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity < weft_mesh_vertex_count(mesh)`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_get_positions(
+    mesh: *const weft_mesh,
+    positions_out: *mut f64,
+    vertex_capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let n = mesh.inner.vertex_count();
+        output(positions_out, "positions_out")?;
+        check_capacity(vertex_capacity, n, "positions_out", "vertices")?;
+        let out = unsafe { slice_mut(positions_out, 3 * n, "positions_out") }?;
+        for (dst, src) in out.chunks_exact_mut(3).zip(mesh.inner.positions()) {
+            dst.copy_from_slice(src);
+        }
+        Ok(())
+    })
+}
+
+/// Copies the triangles into `triangles_out`, which holds `triangle_capacity x 3` indices;
+/// `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_capacity < weft_mesh_triangle_count(mesh)`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_mesh_get_triangles(
+    mesh: *const weft_mesh,
+    triangles_out: *mut u32,
+    triangle_capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let n = mesh.inner.triangle_count();
+        output(triangles_out, "triangles_out")?;
+        check_capacity(triangle_capacity, n, "triangles_out", "triangles")?;
+        let out = unsafe { slice_mut(triangles_out, 3 * n, "triangles_out") }?;
+        for (dst, src) in out.chunks_exact_mut(3).zip(mesh.inner.triangles()) {
+            dst.copy_from_slice(src);
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,36 @@
+//! The C ABI (DESIGN.md §5): opaque handles, status codes, the thread-local last error and
+//! the panic boundary. This layer converts pointers to slices, calls the Rust API and maps
+//! errors to status codes; no algorithm lives here. `include/weft.h` is generated from this
+//! module by `build.rs` (cbindgen); the conventions and the thread-safety rules are stated in
+//! the header's preamble (`cbindgen.toml`).
+//!
+//! Every exported body runs inside [`boundary::ffi_call`] / [`boundary::ffi_value`].
+
+// The pointer contract of every export is the one stated once in the header's preamble
+// (pointers are NULL or valid for the documented lengths); repeating it per function as a
+// `# Safety` section would only add noise to the generated header.
+#![allow(clippy::missing_safety_doc)]
+
+pub mod boundary;
+pub mod constraints;
+pub mod last_error;
+pub mod mesh;
+pub mod solver;
+pub mod status;
+
+pub use constraints::*;
+pub use last_error::weft_last_error_message;
+pub use mesh::*;
+pub use solver::*;
+pub use status::{weft_status, weft_status_name};
+
+use std::ffi::c_char;
+
+/// The library version as `"MAJOR.MINOR.PATCH"` (equal to the `WEFT_VERSION_*` macros of the
+/// header the program was compiled with, if it matches the library it runs with). Static;
+/// never NULL.
+#[no_mangle]
+pub extern "C" fn weft_version() -> *const c_char {
+    const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
+    boundary::ffi_value(c"".as_ptr(), || VERSION.as_ptr().cast())
+}

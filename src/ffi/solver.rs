@@ -1,0 +1,514 @@
+//! `weft_solver`: options, the step API, results and measures.
+
+use super::boundary::{
+    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, slice_mut,
+    Failure,
+};
+use super::constraints::weft_constraints;
+use super::mesh::weft_mesh;
+use super::status::weft_status;
+use crate::{Constraints, LscmWeighting, Method, Report, Solver, SolverOptions};
+use std::ffi::{c_int, c_void};
+use std::ops::ControlFlow;
+
+/// The energy a solver minimises.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum weft_method {
+    /// Chebyshev-net flattening (the default): yarns keep their length, the weave may shear.
+    Chebyshev = 0,
+    /// As-rigid-as-possible: the isometric baseline.
+    Arap = 1,
+    /// Least-squares conformal map only, no iterations.
+    Lscm = 2,
+}
+
+/// Face weighting of the LSCM initialisation.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum weft_lscm_weighting {
+    /// Faces weighted by their area (textbook LSCM; the default).
+    Area = 0,
+    /// Faces weighted by their squared area (as CGAL does).
+    AreaSquared = 1,
+}
+
+/// A `weft_method` as stored by C: any 32-bit value, checked by `weft_solver_new`.
+#[repr(transparent)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RawMethod(pub u32);
+
+/// A `weft_lscm_weighting` as stored by C: any 32-bit value, checked by `weft_solver_new`.
+#[repr(transparent)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RawLscmWeighting(pub u32);
+
+/// Progress callback, called after every iteration with the number of iterations since the
+/// last start and the local-global objective. Return 0 to continue; non-zero stops the call
+/// with `WEFT_ERR_CANCELLED` (the solver keeps the uv of the last completed iteration and can
+/// continue). It runs on the thread that called `weft_solver_step` / `weft_solver_flatten`
+/// and must not use that solver; it must not unwind (no C++ exception may leave it).
+#[allow(non_camel_case_types)]
+pub type weft_progress_fn =
+    Option<unsafe extern "C" fn(iteration: u32, objective: f64, user_data: *mut c_void) -> c_int>;
+
+/// Solver options. Always start from `weft_solver_options_default()` and change fields,
+/// so that fields added in later versions get their defaults.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy)]
+pub struct weft_solver_options {
+    /// The energy to minimise (default `WEFT_METHOD_CHEBYSHEV`).
+    pub method: RawMethod,
+    /// Most iterations one `weft_solver_flatten` call runs (default 1000; at least 1 unless
+    /// the method is `WEFT_METHOD_LSCM`).
+    pub max_iterations: u32,
+    /// Stop when the relative uv change of one iteration falls below this (default 1e-4,
+    /// the paper's rule; 0 disables it).
+    pub tolerance: f64,
+    /// Stop when the objective's relative decrease in one iteration falls below this
+    /// (default 0 = off).
+    pub energy_tolerance: f64,
+    /// Smallest allowed yarn angle in degrees, 0 to 90 (default 0 = no limit): shear stays
+    /// at most 90 - shear_limit_deg degrees.
+    pub shear_limit_deg: f64,
+    /// Face weighting of the LSCM start (default `WEFT_LSCM_WEIGHTING_AREA`).
+    pub lscm_weighting: RawLscmWeighting,
+    /// Called after every iteration; NULL for none (the default).
+    pub progress: weft_progress_fn,
+    /// Passed unchanged to `progress` (default NULL).
+    pub user_data: *mut c_void,
+}
+
+/// What one `weft_solver_step` or `weft_solver_flatten` call did.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct weft_report {
+    /// Iterations run by this call.
+    pub iterations: u32,
+    /// Whether a stop rule was met (always true for `WEFT_METHOD_LSCM`).
+    pub converged: bool,
+    /// The local-global objective after the last iteration.
+    pub objective: f64,
+    /// Area-weighted average Chebyshev error of the current uv.
+    pub error_avg: f64,
+    /// Wall time of the call in seconds.
+    pub seconds: f64,
+}
+
+/// The Chebyshev error (paper Eq. 12) of the current uv; areas are 3D areas.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct weft_error_summary {
+    /// sum(A_t D_t^2).
+    pub error_sum: f64,
+    /// sum(A_t D_t^2) / sum(A_t) (the paper's "avg").
+    pub error_avg: f64,
+    /// Smallest per-face D^2.
+    pub face_min: f64,
+    /// Largest per-face D^2.
+    pub face_max: f64,
+    /// Faces whose uv triangle is inverted or collapsed.
+    pub flipped: u32,
+    /// Largest shear angle |90 deg - yarn angle| over the faces not flipped, degrees.
+    pub max_shear_deg: f64,
+}
+
+/// Fabric measures of one face of the current uv.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct weft_face_metrics {
+    /// Chebyshev error D^2 = (stretch_u - 1)^2 + (stretch_v - 1)^2.
+    pub error: f64,
+    /// Length on the surface of a unit step along u (warp stretch; 1 = none).
+    pub stretch_u: f64,
+    /// Length on the surface of a unit step along v (weft stretch; 1 = none).
+    pub stretch_v: f64,
+    /// Angle between warp and weft on the surface, degrees in [0, 180].
+    pub yarn_angle_deg: f64,
+    /// Shear angle |90 - yarn_angle_deg|.
+    pub shear_deg: f64,
+    /// True when the uv triangle is inverted or collapsed.
+    pub flipped: bool,
+}
+
+/// A flattening in progress: a copy of the mesh and constraints, the options and the
+/// current uv. Create with `weft_solver_new`, release with `weft_solver_free`.
+#[allow(non_camel_case_types)]
+pub struct weft_solver {
+    inner: Solver,
+    progress: weft_progress_fn,
+    user_data: *mut c_void,
+}
+
+/// The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,
+/// no energy tolerance, no shear limit, area-weighted LSCM start, no progress callback.
+#[no_mangle]
+pub extern "C" fn weft_solver_options_default() -> weft_solver_options {
+    let fallback = options_from(&SolverOptions::default());
+    ffi_value(fallback, || options_from(&SolverOptions::default()))
+}
+
+fn options_from(o: &SolverOptions) -> weft_solver_options {
+    weft_solver_options {
+        method: RawMethod(match o.method {
+            Method::Chebyshev => weft_method::Chebyshev,
+            Method::Arap => weft_method::Arap,
+            Method::Lscm => weft_method::Lscm,
+        } as u32),
+        max_iterations: o.max_iterations,
+        tolerance: o.tolerance,
+        energy_tolerance: o.energy_tolerance,
+        shear_limit_deg: o.shear_limit_deg,
+        lscm_weighting: RawLscmWeighting(match o.lscm_weighting {
+            LscmWeighting::Area => weft_lscm_weighting::Area,
+            LscmWeighting::AreaSquared => weft_lscm_weighting::AreaSquared,
+        } as u32),
+        progress: None,
+        user_data: std::ptr::null_mut(),
+    }
+}
+
+fn options_to(o: &weft_solver_options) -> Result<SolverOptions, Failure> {
+    let method = match o.method.0 {
+        m if m == weft_method::Chebyshev as u32 => Method::Chebyshev,
+        m if m == weft_method::Arap as u32 => Method::Arap,
+        m if m == weft_method::Lscm as u32 => Method::Lscm,
+        m => {
+            return Err(Failure::invalid(format!(
+                "options.method {m} is not a weft_method"
+            )))
+        }
+    };
+    let lscm_weighting = match o.lscm_weighting.0 {
+        w if w == weft_lscm_weighting::Area as u32 => LscmWeighting::Area,
+        w if w == weft_lscm_weighting::AreaSquared as u32 => LscmWeighting::AreaSquared,
+        w => {
+            return Err(Failure::invalid(format!(
+                "options.lscm_weighting {w} is not a weft_lscm_weighting"
+            )))
+        }
+    };
+    Ok(SolverOptions {
+        method,
+        max_iterations: o.max_iterations,
+        tolerance: o.tolerance,
+        energy_tolerance: o.energy_tolerance,
+        shear_limit_deg: o.shear_limit_deg,
+        lscm_weighting,
+    })
+}
+
+/// Creates a solver for `mesh` (copied; it must be a valid disk) with `constraints` (NULL for
+/// none; copied) and `options` (NULL for the defaults; copied, including the progress
+/// callback). Fails with `WEFT_ERR_INVALID_MESH` / `WEFT_ERR_NOT_DISK` naming the offending
+/// vertex or face, or `WEFT_ERR_INVALID_ARGUMENT` for bad options or contradictory
+/// constraints. On success `*out` receives a handle to free with `weft_solver_free`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_new(
+    mesh: *const weft_mesh,
+    constraints: *const weft_constraints,
+    options: *const weft_solver_options,
+    out: *mut *mut weft_solver,
+) -> weft_status {
+    ffi_call(|| {
+        let out = output(out, "out")?;
+        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let empty = Constraints::new();
+        let constraints = unsafe { constraints.as_ref() }.map_or(&empty, |c| &c.inner);
+        let options = unsafe { options.as_ref() }
+            .copied()
+            .unwrap_or_else(|| options_from(&SolverOptions::default()));
+        let inner = Solver::new(&mesh.inner, constraints, &options_to(&options)?)?;
+        let handle = Box::into_raw(Box::new(weft_solver {
+            inner,
+            progress: options.progress,
+            user_data: options.user_data,
+        }));
+        // SAFETY: `out` checked non-null and aligned.
+        unsafe { out.write(handle) };
+        Ok(())
+    })
+}
+
+/// Releases a solver. NULL is a no-op.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_free(solver: *mut weft_solver) {
+    ffi_value((), || {
+        if !solver.is_null() {
+            // SAFETY: a non-null handle came from `Box::into_raw` in `weft_solver_new`.
+            drop(unsafe { Box::from_raw(solver) });
+        }
+    })
+}
+
+/// Replaces the progress callback and its user data (`progress` NULL for none).
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_set_progress(
+    solver: *mut weft_solver,
+    progress: weft_progress_fn,
+    user_data: *mut c_void,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        s.progress = progress;
+        s.user_data = user_data;
+        Ok(())
+    })
+}
+
+/// Starts (again) from the LSCM flattening, honouring the constraints. Optional: the first
+/// step starts from LSCM when no uv was set.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_init_lscm(solver: *mut weft_solver) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        s.inner.init_lscm()?;
+        Ok(())
+    })
+}
+
+/// Starts from the given uv (warm start): `vertex_count x 2` doubles, u v per vertex;
+/// `vertex_count` must equal the mesh's and every value must be finite
+/// (`WEFT_ERR_INVALID_ARGUMENT`, naming the vertex).
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_set_uv(
+    solver: *mut weft_solver,
+    uv: *const f64,
+    vertex_count: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        let len = vertex_count
+            .checked_mul(2)
+            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
+        let uv = unsafe { slice(uv, len, "uv") }?;
+        let rows: Vec<[f64; 2]> = uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
+        s.inner.set_uv(&rows)?;
+        Ok(())
+    })
+}
+
+fn write_report(report: Report, out: *mut weft_report) {
+    if !out.is_null() {
+        // SAFETY: non-null, checked aligned by the caller before running.
+        unsafe {
+            out.write(weft_report {
+                iterations: report.iterations,
+                converged: report.converged,
+                objective: report.objective,
+                error_avg: report.error_avg,
+                seconds: report.seconds,
+            })
+        };
+    }
+}
+
+fn run(
+    solver: *mut weft_solver,
+    report: *mut weft_report,
+    body: impl FnOnce(&mut Solver, &mut dyn FnMut(u32, f64) -> ControlFlow<()>) -> crate::Result<Report>,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        if !report.is_null() {
+            output(report, "report")?;
+        }
+        let (progress, user_data) = (s.progress, s.user_data);
+        let mut callback = |iteration: u32, objective: f64| match progress {
+            // SAFETY: the caller registered `progress` with this `user_data`.
+            Some(f) if unsafe { f(iteration, objective, user_data) } != 0 => ControlFlow::Break(()),
+            _ => ControlFlow::Continue(()),
+        };
+        let r = body(&mut s.inner, &mut callback)?;
+        write_report(r, report);
+        Ok(())
+    })
+}
+
+/// Runs up to `iterations` iterations (fewer when a stop rule is met), starting from LSCM
+/// when no uv was set. `report` (nullable) receives what the call did, on success only.
+/// `WEFT_ERR_CANCELLED` when the progress callback stopped it.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_step(
+    solver: *mut weft_solver,
+    iterations: u32,
+    report: *mut weft_report,
+) -> weft_status {
+    run(solver, report, |s, progress| {
+        s.step_with_progress(iterations, progress)
+    })
+}
+
+/// Iterates until a stop rule holds or `max_iterations` iterations have run; otherwise as
+/// `weft_solver_step`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_flatten(
+    solver: *mut weft_solver,
+    report: *mut weft_report,
+) -> weft_status {
+    run(solver, report, |s, progress| {
+        s.flatten_with_progress(progress)
+    })
+}
+
+/// The mesh's vertex count (the rows of the uv); 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_vertex_count(solver: *const weft_solver) -> usize {
+    ffi_value(0, || {
+        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.mesh().vertex_count())
+    })
+}
+
+/// The mesh's triangle count (the length of per-face outputs); 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_triangle_count(solver: *const weft_solver) -> usize {
+    ffi_value(0, || {
+        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.mesh().triangle_count())
+    })
+}
+
+/// Iterations since the last start (LSCM or `weft_solver_set_uv`); 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_iterations(solver: *const weft_solver) -> u32 {
+    ffi_value(0, || {
+        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.iterations())
+    })
+}
+
+/// Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
+/// at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_get_uv(
+    solver: *const weft_solver,
+    uv_out: *mut f64,
+    vertex_count: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        let uv = s.inner.uv();
+        output(uv_out, "uv_out")?;
+        check_capacity(vertex_count, uv.len(), "uv_out", "vertices")?;
+        let out = unsafe { slice_mut(uv_out, 2 * uv.len(), "uv_out") }?;
+        for (dst, src) in out.chunks_exact_mut(2).zip(uv) {
+            dst.copy_from_slice(src);
+        }
+        Ok(())
+    })
+}
+
+/// Writes the Chebyshev error summary of the current uv to `*out`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_error(
+    solver: *const weft_solver,
+    out: *mut weft_error_summary,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        let out = output(out, "out")?;
+        let e = s.inner.error();
+        let summary = weft_error_summary {
+            error_sum: e.error_sum,
+            error_avg: e.error_avg,
+            face_min: e.face_min,
+            face_max: e.face_max,
+            flipped: e.flipped,
+            max_shear_deg: e.max_shear_deg,
+        };
+        // SAFETY: checked non-null and aligned.
+        unsafe { out.write(summary) };
+        Ok(())
+    })
+}
+
+/// Fills `out[0 .. weft_solver_triangle_count)` with `f(metrics of face t)`.
+fn per_face<T>(
+    solver: *const weft_solver,
+    out: *mut T,
+    capacity: usize,
+    what: &str,
+    f: impl Fn(&crate::FaceMetrics) -> T,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        output(out, what)?;
+        let n = s.inner.mesh().triangle_count();
+        check_capacity(capacity, n, what, "triangles")?;
+        let metrics = s.inner.face_metrics();
+        let out = unsafe { slice_mut(out, n, what) }?;
+        for (dst, m) in out.iter_mut().zip(&metrics) {
+            *dst = f(m);
+        }
+        Ok(())
+    })
+}
+
+/// Writes the Chebyshev error D^2 of every face (`triangle_count` doubles, infinite for a
+/// collapsed face); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_face_errors(
+    solver: *const weft_solver,
+    out: *mut f64,
+    triangle_count: usize,
+) -> weft_status {
+    per_face(solver, out, triangle_count, "out", |m| m.error)
+}
+
+/// Writes the shear angle |90 deg - yarn angle| of every face in degrees (`triangle_count`
+/// doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_shear_angles(
+    solver: *const weft_solver,
+    out_deg: *mut f64,
+    triangle_count: usize,
+) -> weft_status {
+    per_face(solver, out_deg, triangle_count, "out_deg", |m| {
+        m.shear_deg()
+    })
+}
+
+/// Writes the fabric measures of every face (`triangle_count` entries);
+/// `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_face_metrics(
+    solver: *const weft_solver,
+    out: *mut weft_face_metrics,
+    triangle_count: usize,
+) -> weft_status {
+    per_face(solver, out, triangle_count, "out", |m| weft_face_metrics {
+        error: m.error,
+        stretch_u: m.stretch_u,
+        stretch_v: m.stretch_v,
+        yarn_angle_deg: m.yarn_angle.to_degrees(),
+        shear_deg: m.shear_deg(),
+        flipped: m.flipped,
+    })
+}
+
+/// Writes the objective of every iteration since the last start
+/// (`weft_solver_iterations(solver)` doubles, non-increasing for Chebyshev and ARAP);
+/// `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when there
+/// have been no iterations.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_objective_history(
+    solver: *const weft_solver,
+    out: *mut f64,
+    capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        let history = s.inner.objective_history();
+        if history.is_empty() {
+            return Ok(());
+        }
+        output(out, "out")?;
+        check_capacity(capacity, history.len(), "out", "entries")?;
+        unsafe { slice_mut(out, history.len(), "out") }?.copy_from_slice(history);
+        Ok(())
+    })
+}
