@@ -22,7 +22,7 @@ pub use constraints::*;
 pub use last_error::weft_last_error_message;
 pub use mesh::*;
 pub use solver::*;
-pub use status::{weft_status, weft_status_name};
+pub use status::{weft_status, weft_status_name, RawStatus};
 
 use std::ffi::c_char;
 
