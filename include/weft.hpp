@@ -1,0 +1,274 @@
+/**
+ * @file weft.hpp
+ * @brief Header-only C++17 RAII wrapper over the weft C API (weft.h).
+ *
+ * weft::Mesh, weft::Constraints and weft::Solver own their C handle (move-only; the
+ * destructor frees it). Every failing call throws weft::Error, which carries the
+ * ::weft_status and the message of weft_last_error_message(). A progress callback is a
+ * std::function; an exception it throws cancels the solve and is rethrown from
+ * Solver::step / Solver::flatten (it never unwinds through the C library).
+ * Thread safety is that of weft.h: one object is used by one thread at a time, distinct
+ * objects are independent, const member functions only read.
+ */
+#ifndef WEFT_HPP
+#define WEFT_HPP
+
+#include "weft.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace weft {
+
+/** A failed weft call: the status code and the library's message. */
+class Error : public std::runtime_error {
+public:
+    Error(weft_status status, const std::string &message)
+        : std::runtime_error(std::string(weft_status_name(status)) + ": " + message), status_(status),
+          message_(message) {}
+    /** The C status code. */
+    weft_status status() const noexcept { return status_; }
+    /** The library's message (without the status name). */
+    const std::string &message() const noexcept { return message_; }
+
+private:
+    weft_status status_;
+    std::string message_;
+};
+
+namespace detail {
+/** Throws weft::Error unless status is WEFT_OK. */
+inline void check(weft_status status) {
+    if (status != WEFT_OK) {
+        throw Error(status, weft_last_error_message());
+    }
+}
+
+/** Move-only owner of a C handle released by Free. */
+template <typename T, void (*Free)(T *)>
+class Handle {
+public:
+    Handle() = default;
+    explicit Handle(T *raw) noexcept : raw_(raw) {}
+    Handle(const Handle &) = delete;
+    Handle &operator=(const Handle &) = delete;
+    Handle(Handle &&other) noexcept : raw_(std::exchange(other.raw_, nullptr)) {}
+    Handle &operator=(Handle &&other) noexcept {
+        if (this != &other) {
+            Free(raw_);
+            raw_ = std::exchange(other.raw_, nullptr);
+        }
+        return *this;
+    }
+    ~Handle() { Free(raw_); }
+    /** The C handle (still owned by this object). */
+    T *get() const noexcept { return raw_; }
+
+private:
+    T *raw_ = nullptr;
+};
+} // namespace detail
+
+/** The library version string, e.g. "0.1.0". */
+inline std::string version() { return weft_version(); }
+
+/** An immutable triangle mesh. */
+class Mesh {
+public:
+    /** From flat arrays: positions 3 doubles per vertex, triangles 3 indices per face. */
+    Mesh(const std::vector<double> &positions, const std::vector<std::uint32_t> &triangles) {
+        if (positions.size() % 3 != 0 || triangles.size() % 3 != 0) {
+            throw Error(WEFT_ERR_INVALID_ARGUMENT, "positions and triangles must hold whole rows of 3");
+        }
+        weft_mesh *raw = nullptr;
+        detail::check(weft_mesh_new(positions.data(), positions.size() / 3, triangles.data(), triangles.size() / 3, &raw));
+        handle_ = Handle(raw);
+    }
+    /** Reads an OBJ or OFF file (by extension). */
+    static Mesh from_file(const std::string &path) {
+        weft_mesh *raw = nullptr;
+        detail::check(weft_mesh_from_file(path.c_str(), &raw));
+        return Mesh(raw);
+    }
+    std::size_t vertex_count() const noexcept { return weft_mesh_vertex_count(handle_.get()); }
+    std::size_t triangle_count() const noexcept { return weft_mesh_triangle_count(handle_.get()); }
+    /** Throws the first problem that prevents flattening (not a disk, degenerate, ...). */
+    void validate() const { detail::check(weft_mesh_validate(handle_.get())); }
+    /** Positions, 3 doubles per vertex. */
+    std::vector<double> positions() const {
+        std::vector<double> out(3 * vertex_count());
+        detail::check(weft_mesh_get_positions(handle_.get(), out.data(), vertex_count()));
+        return out;
+    }
+    /** Triangles, 3 indices per face. */
+    std::vector<std::uint32_t> triangles() const {
+        std::vector<std::uint32_t> out(3 * triangle_count());
+        detail::check(weft_mesh_get_triangles(handle_.get(), out.data(), triangle_count()));
+        return out;
+    }
+    /** The C handle (owned by this object). */
+    const weft_mesh *get() const noexcept { return handle_.get(); }
+
+private:
+    using Handle = detail::Handle<weft_mesh, weft_mesh_free>;
+    explicit Mesh(weft_mesh *raw) : handle_(raw) {}
+    Handle handle_;
+};
+
+/** Pins and yarn lines. */
+class Constraints {
+public:
+    Constraints() {
+        weft_constraints *raw = nullptr;
+        detail::check(weft_constraints_new(&raw));
+        handle_ = Handle(raw);
+    }
+    /** Pins vertex at (u, v). */
+    Constraints &pin_uv(std::uint32_t vertex, double u, double v) {
+        detail::check(weft_constraints_pin_uv(handle_.get(), vertex, u, v));
+        return *this;
+    }
+    /** The vertices share one u coordinate. */
+    Constraints &same_u(const std::vector<std::uint32_t> &vertices) {
+        detail::check(weft_constraints_same_u(handle_.get(), vertices.data(), vertices.size()));
+        return *this;
+    }
+    /** The vertices share one v coordinate. */
+    Constraints &same_v(const std::vector<std::uint32_t> &vertices) {
+        detail::check(weft_constraints_same_v(handle_.get(), vertices.data(), vertices.size()));
+        return *this;
+    }
+    /** The C handle (owned by this object). */
+    const weft_constraints *get() const noexcept { return handle_.get(); }
+
+private:
+    using Handle = detail::Handle<weft_constraints, weft_constraints_free>;
+    Handle handle_;
+};
+
+/** Progress callback: (iteration, objective) -> true to continue, false to cancel. */
+using Progress = std::function<bool(std::uint32_t, double)>;
+
+/** A flattening in progress. */
+class Solver {
+public:
+    /** Options start from weft_solver_options_default(); their progress fields are ignored
+     *  (use set_progress). */
+    explicit Solver(const Mesh &mesh, const Constraints *constraints = nullptr,
+                    weft_solver_options options = weft_solver_options_default()) {
+        options.progress = nullptr;
+        options.user_data = nullptr;
+        weft_solver *raw = nullptr;
+        detail::check(weft_solver_new(mesh.get(), constraints ? constraints->get() : nullptr, &options, &raw));
+        handle_ = Handle(raw);
+    }
+    Solver(const Mesh &mesh, const Constraints &constraints,
+           weft_solver_options options = weft_solver_options_default())
+        : Solver(mesh, &constraints, options) {}
+    Solver(Solver &&) noexcept = default;
+    Solver &operator=(Solver &&) noexcept = default;
+
+    /** Sets (or, with an empty function, removes) the progress callback. */
+    void set_progress(Progress progress) { progress_ = std::move(progress); }
+    void init_lscm() { detail::check(weft_solver_init_lscm(handle_.get())); }
+    /** Warm start: 2 doubles per vertex. */
+    void set_uv(const std::vector<double> &uv) {
+        if (uv.size() % 2 != 0) {
+            throw Error(WEFT_ERR_INVALID_ARGUMENT, "uv must hold 2 values per vertex");
+        }
+        detail::check(weft_solver_set_uv(handle_.get(), uv.data(), uv.size() / 2));
+    }
+    /** Up to `iterations` iterations; throws weft::Error (WEFT_ERR_CANCELLED when the
+     *  callback returned false) or rethrows the callback's exception. */
+    weft_report step(std::uint32_t iterations) {
+        return run([&](weft_report *r) { return weft_solver_step(handle_.get(), iterations, r); });
+    }
+    /** Iterates until converged or max_iterations. */
+    weft_report flatten() {
+        return run([&](weft_report *r) { return weft_solver_flatten(handle_.get(), r); });
+    }
+    std::size_t vertex_count() const noexcept { return weft_solver_vertex_count(handle_.get()); }
+    std::size_t triangle_count() const noexcept { return weft_solver_triangle_count(handle_.get()); }
+    std::uint32_t iterations() const noexcept { return weft_solver_iterations(handle_.get()); }
+    /** The current uv, 2 doubles per vertex. */
+    std::vector<double> uv() const {
+        std::vector<double> out(2 * vertex_count());
+        detail::check(weft_solver_get_uv(handle_.get(), out.data(), vertex_count()));
+        return out;
+    }
+    weft_error_summary error() const {
+        weft_error_summary out{};
+        detail::check(weft_solver_error(handle_.get(), &out));
+        return out;
+    }
+    std::vector<double> face_errors() const {
+        std::vector<double> out(triangle_count());
+        detail::check(weft_solver_face_errors(handle_.get(), out.data(), out.size()));
+        return out;
+    }
+    std::vector<double> shear_angles() const {
+        std::vector<double> out(triangle_count());
+        detail::check(weft_solver_shear_angles(handle_.get(), out.data(), out.size()));
+        return out;
+    }
+    std::vector<weft_face_metrics> face_metrics() const {
+        std::vector<weft_face_metrics> out(triangle_count());
+        detail::check(weft_solver_face_metrics(handle_.get(), out.data(), out.size()));
+        return out;
+    }
+    std::vector<double> objective_history() const {
+        std::vector<double> out(iterations());
+        detail::check(weft_solver_objective_history(handle_.get(), out.empty() ? nullptr : out.data(), out.size()));
+        return out;
+    }
+    /** The C handle (owned by this object). */
+    weft_solver *get() const noexcept { return handle_.get(); }
+
+private:
+    using Handle = detail::Handle<weft_solver, weft_solver_free>;
+
+    struct Trampoline {
+        const Progress *progress;
+        std::exception_ptr exception;
+        static int call(std::uint32_t iteration, double objective, void *user_data) noexcept {
+            auto *self = static_cast<Trampoline *>(user_data);
+            try {
+                return (*self->progress)(iteration, objective) ? 0 : 1;
+            } catch (...) {
+                self->exception = std::current_exception();
+                return 1;
+            }
+        }
+    };
+
+    template <typename Call>
+    weft_report run(Call call) {
+        Trampoline trampoline{&progress_, nullptr};
+        if (progress_) {
+            detail::check(weft_solver_set_progress(handle_.get(), &Trampoline::call, &trampoline));
+        }
+        weft_report report{};
+        weft_status status = call(&report);
+        if (progress_) {
+            weft_solver_set_progress(handle_.get(), nullptr, nullptr);
+        }
+        if (trampoline.exception) {
+            std::rethrow_exception(trampoline.exception);
+        }
+        detail::check(status);
+        return report;
+    }
+
+    Handle handle_;
+    Progress progress_;
+};
+
+} // namespace weft
+
+#endif // WEFT_HPP

@@ -1,0 +1,82 @@
+# C/C++ tests of the C API, added by cmake/CMakeLists.txt when WEFT_BUILD_TESTS is ON.
+set(WEFT_WARNINGS -Wall -Wextra -Werror -pedantic)
+
+function(weft_c_program name)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBS;FLAGS" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} Threads::Threads m)
+  target_compile_options(${name} PRIVATE ${WEFT_WARNINGS} ${arg_FLAGS})
+  target_link_options(${name} PRIVATE ${arg_FLAGS})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                           CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+endfunction()
+
+# The header compiles alone and twice-included as C99 and C++17 (a build failure otherwise).
+add_library(weft_header_check OBJECT header_c99.c header_cxx17.cpp)
+target_include_directories(weft_header_check PRIVATE "${WEFT_ROOT}/include")
+target_compile_options(weft_header_check PRIVATE ${WEFT_WARNINGS})
+set_target_properties(weft_header_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                                   CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+
+weft_c_program(weft_c_tests SOURCES test_weft.c LIBS Weft::weft_static)
+add_test(NAME c_api COMMAND weft_c_tests)
+# The same tests against the shared library of the build tree.
+weft_c_program(weft_c_tests_shared SOURCES test_weft.c LIBS Weft::weft)
+add_test(NAME c_api_shared COMMAND weft_c_tests_shared)
+
+weft_c_program(weft_hpp_tests SOURCES test_hpp.cpp LIBS Weft::weft_static)
+add_test(NAME cpp_wrapper COMMAND weft_hpp_tests)
+
+option(WEFT_TEST_SANITIZERS "Build and run the C tests under AddressSanitizer + UBSan" ON)
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_tests_asan SOURCES test_weft.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_api_asan_ubsan COMMAND weft_c_tests_asan)
+  set_tests_properties(c_api_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
+find_program(WEFT_VALGRIND valgrind)
+if(WEFT_VALGRIND)
+  add_test(NAME c_api_valgrind
+           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
+                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
+                   --quiet $<TARGET_FILE:weft_c_tests> --quick)
+else()
+  message(WARNING "valgrind not found: the c_api_valgrind test is not added")
+endif()
+
+if(WEFT_BUILD_EXAMPLES)
+  # A small saddle written as OBJ, flattened by the example; the output must hold v, vt, f a/a.
+  set(_obj "${CMAKE_CURRENT_BINARY_DIR}/saddle.obj")
+  set(_text "# z = x y / 4 on a 9 x 9 grid\n")
+  foreach(j RANGE 0 8)
+    foreach(i RANGE 0 8)
+      math(EXPR x "${i} - 4")
+      math(EXPR y "${j} - 4")
+      math(EXPR z "(${i} - 4) * (${j} - 4)")
+      string(APPEND _text "v ${x} ${y} ${z}e-1\n")
+    endforeach()
+  endforeach()
+  foreach(j RANGE 0 7)
+    foreach(i RANGE 0 7)
+      math(EXPR a "${j} * 9 + ${i} + 1")
+      math(EXPR b "${a} + 1")
+      math(EXPR c "${a} + 9")
+      math(EXPR d "${c} + 1")
+      string(APPEND _text "f ${a} ${b} ${d}\nf ${a} ${d} ${c}\n")
+    endforeach()
+  endforeach()
+  file(WRITE "${_obj}" "${_text}")
+  add_test(NAME example_flatten
+           COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:flatten> -DIN=${_obj}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/saddle_uv.obj -P "${CMAKE_CURRENT_SOURCE_DIR}/run_example.cmake")
+endif()
+
+# Install into a scratch prefix and build + run a consumer with CMake and with pkg-config.
+add_test(NAME install_consumer
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}"
+                 "${CMAKE_CURRENT_BINARY_DIR}/install-test" "${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+                 "${CMAKE_C_COMPILER}" "${CMAKE_COMMAND}")

@@ -1,0 +1,13 @@
+# A project using an installed weft: find_package(Weft 0.1 CONFIG) -> Weft::weft.
+cmake_minimum_required(VERSION 3.16)
+project(weft_consumer LANGUAGES C)
+find_package(Weft 0.1 CONFIG REQUIRED)
+find_package(Weft 99.0 CONFIG QUIET)
+if(Weft_FOUND)
+  message(FATAL_ERROR "WeftConfigVersion.cmake accepted version 99.0")
+endif()
+find_package(Weft 0.1 CONFIG REQUIRED)
+add_executable(consumer consumer.c)
+target_link_libraries(consumer PRIVATE Weft::weft)
+add_executable(consumer_static consumer.c)
+target_link_libraries(consumer_static PRIVATE Weft::weft_static)
