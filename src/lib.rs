@@ -17,8 +17,10 @@
 
 pub mod constraints;
 pub mod error;
+pub mod export;
 pub mod ffi;
 pub mod flatten;
+pub mod generate;
 pub mod geometry;
 pub mod linalg;
 pub mod mesh;

@@ -44,7 +44,10 @@ pub(crate) fn check_arrays(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Re
 
 fn check_coordinates(positions: &[[f64; 3]]) -> Result<()> {
     for (v, p) in positions.iter().enumerate() {
-        if let Some(c) = p.iter().find(|c| !(c.abs() <= MAX_COORDINATE)) {
+        if let Some(c) = p
+            .iter()
+            .find(|c| !c.is_finite() || c.abs() > MAX_COORDINATE)
+        {
             let what = if c.is_finite() {
                 "too large (|x| > 1e150)"
             } else {
@@ -278,7 +281,12 @@ impl Collector {
 /// non-manifold edges and vertices, inconsistent orientation, several components and
 /// non-disk topology (the last two only when all edges are manifold).
 pub fn validate(mesh: &Mesh) -> ValidationReport {
-    let topo = Topology::new(mesh);
+    validate_with(mesh, &Topology::new(mesh))
+}
+
+/// [`validate`] with an already built topology (the solvers need it anyway).
+pub fn validate_with(mesh: &Mesh, topo: &Topology) -> ValidationReport {
+    let topo = topo;
     let tris = mesh.triangles();
     let mut c = Collector::new();
     check_repeated_corners(tris, &mut c);
