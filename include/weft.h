@@ -197,6 +197,11 @@ typedef struct weft_solver_options {
    */
   weft_lscm_weighting lscm_weighting;
   /**
+   * Anderson acceleration history length, 0 to 50 (default 5; 0 = plain local-global
+   * iterations). The objective stays non-increasing either way.
+   */
+  uint32_t anderson_history;
+  /**
    * Called after every iteration; NULL for none (the default).
    */
   weft_progress_fn progress;
@@ -415,7 +420,8 @@ enum weft_status weft_mesh_get_triangles(const struct weft_mesh *mesh,
 
 /**
  * The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,
- * no energy tolerance, no shear limit, area-weighted LSCM start, no progress callback.
+ * no energy tolerance, no shear limit, area-weighted LSCM start, Anderson history 5, no
+ * progress callback.
  */
 struct weft_solver_options weft_solver_options_default(void);
 
@@ -527,10 +533,16 @@ enum weft_status weft_solver_face_metrics(const struct weft_solver *solver,
                                           size_t triangle_count);
 
 /**
- * Writes the objective of every iteration since the last start
- * (`weft_solver_iterations(solver)` doubles, non-increasing for Chebyshev and ARAP);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when there
- * have been no iterations.
+ * The number of entries `weft_solver_objective_history` writes: the objective of the start
+ * uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
+ */
+size_t weft_solver_objective_history_length(const struct weft_solver *solver);
+
+/**
+ * Writes the local-global objective history since the last start
+ * (`weft_solver_objective_history_length(solver)` doubles, non-increasing);
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when the
+ * history is empty.
  */
 enum weft_status weft_solver_objective_history(const struct weft_solver *solver,
                                                double *out,

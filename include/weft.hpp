@@ -223,7 +223,7 @@ public:
         return out;
     }
     std::vector<double> objective_history() const {
-        std::vector<double> out(iterations());
+        std::vector<double> out(weft_solver_objective_history_length(handle_.get()));
         detail::check(weft_solver_objective_history(handle_.get(), out.empty() ? nullptr : out.data(), out.size()));
         return out;
     }

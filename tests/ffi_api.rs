@@ -89,7 +89,8 @@ fn c_api_uv_is_bit_identical_to_the_rust_api() {
             e.error_avg
         );
         assert_eq!(e.flipped, 0);
-        let history_len = weft_solver_iterations(s) as usize;
+        let history_len = weft_solver_objective_history_length(s);
+        assert!(history_len > weft_solver_iterations(s) as usize);
         let mut history = vec![0.0; history_len];
         assert_eq!(
             weft_solver_objective_history(s, history.as_mut_ptr(), history.len()),
@@ -237,7 +238,7 @@ fn short_buffers_say_what_is_needed() {
             weft_status::WEFT_ERR_BUFFER_TOO_SMALL
         );
         assert!(last_error().contains("32"), "{}", last_error());
-        let k = weft_solver_iterations(s) as usize;
+        let k = weft_solver_objective_history_length(s);
         assert!(k >= 1);
         let mut h = vec![0.0; k];
         assert_eq!(

@@ -76,6 +76,9 @@ pub struct weft_solver_options {
     pub shear_limit_deg: f64,
     /// Face weighting of the LSCM start (default `WEFT_LSCM_WEIGHTING_AREA`).
     pub lscm_weighting: RawLscmWeighting,
+    /// Anderson acceleration history length, 0 to 50 (default 5; 0 = plain local-global
+    /// iterations). The objective stays non-increasing either way.
+    pub anderson_history: u32,
     /// Called after every iteration; NULL for none (the default).
     pub progress: weft_progress_fn,
     /// Passed unchanged to `progress` (default NULL).
@@ -147,7 +150,8 @@ pub struct weft_solver {
 }
 
 /// The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,
-/// no energy tolerance, no shear limit, area-weighted LSCM start, no progress callback.
+/// no energy tolerance, no shear limit, area-weighted LSCM start, Anderson history 5, no
+/// progress callback.
 #[no_mangle]
 pub extern "C" fn weft_solver_options_default() -> weft_solver_options {
     let fallback = options_from(&SolverOptions::default());
@@ -169,6 +173,7 @@ fn options_from(o: &SolverOptions) -> weft_solver_options {
             LscmWeighting::Area => weft_lscm_weighting::Area,
             LscmWeighting::AreaSquared => weft_lscm_weighting::AreaSquared,
         } as u32),
+        anderson_history: o.anderson_history,
         progress: None,
         user_data: std::ptr::null_mut(),
     }
@@ -194,6 +199,8 @@ fn options_to(o: &weft_solver_options) -> Result<SolverOptions, Failure> {
             )))
         }
     };
+    // Fields the C struct does not have (added to the core later) keep their defaults.
+    #[allow(clippy::needless_update)]
     Ok(SolverOptions {
         method,
         max_iterations: o.max_iterations,
@@ -201,6 +208,8 @@ fn options_to(o: &weft_solver_options) -> Result<SolverOptions, Failure> {
         energy_tolerance: o.energy_tolerance,
         shear_limit_deg: o.shear_limit_deg,
         lscm_weighting,
+        anderson_history: o.anderson_history,
+        ..SolverOptions::default()
     })
 }
 
@@ -490,10 +499,19 @@ pub unsafe extern "C" fn weft_solver_face_metrics(
     })
 }
 
-/// Writes the objective of every iteration since the last start
-/// (`weft_solver_iterations(solver)` doubles, non-increasing for Chebyshev and ARAP);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when there
-/// have been no iterations.
+/// The number of entries `weft_solver_objective_history` writes: the objective of the start
+/// uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_objective_history_length(solver: *const weft_solver) -> usize {
+    ffi_value(0, || {
+        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.objective_history().len())
+    })
+}
+
+/// Writes the local-global objective history since the last start
+/// (`weft_solver_objective_history_length(solver)` doubles, non-increasing);
+/// `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when the
+/// history is empty.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_objective_history(
     solver: *const weft_solver,

@@ -49,7 +49,8 @@ int main() {
     EXPECT(solver.uv().size() == 2 * mesh.vertex_count());
     EXPECT(solver.face_errors().size() == 256 && solver.shear_angles().size() == 256);
     EXPECT(solver.face_metrics().size() == 256);
-    EXPECT(solver.objective_history().size() == solver.iterations());
+    EXPECT(solver.objective_history().size() == weft_solver_objective_history_length(solver.get()));
+    EXPECT(solver.objective_history().size() > solver.iterations());
     EXPECT(solver.error().flipped == 0);
 
     // Errors are exceptions carrying status and message.

@@ -137,7 +137,8 @@ static void test_null_arguments(void) {
     CHECK_STATUS(weft_solver_objective_history(s, NULL, 0), WEFT_OK); /* no iterations yet */
     CHECK_STATUS(weft_solver_step(s, 1, NULL), WEFT_OK);              /* report is nullable */
     CHECK_STATUS(weft_solver_objective_history(s, NULL, 8), WEFT_ERR_NULL_ARGUMENT);
-    CHECK(weft_solver_vertex_count(NULL) == 0 && weft_solver_triangle_count(NULL) == 0 && weft_solver_iterations(NULL) == 0,
+    CHECK(weft_solver_vertex_count(NULL) == 0 && weft_solver_triangle_count(NULL) == 0 && weft_solver_iterations(NULL) == 0 &&
+              weft_solver_objective_history_length(NULL) == 0,
           "counts of NULL");
     weft_solver_free(NULL);
     weft_solver_free(s);
@@ -261,7 +262,7 @@ static void test_solver(void) {
     weft_mesh *cm = new_mesh(&cyl);
     weft_solver_options o = weft_solver_options_default();
     CHECK(o.method == WEFT_METHOD_CHEBYSHEV && o.max_iterations == 1000 && o.tolerance == 1e-4 && o.shear_limit_deg == 0.0 &&
-              o.energy_tolerance == 0.0 && o.lscm_weighting == WEFT_LSCM_WEIGHTING_AREA && o.progress == NULL &&
+              o.energy_tolerance == 0.0 && o.anderson_history == 5 && o.lscm_weighting == WEFT_LSCM_WEIGHTING_AREA && o.progress == NULL &&
               o.user_data == NULL,
           "defaults");
     o.tolerance = 1e-9;
@@ -297,12 +298,13 @@ static void test_solver(void) {
         CHECK(fmx[t].error == face[t] && fmx[t].shear_deg == shear[t] && !fmx[t].flipped, "face %zu metrics agree", t);
     }
     CHECK(fmax == e.face_max && smax == e.max_shear_deg, "summary max %g vs %g", fmax, e.face_max);
-    uint32_t k = weft_solver_iterations(s);
-    CHECK(k == r.iterations, "iterations %u vs report %u", k, r.iterations);
+    CHECK(weft_solver_iterations(s) == r.iterations, "iterations %u vs report %u", weft_solver_iterations(s), r.iterations);
+    size_t k = weft_solver_objective_history_length(s);
+    CHECK(k >= r.iterations && k > 1, "history length %zu", k);
     double *history = (double *)malloc((k + 1) * sizeof(double));
     CHECK_STATUS(weft_solver_objective_history(s, history, k - 1), WEFT_ERR_BUFFER_TOO_SMALL);
     CHECK_STATUS(weft_solver_objective_history(s, history, k), WEFT_OK);
-    for (uint32_t i = 1; i < k; ++i) CHECK(history[i] <= history[i - 1], "objective rises at %u", i);
+    for (size_t i = 1; i < k; ++i) CHECK(history[i] <= history[i - 1], "objective rises at %zu", i);
     CHECK(history[k - 1] == r.objective, "last objective");
 
     /* Warm start from the result: already converged, the uv barely moves. */
