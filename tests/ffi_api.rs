@@ -366,3 +366,61 @@ fn a_panic_inside_an_exported_body_is_weft_err_panic() {
         last_error()
     );
 }
+
+/// Call overhead of the C API against the Rust API at ~3k faces (a saddle, 3040 faces):
+/// `cargo test --release --test ffi_api -- --ignored --nocapture overhead`.
+#[test]
+#[ignore]
+fn overhead_c_api_vs_rust_api() {
+    use std::time::Instant;
+    let (p, t) = grid(40, 38, |x, y| {
+        let (x, y) = (x - 0.5, y - 0.5);
+        [x, y, 0.3 * (x * x - y * y)]
+    });
+    let rust_mesh = weft::Mesh::from_flat(&p, &t).unwrap();
+    let runs = 15;
+    let (mut rust_best, mut c_best) = (f64::INFINITY, f64::INFINITY);
+    let mut uv_c = vec![0.0; p.len() / 3 * 2];
+    for _ in 0..runs {
+        let t0 = Instant::now();
+        let mut s =
+            weft::Solver::new(&rust_mesh, &weft::Constraints::new(), &Default::default()).unwrap();
+        s.flatten().unwrap();
+        let uv: Vec<f64> = s.uv().iter().flatten().copied().collect();
+        rust_best = rust_best.min(t0.elapsed().as_secs_f64());
+        std::hint::black_box(uv);
+        unsafe {
+            let t0 = Instant::now();
+            let m = mesh(&p, &t);
+            let mut s = null_mut();
+            assert_eq!(
+                weft_solver_new(m, null(), null(), &mut s),
+                weft_status::WEFT_OK
+            );
+            assert_eq!(weft_solver_flatten(s, null_mut()), weft_status::WEFT_OK);
+            assert_eq!(
+                weft_solver_get_uv(s, uv_c.as_mut_ptr(), uv_c.len() / 2),
+                weft_status::WEFT_OK
+            );
+            weft_solver_free(s);
+            weft_mesh_free(m);
+            c_best = c_best.min(t0.elapsed().as_secs_f64());
+        }
+    }
+    let n = 2_000_000;
+    let m = unsafe { mesh(&p, &t) };
+    let t0 = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(unsafe { weft_mesh_vertex_count(std::hint::black_box(m)) });
+    }
+    let call_ns = t0.elapsed().as_secs_f64() / n as f64 * 1e9;
+    unsafe { weft_mesh_free(m) };
+    println!(
+        "{} faces: Rust API {:.3} ms, C API (mesh_new+solver_new+flatten+get_uv+frees) {:.3} ms, \
+         difference {:+.2}% (best of {runs}); one boundary crossing {call_ns:.1} ns",
+        t.len() / 3,
+        rust_best * 1e3,
+        c_best * 1e3,
+        (c_best / rust_best - 1.0) * 100.0
+    );
+}
