@@ -12,6 +12,7 @@ use super::last_error;
 use super::status::weft_status;
 use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Once;
 
 /// A failed call: the status to return and the message for `weft_last_error_message`.
@@ -69,13 +70,18 @@ thread_local! {
 }
 
 static HOOK: Once = Once::new();
+/// Weft calls running on any thread: a panic on one of rayon's worker threads during a call
+/// is part of that call (rayon re-raises it on the calling thread).
+static ACTIVE: AtomicUsize = AtomicUsize::new(0);
 
 fn install_hook() {
     HOOK.call_once(|| {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             let inside = DEPTH.try_with(|d| d.get() > 0).unwrap_or(false);
-            if !inside {
+            let worker =
+                rayon::current_thread_index().is_some() && ACTIVE.load(Ordering::SeqCst) > 0;
+            if !inside && !worker {
                 return previous(info);
             }
             let payload = info.payload();
@@ -98,6 +104,7 @@ struct DepthGuard;
 impl DepthGuard {
     fn enter() -> DepthGuard {
         DEPTH.with(|d| d.set(d.get() + 1));
+        ACTIVE.fetch_add(1, Ordering::SeqCst);
         DepthGuard
     }
 }
@@ -105,6 +112,7 @@ impl DepthGuard {
 impl Drop for DepthGuard {
     fn drop(&mut self) {
         let _ = DEPTH.try_with(|d| d.set(d.get().saturating_sub(1)));
+        ACTIVE.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -117,8 +125,13 @@ fn guarded<T>(body: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
     };
     let result = match outcome {
         Ok(result) => result,
-        Err(_) => {
-            let captured = PANIC_MESSAGE.with(|m| m.borrow_mut().take());
+        Err(payload) => {
+            // The hook's message (with location) when the panic happened on this thread;
+            // otherwise (re-raised from a rayon worker) the payload's text.
+            let captured = PANIC_MESSAGE
+                .with(|m| m.borrow_mut().take())
+                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                .or_else(|| payload.downcast_ref::<String>().cloned());
             Err(Failure::new(
                 weft_status::WEFT_ERR_PANIC,
                 format!(
@@ -254,6 +267,25 @@ mod tests {
         );
         assert_eq!(ffi_value(7usize, || panic!("x")), 7);
         assert_eq!(ffi_call(|| Ok(())), weft_status::WEFT_OK);
+    }
+
+    #[test]
+    fn a_panic_on_a_rayon_worker_is_caught_with_its_message() {
+        use rayon::prelude::*;
+        let status = ffi_call(|| {
+            (0..64u32).into_par_iter().for_each(|i| {
+                if i == 63 {
+                    panic!("worker panic {i}");
+                }
+            });
+            Ok(())
+        });
+        assert_eq!(status, weft_status::WEFT_ERR_PANIC);
+        let msg = unsafe { std::ffi::CStr::from_ptr(last_error::get()) }
+            .to_str()
+            .unwrap()
+            .to_owned();
+        assert!(msg.contains("worker panic 63"), "{msg}");
     }
 
     #[test]
