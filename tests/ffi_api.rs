@@ -103,6 +103,48 @@ fn c_api_uv_is_bit_identical_to_the_rust_api() {
 }
 
 #[test]
+fn struct_layouts_match_the_c_test() {
+    use std::mem::{offset_of, size_of};
+    // The same numbers are asserted by tests/c/test_weft.c against the header.
+    assert_eq!(
+        (
+            size_of::<weft_report>(),
+            offset_of!(weft_report, converged),
+            offset_of!(weft_report, seconds)
+        ),
+        (32, 4, 24)
+    );
+    assert_eq!(
+        (
+            size_of::<weft_error_summary>(),
+            offset_of!(weft_error_summary, flipped),
+            offset_of!(weft_error_summary, max_shear_deg)
+        ),
+        (48, 32, 40)
+    );
+    assert_eq!(
+        (
+            size_of::<weft_face_metrics>(),
+            offset_of!(weft_face_metrics, flipped)
+        ),
+        (48, 40)
+    );
+    if size_of::<usize>() == 8 {
+        assert_eq!(
+            (
+                size_of::<weft_solver_options>(),
+                offset_of!(weft_solver_options, tolerance),
+                offset_of!(weft_solver_options, anderson_history),
+                offset_of!(weft_solver_options, progress),
+                offset_of!(weft_solver_options, user_data)
+            ),
+            (56, 8, 36, 40, 48)
+        );
+    }
+    assert_eq!((size_of::<weft_status>(), size_of::<RawMethod>()), (4, 4));
+}
+
+#[test]
 fn flat_grid_is_a_perfect_chebyshev_map() {
     let (p, t) = grid(10, 7, |x, y| [2.0 * x, y, 0.0]);
     unsafe {

@@ -5,6 +5,7 @@
 #include "meshes.h"
 
 #include <pthread.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -37,6 +38,23 @@ static weft_mesh *new_mesh(const test_mesh *m) {
     weft_mesh *mesh = NULL;
     CHECK_STATUS(weft_mesh_new(m->positions, m->vertex_count, m->triangles, m->triangle_count, &mesh), WEFT_OK);
     return mesh;
+}
+
+static void test_struct_layouts(void) {
+    /* The same numbers are asserted on the Rust side (tests/ffi_api.rs): a layout mismatch
+     * between the header and the library fails one of the two. */
+    CHECK(sizeof(weft_report) == 32 && offsetof(weft_report, converged) == 4 && offsetof(weft_report, seconds) == 24,
+          "weft_report layout (%zu)", sizeof(weft_report));
+    CHECK(sizeof(weft_error_summary) == 48 && offsetof(weft_error_summary, flipped) == 32 &&
+              offsetof(weft_error_summary, max_shear_deg) == 40,
+          "weft_error_summary layout (%zu)", sizeof(weft_error_summary));
+    CHECK(sizeof(weft_face_metrics) == 48 && offsetof(weft_face_metrics, flipped) == 40, "weft_face_metrics layout (%zu)",
+          sizeof(weft_face_metrics));
+    CHECK(sizeof(void *) != 8 || (sizeof(weft_solver_options) == 56 && offsetof(weft_solver_options, tolerance) == 8 &&
+                                  offsetof(weft_solver_options, anderson_history) == 36 &&
+                                  offsetof(weft_solver_options, progress) == 40 && offsetof(weft_solver_options, user_data) == 48),
+          "weft_solver_options layout (%zu)", sizeof(weft_solver_options));
+    CHECK(sizeof(weft_status) == 4 && sizeof(weft_method) == 4, "enum sizes");
 }
 
 static void test_version_and_status_names(void) {
@@ -460,6 +478,7 @@ static void test_threads(void) {
 
 int main(int argc, char **argv) {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    test_struct_layouts();
     test_version_and_status_names();
     test_mesh_functions();
     test_null_arguments();
