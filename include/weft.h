@@ -55,7 +55,6 @@
  * What a weft call returned. `WEFT_OK` (0) is success; every other value is a failure whose
  * explanation `weft_last_error_message()` returns on the same thread. The numeric values are
  * part of the ABI and never change; new codes are only ever appended.
- *
  */
 typedef enum weft_status {
   /**
