@@ -219,18 +219,23 @@ pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a 
     Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
 }
 
-/// `len` elements at `ptr` as a mutable slice (output buffer).
+/// Writes `len` values from `values` to the output buffer at `ptr` through raw pointer
+/// writes (the buffer may be uninitialised, so no reference to it is ever formed).
 ///
 /// # Safety
-/// `ptr` is NULL or points to `len` writable `T`s not accessed elsewhere during `'a`.
-pub unsafe fn slice_mut<'a, T>(
+/// `ptr` is NULL or points to `len` writable `T`s not accessed elsewhere meanwhile.
+pub unsafe fn write_array<T: Copy>(
     ptr: *mut T,
     len: usize,
     what: &str,
-) -> Result<&'a mut [T], Failure> {
+    values: impl IntoIterator<Item = T>,
+) -> Result<(), Failure> {
     check_array(ptr, len, what)?;
-    // SAFETY: as for `slice`; `T` here is always a plain number type, so any bits are valid.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+    for (i, value) in values.into_iter().take(len).enumerate() {
+        // SAFETY: i < len; non-null, aligned, in bounds by the caller's contract.
+        unsafe { ptr.add(i).write(value) };
+    }
+    Ok(())
 }
 
 /// `WEFT_ERR_BUFFER_TOO_SMALL` unless `capacity >= needed`; the message says what is needed.

@@ -1,7 +1,7 @@
 //! `weft_mesh`: construction from flat arrays and files, queries, validation.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, slice, slice_mut, Failure,
+    check_capacity, ffi_call, ffi_value, output, reference, slice, write_array, Failure,
 };
 use super::status::weft_status;
 use crate::Mesh;
@@ -158,11 +158,8 @@ pub unsafe extern "C" fn weft_mesh_get_positions(
         let n = mesh.inner.vertex_count();
         output(positions_out, "positions_out")?;
         check_capacity(vertex_capacity, n, "positions_out", "vertices")?;
-        let out = unsafe { slice_mut(positions_out, 3 * n, "positions_out") }?;
-        for (dst, src) in out.chunks_exact_mut(3).zip(mesh.inner.positions()) {
-            dst.copy_from_slice(src);
-        }
-        Ok(())
+        let values = mesh.inner.positions().iter().flatten().copied();
+        unsafe { write_array(positions_out, 3 * n, "positions_out", values) }
     })
 }
 
@@ -179,10 +176,7 @@ pub unsafe extern "C" fn weft_mesh_get_triangles(
         let n = mesh.inner.triangle_count();
         output(triangles_out, "triangles_out")?;
         check_capacity(triangle_capacity, n, "triangles_out", "triangles")?;
-        let out = unsafe { slice_mut(triangles_out, 3 * n, "triangles_out") }?;
-        for (dst, src) in out.chunks_exact_mut(3).zip(mesh.inner.triangles()) {
-            dst.copy_from_slice(src);
-        }
-        Ok(())
+        let values = mesh.inner.triangles().iter().flatten().copied();
+        unsafe { write_array(triangles_out, 3 * n, "triangles_out", values) }
     })
 }

@@ -1,7 +1,7 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, slice_mut,
+    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, write_array,
     Failure,
 };
 use super::constraints::weft_constraints;
@@ -403,11 +403,7 @@ pub unsafe extern "C" fn weft_solver_get_uv(
         let uv = s.inner.uv();
         output(uv_out, "uv_out")?;
         check_capacity(vertex_count, uv.len(), "uv_out", "vertices")?;
-        let out = unsafe { slice_mut(uv_out, 2 * uv.len(), "uv_out") }?;
-        for (dst, src) in out.chunks_exact_mut(2).zip(uv) {
-            dst.copy_from_slice(src);
-        }
-        Ok(())
+        unsafe { write_array(uv_out, 2 * uv.len(), "uv_out", uv.iter().flatten().copied()) }
     })
 }
 
@@ -436,7 +432,7 @@ pub unsafe extern "C" fn weft_solver_error(
 }
 
 /// Fills `out[0 .. weft_solver_triangle_count)` with `f(metrics of face t)`.
-fn per_face<T>(
+fn per_face<T: Copy>(
     solver: *const weft_solver,
     out: *mut T,
     capacity: usize,
@@ -449,11 +445,7 @@ fn per_face<T>(
         let n = s.inner.mesh().triangle_count();
         check_capacity(capacity, n, what, "triangles")?;
         let metrics = s.inner.face_metrics();
-        let out = unsafe { slice_mut(out, n, what) }?;
-        for (dst, m) in out.iter_mut().zip(&metrics) {
-            *dst = f(m);
-        }
-        Ok(())
+        unsafe { write_array(out, n, what, metrics.iter().map(f)) }
     })
 }
 
@@ -526,7 +518,6 @@ pub unsafe extern "C" fn weft_solver_objective_history(
         }
         output(out, "out")?;
         check_capacity(capacity, history.len(), "out", "entries")?;
-        unsafe { slice_mut(out, history.len(), "out") }?.copy_from_slice(history);
-        Ok(())
+        unsafe { write_array(out, history.len(), "out", history.iter().copied()) }
     })
 }
