@@ -12,7 +12,6 @@ use super::last_error;
 use super::status::weft_status;
 use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Once;
 
 /// A failed call: the status to return and the message for `weft_last_error_message`.
@@ -70,17 +69,16 @@ thread_local! {
 }
 
 static HOOK: Once = Once::new();
-/// Weft calls running on any thread: a panic on one of rayon's worker threads during a call
-/// is part of that call (rayon re-raises it on the calling thread).
-static ACTIVE: AtomicUsize = AtomicUsize::new(0);
 
 fn install_hook() {
     HOOK.call_once(|| {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             let inside = DEPTH.try_with(|d| d.get() > 0).unwrap_or(false);
-            let worker =
-                rayon::current_thread_index().is_some() && ACTIVE.load(Ordering::SeqCst) > 0;
+            // A panic on a rayon worker is re-raised (with its payload, without the hook) on the
+            // thread that called into weft, where the boundary reports it; in a C program the
+            // rayon pool is weft's own, so its workers only ever run weft code.
+            let worker = rayon::current_thread_index().is_some();
             if !inside && !worker {
                 return previous(info);
             }
@@ -104,7 +102,6 @@ struct DepthGuard;
 impl DepthGuard {
     fn enter() -> DepthGuard {
         DEPTH.with(|d| d.set(d.get() + 1));
-        ACTIVE.fetch_add(1, Ordering::SeqCst);
         DepthGuard
     }
 }
@@ -112,7 +109,6 @@ impl DepthGuard {
 impl Drop for DepthGuard {
     fn drop(&mut self) {
         let _ = DEPTH.try_with(|d| d.set(d.get().saturating_sub(1)));
-        ACTIVE.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
