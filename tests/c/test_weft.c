@@ -404,10 +404,12 @@ static void test_solver(void) {
     for (uint32_t i = 1; i <= n; ++i) CHECK(fabs(uv[2 * bottom[i] + 1] - 7.0) < 1e-12, "same v at %u", bottom[i]);
     for (uint32_t j = 1; j <= n / 2; ++j)
         CHECK(fabs(uv[2 * column[j]] - uv[2 * column[0]]) < 1e-12, "same u at %u", column[j]);
-    /* Only that the constraints hold exactly and the solve stays sane: with yarn lines the
-     * local-global iterations converge slowly (reported to the core; see the ffi report). */
+    /* Constraints consistent with the isometric unrolling: the error reaches ~0 on the full
+     * mesh. On the coarse --quick mesh (8 x 4) the solve stalls near 0.14 (reported to the core
+     * owners), so there only sanity is asserted. */
     CHECK_STATUS(weft_solver_error(s, &e), WEFT_OK);
-    CHECK(r.iterations > 0 && r.error_avg < 0.5 && e.flipped == 0, "constrained cylinder error %g", r.error_avg);
+    CHECK(r.iterations > 0 && r.error_avg < (quick ? 0.5 : 1e-8) && e.flipped == 0, "constrained cylinder error %g",
+          r.error_avg);
     weft_solver_free(s);
     CHECK_STATUS(weft_constraints_pin_uv(c, 100000, 0.0, 0.0), WEFT_OK);
     CHECK_STATUS(weft_solver_new(cm, c, NULL, &s), WEFT_ERR_INVALID_ARGUMENT);
