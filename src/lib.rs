@@ -18,6 +18,7 @@
 pub mod constraints;
 pub mod error;
 pub mod export;
+pub mod ffi;
 pub mod flatten;
 pub mod generate;
 pub mod geometry;
