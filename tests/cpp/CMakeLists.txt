@@ -59,14 +59,28 @@ else()
 endif()
 
 # ---- OpenMesh, CGAL, Eigen ----
-if(NOT TARGET OpenMeshCore)
-  find_package(OpenMesh CONFIG REQUIRED)  # CGAL's own FindOpenMesh fails on Debian
+# Standalone they are required; inside the weft project (whose C tests do not need them) a
+# missing one skips tests/cpp with a warning instead of failing the whole configure.
+if(PROJECT_IS_TOP_LEVEL OR CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(_weft_cpp_required REQUIRED)
+else()
+  set(_weft_cpp_required)
 endif()
-find_package(CGAL REQUIRED)
-find_package(Eigen3 3.1.0 REQUIRED)
-include(CGAL_Eigen3_support)
-if(NOT TARGET CGAL::Eigen3_support)
-  message(FATAL_ERROR "CGAL::Eigen3_support is missing (install libeigen3-dev)")
+if(NOT TARGET OpenMeshCore)
+  find_package(OpenMesh CONFIG ${_weft_cpp_required})  # CGAL's own FindOpenMesh fails on Debian
+endif()
+find_package(CGAL QUIET ${_weft_cpp_required})
+find_package(Eigen3 3.1.0 QUIET ${_weft_cpp_required})
+if(EIGEN3_FOUND)
+  include(CGAL_Eigen3_support)
+endif()
+if(NOT TARGET OpenMeshCore OR NOT TARGET CGAL::CGAL OR NOT TARGET CGAL::Eigen3_support)
+  set(_weft_cpp_msg "tests/cpp needs OpenMesh, CGAL and Eigen3 (Debian: libopenmesh-dev libcgal-dev libeigen3-dev; tests/cpp/run.sh installs them)")
+  if(_weft_cpp_required)
+    message(FATAL_ERROR "${_weft_cpp_msg}")
+  endif()
+  message(WARNING "${_weft_cpp_msg}: skipping tests/cpp")
+  return()
 endif()
 
 # -Wno-maybe-uninitialized: OpenMesh's VectorT default constructor leaves its values
@@ -108,7 +122,9 @@ set_tests_properties(weft_cpp.openmesh_io PROPERTIES FIXTURES_REQUIRED weft_cpp_
 set_tests_properties(weft_cpp.compare_shared PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 set_tests_properties(weft_cpp.compare_generated weft_cpp.lscm_uniform weft_cpp.lscm_weighting PROPERTIES TIMEOUT 300)
 # The comparison tables land here (run.sh prints them).
-set_tests_properties(weft_cpp.compare_generated weft_cpp.compare_shared PROPERTIES WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+# They time weft against CGAL: run them alone.
+set_tests_properties(weft_cpp.compare_generated weft_cpp.compare_shared PROPERTIES
+  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}" RUN_SERIAL TRUE)
 
 if(TARGET weft_flatten_openmesh)
   add_test(NAME weft_cpp.example COMMAND weft_flatten_openmesh "${_dir}/noisy_hemisphere.obj" "${_dir}/noisy_hemisphere_textured.obj")

@@ -46,6 +46,9 @@ void far_boundary_pair(const MeshData &m, std::uint32_t &a, std::uint32_t &b);
 double similarity_rms(const std::vector<double> &from, const std::vector<double> &to);
 /** Isometric (ARAP) energy sum A_t ||B_t - R_t||^2 / sum A_t, R_t the closest rotation. */
 double arap_energy(const MeshData &m, const std::vector<double> &uv);
+/** The Chebyshev error computed here independently of weft: sum A_t D_t^2 / sum A_t with
+ *  D^2 = (|J1| - 1)^2 + (|J2| - 1)^2, J = B^-1; counts faces with det B <= 0 in *flipped. */
+double chebyshev_error_avg(const MeshData &m, const std::vector<double> &uv, unsigned *flipped);
 /** Scales uv about its centroid so that its area equals the 3D area. */
 void rescale_to_area(const MeshData &m, std::vector<double> &uv);
 

@@ -352,6 +352,25 @@ double arap_energy(const MeshData &m, const std::vector<double> &uv) {
     return e / at;
 }
 
+double chebyshev_error_avg(const MeshData &m, const std::vector<double> &uv, unsigned *flipped) {
+    double e = 0, at = 0;
+    unsigned nflip = 0;
+    for (std::size_t f = 0; f < m.nf(); ++f) {
+        const Frame q = frame(m, f);
+        const double *w0 = &uv[2 * m.tri[3 * f]], *w1 = &uv[2 * m.tri[3 * f + 1]], *w2 = &uv[2 * m.tri[3 * f + 2]];
+        const double d1u = w1[0] - w0[0], d1v = w1[1] - w0[1], d2u = w2[0] - w0[0], d2v = w2[1] - w0[1];
+        const double b11 = d1u / q.q1x, b21 = d1v / q.q1x;
+        const double b12 = (d2u - b11 * q.q2x) / q.q2y, b22 = (d2v - b21 * q.q2x) / q.q2y;
+        const double det = b11 * b22 - b12 * b21;
+        if (det <= 0) ++nflip;
+        const double j1 = std::hypot(b22, b21) / std::abs(det), j2 = std::hypot(b12, b11) / std::abs(det);
+        e += q.area * ((j1 - 1) * (j1 - 1) + (j2 - 1) * (j2 - 1));
+        at += q.area;
+    }
+    if (flipped) *flipped = nflip;
+    return e / at;
+}
+
 void rescale_to_area(const MeshData &m, std::vector<double> &uv) {
     const double s = std::sqrt(area3d(m) / std::abs(uv_signed_area(m, uv)));
     double cu = 0, cv = 0;
