@@ -51,7 +51,7 @@ else()
     if(WEFT_LIBRARY MATCHES "\\.a$")
       # a Rust staticlib needs the C runtime libraries it was linked against
       find_package(Threads REQUIRED)
-      target_link_libraries(Weft::weft INTERFACE Threads::Threads ${CMAKE_DL_LIBS} m)
+      target_link_libraries(Weft::weft INTERFACE Threads::Threads ${CMAKE_DL_LIBS} m rt util gcc_s)
     endif()
   else()
     find_package(Weft 0.1 CONFIG REQUIRED)
