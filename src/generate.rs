@@ -140,7 +140,13 @@ pub fn saddle(n: usize, size: f64, k: f64) -> Mesh {
 /// A doubly curved bumpy sheet z = A sin(2π w x) sin(2π w y) over the unit square
 /// (`amplitude` A, `waves` w), `n × n` cells, normal up. Neither developable nor a known net.
 pub fn egg_crate(n: usize, amplitude: f64, waves: f64) -> Mesh {
-    grid(n, n, |x, y| [x, y, amplitude * (2.0 * PI * waves * x).sin() * (2.0 * PI * waves * y).sin()])
+    grid(n, n, |x, y| {
+        [
+            x,
+            y,
+            amplitude * (2.0 * PI * waves * x).sin() * (2.0 * PI * waves * y).sin(),
+        ]
+    })
 }
 
 /// A corrugated sheet z = A sin(2π w x) over the unit square (`amplitude` A, `waves` w),
@@ -216,7 +222,10 @@ pub fn cone_patch(
     // plane (ψ, r) must map to a counter-clockwise pair).
     let mut psi = vec![0.0; nx + 1];
     for i in 1..=nx {
-        let (a, b) = (ruling((i - 1) as f64 / nx as f64), ruling(i as f64 / nx as f64));
+        let (a, b) = (
+            ruling((i - 1) as f64 / nx as f64),
+            ruling(i as f64 / nx as f64),
+        );
         let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
         let cross = cross3(a, b);
         psi[i] = psi[i - 1] - norm3(cross).atan2(dot);
@@ -245,7 +254,11 @@ pub fn hemisphere(rings: usize, radius: f64) -> Mesh {
         let th = k as f64 * 0.5 * PI / rings as f64;
         for j in 0..seg {
             let ph = j as f64 * 2.0 * PI / seg as f64;
-            p.push([radius * th.sin() * ph.cos(), radius * th.sin() * ph.sin(), radius * th.cos()]);
+            p.push([
+                radius * th.sin() * ph.cos(),
+                radius * th.sin() * ph.sin(),
+                radius * th.cos(),
+            ]);
         }
     }
     let idx = |k: usize, j: usize| (1 + (k - 1) * seg + j % seg) as u32;
@@ -276,7 +289,11 @@ pub fn translational(
     let (a0, b0) = (a(0.0), b(0.0));
     let mesh = grid(n, n, |s, t| {
         let (p, q) = (a(s), b(t));
-        [p[0] + q[0] - a0[0] - b0[0], p[1] + q[1] - a0[1] - b0[1], p[2] + q[2] - a0[2] - b0[2]]
+        [
+            p[0] + q[0] - a0[0] - b0[0],
+            p[1] + q[1] - a0[1] - b0[1],
+            p[2] + q[2] - a0[2] - b0[2],
+        ]
     });
     (mesh, grid_params(n, n))
 }
@@ -290,7 +307,10 @@ pub fn arc(radius: f64, tangent: [f64; 3], normal: [f64; 3]) -> impl Fn(f64) -> 
         let (x, y) = if radius.is_infinite() {
             (s, 0.0)
         } else {
-            (radius * (s / radius).sin(), radius * (1.0 - (s / radius).cos()))
+            (
+                radius * (s / radius).sin(),
+                radius * (1.0 - (s / radius).cos()),
+            )
         };
         [
             x * tangent[0] + y * normal[0],
@@ -305,7 +325,11 @@ pub fn arc(radius: f64, tangent: [f64; 3], normal: [f64; 3]) -> impl Fn(f64) -> 
 /// and `rb`, both bending towards −z for positive radii (a dome; opposite signs give a
 /// saddle). Normal up. See [`translational`].
 pub fn translational_arcs(n: usize, ra: f64, rb: f64) -> (Mesh, Vec<[f64; 2]>) {
-    translational(n, arc(ra, [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]), arc(rb, [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]))
+    translational(
+        n,
+        arc(ra, [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]),
+        arc(rb, [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]),
+    )
 }
 
 /// An irregular grid: the `nx × ny` grid of [`grid`] with every interior vertex moved in the
@@ -338,8 +362,14 @@ pub fn irregular(
             let v = grid_index(nx, i, j) as usize;
             let home = st[v];
             for _ in 0..16 {
-                st[v] = [home[0] + jitter * hx * rng.symmetric(), home[1] + jitter * hy * rng.symmetric()];
-                if incident[v].iter().all(|&t| signed_area2(&st, &tris[t]) >= min_area) {
+                st[v] = [
+                    home[0] + jitter * hx * rng.symmetric(),
+                    home[1] + jitter * hy * rng.symmetric(),
+                ];
+                if incident[v]
+                    .iter()
+                    .all(|&t| signed_area2(&st, &tris[t]) >= min_area)
+                {
                     break;
                 }
                 st[v] = home;
@@ -360,7 +390,11 @@ fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn norm3(a: [f64; 3]) -> f64 {

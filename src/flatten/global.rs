@@ -10,7 +10,7 @@
 use super::layout::{apply_coupling, AxisLayout, ReducedAssembly, Slot};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
-use crate::linalg::{Mat2, SparseCholesky, CHUNK};
+use crate::linalg::{deterministic_sum, Mat2, SparseCholesky, CHUNK};
 use crate::mesh::Topology;
 use rayon::prelude::*;
 
@@ -75,6 +75,7 @@ impl GlobalStep {
         uv: &mut [[f64; 2]],
     ) -> Result<()> {
         gather_rhs(geometry, topology, targets, &mut self.vertex_rhs);
+        let before = self.free_axis_means(uv);
         for (axis, layout) in self.layouts.iter_mut().enumerate() {
             layout.follow_anchor(|v| uv[v as usize][axis]);
         }
@@ -108,7 +109,39 @@ impl GlobalStep {
                 });
             }
         }
+        self.restore_means(uv, before);
         Ok(())
+    }
+
+    /// Per axis, the mean coordinate of the used vertices when the axis is free up to a
+    /// translation (no user pin), else None.
+    fn free_axis_means(&self, uv: &[[f64; 2]]) -> [Option<f64>; 2] {
+        std::array::from_fn(|axis| {
+            let layout = &self.layouts[axis];
+            layout.anchor?;
+            let used = |v: usize| layout.slots[v] != Slot::Unused;
+            let count = (0..uv.len()).filter(|&v| used(v)).count() as f64;
+            let sum = deterministic_sum(uv.len(), |v| if used(v) { uv[v][axis] } else { 0.0 });
+            Some(sum / count)
+        })
+    }
+
+    /// Shifts translation-free axes back to their previous mean: the solution no longer
+    /// depends on which vertex anchored the translation, so neither do the stop rule and
+    /// Anderson acceleration (both see uv differences).
+    fn restore_means(&self, uv: &mut [[f64; 2]], before: [Option<f64>; 2]) {
+        let after = self.free_axis_means(uv);
+        for axis in 0..2 {
+            let (Some(b), Some(a)) = (before[axis], after[axis]) else {
+                continue;
+            };
+            let layout = &self.layouts[axis];
+            uv.par_iter_mut().enumerate().for_each(|(v, w)| {
+                if layout.slots[v] != Slot::Unused {
+                    w[axis] += b - a;
+                }
+            });
+        }
     }
 }
 

@@ -42,6 +42,8 @@ pub struct Solver {
     distance: Vec<f64>,
     /// Objective of `uv` with the current targets; NaN until the first local step.
     energy: f64,
+    /// Faces of `uv` with det B ≤ 0.
+    flipped: u32,
     anderson: Option<Anderson>,
     plain: Vec<[f64; 2]>,
     accelerated: Vec<[f64; 2]>,
@@ -76,6 +78,7 @@ impl Solver {
             targets: vec![[0.0; 4]; f],
             distance: vec![0.0; f],
             energy: f64::NAN,
+            flipped: 0,
             anderson: (options.anderson_history > 0)
                 .then(|| Anderson::new(options.anderson_history as usize, 2 * n)),
             plain: vec![[0.0; 2]; n],
@@ -228,7 +231,7 @@ impl Solver {
             self.timings.factor += t.elapsed().as_secs_f64();
         }
         if self.energy.is_nan() {
-            self.energy = self.local_step_at(Candidate::Current);
+            (self.energy, self.flipped) = self.local_step_at(Candidate::Current);
             self.history.push(self.energy);
         }
         let t = Instant::now();
@@ -245,7 +248,7 @@ impl Solver {
         // The stop rule measures one plain local–global step, G(x) − x, whether or not the
         // accelerated point is taken: an accelerated step can be short far from the optimum.
         let change = relative_change(&self.previous_uv, &self.plain);
-        self.energy = match self.anderson.is_some() {
+        (self.energy, self.flipped) = match self.anderson.is_some() {
             true => self.accept_accelerated_or_plain(),
             false => {
                 std::mem::swap(&mut self.uv, &mut self.plain);
@@ -257,9 +260,11 @@ impl Solver {
         Ok((self.energy, change))
     }
 
-    /// The energy safeguard: keep the Anderson point only if it lowers the objective; else
-    /// take the plain step (never worse, from the saved warm start) and clear the history.
-    fn accept_accelerated_or_plain(&mut self) -> f64 {
+    /// The safeguard: keep the Anderson point only if it lowers the objective and flips no
+    /// more faces than the current uv (the objective alone barely notices a uv triangle
+    /// collapsing, whose Chebyshev error explodes); else take the plain step (never worse,
+    /// from the saved warm start) and clear the history.
+    fn accept_accelerated_or_plain(&mut self) -> (f64, u32) {
         let aa = self.anderson.as_mut().expect("checked by the caller");
         aa.extrapolate(
             self.uv.as_flattened(),
@@ -267,10 +272,10 @@ impl Solver {
             self.accelerated.as_flattened_mut(),
         );
         self.saved_alpha.copy_from_slice(&self.alpha);
-        let e = self.local_step_at(Candidate::Accelerated);
-        if e < self.energy {
+        let (e, flipped) = self.local_step_at(Candidate::Accelerated);
+        if e < self.energy && flipped <= self.flipped {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
-            return e;
+            return (e, flipped);
         }
         self.anderson.as_mut().expect("checked above").reset();
         self.alpha.copy_from_slice(&self.saved_alpha);
@@ -279,8 +284,9 @@ impl Solver {
     }
 
     /// Projects every face Jacobian of the chosen uv onto the method's target set, in
-    /// parallel over fixed chunks of faces; returns Σ A_t ‖B_t − Y_t‖².
-    fn local_step_at(&mut self, which: Candidate) -> f64 {
+    /// parallel over fixed chunks of faces; returns Σ A_t ‖B_t − Y_t‖² and the number of
+    /// faces whose uv triangle is inverted or collapsed.
+    fn local_step_at(&mut self, which: Candidate) -> (f64, u32) {
         let start = Instant::now();
         let (lo, hi) = self.options.yarn_angle_range();
         let method = self.options.method;
@@ -289,15 +295,18 @@ impl Solver {
             Candidate::Accelerated => &self.accelerated,
         };
         let (tris, geo) = (self.mesh.triangles(), &self.geometry);
-        self.targets
+        let flipped: u32 = self
+            .targets
             .par_chunks_mut(CHUNK)
             .zip(self.alpha.par_chunks_mut(CHUNK))
             .zip(self.distance.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(c, ((targets, alphas), dists))| {
+            .map(|(c, ((targets, alphas), dists))| {
+                let mut flipped = 0;
                 for i in 0..targets.len() {
                     let t = c * CHUNK + i;
                     let b = geo.jacobian(t, &tris[t], uv);
+                    flipped += u32::from(b[0] * b[3] - b[1] * b[2] <= 0.0);
                     if method == Method::Arap {
                         (targets[i], dists[i]) = project_rotation(&b);
                     } else {
@@ -305,16 +314,14 @@ impl Solver {
                         (targets[i], alphas[i], dists[i]) = (p.target, p.alpha, p.distance_sq);
                     }
                 }
-            });
+                flipped
+            })
+            .sum();
         let (area, dist) = (&self.geometry.area, &self.distance);
         let e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
         self.timings.local += start.elapsed().as_secs_f64();
         self.timings.local_steps += 1;
-        if e.is_finite() {
-            e
-        } else {
-            f64::INFINITY
-        }
+        (if e.is_finite() { e } else { f64::INFINITY }, flipped)
     }
 
     /// Seconds spent per phase over the solver's life.
