@@ -8,7 +8,8 @@
 #    `apt-get update` once, only if something is missing); otherwise names them and stops;
 # 2. cargo fmt --check;  3. cargo clippy --all-targets -- -D warnings;
 # 4. cargo test --release --no-fail-fast (every test binary runs even after a failure);
-# 5. bash tests/c/run.sh when it exists (the C/C++ tests).
+# 5. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, valgrind, install/consumer);
+# 6. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations).
 # Prints a summary with the time of every step. Budget: under 15 minutes on 2 cores.
 #
 # Extra Debian packages for the C/C++ tests may be listed, one per line (# comments
@@ -130,3 +131,5 @@ if [ -f tests/c/run.sh ]; then
 else
     steps+=("skipped C tests (tests/c/run.sh not present)")
 fi
+# C++ against CGAL and OpenMesh (installs libcgal-dev, libopenmesh-dev, libeigen3-dev).
+step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
