@@ -52,6 +52,21 @@
 
 
 /**
+ * `axis` value of the isoline functions: lines of constant u (they follow weft yarns).
+ */
+#define WEFT_AXIS_U 0
+
+/**
+ * `axis` value of the isoline functions: lines of constant v (they follow warp yarns).
+ */
+#define WEFT_AXIS_V 1
+
+/**
+ * `axis` value of the isoline functions: the u-isolines, then the v-isolines.
+ */
+#define WEFT_AXIS_BOTH 2
+
+/**
  * What a weft call returned. `WEFT_OK` (0) is success; every other value is a failure whose
  * explanation `weft_last_error_message()` returns on the same thread. The numeric values are
  * part of the ABI and never change; new codes are only ever appended.
@@ -146,6 +161,23 @@ typedef struct weft_constraints weft_constraints;
  * normal). Create with `weft_mesh_new` / `weft_mesh_from_obj`, release with `weft_mesh_free`.
  */
 typedef struct weft_mesh weft_mesh;
+
+/**
+ * A Chebyshev net: nodes where u = i h + offset_u and v = j h + offset_v (uv
+ * `node_count x 2`, 3D `node_count x 3`, labels i j `node_count x 2` int64) and edges
+ * between neighbouring nodes along each isoline (`edge_count x 2` uint32 node indices).
+ * Create with `weft_net_from_uv` / `weft_net_from_solver`, release with `weft_net_free`.
+ */
+typedef struct weft_net weft_net;
+
+/**
+ * Isolines of a flattening: polylines on the surface, each with its points in uv
+ * (`length x 2` doubles) and 3D (`length x 3` doubles), its axis, level and an open/closed
+ * flag (a closed polyline's last point connects to its first, which is not repeated).
+ * Create with `weft_isolines_from_uv` / `weft_isolines_from_solver`, release with
+ * `weft_polylines_free`.
+ */
+typedef struct weft_polylines weft_polylines;
 
 /**
  * A flattening in progress: a copy of the mesh and constraints, the options and the
@@ -416,6 +448,144 @@ enum weft_status weft_mesh_get_positions(const struct weft_mesh *mesh,
 enum weft_status weft_mesh_get_triangles(const struct weft_mesh *mesh,
                                          uint32_t *triangles_out,
                                          size_t triangle_capacity);
+
+/**
+ * Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
+ * levels k * spacing + offset of the flattening `uv` (`vertex_count x 2` doubles, u v per
+ * vertex; `vertex_count` must equal the mesh's) of `mesh`. A vertex whose value equals a
+ * level counts as above it, so lines never branch. `WEFT_ERR_INVALID_ARGUMENT` for a
+ * spacing that is not positive and finite, a non-finite offset or uv (naming the vertex),
+ * a bad axis. On success `*out` receives a handle to free with `weft_polylines_free`.
+ */
+enum weft_status weft_isolines_from_uv(const struct weft_mesh *mesh,
+                                       const double *uv,
+                                       size_t vertex_count,
+                                       uint32_t axis,
+                                       double spacing,
+                                       double offset,
+                                       struct weft_polylines **out);
+
+/**
+ * As `weft_isolines_from_uv` with the mesh and the current uv of `solver`.
+ */
+enum weft_status weft_isolines_from_solver(const struct weft_solver *solver,
+                                           uint32_t axis,
+                                           double spacing,
+                                           double offset,
+                                           struct weft_polylines **out);
+
+/**
+ * Releases polylines. NULL is a no-op.
+ */
+void weft_polylines_free(struct weft_polylines *polylines);
+
+/**
+ * The number of polylines; 0 for NULL.
+ */
+size_t weft_polylines_count(const struct weft_polylines *polylines);
+
+/**
+ * The number of points of polyline `index`; 0 for NULL or an index out of range.
+ */
+size_t weft_polylines_length(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * Whether polyline `index` is closed (a loop); false for NULL or an index out of range.
+ */
+bool weft_polylines_is_closed(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * The axis of polyline `index` (`WEFT_AXIS_U` or `WEFT_AXIS_V`); `WEFT_AXIS_BOTH` for NULL
+ * or an index out of range.
+ */
+uint32_t weft_polylines_axis(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * The level (the constant u or v) of polyline `index`; NaN for NULL or an index out of range.
+ */
+double weft_polylines_level(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * Copies the uv points of polyline `index` into `points_out` (`point_capacity x 2`
+ * doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `point_capacity` is below
+ * `weft_polylines_length`, `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
+ */
+enum weft_status weft_polylines_points_uv(const struct weft_polylines *polylines,
+                                          size_t index,
+                                          double *points_out,
+                                          size_t point_capacity);
+
+/**
+ * Copies the 3D points of polyline `index` into `points_out` (`point_capacity x 3`
+ * doubles); otherwise as `weft_polylines_points_uv`.
+ */
+enum weft_status weft_polylines_points_3d(const struct weft_polylines *polylines,
+                                          size_t index,
+                                          double *points_out,
+                                          size_t point_capacity);
+
+/**
+ * Computes the Chebyshev net of the flattening `uv` (`vertex_count x 2` doubles) of `mesh`
+ * at spacing `spacing` with level offsets `offset_u`, `offset_v`. Errors as
+ * `weft_isolines_from_uv`. On success `*out` receives a handle to free with `weft_net_free`.
+ */
+enum weft_status weft_net_from_uv(const struct weft_mesh *mesh,
+                                  const double *uv,
+                                  size_t vertex_count,
+                                  double spacing,
+                                  double offset_u,
+                                  double offset_v,
+                                  struct weft_net **out);
+
+/**
+ * As `weft_net_from_uv` with the mesh and the current uv of `solver`.
+ */
+enum weft_status weft_net_from_solver(const struct weft_solver *solver,
+                                      double spacing,
+                                      double offset_u,
+                                      double offset_v,
+                                      struct weft_net **out);
+
+/**
+ * Releases a net. NULL is a no-op.
+ */
+void weft_net_free(struct weft_net *net);
+
+/**
+ * The number of nodes; 0 for NULL.
+ */
+size_t weft_net_node_count(const struct weft_net *net);
+
+/**
+ * The number of edges; 0 for NULL.
+ */
+size_t weft_net_edge_count(const struct weft_net *net);
+
+/**
+ * Copies the 3D node positions into `out` (`node_capacity x 3` doubles);
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `node_capacity < weft_net_node_count(net)`.
+ */
+enum weft_status weft_net_nodes_3d(const struct weft_net *net, double *out, size_t node_capacity);
+
+/**
+ * Copies the uv node positions into `out` (`node_capacity x 2` doubles); otherwise as
+ * `weft_net_nodes_3d`.
+ */
+enum weft_status weft_net_nodes_uv(const struct weft_net *net, double *out, size_t node_capacity);
+
+/**
+ * Copies the node labels (i, j) into `out` (`node_capacity x 2` int64): node (i, j) lies
+ * where u = i h + offset_u and v = j h + offset_v; otherwise as `weft_net_nodes_3d`.
+ */
+enum weft_status weft_net_node_labels(const struct weft_net *net,
+                                      int64_t *out,
+                                      size_t node_capacity);
+
+/**
+ * Copies the edges into `out` (`edge_capacity x 2` node indices);
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `edge_capacity < weft_net_edge_count(net)`.
+ */
+enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t edge_capacity);
 
 /**
  * The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,

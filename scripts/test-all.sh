@@ -123,6 +123,8 @@ step "rust toolchain" check_rust
 # --- 2.-4. Rust -----------------------------------------------------------------------------
 step "format" cargo fmt --check
 step "clippy" cargo clippy --all-targets -- -D warnings
+# ezdxf reads our DXF back in tests/export.rs (a reader not written here).
+step "python test deps" python3 -m pip install --quiet -r tests/requirements.txt
 step "rust tests" cargo test --release --no-fail-fast
 
 # --- 5. C / C++ ---------------------------------------------------------------------------

@@ -22,12 +22,16 @@ pub mod ffi;
 pub mod flatten;
 pub mod generate;
 pub mod geometry;
+pub mod isolines;
 pub mod linalg;
 pub mod mesh;
 pub mod metrics;
+pub mod pattern;
 
 pub use constraints::Constraints;
 pub use error::{Error, ErrorKind, Result};
 pub use flatten::{flatten, LscmWeighting, Method, Report, Solver, SolverOptions};
+pub use isolines::{Axis, Isoline, Net};
 pub use mesh::{Mesh, ValidationReport};
 pub use metrics::{ErrorSummary, FaceMetrics};
+pub use pattern::{Piece, PieceOptions};

@@ -11,8 +11,12 @@
 mod bench;
 #[path = "weft/check.rs"]
 mod check;
+#[path = "weft/export.rs"]
+mod export;
 #[path = "weft/flatten.rs"]
 mod flatten;
+#[path = "weft/isolines.rs"]
+mod isolines;
 #[path = "weft/pipeline.rs"]
 mod pipeline;
 
@@ -42,6 +46,10 @@ enum Command {
     Check(check::CheckArgs),
     /// Time the whole pipeline and the flattening on test meshes; markdown table on stdout
     Bench(bench::BenchArgs),
+    /// Write the u/v isolines (or the Chebyshev net) of a flattened OBJ as OBJ `l` lines
+    Isolines(isolines::IsolinesArgs),
+    /// Write a flattened OBJ as a pattern piece: SVG (true scale) and/or DXF for cutting
+    Export(export::ExportArgs),
 }
 
 /// A failure the binary reports: the exit status and a one-line message.
@@ -106,6 +114,8 @@ fn main() -> ExitCode {
         Command::Flatten(args) => flatten::run(&args),
         Command::Check(args) => check::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Isolines(args) => isolines::run(&args),
+        Command::Export(args) => export::run(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -15,12 +15,14 @@ pub mod boundary;
 pub mod constraints;
 pub mod last_error;
 pub mod mesh;
+pub mod polylines;
 pub mod solver;
 pub mod status;
 
 pub use constraints::*;
 pub use last_error::weft_last_error_message;
 pub use mesh::*;
+pub use polylines::*;
 pub use solver::*;
 pub use status::{weft_status, weft_status_name, RawStatus};
 

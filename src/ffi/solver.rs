@@ -144,7 +144,7 @@ pub struct weft_face_metrics {
 /// current uv. Create with `weft_solver_new`, release with `weft_solver_free`.
 #[allow(non_camel_case_types)]
 pub struct weft_solver {
-    inner: Solver,
+    pub(crate) inner: Solver,
     progress: weft_progress_fn,
     user_data: *mut c_void,
 }

@@ -85,6 +85,9 @@ pub struct FlattenArgs {
     /// No summary on stderr (errors are still printed)
     #[arg(short, long)]
     pub quiet: bool,
+    /// Do not write pattern.svg (the piece at true scale) beside the output OBJ
+    #[arg(long)]
+    pub no_pattern: bool,
 }
 
 /// Where the bundled mesh may be: under the current directory, then under the source tree
@@ -130,6 +133,9 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
     });
     progress.finish();
     let outcome = result?;
+    if !args.no_pattern {
+        write_pattern(&args.output)?;
+    }
     if !args.quiet {
         eprint!("{}", summary(&input, &args.output, &options, &outcome));
     }
@@ -143,6 +149,13 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             .map_err(|e| Failure::other(format!("cannot write the JSON report to stdout: {e}")))?;
     }
     Ok(0)
+}
+
+/// Writes `pattern.svg` beside the OBJ just written, from that OBJ (bit-identical uv).
+fn write_pattern(obj: &Path) -> Result<(), Failure> {
+    let path = obj.with_file_name("pattern.svg");
+    let (mesh, uv) = crate::export::load_flat(obj)?;
+    crate::export::write_default_pattern(&mesh, &uv, &path)
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal.

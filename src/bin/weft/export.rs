@@ -1,0 +1,156 @@
+//! `weft export`: a flattened OBJ as a pattern piece for cutting: SVG and/or DXF, and the
+//! shear / Chebyshev-error pictures.
+
+use crate::Failure;
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+use weft::export::{self, DxfOptions, FaceField, SvgOptions, Units};
+use weft::{Mesh, Piece, PieceOptions};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum UnitsArg {
+    /// Millimetres
+    Mm,
+    /// Centimetres
+    Cm,
+    /// Inches
+    In,
+}
+
+impl From<UnitsArg> for Units {
+    fn from(u: UnitsArg) -> Units {
+        match u {
+            UnitsArg::Mm => Units::Mm,
+            UnitsArg::Cm => Units::Cm,
+            UnitsArg::In => Units::In,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// Flattened OBJ (as written by `weft flatten`: v = 3D, vt = uv)
+    pub input: PathBuf,
+    /// Write the pattern as SVG (true scale) [default: pattern.svg when neither --svg nor
+    /// --dxf is given]
+    #[arg(long, value_name = "OUT.svg")]
+    pub svg: Option<PathBuf>,
+    /// Write the pattern as DXF R12
+    #[arg(long, value_name = "OUT.dxf")]
+    pub dxf: Option<PathBuf>,
+    /// DXF layers by the AAMA/ASTM D6673 convention (1 boundary, 7 grain, 8 internal,
+    /// 14 sew line; the piece as a block) instead of named layers
+    #[arg(long)]
+    pub astm: bool,
+    /// Seam allowance D in uv units: the cut line is the outline offset outward by D
+    /// (round corners), the outline becomes the sew line
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub seam_allowance: Option<f64>,
+    /// Draw u- and v-isolines at spacing H (uv units) as internal lines
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub isolines: Option<f64>,
+    /// Drawing unit (SVG width/height, DXF $INSUNITS)
+    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
+    pub units: UnitsArg,
+    /// Drawing units per uv unit (e.g. 1000 for a mesh in metres drawn in mm)
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub scale: f64,
+    /// Piece name (labels, DXF "Piece Name:" text and block name)
+    #[arg(long, value_name = "PIECE", default_value = "PIECE")]
+    pub name: String,
+    /// Also write the faces coloured by shear angle (paper Fig. 4c) to this SVG
+    #[arg(long, value_name = "OUT.svg")]
+    pub shear_svg: Option<PathBuf>,
+    /// Also write the faces coloured by Chebyshev error (paper Fig. 4d) to this SVG
+    #[arg(long, value_name = "OUT.svg")]
+    pub error_svg: Option<PathBuf>,
+    /// No summary on stderr
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Reads a flattened OBJ: its mesh and its per-vertex uv (bad input, exit 2, without vt).
+pub fn load_flat(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>), Failure> {
+    let (mesh, uv) = weft::mesh::read_obj_with_uv(path).map_err(|e| Failure::input(e.message))?;
+    let uv = uv.ok_or_else(|| {
+        Failure::input(format!(
+            "{} has no vt lines: pass a flattened OBJ written by `weft flatten`",
+            path.display()
+        ))
+    })?;
+    Ok((mesh, uv))
+}
+
+/// Writes the default pattern SVG of a flattening (used by `weft flatten`).
+pub fn write_default_pattern(mesh: &Mesh, uv: &[[f64; 2]], path: &Path) -> Result<(), Failure> {
+    let piece =
+        Piece::new(mesh, uv, &PieceOptions::default()).map_err(|e| Failure::from_weft(&e))?;
+    export::write_pattern_svg(path, &piece, &SvgOptions::default())
+        .map_err(|e| Failure::from_weft(&e))
+}
+
+pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
+    let (mesh, uv) = load_flat(&args.input)?;
+    let options = PieceOptions {
+        name: args.name.clone(),
+        seam_allowance: args.seam_allowance,
+        isoline_spacing: args.isolines,
+        ..PieceOptions::default()
+    };
+    let weft_err = |e: weft::Error| Failure::from_weft(&e);
+    let piece = Piece::new(&mesh, &uv, &options).map_err(weft_err)?;
+    let svg_options = SvgOptions {
+        units: args.units.into(),
+        scale: args.scale,
+        ..SvgOptions::default()
+    };
+    let mut written = Vec::new();
+    let svg = match (&args.svg, &args.dxf) {
+        (None, None) => Some(PathBuf::from("pattern.svg")),
+        (s, _) => s.clone(),
+    };
+    if let Some(path) = &svg {
+        export::write_pattern_svg(path, &piece, &svg_options).map_err(weft_err)?;
+        written.push(path.display().to_string());
+    }
+    if let Some(path) = &args.dxf {
+        let dxf_options = DxfOptions {
+            units: args.units.into(),
+            scale: args.scale,
+            astm: args.astm,
+        };
+        export::write_dxf(path, &piece, &dxf_options).map_err(weft_err)?;
+        written.push(path.display().to_string());
+    }
+    let pictures = [
+        (&args.shear_svg, FaceField::Shear),
+        (&args.error_svg, FaceField::ChebyshevError),
+    ];
+    if pictures.iter().any(|(p, _)| p.is_some()) {
+        let geometry = weft::geometry::FaceGeometry::new(&mesh);
+        let metrics = weft::metrics::face_metrics(&mesh, &geometry, &uv);
+        for (path, field) in pictures {
+            if let Some(path) = path {
+                export::write_field_svg(path, &mesh, &uv, &metrics, field, &svg_options)
+                    .map_err(weft_err)?;
+                written.push(path.display().to_string());
+            }
+        }
+    }
+    if !args.quiet {
+        eprintln!(
+            "weft: {} -> {} (piece {}, area {:.6} uv units², {} isolines)",
+            args.input.display(),
+            written.join(", "),
+            piece.name,
+            piece.area,
+            piece.isolines.len()
+        );
+    }
+    Ok(0)
+}
