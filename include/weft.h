@@ -156,6 +156,22 @@ typedef enum weft_lscm_weighting {
 typedef struct weft_constraints weft_constraints;
 
 /**
+ * A mesh cut open, with the way back to the original. Its cut mesh (from
+ * `weft_cut_get_mesh`) has the original faces in the original order with renumbered
+ * corners; cut vertex v < original vertex count is original vertex v, extra copies of seam
+ * vertices follow. Create with `weft_mesh_cut_to_disk` / `weft_mesh_cut_along`, release
+ * with `weft_cut_free`.
+ */
+typedef struct weft_cut weft_cut;
+
+/**
+ * A deformation in progress: a copy of the mesh and its uv, the handles, colliders,
+ * options and current positions. Create with `weft_deformer_new` or
+ * `weft_deformer_new_corner_uv`, release with `weft_deformer_free`.
+ */
+typedef struct weft_deformer weft_deformer;
+
+/**
  * An immutable triangle mesh: `vertex_count x 3` double positions and
  * `triangle_count x 3` uint32 corner indices (counter-clockwise corners give the outward
  * normal). Create with `weft_mesh_new` / `weft_mesh_from_obj`, release with `weft_mesh_free`.
@@ -184,6 +200,81 @@ typedef struct weft_polylines weft_polylines;
  * current uv. Create with `weft_solver_new`, release with `weft_solver_free`.
  */
 typedef struct weft_solver weft_solver;
+
+/**
+ * Deformation options. Always start from `weft_deformer_options_default()` and change
+ * fields, so that fields added in later versions get their defaults.
+ */
+typedef struct weft_deformer_options {
+  /**
+   * Shear regulariser weight >= 0 (default 0 = off): pulls yarn angles towards 90 deg.
+   */
+  double shear_weight;
+  /**
+   * Bending (bi-Laplacian) weight >= 0, in uv length^2 (default 0 = off).
+   */
+  double bending_weight;
+  /**
+   * Gravity acceleration x, y, z (default 0, 0, 0).
+   */
+  double gravity[3];
+  /**
+   * Mass per unit uv area relative to unit stretch stiffness, > 0 (default 1e-3).
+   */
+  double density;
+  /**
+   * Implicit Euler time step >= 0 (default 0 = quasi-static: iterations descend to the
+   * equilibrium; quasi-static gravity needs a handle on every piece).
+   */
+  double time_step;
+  /**
+   * Velocity damping per time step in [0, 1) (default 0).
+   */
+  double damping;
+  /**
+   * Most iterations one `weft_deformer_deform` call runs (default 200; at least 1).
+   */
+  uint32_t max_iterations;
+  /**
+   * Stop when no vertex moved more than tolerance * sqrt(uv area) in one iteration
+   * (default 1e-6; 0 disables it).
+   */
+  double tolerance;
+  /**
+   * Distance colliders keep vertices from their surface, >= 0 (default 0).
+   */
+  double collision_margin;
+} weft_deformer_options;
+
+/**
+ * What one `weft_deformer_step` / `weft_deformer_deform` call did.
+ */
+typedef struct weft_deform_report {
+  /**
+   * Iterations run by this call.
+   */
+  uint32_t iterations;
+  /**
+   * Whether the stop rule was met.
+   */
+  bool converged;
+  /**
+   * The objective after the last iteration's local step.
+   */
+  double objective;
+  /**
+   * Largest vertex displacement of the last iteration / sqrt(uv area).
+   */
+  double change;
+  /**
+   * Vertices the colliders moved in the last iteration.
+   */
+  uint32_t pushed;
+  /**
+   * Wall time of the call in seconds.
+   */
+  double seconds;
+} weft_deform_report;
 
 /**
  * Progress callback, called after every iteration with the number of iterations since the
@@ -373,6 +464,272 @@ enum weft_status weft_constraints_same_u(struct weft_constraints *constraints,
 enum weft_status weft_constraints_same_v(struct weft_constraints *constraints,
                                          const uint32_t *vertices,
                                          size_t count);
+
+/**
+ * Cuts `mesh` open into a topological disk automatically: several boundary loops (a tube)
+ * are joined by shortest edge paths, a closed genus-0 surface is slit along the shortest
+ * edge path between two far vertices, handles are cut along a minimal tree-cotree cut
+ * graph. A disk comes back uncut (no seams). `WEFT_ERR_INVALID_MESH` for malformed input
+ * (degenerate, non-manifold, inconsistently oriented; the message names the element),
+ * `WEFT_ERR_NOT_DISK` for several components. On success `*out` receives a handle to free
+ * with `weft_cut_free`.
+ */
+enum weft_status weft_mesh_cut_to_disk(const struct weft_mesh *mesh, struct weft_cut **out);
+
+/**
+ * Cuts `mesh` open along user seams. Seam i is the edge path of `seam_lengths[i]` (at least
+ * 2) vertex indices taken in turn from `seam_vertices` (the sum of the lengths in all);
+ * consecutive vertices must share an edge, a closed seam repeats its first vertex at the
+ * end. `seam_vertices` and `seam_lengths` may be NULL when `seam_count` is 0. With
+ * `complete_to_disk` false the cut is exactly the seams (the result may not be a disk; the
+ * solver then fails with `WEFT_ERR_NOT_DISK`); with true, automatic cuts as in
+ * `weft_mesh_cut_to_disk` are added after the seams until the mesh is a disk
+ * (`WEFT_ERR_NOT_DISK` when the seams split it into pieces). A bad seam is
+ * `WEFT_ERR_INVALID_ARGUMENT`; the message names the seam, the position and the vertex pair.
+ * On success `*out` receives a handle to free with `weft_cut_free`.
+ */
+enum weft_status weft_mesh_cut_along(const struct weft_mesh *mesh,
+                                     const uint32_t *seam_vertices,
+                                     const size_t *seam_lengths,
+                                     size_t seam_count,
+                                     bool complete_to_disk,
+                                     struct weft_cut **out);
+
+/**
+ * Releases a cut. NULL is a no-op. Meshes obtained from it stay valid.
+ */
+void weft_cut_free(struct weft_cut *cut);
+
+/**
+ * The cut mesh as a new mesh handle (a copy; free it with `weft_mesh_free`): flatten it
+ * with `weft_solver_new`, query errors and isolines on it like any mesh.
+ */
+enum weft_status weft_cut_get_mesh(const struct weft_cut *cut, struct weft_mesh **out);
+
+/**
+ * The number of vertices of the cut mesh; 0 for NULL.
+ */
+size_t weft_cut_vertex_count(const struct weft_cut *cut);
+
+/**
+ * The number of vertices of the original mesh; 0 for NULL.
+ */
+size_t weft_cut_original_vertex_count(const struct weft_cut *cut);
+
+/**
+ * Copies the vertex map into `map_out` (`vertex_capacity` uint32: per cut vertex, its
+ * original vertex); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity` is below
+ * `weft_cut_vertex_count`.
+ */
+enum weft_status weft_cut_get_vertex_map(const struct weft_cut *cut,
+                                         uint32_t *map_out,
+                                         size_t vertex_capacity);
+
+/**
+ * The number of seam pairs (cut edges); 0 for NULL or an uncut mesh.
+ */
+size_t weft_cut_seam_pair_count(const struct weft_cut *cut);
+
+/**
+ * Copies the seam pairs into `pairs_out` (`pair_capacity x 6` uint32 per pair: the
+ * original edge a b in the seam's direction, the left side's cut vertices of a and b, the
+ * right side's cut vertices of a and b). The left side is the face whose edge runs a -> b,
+ * the right side the face running b -> a. Pairs are listed seam by seam, in path order.
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `pair_capacity` is below `weft_cut_seam_pair_count`.
+ */
+enum weft_status weft_cut_get_seam_pairs(const struct weft_cut *cut,
+                                         uint32_t *pairs_out,
+                                         size_t pair_capacity);
+
+/**
+ * The number of seams (user seams first, then automatic ones); 0 for NULL.
+ */
+size_t weft_cut_seam_count(const struct weft_cut *cut);
+
+/**
+ * Copies, per seam, its range of seam pairs into `ranges_out` (`seam_capacity x 2` size_t:
+ * first pair index, pair count) and whether it is a user seam into `is_user_out`
+ * (`seam_capacity` bools; may be NULL). `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is
+ * below `weft_cut_seam_count`.
+ */
+enum weft_status weft_cut_get_seams(const struct weft_cut *cut,
+                                    size_t *ranges_out,
+                                    bool *is_user_out,
+                                    size_t seam_capacity);
+
+/**
+ * The seam report of a flattening `uv` of the cut mesh (`vertex_count x 2` doubles;
+ * `vertex_count` must equal `weft_cut_vertex_count`): per seam 4 doubles in `report_out`
+ * (`seam_capacity x 4`): the 3D length, the uv length of the left side, of the right side,
+ * and left minus right. Sewn seams match when the difference is 0.
+ * `WEFT_ERR_INVALID_ARGUMENT` for a wrong vertex count or a non-finite uv (naming the
+ * vertex), `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is below `weft_cut_seam_count`.
+ */
+enum weft_status weft_cut_seam_report(const struct weft_cut *cut,
+                                      const double *uv,
+                                      size_t vertex_count,
+                                      double *report_out,
+                                      size_t seam_capacity);
+
+/**
+ * Writes the original mesh with the flattening `uv` of the cut mesh (`vertex_count x 2`
+ * doubles, `vertex_count` = `weft_cut_vertex_count`) as per-corner texture coordinates to
+ * the OBJ file `path` (NUL-terminated): one `v` per original vertex, one `vt` per cut
+ * vertex, faces `f a/ta b/tb c/tc` in the original order. `WEFT_ERR_INVALID_ARGUMENT` for
+ * a bad uv, `WEFT_ERR_IO` when the file cannot be written.
+ */
+enum weft_status weft_cut_write_obj(const struct weft_cut *cut,
+                                    const double *uv,
+                                    size_t vertex_count,
+                                    const char *path);
+
+/**
+ * The default options: no regularisers, no gravity, density 1e-3, quasi-static, no
+ * damping, 200 iterations, tolerance 1e-6, no collision margin.
+ */
+struct weft_deformer_options weft_deformer_options_default(void);
+
+/**
+ * Creates a deformer for `mesh` (copied; valid and manifold, any topology) with a uv per
+ * vertex (`vertex_count x 2` doubles; `vertex_count` must equal the mesh's) defining the
+ * yarns, and `options` (NULL for the defaults). Positions start at the mesh's. Fails with
+ * `WEFT_ERR_INVALID_MESH` or `WEFT_ERR_INVALID_ARGUMENT` (a face with zero uv area, named).
+ */
+enum weft_status weft_deformer_new(const struct weft_mesh *mesh,
+                                   const double *uv,
+                                   size_t vertex_count,
+                                   const struct weft_deformer_options *options,
+                                   struct weft_deformer **out);
+
+/**
+ * As `weft_deformer_new` with a uv per face corner: `triangle_count x 3 x 2` doubles (u v
+ * of corner 0, 1, 2 of face 0, then face 1, ...), for a mesh cut open only in uv (e.g. a
+ * closed cylinder whose seam vertices have two uv). Positions stay one per vertex, so the
+ * seam stays welded.
+ */
+enum weft_status weft_deformer_new_corner_uv(const struct weft_mesh *mesh,
+                                             const double *corner_uv,
+                                             size_t triangle_count,
+                                             const struct weft_deformer_options *options,
+                                             struct weft_deformer **out);
+
+/**
+ * Releases a deformer. NULL is a no-op.
+ */
+void weft_deformer_free(struct weft_deformer *deformer);
+
+/**
+ * Replaces the options (NULL is an error). The next step refactors only when the shear or
+ * bending weight, the time step or the density changed.
+ */
+enum weft_status weft_deformer_set_options(struct weft_deformer *deformer,
+                                           const struct weft_deformer_options *options);
+
+/**
+ * Replaces the handles: `vertices[i]` (0-based) is pinned to `targets[3i .. 3i+3]`.
+ * `count` 0 removes all handles (the pointers may then be NULL). The next step refactors
+ * only when the set of handle vertices changed. Fails naming a vertex that is out of
+ * range, unused, repeated or has a non-finite target.
+ */
+enum weft_status weft_deformer_set_handles(struct weft_deformer *deformer,
+                                           const uint32_t *vertices,
+                                           const double *targets,
+                                           size_t count);
+
+/**
+ * Moves the targets of existing handles (`count` vertices, `targets` `count x 3`): no
+ * refactorisation. Fails (changing nothing) when a vertex is not a handle.
+ */
+enum weft_status weft_deformer_move_handles(struct weft_deformer *deformer,
+                                            const uint32_t *vertices,
+                                            const double *targets,
+                                            size_t count);
+
+/**
+ * Adds a plane collider: the half-space behind the plane through `point[3]` with outward
+ * `normal[3]` (non-zero).
+ */
+enum weft_status weft_deformer_add_plane(struct weft_deformer *deformer,
+                                         const double *point,
+                                         const double *normal);
+
+/**
+ * Adds a sphere collider around `center[3]` with `radius` > 0.
+ */
+enum weft_status weft_deformer_add_sphere(struct weft_deformer *deformer,
+                                          const double *center,
+                                          double radius);
+
+/**
+ * Adds a triangle-mesh collider (copied): the inside of a closed mesh whose
+ * counter-clockwise corners give the outward normal.
+ */
+enum weft_status weft_deformer_add_mesh_collider(struct weft_deformer *deformer,
+                                                 const struct weft_mesh *mesh);
+
+/**
+ * Removes all colliders.
+ */
+enum weft_status weft_deformer_clear_colliders(struct weft_deformer *deformer);
+
+/**
+ * Runs up to `iterations` local-global iterations (one time step each with dynamics),
+ * fewer when the stop rule is met. `report` (nullable) receives what the call did, on
+ * success only. On failure the positions are those of the last completed iteration.
+ */
+enum weft_status weft_deformer_step(struct weft_deformer *deformer,
+                                    uint32_t iterations,
+                                    struct weft_deform_report *report);
+
+/**
+ * Iterates until the stop rule holds or `max_iterations` iterations have run.
+ */
+enum weft_status weft_deformer_deform(struct weft_deformer *deformer,
+                                      struct weft_deform_report *report);
+
+/**
+ * The mesh's vertex count (the rows of the positions); 0 for NULL.
+ */
+size_t weft_deformer_vertex_count(const struct weft_deformer *deformer);
+
+/**
+ * The mesh's triangle count (the length of per-face outputs); 0 for NULL.
+ */
+size_t weft_deformer_triangle_count(const struct weft_deformer *deformer);
+
+/**
+ * Copies the current positions into `positions_out` (`vertex_count x 3` doubles);
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+ */
+enum weft_status weft_deformer_get_positions(const struct weft_deformer *deformer,
+                                             double *positions_out,
+                                             size_t vertex_count);
+
+/**
+ * Replaces the current positions (`vertex_count x 3` finite doubles, `vertex_count` equal
+ * to the mesh's) and zeroes the velocities.
+ */
+enum weft_status weft_deformer_set_positions(struct weft_deformer *deformer,
+                                             const double *positions,
+                                             size_t vertex_count);
+
+/**
+ * Writes the yarn stretch of every face of the current positions: `triangle_count x 2`
+ * doubles (length on the surface of a unit step along u, then along v; 1 = no stretch);
+ * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ */
+enum weft_status weft_deformer_face_stretch(const struct weft_deformer *deformer,
+                                            double *out,
+                                            size_t triangle_count);
+
+/**
+ * Writes the shear angle |90 deg - yarn angle| of every face of the current positions in
+ * degrees (`triangle_count` doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is
+ * below the mesh's.
+ */
+enum weft_status weft_deformer_shear_angles(const struct weft_deformer *deformer,
+                                            double *out_deg,
+                                            size_t triangle_count);
 
 /**
  * The message of the most recent failed weft call on the calling thread, naming the

@@ -135,3 +135,11 @@ else
 fi
 # C++ against CGAL and OpenMesh (installs libcgal-dev, libopenmesh-dev, libeigen3-dev).
 step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
+
+# --- 6. robustness: fuzz smoke + Miri (issue 6) ------------------------------------------
+# >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>
+# Both need the nightly toolchain (+ cargo-fuzz, + miri); each installs what it can and
+# prints "SKIPPED ..." naming what is missing instead of failing when it cannot (offline).
+step "fuzz smoke (~60 s)" bash scripts/fuzz-smoke.sh
+step "miri" bash scripts/miri.sh
+# <<< robustness block <<<

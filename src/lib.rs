@@ -16,6 +16,7 @@
 //! ```
 
 pub mod constraints;
+pub mod deform;
 pub mod error;
 pub mod export;
 pub mod ffi;
@@ -27,11 +28,14 @@ pub mod linalg;
 pub mod mesh;
 pub mod metrics;
 pub mod pattern;
+pub mod seams;
 
 pub use constraints::Constraints;
+pub use deform::{Collider, DeformReport, Deformer, DeformerOptions};
 pub use error::{Error, ErrorKind, Result};
 pub use flatten::{flatten, LscmWeighting, Method, Report, Solver, SolverOptions};
 pub use isolines::{Axis, Isoline, Net};
-pub use mesh::{Mesh, ValidationReport};
+pub use mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Mesh, ValidationReport};
 pub use metrics::{ErrorSummary, FaceMetrics};
 pub use pattern::{Piece, PieceOptions};
+pub use seams::{seam_report, write_obj_cut, SeamLength};

@@ -11,6 +11,8 @@
 mod bench;
 #[path = "weft/check.rs"]
 mod check;
+#[path = "weft/deform.rs"]
+mod deform;
 #[path = "weft/export.rs"]
 mod export;
 #[path = "weft/flatten.rs"]
@@ -50,6 +52,8 @@ enum Command {
     Isolines(isolines::IsolinesArgs),
     /// Write a flattened OBJ as a pattern piece: SVG (true scale) and/or DXF for cutting
     Export(export::ExportArgs),
+    /// Deform a flattened OBJ in 3D keeping yarn lengths (handles `vertex x y z`, 0-based)
+    Deform(deform::DeformArgs),
 }
 
 /// A failure the binary reports: the exit status and a one-line message.
@@ -116,6 +120,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::Isolines(args) => isolines::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Deform(args) => deform::run(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -13,6 +13,8 @@
 
 pub mod boundary;
 pub mod constraints;
+pub mod cut;
+pub mod deformer;
 pub mod last_error;
 pub mod mesh;
 pub mod polylines;
@@ -20,6 +22,8 @@ pub mod solver;
 pub mod status;
 
 pub use constraints::*;
+pub use cut::*;
+pub use deformer::*;
 pub use last_error::weft_last_error_message;
 pub use mesh::*;
 pub use polylines::*;

@@ -97,6 +97,11 @@ impl Anderson {
                 gram[(b, a)] = v;
             }
         }
+        // A history that overflowed (huge warm starts or pins) has no usable direction:
+        // take the plain step rather than let the SVD see NaN.
+        if !(gram.iter().all(|v| v.is_finite()) && rhs.iter().all(|v| v.is_finite())) {
+            return vec![0.0; k];
+        }
         let svd = gram.svd(true, true);
         let cutoff = 1e-12 * svd.singular_values.max();
         match svd.solve(&rhs, cutoff) {

@@ -247,7 +247,16 @@ impl Solver {
         self.timings.global += t.elapsed().as_secs_f64();
         // The stop rule measures one plain local–global step, G(x) − x, whether or not the
         // accelerated point is taken: an accelerated step can be short far from the optimum.
-        let change = relative_change(&self.previous_uv, &self.plain);
+        if self
+            .plain
+            .iter()
+            .any(|w| !(w[0].is_finite() && w[1].is_finite()))
+        {
+            return Err(Error::solve_failed(
+                "the global step produced non-finite uv; the previous uv is kept",
+            ));
+        }
+        let change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
         (self.energy, self.flipped) = match self.anderson.is_some() {
             true => self.accept_accelerated_or_plain(),
             false => {
@@ -273,7 +282,11 @@ impl Solver {
         );
         self.saved_alpha.copy_from_slice(&self.alpha);
         let (e, flipped) = self.local_step_at(Candidate::Accelerated);
-        if e < self.energy && flipped <= self.flipped {
+        let finite = self
+            .accelerated
+            .iter()
+            .all(|w| w[0].is_finite() && w[1].is_finite());
+        if finite && e < self.energy && flipped <= self.flipped {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
             return (e, flipped);
         }
@@ -386,16 +399,23 @@ enum Candidate {
     Accelerated,
 }
 
-/// ‖new − old‖_F / ‖old − centroid(old)‖_F: the paper's stop rule, made independent of
-/// where the piece sits in the plane.
-fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]]) -> f64 {
+/// ‖new − old‖_F / ‖old − centroid(old)‖_F over the `used` (referenced) vertices: the
+/// paper's stop rule, made independent of where the piece sits in the plane and of
+/// vertices no face uses.
+fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]], used: &[bool]) -> f64 {
     let n = old.len();
-    let cu = deterministic_sum(n, |i| old[i][0]) / n as f64;
-    let cv = deterministic_sum(n, |i| old[i][1]) / n as f64;
+    let count = used.iter().filter(|&&u| u).count().max(1) as f64;
+    let pick = |i: usize, f: &dyn Fn(usize) -> f64| if used[i] { f(i) } else { 0.0 };
+    let cu = deterministic_sum(n, |i| pick(i, &|i| old[i][0])) / count;
+    let cv = deterministic_sum(n, |i| pick(i, &|i| old[i][1])) / count;
     let num = deterministic_sum(n, |i| {
-        (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2)
+        pick(i, &|i| {
+            (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2)
+        })
     });
-    let den = deterministic_sum(n, |i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2));
+    let den = deterministic_sum(n, |i| {
+        pick(i, &|i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2))
+    });
     if den > 0.0 {
         (num / den).sqrt()
     } else {

@@ -69,6 +69,65 @@ pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)>
     Ok((mesh, uv))
 }
 
+/// Reads an OBJ whose faces name a `vt` at every corner, splitting each vertex by the
+/// `vt`s it is used with: one vertex per distinct (v, vt) pair, in the order of (v, vt).
+/// This reads back a piece cut open along seams (`f a/ta b/tb c/tc`, several `vt` per
+/// `v`) as the disk it was flattened as; a file with one `vt` per vertex comes back with
+/// its referenced vertices in file order. Fails (InvalidMesh) when a corner has no `vt`.
+pub fn read_obj_split_by_uv(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>)> {
+    read_obj_split_by_uv_str(&read_text(path)?)
+}
+
+/// [`read_obj_split_by_uv`] from text.
+pub fn read_obj_split_by_uv_str(text: &str) -> Result<(Mesh, Vec<[f64; 2]>)> {
+    let scan = scan_obj(text)?;
+    if !scan.all_corners_have_vt {
+        return Err(Error::invalid_mesh("OBJ: not every face corner names a vt"));
+    }
+    let model = load_with_tobj(text, &scan)?;
+    let injected = 3 * injected_triangles(scan.vertex_lines.len());
+    let corners = &model.indices[injected.min(model.indices.len())..];
+    let tex = &model.texcoord_indices[injected.min(model.texcoord_indices.len())..];
+    let mut pairs: Vec<(u32, u32)> = corners.iter().copied().zip(tex.iter().copied()).collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    let index = |p: (u32, u32)| {
+        pairs
+            .binary_search(&p)
+            .expect("every corner pair is listed") as u32
+    };
+    let mut positions = Vec::with_capacity(pairs.len());
+    let mut uv = Vec::with_capacity(pairs.len());
+    for &(v, t) in &pairs {
+        let (v, t) = (v as usize, t as usize);
+        let (Some(p), Some(w)) = (
+            model.positions.get(3 * v..3 * v + 3),
+            model.texcoords.get(2 * t..2 * t + 2),
+        ) else {
+            return Err(Error::invalid_mesh(format!(
+                "OBJ: corner refers to a missing v {} or vt {}",
+                v + 1,
+                t + 1
+            )));
+        };
+        positions.push([p[0], p[1], p[2]]);
+        uv.push([w[0], w[1]]);
+    }
+    let triangles = corners
+        .chunks_exact(3)
+        .zip(tex.chunks_exact(3))
+        .map(|(c, t)| {
+            [
+                index((c[0], t[0])),
+                index((c[1], t[1])),
+                index((c[2], t[2])),
+            ]
+        })
+        .collect();
+    let mesh = Mesh::new(positions, triangles).map_err(|e| explain_empty(e, &scan))?;
+    Ok((mesh, uv))
+}
+
 /// Reads an OFF file (optional `OFF` header, counts, vertices, polygons; `#` comments).
 pub fn read_off(path: &Path) -> Result<Mesh> {
     let text = read_text(path)?;
@@ -229,6 +288,18 @@ fn scan_face<'a>(
         n += 1;
         let has_vt = w.split('/').nth(1).is_some_and(|t| !t.is_empty());
         scan.all_corners_have_vt &= has_vt;
+        // tobj multiplies indices without overflow checks: refuse absurd ones here.
+        for (kind, part) in ["vertex", "texture", "normal"].iter().zip(w.split('/')) {
+            if part
+                .parse::<i64>()
+                .is_ok_and(|i| i.unsigned_abs() > u64::from(u32::MAX))
+            {
+                return Err(parse_error(
+                    line_no,
+                    format!("{kind} index {part} is out of range"),
+                ));
+            }
+        }
     }
     if n < 3 {
         return Err(parse_error(

@@ -5,12 +5,15 @@
 //! coordinates); everything topological (degenerate, duplicate, non-manifold, orientation,
 //! disk-ness, components) is reported by [`validate`] and enforced by the solvers.
 
+mod cut;
 mod io;
 mod topology;
 mod validate;
 
+pub use cut::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Seam, SeamEdge, SeamOrigin};
 pub use io::{
-    read_obj, read_obj_str, read_obj_with_uv, read_obj_with_uv_str, read_off, read_off_str,
+    read_obj, read_obj_split_by_uv, read_obj_split_by_uv_str, read_obj_str, read_obj_with_uv,
+    read_obj_with_uv_str, read_off, read_off_str,
 };
 pub use topology::Topology;
 pub use validate::{validate, validate_with, Problem, ProblemKind, ValidationReport};

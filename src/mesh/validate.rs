@@ -555,6 +555,8 @@ fn not_disk_message(chi: i64, loops: usize) -> String {
     };
     format!(
         "the mesh is not a topological disk: Euler characteristic χ = {chi}, {loops} boundary \
-         loop(s) (a disk has χ = 1 and one loop); {why}; cut it open along seams first"
+         loop(s) (a disk has χ = 1 and one loop); {why}; cut it open along seams first: \
+         `weft flatten --auto-cut` (automatic cuts) or `--seams seams.txt` (your seams), \
+         in the API cut_to_disk / cut_along (C: weft_mesh_cut_to_disk / weft_mesh_cut_along)"
     )
 }

@@ -38,12 +38,27 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
+# Issue 6: the bad-input catalogue through the C API (plain, ASan+UBSan, valgrind below).
+weft_c_program(weft_c_bad_inputs SOURCES test_bad_inputs.c LIBS Weft::weft_static)
+add_test(NAME c_bad_inputs COMMAND weft_c_bad_inputs "${CMAKE_CURRENT_BINARY_DIR}")
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_bad_inputs_asan SOURCES test_bad_inputs.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_bad_inputs_asan_ubsan COMMAND weft_c_bad_inputs_asan "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(c_bad_inputs_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
 find_program(WEFT_VALGRIND valgrind)
 if(WEFT_VALGRIND)
   add_test(NAME c_api_valgrind
            COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
                    "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
                    --quiet $<TARGET_FILE:weft_c_tests> --quick)
+  add_test(NAME c_bad_inputs_valgrind
+           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
+                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
+                   --quiet $<TARGET_FILE:weft_c_bad_inputs> "${CMAKE_CURRENT_BINARY_DIR}")
 else()
   message(WARNING "valgrind not found: the c_api_valgrind test is not added")
 endif()

@@ -8,6 +8,10 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use weft::{Method, SolverOptions};
 
+// Cutting non-disk meshes open (--auto-cut, --seams); src/bin/weft/cut.rs.
+#[path = "cut.rs"]
+mod cut;
+
 /// The mesh `weft flatten` uses when no INPUT is given, relative to the repository root.
 pub const BUNDLED_MESH: &str = "examples/data/saddle.obj";
 
@@ -88,6 +92,17 @@ pub struct FlattenArgs {
     /// Do not write pattern.svg (the piece at true scale) beside the output OBJ
     #[arg(long)]
     pub no_pattern: bool,
+    /// Cut a non-disk mesh open first: tubes along shortest paths joining the boundary
+    /// loops, closed surfaces along a slit, handles along a tree-cotree cut graph; with
+    /// --seams, after the user seams. OUT.obj then holds the original v, one vt per cut
+    /// vertex and f a/ta b/tb c/tc
+    #[arg(long)]
+    pub auto_cut: bool,
+    /// Cut open along the seams in this file first: one seam per line, whitespace-separated
+    /// 0-based vertex indices along an edge path (a closed seam repeats its first vertex;
+    /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
+    #[arg(long, value_name = "seams.txt")]
+    pub seams: Option<PathBuf>,
 }
 
 /// Where the bundled mesh may be: under the current directory, then under the source tree
@@ -127,22 +142,52 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         None => bundled_mesh()?,
     };
     let mut progress = Progress::new(args.max_iters, options.method != Method::Lscm);
-    let result = pipeline::run(&input, &args.output, &options, &mut |k, objective| {
+    let mut on_progress = |k, objective| {
         progress.update(k, objective);
         ControlFlow::Continue(())
-    });
+    };
+    let mut cut_run = None;
+    let result = if args.auto_cut || args.seams.is_some() {
+        let seams = args.seams.as_deref();
+        cut::run(
+            &input,
+            &args.output,
+            &options,
+            args.auto_cut,
+            seams,
+            &mut on_progress,
+        )
+        .map(|(outcome, run)| {
+            cut_run = Some(run);
+            outcome
+        })
+    } else {
+        pipeline::run(&input, &args.output, &options, &mut on_progress)
+    };
     progress.finish();
     let outcome = result?;
     if !args.no_pattern {
-        write_pattern(&args.output)?;
+        match &cut_run {
+            Some(run) => cut::write_pattern(&args.output, run, &outcome.uv)?,
+            None => write_pattern(&args.output)?,
+        }
     }
     if !args.quiet {
         eprint!("{}", summary(&input, &args.output, &options, &outcome));
+        if let Some(run) = &cut_run {
+            eprint!("{}", cut::summary(run));
+        }
     }
     if args.json {
-        let json =
-            serde_json::to_string(&JsonReport::new(&input, &args.output, &options, &outcome))
-                .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
+        let report = JsonReport::new(&input, &args.output, &options, &outcome);
+        let json = match &cut_run {
+            None => serde_json::to_string(&report),
+            Some(run) => serde_json::to_value(&report).map(|mut value| {
+                value["cut"] = cut::json(run);
+                value.to_string()
+            }),
+        }
+        .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
         let mut out = std::io::stdout().lock();
         writeln!(out, "{json}")
             .and_then(|_| out.flush())

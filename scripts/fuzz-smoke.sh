@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Smoke run of weft's cargo-fuzz targets (fuzz/): each target for FUZZ_SECONDS (default 20,
+# so ~60 s for the three) over its in-tree corpus fuzz/corpus/<target>, seeds only read
+# (new inputs go to a scratch dir). Any crash, leak or timeout fails the script; the
+# reproducer lands in fuzz/artifacts/<target>/.
+# Needs the nightly toolchain and cargo-fuzz; when they are missing and cannot be installed
+# (offline), prints "SKIPPED: ..." naming what is missing and exits 0.
+# Long runs:  cargo +nightly fuzz run <target> fuzz/corpus/<target> -- -max_total_time=600
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${FUZZ_SECONDS:-20}
+targets=(obj_off_reader validator c_api_sequence)
+
+skip() { echo "SKIPPED fuzz smoke: $*"; exit 0; }
+
+if ! cargo +nightly --version >/dev/null 2>&1; then
+    if command -v rustup >/dev/null 2>&1 && rustup toolchain install nightly --profile minimal >/dev/null 2>&1; then
+        echo "installed the nightly toolchain"
+    else
+        skip "the nightly Rust toolchain is not installed and 'rustup toolchain install nightly' failed (offline?)"
+    fi
+fi
+if ! cargo fuzz --version >/dev/null 2>&1; then
+    if ! cargo install cargo-fuzz --locked >/dev/null 2>&1; then
+        skip "cargo-fuzz is not installed and 'cargo install cargo-fuzz' failed (offline?)"
+    fi
+fi
+cargo +nightly fuzz build >/dev/null 2>&1 || cargo +nightly fuzz build   # show errors on failure
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+for t in "${targets[@]}"; do
+    mkdir -p "$scratch/$t"
+    echo "fuzz $t: ${seconds}s"
+    cargo +nightly fuzz run "$t" "$scratch/$t" "fuzz/corpus/$t" -- \
+        -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 \
+        >"$scratch/$t.log" 2>&1 || { tail -60 "$scratch/$t.log"; echo "fuzz $t FAILED"; exit 1; }
+    grep -E "^stat::number_of_executed_units" "$scratch/$t.log" || true
+done
+echo "fuzz smoke passed"

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Miri over the pure-Rust core on small meshes: tests/robustness_miri.rs (OBJ/OFF parsing,
+# array checks, topology + validation, the Chebyshev local-step projection, the C ABI's mesh
+# and constraint calls with their pointer checks and the thread-local last error).
+# Excluded, and why: the sparse Cholesky (faer uses SIMD intrinsics and is far too slow under
+# Miri), so LSCM, the global step and Solver::step; FaceGeometry and the other rayon loops
+# (run, but too slowly to be worth it). Those run natively under ASan/UBSan/valgrind (C tests)
+# and libFuzzer+ASan (fuzz targets).
+# Needs nightly with the miri component; when it cannot be installed (offline), prints
+# "SKIPPED: ..." naming what is missing and exits 0.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+skip() { echo "SKIPPED miri: $*"; exit 0; }
+
+if ! cargo +nightly miri --version >/dev/null 2>&1; then
+    if ! command -v rustup >/dev/null 2>&1; then
+        skip "rustup is not available to install nightly + miri"
+    fi
+    if ! rustup toolchain install nightly --profile minimal --component miri,rust-src >/dev/null 2>&1 \
+        && ! rustup component add --toolchain nightly miri rust-src >/dev/null 2>&1; then
+        skip "the nightly toolchain with the miri component could not be installed (offline?)"
+    fi
+fi
+cargo +nightly miri setup >/dev/null 2>&1 || skip "cargo miri setup failed (needs rust-src; offline?)"
+MIRIFLAGS="${MIRIFLAGS:--Zmiri-strict-provenance}" \
+    cargo +nightly miri test --test robustness_miri
