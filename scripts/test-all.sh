@@ -135,6 +135,9 @@ else
 fi
 # C++ against CGAL and OpenMesh (installs libcgal-dev, libopenmesh-dev, libeigen3-dev).
 step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
+# Python bindings (ctypes), the FreeCAD macro core and the OpenSCAD pipeline (pytest; the
+# FreeCAD/OpenSCAD tests run the real programs when installed and skip, saying so, otherwise).
+step "python bindings (FreeCAD, OpenSCAD)" bash scripts/test-python.sh
 
 # --- 6. robustness: fuzz smoke + Miri (issue 6) ------------------------------------------
 # >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>

@@ -285,9 +285,13 @@ def test_library_lookup_order(tmp_path):
 
 
 def test_pip_install(tmp_path):
+    import shutil
+
     target = tmp_path / "site"
+    src = tmp_path / "src"  # setuptools builds in the source tree: keep the checkout clean
+    shutil.copytree(ROOT / "bindings" / "python", src, ignore=shutil.ignore_patterns("__pycache__", "build", "*.egg-info"))
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                    "--target", str(target), str(ROOT / "bindings" / "python")], check=True)
+                    "--target", str(target), str(src)], check=True)
     env = dict(os.environ, PYTHONPATH=str(target))
     out = subprocess.run([sys.executable, "-c", "import weft; print(weft.__file__, weft.Mesh)"],
                          env=env, capture_output=True, text=True, check=True, cwd=tmp_path)

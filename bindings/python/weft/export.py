@@ -1,0 +1,226 @@
+"""Pattern output in pure Python: flattened OBJ, outline, grain line, DXF R12 and SVG.
+
+The layer names follow ``weft export``: ``CUT_LINE``, ``GRAIN_LINE``, ``ISOLINES_U``,
+``ISOLINES_V`` (DXF) and groups ``cut_line``, ``grain_line``, ``isolines`` (SVG).
+Coordinates are ``scale`` x uv (default 1 drawing unit per uv unit).
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from typing import Any, Dict, Iterable, List, Sequence, Tuple
+
+import numpy as np
+
+from ._errors import Status, WeftError
+from ._util import PathLike, as_f64, as_u32
+
+_INSUNITS = {"mm": 4, "cm": 5, "in": 1, "m": 6}
+
+
+def write_obj(path: PathLike, positions: Any, triangles: Any, uv: Any) -> None:
+    """Write ``v`` = positions, ``vt`` = uv (one per vertex), ``f a/a b/b c/c`` (shortest round-trip floats)."""
+    p = as_f64(positions, 3, "positions")
+    t = as_u32(triangles, 3, "triangles")
+    w = as_f64(uv, 2, "uv")
+    with open(path, "w", encoding="ascii") as f:
+        f.write("# written by the weft Python bindings; v = 3D positions, vt = flattening\n")
+        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in p.tolist())
+        f.writelines(f"vt {u!r} {v!r}\n" for u, v in w.tolist())
+        f.writelines(f"f {a}/{a} {b}/{b} {c}/{c}\n" for a, b, c in (t.astype(np.int64) + 1).tolist())
+
+
+def read_obj_uv(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
+    """The ``v`` positions (n x 3) and ``vt`` uv (k x 2) of an OBJ, parsed exactly."""
+    vs: List[List[float]] = []
+    vts: List[List[float]] = []
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if line.startswith("v "):
+                vs.append([float(x) for x in line.split()[1:4]])
+            elif line.startswith("vt "):
+                vts.append([float(x) for x in line.split()[1:3]])
+    return np.array(vs, dtype=np.float64).reshape(-1, 3), np.array(vts, dtype=np.float64).reshape(-1, 2)
+
+
+def boundary_loops(triangles: Any) -> List[np.ndarray]:
+    """The boundary loops of a manifold triangle mesh, each an array of vertex indices in
+    the triangles' orientation (counter-clockwise in a non-flipped uv), longest first."""
+    t = as_u32(triangles, 3, "triangles").astype(np.int64)
+    count: Dict[Tuple[int, int], int] = defaultdict(int)
+    for a, b, c in t.tolist():
+        for e in ((a, b), (b, c), (c, a)):
+            count[e] += 1
+    nxt: Dict[int, int] = {}
+    for (a, b) in count:
+        if (b, a) not in count:
+            if a in nxt:
+                raise WeftError(Status.INVALID_MESH, f"vertex {a} is on the boundary twice (non-manifold)")
+            nxt[a] = b
+    loops: List[np.ndarray] = []
+    seen: set = set()
+    for start in sorted(nxt):
+        if start in seen:
+            continue
+        loop = [start]
+        seen.add(start)
+        v = nxt[start]
+        while v != start:
+            if v in seen or v not in nxt:
+                raise WeftError(Status.INVALID_MESH, f"boundary through vertex {v} does not close")
+            loop.append(v)
+            seen.add(v)
+            v = nxt[v]
+        loops.append(np.array(loop, dtype=np.int64))
+    loops.sort(key=len, reverse=True)
+    return loops
+
+
+def polygon_area(points: Any) -> float:
+    """Signed area (shoelace) of a closed 2D polygon (last point joins the first)."""
+    p = as_f64(points, 2, "points")
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def grain_line(outline: Any) -> np.ndarray:
+    """The grain line (2 x 2): a segment along u through the outline's centroid, as
+    ``weft::pattern::grain_line`` draws it."""
+    p = as_f64(outline, 2, "outline")
+    a = polygon_area(p)
+    x, y = p[:, 0], p[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    if abs(a) > 0:
+        c = np.array([np.sum((x + xn) * cross) / (6 * a), np.sum((y + yn) * cross) / (6 * a)])
+    else:
+        c = p.mean(axis=0)
+    xs: List[float] = []
+    for (ax, ay), (bx, by) in zip(p.tolist(), np.roll(p, -1, axis=0).tolist()):
+        if (ay > c[1]) != (by > c[1]):
+            s = (c[1] - ay) / (by - ay)
+            xs.append(ax + s * (bx - ax))
+    xs.sort()
+    chords = [(xs[i], xs[i + 1]) for i in range(0, len(xs) - 1, 2)]
+    inside = [ch for ch in chords if ch[0] <= c[0] <= ch[1]]
+    if inside:
+        chord = inside[0]
+    elif chords:
+        chord = max(chords, key=lambda ch: ch[1] - ch[0])
+    else:
+        chord = (float(c[0]), float(c[0]))
+    margin = 0.1 * (chord[1] - chord[0])
+    x0, x1 = chord[0] + margin, chord[1] - margin
+    if chord[0] <= c[0] <= chord[1]:
+        x0, x1 = min(x0, c[0]), max(x1, c[0])
+    return np.array([[x0, c[1]], [x1, c[1]]])
+
+
+class Pattern:
+    """A pattern piece in uv: outline loops, grain line and isolines (all ``k x 2``).
+
+    Build it with :meth:`from_flattening`; write it with :meth:`write_dxf` / :meth:`write_svg`.
+    """
+
+    def __init__(self, outlines: Sequence[np.ndarray], grain: np.ndarray,
+                 isolines_u: Sequence[np.ndarray] = (), isolines_v: Sequence[np.ndarray] = (),
+                 name: str = "PIECE") -> None:
+        self.outlines = [np.asarray(o, dtype=np.float64) for o in outlines]
+        self.grain = np.asarray(grain, dtype=np.float64)
+        self.isolines_u = [np.asarray(o, dtype=np.float64) for o in isolines_u]
+        self.isolines_v = [np.asarray(o, dtype=np.float64) for o in isolines_v]
+        self.name = name
+
+    @classmethod
+    def from_flattening(cls, triangles: Any, uv: Any, isolines: Iterable[Any] = (), name: str = "PIECE") -> "Pattern":
+        """The piece of a flattening: the boundary loops of ``triangles`` in ``uv``, the grain
+        line of the longest loop, and ``isolines`` (:class:`weft.Polyline` objects; a closed
+        one gets its first point repeated)."""
+        w = as_f64(uv, 2, "uv")
+        outlines = [w[loop] for loop in boundary_loops(triangles)]
+        if not outlines:
+            raise WeftError(Status.NOT_DISK, "the mesh has no boundary: nothing to outline")
+        iu: List[np.ndarray] = []
+        iv: List[np.ndarray] = []
+        for line in isolines:
+            pts = line.uv if not line.closed else np.vstack([line.uv, line.uv[:1]])
+            (iu if line.axis == "u" else iv).append(pts)
+        return cls(outlines, grain_line(outlines[0]), iu, iv, name)
+
+    @property
+    def area(self) -> float:
+        """Area of the piece in uv units^2 (outer outline minus holes)."""
+        a = [abs(polygon_area(o)) for o in self.outlines]
+        return a[0] - sum(a[1:])
+
+    def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
+        """Write DXF R12: closed ``POLYLINE`` outlines on ``CUT_LINE``, the grain ``LINE`` on
+        ``GRAIN_LINE``, isolines as open polylines on ``ISOLINES_U`` / ``ISOLINES_V``."""
+        if units not in _INSUNITS:
+            raise WeftError(Status.INVALID_ARGUMENT, f"units: {units!r} is not one of {', '.join(_INSUNITS)}")
+        out: List[str] = []
+
+        def g(code: int, value: Any) -> None:
+            out.append(f"{code}\n{value}\n")
+
+        def num(x: float) -> str:
+            return repr(float(x) * scale)
+
+        g(0, "SECTION"); g(2, "HEADER")
+        g(9, "$ACADVER"); g(1, "AC1009")
+        g(9, "$INSUNITS"); g(70, _INSUNITS[units])
+        g(0, "ENDSEC")
+        g(0, "SECTION"); g(2, "TABLES")
+        g(0, "TABLE"); g(2, "LAYER"); g(70, 4)
+        for i, layer in enumerate(("CUT_LINE", "GRAIN_LINE", "ISOLINES_U", "ISOLINES_V")):
+            g(0, "LAYER"); g(2, layer); g(70, 0); g(62, [7, 3, 5, 1][i]); g(6, "CONTINUOUS")
+        g(0, "ENDTAB"); g(0, "ENDSEC")
+        g(0, "SECTION"); g(2, "ENTITIES")
+
+        def polyline(layer: str, pts: np.ndarray, closed: bool) -> None:
+            g(0, "POLYLINE"); g(8, layer); g(66, 1); g(10, 0.0); g(20, 0.0); g(30, 0.0); g(70, 1 if closed else 0)
+            for x, y in pts.tolist():
+                g(0, "VERTEX"); g(8, layer); g(10, num(x)); g(20, num(y)); g(30, 0.0)
+            g(0, "SEQEND"); g(8, layer)
+
+        for o in self.outlines:
+            polyline("CUT_LINE", o, True)
+        (x0, y0), (x1, y1) = self.grain.tolist()
+        g(0, "LINE"); g(8, "GRAIN_LINE"); g(10, num(x0)); g(20, num(y0)); g(30, 0.0)
+        g(11, num(x1)); g(21, num(y1)); g(31, 0.0)
+        for layer, lines in (("ISOLINES_U", self.isolines_u), ("ISOLINES_V", self.isolines_v)):
+            for pts in lines:
+                if len(pts) >= 2:
+                    polyline(layer, pts, False)
+        g(0, "ENDSEC"); g(0, "EOF")
+        with open(path, "w", encoding="ascii", newline="\n") as f:
+            f.write("".join(out))
+
+    def write_svg(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
+        """Write SVG at true scale (y up in uv becomes y down in SVG): groups ``cut_line``
+        (filled outline, even-odd for holes), ``grain_line``, ``isolines``."""
+        allpts = np.vstack(self.outlines) * scale
+        lo, hi = allpts.min(axis=0), allpts.max(axis=0)
+        pad = 0.02 * float(max(hi - lo)) + 1e-9
+        lo, hi = lo - pad, hi + pad
+        w, h = hi - lo
+
+        def pt(p: np.ndarray) -> str:
+            return " ".join(f"{(x * scale - lo[0])!r},{(hi[1] - y * scale)!r}" for x, y in p.tolist())
+
+        parts = [
+            '<?xml version="1.0" encoding="UTF-8"?>\n',
+            f'<svg xmlns="http://www.w3.org/2000/svg" width="{w!r}{units}" height="{h!r}{units}" '
+            f'viewBox="0 0 {w!r} {h!r}">\n',
+            '<g id="cut_line">',
+            '<path fill="#f0e6d2" fill-rule="evenodd" stroke="black" stroke-width="0.3" d="',
+            " ".join(f"M {pt(o)} Z" for o in self.outlines),
+            '"/></g>\n<g id="grain_line">',
+            f'<polyline fill="none" stroke="green" stroke-width="0.3" points="{pt(self.grain)}"/>',
+            '</g>\n<g id="isolines">',
+        ]
+        for pts in self.isolines_u + self.isolines_v:
+            parts.append(f'<polyline fill="none" stroke="blue" stroke-width="0.1" points="{pt(pts)}"/>')
+        parts.append(f'</g>\n<g id="labels"><title>{self.name}</title></g>\n</svg>\n')
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("".join(parts))
