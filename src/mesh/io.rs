@@ -128,6 +128,33 @@ pub fn read_obj_split_by_uv_str(text: &str) -> Result<(Mesh, Vec<[f64; 2]>)> {
     Ok((mesh, uv))
 }
 
+/// Reads an STL file, ASCII or binary (via `stl_io`): vertices with equal coordinates are
+/// welded into one, in order of first appearance, so the facets become an indexed mesh.
+/// STL stores single-precision coordinates; they are widened exactly to f64.
+pub fn read_stl(path: &Path) -> Result<Mesh> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))?;
+    read_stl_bytes(&bytes)
+}
+
+/// [`read_stl`] from the file's bytes.
+pub fn read_stl_bytes(bytes: &[u8]) -> Result<Mesh> {
+    let mut cursor = std::io::Cursor::new(bytes);
+    let stl =
+        stl_io::read_stl(&mut cursor).map_err(|e| Error::invalid_mesh(format!("STL: {e}")))?;
+    let positions = stl
+        .vertices
+        .iter()
+        .map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])])
+        .collect();
+    let triangles = stl
+        .faces
+        .iter()
+        .map(|f| f.vertices.map(|i| i as u32))
+        .collect();
+    Mesh::new(positions, triangles)
+}
+
 /// Reads an OFF file (optional `OFF` header, counts, vertices, polygons; `#` comments).
 pub fn read_off(path: &Path) -> Result<Mesh> {
     let text = read_text(path)?;

@@ -13,7 +13,7 @@ mod validate;
 pub use cut::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Seam, SeamEdge, SeamOrigin};
 pub use io::{
     read_obj, read_obj_split_by_uv, read_obj_split_by_uv_str, read_obj_str, read_obj_with_uv,
-    read_obj_with_uv_str, read_off, read_off_str,
+    read_obj_with_uv_str, read_off, read_off_str, read_stl, read_stl_bytes,
 };
 pub use topology::Topology;
 pub use validate::{validate, validate_with, Problem, ProblemKind, ValidationReport};
@@ -61,7 +61,8 @@ impl Mesh {
         Mesh::new(p, t)
     }
 
-    /// Reads an OBJ or OFF file, chosen by extension (`.obj`, `.off`; anything else is tried as OBJ).
+    /// Reads an OBJ, OFF or STL file, chosen by extension (`.obj`, `.off`, `.stl`; anything
+    /// else is tried as OBJ).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Mesh> {
         let path = path.as_ref();
         let ext = path
@@ -71,6 +72,7 @@ impl Mesh {
             .to_ascii_lowercase();
         match ext.as_str() {
             "off" => read_off(path),
+            "stl" => read_stl(path),
             _ => read_obj(path),
         }
     }

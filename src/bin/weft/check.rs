@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct CheckArgs {
-    /// Mesh to check (.obj or .off)
+    /// Mesh to check (.obj, .off or .stl)
     pub input: PathBuf,
 }
 

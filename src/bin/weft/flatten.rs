@@ -37,7 +37,7 @@ impl From<MethodArg> for Method {
 
 #[derive(Args, Debug)]
 pub struct FlattenArgs {
-    /// Mesh to flatten (.obj or .off, one disk-topology piece) [default: the bundled
+    /// Mesh to flatten (.obj, .off or .stl, one disk-topology piece) [default: the bundled
     /// examples/data/saddle.obj]
     pub input: Option<PathBuf>,
     /// Output OBJ: v = the 3D positions unchanged, vt = uv (3D units), f a/a b/b c/c
