@@ -121,8 +121,19 @@ pub(crate) fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
         a[0] * b[1] - a[1] * b[0],
     ]
 }
+/// Euclidean norm that neither underflows nor overflows in the squares: a mesh at 1e-100 or
+/// 1e100 scale (cross products of 1e-200 or 1e200) measures as exactly as one at 1.
 pub(crate) fn norm3(a: [f64; 3]) -> f64 {
-    dot3(a, a).sqrt()
+    let d = dot3(a, a);
+    if d.is_normal() && d < 1e300 {
+        return d.sqrt();
+    }
+    let m = a[0].abs().max(a[1].abs()).max(a[2].abs());
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    let b = scale3(a, 1.0 / m);
+    m * dot3(b, b).sqrt()
 }
 pub(crate) fn scale3(a: [f64; 3], s: f64) -> [f64; 3] {
     [a[0] * s, a[1] * s, a[2] * s]

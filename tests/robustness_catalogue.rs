@@ -508,7 +508,6 @@ fn non_finite_solve_is_solve_failed_and_keeps_the_previous_uv() {
 /// the solver cannot factor the system once the piece is scaled by 1e-100 or 1e100 (an
 /// absolute pivot threshold?), and the message blames connectivity.
 #[test]
-#[ignore = "core bug: valid meshes scaled by 1e-100 / 1e100 fail with a misleading 'not connected to any pinned vertex'"]
 fn valid_meshes_flatten_at_any_accepted_scale() {
     let (p, t) = curved_grid();
     for scale in [1e-100, 1e-20, 1e20, 1e100] {
