@@ -150,26 +150,7 @@ fn write_lines<W: Write>(w: &mut W, cut: &CutMesh, uv: &[[f64; 2]]) -> std::io::
     )?;
     let mut line = String::with_capacity(96);
     // Cut vertex v < n0 is original vertex v at the same position.
-    for p in &mesh.positions()[..n0] {
-        line.clear();
-        line.push('v');
-        for &x in p {
-            line.push(' ');
-            push_f64(&mut line, x);
-        }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
-    for t in uv {
-        line.clear();
-        line.push_str("vt");
-        for &x in t {
-            line.push(' ');
-            push_f64(&mut line, x);
-        }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
+    crate::export::obj::write_v_vt(w, &mesh.positions()[..n0], uv, &mut line)?;
     let map = cut.vertex_map();
     for t in mesh.triangles() {
         line.clear();
@@ -181,14 +162,4 @@ fn write_lines<W: Write>(w: &mut W, cut: &CutMesh, uv: &[[f64; 2]]) -> std::io::
         w.write_all(line.as_bytes())?;
     }
     Ok(())
-}
-
-/// Shortest round-trip text of a finite `x` (as the plain OBJ writer).
-fn push_f64(out: &mut String, x: f64) {
-    let a = x.abs();
-    if a != 0.0 && !(1e-5..1e16).contains(&a) {
-        let _ = write!(out, "{x:e}");
-    } else {
-        let _ = write!(out, "{x}");
-    }
 }

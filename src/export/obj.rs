@@ -85,14 +85,31 @@ fn write_lines<W: Write>(w: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> std::io::Re
         w,
         "# uv units = 3D units (true scale); u = warp / grain direction, v = weft"
     )?;
-    // Format line by line into one reused buffer: one write call per line is what costs.
     let mut line = String::with_capacity(96);
-    for p in mesh.positions() {
+    write_v_vt(w, mesh.positions(), uv, &mut line)?;
+    for t in mesh.triangles() {
+        let (a, b, c) = (t[0] as u64 + 1, t[1] as u64 + 1, t[2] as u64 + 1);
+        line.clear();
+        let _ = writeln!(line, "f {a}/{a} {b}/{b} {c}/{c}");
+        w.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// The `v` lines of `positions` then the `vt` lines of `uv`, formatted line by line into one
+/// reused buffer (one write call per line is what costs). Shared with the cut-mesh writer.
+pub(crate) fn write_v_vt<W: Write>(
+    w: &mut W,
+    positions: &[[f64; 3]],
+    uv: &[[f64; 2]],
+    line: &mut String,
+) -> std::io::Result<()> {
+    for p in positions {
         line.clear();
         line.push('v');
         for &x in p {
             line.push(' ');
-            push_f64(&mut line, x);
+            push_f64(line, x);
         }
         line.push('\n');
         w.write_all(line.as_bytes())?;
@@ -102,15 +119,9 @@ fn write_lines<W: Write>(w: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> std::io::Re
         line.push_str("vt");
         for &x in t {
             line.push(' ');
-            push_f64(&mut line, x);
+            push_f64(line, x);
         }
         line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
-    for t in mesh.triangles() {
-        let (a, b, c) = (t[0] as u64 + 1, t[1] as u64 + 1, t[2] as u64 + 1);
-        line.clear();
-        let _ = writeln!(line, "f {a}/{a} {b}/{b} {c}/{c}");
         w.write_all(line.as_bytes())?;
     }
     Ok(())

@@ -3,24 +3,9 @@
 //! paths). The distance only sets LSCM's scale, which is then normalised to the 3-D area.
 
 use crate::geometry::{norm3, sub3};
+use crate::mesh::heap::HeapItem;
 use crate::mesh::{Mesh, Topology};
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Item {
-    // Min-heap on distance, ties broken by vertex index for determinism.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
 
 /// Edge-path distances from `source` to every vertex (infinite where unreachable).
 pub fn edge_distances(mesh: &Mesh, topology: &Topology, source: u32) -> Vec<f64> {
@@ -28,8 +13,8 @@ pub fn edge_distances(mesh: &Mesh, topology: &Topology, source: u32) -> Vec<f64>
     let mut dist = vec![f64::INFINITY; mesh.vertex_count()];
     let mut heap = BinaryHeap::new();
     dist[source as usize] = 0.0;
-    heap.push(Item(0.0, source));
-    while let Some(Item(d, v)) = heap.pop() {
+    heap.push(HeapItem(0.0, source));
+    while let Some(HeapItem(d, v)) = heap.pop() {
         if d > dist[v as usize] {
             continue;
         }
@@ -37,7 +22,7 @@ pub fn edge_distances(mesh: &Mesh, topology: &Topology, source: u32) -> Vec<f64>
             let nd = d + norm3(sub3(p[v as usize], p[w as usize]));
             if nd < dist[w as usize] {
                 dist[w as usize] = nd;
-                heap.push(Item(nd, w));
+                heap.push(HeapItem(nd, w));
             }
         }
     }

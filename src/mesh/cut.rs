@@ -34,11 +34,11 @@
 //! Cost: validation and two topology builds (linear), Dijkstra on the edge graph and one
 //! sort of the edges (E log E), union-find over corners (near-linear). No printing.
 
+use super::heap::HeapItem;
 use super::topology::{find, union, Topology};
 use super::{validate_with, Mesh, ProblemKind};
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::{norm3, sub3};
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// Where a seam came from.
@@ -419,21 +419,6 @@ fn apply_cut(
     })
 }
 
-#[derive(PartialEq)]
-struct Item(f64, u32);
-impl Eq for Item {}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Item {
-    // Min-heap on distance, ties broken by vertex index for determinism.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
-
 /// Multi-source Dijkstra on the edge graph: distances and the parent vertex of each vertex
 /// in the shortest-path forest (`u32::MAX` for sources and unreachable vertices).
 fn shortest_path_forest(mesh: &Mesh, topo: &Topology, sources: &[u32]) -> (Vec<f64>, Vec<u32>) {
@@ -443,9 +428,9 @@ fn shortest_path_forest(mesh: &Mesh, topo: &Topology, sources: &[u32]) -> (Vec<f
     let mut heap = BinaryHeap::new();
     for &s in sources {
         dist[s as usize] = 0.0;
-        heap.push(Item(0.0, s));
+        heap.push(HeapItem(0.0, s));
     }
-    while let Some(Item(d, v)) = heap.pop() {
+    while let Some(HeapItem(d, v)) = heap.pop() {
         if d > dist[v as usize] {
             continue;
         }
@@ -454,7 +439,7 @@ fn shortest_path_forest(mesh: &Mesh, topo: &Topology, sources: &[u32]) -> (Vec<f
             if nd < dist[w as usize] {
                 dist[w as usize] = nd;
                 parent[w as usize] = v;
-                heap.push(Item(nd, w));
+                heap.push(HeapItem(nd, w));
             }
         }
     }

@@ -6,6 +6,7 @@
 //! disk-ness, components) is reported by [`validate`] and enforced by the solvers.
 
 mod cut;
+pub(crate) mod heap;
 mod io;
 mod topology;
 mod validate;
