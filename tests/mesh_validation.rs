@@ -702,3 +702,22 @@ fn validate_1m_faces_timing() {
         t0.elapsed()
     );
 }
+
+#[test]
+fn relative_indices_reaching_before_the_first_element_are_refused() {
+    // One vt, but corners refer to the 5th-last one: tobj would resolve it by a wrapping
+    // subtraction (a panic with overflow checks); the reader refuses it naming the line.
+    let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-5 2/1 3/1\n";
+    let e = read_obj_str(text).unwrap_err();
+    assert_eq!(e.kind, weft::ErrorKind::InvalidMesh);
+    assert!(
+        e.message.contains("line 5") && e.message.contains("texture index -5"),
+        "{}",
+        e.message
+    );
+    let e = read_obj_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 -2 -1\n").unwrap_err();
+    assert!(e.message.contains("vertex index -4"), "{}", e.message);
+    // In range relative indices still work.
+    let m = read_obj_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n").unwrap();
+    assert_eq!(m.triangles(), &[[0, 1, 2]]);
+}

@@ -593,8 +593,15 @@ impl State {
                 let status = weft_solver_objective_history(sv, buf.as_mut_ptr(), cap);
                 assert_eq!(ok(status, "history"), !sv.is_null() && (cap >= n || n == 0));
                 if status == weft_status::WEFT_OK {
+                    // Non-increasing up to rounding: relative 1e-12, plus an absolute floor
+                    // for perfect fits whose objective is pure rounding noise (~1e-28).
+                    let floor = 1e-20 * buf[0].abs().max(1.0);
                     for w in buf[..n].windows(2) {
-                        assert!(w[1] <= w[0], "objective history increases: {:?}", &buf[..n]);
+                        assert!(
+                            w[1] <= w[0] * (1.0 + 1e-12) + floor,
+                            "objective history increases: {:?}",
+                            &buf[..n]
+                        );
                     }
                 }
             }

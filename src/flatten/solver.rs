@@ -177,7 +177,8 @@ impl Solver {
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
     ) -> Result<Report> {
         let start = Instant::now();
-        if !self.has_uv {
+        let implicit_start = !self.has_uv;
+        if implicit_start {
             self.init_lscm()?;
         }
         let mut report = Report {
@@ -186,7 +187,18 @@ impl Solver {
         };
         if self.options.method != Method::Lscm {
             for _ in 0..k {
-                let (objective, change) = self.iterate()?;
+                let (objective, change) = match self.iterate() {
+                    Ok(step) => step,
+                    Err(e) => {
+                        // A failed call leaves the solver as it found it, the start it made
+                        // itself included.
+                        if implicit_start && self.iterations == 0 {
+                            self.uv.iter_mut().for_each(|w| *w = [0.0; 2]);
+                            self.has_uv = false;
+                        }
+                        return Err(e);
+                    }
+                };
                 report.iterations += 1;
                 report.objective = objective;
                 if progress(self.iterations, objective).is_break() {

@@ -213,6 +213,9 @@ struct ObjScan {
     /// The OBJ body without `o`/`g`/`usemtl`/`mtllib`, comments and vertex colours.
     body: String,
     all_corners_have_vt: bool,
+    /// `vt` and `vn` statements seen so far (relative indices count back from these).
+    texcoord_count: usize,
+    normal_count: usize,
     /// First line that is no OBJ statement, to explain a file without vertices.
     first_unknown: Option<(usize, String)>,
 }
@@ -264,6 +267,8 @@ fn scan_obj(text: &str) -> Result<ObjScan> {
         vertex_lines: Vec::new(),
         body: String::with_capacity(text.len() + 16),
         all_corners_have_vt: true,
+        texcoord_count: 0,
+        normal_count: 0,
         first_unknown: None,
     };
     for (i, raw) in text.lines().enumerate() {
@@ -292,6 +297,8 @@ fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
             }
         }
         "f" => scan_face(line_no, words, scan)?,
+        "vt" => scan.texcoord_count += 1,
+        "vn" => scan.normal_count += 1,
         _ if OBJ_KEYWORDS.contains(&key) => {}
         _ => {
             if scan.first_unknown.is_none() {
@@ -315,11 +322,21 @@ fn scan_face<'a>(
         n += 1;
         let has_vt = w.split('/').nth(1).is_some_and(|t| !t.is_empty());
         scan.all_corners_have_vt &= has_vt;
-        // tobj multiplies indices without overflow checks: refuse absurd ones here.
-        for (kind, part) in ["vertex", "texture", "normal"].iter().zip(w.split('/')) {
-            if part
-                .parse::<i64>()
-                .is_ok_and(|i| i.unsigned_abs() > u64::from(u32::MAX))
+        // tobj multiplies indices without overflow checks and resolves negative (relative)
+        // ones by subtraction: refuse absurd positive ones and relative ones reaching back
+        // past the first element here.
+        let counts = [
+            scan.vertex_lines.len(),
+            scan.texcoord_count,
+            scan.normal_count,
+        ];
+        for ((kind, count), part) in ["vertex", "texture", "normal"]
+            .iter()
+            .zip(counts)
+            .zip(w.split('/'))
+        {
+            let Ok(i) = part.parse::<i64>() else { continue };
+            if i.unsigned_abs() > u64::from(u32::MAX) || (i < 0 && i.unsigned_abs() > count as u64)
             {
                 return Err(parse_error(
                     line_no,
