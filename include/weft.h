@@ -993,7 +993,9 @@ enum weft_status weft_solver_set_uv(struct weft_solver *solver,
 /**
  * Runs up to `iterations` iterations (fewer when a stop rule is met), starting from LSCM
  * when no uv was set. `report` (nullable) receives what the call did, on success only.
- * `WEFT_ERR_CANCELLED` when the progress callback stopped it.
+ * `WEFT_ERR_CANCELLED` when the progress callback stopped it; `WEFT_ERR_SOLVE_FAILED` when a
+ * solve failed or was not finite. After either, the solver keeps the uv of the last
+ * completed iteration and can continue.
  */
 enum weft_status weft_solver_step(struct weft_solver *solver,
                                   uint32_t iterations,

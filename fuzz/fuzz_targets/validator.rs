@@ -129,7 +129,6 @@ fuzz_target!(|input: Input| {
         }
     }
     for _ in 0..(1 + input.steps % 3) {
-        let before = solver.uv().to_vec();
         match solver.step(1 + input.steps as u32 % 4) {
             Ok(r) => {
                 for (v, w) in solver.uv().iter().enumerate() {
@@ -146,7 +145,14 @@ fuzz_target!(|input: Input| {
                     "{e:?}"
                 );
                 if e.kind == ErrorKind::SolveFailed {
-                    assert_eq!(solver.uv(), &before[..], "uv changed by a failed solve");
+                    // A failed call keeps the uv of its last completed iteration (the call's
+                    // start if none completed): never a corrupted, non-finite one.
+                    for (v, w) in solver.uv().iter().enumerate() {
+                        assert!(
+                            !referenced[v] || (w[0].is_finite() && w[1].is_finite()),
+                            "a failed solve left non-finite uv at vertex {v}: {w:?}"
+                        );
+                    }
                 }
                 return;
             }

@@ -342,7 +342,9 @@ fn run(
 
 /// Runs up to `iterations` iterations (fewer when a stop rule is met), starting from LSCM
 /// when no uv was set. `report` (nullable) receives what the call did, on success only.
-/// `WEFT_ERR_CANCELLED` when the progress callback stopped it.
+/// `WEFT_ERR_CANCELLED` when the progress callback stopped it; `WEFT_ERR_SOLVE_FAILED` when a
+/// solve failed or was not finite. After either, the solver keeps the uv of the last
+/// completed iteration and can continue.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_step(
     solver: *mut weft_solver,

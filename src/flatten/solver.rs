@@ -151,7 +151,8 @@ impl Solver {
     }
 
     /// Runs up to `k` iterations, fewer when a stop rule is met. Starts from LSCM when no
-    /// uv has been set.
+    /// uv has been set. On failure (`SolveFailed`, `Cancelled`) the solver keeps the uv of
+    /// the last completed iteration — never a non-finite one — and can continue.
     pub fn step(&mut self, k: u32) -> Result<Report> {
         self.step_with_progress(k, &mut |_, _| ControlFlow::Continue(()))
     }
