@@ -250,6 +250,20 @@ pub fn check_capacity(
     Ok(())
 }
 
+/// `vertex_count` rows of u v read from a flat `vertex_count x 2` C array (NULL and overflow
+/// refused, naming the argument).
+///
+/// # Safety
+/// `uv` is NULL or points to `2 * vertex_count` readable doubles.
+pub unsafe fn uv_rows(uv: *const f64, vertex_count: usize) -> Result<Vec<[f64; 2]>, Failure> {
+    let len = vertex_count
+        .checked_mul(2)
+        .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
+    // SAFETY: `slice` checks for NULL; the caller promises `len` readable doubles.
+    let uv = unsafe { slice(uv, len, "uv") }?;
+    Ok(uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

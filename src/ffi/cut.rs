@@ -3,7 +3,7 @@
 //! and `crate::seams`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, slice, write_array, Failure,
+    check_capacity, ffi_call, ffi_value, output, reference, slice, uv_rows, write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -233,14 +233,6 @@ pub unsafe extern "C" fn weft_cut_get_seams(
     })
 }
 
-fn uv_rows(uv: *const f64, vertex_count: usize) -> Result<Vec<[f64; 2]>, Failure> {
-    let len = vertex_count
-        .checked_mul(2)
-        .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-    let uv = unsafe { slice(uv, len, "uv") }?;
-    Ok(uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
-}
-
 /// The seam report of a flattening `uv` of the cut mesh (`vertex_count x 2` doubles;
 /// `vertex_count` must equal `weft_cut_vertex_count`): per seam 4 doubles in `report_out`
 /// (`seam_capacity x 4`): the 3D length, the uv length of the left side, of the right side,
@@ -258,7 +250,7 @@ pub unsafe extern "C" fn weft_cut_seam_report(
     ffi_call(|| {
         let cut = unsafe { reference(cut, "cut") }?;
         output(report_out, "report_out")?;
-        let uv = uv_rows(uv, vertex_count)?;
+        let uv = unsafe { uv_rows(uv, vertex_count) }?;
         let report = crate::seams::seam_report(&cut.inner, &uv)?;
         check_capacity(seam_capacity, report.len(), "report_out", "seams")?;
         let values = report
@@ -294,7 +286,7 @@ pub unsafe extern "C" fn weft_cut_write_obj(
         let path = std::str::from_utf8(bytes)
             .map(std::path::PathBuf::from)
             .map_err(|_| Failure::invalid("path is not valid UTF-8"))?;
-        let uv = uv_rows(uv, vertex_count)?;
+        let uv = unsafe { uv_rows(uv, vertex_count) }?;
         crate::seams::write_obj_cut(&path, &cut.inner, &uv)?;
         Ok(())
     })

@@ -2,8 +2,8 @@
 //! positions and per-face stretch / shear).
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, write_array,
-    Failure,
+    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, uv_rows,
+    write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -135,11 +135,7 @@ pub unsafe extern "C" fn weft_deformer_new(
 ) -> weft_status {
     new_deformer(out, options, |o| {
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let len = vertex_count
-            .checked_mul(2)
-            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-        let uv = unsafe { slice(uv, len, "uv") }?;
-        let rows: Vec<[f64; 2]> = uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
+        let rows = unsafe { uv_rows(uv, vertex_count) }?;
         Ok(Deformer::new(&mesh.inner, &rows, o)?)
     })
 }

@@ -2,7 +2,7 @@
 //! isoline crossings): construction from (mesh, uv) or from a solver, queries, `_free`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, slice, write_array, Failure,
+    check_capacity, ffi_call, ffi_value, output, reference, uv_rows, write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -34,14 +34,6 @@ pub struct weft_polylines {
 #[allow(non_camel_case_types)]
 pub struct weft_net {
     net: Net,
-}
-
-fn uv_rows(uv: *const f64, vertex_count: usize) -> Result<Vec<[f64; 2]>, Failure> {
-    let len = vertex_count
-        .checked_mul(2)
-        .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-    let uv = unsafe { slice(uv, len, "uv") }?;
-    Ok(uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
 }
 
 fn compute_lines(
@@ -93,7 +85,7 @@ pub unsafe extern "C" fn weft_isolines_from_uv(
     ffi_call(|| {
         let out = output(out, "out")?;
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let uv = uv_rows(uv, vertex_count)?;
+        let uv = unsafe { uv_rows(uv, vertex_count) }?;
         lines_out(compute_lines(&mesh.inner, &uv, axis, spacing, offset)?, out);
         Ok(())
     })
@@ -273,7 +265,7 @@ pub unsafe extern "C" fn weft_net_from_uv(
     ffi_call(|| {
         let out = output(out, "out")?;
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let uv = uv_rows(uv, vertex_count)?;
+        let uv = unsafe { uv_rows(uv, vertex_count) }?;
         net_out(&mesh.inner, &uv, spacing, [offset_u, offset_v], out)
     })
 }

@@ -1,7 +1,7 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, write_array,
+    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, uv_rows, write_array,
     Failure,
 };
 use super::constraints::weft_constraints;
@@ -293,11 +293,7 @@ pub unsafe extern "C" fn weft_solver_set_uv(
 ) -> weft_status {
     ffi_call(|| {
         let s = unsafe { reference_mut(solver, "solver") }?;
-        let len = vertex_count
-            .checked_mul(2)
-            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-        let uv = unsafe { slice(uv, len, "uv") }?;
-        let rows: Vec<[f64; 2]> = uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
+        let rows = unsafe { uv_rows(uv, vertex_count) }?;
         s.inner.set_uv(&rows)?;
         Ok(())
     })
