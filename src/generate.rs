@@ -485,3 +485,176 @@ pub fn rigid_motion(mesh: &Mesh, axis: [f64; 3], angle: f64, translation: [f64; 
         .collect();
     mesh_from(positions, mesh.triangles().to_vec())
 }
+
+/// Ring `k`'s first vertex index in [`irregular_hemisphere`]'s disk: the centre is vertex 0,
+/// ring `k ≥ 1` holds the `6k` vertices `1 + 3k(k − 1) ..`.
+fn ring_start(k: usize) -> usize {
+    if k == 0 {
+        0
+    } else {
+        1 + 3 * k * (k - 1)
+    }
+}
+
+/// The triangles of the ring disk with `rings` rings: a fan of 6 around the centre, then
+/// between rings k − 1 and k a zipper that walks both rings counter-clockwise by angle,
+/// always advancing the ring whose next vertex comes first (12k − 6 triangles), so every
+/// triangle spans one ring edge and one radial step; 6 · rings² in all, counter-clockwise.
+fn ring_disk_triangles(rings: usize) -> Vec<[u32; 3]> {
+    let mut t = Vec::with_capacity(6 * rings * rings);
+    for k in 1..=rings {
+        let (inner_n, outer_n) = (if k == 1 { 1 } else { 6 * (k - 1) }, 6 * k);
+        let inner = |i: usize| (ring_start(k - 1) + i % inner_n) as u32;
+        let outer = |j: usize| (ring_start(k) + j % outer_n) as u32;
+        // The centre (a "ring" of one vertex) never advances: its fan is the outer ring alone.
+        let (mut i, mut j) = (usize::from(k == 1), 0);
+        while i < inner_n || j < outer_n {
+            // Compare the angles (i + 1) / inner_n and (j + 1) / outer_n exactly, in integers.
+            let advance_outer =
+                i == inner_n || (j < outer_n && (j + 1) * inner_n <= (i + 1) * outer_n);
+            if advance_outer {
+                t.push([inner(i), outer(j), outer(j + 1)]);
+                j += 1;
+            } else {
+                t.push([inner(i), outer(j), inner(i + 1)]);
+                i += 1;
+            }
+        }
+    }
+    t
+}
+
+/// The Lambert azimuthal equal-area map of the unit disk onto the upper unit hemisphere:
+/// radius r → polar angle θ = 2 asin(r / √2), azimuth kept; the unit circle goes to the
+/// equator (z = 0 exactly, radius clamped to 1 against rounding).
+fn lambert([x, y]: [f64; 2]) -> [f64; 3] {
+    let r = x.hypot(y).min(1.0);
+    if r == 0.0 {
+        return [0.0, 0.0, 1.0];
+    }
+    let theta = 2.0 * (r / std::f64::consts::SQRT_2).asin();
+    let (s, c) = if r == 1.0 {
+        (1.0, 0.0)
+    } else {
+        theta.sin_cos()
+    };
+    [s * x / r, s * y / r, c]
+}
+
+/// The smallest corner angle of a 3-D triangle, in degrees.
+fn min_angle3(p: [[f64; 3]; 3]) -> f64 {
+    (0..3)
+        .map(|c| {
+            let (u, v) = (sub3(p[(c + 1) % 3], p[c]), sub3(p[(c + 2) % 3], p[c]));
+            let dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+            norm3(cross3(u, v)).atan2(dot).to_degrees()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// [`irregular_hemisphere`]'s jitter, in units of the local ring spacing.
+const JITTER: f64 = 0.3;
+/// The smallest corner angle (degrees, in 3D) a jitter move may leave.
+const MIN_ANGLE: f64 = 15.0;
+
+/// The upper unit hemisphere (z ≥ 0, open at the equator, a disk) with well-shaped
+/// triangles of varying size and a shuffled vertex order: a benchmark mesh of about
+/// `target_faces` faces, unlike [`hemisphere`], whose pole fan of slivers and
+/// latitude-ordered vertices flatter or handicap a solver in ways real meshes do not.
+///
+/// Construction, a pure function of the arguments:
+/// 1. a disk of R = round(√(target/6)) concentric rings in the unit disk (ring k has 6k
+///    vertices, zipper-triangulated to ring k − 1: 6R² faces, 1 + 3R(R + 1) vertices); the
+///    ring radii are chosen so that the rings end up at equally spaced polar angles
+///    θ_k = (π/2) k / R on the sphere, which keeps the triangles near the equator from being
+///    stretched 2:1 as equally spaced disk radii would be under the equal-area map;
+/// 2. every interior vertex moved in the disk by up to 0.3 of the local ring spacing in each
+///    direction, every boundary vertex along the boundary only by up to 0.3 of its ring
+///    spacing; a move that would leave an incident triangle with less than a quarter of its
+///    unjittered area, or with a corner under 15° on the sphere, is redrawn (up to 16
+///    times, else the vertex stays), as in [`irregular`];
+/// 3. the disk mapped to the hemisphere by the Lambert azimuthal equal-area map (radius
+///    r ∈ [0, 1] → polar angle θ = 2 asin(r / √2), azimuth kept): boundary vertices land
+///    exactly on the equator, normals point outward;
+/// 4. the vertices renumbered by [`shuffle_vertices`], as meshes from CAD exports are not in
+///    any solver-friendly order.
+pub fn irregular_hemisphere(target_faces: usize, seed: u64) -> Mesh {
+    let rings = ((target_faces as f64 / 6.0).sqrt().round() as usize).max(1);
+    let tris = ring_disk_triangles(rings);
+    let n = ring_start(rings + 1);
+    // Disk radius of ring k: the Lambert preimage of the polar angle (π/2) k / R.
+    let radius = |k: f64| std::f64::consts::SQRT_2 * (0.25 * PI * k / rings as f64).sin();
+    let mut disk = Vec::with_capacity(n);
+    disk.push([0.0, 0.0]);
+    for k in 1..=rings {
+        for j in 0..6 * k {
+            let phi = 2.0 * PI * j as f64 / (6 * k) as f64;
+            let r = radius(k as f64);
+            disk.push([r * phi.cos(), r * phi.sin()]);
+        }
+    }
+    let mut incident = vec![Vec::new(); n];
+    for (t, tri) in tris.iter().enumerate() {
+        for &v in tri {
+            incident[v as usize].push(t);
+        }
+    }
+    let min_area: Vec<f64> = tris.iter().map(|t| 0.25 * signed_area2(&disk, t)).collect();
+    // A move is kept when every incident triangle keeps a quarter of its area in the disk
+    // and, on the sphere, corners of at least MIN_ANGLE (the unjittered rings have 30°):
+    // the area rule alone lets needles through, and the map's anisotropy (up to 1.5:1)
+    // changes angles, so they are checked where they matter, in 3D.
+    let acceptable = |disk: &[[f64; 2]], t: usize| {
+        signed_area2(disk, &tris[t]) >= min_area[t]
+            && min_angle3(tris[t].map(|v| lambert(disk[v as usize]))) >= MIN_ANGLE
+    };
+    let mut rng = SplitMix64::new(seed);
+    for k in 0..=rings {
+        let count = if k == 0 { 1 } else { 6 * k };
+        // Radial spacing at ring k (to the next ring out; to the previous one at the
+        // boundary) and the angular spacing of the ring.
+        let dr = if k < rings {
+            radius(k as f64 + 1.0) - radius(k as f64)
+        } else {
+            radius(k as f64) - radius(k as f64 - 1.0)
+        };
+        let dphi = 2.0 * PI / (6 * k.max(1)) as f64;
+        for j in 0..count {
+            let v = ring_start(k) + j;
+            let home = disk[v];
+            for _ in 0..16 {
+                disk[v] = if k == rings {
+                    let phi = home[1].atan2(home[0]) + JITTER * dphi * rng.symmetric();
+                    [phi.cos(), phi.sin()]
+                } else {
+                    [
+                        home[0] + JITTER * dr * rng.symmetric(),
+                        home[1] + JITTER * dr * rng.symmetric(),
+                    ]
+                };
+                if incident[v].iter().all(|&t| acceptable(&disk, t)) {
+                    break;
+                }
+                disk[v] = home;
+            }
+        }
+    }
+    let positions = disk.iter().map(|&p| lambert(p)).collect();
+    shuffle_vertices(&mesh_from(positions, tris), seed ^ 0x5EED_5A1F).0
+}
+
+/// A gently curved sheet with an irregular triangulation and a shuffled vertex order: the
+/// saddle z = 0.2 (x² − y²) over [−1, 1]², from [`irregular`] with n = round(√(target/2))
+/// cells each way (2n² faces, about `target_faces`) and jitter 0.2 (smallest corner about
+/// 15°; [`irregular`]'s area rule alone lets 0.3 leave corners of 6–9°), vertices
+/// renumbered by [`shuffle_vertices`]. Normal up;
+/// a pure function of the arguments. The benchmark companion of [`irregular_hemisphere`]:
+/// negative instead of positive curvature, a square boundary with corners.
+pub fn irregular_sheet(target_faces: usize, seed: u64) -> Mesh {
+    let n = ((target_faces as f64 / 2.0).sqrt().round() as usize).max(1);
+    let (mesh, _) = irregular(n, n, 0.2, seed, |s, t| {
+        let (x, y) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+        [x, y, 0.2 * (x * x - y * y)]
+    });
+    shuffle_vertices(&mesh, seed ^ 0x5EED_5A1F).0
+}

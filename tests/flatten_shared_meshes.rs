@@ -52,3 +52,47 @@ fn octo_cut2_matches_the_authors() {
 fn bob_matches_the_authors() {
     check("bob.obj", 1.01e-1, 0);
 }
+
+/// The result must not hinge on how the input happens to be written. Octo_cut2 is the
+/// mesh on which accelerated iterations once ended anywhere between error_avg 8e-2 and 2.5
+/// depending on float32 rounding, a rotation, a relabelling or a change of units (issue 2;
+/// a nearly collapsed uv triangle dominates the average). Five renderings of the mesh must
+/// now end within 5% of each other (measured: 1.344e-2…1.356e-2) and below the authors.
+#[test]
+fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
+    let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
+        return;
+    };
+    let p = mesh.positions();
+    let t = mesh.triangles().to_vec();
+    let remap = |f: &dyn Fn([f64; 3]) -> [f64; 3]| {
+        weft::Mesh::new(p.iter().map(|&q| f(q)).collect(), t.clone()).unwrap()
+    };
+    let (c, s) = (0.6, 0.8);
+    let variants = [
+        ("as read", mesh.clone()),
+        ("float32", remap(&|q| q.map(|x| x as f32 as f64))),
+        (
+            "rotated",
+            remap(&|q| [c * q[0] - s * q[1], s * q[0] + c * q[1], q[2]]),
+        ),
+        ("relabelled", weft::generate::shuffle_vertices(&mesh, 9).0),
+        ("in mm", remap(&|q| q.map(|x| 1000.0 * x))),
+    ];
+    let errors: Vec<f64> = variants
+        .iter()
+        .map(|(name, m)| {
+            let e = solve(m, &Constraints::new(), &options(Method::Chebyshev)).error();
+            println!(
+                "Octo_cut2 {name}: error_avg {:e}, flipped {}",
+                e.error_avg, e.flipped
+            );
+            assert!(e.error_avg <= 2.87e-1 && e.flipped <= 26, "{name}");
+            e.error_avg
+        })
+        .collect();
+    let (lo, hi) = errors
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+    assert!(hi <= 1.05 * lo, "error_avg spread {lo:e}…{hi:e}");
+}

@@ -124,6 +124,9 @@ pub struct Projection {
     pub target: Mat2,
     /// Its yarn angle α (radians).
     pub alpha: f64,
+    /// cos α and sin α (the warm start of the next iteration's batched projection).
+    pub cos_alpha: f64,
+    pub sin_alpha: f64,
     /// ‖B − Y‖²_F.
     pub distance_sq: f64,
 }
@@ -142,6 +145,8 @@ pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
     Projection {
         target,
         alpha: angle.rad,
+        cos_alpha: angle.cos,
+        sin_alpha: angle.sin,
         distance_sq: small::frobenius_sq(&small::sub(b, &target)),
     }
 }

@@ -1,13 +1,16 @@
 //! Flattening: LSCM start, ARAP baseline and the Chebyshev local–global solver.
 //!
-//! - local step: [`chebyshev`] (exact projection onto Chebyshev Jacobians)
+//! - local step: [`chebyshev`] (exact projection onto Chebyshev Jacobians), applied to
+//!   all faces by `local_step` (batched, SIMD fast path in `chebyshev_batch`)
 //! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
 //! - the loop and the step API: [`solver`]
 
 mod anderson;
 pub mod chebyshev;
+mod chebyshev_batch;
 pub mod global;
 pub mod layout;
+mod local_step;
 pub mod lscm;
 mod options;
 pub mod pins;

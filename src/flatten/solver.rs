@@ -9,19 +9,18 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
-use super::chebyshev::{project, project_rotation};
 use super::global::GlobalStep;
 use super::layout::AxisLayout;
+use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::lscm;
 use super::options::{Method, Report, SolverOptions};
 use super::pins::geometric_anchor;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
-use crate::linalg::{deterministic_sum, Mat2, CHUNK};
+use crate::linalg::{deterministic_sum, Mat2};
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
-use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -37,7 +36,7 @@ pub struct Solver {
     uv: Vec<[f64; 2]>,
     has_uv: bool,
     previous_uv: Vec<[f64; 2]>,
-    alpha: Vec<f64>,
+    yarn: Vec<YarnAngle>,
     targets: Vec<Mat2>,
     distance: Vec<f64>,
     /// Objective of `uv` with the current targets; NaN until the first local step.
@@ -47,8 +46,10 @@ pub struct Solver {
     anderson: Option<Anderson>,
     plain: Vec<[f64; 2]>,
     accelerated: Vec<[f64; 2]>,
-    saved_alpha: Vec<f64>,
+    saved_yarn: Vec<YarnAngle>,
     timings: Timings,
+    /// Set when acceleration met a chaotic trajectory (see the safeguard); cleared on start.
+    acceleration_off: bool,
     history: Vec<f64>,
     iterations: u32,
 }
@@ -74,7 +75,7 @@ impl Solver {
             uv: vec![[0.0; 2]; n],
             has_uv: false,
             previous_uv: vec![[0.0; 2]; n],
-            alpha: vec![f64::NAN; f],
+            yarn: vec![[f64::NAN; 2]; f],
             targets: vec![[0.0; 4]; f],
             distance: vec![0.0; f],
             energy: f64::NAN,
@@ -83,8 +84,9 @@ impl Solver {
                 .then(|| Anderson::new(options.anderson_history as usize, 2 * n)),
             plain: vec![[0.0; 2]; n],
             accelerated: vec![[0.0; 2]; n],
-            saved_alpha: vec![f64::NAN; f],
+            saved_yarn: vec![[f64::NAN; 2]; f],
             timings: Timings::default(),
+            acceleration_off: false,
             history: Vec::new(),
             iterations: 0,
         };
@@ -141,13 +143,14 @@ impl Solver {
     fn start_from(&mut self, uv: Vec<[f64; 2]>) {
         self.uv = uv;
         self.has_uv = true;
-        self.alpha.iter_mut().for_each(|a| *a = f64::NAN);
+        self.yarn.iter_mut().for_each(|a| *a = [f64::NAN; 2]);
         self.energy = f64::NAN;
         if let Some(a) = &mut self.anderson {
             a.reset();
         }
         self.history.clear();
         self.iterations = 0;
+        self.acceleration_off = false;
     }
 
     /// Runs up to `k` iterations, fewer when a stop rule is met. Starts from LSCM when no
@@ -270,7 +273,7 @@ impl Solver {
             ));
         }
         let change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
-        (self.energy, self.flipped) = match self.anderson.is_some() {
+        (self.energy, self.flipped) = match self.anderson.is_some() && !self.acceleration_off {
             true => self.accept_accelerated_or_plain(),
             false => {
                 std::mem::swap(&mut self.uv, &mut self.plain);
@@ -286,6 +289,12 @@ impl Solver {
     /// more faces than the current uv (the objective alone barely notices a uv triangle
     /// collapsing, whose Chebyshev error explodes); else take the plain step (never worse,
     /// from the saved warm start) and clear the history.
+    ///
+    /// A candidate that lowers the objective by flipping faces marks a mesh on which
+    /// the accelerated trajectory is chaotic: on Octo_cut2, five renderings of the same
+    /// input (float32 coordinates, rotated, relabelled, scaled) ended between error_avg
+    /// 8.0e-2 and 2.5, while the plain iterations end at 1.344e-2…1.356e-2 on all five.
+    /// Acceleration is then switched off until the next start.
     fn accept_accelerated_or_plain(&mut self) -> (f64, u32) {
         let aa = self.anderson.as_mut().expect("checked by the caller");
         aa.extrapolate(
@@ -293,18 +302,22 @@ impl Solver {
             self.plain.as_flattened(),
             self.accelerated.as_flattened_mut(),
         );
-        self.saved_alpha.copy_from_slice(&self.alpha);
+        self.saved_yarn.copy_from_slice(&self.yarn);
         let (e, flipped) = self.local_step_at(Candidate::Accelerated);
         let finite = self
             .accelerated
             .iter()
             .all(|w| w[0].is_finite() && w[1].is_finite());
-        if finite && e < self.energy && flipped <= self.flipped {
+        let lower = finite && e < self.energy;
+        if lower && flipped <= self.flipped {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
             return (e, flipped);
         }
         self.anderson.as_mut().expect("checked above").reset();
-        self.alpha.copy_from_slice(&self.saved_alpha);
+        if lower {
+            self.acceleration_off = true;
+        }
+        self.yarn.copy_from_slice(&self.saved_yarn);
         std::mem::swap(&mut self.uv, &mut self.plain);
         self.local_step_at(Candidate::Current)
     }
@@ -314,35 +327,22 @@ impl Solver {
     /// faces whose uv triangle is inverted or collapsed.
     fn local_step_at(&mut self, which: Candidate) -> (f64, u32) {
         let start = Instant::now();
-        let (lo, hi) = self.options.yarn_angle_range();
-        let method = self.options.method;
         let uv = match which {
             Candidate::Current => &self.uv,
             Candidate::Accelerated => &self.accelerated,
         };
-        let (tris, geo) = (self.mesh.triangles(), &self.geometry);
-        let flipped: u32 = self
-            .targets
-            .par_chunks_mut(CHUNK)
-            .zip(self.alpha.par_chunks_mut(CHUNK))
-            .zip(self.distance.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(c, ((targets, alphas), dists))| {
-                let mut flipped = 0;
-                for i in 0..targets.len() {
-                    let t = c * CHUNK + i;
-                    let b = geo.jacobian(t, &tris[t], uv);
-                    flipped += u32::from(b[0] * b[3] - b[1] * b[2] <= 0.0);
-                    if method == Method::Arap {
-                        (targets[i], dists[i]) = project_rotation(&b);
-                    } else {
-                        let p = project(&b, alphas[i], lo, hi);
-                        (targets[i], alphas[i], dists[i]) = (p.target, p.alpha, p.distance_sq);
-                    }
-                }
-                flipped
-            })
-            .sum();
+        let flipped = local_step(
+            self.options.method,
+            &self.geometry,
+            self.mesh.triangles(),
+            uv,
+            self.options.yarn_angle_range(),
+            LocalOutputs {
+                targets: &mut self.targets,
+                yarn: &mut self.yarn,
+                distance_sq: &mut self.distance,
+            },
+        );
         let (area, dist) = (&self.geometry.area, &self.distance);
         let e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
         self.timings.local += start.elapsed().as_secs_f64();

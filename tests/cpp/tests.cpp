@@ -319,13 +319,7 @@ int compare(const std::vector<MeshData> &meshes, const std::string &suite) {
             const std::string what =
                 fmt("%s (curved): weft Chebyshev error_avg %.3e is the lowest; next %.3e (%s)", m.name.c_str(), c.error.error_avg,
                     best_other ? best_other->error.error_avg : 0.0, best_other ? best_other->method.c_str() : "none");
-            // KNOWN (open issue 2): on the float32-read Octo_cut2 the accelerated iterations can
-            // end with one nearly collapsed uv triangle whose Chebyshev error dominates the
-            // average. Reported, not counted, until the safeguard on the error itself lands.
-            if (!lowest && m.name == "Octo_cut2")
-                std::printf("KNOWN %s\n", what.c_str());
-            else
-                check(lowest, what);
+            check(lowest, what);
         }
         for (const Row &r : mine)
             if (r.status != 0)

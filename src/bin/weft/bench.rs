@@ -4,14 +4,21 @@
 //! Meshes: every `*.obj` in ../shared/meshes (or --meshes DIR) plus generated ones
 //! (`weft::generate`), each written to a temporary OBJ first so that every mesh goes
 //! through the same pipeline. A markdown report goes to stdout.
+//!
+//! `--series` runs the scaling series instead (bench_series.rs): sizes from 3k to 1M faces,
+//! one child `weft flatten --json` process per run, per-phase medians and growth exponents.
 
 use crate::pipeline::{self, Outcome};
 use crate::Failure;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use weft::{generate, Mesh, Method, SolverOptions};
+
+// The scaling series (--series): child processes, medians, growth fits, the plot.
+#[path = "bench_series.rs"]
+mod series;
 
 /// The meshes directory used when --meshes is not given, relative to the current directory.
 pub const DEFAULT_MESHES: &str = "../shared/meshes";
@@ -49,6 +56,42 @@ pub struct BenchArgs {
     /// Leave out the generated meshes
     #[arg(long)]
     pub no_generated: bool,
+    /// Scaling series instead of the catalogue: generated meshes of --sizes faces, each
+    /// flattened --runs times by a child `weft flatten --json` process; per-phase medians,
+    /// peak memory, fitted growth exponents. With --meshes DIR, that folder's meshes are
+    /// added as single points
+    #[arg(long)]
+    pub series: bool,
+    /// --series: target face counts, comma-separated
+    #[arg(
+        long,
+        value_name = "N,N,..",
+        value_delimiter = ',',
+        default_value = "3000,10000,30000,100000,300000,1000000",
+        value_parser = clap::value_parser!(u64).range(1..),
+        requires = "series"
+    )]
+    pub sizes: Vec<u64>,
+    /// --series: which generated meshes (`all` = hemisphere and sheet)
+    #[arg(long, value_enum, default_value_t = Family::All, requires = "series")]
+    pub family: Family,
+    /// --series: write a log–log SVG plot of seconds against faces
+    #[arg(long, value_name = "FILE.svg", requires = "series")]
+    pub plot: Option<PathBuf>,
+    /// --series: save every run's raw numbers (the child's JSON) and the medians as JSON
+    #[arg(long, value_name = "FILE", requires = "series")]
+    pub json_out: Option<PathBuf>,
+}
+
+/// The generated families of `weft bench --series`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Family {
+    /// `generate::irregular_hemisphere`: the unit hemisphere, rings, jittered, shuffled
+    Hemisphere,
+    /// `generate::irregular_sheet`: a jittered grid on a gentle saddle, shuffled
+    Sheet,
+    /// Both
+    All,
 }
 
 /// The authors' code on ../shared/meshes (DESIGN.md §3): iterations, seconds (flattening
@@ -79,6 +122,9 @@ struct Measured {
 }
 
 pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
+    if args.series {
+        return series::run(args);
+    }
     let options = SolverOptions {
         method: args.method.into(),
         max_iterations: args.max_iters,
@@ -262,9 +308,14 @@ fn median(xs: &mut [f64]) -> f64 {
     }
 }
 
-fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &[Row]) -> String {
-    let mut s = String::new();
-    s += "## weft bench\n\n";
+/// The report's opening lines (build, machine, command, date, solver settings), shared by
+/// `weft bench` and `weft bench --series`; `how` describes what each median is over.
+pub fn report_header(title: &str, args: &BenchArgs, options: &SolverOptions, how: &str) -> String {
+    let mut s = format!(
+        "## {title}
+
+"
+    );
     s += &format!(
         "- weft {} ({} build)\n",
         env!("CARGO_PKG_VERSION"),
@@ -274,13 +325,18 @@ fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &
     s += &format!("- command: `{}`\n", command_line());
     s += &format!("- date (UTC): {}\n", utc_date());
     s += &format!(
-        "- method {}, Anderson history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s)\n",
+        "- method {}, Anderson history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s){how}\n",
         options.method.name(),
         options.anderson_history,
         options.tolerance,
         options.max_iterations,
         args.runs
     );
+    s
+}
+
+fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &[Row]) -> String {
+    let mut s = report_header("weft bench", args, options, "");
     match dir {
         Some(d) => s += &format!("- meshes from {}\n", d.display()),
         None => s += &format!("- {DEFAULT_MESHES} not found: generated meshes only\n"),

@@ -332,6 +332,34 @@ struct JsonReport {
     tolerance: f64,
     max_iterations: u32,
     anderson_history: u32,
+    /// `Solver::new`: mesh validation together with the topology and per-face precompute it
+    /// does in the same call (the same span as `seconds_setup`; they cannot be timed apart
+    /// without splitting `Solver::new`).
+    seconds_validate: f64,
+    /// Assembly and factorisation of the global system (inside `seconds_iterations`: the
+    /// factorisation happens on the first iteration).
+    seconds_factor: f64,
+    /// All local steps (inside `seconds_iterations`).
+    seconds_local: f64,
+    /// All global solves (inside `seconds_iterations`).
+    seconds_global: f64,
+    /// Local steps run: one per iteration, two when an accelerated point is refused.
+    local_steps: u32,
+    /// The process's peak resident set (VmHWM) when the report is written, in bytes; null
+    /// where /proc/self/status does not exist (not Linux).
+    peak_memory_bytes: Option<u64>,
+}
+
+/// The peak resident set size of this process (VmHWM in /proc/self/status), in bytes.
+fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let mut words = line["VmHWM:".len()..].split_whitespace();
+    let value: u64 = words.next()?.parse().ok()?;
+    match words.next() {
+        Some("kB") => Some(value * 1024),
+        _ => None,
+    }
 }
 
 impl JsonReport {
@@ -367,6 +395,12 @@ impl JsonReport {
             tolerance: options.tolerance,
             max_iterations: options.max_iterations,
             anderson_history: options.anderson_history,
+            seconds_validate: t.setup,
+            seconds_factor: o.phases.factor,
+            seconds_local: o.phases.local,
+            seconds_global: o.phases.global,
+            local_steps: o.phases.local_steps,
+            peak_memory_bytes: peak_memory_bytes(),
         }
     }
 }

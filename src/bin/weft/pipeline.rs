@@ -38,6 +38,9 @@ pub struct Outcome {
     pub objective_first: Option<f64>,
     pub objective_last: Option<f64>,
     pub timings: Timings,
+    /// The solver's own cumulative phase times (`Solver::timings`: LSCM, factorisation,
+    /// local and global steps), for `weft flatten --json` and `weft bench --series`.
+    pub phases: weft::flatten::Timings,
     /// The flattening, `#V by 2`.
     pub uv: Vec<[f64; 2]>,
 }
@@ -115,6 +118,7 @@ pub fn flatten_mesh(
         objective_first: history.first().copied(),
         objective_last: history.last().copied(),
         uv: solver.uv().to_vec(),
+        phases: solver.timings(),
         timings: Timings {
             setup,
             lscm,

@@ -1,0 +1,123 @@
+//! The local step over all faces (paper Sec. 4.1): per face t, the target Jacobian
+//! Y_t closest to B_t(uv) in the method's target set, with ‖B_t − Y_t‖².
+//!
+//! Chebyshev: batches of [`LANES`] faces go through the branch-free Newton of
+//! [`super::chebyshev_batch`]; faces it does not settle (the first iteration, shear-limit
+//! contacts, degenerate Jacobians) go through the safeguarded scalar
+//! [`super::chebyshev::project`]. Either way the result is never worse than the warm start.
+//! ARAP: the closest rotation. Faces are split into fixed chunks of [`CHUNK`] run in
+//! parallel, so the result does not depend on the number of threads.
+
+use super::chebyshev::{project, project_rotation};
+use super::chebyshev_batch::{project_batch, Batch, Settled, LANES};
+use super::options::Method;
+use crate::geometry::FaceGeometry;
+use crate::linalg::{Mat2, CHUNK};
+use rayon::prelude::*;
+
+/// The per-face yarn angle carried between iterations as (cos α, sin α); NaN before the
+/// first local step.
+pub type YarnAngle = [f64; 2];
+
+/// Per-face outputs of a local step; all slices have one entry per face.
+pub struct LocalOutputs<'a> {
+    pub targets: &'a mut [Mat2],
+    pub yarn: &'a mut [YarnAngle],
+    pub distance_sq: &'a mut [f64],
+}
+
+/// Runs the local step of `method` for the flattening `uv` (`#V by 2`) with yarn angles
+/// restricted to `[lo, hi]` (symmetric about π/2); `outputs.yarn` holds the warm starts on
+/// entry. Returns the number of faces whose uv triangle is inverted or collapsed.
+pub fn local_step(
+    method: Method,
+    geometry: &FaceGeometry,
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+    (lo, hi): (f64, f64),
+    outputs: LocalOutputs<'_>,
+) -> u32 {
+    debug_assert!((lo + hi - std::f64::consts::PI).abs() < 1e-12);
+    let LocalOutputs {
+        targets,
+        yarn,
+        distance_sq,
+    } = outputs;
+    targets
+        .par_chunks_mut(CHUNK)
+        .zip(yarn.par_chunks_mut(CHUNK))
+        .zip(distance_sq.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(c, ((targets, yarn), dist))| {
+            let first = c * CHUNK;
+            let jacobian = |i: usize| geometry.jacobian(first + i, &triangles[first + i], uv);
+            let chunk = ChunkOutputs {
+                targets,
+                yarn,
+                dist,
+            };
+            match method {
+                Method::Arap => rotation_chunk(jacobian, chunk),
+                _ => chebyshev_chunk(jacobian, chunk, (lo, hi)),
+            }
+        })
+        .sum()
+}
+
+struct ChunkOutputs<'a> {
+    targets: &'a mut [Mat2],
+    yarn: &'a mut [YarnAngle],
+    dist: &'a mut [f64],
+}
+
+fn is_flipped(b: &Mat2) -> u32 {
+    u32::from(b[0] * b[3] - b[1] * b[2] <= 0.0)
+}
+
+fn rotation_chunk(jacobian: impl Fn(usize) -> Mat2, out: ChunkOutputs<'_>) -> u32 {
+    let mut flipped = 0;
+    for i in 0..out.targets.len() {
+        let b = jacobian(i);
+        flipped += is_flipped(&b);
+        (out.targets[i], out.dist[i]) = project_rotation(&b);
+    }
+    flipped
+}
+
+fn chebyshev_chunk(
+    jacobian: impl Fn(usize) -> Mat2,
+    out: ChunkOutputs<'_>,
+    (lo, hi): (f64, f64),
+) -> u32 {
+    let len = out.targets.len();
+    let mut flipped = 0;
+    let mut batch = Batch::default();
+    let mut settled = Settled::default();
+    let mut jacobians = [[0.0; 4]; LANES];
+    for start in (0..len).step_by(LANES) {
+        // The last batch of a chunk is padded with copies of its last face.
+        for (lane, b) in jacobians.iter_mut().enumerate() {
+            let i = (start + lane).min(len - 1);
+            *b = jacobian(i);
+            let [cos, sin] = out.yarn[i];
+            batch.set(lane, b, cos, sin);
+        }
+        project_batch(&batch, lo.sin(), &mut settled);
+        for (lane, b) in jacobians.iter().enumerate().take(len - start) {
+            let i = start + lane;
+            flipped += is_flipped(b);
+            if settled.ok[lane] {
+                out.targets[i] = std::array::from_fn(|k| settled.target[k][lane]);
+                out.yarn[i] = [settled.cos[lane], settled.sin[lane]];
+                out.dist[i] = settled.distance_sq[lane];
+            } else {
+                let [c, s] = out.yarn[i];
+                let p = project(b, s.atan2(c), lo, hi);
+                out.targets[i] = p.target;
+                out.yarn[i] = [p.cos_alpha, p.sin_alpha];
+                out.dist[i] = p.distance_sq;
+            }
+        }
+    }
+    flipped
+}
