@@ -208,6 +208,7 @@ fn flatten_json_has_the_phase_fields() {
             <= num("seconds_iterations") + 1e-6
     );
     assert!(num("seconds_iterations") <= num("seconds"));
+    assert!(num("seconds_validate") <= num("seconds_setup") + 1e-6);
     let steps = num("local_steps");
     assert!(steps >= num("iterations"), "local_steps {steps}");
     if cfg!(target_os = "linux") {

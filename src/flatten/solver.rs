@@ -58,10 +58,12 @@ impl Solver {
     /// Checks the mesh (it must be a valid disk), the constraints and the options.
     pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
         options.check()?;
+        let t = Instant::now();
         let topology = Topology::new(mesh);
         if let Some(e) = validate_with(mesh, &topology).first_error() {
             return Err(e);
         }
+        let validate = t.elapsed().as_secs_f64();
         let geometry = FaceGeometry::new(mesh);
         let n = mesh.vertex_count();
         let f = mesh.triangle_count();
@@ -85,7 +87,10 @@ impl Solver {
             plain: vec![[0.0; 2]; n],
             accelerated: vec![[0.0; 2]; n],
             saved_yarn: vec![[f64::NAN; 2]; f],
-            timings: Timings::default(),
+            timings: Timings {
+                validate,
+                ..Timings::default()
+            },
             acceleration_off: false,
             history: Vec::new(),
             iterations: 0,
@@ -393,6 +398,8 @@ impl Solver {
 /// Cumulative wall time per phase, for benchmarks.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Timings {
+    /// Topology and validation of the mesh (in `Solver::new`).
+    pub validate: f64,
     /// LSCM start (assembly, factorisation, solve).
     pub lscm: f64,
     /// Assembly and factorisation of the global system.

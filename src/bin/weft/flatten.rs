@@ -332,9 +332,8 @@ struct JsonReport {
     tolerance: f64,
     max_iterations: u32,
     anderson_history: u32,
-    /// `Solver::new`: mesh validation together with the topology and per-face precompute it
-    /// does in the same call (the same span as `seconds_setup`; they cannot be timed apart
-    /// without splitting `Solver::new`).
+    /// Topology and validation of the mesh (part of `seconds_setup`, which also holds the
+    /// per-face precompute).
     seconds_validate: f64,
     /// Assembly and factorisation of the global system (inside `seconds_iterations`: the
     /// factorisation happens on the first iteration).
@@ -395,7 +394,7 @@ impl JsonReport {
             tolerance: options.tolerance,
             max_iterations: options.max_iterations,
             anderson_history: options.anderson_history,
-            seconds_validate: t.setup,
+            seconds_validate: o.phases.validate,
             seconds_factor: o.phases.factor,
             seconds_local: o.phases.local,
             seconds_global: o.phases.global,
