@@ -4,29 +4,70 @@
 //! u and v decouple into two Poisson problems with the cotangent Laplacian. Each axis is
 //! reduced by its constraint layout; when both layouts agree (always, without
 //! constraints) one factorisation serves both with a 2-column solve. Factored once per
-//! constraint set; each call is a gather of the right-hand side and two triangular solves,
-//! with no allocation.
+//! constraint set; each call is a gather of the right-hand side, the triangular solves
+//! and a write-back, with no allocation (every buffer, partial sums included, is kept
+//! between calls).
+//!
+//! Data layout for the per-iteration passes: the corners of every vertex are stored once,
+//! with their face, A_t and ∇φ_k, in the factor's elimination order (neighbouring
+//! vertices together, whatever the mesh numbering). Without yarn lines the right-hand
+//! side is gathered straight into that order, so the gather streams through the corners,
+//! the solve needs no permutation, and the sums are those of the per-vertex gather of
+//! earlier versions (ascending corners), bit for bit.
 
-use super::layout::{apply_coupling, AxisLayout, ReducedAssembly, Slot};
+use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
-use crate::linalg::{deterministic_sum, Mat2, SparseCholesky, CHUNK};
+use crate::linalg::{Mat2, SparseCholesky, CHUNK};
 use crate::mesh::Topology;
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// One factorisation and the axes it serves.
 struct Block {
     chol: SparseCholesky,
     axes: Vec<usize>,
     coupling: Vec<(u32, u8, u32, f64)>,
+    /// Column-major right-hand sides, then solutions (`free_count` rows, one column per
+    /// axis); in elimination order when `permuted`, else by slot.
     rhs: Vec<f64>,
+    /// Every free slot has exactly one vertex (no yarn lines) and the gather order starts
+    /// with this block's vertices in elimination order: its right-hand side is gathered
+    /// straight into elimination order and the solve skips both permutations.
+    permuted: bool,
+}
+
+/// Seconds spent per pass over all [`GlobalStep::solve`] calls (for benchmarks).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GlobalTimings {
+    /// Means before the solve, right-hand side gather, couplings.
+    pub rhs: f64,
+    /// Triangular solves.
+    pub solve: f64,
+    /// Write-back to uv and restoring the means.
+    pub write: f64,
 }
 
 /// The prefactored global step.
 pub struct GlobalStep {
     layouts: [AxisLayout; 2],
     blocks: Vec<Block>,
+    /// Vertex -> its position in the gather order: the vertices of the first block's
+    /// unknowns in its elimination order (close in the mesh), then the rest by index.
+    position: Vec<u32>,
+    /// Per position, right-hand side (u, v); used only by blocks that are not `permuted`.
     vertex_rhs: Vec<[f64; 2]>,
+    /// CSR over positions of the corners of their vertex: the face t and (A_t, ∇φ_k).
+    corner_ptr: Vec<u32>,
+    corner_face: Vec<u32>,
+    corner_weight: Vec<[f64; 3]>,
+    /// Per axis, the vertex holding the translation anchor (see `AxisLayout::anchor`).
+    anchor_vertex: [Option<u32>; 2],
+    /// Per axis, the vertices with a value (the means are over them).
+    used_count: [f64; 2],
+    /// Per chunk of `CHUNK` vertices, partial sums of (u, v) for the means.
+    partial_sums: Vec<[f64; 2]>,
+    timings: GlobalTimings,
 }
 
 impl GlobalStep {
@@ -35,33 +76,117 @@ impl GlobalStep {
         triangles: &[[u32; 3]],
         layouts: [AxisLayout; 2],
     ) -> Result<GlobalStep> {
-        let laplacian = geometry.laplacian_triplets(triangles, |_| 1.0);
+        let n = layouts[0].slots.len();
+        let (vertex_ptr, corners) = vertex_corners(n, triangles);
+        let corners_of =
+            |v: u32| &corners[vertex_ptr[v as usize] as usize..vertex_ptr[v as usize + 1] as usize];
         let groups: Vec<Vec<usize>> = if layouts[0].slots == layouts[1].slots {
             vec![vec![0, 1]]
         } else {
             vec![vec![0], vec![1]]
         };
         let mut blocks = Vec::new();
+        let mut gather_order = Vec::new();
         for axes in groups {
             let layout = &layouts[axes[0]];
-            let mut asm = ReducedAssembly::new([layout, layout], [0, 0], laplacian.len());
-            for &(i, j, w) in &laplacian {
-                asm.add((0, i), (0, j), w);
+            let unknowns = Unknowns::new(&[layout]);
+            let (matrix, coupling) =
+                unknowns.assemble(triangles, corners_of, |t, [_, i], [_, j]| {
+                    let g = &geometry.grad[t];
+                    Some(geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]))
+                });
+            let single_vertex = (0..unknowns.len()).all(|u| unknowns.vertices(u).len() == 1);
+            let (chol, _) = SparseCholesky::factor_csc(&matrix, None, axes.len())?;
+            drop(matrix);
+            let permuted = blocks.is_empty() && single_vertex;
+            let mut coupling = coupling;
+            if permuted {
+                let identity: Vec<u32>;
+                let order = match chol.elimination_order() {
+                    Some(o) => o,
+                    None => {
+                        identity = (0..unknowns.len() as u32).collect();
+                        &identity
+                    }
+                };
+                let mut inverse = vec![0u32; order.len()];
+                for (k, &u) in order.iter().enumerate() {
+                    inverse[u as usize] = k as u32;
+                }
+                // The couplings then address rows in elimination order too.
+                coupling
+                    .iter_mut()
+                    .for_each(|c| c.0 = inverse[c.0 as usize]);
+                gather_order = order
+                    .iter()
+                    .map(|&u| unknowns.vertices(u as usize)[0])
+                    .collect();
             }
-            let chol = SparseCholesky::factor(layout.free_count, asm.upper, axes.len())?;
             let rhs = vec![0.0; layout.free_count * axes.len()];
             blocks.push(Block {
                 chol,
                 axes,
-                coupling: asm.coupling,
+                coupling,
                 rhs,
+                permuted,
             });
         }
-        let n = layouts[0].slots.len();
+        let mut position = vec![u32::MAX; n];
+        for (p, &v) in gather_order.iter().enumerate() {
+            position[v as usize] = p as u32;
+        }
+        for v in 0..n as u32 {
+            if position[v as usize] == u32::MAX {
+                position[v as usize] = gather_order.len() as u32;
+                gather_order.push(v);
+            }
+        }
+        let mut corner_ptr = Vec::with_capacity(n + 1);
+        corner_ptr.push(0u32);
+        for &v in &gather_order {
+            corner_ptr.push(corner_ptr.last().unwrap() + corners_of(v).len() as u32);
+        }
+        let corner_face = gather_order
+            .par_iter()
+            .flat_map_iter(|&v| corners_of(v).iter().map(|&c| c / 3))
+            .collect();
+        let corner_weight = gather_order
+            .par_iter()
+            .flat_map_iter(|&v| {
+                corners_of(v).iter().map(|&c| {
+                    let (t, k) = ((c / 3) as usize, (c % 3) as usize);
+                    let (a, g) = (geometry.area[t], geometry.grad[t][k]);
+                    [a, g[0], g[1]]
+                })
+            })
+            .collect();
+        drop(corners);
+        let anchor_vertex = std::array::from_fn(|axis| {
+            let l = &layouts[axis];
+            l.anchor
+                .and_then(|a| l.slots.iter().position(|s| *s == Slot::Fixed(a)))
+                .map(|v| v as u32)
+        });
+        let used_count = std::array::from_fn(|axis| {
+            layouts[axis]
+                .slots
+                .iter()
+                .filter(|s| **s != Slot::Unused)
+                .count() as f64
+        });
+        let needs_vertex_rhs = blocks.iter().any(|b| !b.permuted);
         Ok(GlobalStep {
             layouts,
             blocks,
-            vertex_rhs: vec![[0.0; 2]; n],
+            position,
+            vertex_rhs: vec![[0.0; 2]; if needs_vertex_rhs { n } else { 0 }],
+            corner_ptr,
+            corner_face,
+            corner_weight,
+            anchor_vertex,
+            used_count,
+            partial_sums: vec![[0.0; 2]; n.div_ceil(CHUNK)],
+            timings: GlobalTimings::default(),
         })
     }
 
@@ -69,105 +194,212 @@ impl GlobalStep {
     /// `uv`. On failure `uv` is left unchanged.
     pub fn solve(
         &mut self,
-        geometry: &FaceGeometry,
-        topology: &Topology,
+        _geometry: &FaceGeometry,
+        _topology: &Topology,
         targets: &[Mat2],
         uv: &mut [[f64; 2]],
     ) -> Result<()> {
-        gather_rhs(geometry, topology, targets, &mut self.vertex_rhs);
+        let clock = Instant::now();
         let before = self.free_axis_means(uv);
-        for (axis, layout) in self.layouts.iter_mut().enumerate() {
-            layout.follow_anchor(|v| uv[v as usize][axis]);
+        for (axis, (layout, vertex)) in self.layouts.iter_mut().zip(self.anchor_vertex).enumerate()
+        {
+            if let (Some(a), Some(v)) = (layout.anchor, vertex) {
+                layout.fixed_values[a as usize] = uv[v as usize][axis];
+            }
+        }
+        let gather = Gather {
+            ptr: &self.corner_ptr,
+            face: &self.corner_face,
+            weight: &self.corner_weight,
+            targets,
+        };
+        if !self.vertex_rhs.is_empty() {
+            self.vertex_rhs
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (k, b) in chunk.iter_mut().enumerate() {
+                        *b = gather.at(c * CHUNK + k);
+                    }
+                });
         }
         for block in &mut self.blocks {
             let layout = &self.layouts[block.axes[0]];
             let m = layout.free_count;
-            block.rhs.iter_mut().for_each(|r| *r = 0.0);
-            for (col, &axis) in block.axes.iter().enumerate() {
-                let rhs = &mut block.rhs[col * m..(col + 1) * m];
-                for (v, slot) in layout.slots.iter().enumerate() {
-                    if let Slot::Free(i) = slot {
-                        rhs[*i as usize] += self.vertex_rhs[v][axis];
+            if block.permuted {
+                // Position k holds the unknown eliminated k-th.
+                let (ru, rv) = block.rhs.split_at_mut(m);
+                let two = block.axes.len() == 2;
+                let axis = block.axes[0];
+                ru.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
+                    for (k, r) in r.iter_mut().enumerate() {
+                        *r = gather.at(c * CHUNK + k)[if two { 0 } else { axis }];
+                    }
+                });
+                if two {
+                    rv.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
+                        for (k, r) in r.iter_mut().enumerate() {
+                            *r = gather.at(c * CHUNK + k)[1];
+                        }
+                    });
+                }
+            } else {
+                block.rhs.iter_mut().for_each(|r| *r = 0.0);
+                for (col, &axis) in block.axes.iter().enumerate() {
+                    let rhs = &mut block.rhs[col * m..(col + 1) * m];
+                    for (v, slot) in layout.slots.iter().enumerate() {
+                        if let Slot::Free(i) = slot {
+                            rhs[*i as usize] += self.vertex_rhs[self.position[v] as usize][axis];
+                        }
                     }
                 }
-                let l = &self.layouts[axis];
-                apply_coupling(rhs, &block.coupling, [l, l]);
             }
-            block
-                .chol
-                .solve_in_place(&mut block.rhs, block.axes.len())?;
+            for (col, &axis) in block.axes.iter().enumerate() {
+                let l = &self.layouts[axis];
+                apply_coupling(
+                    &mut block.rhs[col * m..(col + 1) * m],
+                    &block.coupling,
+                    [l, l],
+                );
+            }
         }
+        self.timings.rhs += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        for block in &mut self.blocks {
+            let ncols = block.axes.len();
+            if block.permuted {
+                block.chol.solve_permuted_in_place(&mut block.rhs, ncols)?;
+            } else {
+                block.chol.solve_in_place(&mut block.rhs, ncols)?;
+            }
+        }
+        self.timings.solve += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        self.write_back(uv, before);
+        self.timings.write += clock.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Seconds per pass over all solves so far.
+    pub fn timings(&self) -> GlobalTimings {
+        self.timings
+    }
+
+    /// Writes the solutions into `uv`, shifting translation-free axes back to their
+    /// previous mean: the solution no longer depends on which vertex anchored the
+    /// translation, so neither do the stop rule and Anderson acceleration (both see uv
+    /// differences).
+    fn write_back(&mut self, uv: &mut [[f64; 2]], before: [Option<f64>; 2]) {
+        // Per axis: the block column holding its solution, and whether it is in
+        // elimination order (then vertex v's unknown is at row position[v]).
+        let mut source: [(&[f64], &AxisLayout, bool); 2] = [(&[], &self.layouts[0], false); 2];
         for block in &self.blocks {
             let m = self.layouts[block.axes[0]].free_count;
             for (col, &axis) in block.axes.iter().enumerate() {
                 let x = &block.rhs[col * m..(col + 1) * m];
-                let layout = &self.layouts[axis];
-                uv.par_iter_mut().enumerate().for_each(|(v, w)| {
-                    if let Some(value) = layout.value(v, x) {
-                        w[axis] = value;
-                    }
-                });
+                source[axis] = (x, &self.layouts[axis], block.permuted);
             }
         }
-        self.restore_means(uv, before);
-        Ok(())
-    }
-
-    /// Per axis, the mean coordinate of the used vertices when the axis is free up to a
-    /// translation (no user pin), else None.
-    fn free_axis_means(&self, uv: &[[f64; 2]]) -> [Option<f64>; 2] {
-        std::array::from_fn(|axis| {
-            let layout = &self.layouts[axis];
-            layout.anchor?;
-            let used = |v: usize| layout.slots[v] != Slot::Unused;
-            let count = (0..uv.len()).filter(|&v| used(v)).count() as f64;
-            let sum = deterministic_sum(uv.len(), |v| if used(v) { uv[v][axis] } else { 0.0 });
-            Some(sum / count)
-        })
-    }
-
-    /// Shifts translation-free axes back to their previous mean: the solution no longer
-    /// depends on which vertex anchored the translation, so neither do the stop rule and
-    /// Anderson acceleration (both see uv differences).
-    fn restore_means(&self, uv: &mut [[f64; 2]], before: [Option<f64>; 2]) {
-        let after = self.free_axis_means(uv);
+        let position = &self.position;
+        let value = |v: usize, axis: usize| {
+            let (x, layout, permuted) = source[axis];
+            match layout.slots[v] {
+                Slot::Free(_) if permuted => Some(x[position[v] as usize]),
+                _ => layout.value(v, x),
+            }
+        };
+        uv.par_chunks_mut(CHUNK)
+            .zip(self.partial_sums.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (chunk, s))| {
+                *s = [0.0; 2];
+                for (k, w) in chunk.iter_mut().enumerate() {
+                    for (axis, s) in s.iter_mut().enumerate() {
+                        if let Some(x) = value(c * CHUNK + k, axis) {
+                            w[axis] = x;
+                            *s += x;
+                        }
+                    }
+                }
+            });
+        let sums = &self.partial_sums;
+        let mut shift = [0.0; 2];
+        let mut any = false;
         for axis in 0..2 {
-            let (Some(b), Some(a)) = (before[axis], after[axis]) else {
-                continue;
-            };
-            let layout = &self.layouts[axis];
-            uv.par_iter_mut().enumerate().for_each(|(v, w)| {
-                if layout.slots[v] != Slot::Unused {
-                    w[axis] += b - a;
+            if let Some(b) = before[axis] {
+                let after = sums.iter().map(|s| s[axis]).sum::<f64>() / self.used_count[axis];
+                shift[axis] = b - after;
+                any = true;
+            }
+        }
+        if any {
+            let slots = [&self.layouts[0].slots, &self.layouts[1].slots];
+            uv.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+                for (k, w) in chunk.iter_mut().enumerate() {
+                    for axis in 0..2 {
+                        if slots[axis][c * CHUNK + k] != Slot::Unused {
+                            w[axis] += shift[axis];
+                        }
+                    }
                 }
             });
         }
     }
+
+    /// Per axis, the mean coordinate of the used vertices when the axis is free up to a
+    /// translation (no user pin), else None.
+    fn free_axis_means(&mut self, uv: &[[f64; 2]]) -> [Option<f64>; 2] {
+        if self.layouts.iter().all(|l| l.anchor.is_none()) {
+            return [None; 2];
+        }
+        let slots = [&self.layouts[0].slots, &self.layouts[1].slots];
+        // Per fixed chunk, then in chunk order (as `linalg::deterministic_sum`), into a
+        // buffer kept between calls.
+        uv.par_chunks(CHUNK)
+            .zip(self.partial_sums.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (chunk, s))| {
+                *s = [0.0; 2];
+                for (k, w) in chunk.iter().enumerate() {
+                    for axis in 0..2 {
+                        if slots[axis][c * CHUNK + k] != Slot::Unused {
+                            s[axis] += w[axis];
+                        }
+                    }
+                }
+            });
+        let mut sum = [0.0; 2];
+        for p in &self.partial_sums {
+            sum[0] += p[0];
+            sum[1] += p[1];
+        }
+        std::array::from_fn(|axis| {
+            self.layouts[axis]
+                .anchor
+                .map(|_| sum[axis] / self.used_count[axis])
+        })
+    }
 }
 
-/// b_i = Σ over the corners (t, k) of vertex i of A_t Y_t ∇φ_k, gathered per vertex so
-/// the sum order is fixed (bit-identical for any thread count).
-fn gather_rhs(
-    geometry: &FaceGeometry,
-    topology: &Topology,
-    targets: &[Mat2],
-    out: &mut [[f64; 2]],
-) {
-    out.par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(c, chunk)| {
-            for (k, b) in chunk.iter_mut().enumerate() {
-                let v = (c * CHUNK + k) as u32;
-                let mut acc = [0.0; 2];
-                for &corner in topology.corners_of_vertex(v) {
-                    let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
-                    let g = geometry.grad[t][k];
-                    let y = &targets[t];
-                    let a = geometry.area[t];
-                    acc[0] += a * (y[0] * g[0] + y[1] * g[1]);
-                    acc[1] += a * (y[2] * g[0] + y[3] * g[1]);
-                }
-                *b = acc;
-            }
-        });
+/// b_v = Σ over the corners (t, k) of vertex v of A_t Y_t ∇φ_k, in ascending corner
+/// order, so the sum does not depend on the thread count.
+struct Gather<'a> {
+    ptr: &'a [u32],
+    face: &'a [u32],
+    weight: &'a [[f64; 3]],
+    targets: &'a [Mat2],
+}
+
+impl Gather<'_> {
+    #[inline]
+    fn at(&self, v: usize) -> [f64; 2] {
+        let range = self.ptr[v] as usize..self.ptr[v + 1] as usize;
+        let mut acc = [0.0; 2];
+        for (&t, &[a, g0, g1]) in self.face[range.clone()].iter().zip(&self.weight[range]) {
+            let y = &self.targets[t as usize];
+            acc[0] += a * (y[0] * g0 + y[1] * g1);
+            acc[1] += a * (y[2] * g0 + y[3] * g1);
+        }
+        acc
+    }
 }

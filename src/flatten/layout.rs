@@ -9,6 +9,8 @@
 
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
+use crate::linalg::{Scalar, UpperCsc};
+use rayon::prelude::*;
 
 /// Where one coordinate of one vertex comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -234,4 +236,243 @@ pub fn apply_coupling(
     for &(row, axis, slot, w) in coupling {
         rhs[row as usize] -= w * layouts[axis as usize].fixed_values[slot as usize];
     }
+}
+
+/// The free unknowns of one or two axes, numbered axis after axis: unknown
+/// `offset[a] + i` is `Free(i)` of `layouts[a]`; with the vertices that share each one
+/// (one vertex each without yarn lines).
+pub struct Unknowns<'a> {
+    layouts: Vec<&'a AxisLayout>,
+    offsets: Vec<u32>,
+    /// CSR over unknowns: their vertices, ascending.
+    ptr: Vec<u32>,
+    vertices: Vec<u32>,
+}
+
+impl<'a> Unknowns<'a> {
+    pub fn new(layouts: &[&'a AxisLayout]) -> Self {
+        let mut offsets = vec![0u32];
+        for l in layouts {
+            offsets.push(offsets.last().unwrap() + l.free_count as u32);
+        }
+        let n = *offsets.last().unwrap() as usize;
+        let mut ptr = vec![0u32; n + 1];
+        for (l, &o) in layouts.iter().zip(&offsets) {
+            for s in &l.slots {
+                if let Slot::Free(i) = s {
+                    ptr[(o + i) as usize + 1] += 1;
+                }
+            }
+        }
+        for j in 0..n {
+            ptr[j + 1] += ptr[j];
+        }
+        let mut cursor = ptr.clone();
+        let mut vertices = vec![0u32; ptr[n] as usize];
+        for (l, &o) in layouts.iter().zip(&offsets) {
+            for (v, s) in l.slots.iter().enumerate() {
+                if let Slot::Free(i) = s {
+                    let c = &mut cursor[(o + i) as usize];
+                    vertices[*c as usize] = v as u32;
+                    *c += 1;
+                }
+            }
+        }
+        Unknowns {
+            layouts: layouts.to_vec(),
+            offsets,
+            ptr,
+            vertices,
+        }
+    }
+
+    /// Number of unknowns.
+    pub fn len(&self) -> usize {
+        self.ptr.len() - 1
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The vertices of unknown `u`, ascending.
+    pub fn vertices(&self, u: usize) -> &[u32] {
+        &self.vertices[self.ptr[u] as usize..self.ptr[u + 1] as usize]
+    }
+
+    /// The elimination order of the unknowns induced by an order of the vertices: per
+    /// vertex in `vertex_order`, its unknown on each axis, each unknown at its first
+    /// occurrence (so (u, v) of one vertex stay neighbours).
+    pub fn order_from_vertices(&self, vertex_order: &[u32]) -> Vec<u32> {
+        let n = self.len();
+        let mut seen = vec![false; n];
+        let mut order = Vec::with_capacity(n);
+        for &v in vertex_order {
+            for (l, &o) in self.layouts.iter().zip(&self.offsets) {
+                if let Slot::Free(i) = l.slots[v as usize] {
+                    let k = o + i;
+                    if !seen[k as usize] {
+                        seen[k as usize] = true;
+                        order.push(k);
+                    }
+                }
+            }
+        }
+        assert_eq!(order.len(), n, "the vertex order misses a vertex");
+        order
+    }
+
+    /// Assembles the reduced upper triangle of a quadratic form given per face: its
+    /// entry between position (axis, corner) `row` and `col` of face `t` is
+    /// `entry(t, row, col)` (`None`: structurally zero). Positions on fixed slots become
+    /// couplings `(unknown, axis, fixed slot, value)`, value the entry of the unknown's row
+    /// and the fixed column: the right-hand side of `unknown` loses `value` times that
+    /// fixed value.
+    ///
+    /// Gathered per column over the corners of its vertices (`corners(v)`: the corners
+    /// `3 t + k` of vertex v, ascending), in parallel over fixed chunks of columns: every
+    /// entry sums its face terms in ascending face order whatever the thread count.
+    pub fn assemble<'c, T: Scalar>(
+        &self,
+        triangles: &[[u32; 3]],
+        corners: impl Fn(u32) -> &'c [u32] + Sync,
+        entry: impl Fn(usize, [usize; 2], [usize; 2]) -> Option<T> + Sync,
+    ) -> (UpperCsc<T>, Vec<Coupling<T>>) {
+        self.assemble_in_order(triangles, corners, entry, None)
+    }
+
+    /// [`assemble`](Self::assemble) with the unknowns renumbered: unknown `order[k]`
+    /// becomes row and column `k` (so does the row of each coupling). With an order that
+    /// keeps neighbours together (a fill-reducing one) consecutive columns touch the same
+    /// faces, which on a badly numbered mesh halves the assembly time.
+    pub fn assemble_in_order<'c, T: Scalar>(
+        &self,
+        triangles: &[[u32; 3]],
+        corners: impl Fn(u32) -> &'c [u32] + Sync,
+        entry: impl Fn(usize, [usize; 2], [usize; 2]) -> Option<T> + Sync,
+        order: Option<&[u32]>,
+    ) -> (UpperCsc<T>, Vec<Coupling<T>>) {
+        let n = self.len();
+        let rank: Vec<u32> = match order {
+            Some(order) => {
+                assert_eq!(order.len(), n);
+                let mut rank = vec![0u32; n];
+                for (k, &u) in order.iter().enumerate() {
+                    rank[u as usize] = k as u32;
+                }
+                rank
+            }
+            None => Vec::new(),
+        };
+        let renumber = |u: u32| if rank.is_empty() { u } else { rank[u as usize] };
+        type Piece<T> = (Vec<u32>, Vec<u32>, Vec<T>, Vec<Coupling<T>>);
+        let pieces: Vec<Piece<T>> = (0..n.div_ceil(ASSEMBLY_CHUNK))
+            .into_par_iter()
+            .map(|chunk| {
+                let cols = chunk * ASSEMBLY_CHUNK..((chunk + 1) * ASSEMBLY_CHUNK).min(n);
+                let mut counts = Vec::with_capacity(cols.len());
+                let mut rows = Vec::with_capacity(cols.len() * 8);
+                let mut vals = Vec::with_capacity(cols.len() * 8);
+                let mut couplings = Vec::new();
+                let mut acc: Vec<(u32, T)> = Vec::with_capacity(32);
+                for c in cols {
+                    let u = order.map_or(c, |o| o[c] as usize);
+                    let a = self.offsets.partition_point(|&o| o as usize <= u) - 1;
+                    acc.clear();
+                    for &v in self.vertices(u) {
+                        for &corner in corners(v) {
+                            let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
+                            for (i, &w) in triangles[t].iter().enumerate() {
+                                for (b, (l, &o)) in
+                                    self.layouts.iter().zip(&self.offsets).enumerate()
+                                {
+                                    let slot = l.slots[w as usize];
+                                    let r = match slot {
+                                        Slot::Free(s) => renumber(o + s),
+                                        Slot::Fixed(_) => u32::MAX,
+                                        Slot::Unused => continue,
+                                    };
+                                    if r != u32::MAX && r as usize > c {
+                                        continue;
+                                    }
+                                    if let Slot::Fixed(f) = slot {
+                                        // The entry of row c, column (fixed) (b, i).
+                                        if let Some(x) = entry(t, [a, k], [b, i]) {
+                                            couplings.push((c as u32, b as u8, f, x));
+                                        }
+                                        continue;
+                                    }
+                                    let Some(x) = entry(t, [b, i], [a, k]) else {
+                                        continue;
+                                    };
+                                    if let Some(e) = acc.iter_mut().find(|e| e.0 == r) {
+                                        e.1 += x;
+                                    } else {
+                                        acc.push((r, x));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    acc.sort_unstable_by_key(|e| e.0);
+                    counts.push(acc.len() as u32);
+                    rows.extend(acc.iter().map(|e| e.0));
+                    vals.extend(acc.iter().map(|e| e.1));
+                }
+                (counts, rows, vals, couplings)
+            })
+            .collect();
+        let nnz = pieces.iter().map(|p| p.1.len()).sum();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0u32);
+        let (mut row_idx, mut values) = (Vec::with_capacity(nnz), Vec::with_capacity(nnz));
+        let mut couplings = Vec::new();
+        for (counts, rows, vals, c) in pieces {
+            for k in counts {
+                col_ptr.push(col_ptr.last().unwrap() + k);
+            }
+            row_idx.extend_from_slice(&rows);
+            values.extend_from_slice(&vals);
+            couplings.extend_from_slice(&c);
+        }
+        (
+            UpperCsc {
+                n,
+                col_ptr,
+                row_idx,
+                values,
+            },
+            couplings,
+        )
+    }
+}
+
+/// `(unknown, axis, fixed slot, value)`: the right-hand side of the unknown loses `value`
+/// times that fixed value.
+pub type Coupling<T> = (u32, u8, u32, T);
+
+/// Columns per parallel work item of [`Unknowns::assemble`].
+const ASSEMBLY_CHUNK: usize = 2048;
+
+/// The corners `3 t + k` of every vertex, ascending (CSR over `vertex_count` vertices).
+pub fn vertex_corners(vertex_count: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+    let mut ptr = vec![0u32; vertex_count + 1];
+    for t in triangles {
+        for &v in t {
+            ptr[v as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertex_count {
+        ptr[v + 1] += ptr[v];
+    }
+    let mut cursor = ptr.clone();
+    let mut corners = vec![0u32; triangles.len() * 3];
+    for (t, tri) in triangles.iter().enumerate() {
+        for (k, &v) in tri.iter().enumerate() {
+            let c = &mut cursor[v as usize];
+            corners[*c as usize] = (3 * t + k) as u32;
+            *c += 1;
+        }
+    }
+    (ptr, corners)
 }

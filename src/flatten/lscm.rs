@@ -7,15 +7,24 @@
 //! a single user pin gets the farthest boundary vertex as a second pin along +u. Yarn
 //! lines are eliminated as in the global step, so the start already satisfies them.
 //! Precondition: a validated disk mesh.
+//!
+//! Large meshes (from `linalg::RENUMBER_FROM` vertices): the pin search and the
+//! fill-reducing ordering of the vertex graph run side by side; the system is assembled
+//! directly in that elimination order (gathered per column from the corners of its vertex,
+//! each entry summing its faces in ascending order), with no triplets to sort. Smaller
+//! ones are assembled by slot and ordered by faer's AMD, bit-identical to earlier versions.
 
-use super::layout::{apply_coupling, AxisLayout, ReducedAssembly, Slot};
+use super::layout::{AxisLayout, Slot, Unknowns};
 use super::pins::{far_boundary_pair, farthest_boundary_vertex};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::{uv_signed_area, FaceGeometry};
-use crate::linalg::SparseCholesky;
+use crate::linalg::{
+    fill_reducing_order, FactorTimings, Scalar, SparseCholesky, UpperCsc, RENUMBER_FROM,
+};
 use crate::mesh::{Mesh, Topology};
 use faer::c64;
+use std::time::Instant;
 
 /// How LSCM weights each face's conformal energy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -27,6 +36,38 @@ pub enum LscmWeighting {
     AreaSquared,
 }
 
+/// Seconds per stage of one [`lscm`] call (for benchmarks).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LscmTimings {
+    /// Choice of the default pins (geometric anchor, double Dijkstra sweep).
+    pub pins: f64,
+    /// Constraint layouts of u and v.
+    pub layouts: f64,
+    /// Assembly of the triplets and of the right-hand side.
+    pub assembly: f64,
+    /// Triplets to compressed columns.
+    pub compress: f64,
+    /// Fill-reducing ordering.
+    pub order: f64,
+    /// Symbolic analysis (elimination tree, supernodes).
+    pub symbolic: f64,
+    /// Numeric factorisation.
+    pub numeric: f64,
+    /// Triangular solves.
+    pub solve: f64,
+    /// Scatter to per-vertex uv, area check and rescale.
+    pub finish: f64,
+}
+
+impl LscmTimings {
+    fn add_factor(&mut self, f: crate::linalg::FactorTimings) {
+        self.compress += f.compress;
+        self.order += f.order;
+        self.symbolic += f.symbolic;
+        self.numeric += f.numeric;
+    }
+}
+
 /// Computes the LSCM flattening of `mesh` honouring `constraints`.
 pub fn lscm(
     mesh: &Mesh,
@@ -35,20 +76,64 @@ pub fn lscm(
     constraints: &Constraints,
     weighting: LscmWeighting,
 ) -> Result<Vec<[f64; 2]>> {
-    let pins = default_pins(mesh, topology, constraints);
-    let layouts = match pins
-        .iter()
-        .find_map(|p| layouts_with(topology, constraints, p).ok())
-    {
-        Some(l) => l,
-        None => layouts_with(topology, constraints, &pins[0])?,
-    };
+    lscm_with_timings(mesh, geometry, topology, constraints, weighting).map(|r| r.0)
+}
+
+/// [`lscm`], also returning the seconds spent per stage.
+pub fn lscm_with_timings(
+    mesh: &Mesh,
+    geometry: &FaceGeometry,
+    topology: &Topology,
+    constraints: &Constraints,
+    weighting: LscmWeighting,
+) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
+    let mut tm = LscmTimings::default();
+    // On large meshes the pin search (two Dijkstra sweeps) and the fill-reducing ordering
+    // of the vertex graph, independent and both sequential, run side by side; that
+    // ordering, restricted to the free unknowns, then orders the reduced system. Small
+    // systems are ordered as numbered (see `SparseCholesky::factor_csc`).
+    let large = mesh.vertex_count() >= RENUMBER_FROM;
+    let ((layouts, pins_s, layouts_s), (vertex_order, order_s)) = rayon::join(
+        || {
+            let clock = Instant::now();
+            let pins = default_pins(mesh, topology, constraints);
+            let pins_s = clock.elapsed().as_secs_f64();
+            let layouts = match pins
+                .iter()
+                .find_map(|p| layouts_with(topology, constraints, p).ok())
+            {
+                Some(l) => Ok(l),
+                None => layouts_with(topology, constraints, &pins[0]),
+            };
+            (layouts, pins_s, clock.elapsed().as_secs_f64() - pins_s)
+        },
+        || {
+            let clock = Instant::now();
+            let order = large
+                .then(|| fill_reducing_order(mesh.vertex_count(), |v| topology.neighbors(v as u32)))
+                .transpose();
+            (order, clock.elapsed().as_secs_f64())
+        },
+    );
+    (tm.pins, tm.layouts, tm.order) = (pins_s, layouts_s, order_s);
+    let (layouts, vertex_order) = (layouts?, vertex_order?);
+    let vertex_order = vertex_order.as_deref();
     let hermitian = weighting == LscmWeighting::Area && layouts[0].slots == layouts[1].slots;
+    let tris = mesh.triangles();
     let mut uv = if hermitian {
-        solve_hermitian(geometry, mesh.triangles(), &layouts)?
+        solve_hermitian(geometry, topology, tris, &layouts, vertex_order, &mut tm)?
     } else {
-        solve(geometry, mesh.triangles(), &layouts, weighting)?
+        solve(
+            geometry,
+            topology,
+            tris,
+            &layouts,
+            weighting,
+            vertex_order,
+            &mut tm,
+        )?
     };
+    let finish = Instant::now();
     let uv_area = signed_area(mesh, &uv);
     if uv_area.is_nan() || uv_area <= 0.0 {
         return Err(Error::solve_failed(format!(
@@ -59,7 +144,8 @@ pub fn lscm(
         let s = (geometry.total_area / uv_area).sqrt();
         uv.iter_mut().for_each(|w| *w = [w[0] * s, w[1] * s]);
     }
-    Ok(uv)
+    tm.finish += finish.elapsed().as_secs_f64();
+    Ok((uv, tm))
 }
 
 /// Candidate extra pin sets, tried in order (the second turns the pair by 90° for when
@@ -103,15 +189,112 @@ fn layouts_with(
     Ok([lu, lv])
 }
 
-/// The real coupled system over (u, v): any weighting, any yarn lines.
+/// The real coupled system over (u, v): any weighting, any yarn lines. The form is
+/// Σ_t w_t [u; v]ᵀ [[G G, K], [Kᵀ, G G]] [u; v] per face, G G = ∇φ_i·∇φ_j and
+/// K_ij = ∇φ_i × ∇φ_j (the signed-area coupling).
 fn solve(
+    geometry: &FaceGeometry,
+    topology: &Topology,
+    triangles: &[[u32; 3]],
+    layouts: &[AxisLayout; 2],
+    weighting: LscmWeighting,
+    vertex_order: Option<&[u32]>,
+    tm: &mut LscmTimings,
+) -> Result<Vec<[f64; 2]>> {
+    let clock = Instant::now();
+    let unknowns = Unknowns::new(&[&layouts[0], &layouts[1]]);
+    let order = vertex_order.map(|o| unknowns.order_from_vertices(o));
+    let (matrix, coupling) = unknowns.assemble_in_order(
+        triangles,
+        |v| topology.corners_of_vertex(v),
+        |t, [b, i], [a, j]| {
+            let area = geometry.area[t];
+            let w = match weighting {
+                LscmWeighting::Area => area,
+                LscmWeighting::AreaSquared => area * area,
+            };
+            let g = &geometry.grad[t];
+            let k = match (b, a) {
+                _ if a == b => return Some(w * (g[i][0] * g[j][0] + g[i][1] * g[j][1])),
+                (0, _) => w * (g[i][1] * g[j][0] - g[i][0] * g[j][1]),
+                _ => w * (g[j][1] * g[i][0] - g[j][0] * g[i][1]),
+            };
+            // K_ii = 0: u and v of one vertex do not interact.
+            (k != 0.0).then_some(k)
+        },
+        order.as_deref(),
+    );
+    drop(coupling);
+    let n = unknowns.len();
+    let mut x = fixed_rhs(geometry, triangles, layouts, weighting, n);
+    drop(unknowns);
+    tm.assembly = clock.elapsed().as_secs_f64();
+    let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
+    drop(matrix);
+    tm.add_factor(ft);
+    let clock = Instant::now();
+    solve_assembled(&mut chol, &mut x, order.as_deref())?;
+    drop(chol);
+    tm.solve = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let (xu, xv) = x.split_at(layouts[0].free_count);
+    let uv = (0..layouts[0].slots.len())
+        .map(|v| {
+            [
+                layouts[0].value(v, xu).unwrap_or(0.0),
+                layouts[1].value(v, xv).unwrap_or(0.0),
+            ]
+        })
+        .collect();
+    tm.finish = clock.elapsed().as_secs_f64();
+    Ok(uv)
+}
+
+/// Factors a matrix assembled in `order` (already in elimination order), or as numbered.
+fn factor_assembled<T: Scalar>(
+    matrix: &UpperCsc<T>,
+    order: Option<&[u32]>,
+) -> Result<(SparseCholesky<T>, FactorTimings)> {
+    let identity: Option<Vec<u32>> = order.map(|o| (0..o.len() as u32).collect());
+    SparseCholesky::factor_csc(matrix, identity.as_deref(), 1)
+}
+
+/// Solves with `x` in slot numbering for a matrix assembled in `order`.
+fn solve_assembled(chol: &mut SparseCholesky, x: &mut [f64], order: Option<&[u32]>) -> Result<()> {
+    let Some(order) = order else {
+        return chol.solve_in_place(x, 1);
+    };
+    let mut y: Vec<f64> = order.iter().map(|&u| x[u as usize]).collect();
+    chol.solve_in_place(&mut y, 1)?;
+    for (k, &u) in order.iter().enumerate() {
+        x[u as usize] = y[k];
+    }
+    Ok(())
+}
+
+/// The right-hand side of the real system: the couplings of free to fixed positions,
+/// applied face by face in the order the triplet assembly of earlier versions used, so
+/// that (with the same ordering) the result is bit-identical to theirs.
+fn fixed_rhs(
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],
     layouts: &[AxisLayout; 2],
     weighting: LscmWeighting,
-) -> Result<Vec<[f64; 2]>> {
+    n: usize,
+) -> Vec<f64> {
     let nu = layouts[0].free_count as u32;
-    let mut asm = ReducedAssembly::new([&layouts[0], &layouts[1]], [0, nu], triangles.len() * 21);
+    let mut x = vec![0.0; n];
+    let mut add = |i: (usize, u32), j: (usize, u32), w: f64| {
+        let si = layouts[i.0].slots[i.1 as usize];
+        let sj = layouts[j.0].slots[j.1 as usize];
+        let offset = |axis: usize| if axis == 0 { 0 } else { nu };
+        let (row, axis, f) = match (si, sj) {
+            (Slot::Free(a), Slot::Fixed(f)) if i != j => (a + offset(i.0), j.0, f),
+            (Slot::Fixed(f), Slot::Free(b)) if i != j => (b + offset(j.0), i.0, f),
+            _ => return,
+        };
+        x[row as usize] -= w * layouts[axis].fixed_values[f as usize];
+    };
     for (t, tri) in triangles.iter().enumerate() {
         let a = geometry.area[t];
         let w = match weighting {
@@ -123,31 +306,17 @@ fn solve(
             for j in 0..3 {
                 if j >= i {
                     let l = w * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                    asm.add((0, tri[i]), (0, tri[j]), l);
-                    asm.add((1, tri[i]), (1, tri[j]), l);
+                    add((0, tri[i]), (0, tri[j]), l);
+                    add((1, tri[i]), (1, tri[j]), l);
                 }
                 let k = w * (g[i][1] * g[j][0] - g[i][0] * g[j][1]);
                 if k != 0.0 {
-                    asm.add((0, tri[i]), (1, tri[j]), k);
+                    add((0, tri[i]), (1, tri[j]), k);
                 }
             }
         }
     }
-    let n = layouts[0].free_count + layouts[1].free_count;
-    let mut x = vec![0.0; n];
-    apply_coupling(&mut x, &asm.coupling, [&layouts[0], &layouts[1]]);
-    let mut chol = SparseCholesky::factor(n, asm.upper, 1)?;
-    chol.solve_in_place(&mut x, 1)?;
-    let (xu, xv) = x.split_at(nu as usize);
-    let uv = (0..layouts[0].slots.len())
-        .map(|v| {
-            [
-                layouts[0].value(v, xu).unwrap_or(0.0),
-                layouts[1].value(v, xv).unwrap_or(0.0),
-            ]
-        })
-        .collect();
-    Ok(uv)
+    x
 }
 
 /// The same minimisation as one complex Hermitian system in z = u + iv, half the unknowns
@@ -156,9 +325,13 @@ fn solve(
 /// only). Requires u and v to share their slots (pins only, no yarn lines).
 fn solve_hermitian(
     geometry: &FaceGeometry,
+    topology: &Topology,
     triangles: &[[u32; 3]],
     layouts: &[AxisLayout; 2],
+    vertex_order: Option<&[u32]>,
+    tm: &mut LscmTimings,
 ) -> Result<Vec<[f64; 2]>> {
+    let clock = Instant::now();
     let slots = &layouts[0].slots;
     let fixed = |k: u32| {
         c64::new(
@@ -166,32 +339,45 @@ fn solve_hermitian(
             layouts[1].fixed_values[k as usize],
         )
     };
-    let n = layouts[0].free_count;
-    let mut rhs = vec![c64::new(0.0, 0.0); n];
-    let mut upper = Vec::with_capacity(triangles.len() * 6);
-    for (t, tri) in triangles.iter().enumerate() {
-        let w = geometry.area[t];
-        let g = &geometry.grad[t];
-        for i in 0..3 {
-            for j in i..3 {
-                let l = w * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                let k = w * (g[i][1] * g[j][0] - g[i][0] * g[j][1]);
-                // H[a][b] for a = tri[i], b = tri[j]; H[b][a] is its conjugate.
-                let h_ab = c64::new(l, -k);
-                match (slots[tri[i] as usize], slots[tri[j] as usize]) {
-                    (Slot::Free(a), Slot::Free(b)) if a <= b => upper.push((a, b, h_ab)),
-                    (Slot::Free(a), Slot::Free(b)) => upper.push((b, a, h_ab.conj())),
-                    (Slot::Free(a), Slot::Fixed(f)) if i != j => rhs[a as usize] -= h_ab * fixed(f),
-                    (Slot::Fixed(f), Slot::Free(b)) if i != j => {
-                        rhs[b as usize] -= h_ab.conj() * fixed(f)
-                    }
-                    _ => {}
-                }
-            }
+    let unknowns = Unknowns::new(&[&layouts[0]]);
+    let order = vertex_order.map(|o| unknowns.order_from_vertices(o));
+    // H[a][b] for a = tri[i], b = tri[j].
+    let (matrix, coupling) = unknowns.assemble_in_order(
+        triangles,
+        |v| topology.corners_of_vertex(v),
+        |t, [_, i], [_, j]| {
+            let w = geometry.area[t];
+            let g = &geometry.grad[t];
+            let l = w * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
+            let k = w * (g[i][1] * g[j][0] - g[i][0] * g[j][1]);
+            Some(c64::new(l, -k))
+        },
+        order.as_deref(),
+    );
+    // Rows of the couplings are in the assembled numbering.
+    let mut rhs = vec![c64::new(0.0, 0.0); unknowns.len()];
+    for &(row, _, f, h) in &coupling {
+        rhs[row as usize] -= h * fixed(f);
+    }
+    drop(unknowns);
+    tm.assembly = clock.elapsed().as_secs_f64();
+    let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
+    drop(matrix);
+    tm.add_factor(ft);
+    let clock = Instant::now();
+    let done = chol.solve_in_place(&mut rhs, 1);
+    drop(chol);
+    done?;
+    if let Some(order) = &order {
+        // Back to slot numbering.
+        let assembled = std::mem::take(&mut rhs);
+        rhs = vec![c64::new(0.0, 0.0); assembled.len()];
+        for (k, &u) in order.iter().enumerate() {
+            rhs[u as usize] = assembled[k];
         }
     }
-    let mut chol = SparseCholesky::<c64>::factor(n, upper, 1)?;
-    chol.solve_in_place(&mut rhs, 1)?;
+    tm.solve = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
     let uv = (0..slots.len())
         .map(|v| match slots[v] {
             Slot::Free(k) => [rhs[k as usize].re, rhs[k as usize].im],
@@ -199,6 +385,7 @@ fn solve_hermitian(
             Slot::Unused => [0.0, 0.0],
         })
         .collect();
+    tm.finish = clock.elapsed().as_secs_f64();
     Ok(uv)
 }
 
@@ -221,15 +408,28 @@ mod tests {
         let c = Constraints::new();
         let pins = default_pins(&mesh, &topology, &c);
         let layouts = layouts_with(&topology, &c, &pins[0]).unwrap();
-        let a = solve_hermitian(&geometry, mesh.triangles(), &layouts).unwrap();
-        let b = solve(&geometry, mesh.triangles(), &layouts, LscmWeighting::Area).unwrap();
+        let tm = &mut LscmTimings::default();
+        let vertices: Vec<u32> = (0..mesh.vertex_count() as u32).collect();
+        let reversed: Vec<u32> = vertices.iter().rev().copied().collect();
+        let (t, tris) = (&topology, mesh.triangles());
+        let reference = solve_hermitian(&geometry, t, tris, &layouts, None, tm).unwrap();
+        // Renumbered assemblies (unknowns in a given vertex order) solve the same system.
+        for order in [None, Some(&vertices[..]), Some(&reversed[..])] {
+            let a = solve_hermitian(&geometry, t, tris, &layouts, order, tm).unwrap();
+            let b = solve(&geometry, t, tris, &layouts, LscmWeighting::Area, order, tm).unwrap();
+            agree(&a, &b);
+            agree(&a, &reference);
+            assert!(signed_area(&mesh, &a) > 0.0);
+        }
+    }
+
+    fn agree(a: &[[f64; 2]], b: &[[f64; 2]]) {
         let scale = a
             .iter()
             .map(|w| w[0].abs().max(w[1].abs()))
             .fold(0.0, f64::max);
-        for (x, y) in a.iter().zip(&b) {
+        for (x, y) in a.iter().zip(b) {
             assert!((x[0] - y[0]).abs() < 1e-12 * scale && (x[1] - y[1]).abs() < 1e-12 * scale);
         }
-        assert!(signed_area(&mesh, &a) > 0.0);
     }
 }

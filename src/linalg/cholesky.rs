@@ -2,19 +2,28 @@
 //! called. Real for the global step; complex Hermitian for LSCM, whose 2n real unknowns
 //! (u, v) are n complex ones u + iv.
 //!
-//! Input: an `n by n` SPD matrix given as triplets of its upper triangle (duplicates are
-//! summed, in a fixed order so the values are bit-identical for any thread count).
-//! Factor once with an AMD fill-reducing ordering; every later solve is two triangular
-//! solves on a preallocated workspace (no allocation per iteration). Solves run with
+//! Input: an `n by n` SPD matrix given as its upper triangle, in compressed columns
+//! ([`UpperCsc`]) or as triplets (duplicates summed in a fixed order, so the values are
+//! bit-identical for any thread count). Factor once with a fill-reducing ordering: faer's
+//! AMD below [`RENUMBER_FROM`] unknowns, else a breadth-first renumbering then AMD (or an
+//! order the caller computed, e.g. on the vertex graph while doing other work); every
+//! later solve is two triangular solves on a preallocated workspace (no allocation per
+//! iteration), optionally on right-hand sides already in elimination order. Solves run with
 //! `Par::Seq`: parallel triangular solves were measured 3.4x slower on 2 cores
 //! (DESIGN.md §4); the per-face work is where threads pay.
 
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
+use faer::sparse::linalg::amd;
+use faer::sparse::linalg::cholesky::simplicial::SimplicialLltRef;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymbolicCholeskyRaw, SymmetricOrdering,
 };
+use faer::sparse::linalg::SymbolicSupernodalParams;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{c64, Conj, MatMut, Par, Side};
@@ -45,6 +54,235 @@ impl Scalar for c64 {
     }
 }
 
+/// Seconds per stage of a factorisation.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FactorTimings {
+    /// Triplets to compressed columns.
+    pub compress: f64,
+    /// Fill-reducing ordering (locality relabelling + AMD).
+    pub order: f64,
+    /// Symbolic analysis with that ordering (elimination tree, supernodes).
+    pub symbolic: f64,
+    /// Numeric factorisation.
+    pub numeric: f64,
+}
+
+/// The upper triangle of a symmetric (Hermitian) `n by n` matrix in compressed columns:
+/// rows ascending within each column, no duplicates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UpperCsc<T> {
+    pub n: usize,
+    pub col_ptr: Vec<u32>,
+    pub row_idx: Vec<u32>,
+    pub values: Vec<T>,
+}
+
+impl<T: Scalar> UpperCsc<T> {
+    /// Sums duplicate triplets `(row, col, value)`, `row <= col`. Duplicates are added in
+    /// input order (a stable counting sort by column, then a stable sort by row within
+    /// each column), so the values do not depend on the thread count.
+    pub fn from_triplets(n: usize, upper: Vec<(u32, u32, T)>) -> Self {
+        let mut count = vec![0u32; n + 1];
+        for &(r, c, _) in &upper {
+            debug_assert!(r <= c && (c as usize) < n);
+            count[c as usize + 1] += 1;
+        }
+        for j in 0..n {
+            count[j + 1] += count[j];
+        }
+        let bucket_ptr = count.clone();
+        let mut cursor = count;
+        let mut bucket: Vec<(u32, T)> = vec![(0, T::zero_value()); upper.len()];
+        for (r, c, v) in upper {
+            let k = &mut cursor[c as usize];
+            bucket[*k as usize] = (r, v);
+            *k += 1;
+        }
+        drop(cursor);
+        // Per column: stable sort by row, sum runs of equal rows in place; the unique
+        // count of column j goes to unique[j].
+        let mut unique = vec![0u32; n];
+        let ptr = &bucket_ptr;
+        split_by_columns(&mut bucket, ptr)
+            .into_par_iter()
+            .zip(unique.par_chunks_mut(COLUMN_CHUNK))
+            .for_each(|((first_col, chunk), unique)| {
+                let base = ptr[first_col] as usize;
+                for (k, u) in unique.iter_mut().enumerate() {
+                    let j = first_col + k;
+                    let col = &mut chunk[ptr[j] as usize - base..ptr[j + 1] as usize - base];
+                    col.sort_by_key(|e| e.0);
+                    let mut m = 0;
+                    for i in 0..col.len() {
+                        if m > 0 && col[m - 1].0 == col[i].0 {
+                            let v = col[i].1;
+                            col[m - 1].1 += v;
+                        } else {
+                            col[m] = col[i];
+                            m += 1;
+                        }
+                    }
+                    *u = m as u32;
+                }
+            });
+        let mut col_ptr = vec![0u32; n + 1];
+        for j in 0..n {
+            col_ptr[j + 1] = col_ptr[j] + unique[j];
+        }
+        let nnz = col_ptr[n] as usize;
+        let (mut row_idx, mut values) = (Vec::with_capacity(nnz), Vec::with_capacity(nnz));
+        for j in 0..n {
+            let start = bucket_ptr[j] as usize;
+            for &(r, v) in &bucket[start..start + unique[j] as usize] {
+                row_idx.push(r);
+                values.push(v);
+            }
+        }
+        UpperCsc {
+            n,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+}
+
+/// From this many unknowns on, [`SparseCholesky::factor_csc`] renumbers breadth-first
+/// before AMD (see [`fill_reducing_order`]).
+pub const RENUMBER_FROM: usize = 50_000;
+
+/// Supernode amalgamation with a precomputed ordering (large systems): merge only
+/// supernodes of up to 4 columns (faer's default also merges up to 16 columns at 80%
+/// explicit zeros and larger ones at 10% / 5%). At 1M faces this stores 8% fewer factor
+/// entries, so the memory-bound triangular solves, run every iteration, are ~12% faster,
+/// for a numeric factorisation within noise of the default.
+const LARGE_RELAX: &[(usize, f64)] = &[(4, 1.0)];
+
+/// Columns per parallel work item of the compression.
+const COLUMN_CHUNK: usize = 4096;
+
+/// Splits the bucketed entries into pieces of `COLUMN_CHUNK` whole columns each, with the
+/// first column of each piece.
+fn split_by_columns<'a, E>(mut rest: &'a mut [E], ptr: &[u32]) -> Vec<(usize, &'a mut [E])> {
+    let n = ptr.len() - 1;
+    let mut pieces = Vec::with_capacity(n.div_ceil(COLUMN_CHUNK));
+    let mut j = 0;
+    while j < n {
+        let end = (j + COLUMN_CHUNK).min(n);
+        let (piece, tail) = rest.split_at_mut((ptr[end] - ptr[j]) as usize);
+        pieces.push((j, piece));
+        rest = tail;
+        j = end;
+    }
+    pieces
+}
+
+/// A fill-reducing elimination order of the `n` unknowns of a matrix whose pattern
+/// connects `i` and `j` when `j` is among `neighbors(i)` (symmetric, no diagonal):
+/// `order[k]` is the unknown eliminated k-th. The graph is first renumbered
+/// breadth-first, which makes AMD 2–3x faster on badly numbered (e.g. shuffled) meshes
+/// and its ordering 10–15% sparser, then ordered by faer's AMD.
+pub fn fill_reducing_order<'a>(
+    n: usize,
+    neighbors: impl Fn(usize) -> &'a [u32],
+) -> Result<Vec<u32>> {
+    let old_of_new = breadth_first_order(n, &neighbors);
+    let mut new_of_old = vec![0u32; n];
+    for (k, &v) in old_of_new.iter().enumerate() {
+        new_of_old[v as usize] = k as u32;
+    }
+    // The renumbered upper triangle (rows < column, sorted): all AMD needs.
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::new();
+    col_ptr.push(0u32);
+    for (j, &v) in old_of_new.iter().enumerate() {
+        let start = row_idx.len();
+        for &w in neighbors(v as usize) {
+            let i = new_of_old[w as usize];
+            if (i as usize) < j {
+                row_idx.push(i);
+            }
+        }
+        row_idx[start..].sort_unstable();
+        col_ptr.push(row_idx.len() as u32);
+    }
+    drop(new_of_old);
+    let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+    let mut fwd = vec![0u32; n];
+    let mut inv = vec![0u32; n];
+    let mut mem = MemBuffer::try_new(amd::order_scratch::<u32>(n, row_idx.len()))
+        .map_err(|_| Error::solve_failed("out of memory for the fill-reducing ordering"))?;
+    amd::order(
+        &mut fwd,
+        &mut inv,
+        pattern,
+        Default::default(),
+        MemStack::new(&mut mem),
+    )
+    .map_err(|e| Error::solve_failed(format!("fill-reducing ordering failed: {e:?}")))?;
+    for f in &mut fwd {
+        *f = old_of_new[*f as usize];
+    }
+    Ok(fwd)
+}
+
+/// Breadth-first numbering of every component (each started at its lowest vertex):
+/// returns the vertices in visiting order. Neighbours in a graph numbered this way are
+/// close in memory, whatever the original numbering.
+pub fn breadth_first_order<'a>(n: usize, neighbors: &impl Fn(usize) -> &'a [u32]) -> Vec<u32> {
+    let mut seen = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    for s in 0..n {
+        if seen[s] {
+            continue;
+        }
+        seen[s] = true;
+        let mut head = order.len();
+        order.push(s as u32);
+        while head < order.len() {
+            let v = order[head] as usize;
+            head += 1;
+            for &w in neighbors(v) {
+                if !seen[w as usize] {
+                    seen[w as usize] = true;
+                    order.push(w);
+                }
+            }
+        }
+    }
+    order
+}
+
+/// The off-diagonal adjacency (CSR, both directions) of an upper-triangle pattern.
+pub fn adjacency_of_upper(col_ptr: &[u32], row_idx: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let n = col_ptr.len() - 1;
+    let mut ptr = vec![0u32; n + 1];
+    for j in 0..n {
+        for &i in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
+            if i as usize != j {
+                ptr[i as usize + 1] += 1;
+                ptr[j + 1] += 1;
+            }
+        }
+    }
+    for j in 0..n {
+        ptr[j + 1] += ptr[j];
+    }
+    let mut cursor = ptr.clone();
+    let mut idx = vec![0u32; ptr[n] as usize];
+    for j in 0..n {
+        for &i in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
+            if i as usize != j {
+                idx[cursor[i as usize] as usize] = j as u32;
+                cursor[i as usize] += 1;
+                idx[cursor[j] as usize] = i;
+                cursor[j] += 1;
+            }
+        }
+    }
+    (ptr, idx)
+}
+
 /// A factored SPD (Hermitian PD) matrix with a workspace sized for solves with up to
 /// `max_rhs` columns.
 pub struct SparseCholesky<T: Scalar = f64> {
@@ -58,27 +296,97 @@ impl<T: Scalar> SparseCholesky<T> {
     /// Factors the matrix whose upper-triangle entries are `(row, col, value)` with
     /// `row <= col` (for a Hermitian matrix, the entry of row `row`, column `col`).
     pub fn factor(n: usize, upper: Vec<(u32, u32, T)>, max_rhs: usize) -> Result<Self> {
+        Self::factor_timed(n, upper, max_rhs).map(|r| r.0)
+    }
+
+    /// [`factor`](Self::factor), also returning the seconds spent per stage.
+    pub fn factor_timed(
+        n: usize,
+        upper: Vec<(u32, u32, T)>,
+        max_rhs: usize,
+    ) -> Result<(Self, FactorTimings)> {
         if n == 0 {
             return Err(Error::solve_failed("the linear system has no unknowns"));
         }
-        let (col_ptr, row_idx, vals) = compress_upper(n, upper);
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let symbolic = factorize_symbolic_cholesky(
-            pattern,
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .map_err(|e| Error::solve_failed(format!("symbolic factorisation failed: {e:?}")))?;
+        let clock = std::time::Instant::now();
+        let matrix = UpperCsc::from_triplets(n, upper);
+        let compress = clock.elapsed().as_secs_f64();
+        let (chol, mut timings) = Self::factor_csc(&matrix, None, max_rhs)?;
+        timings.compress = compress;
+        Ok((chol, timings))
+    }
+
+    /// Factors `matrix`, eliminating its unknowns in `order` (`order[k]` is the unknown
+    /// eliminated k-th, see [`fill_reducing_order`]). When `None`: from [`RENUMBER_FROM`]
+    /// unknowns on, [`fill_reducing_order`] of the matrix; below, faer's AMD on the matrix
+    /// as numbered (cheap at that size, and the factor, hence every result, stays
+    /// bit-identical to what weft computed before the renumbering existed: the slowly
+    /// converging, Anderson-accelerated test problems are sensitive to the last bit).
+    pub fn factor_csc(
+        matrix: &UpperCsc<T>,
+        order: Option<&[u32]>,
+        max_rhs: usize,
+    ) -> Result<(Self, FactorTimings)> {
+        let n = matrix.n;
+        if n == 0 {
+            return Err(Error::solve_failed("the linear system has no unknowns"));
+        }
+        let mut timings = FactorTimings::default();
+        let clock = std::time::Instant::now();
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &matrix.col_ptr, None, &matrix.row_idx);
+        let computed;
+        let order = match order {
+            Some(o) => Some(o),
+            None if n >= RENUMBER_FROM => {
+                let (ptr, idx) = adjacency_of_upper(&matrix.col_ptr, &matrix.row_idx);
+                computed = fill_reducing_order(n, |v| &idx[ptr[v] as usize..ptr[v + 1] as usize])?;
+                Some(&computed[..])
+            }
+            None => None,
+        };
+        let mut inverse = Vec::new();
+        if let Some(order) = order {
+            assert_eq!(
+                order.len(),
+                n,
+                "the elimination order must name every unknown once"
+            );
+            inverse = vec![u32::MAX; n];
+            for (k, &v) in order.iter().enumerate() {
+                assert!(
+                    inverse[v as usize] == u32::MAX,
+                    "unknown {v} is ordered twice"
+                );
+                inverse[v as usize] = k as u32;
+            }
+        }
+        timings.order = clock.elapsed().as_secs_f64();
+        let (ordering, params) = match order {
+            Some(order) => (
+                SymmetricOrdering::Custom(PermRef::new_checked(order, &inverse, n)),
+                CholeskySymbolicParams {
+                    supernodal_params: SymbolicSupernodalParams {
+                        relax: Some(LARGE_RELAX),
+                    },
+                    ..Default::default()
+                },
+            ),
+            None => (SymmetricOrdering::Amd, Default::default()),
+        };
+        let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ordering, params)
+            .map_err(|e| Error::solve_failed(format!("symbolic factorisation failed: {e:?}")))?;
+        drop(inverse);
+        timings.symbolic = clock.elapsed().as_secs_f64() - timings.order;
         let mut values = vec![T::zero_value(); symbolic.len_val()];
-        let matrix = SparseColMatRef::new(pattern, &vals);
+        let a = SparseColMatRef::new(pattern, &matrix.values);
         let factor_req = symbolic.factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default());
         let mut factor_mem = MemBuffer::try_new(factor_req)
             .map_err(|_| Error::solve_failed("out of memory for the factorisation workspace"))?;
         symbolic
             .factorize_numeric_llt::<T>(
                 &mut values,
-                matrix,
+                a,
                 Side::Upper,
                 LltRegularization::default(),
                 Par::Seq,
@@ -91,20 +399,56 @@ impl<T: Scalar> SparseCholesky<T> {
                      connected to any pinned vertex"
                 ))
             })?;
+        drop(factor_mem);
         let solve_req = symbolic.solve_in_place_scratch::<T>(max_rhs, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
             .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
-        Ok(SparseCholesky {
-            symbolic,
-            values,
-            workspace,
-            max_rhs,
-        })
+        timings.numeric = clock.elapsed().as_secs_f64() - timings.order - timings.symbolic;
+        Ok((
+            SparseCholesky {
+                symbolic,
+                values,
+                workspace,
+                max_rhs,
+            },
+            timings,
+        ))
     }
 
     /// Number of unknowns.
     pub fn dim(&self) -> usize {
         self.symbolic.nrows()
+    }
+
+    /// The elimination order: `order[k]` is the unknown eliminated k-th (`None`: as
+    /// numbered). Consecutive unknowns of this order are close in the matrix graph (AMD
+    /// postorders its elimination tree).
+    pub fn elimination_order(&self) -> Option<&[u32]> {
+        self.symbolic.perm().map(|p| p.arrays().0)
+    }
+
+    /// [`solve_in_place`](Self::solve_in_place) for right-hand sides already permuted
+    /// to [`elimination_order`](Self::elimination_order) (row k belongs to unknown
+    /// `order[k]`), returning the solution in that order: skips the two permutation
+    /// passes. The arithmetic is exactly that of `solve_in_place`.
+    pub fn solve_permuted_in_place(&mut self, x: &mut [T], ncols: usize) -> Result<()> {
+        let n = self.dim();
+        assert!(ncols <= self.max_rhs && x.len() == n * ncols);
+        let m = MatMut::from_column_major_slice_mut(x, n, ncols);
+        let stack = MemStack::new(&mut self.workspace);
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(sym) => SimplicialLltRef::new(sym, &self.values)
+                .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
+            SymbolicCholeskyRaw::Supernodal(sym) => SupernodalLltRef::new(sym, &self.values)
+                .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
+        }
+        if x.iter().all(|v| v.is_finite_value()) {
+            Ok(())
+        } else {
+            Err(Error::solve_failed(
+                "the linear solve produced non-finite values",
+            ))
+        }
     }
 
     /// Solves `A X = B` in place; `rhs` holds `ncols` column-major columns of length `dim()`.
@@ -127,34 +471,6 @@ impl<T: Scalar> SparseCholesky<T> {
             ))
         }
     }
-}
-
-/// Sums duplicate triplets and builds CSC arrays of the upper triangle. The stable sort
-/// keeps duplicates in input order, so the sums do not depend on the thread count.
-fn compress_upper<T: Scalar>(
-    n: usize,
-    mut upper: Vec<(u32, u32, T)>,
-) -> (Vec<u32>, Vec<u32>, Vec<T>) {
-    upper.par_sort_by_key(|&(r, c, _)| ((c as u64) << 32) | r as u64);
-    let mut col_ptr = vec![0u32; n + 1];
-    let mut row_idx = Vec::with_capacity(upper.len() / 2);
-    let mut vals: Vec<T> = Vec::with_capacity(upper.len() / 2);
-    let mut last: Option<(u32, u32)> = None;
-    for (r, c, v) in upper {
-        debug_assert!(r <= c);
-        if last == Some((r, c)) {
-            *vals.last_mut().unwrap() += v;
-        } else {
-            row_idx.push(r);
-            vals.push(v);
-            col_ptr[c as usize + 1] += 1;
-            last = Some((r, c));
-        }
-    }
-    for j in 0..n {
-        col_ptr[j + 1] += col_ptr[j];
-    }
-    (col_ptr, row_idx, vals)
 }
 
 #[cfg(test)]

@@ -4,7 +4,10 @@
 mod cholesky;
 pub mod small;
 
-pub use cholesky::{Scalar, SparseCholesky};
+pub use cholesky::{
+    adjacency_of_upper, breadth_first_order, fill_reducing_order, FactorTimings, Scalar,
+    SparseCholesky, UpperCsc, RENUMBER_FROM,
+};
 pub use small::Mat2;
 
 use rayon::prelude::*;
