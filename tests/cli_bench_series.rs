@@ -202,11 +202,10 @@ fn flatten_json_has_the_phase_fields() {
     ] {
         assert!(num(k) >= 0.0, "{k}");
     }
-    // The phases happen inside the iterations, which happen inside the whole run.
-    assert!(
-        num("seconds_factor") + num("seconds_local") + num("seconds_global")
-            <= num("seconds_iterations") + 1e-6
-    );
+    // The local and global steps happen inside the iterations; the factorisation runs
+    // beside LSCM on the first start (or on the first iteration), all inside the whole run.
+    assert!(num("seconds_local") + num("seconds_global") <= num("seconds_iterations") + 1e-6);
+    assert!(num("seconds_factor") <= num("seconds_lscm") + num("seconds_iterations") + 1e-6);
     assert!(num("seconds_iterations") <= num("seconds"));
     assert!(num("seconds_validate") <= num("seconds_setup") + 1e-6);
     let steps = num("local_steps");

@@ -42,6 +42,7 @@ impl Coeffs {
         }
     }
 
+    #[cfg(test)]
     /// F(α).
     fn value(&self, alpha: f64) -> f64 {
         self.eval(&Angle::new(alpha)).0
@@ -134,13 +135,15 @@ pub struct Projection {
 /// Projects `b` onto 𝔅 restricted to yarn angles in `[lo, hi]`. `warm` is the previous α
 /// of this face (NaN when there is none: the interval is then scanned for the best basin).
 pub fn project(b: &Mat2, warm: f64, lo: f64, hi: f64) -> Projection {
+    if !warm.is_finite() {
+        return project_cold(b, &ScanGrid::new(lo, hi));
+    }
     let k = Coeffs::new(b);
-    let angle = if warm.is_finite() {
-        minimise(&k, Angle::new(warm.clamp(lo, hi)), lo, hi)
-    } else {
-        global_minimum(&k, lo, hi)
-    };
-    let target = target_at(b, &angle);
+    projection_at(b, &minimise(&k, Angle::new(warm.clamp(lo, hi)), lo, hi))
+}
+
+fn projection_at(b: &Mat2, angle: &Angle) -> Projection {
+    let target = target_at(b, angle);
     // Measured directly: ‖B‖² + F(α) loses digits to cancellation near a perfect fit.
     Projection {
         target,
@@ -183,15 +186,42 @@ fn target_at(b: &Mat2, angle: &Angle) -> Mat2 {
     ]
 }
 
+/// The coarse grid of yarn angles the first iteration scans, with their sines and cosines
+/// (the same for every face of a solve, so computed once rather than per face).
+#[derive(Clone, Copy)]
+pub struct ScanGrid {
+    lo: f64,
+    hi: f64,
+    angles: [Angle; SAMPLES],
+}
+
+const SAMPLES: usize = 13;
+
+impl ScanGrid {
+    pub fn new(lo: f64, hi: f64) -> ScanGrid {
+        let (a, b) = (lo.max(0.02), hi.min(PI - 0.02));
+        let (a, b) = if a < b { (a, b) } else { (lo, hi) };
+        let at = |i: usize| a + (b - a) * (i as f64) / ((SAMPLES - 1) as f64);
+        ScanGrid {
+            lo,
+            hi,
+            angles: std::array::from_fn(|i| Angle::new(at(i))),
+        }
+    }
+}
+
+/// `project` without a warm start, over a precomputed grid of `ScanGrid::new(lo, hi)`.
+pub fn project_cold(b: &Mat2, grid: &ScanGrid) -> Projection {
+    let k = Coeffs::new(b);
+    projection_at(b, &global_minimum(&k, grid))
+}
+
 /// Without a warm start (first iteration): F has at most a few basins over the allowed
 /// angles, so sample a coarse grid, refine the two lowest sampled local minima by Newton
 /// and keep the better.
-fn global_minimum(k: &Coeffs, lo: f64, hi: f64) -> Angle {
-    const SAMPLES: usize = 13;
-    let (a, b) = (lo.max(0.02), hi.min(PI - 0.02));
-    let (a, b) = if a < b { (a, b) } else { (lo, hi) };
-    let at = |i: usize| a + (b - a) * (i as f64) / ((SAMPLES - 1) as f64);
-    let f: [f64; SAMPLES] = std::array::from_fn(|i| k.value(at(i)));
+fn global_minimum(k: &Coeffs, grid: &ScanGrid) -> Angle {
+    let (lo, hi) = (grid.lo, grid.hi);
+    let f: [f64; SAMPLES] = std::array::from_fn(|i| k.eval(&grid.angles[i]).0);
     let mut best = [(f64::INFINITY, 0usize); 2];
     for i in 0..SAMPLES {
         let is_local_min = (i == 0 || f[i] <= f[i - 1]) && (i + 1 == SAMPLES || f[i] <= f[i + 1]);
@@ -202,11 +232,11 @@ fn global_minimum(k: &Coeffs, lo: f64, hi: f64) -> Angle {
             }
         }
     }
-    let first = minimise(k, Angle::new(at(best[0].1)), lo, hi);
+    let first = minimise(k, grid.angles[best[0].1], lo, hi);
     if best[1].0.is_infinite() {
         return first;
     }
-    let second = minimise(k, Angle::new(at(best[1].1)), lo, hi);
+    let second = minimise(k, grid.angles[best[1].1], lo, hi);
     if k.eval(&second).0 < k.eval(&first).0 {
         second
     } else {
@@ -507,7 +537,7 @@ mod basin_check {
                 s * (rnd() - 0.3),
             ];
             let k = Coeffs::new(&b);
-            let fast = k.eval(&global_minimum(&k, lo, hi)).0;
+            let fast = k.eval(&global_minimum(&k, &ScanGrid::new(lo, hi))).0;
             let dense = (1..200)
                 .map(|i| minimise(&k, Angle::new(PI * i as f64 / 200.0), lo, hi))
                 .map(|a| k.eval(&a).0)

@@ -8,7 +8,7 @@
 //! ARAP: the closest rotation. Faces are split into fixed chunks of [`CHUNK`] run in
 //! parallel, so the result does not depend on the number of threads.
 
-use super::chebyshev::{project, project_rotation};
+use super::chebyshev::{project, project_cold, project_rotation, ScanGrid};
 use super::chebyshev_batch::{project_batch, Batch, Settled, LANES};
 use super::options::Method;
 use crate::geometry::FaceGeometry;
@@ -94,6 +94,7 @@ fn chebyshev_chunk(
     let mut batch = Batch::default();
     let mut settled = Settled::default();
     let mut jacobians = [[0.0; 4]; LANES];
+    let mut grid = None; // built on the first face without a warm start
     for start in (0..len).step_by(LANES) {
         // The last batch of a chunk is padded with copies of its last face.
         for (lane, b) in jacobians.iter_mut().enumerate() {
@@ -112,7 +113,10 @@ fn chebyshev_chunk(
                 out.dist[i] = settled.distance_sq[lane];
             } else {
                 let [c, s] = out.yarn[i];
-                let p = project(b, s.atan2(c), lo, hi);
+                let p = match c.is_nan() {
+                    true => project_cold(b, grid.get_or_insert_with(|| ScanGrid::new(lo, hi))),
+                    false => project(b, s.atan2(c), lo, hi),
+                };
                 out.targets[i] = p.target;
                 out.yarn[i] = [p.cos_alpha, p.sin_alpha];
                 out.dist[i] = p.distance_sq;
