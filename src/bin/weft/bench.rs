@@ -125,6 +125,12 @@ pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
     if args.series {
         return series::run(args);
     }
+    let options = solver_options(args)?;
+    in_scratch_dir("weft-bench", |scratch| bench_in(args, &options, scratch))
+}
+
+/// The solver options the bench flags select, checked.
+pub fn solver_options(args: &BenchArgs) -> Result<SolverOptions, Failure> {
     let options = SolverOptions {
         method: args.method.into(),
         max_iterations: args.max_iters,
@@ -133,14 +139,22 @@ pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
-    let scratch = std::env::temp_dir().join(format!("weft-bench-{}", std::process::id()));
+    Ok(options)
+}
+
+/// Runs `work` in a fresh temporary folder `PREFIX-PID`, removed afterwards.
+pub fn in_scratch_dir(
+    prefix: &str,
+    work: impl FnOnce(&Path) -> Result<u8, Failure>,
+) -> Result<u8, Failure> {
+    let scratch = std::env::temp_dir().join(format!("{prefix}-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).map_err(|e| {
         Failure::other(format!(
             "cannot create the scratch folder {}: {e}",
             scratch.display()
         ))
     })?;
-    let result = bench_in(args, &options, &scratch);
+    let result = work(&scratch);
     let _ = std::fs::remove_dir_all(&scratch);
     result
 }

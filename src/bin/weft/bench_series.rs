@@ -114,26 +114,12 @@ struct Growth {
 }
 
 pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
-    let options = SolverOptions {
-        method: args.method.into(),
-        max_iterations: args.max_iters,
-        tolerance: args.tol,
-        anderson_history: args.anderson,
-        ..SolverOptions::default()
-    };
-    options.check().map_err(|e| Failure::from_weft(&e))?;
+    let options = super::solver_options(args)?;
     let exe = std::env::current_exe()
         .map_err(|e| Failure::other(format!("cannot locate the weft executable: {e}")))?;
-    let scratch = std::env::temp_dir().join(format!("weft-bench-series-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).map_err(|e| {
-        Failure::other(format!(
-            "cannot create the scratch folder {}: {e}",
-            scratch.display()
-        ))
-    })?;
-    let result = series_in(args, &options, &exe, &scratch);
-    let _ = std::fs::remove_dir_all(&scratch);
-    result
+    super::in_scratch_dir("weft-bench-series", |scratch| {
+        series_in(args, &options, &exe, scratch)
+    })
 }
 
 fn series_in(
