@@ -95,6 +95,7 @@ fn chebyshev_chunk(
     let mut settled = Settled::default();
     let mut jacobians = [[0.0; 4]; LANES];
     let mut grid = None; // built on the first face without a warm start
+    let sin_min = lo.sin();
     for start in (0..len).step_by(LANES) {
         // The last batch of a chunk is padded with copies of its last face.
         for (lane, b) in jacobians.iter_mut().enumerate() {
@@ -103,7 +104,7 @@ fn chebyshev_chunk(
             let [cos, sin] = out.yarn[i];
             batch.set(lane, b, cos, sin);
         }
-        project_batch(&batch, lo.sin(), &mut settled);
+        project_batch(&batch, sin_min, &mut settled);
         for (lane, b) in jacobians.iter().enumerate().take(len - start) {
             let i = start + lane;
             flipped += is_flipped(b);
