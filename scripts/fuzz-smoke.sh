@@ -25,13 +25,21 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
         skip "cargo-fuzz is not installed and 'cargo install cargo-fuzz' failed (offline?)"
     fi
 fi
-cargo +nightly fuzz build >/dev/null 2>&1 || cargo +nightly fuzz build   # show errors on failure
+# The instrumented build is most of this script's time (about 5 minutes cold on 2 cores:
+# every dependency is rebuilt with the sanitizer). Its target dir lives outside the
+# checkout so that a fresh clone on the same machine reuses it; cargo's fingerprints
+# rebuild whatever changed. WEFT_FUZZ_TARGET_DIR overrides the place.
+target_dir=${WEFT_FUZZ_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/weft/fuzz-target}
+mkdir -p "$target_dir"
+fuzz=(cargo +nightly fuzz)
+"${fuzz[@]}" build --target-dir "$target_dir" >/dev/null 2>&1 \
+    || "${fuzz[@]}" build --target-dir "$target_dir"   # show errors on failure
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for t in "${targets[@]}"; do
     mkdir -p "$scratch/$t"
     echo "fuzz $t: ${seconds}s"
-    cargo +nightly fuzz run "$t" "$scratch/$t" "fuzz/corpus/$t" -- \
+    "${fuzz[@]}" run --target-dir "$target_dir" "$t" "$scratch/$t" "fuzz/corpus/$t" -- \
         -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 \
         >"$scratch/$t.log" 2>&1 || { tail -60 "$scratch/$t.log"; echo "fuzz $t FAILED"; exit 1; }
     grep -E "^stat::number_of_executed_units" "$scratch/$t.log" || true

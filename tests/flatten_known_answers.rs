@@ -252,68 +252,140 @@ fn translational_nets_reach_the_ground_truth_error_from_lscm() {
 /// (On the *regular* grid the discrete problem is not rigid: zero-error flattenings that
 /// keep the shear only near the constrained triangle exist — we found one with error 6e-15
 /// and 23 of 288 faces sheared — so recovery cannot be asserted there.)
-fn constrained_sheared_square(angle: f64, start: Option<&[[f64; 2]]>) -> (weft::Solver, f64) {
-    let n = 12;
+///
+/// `rendering` places the parallelogram in 3D by a rigid motion (an in-plane turn by
+/// `rendering` radians, a tilt out of the xy plane and a shift), so that the same problem is
+/// solved along trajectories that differ in rounding.
+struct ShearedSquare {
+    mesh: Mesh,
+    constraints: Constraints,
+    corner: [u32; 3],
+}
+
+const N: usize = 12;
+
+fn sheared_square(angle: f64, rendering: f64) -> ShearedSquare {
     let a = angle.to_radians();
-    let (mesh, gt) = generate::irregular(n, n, 0.3, 4, |s, t| [s + t * a.cos(), t * a.sin(), 0.0]);
+    let (c, s) = (rendering.cos(), rendering.sin());
+    let (mesh, gt) = generate::irregular(N, N, 0.3, 4, |u, v| {
+        let (x, y) = (u + v * a.cos(), v * a.sin());
+        let (x, y) = (c * x - s * y, s * x + c * y);
+        [x + 3.0, 0.6 * y - 1.0, 0.8 * y + 0.5]
+    });
     assert!(
-        error_of(&mesh, &gt).error_avg < 1e-28,
+        error_of(&mesh, &gt).error_avg < 1e-26,
         "the parameters are an exact net"
     );
-    let (p, warp, weft) = (
-        generate::grid_index(n, 0, 0),
-        generate::grid_index(n, 1, 0),
-        generate::grid_index(n, 0, 1),
-    );
+    let corner = [
+        generate::grid_index(N, 0, 0),
+        generate::grid_index(N, 1, 0),
+        generate::grid_index(N, 0, 1),
+    ];
+    let [p, warp, weft] = corner;
+    let mut constraints = Constraints::new();
+    constraints
+        .pin_uv(p, 0.0, 0.0)
+        .same_v(&[p, warp])
+        .same_u(&[p, weft]);
+    ShearedSquare {
+        mesh,
+        constraints,
+        corner,
+    }
+}
+
+/// An LSCM start that honours the yarn lines: its second pin lies on the warp line of the
+/// corner (the default start puts it at the farthest boundary vertex along +u instead).
+fn yarn_consistent_start(mesh: &Mesh) -> Vec<[f64; 2]> {
     let mut c = Constraints::new();
-    c.pin_uv(p, 0.0, 0.0).same_v(&[p, warp]).same_u(&[p, weft]);
-    // Convergence is slow (the shear has to travel across the piece from one triangle):
-    // thousands of iterations, hence the tight tolerance and the high cap.
-    let mut s = weft::Solver::new(&mesh, &c, &tight(Method::Chebyshev, 1e-10, 20000)).unwrap();
+    c.pin_uv(0, 0.0, 0.0)
+        .pin_uv(1, 1.0 / N as f64, 0.0)
+        .same_u(&[0, N as u32 + 1]);
+    let mut start = weft::Solver::new(mesh, &c, &options(Method::Chebyshev)).unwrap();
+    start.init_lscm().unwrap();
+    start.uv().to_vec()
+}
+
+enum Start {
+    /// The solver's own LSCM start.
+    Default,
+    /// `yarn_consistent_start`.
+    YarnConsistent,
+}
+
+/// Solves the constrained square from `start` for at most
+/// `iterations` iterations; returns the solver and the worst |shear − (90° − angle)|.
+fn solve_sheared_square(
+    angle: f64,
+    rendering: f64,
+    start: Start,
+    iterations: u32,
+) -> (weft::Solver, f64) {
+    let sq = sheared_square(angle, rendering);
+    let opts = tight(Method::Chebyshev, 1e-10, iterations);
+    let mut s = weft::Solver::new(&sq.mesh, &sq.constraints, &opts).unwrap();
     match start {
-        Some(uv) => s.set_uv(uv).unwrap(),
-        None => s.init_lscm().unwrap(),
+        Start::YarnConsistent => s.set_uv(&yarn_consistent_start(&sq.mesh)).unwrap(),
+        Start::Default => s.init_lscm().unwrap(),
     }
     s.flatten().unwrap();
     // The constraints hold exactly.
-    assert_eq!(s.uv()[p as usize], [0.0, 0.0]);
-    assert_eq!(s.uv()[warp as usize][1], 0.0);
-    assert_eq!(s.uv()[weft as usize][0], 0.0);
+    let [p, warp, weft] = sq.corner.map(|i| i as usize);
+    assert_eq!(s.uv()[p], [0.0, 0.0]);
+    assert_eq!(s.uv()[warp][1], 0.0);
+    assert_eq!(s.uv()[weft][0], 0.0);
     let expected = (90.0f64 - angle).abs();
-    let fm = s.face_metrics();
-    let worst = fm
+    let worst = s
+        .face_metrics()
         .iter()
         .map(|f| (f.shear_deg() - expected).abs())
         .fold(0.0, f64::max);
     println!(
-        "angle {angle}: {} iterations, error_avg {:e}, worst |shear - {expected}| = {worst:.4} deg",
+        "angle {angle}, rendering {rendering}: {} iterations, error_avg {:e}, \
+         worst |shear - {expected}| = {worst:.4} deg",
         s.iterations(),
         s.error().error_avg
     );
     (s, worst)
 }
 
+fn assert_recovered(angle: f64, rendering: f64, s: &weft::Solver, worst: f64) {
+    let e = s.error();
+    assert!(
+        worst < 1.0,
+        "angle {angle}, rendering {rendering}: a face's shear is {worst:.3}° off {}°",
+        (90.0 - angle).abs()
+    );
+    assert!(
+        e.error_avg < 1e-10,
+        "angle {angle}, rendering {rendering}: error_avg {:e}",
+        e.error_avg
+    );
+    assert_eq!(e.flipped, 0);
+}
+
+/// Acute, nearly square and obtuse shears, each in four renderings. From a start that
+/// honours the yarn lines every one of them is within 0.06° after 2000 iterations and
+/// within 0.031° after 5000 (measured), so the 1° bound has a wide margin on every
+/// trajectory.
 #[test]
 fn sheared_square_recovers_its_shear_from_one_constrained_triangle() {
-    for angle in [60.0, 75.0] {
-        let (s, worst) = constrained_sheared_square(angle, None);
-        let e = s.error();
-        assert!(
-            worst < 1.0,
-            "angle {angle}: a face's shear is {worst:.3}° off {}°",
-            90.0 - angle
-        );
-        assert!(
-            e.error_avg < 1e-10,
-            "angle {angle}: error_avg {:e}",
-            e.error_avg
-        );
-        assert_eq!(e.flipped, 0);
+    for angle in [60.0, 75.0, 110.0] {
+        for rendering in [0.0, 0.3, 1.1, 2.0] {
+            let (s, worst) = solve_sheared_square(angle, rendering, Start::YarnConsistent, 5000);
+            assert_recovered(angle, rendering, &s, worst);
+        }
+    }
+}
 
-        // Without constraints LSCM finds the identity, itself an exact (unsheared) net, and
-        // the iterations keep it: the shear is not recovered, so the constraints are what acts.
+/// Without constraints LSCM finds the identity, itself an exact (unsheared) net, and the
+/// iterations keep it: the shear is not recovered, so the constraints are what acts.
+#[test]
+fn sheared_square_without_constraints_stays_unsheared() {
+    for angle in [60.0, 75.0] {
+        let sq = sheared_square(angle, 0.3);
         let free = solve(
-            s.mesh(),
+            &sq.mesh,
             &Constraints::new(),
             &tight(Method::Chebyshev, 1e-10, 5000),
         );
@@ -331,40 +403,28 @@ fn sheared_square_recovers_its_shear_from_one_constrained_triangle() {
     }
 }
 
+/// From the default start (LSCM pinned at vertex 0 and at the farthest boundary vertex along
+/// +u, which ignores the yarn lines) the shear has to travel across the piece from the one
+/// constrained triangle: at 75° the renderings are within 0.23° after 4500 iterations
+/// (measured), at 60° they need 10000–20000, so only 75° is asserted here, with 20000.
+#[test]
+fn sheared_square_recovers_its_shear_from_the_default_start() {
+    for rendering in [0.0, 2.0] {
+        let (s, worst) = solve_sheared_square(75.0, rendering, Start::Default, 20000);
+        assert_recovered(75.0, rendering, &s, worst);
+    }
+}
+
 /// KNOWN LIMITATION: with one user pin, LSCM adds the farthest boundary vertex as a second
 /// pin *along +u*, ignoring the user's yarn lines. For α = 110° that start puts the far
 /// corner at v = 0 while the ground truth has it at 45°, and the iterations stall in a local
-/// minimum (error ~1.8e-4, shear ~62° off on some faces). Started from an LSCM that honours
-/// the warp direction, the same constrained solve recovers the shear (companion test below).
-/// Putting the second pin on the yarn line instead fixes 110° but breaks 60° (pins one edge
-/// apart make a poorly conditioned start): a start that is rotated onto the lines and then
-/// projected onto the constraints is the planned fix.
+/// minimum (error ~1.6e-4, shear ~55° off on some faces). Started from an LSCM that honours
+/// the yarn lines, the same constrained solve recovers the shear (the tests above): a start
+/// that is rotated onto the lines and then projected onto the constraints is the planned
+/// fix.
 #[test]
 #[ignore = "KNOWN LIMITATION: LSCM's extra +u pin ignores yarn lines; alpha=110 does not recover (see doc)"]
 fn sheared_square_obtuse_recovers_its_shear_from_the_default_start() {
-    let (s, worst) = constrained_sheared_square(110.0, None);
-    assert!(worst < 1.0, "a face's shear is {worst:.3}° off 20°");
-    assert!(s.error().error_avg < 1e-10);
-}
-
-/// The companion of the ignored test above: the same solve from a yarn-consistent start
-/// recovers the shear, so the local and global steps are fine and the start is at fault.
-#[test]
-fn sheared_square_obtuse_recovers_its_shear_from_a_yarn_consistent_start() {
-    let n = 12;
-    let a = 110f64.to_radians();
-    let (mesh, _) = generate::irregular(n, n, 0.3, 4, |s, t| [s + t * a.cos(), t * a.sin(), 0.0]);
-    let mut c2 = Constraints::new();
-    c2.pin_uv(0, 0.0, 0.0)
-        .pin_uv(1, 1.0 / n as f64, 0.0)
-        .same_u(&[0, n as u32 + 1]);
-    let mut start = weft::Solver::new(&mesh, &c2, &options(Method::Chebyshev)).unwrap();
-    start.init_lscm().unwrap();
-    let (s, worst) = constrained_sheared_square(110.0, Some(start.uv()));
-    assert!(worst < 1.0, "a face's shear is {worst:.3}° off 20°");
-    assert!(
-        s.error().error_avg < 1e-10,
-        "error_avg {:e}",
-        s.error().error_avg
-    );
+    let (s, worst) = solve_sheared_square(110.0, 0.0, Start::Default, 20000);
+    assert_recovered(110.0, 0.0, &s, worst);
 }

@@ -311,7 +311,13 @@ impl Solver {
     /// The safeguard: keep the Anderson point only if it lowers the objective and flips no
     /// more faces than the current uv (the objective alone barely notices a uv triangle
     /// collapsing, whose Chebyshev error explodes); else take the plain step (never worse,
-    /// from the saved warm start) and clear the history.
+    /// from the saved warm start).
+    ///
+    /// A rejection keeps the history: its pairs are still true secants (x, G(x)) of the
+    /// plain map, and the next extrapolation starts from the plain point. Clearing it
+    /// instead left at most one secant on stiff problems, where about every other
+    /// candidate is rejected: the sheared square with one constrained triangle (75°) was
+    /// still 2.5° off after 20000 iterations, against 0.005° after 4500 when kept.
     ///
     /// A candidate that lowers the objective by flipping faces marks a mesh on which
     /// the accelerated trajectory is chaotic: on Octo_cut2, five renderings of the same
@@ -336,7 +342,6 @@ impl Solver {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
             return (e, flipped);
         }
-        self.anderson.as_mut().expect("checked above").reset();
         if lower {
             self.acceleration_off = true;
         }
