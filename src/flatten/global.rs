@@ -231,15 +231,20 @@ impl GlobalStep {
                 let (ru, rv) = block.rhs.split_at_mut(m);
                 let two = block.axes.len() == 2;
                 let axis = block.axes[0];
-                ru.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
-                    for (k, r) in r.iter_mut().enumerate() {
-                        *r = gather.at(c * CHUNK + k)[if two { 0 } else { axis }];
-                    }
-                });
                 if two {
-                    rv.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
+                    // One gather per vertex fills both columns (it yields u and v at once).
+                    ru.par_chunks_mut(CHUNK)
+                        .zip(rv.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(|(c, (ru, rv))| {
+                            for (k, (ru, rv)) in ru.iter_mut().zip(rv).enumerate() {
+                                [*ru, *rv] = gather.at(c * CHUNK + k);
+                            }
+                        });
+                } else {
+                    ru.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
                         for (k, r) in r.iter_mut().enumerate() {
-                            *r = gather.at(c * CHUNK + k)[1];
+                            *r = gather.at(c * CHUNK + k)[axis];
                         }
                     });
                 }
