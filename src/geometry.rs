@@ -61,28 +61,6 @@ impl FaceGeometry {
         }
         b
     }
-
-    /// Upper-triangle triplets (row <= col) of the cotangent Laplacian Σ_t A_t G_tᵀ G_t,
-    /// optionally weighted per face by `weight(t)`.
-    pub fn laplacian_triplets(
-        &self,
-        triangles: &[[u32; 3]],
-        weight: impl Fn(usize) -> f64 + Sync,
-    ) -> Vec<(u32, u32, f64)> {
-        let mut out = Vec::with_capacity(triangles.len() * 6);
-        for (t, tri) in triangles.iter().enumerate() {
-            let w = self.area[t] * weight(t);
-            let g = &self.grad[t];
-            for i in 0..3 {
-                for j in i..3 {
-                    let v = w * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                    let (a, b) = (tri[i].min(tri[j]), tri[i].max(tri[j]));
-                    out.push((a, b, v));
-                }
-            }
-        }
-        out
-    }
 }
 
 /// (area, gradient operator, local corner coordinates) of one face.

@@ -6,20 +6,11 @@
 #[path = "robustness_common/mod.rs"]
 mod robustness_common;
 
+mod cli_common;
+
+use cli_common::weft;
 use robustness_common::*;
-use std::path::Path;
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_weft");
-
-fn weft(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("the weft binary runs")
-}
+use std::process::Output;
 
 fn text(o: &Output) -> String {
     format!(

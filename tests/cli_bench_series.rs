@@ -3,46 +3,13 @@
 //! small error, peak memory on Linux), the plot must be well-formed SVG with drawn lines,
 //! and `weft flatten --json` must carry the per-phase fields the series reads.
 
+mod cli_common;
+mod temp_dir;
+
+use cli_common::*;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_weft");
-
-/// A fresh, empty folder under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap()
-            .subsec_nanos();
-        let dir = std::env::temp_dir().join(format!(
-            "weft-bench-series-test-{tag}-{}-{nanos}",
-            std::process::id()
-        ));
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn weft(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the weft binary runs")
-}
+use std::path::Path;
+use temp_dir::TempDir;
 
 /// The cells of the markdown table row whose first cell is `mesh`.
 fn row<'a>(table: &'a str, mesh: &str) -> Vec<&'a str> {

@@ -3,20 +3,16 @@
 //! seam file exactly, names a bad seam's line and pair, and writes the original mesh back
 //! with per-corner vt.
 
+mod cli_common;
 mod cut_common;
+mod temp_dir;
 
+use cli_common::weft;
 use cut_common::*;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
+use temp_dir::TempDir;
 use weft::Mesh;
-
-const BIN: &str = env!("CARGO_BIN_EXE_weft");
-
-fn dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("weft-cut-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn write_obj(path: &Path, mesh: &Mesh) {
     let mut s = String::new();
@@ -29,21 +25,14 @@ fn write_obj(path: &Path, mesh: &Mesh) {
     std::fs::write(path, s).unwrap();
 }
 
-fn weft(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap()
-}
-
 fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
 }
 
 #[test]
 fn tube_fails_uncut_and_flattens_developably_with_auto_cut() {
-    let d = dir("auto");
+    let scratch = TempDir::new("cut-cli-auto");
+    let d = scratch.path().to_path_buf();
     let (n, m, h) = (24, 8, 2.0);
     write_obj(&d.join("tube.obj"), &tube(n, m, 1.0, h));
     let out = weft(&d, &["flatten", "tube.obj", "-q"]);
@@ -109,7 +98,8 @@ fn tube_fails_uncut_and_flattens_developably_with_auto_cut() {
 
 #[test]
 fn seam_file_is_honoured_and_bad_seams_are_named() {
-    let d = dir("seams");
+    let scratch = TempDir::new("cut-cli-seams");
+    let d = scratch.path().to_path_buf();
     let (n, m) = (12, 4);
     write_obj(&d.join("tube.obj"), &tube(n, m, 1.0, 1.0));
     let seam: Vec<String> = (0..=m).map(|j| (j * n + j).to_string()).collect();
@@ -153,7 +143,8 @@ fn seam_file_is_honoured_and_bad_seams_are_named() {
 
 #[test]
 fn torus_needs_auto_cut_after_a_single_seam() {
-    let d = dir("torus");
+    let scratch = TempDir::new("cut-cli-torus");
+    let d = scratch.path().to_path_buf();
     let (n, m) = (16, 8);
     write_obj(&d.join("torus.obj"), &torus(n, m, 3.0, 1.0));
     let meridian: Vec<String> = (0..=m).map(|j| ((j % m) * n).to_string()).collect();

@@ -3,9 +3,9 @@
 //! Per axis (0 = u, 1 = v) every vertex gets a [`Slot`]: a free unknown, a fixed value, or
 //! unused (a vertex no face references). Vertices on one yarn line share a slot, pinned
 //! vertices take a fixed slot, so the reduced systems stay symmetric positive definite and
-//! u and v may end up with different matrices. [`ReducedAssembly`] turns entries of a
-//! symmetric quadratic form over (axis, vertex) positions into the reduced upper triangle
-//! plus the couplings to fixed values that move to the right-hand side.
+//! u and v may end up with different matrices. [`Unknowns::assemble`] builds the reduced
+//! upper triangle of a symmetric quadratic form over (axis, vertex) positions, plus the
+//! couplings to fixed values that move to the right-hand side.
 
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
@@ -177,54 +177,6 @@ fn line_classes(n: usize, lines: &[Vec<u32>], axis: usize) -> Result<Vec<u32>> {
         }
     }
     Ok((0..n as u32).map(|v| find(&mut parent, v)).collect())
-}
-
-/// Builder of a reduced symmetric system over the free unknowns of one or two axes.
-/// Unknown `Free(i)` of axis `a` gets the global index `offset[a] + i`.
-pub struct ReducedAssembly<'a> {
-    layouts: [&'a AxisLayout; 2],
-    offset: [u32; 2],
-    /// Upper triangle of the reduced matrix, `(row, col, value)`.
-    pub upper: Vec<(u32, u32, f64)>,
-    /// `rhs[unknown] -= weight * fixed_value(axis, slot)` for each `(unknown, axis, slot, weight)`.
-    pub coupling: Vec<(u32, u8, u32, f64)>,
-}
-
-impl<'a> ReducedAssembly<'a> {
-    /// `layouts[1]` only matters when positions of axis 1 are added.
-    pub fn new(layouts: [&'a AxisLayout; 2], offset: [u32; 2], capacity: usize) -> Self {
-        ReducedAssembly {
-            layouts,
-            offset,
-            upper: Vec::with_capacity(capacity),
-            coupling: Vec::new(),
-        }
-    }
-
-    /// Adds `w` to the symmetric entries (i, j) and (j, i) of the full quadratic form,
-    /// positions being (axis, vertex); `i == j` adds `w` once to the diagonal.
-    pub fn add(&mut self, i: (usize, u32), j: (usize, u32), w: f64) {
-        let si = self.layouts[i.0].slots[i.1 as usize];
-        let sj = self.layouts[j.0].slots[j.1 as usize];
-        let distinct = i != j;
-        match (si, sj) {
-            (Slot::Free(a), Slot::Free(b)) => {
-                let (a, b) = (a + self.offset[i.0], b + self.offset[j.0]);
-                if a == b {
-                    self.upper.push((a, a, if distinct { 2.0 * w } else { w }));
-                } else {
-                    self.upper.push((a.min(b), a.max(b), w));
-                }
-            }
-            (Slot::Free(a), Slot::Fixed(f)) if distinct => {
-                self.coupling.push((a + self.offset[i.0], j.0 as u8, f, w))
-            }
-            (Slot::Fixed(f), Slot::Free(b)) if distinct => {
-                self.coupling.push((b + self.offset[j.0], i.0 as u8, f, w))
-            }
-            _ => {}
-        }
-    }
 }
 
 /// Applies the couplings to a right-hand side.

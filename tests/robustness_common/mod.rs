@@ -5,7 +5,11 @@
 //! face, edge or line at fault).
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
+#[path = "../temp_dir/mod.rs"]
+mod temp_dir;
+
+#[allow(unused_imports)] // not every test binary that includes this module needs it
+pub use temp_dir::TempDir;
 use weft::ErrorKind;
 
 /// One bad input.
@@ -328,38 +332,6 @@ pub fn file_cases() -> Vec<Case> {
         vec!["χ = 0", "2 boundary loops"],
     ));
     cases
-}
-
-/// A fresh folder under the system temp dir, removed when dropped.
-pub struct TempDir(pub PathBuf);
-
-impl TempDir {
-    pub fn new(tag: &str) -> TempDir {
-        use std::sync::atomic::{AtomicU32, Ordering};
-        static N: AtomicU32 = AtomicU32::new(0);
-        let dir = std::env::temp_dir().join(format!(
-            "weft-robust-{tag}-{}-{}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-    pub fn path(&self) -> &Path {
-        &self.0
-    }
-    pub fn write(&self, name: &str, bytes: &[u8]) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, bytes).unwrap();
-        p
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 /// Bit patterns, for bit-identical comparisons (NaN-safe).

@@ -1,0 +1,19 @@
+//! Running the built `weft` binary as users do, in a folder of the test's choosing (the
+//! `cli*` tests; their scratch folders come from `tests/temp_dir`).
+#![allow(dead_code)]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+pub const BIN: &str = env!("CARGO_BIN_EXE_weft");
+
+/// Runs `weft ARGS` in `dir`. Backtraces are switched on, so a panic would show its text
+/// (which the tests then reject).
+pub fn weft(dir: &Path, args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("the weft binary runs")
+}
