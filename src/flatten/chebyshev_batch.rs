@@ -17,7 +17,8 @@ use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Faces per batch.
 pub const LANES: usize = 16;
-/// Newton steps per face (the warm start is typically 1e-3 rad away: 1e-3 → 1e-6 → 1e-12).
+/// Most Newton steps per face (the warm start is typically 1e-3 rad away: 1e-3 → 1e-6 →
+/// 1e-12); a batch stops earlier once all its lanes have converged.
 const NEWTON_STEPS: usize = 5;
 /// The first `LONG_STEPS` Newton steps may turn α by up to `MAX_STEP`, the later ones by up
 /// to `MAX_SHORT_STEP` (their rotation needs a much shorter series; a face still moving
@@ -127,6 +128,13 @@ fn project_lanes(batch: &Batch, sin_min: f64, out: &mut Settled) {
             } else {
                 rotate_short(c[i], s[i], step.clamp(-MAX_SHORT_STEP, MAX_SHORT_STEP))
             };
+        }
+        // Late in a solve most warm starts are within 1e-6 rad after one or two steps:
+        // the batch stops as soon as every lane that can still settle has converged. The
+        // test is per batch, and batches are fixed runs of faces, so the thread count
+        // does not change the result.
+        if (0..LANES).all(|i| !ok[i] || last[i] <= CONVERGED) {
+            break;
         }
     }
     for i in 0..LANES {
