@@ -7,8 +7,9 @@
 //! (cos α, sin α) and moved by rotations (short Taylor series), so no face calls `sin_cos`.
 //! A lane is accepted only when the result is as good as the scalar path's would be:
 //! F'' > 0 at every Newton iterate (one basin, no saddle), the last step below
-//! [`CONVERGED`] (converged to ~1e-14 rad), α inside the allowed interval, and F at the
-//! result not above F at the warm start — which is the local step's monotone guarantee.
+//! [`CONVERGED`] (a further step would be below ~1e-11 rad; the tests check it), α inside
+//! the allowed interval, and F at the result not above F at the warm start — which is the
+//! local step's monotone guarantee.
 //! Lanes that fail any test are marked unsettled and redone by the scalar, safeguarded
 //! [`super::chebyshev::project`] (the first iteration, shear-limit contacts, degenerate
 //! faces). No fused multiply–add is used, so every instruction set gives the same bits.
