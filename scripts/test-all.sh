@@ -143,6 +143,6 @@ step "python bindings (FreeCAD, OpenSCAD)" bash scripts/test-python.sh
 # >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>
 # Both need the nightly toolchain (+ cargo-fuzz, + miri); each installs what it can and
 # prints "SKIPPED ..." naming what is missing instead of failing when it cannot (offline).
-step "fuzz smoke (~60 s)" bash scripts/fuzz-smoke.sh
+step "fuzz smoke (60 s of fuzzing after the instrumented build)" bash scripts/fuzz-smoke.sh
 step "miri" bash scripts/miri.sh
 # <<< robustness block <<<
