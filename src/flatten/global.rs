@@ -285,6 +285,25 @@ impl GlobalStep {
         Ok(())
     }
 
+    /// Per vertex v, Σ over its corners (t, k) of A_t M_t ∇φ_k for one 2×2 matrix M_t per
+    /// face (with M_t = B_t − Y_t: the objective's half-gradient). Unused vertices get 0.
+    pub fn gather_into(&self, per_face: &[Mat2], out: &mut [[f64; 2]]) {
+        let gather = Gather {
+            ptr: &self.corner_ptr,
+            face: &self.corner_face,
+            weight: &self.corner_weight,
+            targets: per_face,
+        };
+        let position = &self.position;
+        out.par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                for (k, w) in chunk.iter_mut().enumerate() {
+                    *w = gather.at(position[c * CHUNK + k] as usize);
+                }
+            });
+    }
+
     /// Seconds per pass over all solves so far.
     pub fn timings(&self) -> GlobalTimings {
         self.timings

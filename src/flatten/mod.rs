@@ -14,6 +14,7 @@ mod local_step;
 pub mod lscm;
 mod options;
 pub mod pins;
+mod quasi_newton;
 mod solver;
 
 pub use lscm::LscmWeighting;

@@ -45,6 +45,12 @@ pub struct SolverOptions {
     pub lscm_weighting: LscmWeighting,
     /// Anderson acceleration history length (0 = plain local–global iterations).
     pub anderson_history: u32,
+    /// L-BFGS history length (default 0 = off). When above 0, L-BFGS with the global
+    /// step's Laplacian as initial Hessian replaces Anderson acceleration: many fewer
+    /// iterations on hard meshes (Octo_cut2: 643 → 70–90), the objective still
+    /// non-increasing. See `quasi_newton` for the method and BENCHMARKS.md for the
+    /// measurements.
+    pub lbfgs_history: u32,
 }
 
 impl Default for SolverOptions {
@@ -57,6 +63,7 @@ impl Default for SolverOptions {
             shear_limit_deg: 0.0,
             lscm_weighting: LscmWeighting::Area,
             anderson_history: 5,
+            lbfgs_history: 0,
         }
     }
 }
@@ -86,6 +93,12 @@ impl SolverOptions {
             return Err(Error::invalid_argument(format!(
                 "anderson_history must be at most 50, got {}",
                 self.anderson_history
+            )));
+        }
+        if self.lbfgs_history > 50 {
+            return Err(Error::invalid_argument(format!(
+                "lbfgs_history must be at most 50, got {}",
+                self.lbfgs_history
             )));
         }
         if self.max_iterations == 0 && self.method != Method::Lscm {

@@ -15,12 +15,14 @@ use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::lscm;
 use super::options::{Method, Report, SolverOptions};
 use super::pins::geometric_anchor;
+use super::quasi_newton::QuasiNewton;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
-use crate::linalg::{deterministic_sum, Mat2};
+use crate::linalg::{deterministic_sum, Mat2, CHUNK};
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
+use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -44,6 +46,12 @@ pub struct Solver {
     /// Faces of `uv` with det B ≤ 0.
     flipped: u32,
     anderson: Option<Anderson>,
+    quasi_newton: Option<QuasiNewton>,
+    /// L-BFGS buffers: per face B_t − Y_t; per vertex the objective's half-gradient and
+    /// the plain step's residual G(x) − x.
+    face_residual: Vec<Mat2>,
+    gradient: Vec<[f64; 2]>,
+    residual: Vec<[f64; 2]>,
     plain: Vec<[f64; 2]>,
     accelerated: Vec<[f64; 2]>,
     saved_yarn: Vec<YarnAngle>,
@@ -84,6 +92,11 @@ impl Solver {
             flipped: 0,
             anderson: (options.anderson_history > 0)
                 .then(|| Anderson::new(options.anderson_history as usize, 2 * n)),
+            quasi_newton: (options.lbfgs_history > 0)
+                .then(|| QuasiNewton::new(options.lbfgs_history as usize, 2 * n)),
+            face_residual: vec![[0.0; 4]; if options.lbfgs_history > 0 { f } else { 0 }],
+            gradient: vec![[0.0; 2]; if options.lbfgs_history > 0 { n } else { 0 }],
+            residual: vec![[0.0; 2]; if options.lbfgs_history > 0 { n } else { 0 }],
             plain: vec![[0.0; 2]; n],
             accelerated: vec![[0.0; 2]; n],
             saved_yarn: vec![[f64::NAN; 2]; f],
@@ -175,6 +188,9 @@ impl Solver {
         self.energy = f64::NAN;
         if let Some(a) = &mut self.anderson {
             a.reset();
+        }
+        if let Some(q) = &mut self.quasi_newton {
+            q.reset();
         }
         self.history.clear();
         self.iterations = 0;
@@ -296,12 +312,13 @@ impl Solver {
             ));
         }
         let change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
-        (self.energy, self.flipped) = match self.anderson.is_some() && !self.acceleration_off {
-            true => self.accept_accelerated_or_plain(),
-            false => {
-                std::mem::swap(&mut self.uv, &mut self.plain);
-                self.local_step_at(Candidate::Current)
-            }
+        (self.energy, self.flipped) = if self.quasi_newton.is_some() {
+            self.accept_quasi_newton_or_plain()
+        } else if self.anderson.is_some() && !self.acceleration_off {
+            self.accept_accelerated_or_plain()
+        } else {
+            std::mem::swap(&mut self.uv, &mut self.plain);
+            self.local_step_at(Candidate::Current)
         };
         self.history.push(self.energy);
         self.iterations += 1;
@@ -348,6 +365,76 @@ impl Solver {
         self.yarn.copy_from_slice(&self.saved_yarn);
         std::mem::swap(&mut self.uv, &mut self.plain);
         self.local_step_at(Candidate::Current)
+    }
+
+    /// The L-BFGS candidate (see `quasi_newton`) under the same safeguard as Anderson's,
+    /// with a backtracking Armijo test: the full step, then half of it, is kept if it
+    /// lowers the objective by at least 1e-4 of the decrease its slope promises and flips
+    /// no more faces than the current uv; else the plain step, which never increases the
+    /// objective. The history is kept either way: every pair is a true secant of the
+    /// objective's gradient at points actually visited.
+    fn accept_quasi_newton_or_plain(&mut self) -> (f64, u32) {
+        let t = Instant::now();
+        self.half_gradient();
+        for ((r, p), x) in self.residual.iter_mut().zip(&self.plain).zip(&self.uv) {
+            *r = [p[0] - x[0], p[1] - x[1]];
+        }
+        let qn = self.quasi_newton.as_mut().expect("checked by the caller");
+        let slope = qn.candidate(
+            self.uv.as_flattened(),
+            self.gradient.as_flattened(),
+            self.residual.as_flattened(),
+            self.accelerated.as_flattened_mut(),
+        );
+        self.timings.acceleration += t.elapsed().as_secs_f64();
+        if let Some(slope) = slope {
+            self.saved_yarn.copy_from_slice(&self.yarn);
+            for step in [1.0, 0.5] {
+                if step < 1.0 {
+                    for (a, x) in self.accelerated.iter_mut().zip(&self.uv) {
+                        *a = [0.5 * (a[0] + x[0]), 0.5 * (a[1] + x[1])];
+                    }
+                }
+                let (e, flipped) = self.local_step_at(Candidate::Accelerated);
+                let finite = self
+                    .accelerated
+                    .iter()
+                    .all(|w| w[0].is_finite() && w[1].is_finite());
+                // ∇E = 2g, so the decrease of E promised along step·d is 2·step·gᵀd.
+                let sufficient = e <= self.energy + ARMIJO * 2.0 * step * slope;
+                if finite && sufficient && flipped <= self.flipped {
+                    std::mem::swap(&mut self.uv, &mut self.accelerated);
+                    return (e, flipped);
+                }
+                self.yarn.copy_from_slice(&self.saved_yarn);
+            }
+        }
+        std::mem::swap(&mut self.uv, &mut self.plain);
+        self.local_step_at(Candidate::Current)
+    }
+
+    /// The objective's half-gradient at `uv` with the current targets:
+    /// per vertex Σ_t A_t (B_t − Y_t) ∇φ, into `gradient`.
+    fn half_gradient(&mut self) {
+        let (geometry, triangles, uv, targets) = (
+            &self.geometry,
+            self.mesh.triangles(),
+            &self.uv,
+            &self.targets,
+        );
+        self.face_residual
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                for (k, r) in chunk.iter_mut().enumerate() {
+                    let t = c * CHUNK + k;
+                    let b = geometry.jacobian(t, &triangles[t], uv);
+                    let y = &targets[t];
+                    *r = std::array::from_fn(|i| b[i] - y[i]);
+                }
+            });
+        let global = self.global.as_ref().expect("built before iterating");
+        global.gather_into(&self.face_residual, &mut self.gradient);
     }
 
     /// Projects every face Jacobian of the chosen uv onto the method's target set, in
@@ -433,7 +520,13 @@ pub struct Timings {
     pub local_steps: u32,
     /// All global solves (right-hand side, triangular solves, write-back).
     pub global: f64,
+    /// L-BFGS's own work: the gradient and the two-loop recursion (its candidates' local
+    /// steps count under `local`).
+    pub acceleration: f64,
 }
+
+/// The Armijo constant of the L-BFGS line search.
+const ARMIJO: f64 = 1e-4;
 
 /// Which uv buffer a local step reads.
 #[derive(Clone, Copy)]
@@ -463,5 +556,64 @@ fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]], used: &[bool]) -> f64 {
         (num / den).sqrt()
     } else {
         f64::INFINITY
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constraints::Constraints;
+
+    /// The half-gradient L-BFGS pairs with its steps must be that of the objective: by the
+    /// envelope theorem, d/dε E(x + εd) = 2 gᵀd where the projection is unique. Checked
+    /// by central differences along a smooth direction, with and without pins (a pinned
+    /// vertex's component of d is zero, as for every step the solver takes).
+    #[test]
+    fn half_gradient_is_half_the_objective_gradient() {
+        let mesh = crate::generate::saddle(12, 1.0, 1.5);
+        let mut pinned = Constraints::new();
+        pinned.pin_uv(0, 0.0, 0.0).pin_uv(12, 1.0, 0.0);
+        let mut line = Constraints::new();
+        line.same_u(&[40, 53, 66, 79]);
+        for constraints in [Constraints::new(), pinned, line] {
+            let options = SolverOptions {
+                lbfgs_history: 5,
+                ..SolverOptions::default()
+            };
+            let mut s = Solver::new(&mesh, &constraints, &options).unwrap();
+            s.step(3).unwrap();
+            s.half_gradient();
+            // A smooth direction the constraints allow: zero at pins, one u along a line.
+            let smooth = |v: usize| {
+                let p = mesh.positions()[v];
+                [(3.0 * p[1]).sin(), (2.0 * p[0] + p[2]).cos()]
+            };
+            let mut d: Vec<[f64; 2]> = (0..mesh.vertex_count()).map(smooth).collect();
+            for &(v, _) in constraints.pins() {
+                d[v as usize] = [0.0; 2];
+            }
+            for line in constraints.lines(0) {
+                let u = d[line[0] as usize][0];
+                line.iter().for_each(|&v| d[v as usize][0] = u);
+            }
+            let slope: f64 = (0..d.len())
+                .map(|v| s.gradient[v][0] * d[v][0] + s.gradient[v][1] * d[v][1])
+                .sum();
+            let energy_at = |s: &mut Solver, eps: f64| {
+                let uv = s.uv.clone();
+                for (a, (x, d)) in s.accelerated.iter_mut().zip(uv.iter().zip(&d)) {
+                    *a = [x[0] + eps * d[0], x[1] + eps * d[1]];
+                }
+                s.local_step_at(Candidate::Accelerated).0
+            };
+            let h = 1e-6;
+            let difference = (energy_at(&mut s, h) - energy_at(&mut s, -h)) / (2.0 * h);
+            let relative = (difference - 2.0 * slope).abs() / difference.abs();
+            assert!(
+                relative < 1e-5,
+                "dE/dε {difference:e} against 2gᵀd {:e}",
+                2.0 * slope
+            );
+        }
     }
 }

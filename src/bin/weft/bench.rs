@@ -53,6 +53,10 @@ pub struct BenchArgs {
     /// Anderson acceleration history (0 = plain local–global iterations)
     #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
     pub anderson: u32,
+    /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
+    /// fewer iterations on hard meshes, the objective still non-increasing
+    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
+    pub lbfgs: u32,
     /// Leave out the generated meshes
     #[arg(long)]
     pub no_generated: bool,
@@ -136,6 +140,7 @@ pub fn solver_options(args: &BenchArgs) -> Result<SolverOptions, Failure> {
         max_iterations: args.max_iters,
         tolerance: args.tol,
         anderson_history: args.anderson,
+        lbfgs_history: args.lbfgs,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
@@ -339,9 +344,10 @@ pub fn report_header(title: &str, args: &BenchArgs, options: &SolverOptions, how
     s += &format!("- command: `{}`\n", command_line());
     s += &format!("- date (UTC): {}\n", utc_date());
     s += &format!(
-        "- method {}, Anderson history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s){how}\n",
+        "- method {}, Anderson history {}, L-BFGS history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s){how}\n",
         options.method.name(),
         options.anderson_history,
+        options.lbfgs_history,
         options.tolerance,
         options.max_iterations,
         args.runs

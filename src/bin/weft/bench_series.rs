@@ -200,6 +200,7 @@ fn series_in(
             "max_iterations": options.max_iterations,
             "tolerance": options.tolerance,
             "anderson_history": options.anderson_history,
+            "lbfgs_history": options.lbfgs_history,
             "rows": rows,
             "growth": growth,
         });
@@ -282,6 +283,8 @@ fn child_args(case: &Case, args: &BenchArgs, out: &Path) -> Vec<String> {
         args.tol.to_string(),
         "--anderson".into(),
         args.anderson.to_string(),
+        "--lbfgs".into(),
+        args.lbfgs.to_string(),
     ]
 }
 

@@ -83,6 +83,10 @@ pub struct FlattenArgs {
     /// Anderson acceleration history (0 = plain local–global iterations; 0..=50)
     #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
     pub anderson: u32,
+    /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
+    /// fewer iterations on hard meshes, the objective still non-increasing
+    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
+    pub lbfgs: u32,
     /// Print one JSON object with the results on stdout
     #[arg(long)]
     pub json: bool,
@@ -134,6 +138,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         energy_tolerance: args.energy_tol,
         shear_limit_deg: args.shear_limit,
         anderson_history: args.anderson,
+        lbfgs_history: args.lbfgs,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
@@ -332,6 +337,7 @@ struct JsonReport {
     tolerance: f64,
     max_iterations: u32,
     anderson_history: u32,
+    lbfgs_history: u32,
     /// Topology and validation of the mesh (part of `seconds_setup`, which also holds the
     /// per-face precompute).
     seconds_validate: f64,
@@ -342,6 +348,9 @@ struct JsonReport {
     seconds_local: f64,
     /// All global solves (inside `seconds_iterations`).
     seconds_global: f64,
+    /// L-BFGS's gradient and two-loop recursion (inside `seconds_iterations`; 0 without
+    /// `--lbfgs`).
+    seconds_acceleration: f64,
     /// Local steps run: one per iteration, two when an accelerated point is refused.
     local_steps: u32,
     /// The process's peak resident set (VmHWM) when the report is written, in bytes; null
@@ -394,10 +403,12 @@ impl JsonReport {
             tolerance: options.tolerance,
             max_iterations: options.max_iterations,
             anderson_history: options.anderson_history,
+            lbfgs_history: options.lbfgs_history,
             seconds_validate: o.phases.validate,
             seconds_factor: o.phases.factor,
             seconds_local: o.phases.local,
             seconds_global: o.phases.global,
+            seconds_acceleration: o.phases.acceleration,
             local_steps: o.phases.local_steps,
             peak_memory_bytes: peak_memory_bytes(),
         }
