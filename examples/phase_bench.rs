@@ -180,9 +180,7 @@ fn main() {
             let mut g_uv = uv.clone();
             let t = Instant::now();
             for _ in 0..10 {
-                global
-                    .solve(&geometry, &topology, &targets, &mut g_uv)
-                    .expect("solve");
+                global.solve(&targets, &mut g_uv, None).expect("solve");
             }
             s.add("10 global solves", t.elapsed().as_secs_f64());
             let gt = global.timings();

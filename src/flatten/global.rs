@@ -19,7 +19,6 @@ use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
 use crate::linalg::{Mat2, SparseCholesky, CHUNK};
-use crate::mesh::Topology;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -67,7 +66,19 @@ pub struct GlobalStep {
     used_count: [f64; 2],
     /// Per chunk of `CHUNK` vertices, partial sums of (u, v) for the means.
     partial_sums: Vec<[f64; 2]>,
+    /// Per position, Σ A_t M_t ∇φ_k for the per-face matrices of a [`Gradient`] request
+    /// (sized on the first request).
+    gradient_by_position: Vec<[f64; 2]>,
     timings: GlobalTimings,
+}
+
+/// A request to [`GlobalStep::solve`] for the objective's half-gradient at the current uv,
+/// gathered in the same pass as the right-hand side: per vertex v, Σ over its corners
+/// (t, k) of A_t M_t ∇φ_k with `residual[t]` = M_t = B_t − Y_t, into `out` (`#V by 2`;
+/// unused vertices get 0).
+pub struct Gradient<'a> {
+    pub residual: &'a [Mat2],
+    pub out: &'a mut [[f64; 2]],
 }
 
 impl GlobalStep {
@@ -186,18 +197,19 @@ impl GlobalStep {
             anchor_vertex,
             used_count,
             partial_sums: vec![[0.0; 2]; n.div_ceil(CHUNK)],
+            gradient_by_position: Vec::new(),
             timings: GlobalTimings::default(),
         })
     }
 
     /// Solves for the uv best matching `targets` (one Y_t per face) and writes it into
-    /// `uv`. On failure `uv` is left unchanged.
+    /// `uv`; with `gradient`, also gathers the half-gradient it asks for. On failure `uv`
+    /// is left unchanged.
     pub fn solve(
         &mut self,
-        _geometry: &FaceGeometry,
-        _topology: &Topology,
         targets: &[Mat2],
         uv: &mut [[f64; 2]],
+        mut gradient: Option<Gradient<'_>>,
     ) -> Result<()> {
         let clock = Instant::now();
         let before = self.free_axis_means(uv);
@@ -213,15 +225,36 @@ impl GlobalStep {
             weight: &self.corner_weight,
             targets,
         };
+        let n = self.position.len();
+        if gradient.is_some() && self.gradient_by_position.len() != n {
+            self.gradient_by_position = vec![[0.0; 2]; n];
+        }
+        let residual = gradient.as_ref().map(|g| g.residual);
+        let residual_gather = residual.map(|r| Gather {
+            targets: r,
+            ..gather
+        });
+        // Positions whose gradient the fused passes below do not reach: all of them when
+        // there is no request, else those past the first block's unknowns.
+        let mut gathered = if residual.is_some() { 0 } else { n };
         if !self.vertex_rhs.is_empty() {
-            self.vertex_rhs
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(c, chunk)| {
+            let rhs = self.vertex_rhs.par_chunks_mut(CHUNK).enumerate();
+            match &residual_gather {
+                Some(r) => rhs
+                    .zip(self.gradient_by_position.par_chunks_mut(CHUNK))
+                    .for_each(|((c, chunk), grad)| {
+                        for (k, (b, g)) in chunk.iter_mut().zip(grad).enumerate() {
+                            *b = gather.at(c * CHUNK + k);
+                            *g = r.at(c * CHUNK + k);
+                        }
+                    }),
+                None => rhs.for_each(|(c, chunk)| {
                     for (k, b) in chunk.iter_mut().enumerate() {
                         *b = gather.at(c * CHUNK + k);
                     }
-                });
+                }),
+            }
+            gathered = n;
         }
         for block in &mut self.blocks {
             let layout = &self.layouts[block.axes[0]];
@@ -231,7 +264,24 @@ impl GlobalStep {
                 let (ru, rv) = block.rhs.split_at_mut(m);
                 let two = block.axes.len() == 2;
                 let axis = block.axes[0];
-                if two {
+                if two && gathered < n {
+                    // The same pass over the corners gathers the gradient.
+                    let r = residual_gather
+                        .as_ref()
+                        .expect("a request when not gathered");
+                    let grad = &mut self.gradient_by_position[..m];
+                    ru.par_chunks_mut(CHUNK)
+                        .zip(rv.par_chunks_mut(CHUNK))
+                        .zip(grad.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(|(c, ((ru, rv), grad))| {
+                            for (k, ((ru, rv), g)) in ru.iter_mut().zip(rv).zip(grad).enumerate() {
+                                [*ru, *rv] = gather.at(c * CHUNK + k);
+                                *g = r.at(c * CHUNK + k);
+                            }
+                        });
+                    gathered = m;
+                } else if two {
                     // One gather per vertex fills both columns (it yields u and v at once).
                     ru.par_chunks_mut(CHUNK)
                         .zip(rv.par_chunks_mut(CHUNK))
@@ -268,6 +318,28 @@ impl GlobalStep {
                 );
             }
         }
+        if let (Some(r), Some(request)) = (&residual_gather, gradient.as_mut()) {
+            // The few positions past the fused passes: pins, the translation anchor (its
+            // gradient pairs with the steps' common shift), unused vertices.
+            for (p, g) in self
+                .gradient_by_position
+                .iter_mut()
+                .enumerate()
+                .skip(gathered)
+            {
+                *g = r.at(p);
+            }
+            let (position, grad) = (&self.position, &self.gradient_by_position);
+            request
+                .out
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| {
+                    for (k, o) in out.iter_mut().enumerate() {
+                        *o = grad[position[c * CHUNK + k] as usize];
+                    }
+                });
+        }
         self.timings.rhs += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
         for block in &mut self.blocks {
@@ -283,25 +355,6 @@ impl GlobalStep {
         self.write_back(uv, before);
         self.timings.write += clock.elapsed().as_secs_f64();
         Ok(())
-    }
-
-    /// Per vertex v, Σ over its corners (t, k) of A_t M_t ∇φ_k for one 2×2 matrix M_t per
-    /// face (with M_t = B_t − Y_t: the objective's half-gradient). Unused vertices get 0.
-    pub fn gather_into(&self, per_face: &[Mat2], out: &mut [[f64; 2]]) {
-        let gather = Gather {
-            ptr: &self.corner_ptr,
-            face: &self.corner_face,
-            weight: &self.corner_weight,
-            targets: per_face,
-        };
-        let position = &self.position;
-        out.par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, w) in chunk.iter_mut().enumerate() {
-                    *w = gather.at(position[c * CHUNK + k] as usize);
-                }
-            });
     }
 
     /// Seconds per pass over all solves so far.
@@ -407,6 +460,7 @@ impl GlobalStep {
 
 /// b_v = Σ over the corners (t, k) of vertex v of A_t Y_t ∇φ_k, in ascending corner
 /// order, so the sum does not depend on the thread count.
+#[derive(Clone, Copy)]
 struct Gather<'a> {
     ptr: &'a [u32],
     face: &'a [u32],

@@ -9,7 +9,7 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
-use super::global::GlobalStep;
+use super::global::{GlobalStep, Gradient};
 use super::layout::AxisLayout;
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::lscm;
@@ -292,13 +292,18 @@ impl Solver {
         let t = Instant::now();
         self.previous_uv.copy_from_slice(&self.uv);
         self.plain.copy_from_slice(&self.uv);
+        let gradient = match self.quasi_newton.is_some() {
+            true => {
+                self.face_residuals();
+                Some(Gradient {
+                    residual: &self.face_residual,
+                    out: &mut self.gradient,
+                })
+            }
+            false => None,
+        };
         let global = self.global.as_mut().expect("built above");
-        global.solve(
-            &self.geometry,
-            &self.topology,
-            &self.targets,
-            &mut self.plain,
-        )?;
+        global.solve(&self.targets, &mut self.plain, gradient)?;
         self.timings.global += t.elapsed().as_secs_f64();
         // The stop rule measures one plain local–global step, G(x) − x, whether or not the
         // accelerated point is taken: an accelerated step can be short far from the optimum.
@@ -375,7 +380,6 @@ impl Solver {
     /// objective's gradient at points actually visited.
     fn accept_quasi_newton_or_plain(&mut self) -> (f64, u32) {
         let t = Instant::now();
-        self.half_gradient();
         for ((r, p), x) in self.residual.iter_mut().zip(&self.plain).zip(&self.uv) {
             *r = [p[0] - x[0], p[1] - x[1]];
         }
@@ -413,9 +417,10 @@ impl Solver {
         self.local_step_at(Candidate::Current)
     }
 
-    /// The objective's half-gradient at `uv` with the current targets:
-    /// per vertex Σ_t A_t (B_t − Y_t) ∇φ, into `gradient`.
-    fn half_gradient(&mut self) {
+    /// B_t − Y_t per face for `uv` and its targets, from which the global step gathers the
+    /// objective's half-gradient Σ_t A_t (B_t − Y_t) ∇φ (see `quasi_newton`).
+    fn face_residuals(&mut self) {
+        let t = Instant::now();
         let (geometry, triangles, uv, targets) = (
             &self.geometry,
             self.mesh.triangles(),
@@ -433,8 +438,7 @@ impl Solver {
                     *r = std::array::from_fn(|i| b[i] - y[i]);
                 }
             });
-        let global = self.global.as_ref().expect("built before iterating");
-        global.gather_into(&self.face_residual, &mut self.gradient);
+        self.timings.acceleration += t.elapsed().as_secs_f64();
     }
 
     /// Projects every face Jacobian of the chosen uv onto the method's target set, in
@@ -582,7 +586,10 @@ mod tests {
             };
             let mut s = Solver::new(&mesh, &constraints, &options).unwrap();
             s.step(3).unwrap();
-            s.half_gradient();
+            // The next iteration gathers the gradient at the current uv, which it keeps in
+            // `previous_uv`.
+            s.step(1).unwrap();
+            s.uv.copy_from_slice(&s.previous_uv);
             // A smooth direction the constraints allow: zero at pins, one u along a line.
             let smooth = |v: usize| {
                 let p = mesh.positions()[v];
