@@ -210,6 +210,20 @@ fn iteration_cap_and_shear_limit_are_honoured() {
         free["iterations"],
         plain["iterations"]
     );
+    // L-BFGS is reported in the JSON, its own time included, and keeps the error at or
+    // below the default's on the bundled saddle (it converges further before stopping).
+    let lbfgs = flatten_json(dir.path(), &["--lbfgs", "5"]);
+    assert_eq!(lbfgs["lbfgs_history"].as_u64(), Some(5));
+    assert_eq!(free["lbfgs_history"].as_u64(), Some(0));
+    assert_eq!(lbfgs["converged"].as_bool(), Some(true));
+    assert!(num(&lbfgs, "seconds_acceleration") > 0.0);
+    assert_eq!(num(&free, "seconds_acceleration"), 0.0);
+    assert!(
+        num(&lbfgs, "error_avg") <= 1.05 * num(&free, "error_avg"),
+        "L-BFGS {} vs default {}",
+        lbfgs["error_avg"],
+        free["error_avg"]
+    );
     let limited = flatten_json(dir.path(), &["--shear-limit", "85"]);
     assert!(
         num(&limited, "max_shear_deg") < num(&free, "max_shear_deg") - 1.0,
@@ -334,7 +348,7 @@ fn check_exit_codes() {
 #[test]
 fn invalid_options_are_bad_input() {
     let dir = TempDir::new("args");
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["flatten", "--tol", "-1"], "tolerance"),
         (&["flatten", "--tol=-1"], "tolerance"),
         (&["flatten", "--tol", "NaN"], "tolerance"),
@@ -342,6 +356,7 @@ fn invalid_options_are_bad_input() {
         (&["flatten", "--method", "conformal"], "conformal"),
         (&["flatten", "--max-iters", "-3"], "-3"),
         (&["flatten", "--anderson", "51"], "anderson"),
+        (&["flatten", "--lbfgs", "51"], "lbfgs_history"),
     ];
     for (args, needle) in cases {
         let o = weft(dir.path(), args);

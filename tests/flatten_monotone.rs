@@ -14,12 +14,17 @@ fn run_history(mesh: &weft::Mesh, options: &SolverOptions) -> Vec<f64> {
 }
 
 fn check_all(method: Method, shear_limit_deg: f64) {
+    check_all_with(method, shear_limit_deg, 0);
+}
+
+fn check_all_with(method: Method, shear_limit_deg: f64, lbfgs_history: u32) {
     // tolerance 0: run the full 150 iterations so the late, tiny decreases are checked too.
     let o = SolverOptions {
         method,
         tolerance: 0.0,
         max_iterations: 150,
         shear_limit_deg,
+        lbfgs_history,
         ..SolverOptions::default()
     };
     for (name, mesh) in catalogue() {
@@ -51,6 +56,15 @@ fn arap_objective_is_non_increasing_on_the_catalogue() {
 #[test]
 fn shear_limited_objective_is_non_increasing_on_the_catalogue() {
     check_all(Method::Chebyshev, 60.0);
+}
+
+/// L-BFGS steps are kept only when they lower the objective (else the plain step is
+/// taken): the history must not rise either, for Chebyshev, ARAP and a shear limit.
+#[test]
+fn lbfgs_objective_is_non_increasing_on_the_catalogue() {
+    check_all_with(Method::Chebyshev, 0.0, 5);
+    check_all_with(Method::Arap, 0.0, 5);
+    check_all_with(Method::Chebyshev, 60.0, 3);
 }
 
 /// With α0 = 60° the local step only proposes yarn angles in [60°, 120°] (shear ≤ 30°).

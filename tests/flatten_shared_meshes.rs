@@ -96,3 +96,51 @@ fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
         .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
     assert!(hi <= 1.05 * lo, "error_avg spread {lo:e}…{hi:e}");
 }
+
+/// L-BFGS (opt-in, `lbfgs_history`) on the authors' meshes: the same bars as the default
+/// (error_avg and flipped faces at or below the authors', the objective non-increasing),
+/// and on Octo_cut2, where Anderson switches itself off and the plain iterations need 643,
+/// at most a quarter of those. Measured (history 5): Octo_cut2 90 iterations, error_avg
+/// 2.76e-2; bob 56, 2.00e-3; cathead 136, 9.41e-3; pringles2 20, 4.16e-5.
+#[test]
+fn lbfgs_matches_the_authors_and_cuts_octo_cut2s_iterations() {
+    let o = weft::SolverOptions {
+        lbfgs_history: 5,
+        ..options(Method::Chebyshev)
+    };
+    let cases = [
+        ("Octo_cut2.obj", 2.87e-1, 26, 643 / 4),
+        ("bob.obj", 1.01e-1, 0, 1000),
+        ("cathead.obj", 8.15e-1, 1, 1000),
+        ("pringles2.obj", 5.91e-5, 0, 1000),
+    ];
+    for (name, authors_error_avg, authors_flipped, most_iterations) in cases {
+        let Some(mesh) = shared_mesh(name) else {
+            return;
+        };
+        let s = solve(&mesh, &Constraints::new(), &o);
+        let e = s.error();
+        println!(
+            "{name} L-BFGS: {} iterations, error_avg {:e}, flipped {}",
+            s.iterations(),
+            e.error_avg,
+            e.flipped
+        );
+        assert!(
+            e.error_avg <= authors_error_avg,
+            "{name}: {:e}",
+            e.error_avg
+        );
+        assert!(
+            e.flipped <= authors_flipped,
+            "{name}: {} flipped",
+            e.flipped
+        );
+        assert!(
+            s.iterations() <= most_iterations,
+            "{name}: {}",
+            s.iterations()
+        );
+        assert_non_increasing(name, s.objective_history(), area(&mesh));
+    }
+}

@@ -19,11 +19,12 @@ fn big_mesh() -> Mesh {
     Mesh::new(p, t).unwrap()
 }
 
-fn run(mesh: &Mesh) -> (Vec<[u64; 2]>, Vec<u64>, u32) {
+fn run_with(mesh: &Mesh, lbfgs_history: u32) -> (Vec<[u64; 2]>, Vec<u64>, u32) {
     let mut c = Constraints::new();
     c.same_u(&[0, 41, 82]);
     let options = SolverOptions {
         max_iterations: 60,
+        lbfgs_history,
         ..SolverOptions::default()
     };
     let mut s = Solver::new(mesh, &c, &options).unwrap();
@@ -34,6 +35,18 @@ fn run(mesh: &Mesh) -> (Vec<[u64; 2]>, Vec<u64>, u32) {
 
 #[test]
 fn rust_api_is_bit_identical_in_pools_of_1_2_and_8_threads_and_across_runs() {
+    check_thread_counts(0);
+}
+
+/// The same with L-BFGS: its gradient is gathered per vertex in a fixed corner order and
+/// its vector algebra is serial, so it too must not depend on the thread count.
+#[test]
+fn lbfgs_is_bit_identical_in_pools_of_1_2_and_8_threads() {
+    check_thread_counts(5);
+}
+
+fn check_thread_counts(lbfgs_history: u32) {
+    let run = |mesh: &Mesh| run_with(mesh, lbfgs_history);
     let mesh = big_mesh();
     let serial = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
