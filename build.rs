@@ -1,6 +1,6 @@
 //! Generates the C header from src/ffi/ with cbindgen (pinned in Cargo.toml) into
 //! `$OUT_DIR/weft.h`; `WEFT_UPDATE_HEADER=1 cargo build` also writes `include/weft.h`
-//! (tests/ffi_header.rs fails while the checked-in header differs from the generated one).
+//! (tests/ffi/ffi_header.rs fails while the checked-in header differs from the generated one).
 //! On Linux the shared library gets the soname `libweft.so.MAJOR.MINOR` (0.x) or
 //! `libweft.so.MAJOR` (from 1.0): the ABI policy of the header.
 

@@ -123,7 +123,7 @@ step "rust toolchain" check_rust
 # --- 2.-4. Rust -----------------------------------------------------------------------------
 step "format" cargo fmt --check
 step "clippy" cargo clippy --all-targets -- -D warnings
-# ezdxf reads our DXF back in tests/export.rs (a reader not written here).
+# ezdxf reads our DXF back in tests/integration/export.rs (a reader not written here).
 step "python test deps" python3 -m pip install --quiet -r tests/requirements.txt
 step "rust tests" cargo test --release --no-fail-fast
 

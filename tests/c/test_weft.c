@@ -41,7 +41,7 @@ static weft_mesh *new_mesh(const test_mesh *m) {
 }
 
 static void test_struct_layouts(void) {
-    /* The same numbers are asserted on the Rust side (tests/ffi_api.rs): a layout mismatch
+    /* The same numbers are asserted on the Rust side (tests/ffi/ffi_api.rs): a layout mismatch
      * between the header and the library fails one of the two. */
     CHECK(sizeof(weft_report) == 32 && offsetof(weft_report, converged) == 4 && offsetof(weft_report, seconds) == 24,
           "weft_report layout (%zu)", sizeof(weft_report));

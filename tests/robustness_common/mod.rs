@@ -1,15 +1,11 @@
-//! The bad-input catalogue shared by `tests/robustness_catalogue.rs` (Rust API) and
-//! `tests/cli_bad_inputs.rs` (the `weft` binary); `tests/c/test_bad_inputs.c` holds the same
-//! cases for the C API. Every case is a file's bytes plus what a caller must get back: the
-//! error kind (→ C status, → CLI exit 2) and the words the message must contain (the vertex,
-//! face, edge or line at fault).
+//! The bad-input catalogue shared by `tests/integration/robustness_catalogue.rs` (Rust API)
+//! and `tests/integration/cli_bad_inputs.rs` (the `weft` binary); `tests/c/test_bad_inputs.c`
+//! holds the same cases for the C API. Every case is a file's bytes plus what a caller must
+//! get back: the error kind (→ C status, → CLI exit 2) and the words the message must contain
+//! (the vertex, face, edge or line at fault).
 #![allow(dead_code)]
 
-#[path = "../temp_dir/mod.rs"]
-mod temp_dir;
-
-#[allow(unused_imports)] // not every test binary that includes this module needs it
-pub use temp_dir::TempDir;
+pub use crate::temp_dir::TempDir;
 use weft::ErrorKind;
 
 /// One bad input.

@@ -1,6 +1,5 @@
 //! A fresh, empty scratch folder per test, removed when dropped (shared by the command-line
-//! and robustness tests through `#[path]`).
-#![allow(dead_code)] // each test binary uses only part of it
+//! and robustness tests of `tests/integration`).
 
 use std::path::{Path, PathBuf};
 

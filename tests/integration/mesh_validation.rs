@@ -676,7 +676,7 @@ fn off_errors_name_the_line() {
 }
 
 /// Release-mode timing of validate() on a 1M-face grid:
-/// `cargo test --release --test mesh_validation -- --ignored --nocapture`.
+/// `cargo test --release --test integration -- --ignored --nocapture mesh_validation::`.
 #[test]
 #[ignore]
 fn validate_1m_faces_timing() {

@@ -1,8 +1,7 @@
 //! The authors' meshes (DESIGN.md §3): weft must match or beat the paper's code's error and
 //! flip no more faces. Skipped, with a note, where ../shared/meshes is absent.
 
-mod common;
-use common::*;
+use crate::common::*;
 use weft::{Constraints, Method};
 
 fn check(name: &str, authors_error_avg: f64, authors_flipped: u32) {

@@ -1,5 +1,5 @@
 //! Benchmark (ignored by default): one deformation step on a 10k-face cloth.
-//! `cargo test --release --test deform_bench -- --ignored --nocapture`
+//! `cargo test --release --test integration -- --ignored --nocapture deform_bench::`
 
 use std::time::Instant;
 use weft::generate::{self, grid_index};

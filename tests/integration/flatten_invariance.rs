@@ -1,8 +1,7 @@
 //! Invariance: a rigid motion of the 3-D mesh, or a relabelling of its vertices, changes
 //! neither the error nor (up to a rigid motion of the plane) the flattening.
 
-mod common;
-use common::*;
+use crate::common::*;
 use weft::{generate, Constraints, Mesh, Method};
 
 fn test_mesh() -> Mesh {

@@ -2,9 +2,7 @@
 //! (developable, seams matching), the vertex map and seam pairs equal to the Rust API's,
 //! user seams, bad seams naming the pair, NULL / short-buffer paths, the OBJ write-back.
 
-mod cut_common;
-
-use cut_common::*;
+use crate::cut_common::*;
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 use weft::ffi::*;

@@ -2,8 +2,7 @@
 //! minimisation), on every catalogue mesh, for Chebyshev, ARAP and Chebyshev with a shear
 //! limit; and the shear limit acts.
 
-mod common;
-use common::*;
+use crate::common::*;
 use weft::{generate, Constraints, Method, Solver, SolverOptions};
 
 fn run_history(mesh: &weft::Mesh, options: &SolverOptions) -> Vec<f64> {

@@ -3,9 +3,7 @@
 //! a const handle may be read by several threads at once — 8 threads reading one solver and
 //! one mesh concurrently get exactly what a single reader gets.
 
-mod robustness_common;
-
-use robustness_common::*;
+use crate::robustness_common::*;
 use weft::{Constraints, Mesh, Solver, SolverOptions};
 
 fn meshes() -> Vec<Mesh> {

@@ -3,15 +3,11 @@
 //! seam file exactly, names a bad seam's line and pair, and writes the original mesh back
 //! with per-corner vt.
 
-mod cli_common;
-mod cut_common;
-mod temp_dir;
-
-use cli_common::weft;
-use cut_common::*;
+use crate::cli_common::weft;
+use crate::cut_common::*;
+use crate::temp_dir::TempDir;
 use std::path::Path;
 use std::process::Output;
-use temp_dir::TempDir;
 use weft::Mesh;
 
 fn write_obj(path: &Path, mesh: &Mesh) {

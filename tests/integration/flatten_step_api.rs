@@ -1,7 +1,6 @@
 //! The step API (resumable, cancellable) and determinism across runs and thread pools.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::ops::ControlFlow;
 use weft::{generate, Constraints, ErrorKind, Method, Solver, SolverOptions};
 

@@ -2,14 +2,11 @@
 //! Exit status 0 success, 2 bad input, 1 other failure; a readable summary on stderr; one
 //! JSON object on stdout with `--json`; no panic text ever.
 
-mod cli_common;
-mod temp_dir;
-
-use cli_common::*;
+use crate::cli_common::*;
+use crate::temp_dir::TempDir;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use temp_dir::TempDir;
 use weft::{Constraints, Mesh, Solver, SolverOptions};
 
 fn bundled() -> PathBuf {

@@ -3,9 +3,7 @@
 //! vertices are ignored; contradictory constraints, bad options and bad warm starts are
 //! refused; extreme but valid inputs never come back as NaN.
 
-mod robustness_common;
-
-use robustness_common::*;
+use crate::robustness_common::*;
 use weft::{Constraints, Error, ErrorKind, Mesh, Method, Solver, SolverOptions};
 
 fn mesh(p: &[[f64; 3]], t: &[[u32; 3]]) -> Mesh {
@@ -561,7 +559,7 @@ fn huge_warm_start_value_does_not_panic() {
 /// references in `scan_face` (src/mesh/io.rs) before handing the text to tobj.
 #[test]
 fn out_of_range_normal_index_is_refused_without_panic() {
-    let fuzz = include_bytes!("robustness_common/tobj_normal_index_overflow.obj");
+    let fuzz = include_bytes!("../robustness_common/tobj_normal_index_overflow.obj");
     let crafted = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\n\
                    f 1//6148914691236517207 2//1 3//1\n";
     for text in [

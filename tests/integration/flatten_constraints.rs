@@ -1,7 +1,6 @@
 //! Pins, yarn lines, contradictions and warm starts.
 
-mod common;
-use common::*;
+use crate::common::*;
 use weft::{generate, Constraints, ErrorKind, Method, Solver};
 
 fn saddle() -> weft::Mesh {

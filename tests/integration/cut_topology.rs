@@ -2,9 +2,7 @@
 //! torus, torus with a hole) and user seams — with consistent vertex maps and seam pairs, a
 //! developable flattening of the cut tube, the seam report and the OBJ write-back.
 
-mod cut_common;
-
-use cut_common::*;
+use crate::cut_common::*;
 use std::f64::consts::PI;
 use weft::mesh::{cut_along, cut_to_disk, cut_to_disk_along, SeamOrigin};
 use weft::{seam_report, Constraints, ErrorKind, Mesh, Solver, SolverOptions};

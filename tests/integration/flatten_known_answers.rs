@@ -1,8 +1,7 @@
 //! Known answers (DESIGN.md §6): planar, developable and translational meshes, and the
 //! sheared square of paper Fig. 7. Every tolerance is tied to what the maths guarantees.
 
-mod common;
-use common::*;
+use crate::common::*;
 use weft::generate;
 use weft::{Constraints, Mesh, Method};
 

@@ -3,13 +3,8 @@
 //! both `flatten` and `check`), no panic text, no output file; invalid options are exit 2
 //! naming the option.
 
-#[path = "robustness_common/mod.rs"]
-mod robustness_common;
-
-mod cli_common;
-
-use cli_common::weft;
-use robustness_common::*;
+use crate::cli_common::weft;
+use crate::robustness_common::*;
 use std::process::Output;
 
 fn text(o: &Output) -> String {

@@ -3,13 +3,10 @@
 //! small error, peak memory on Linux), the plot must be well-formed SVG with drawn lines,
 //! and `weft flatten --json` must carry the per-phase fields the series reads.
 
-mod cli_common;
-mod temp_dir;
-
-use cli_common::*;
+use crate::cli_common::*;
+use crate::temp_dir::TempDir;
 use serde_json::Value;
 use std::path::Path;
-use temp_dir::TempDir;
 
 /// The cells of the markdown table row whose first cell is `mesh`.
 fn row<'a>(table: &'a str, mesh: &str) -> Vec<&'a str> {

@@ -410,7 +410,7 @@ fn a_panic_inside_an_exported_body_is_weft_err_panic() {
 }
 
 /// Call overhead of the C API against the Rust API at ~3k faces (a saddle, 3040 faces):
-/// `cargo test --release --test ffi_api -- --ignored --nocapture overhead`.
+/// `cargo test --release --test ffi -- --ignored --nocapture overhead`.
 #[test]
 #[ignore]
 fn overhead_c_api_vs_rust_api() {

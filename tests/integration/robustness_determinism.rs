@@ -2,9 +2,7 @@
 //! thread count — the Rust API inside rayon pools of 1, 2 and 8 threads, and the `weft`
 //! binary run with RAYON_NUM_THREADS=1, 2 and 8 (output files compared byte for byte).
 
-mod robustness_common;
-
-use robustness_common::*;
+use crate::robustness_common::*;
 use std::process::Command;
 use weft::{Constraints, Mesh, Solver, SolverOptions};
 

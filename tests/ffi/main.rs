@@ -1,0 +1,17 @@
+//! weft's C ABI called from Rust, as one test binary: each file of this folder is a module.
+//! Apart from `tests/integration` because the first C call installs a process-wide panic
+//! hook (src/ffi/boundary.rs) that keeps the message of a panic on a rayon worker thread out
+//! of the output; here that is what the tests expect, there it would hide why a test failed.
+//!
+//! One file's tests: its module name as the filter, e.g.
+//! `cargo test --release --test ffi -- ffi_api::`; the ignored timings with
+//! `-- --ignored --nocapture NAME`.
+
+#[path = "../cut_common/mod.rs"]
+mod cut_common;
+
+mod cut_ffi;
+mod deform_cli_ffi;
+mod ffi_api;
+mod ffi_header;
+mod isolines;
