@@ -3,7 +3,8 @@
 # Builds the Rust library through cargo (release), stages libweft.so.X.Y.Z (+ soname and
 # dev symlinks) and libweft.a, and installs them with the headers, WeftConfig.cmake +
 # WeftConfigVersion.cmake (find_package(Weft 0.1 CONFIG) -> Weft::weft, Weft::weft_static)
-# and weft.pc. WEFT_BUILD_TESTS (ON) adds tests/c (and tests/cpp when present) to ctest.
+# and weft.pc. WEFT_BUILD_TESTS (ON) adds tests/c (and, with WEFT_BUILD_CPP_TESTS (ON), tests/cpp
+# when present) to ctest.
 cmake_minimum_required(VERSION 3.16)
 
 get_filename_component(WEFT_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
@@ -16,6 +17,7 @@ project(Weft VERSION ${_weft_version} DESCRIPTION "Chebyshev-net flattening of t
 
 option(WEFT_BUILD_TESTS "Build the C/C++ tests and add them to ctest" ON)
 option(WEFT_BUILD_EXAMPLES "Build examples/c" ON)
+option(WEFT_BUILD_CPP_TESTS "With WEFT_BUILD_TESTS, also add tests/cpp (OpenMesh + CGAL) when present" ON)
 
 # The ABI policy (weft.h): 0.MINOR series are ABI-stable, so the soname is libweft.so.0.MINOR;
 # from 1.0 on it is libweft.so.MAJOR. build.rs sets the same soname when linking.
@@ -107,7 +109,7 @@ endif()
 if(WEFT_BUILD_TESTS)
   enable_testing()
   add_subdirectory("${WEFT_ROOT}/tests/c" "${CMAKE_BINARY_DIR}/tests/c")
-  if(EXISTS "${WEFT_ROOT}/tests/cpp/CMakeLists.txt")
+  if(WEFT_BUILD_CPP_TESTS AND EXISTS "${WEFT_ROOT}/tests/cpp/CMakeLists.txt")
     add_subdirectory("${WEFT_ROOT}/tests/cpp" "${CMAKE_BINARY_DIR}/tests/cpp")
   endif()
 endif()

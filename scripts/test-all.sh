@@ -8,7 +8,8 @@
 #    `apt-get update` once, only if something is missing); otherwise names them and stops;
 # 2. cargo fmt --check;  3. cargo clippy --all-targets -- -D warnings;
 # 4. cargo test --release --no-fail-fast (every test binary runs even after a failure);
-# 5. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, valgrind, install/consumer);
+# 5. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, valgrind, install/consumer; without
+#    tests/cpp, which step 6 runs);
 # 6. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations).
 # Prints a summary with the time of every step. Budget: under 15 minutes on 2 cores.
 #
@@ -129,7 +130,10 @@ step "rust tests" cargo test --release --no-fail-fast
 
 # --- 5. C / C++ ---------------------------------------------------------------------------
 if [ -f tests/c/run.sh ]; then
-    step "C tests" bash tests/c/run.sh
+    # WEFT_C_WITH_CPP=OFF: the weft CMake project would build and run tests/cpp as well,
+    # which the next step does (standalone, against the same library); twice only doubled
+    # the time of the CGAL build and of the comparisons.
+    step "C tests" env WEFT_C_WITH_CPP=OFF bash tests/c/run.sh
 else
     steps+=("skipped C tests (tests/c/run.sh not present)")
 fi

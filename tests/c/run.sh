@@ -3,7 +3,9 @@
 #   configure cmake/ (build dir $WEFT_C_BUILD_DIR, default <repo>/build-c), build the library
 #   through cargo (release; reuses $CARGO_TARGET_DIR or <repo>/target), the C/C++ tests and
 #   examples, then ctest: C API (static and shared), C++ wrapper, ASan+UBSan, valgrind,
-#   the example, install + consumer (CMake and pkg-config).
+#   the example, install + consumer (CMake and pkg-config); and tests/cpp (OpenMesh + CGAL),
+#   which the weft CMake project adds too, unless WEFT_C_WITH_CPP=OFF (scripts/test-all.sh
+#   sets it: its next step, tests/cpp/run.sh, builds and runs those tests standalone).
 # Missing Debian packages are installed with apt-get when run as root; otherwise the script
 # says which to install and fails. Exits non-zero on any failure.
 set -euo pipefail
@@ -36,7 +38,8 @@ if ! command -v cargo >/dev/null 2>&1 && [[ ! -x ${CARGO_HOME:-$HOME/.cargo}/bin
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$repo/cmake" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWEFT_BUILD_TESTS=ON >/dev/null
+cmake -S "$repo/cmake" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWEFT_BUILD_TESTS=ON \
+  -DWEFT_BUILD_CPP_TESTS="${WEFT_C_WITH_CPP:-ON}" >/dev/null
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" --output-on-failure -j "$jobs"
 echo "run.sh: C side passed in $(($(date +%s) - start)) s"
