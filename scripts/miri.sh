@@ -6,6 +6,9 @@
 # Miri), so LSCM, the global step and Solver::step; FaceGeometry and the other rayon loops
 # (run, but too slowly to be worth it). Those run natively under ASan/UBSan/valgrind (C tests)
 # and libFuzzer+ASan (fuzz targets).
+# --no-default-features: the library without the command-line tool's dependencies (clap,
+# indicatif, plotters), which Miri would otherwise build for nothing (cold, 291 -> 245 s of
+# CPU here).
 # Needs nightly with the miri component; when it cannot be installed (offline), prints
 # "SKIPPED: ..." naming what is missing and exits 0.
 set -euo pipefail
@@ -24,4 +27,4 @@ if ! cargo +nightly miri --version >/dev/null 2>&1; then
 fi
 cargo +nightly miri setup >/dev/null 2>&1 || skip "cargo miri setup failed (needs rust-src; offline?)"
 MIRIFLAGS="${MIRIFLAGS:--Zmiri-strict-provenance}" \
-    cargo +nightly miri test --test robustness_miri
+    cargo +nightly miri test --no-default-features --test robustness_miri
