@@ -26,5 +26,11 @@ if ! cargo +nightly miri --version >/dev/null 2>&1; then
     fi
 fi
 cargo +nightly miri setup >/dev/null 2>&1 || skip "cargo miri setup failed (needs rust-src; offline?)"
+# Building the dependencies for Miri is nearly all of this step (about 2 minutes cold on
+# 2 cores, against 4 s for the tests). As for the fuzz build, the target dir lives outside
+# the checkout so that a fresh clone on the same machine reuses them; cargo's fingerprints
+# rebuild weft itself and whatever else changed. WEFT_MIRI_TARGET_DIR overrides the place.
+target_dir=${WEFT_MIRI_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/weft/miri-target}
+mkdir -p "$target_dir"
 MIRIFLAGS="${MIRIFLAGS:--Zmiri-strict-provenance}" \
-    cargo +nightly miri test --no-default-features --test robustness_miri
+    cargo +nightly miri test --target-dir "$target_dir" --no-default-features --test robustness_miri
