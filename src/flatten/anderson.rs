@@ -15,7 +15,7 @@
 //! new column's dot products are computed; dot products use fixed-order sums, so the
 //! result does not depend on the thread count.
 
-use crate::linalg::deterministic_sum;
+use crate::linalg::deterministic_dot;
 
 pub struct Anderson {
     m: usize,
@@ -36,7 +36,7 @@ pub struct Anderson {
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    deterministic_sum(a.len(), |i| a[i] * b[i])
+    deterministic_dot(a, b)
 }
 
 impl Anderson {

@@ -25,6 +25,8 @@
 //! Nothing is allocated after `new`; everything here runs serially in a fixed order, so the
 //! result does not depend on the thread count.
 
+use crate::linalg::serial_dot;
+
 pub struct QuasiNewton {
     m: usize,
     /// Ring buffers of the last m pairs; slots 0..len are valid, `next` is written next.
@@ -43,20 +45,11 @@ pub struct QuasiNewton {
     has_prev: bool,
 }
 
-/// Serial, in a fixed order (four interleaved partial sums, then combined): a parallel
-/// sum's task overhead is larger than the work at the sizes of a piece (2 × #V), and a
-/// fixed order keeps the result independent of the thread count.
+/// Serial ([`serial_dot`]): a parallel sum's task overhead is larger than the work at the
+/// sizes of a piece (2 × #V), and a fixed order keeps the result independent of the
+/// thread count.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    serial_dot(a, b)
 }
 
 /// s_iᵀy_i must exceed this fraction of ‖s_i‖‖y_i‖ for the pair to be kept.

@@ -545,17 +545,13 @@ enum Candidate {
 fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]], used: &[bool]) -> f64 {
     let n = old.len();
     let count = used.iter().filter(|&&u| u).count().max(1) as f64;
-    let pick = |i: usize, f: &dyn Fn(usize) -> f64| if used[i] { f(i) } else { 0.0 };
-    let cu = deterministic_sum(n, |i| pick(i, &|i| old[i][0])) / count;
-    let cv = deterministic_sum(n, |i| pick(i, &|i| old[i][1])) / count;
-    let num = deterministic_sum(n, |i| {
-        pick(i, &|i| {
-            (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2)
-        })
-    });
-    let den = deterministic_sum(n, |i| {
-        pick(i, &|i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2))
-    });
+    let used_sum = |f: &(dyn Fn(usize) -> f64 + Sync)| {
+        deterministic_sum(n, |i| if used[i] { f(i) } else { 0.0 })
+    };
+    let cu = used_sum(&|i| old[i][0]) / count;
+    let cv = used_sum(&|i| old[i][1]) / count;
+    let num = used_sum(&|i| (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2));
+    let den = used_sum(&|i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2));
     if den > 0.0 {
         (num / den).sqrt()
     } else {
