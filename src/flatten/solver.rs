@@ -543,20 +543,26 @@ enum Candidate {
 /// paper's stop rule, made independent of where the piece sits in the plane and of
 /// vertices no face uses.
 fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]], used: &[bool]) -> f64 {
-    let n = old.len();
     let count = used.iter().filter(|&&u| u).count().max(1) as f64;
-    let used_sum = |f: &(dyn Fn(usize) -> f64 + Sync)| {
-        deterministic_sum(n, |i| if used[i] { f(i) } else { 0.0 })
-    };
-    let cu = used_sum(&|i| old[i][0]) / count;
-    let cv = used_sum(&|i| old[i][1]) / count;
-    let num = used_sum(&|i| (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2));
-    let den = used_sum(&|i| (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2));
+    let cu = used_sum(used, |i| old[i][0]) / count;
+    let cv = used_sum(used, |i| old[i][1]) / count;
+    let num = used_sum(used, |i| {
+        (new[i][0] - old[i][0]).powi(2) + (new[i][1] - old[i][1]).powi(2)
+    });
+    let den = used_sum(used, |i| {
+        (old[i][0] - cu).powi(2) + (old[i][1] - cv).powi(2)
+    });
     if den > 0.0 {
         (num / den).sqrt()
     } else {
         f64::INFINITY
     }
+}
+
+/// Σ f(i) over the used indices, as `deterministic_sum` (a generic closure: a dynamic call
+/// per term cost more than the term).
+fn used_sum(used: &[bool], f: impl Fn(usize) -> f64 + Sync) -> f64 {
+    deterministic_sum(used.len(), |i| if used[i] { f(i) } else { 0.0 })
 }
 
 #[cfg(test)]
