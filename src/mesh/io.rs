@@ -12,12 +12,16 @@
 //! synthetic polygon `f 1 2 ... N` so first use equals file order and no vertex is unused,
 //! then discard its triangles, and (3) on a `tobj` error rescan the text to name the line.
 //!
+//! Vertex lines: `v x y z`, `v x y z r g b` (colours, dropped) and `v x y z w` (a homogeneous
+//! weight: the point is (x/w, y/w, z/w), tobj's reading).
+//!
 //! Errors: a missing/unreadable file is `Io` naming the path; anything malformed (invalid
 //! UTF-8, garbage, truncated lines, bad counts, indices out of range) is `InvalidMesh` naming
 //! the line. No input makes these functions panic.
 
 use super::Mesh;
 use crate::error::{Error, Result};
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// Reads an OBJ file (see the module docs for vertex order and errors).
@@ -278,7 +282,7 @@ fn scan_obj(text: &str) -> Result<ObjScan> {
 }
 
 fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
-    let line = raw.split('#').next().unwrap_or("");
+    let line = strip_comment(raw);
     let mut words = line.split_whitespace();
     let Some(key) = words.next() else {
         return Ok(());
@@ -288,11 +292,14 @@ fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
         "o" | "g" | "usemtl" | "mtllib" => return Ok(()),
         "v" => {
             scan.vertex_lines.push(line_no);
-            let rest: Vec<&str> = words.collect();
-            if rest.len() == 6 {
+            if words.clone().count() == 6 {
                 // x y z r g b: drop the colours, which tobj would require on every vertex.
-                scan.body
-                    .push_str(&format!("v {} {} {}\n", rest[0], rest[1], rest[2]));
+                scan.body.push('v');
+                for w in words.take(3) {
+                    scan.body.push(' ');
+                    scan.body.push_str(w);
+                }
+                scan.body.push('\n');
                 return Ok(());
             }
         }
@@ -312,6 +319,22 @@ fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
     Ok(())
 }
 
+/// The line up to its first `#`. A byte loop: the lines are short, and `str::split`'s
+/// searcher was the largest single cost of the first pass.
+fn strip_comment(raw: &str) -> &str {
+    match raw.bytes().position(|b| b == b'#') {
+        Some(k) => &raw[..k],
+        None => raw,
+    }
+}
+
+/// The `/`-separated parts of a face corner (`v`, `v/vt`, `v//vn`, `v/vt/vn`). A char-array
+/// pattern searches with a plain loop rather than `memchr`, for the reason given at
+/// `strip_comment`.
+fn index_parts(corner: &str) -> impl Iterator<Item = &str> {
+    corner.split(['/'])
+}
+
 fn scan_face<'a>(
     line_no: usize,
     words: impl Iterator<Item = &'a str>,
@@ -320,7 +343,7 @@ fn scan_face<'a>(
     let mut n = 0;
     for w in words {
         n += 1;
-        let has_vt = w.split('/').nth(1).is_some_and(|t| !t.is_empty());
+        let has_vt = index_parts(w).nth(1).is_some_and(|t| !t.is_empty());
         scan.all_corners_have_vt &= has_vt;
         // tobj multiplies indices without overflow checks and resolves negative (relative)
         // ones by subtraction: refuse absurd positive ones and relative ones reaching back
@@ -333,7 +356,7 @@ fn scan_face<'a>(
         for ((kind, count), part) in ["vertex", "texture", "normal"]
             .iter()
             .zip(counts)
-            .zip(w.split('/'))
+            .zip(index_parts(w))
         {
             let Ok(i) = part.parse::<i64>() else { continue };
             if i.unsigned_abs() > u64::from(u32::MAX) || (i < 0 && i.unsigned_abs() > count as u64)
@@ -371,7 +394,8 @@ fn ordering_polygon(n: usize) -> String {
     let mut s = String::with_capacity(8 * n + 8);
     s.push('f');
     for i in 1..=n.max(3) {
-        s.push_str(&format!(" {}", i.min(n)));
+        // Writing into a String cannot fail.
+        let _ = write!(s, " {}", i.min(n));
     }
     s.push('\n');
     s
@@ -458,7 +482,7 @@ fn locate_obj_error(text: &str, err: tobj::LoadError) -> Error {
             | tobj::LoadError::FaceNormalOutOfBounds
     );
     for (i, raw) in text.lines().enumerate() {
-        let line = raw.split('#').next().unwrap_or("");
+        let line = strip_comment(raw);
         if let Some((is_bounds, what)) = check_obj_line(line, &mut seen, &totals) {
             if is_bounds == bounds_error {
                 return parse_error(i + 1, what);
@@ -596,7 +620,7 @@ impl<'a> Tokens<'a> {
             }
             let (i, raw) = self.lines.next()?;
             self.line = i + 1;
-            self.current = raw.split('#').next().unwrap_or("").split_whitespace();
+            self.current = strip_comment(raw).split_whitespace();
         }
     }
 

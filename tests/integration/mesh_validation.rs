@@ -464,6 +464,38 @@ fn obj_keeps_vertex_order_objects_and_unreferenced_vertices() {
     assert_eq!(validate(&m).unreferenced_vertices, vec![1]);
 }
 
+/// What the first pass rewrites before tobj sees the text: trailing comments (also right
+/// after a number or an index), vertex colours (`v x y z r g b`, as MeshLab and Blender
+/// write them), tabs and repeated blanks; the coordinates must come through exactly.
+#[test]
+fn obj_comments_colours_and_blanks_are_read_as_meant() {
+    let text = "v 0 0 0 1 0 0 # red\n\
+                v\t1.5  0 0\t0 1 0\n\
+                v 1.5 2.25 0#no blank\n\
+                v -0.125 1 0 0.5 0.5 0.5\n\
+                # f 9 9 9 is commented out\n\
+                f 1 2 3 # first\n\
+                f 1//1 3//1 4//1#second\n\
+                vn 0 0 1\n";
+    let m = read_obj_str(text).unwrap();
+    assert_eq!(
+        m.positions(),
+        &[
+            [0.0, 0.0, 0.0],
+            [1.5, 0.0, 0.0],
+            [1.5, 2.25, 0.0],
+            [-0.125, 1.0, 0.0]
+        ]
+    );
+    assert_eq!(m.triangles(), &[[0, 1, 2], [0, 2, 3]]);
+    // Colours on some vertices only; a fourth number is a homogeneous weight w, and the
+    // point is (x/w, y/w, z/w), as tobj reads it.
+    let mixed = "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0.5\nf 1 2 3\n";
+    let m = read_obj_str(mixed).unwrap();
+    assert_eq!(m.positions()[..2], [[0.0; 3], [1.0, 0.0, 0.0]]);
+    assert_eq!(m.positions()[2], [0.0, 2.0, 0.0]);
+}
+
 #[test]
 fn obj_round_trip_is_exact() {
     let (mut p, t) = grid_arrays(3, 2);
