@@ -15,7 +15,7 @@
 //! new column's dot products are computed; dot products use fixed-order sums, so the
 //! result does not depend on the thread count.
 
-use crate::linalg::deterministic_dot;
+use crate::linalg::deterministic_dot as dot;
 
 pub struct Anderson {
     m: usize,
@@ -33,10 +33,6 @@ pub struct Anderson {
     len: usize,
     next: usize,
     has_prev: bool,
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    deterministic_dot(a, b)
 }
 
 impl Anderson {

@@ -25,7 +25,9 @@
 //! Nothing is allocated after `new`; everything here runs serially in a fixed order, so the
 //! result does not depend on the thread count.
 
-use crate::linalg::serial_dot;
+// Serial: a parallel sum's task overhead is larger than the work at the sizes of a piece
+// (2 × #V), and a fixed order keeps the result independent of the thread count.
+use crate::linalg::serial_dot as dot;
 
 pub struct QuasiNewton {
     m: usize,
@@ -43,13 +45,6 @@ pub struct QuasiNewton {
     len: usize,
     next: usize,
     has_prev: bool,
-}
-
-/// Serial ([`serial_dot`]): a parallel sum's task overhead is larger than the work at the
-/// sizes of a piece (2 × #V), and a fixed order keeps the result independent of the
-/// thread count.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    serial_dot(a, b)
 }
 
 /// s_iᵀy_i must exceed this fraction of ‖s_i‖‖y_i‖ for the pair to be kept.

@@ -34,8 +34,9 @@ pub fn deterministic_sum(len: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
 
 /// aᵀb, bit-identical for any thread count: [`serial_dot`] per chunk of [`CHUNK`] terms,
 /// then the chunks' sums in order, as [`deterministic_sum`]. Its four independent chains
-/// and the absent bounds checks let it vectorise: the Anderson history's ten dot products
-/// per iteration took a tenth of bob's iteration time through `deterministic_sum`.
+/// and the absent bounds checks let it vectorise, which a closure summed term by term does
+/// not: with it and the sequential threshold, Anderson's extrapolation on bob's 7.3k
+/// unknowns went from 207 to 58–78 µs.
 pub fn deterministic_dot(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(
         a.len(),

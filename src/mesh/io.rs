@@ -319,8 +319,8 @@ fn scan_obj_line(line_no: usize, raw: &str, scan: &mut ObjScan) -> Result<()> {
     Ok(())
 }
 
-/// The line up to its first `#`. A byte loop: the lines are short, and `str::split`'s
-/// searcher was the largest single cost of the first pass.
+/// The line up to its first `#`. A byte loop: the lines are short, and the `memchr`
+/// searcher behind `str::split(char)` was among the largest costs of the first pass.
 fn strip_comment(raw: &str) -> &str {
     match raw.bytes().position(|b| b == b'#') {
         Some(k) => &raw[..k],
