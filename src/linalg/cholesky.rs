@@ -9,8 +9,9 @@
 //! order the caller computed, e.g. on the vertex graph while doing other work); every
 //! later solve is two triangular solves on a preallocated workspace (no allocation per
 //! iteration), optionally on right-hand sides already in elimination order. Solves run with
-//! `Par::Seq`: parallel triangular solves were measured 3.4x slower on 2 cores
-//! (DESIGN.md §4); the per-face work is where threads pay.
+//! `Par::Seq`: faer's parallel triangular solves were measured 3.4x slower on 2 cores
+//! (DESIGN.md §4). Large systems instead solve their columns (u and v) side by side, one
+//! sequential solve per column (see [`COLUMNS_IN_PARALLEL_FROM`]).
 
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -289,6 +290,7 @@ pub struct SparseCholesky<T: Scalar = f64> {
     symbolic: SymbolicCholesky<u32>,
     values: Vec<T>,
     workspace: MemBuffer,
+    column_workspaces: Vec<MemBuffer>,
     max_rhs: usize,
 }
 
@@ -403,12 +405,20 @@ impl<T: Scalar> SparseCholesky<T> {
         let solve_req = symbolic.solve_in_place_scratch::<T>(max_rhs, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
             .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
+        // One-column workspaces, for the per-column solves of large systems only.
+        let column_req = symbolic.solve_in_place_scratch::<T>(1, Par::Seq);
+        let per_column = max_rhs > 1 && n >= COLUMNS_IN_PARALLEL_FROM;
+        let column_workspaces = (0..if per_column { max_rhs } else { 0 })
+            .map(|_| MemBuffer::try_new(column_req))
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
         timings.numeric = clock.elapsed().as_secs_f64() - timings.order - timings.symbolic;
         Ok((
             SparseCholesky {
                 symbolic,
                 values,
                 workspace,
+                column_workspaces,
                 max_rhs,
             },
             timings,
@@ -432,15 +442,33 @@ impl<T: Scalar> SparseCholesky<T> {
     /// `order[k]`), returning the solution in that order: skips the two permutation
     /// passes. The arithmetic is exactly that of `solve_in_place`.
     pub fn solve_permuted_in_place(&mut self, x: &mut [T], ncols: usize) -> Result<()> {
+        self.solve_columns(x, ncols, true)
+    }
+
+    /// Solves `A X = B` in place; `rhs` holds `ncols` column-major columns of length `dim()`.
+    /// Fails (leaving garbage in `rhs`) when the result is not finite.
+    pub fn solve_in_place(&mut self, rhs: &mut [T], ncols: usize) -> Result<()> {
+        self.solve_columns(rhs, ncols, false)
+    }
+
+    /// The two triangular solves, on `x` in elimination order when `permuted`. From
+    /// [`COLUMNS_IN_PARALLEL_FROM`] unknowns on, each column is its own rayon task with
+    /// its own workspace: faer's solve is sequential, and two one-column solves side by
+    /// side beat one two-column solve by 20–30% there (`examples/phase_bench`). Which path
+    /// runs depends on the size only, and every column's arithmetic on nothing else, so
+    /// the result is the same for any thread count.
+    fn solve_columns(&mut self, x: &mut [T], ncols: usize, permuted: bool) -> Result<()> {
         let n = self.dim();
         assert!(ncols <= self.max_rhs && x.len() == n * ncols);
-        let m = MatMut::from_column_major_slice_mut(x, n, ncols);
-        let stack = MemStack::new(&mut self.workspace);
-        match self.symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(sym) => SimplicialLltRef::new(sym, &self.values)
-                .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
-            SymbolicCholeskyRaw::Supernodal(sym) => SupernodalLltRef::new(sym, &self.values)
-                .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
+        let (symbolic, values) = (&self.symbolic, &self.values[..]);
+        if ncols > 1 && n >= COLUMNS_IN_PARALLEL_FROM {
+            x.par_chunks_mut(n)
+                .zip(self.column_workspaces.par_iter_mut())
+                .for_each(|(column, workspace)| {
+                    triangular_solves(symbolic, values, column, 1, permuted, workspace)
+                });
+        } else {
+            triangular_solves(symbolic, values, x, ncols, permuted, &mut self.workspace);
         }
         if x.iter().all(|v| v.is_finite_value()) {
             Ok(())
@@ -450,26 +478,36 @@ impl<T: Scalar> SparseCholesky<T> {
             ))
         }
     }
+}
 
-    /// Solves `A X = B` in place; `rhs` holds `ncols` column-major columns of length `dim()`.
-    /// Fails (leaving garbage in `rhs`) when the result is not finite.
-    pub fn solve_in_place(&mut self, rhs: &mut [T], ncols: usize) -> Result<()> {
-        let n = self.dim();
-        assert!(ncols <= self.max_rhs && rhs.len() == n * ncols);
-        let x = MatMut::from_column_major_slice_mut(rhs, n, ncols);
-        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            Conj::No,
-            x,
-            Par::Seq,
-            MemStack::new(&mut self.workspace),
-        );
-        if rhs.iter().all(|v| v.is_finite_value()) {
-            Ok(())
-        } else {
-            Err(Error::solve_failed(
-                "the linear solve produced non-finite values",
-            ))
-        }
+/// From this many unknowns on, solves with several right-hand sides run one column per
+/// rayon task (see `SparseCholesky::solve_columns`). Smaller systems keep the multi-column
+/// solve: no faster there, and their results stay bit-identical to earlier versions.
+pub const COLUMNS_IN_PARALLEL_FROM: usize = RENUMBER_FROM;
+
+/// faer's forward and backward substitution on `ncols` column-major columns; `permuted`:
+/// `x` is already in elimination order, so both permutation passes are skipped (the
+/// arithmetic is the same).
+fn triangular_solves<T: Scalar>(
+    symbolic: &SymbolicCholesky<u32>,
+    values: &[T],
+    x: &mut [T],
+    ncols: usize,
+    permuted: bool,
+    workspace: &mut MemBuffer,
+) {
+    let n = symbolic.nrows();
+    let m = MatMut::from_column_major_slice_mut(x, n, ncols);
+    let stack = MemStack::new(workspace);
+    if !permuted {
+        LltRef::new(symbolic, values).solve_in_place_with_conj(Conj::No, m, Par::Seq, stack);
+        return;
+    }
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Simplicial(sym) => SimplicialLltRef::new(sym, values)
+            .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
+        SymbolicCholeskyRaw::Supernodal(sym) => SupernodalLltRef::new(sym, values)
+            .solve_in_place_with_conj(Conj::No, m, Par::Seq, stack),
     }
 }
 
@@ -526,6 +564,87 @@ mod tests {
         for k in 0..2 {
             assert!((b[k] - x[k]).norm() < 1e-14, "{:?}", b);
         }
+    }
+
+    type Triplets = Vec<(u32, u32, f64)>;
+
+    /// A 5-point grid Laplacian shifted by 0.5 (eigenvalues in [0.5, 8.5]) on `side²`
+    /// unknowns, as upper triplets, and its product with `x` (column-major columns).
+    fn grid_system(side: usize) -> (Triplets, impl Fn(&[f64]) -> Vec<f64>) {
+        let id = move |i: usize, j: usize| (i * side + j) as u32;
+        let mut t = Vec::new();
+        for i in 0..side {
+            for j in 0..side {
+                t.push((id(i, j), id(i, j), 4.5));
+                if j + 1 < side {
+                    t.push((id(i, j), id(i, j + 1), -1.0));
+                }
+                if i + 1 < side {
+                    t.push((id(i, j), id(i + 1, j), -1.0));
+                }
+            }
+        }
+        let n = side * side;
+        let apply = move |x: &[f64]| {
+            let mut b = vec![0.0; x.len()];
+            for (xc, bc) in x.chunks(n).zip(b.chunks_mut(n)) {
+                for i in 0..side {
+                    for j in 0..side {
+                        let k = id(i, j) as usize;
+                        let mut s = 4.5 * xc[k];
+                        for (di, dj) in [(0i64, 1i64), (0, -1), (1, 0), (-1, 0)] {
+                            let (a, b) = (i as i64 + di, j as i64 + dj);
+                            if (0..side as i64).contains(&a) && (0..side as i64).contains(&b) {
+                                s -= xc[id(a as usize, b as usize) as usize];
+                            }
+                        }
+                        bc[k] = s;
+                    }
+                }
+            }
+            b
+        };
+        (t, apply)
+    }
+
+    #[test]
+    fn large_multi_column_solves_are_single_column_solves_for_any_thread_count() {
+        let side = 224; // 50176 unknowns: the per-column path
+        let n = side * side;
+        assert!(n >= COLUMNS_IN_PARALLEL_FROM);
+        let (t, apply) = grid_system(side);
+        let mut chol = SparseCholesky::<f64>::factor(n, t, 2).unwrap();
+        let x: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let b = apply(&x);
+        let solve = |chol: &mut SparseCholesky, threads: usize, ncols: usize, b: &[f64]| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut y = b.to_vec();
+            pool.install(|| chol.solve_in_place(&mut y, ncols)).unwrap();
+            y
+        };
+        let two = solve(&mut chol, 2, 2, &b);
+        for threads in [1, 8] {
+            let y = solve(&mut chol, threads, 2, &b);
+            assert!(y.iter().zip(&two).all(|(a, c)| a.to_bits() == c.to_bits()));
+        }
+        for c in 0..2 {
+            let single = solve(&mut chol, 1, 1, &b[c * n..(c + 1) * n]);
+            let column = &two[c * n..(c + 1) * n];
+            assert!(single
+                .iter()
+                .zip(column)
+                .all(|(a, c)| a.to_bits() == c.to_bits()));
+        }
+        // Backward-stable Cholesky on a matrix of condition number <= 17.
+        let err = two
+            .iter()
+            .zip(&x)
+            .map(|(a, e)| (a - e).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-12, "largest error {err:e}");
     }
 
     #[test]
