@@ -11,6 +11,8 @@
 //! (1) drop `o`/`g`/`usemtl`/`mtllib` lines so there is a single model, (2) prepend one
 //! synthetic polygon `f 1 2 ... N` so first use equals file order and no vertex is unused,
 //! then discard its triangles, and (3) on a `tobj` error rescan the text to name the line.
+//! The rewriting pass runs on its own thread and hands its output to `tobj` in chunks
+//! (`chunk_pipe`), so the two passes overlap.
 //!
 //! Vertex lines: `v x y z`, `v x y z r g b` (colours, dropped) and `v x y z w` (a homogeneous
 //! weight: the point is (x/w, y/w, z/w), tobj's reading).
@@ -19,7 +21,7 @@
 //! UTF-8, garbage, truncated lines, bad counts, indices out of range) is `InvalidMesh` naming
 //! the line. No input makes these functions panic.
 
-use super::Mesh;
+use super::{chunk_pipe, Mesh};
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -44,8 +46,8 @@ pub fn read_obj_with_uv(path: &Path) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
 /// one, and all corners of each vertex name the same `vt` (as in `f a/a b/b c/c`); vertices
 /// no face uses get uv (0, 0). `None` otherwise.
 pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
-    let scan = scan_obj(text)?;
-    let model = load_with_tobj(text, &scan)?;
+    let (scan, model) = scan_and_load(text)?;
+    let model = model?;
     let injected = 3 * injected_triangles(scan.vertex_lines.len());
     if model.positions.len() != 3 * scan.vertex_lines.len() || model.indices.len() < injected {
         return Err(Error::invalid_mesh(format!(
@@ -84,11 +86,11 @@ pub fn read_obj_split_by_uv(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>)> {
 
 /// [`read_obj_split_by_uv`] from text.
 pub fn read_obj_split_by_uv_str(text: &str) -> Result<(Mesh, Vec<[f64; 2]>)> {
-    let scan = scan_obj(text)?;
+    let (scan, model) = scan_and_load(text)?;
     if !scan.all_corners_have_vt {
         return Err(Error::invalid_mesh("OBJ: not every face corner names a vt"));
     }
-    let model = load_with_tobj(text, &scan)?;
+    let model = model?;
     let injected = 3 * injected_triangles(scan.vertex_lines.len());
     let corners = &model.indices[injected.min(model.indices.len())..];
     let tex = &model.texcoord_indices[injected.min(model.texcoord_indices.len())..];
@@ -266,10 +268,48 @@ const OBJ_KEYWORDS: &[&str] = &[
     "usemap",
 ];
 
-fn scan_obj(text: &str) -> Result<ObjScan> {
+/// The first pass and tobj's parse of its output, side by side (see `chunk_pipe`): the
+/// ordering polygon needs the number of vertices up front, which a quick count of `v`
+/// lines gives. When that count disagrees with the scan's (blanks other than ASCII ones
+/// around a `v`), or no thread can be started, the two passes run one after the other.
+/// A scan error comes first; tobj's result is returned as is for the caller to rank.
+fn scan_and_load(text: &str) -> Result<(ObjScan, Result<tobj::Mesh>)> {
+    let expected = count_vertex_statements(text);
+    let piped = chunk_pipe::pipe(
+        ordering_polygon(expected),
+        |sink| scan_obj(text, |body| sink.send(body)),
+        |reader| load_with_tobj(reader, text),
+    );
+    match piped {
+        Some((Err(e), _)) => Err(e),
+        Some((Ok(scan), model)) if scan.vertex_lines.len() == expected => Ok((scan, model)),
+        _ => {
+            let scan = scan_obj(text, |_| {})?;
+            let mut input = ordering_polygon(scan.vertex_lines.len());
+            input.push_str(&scan.body);
+            let model = load_with_tobj(&mut input.as_bytes(), text);
+            Ok((scan, model))
+        }
+    }
+}
+
+/// Lines whose first word is `v`, counted with ASCII blanks only (the scan's count, but
+/// for other Unicode blanks, for which `scan_and_load` falls back).
+fn count_vertex_statements(text: &str) -> usize {
+    text.lines()
+        .filter(|line| {
+            let mut rest = line.bytes().skip_while(u8::is_ascii_whitespace);
+            rest.next() == Some(b'v') && rest.next().map_or(true, |b| b.is_ascii_whitespace())
+        })
+        .count()
+}
+
+/// The first pass; `spill` is offered the rewritten body whenever it has grown past
+/// `chunk_pipe::CHUNK_BYTES`, and once at the end (a no-op `spill` keeps it whole).
+fn scan_obj(text: &str, mut spill: impl FnMut(&mut String)) -> Result<ObjScan> {
     let mut scan = ObjScan {
         vertex_lines: Vec::new(),
-        body: String::with_capacity(text.len() + 16),
+        body: String::with_capacity((text.len() + 16).min(chunk_pipe::CHUNK_BYTES + 256)),
         all_corners_have_vt: true,
         texcoord_count: 0,
         normal_count: 0,
@@ -277,7 +317,11 @@ fn scan_obj(text: &str) -> Result<ObjScan> {
     };
     for (i, raw) in text.lines().enumerate() {
         scan_obj_line(i + 1, raw, &mut scan)?;
+        if scan.body.len() >= chunk_pipe::CHUNK_BYTES {
+            spill(&mut scan.body);
+        }
     }
+    spill(&mut scan.body);
     Ok(scan)
 }
 
@@ -401,9 +445,9 @@ fn ordering_polygon(n: usize) -> String {
     s
 }
 
-fn load_with_tobj(text: &str, scan: &ObjScan) -> Result<tobj::Mesh> {
-    let mut input = ordering_polygon(scan.vertex_lines.len());
-    input.push_str(&scan.body);
+/// tobj's parse of the rewritten input (ordering polygon, then the scan's body); `text` is
+/// the original, to name the line of an error.
+fn load_with_tobj(input: &mut impl std::io::BufRead, text: &str) -> Result<tobj::Mesh> {
     // tobj's optional `merging`/`reordering` features add fields; keep the default fill.
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
@@ -414,9 +458,7 @@ fn load_with_tobj(text: &str, scan: &ObjScan) -> Result<tobj::Mesh> {
         ..Default::default()
     };
     // mtllib lines were removed, so the material loader is never called.
-    let loaded = tobj::load_obj_buf(&mut input.as_bytes(), &options, |_| {
-        Err(tobj::LoadError::OpenFileFailed)
-    });
+    let loaded = tobj::load_obj_buf(input, &options, |_| Err(tobj::LoadError::OpenFileFailed));
     match loaded {
         Ok((models, _)) => Ok(models
             .into_iter()

@@ -5,6 +5,7 @@
 //! coordinates); everything topological (degenerate, duplicate, non-manifold, orientation,
 //! disk-ness, components) is reported by [`validate`] and enforced by the solvers.
 
+mod chunk_pipe;
 mod cut;
 pub(crate) mod heap;
 mod io;

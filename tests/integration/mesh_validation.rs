@@ -496,6 +496,60 @@ fn obj_comments_colours_and_blanks_are_read_as_meant() {
     assert_eq!(m.positions()[2], [0.0, 2.0, 0.0]);
 }
 
+/// Several of the reader's 64 KiB chunks, with statements tobj must see in order across
+/// chunk boundaries (a model split by `o`/`g`, `vt` lines, relative indices, quads).
+fn multi_chunk_obj(cells: usize, blank_before_v: &str) -> (String, Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let (p, _) = grid_arrays(cells as u32, cells as u32);
+    let mut text = String::from("# many chunks\n");
+    for (i, q) in p.iter().enumerate() {
+        let blank = if i == p.len() / 2 { blank_before_v } else { "" };
+        text.push_str(&format!(
+            "{blank}v {} {} {}\nvt {} {}\n",
+            q[0], q[1], q[2], q[0], q[1]
+        ));
+    }
+    let id = |i: usize, j: usize| (i * (cells + 1) + j) as u32;
+    let mut tris = Vec::new();
+    for i in 0..cells {
+        text.push_str(&format!("o row{i}\ng part\n"));
+        for j in 0..cells {
+            let [a, b, c, d] = [id(i, j), id(i, j + 1), id(i + 1, j + 1), id(i + 1, j)];
+            if j % 2 == 0 {
+                let r = |v: u32| v as i64 - p.len() as i64; // relative: -1 is the last v
+                text.push_str(&format!("f {} {} {} {}\n", r(a), r(b), r(c), r(d)));
+            } else {
+                text.push_str(&format!(
+                    "f {0}/{0} {1}/{1} {2}/{2} {3}/{3}\n",
+                    a + 1,
+                    b + 1,
+                    c + 1,
+                    d + 1
+                ));
+            }
+            tris.extend([[a, b, c], [a, c, d]]);
+        }
+    }
+    (text, p, tris)
+}
+
+#[test]
+fn obj_spanning_many_chunks_reads_as_written_whatever_the_blanks() {
+    // A no-break space or a vertical tab before a `v` is a blank to the reader (as to
+    // tobj) but not to the quick count of `v` lines that sizes the ordering polygon: the
+    // reader must notice and still return every vertex in file order.
+    for blank in ["", "\u{a0}", "\u{b}", " \t"] {
+        let (text, p, tris) = multi_chunk_obj(120, blank);
+        assert!(text.len() > 4 * 65536, "{} bytes", text.len());
+        let m = read_obj_str(&text).unwrap();
+        // (Whole-array comparisons: a failure would print 28k triangles.)
+        assert!(m.positions() == &p[..], "positions differ, blank {blank:?}");
+        assert!(
+            m.triangles() == &tris[..],
+            "triangles differ, blank {blank:?}"
+        );
+    }
+}
+
 #[test]
 fn obj_round_trip_is_exact() {
     let (mut p, t) = grid_arrays(3, 2);
