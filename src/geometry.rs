@@ -33,11 +33,11 @@ impl FaceGeometry {
             .par_iter()
             .map(|t| face_frame(p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]))
             .collect();
-        let area: Vec<f64> = per_face.iter().map(|f| f.0).collect();
+        let area: Vec<f64> = per_face.par_iter().map(|f| f.0).collect();
         let total_area = crate::linalg::deterministic_sum(area.len(), |i| area[i]);
         FaceGeometry {
-            grad: per_face.iter().map(|f| f.1).collect(),
-            local: per_face.iter().map(|f| f.2).collect(),
+            grad: per_face.par_iter().map(|f| f.1).collect(),
+            local: per_face.par_iter().map(|f| f.2).collect(),
             area,
             total_area,
         }

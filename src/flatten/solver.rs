@@ -66,13 +66,21 @@ impl Solver {
     /// Checks the mesh (it must be a valid disk), the constraints and the options.
     pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
         options.check()?;
+        // The per-face geometry needs no valid topology (it is plain arithmetic on any
+        // faces) and is discarded with an invalid mesh, so it is computed while the
+        // mostly serial topology and validation run.
         let t = Instant::now();
-        let topology = Topology::new(mesh);
-        if let Some(e) = validate_with(mesh, &topology).first_error() {
+        let ((topology, report, validate), geometry) = rayon::join(
+            || {
+                let topology = Topology::new(mesh);
+                let report = validate_with(mesh, &topology);
+                (topology, report, t.elapsed().as_secs_f64())
+            },
+            || FaceGeometry::new(mesh),
+        );
+        if let Some(e) = report.first_error() {
             return Err(e);
         }
-        let validate = t.elapsed().as_secs_f64();
-        let geometry = FaceGeometry::new(mesh);
         let n = mesh.vertex_count();
         let f = mesh.triangle_count();
         let solver = Solver {

@@ -47,24 +47,31 @@ impl Topology {
     pub fn new(mesh: &Mesh) -> Topology {
         let tris = mesh.triangles();
         let nv = mesh.vertex_count();
-        let (corner_offsets, corner_list) = csr(nv, tris.len() * 3, |c| tris[c / 3][c % 3]);
-        let referenced: Vec<bool> = corner_offsets.windows(2).map(|w| w[0] < w[1]).collect();
-        let (edges, edge_offsets, edge_half_edges) = build_edges(tris, nv);
-        let (neighbor_offsets, neighbor_list) = build_neighbors(&edges, nv);
-        let boundary: Vec<u32> = (0..edges.len())
-            .filter(|&e| edge_offsets[e + 1] - edge_offsets[e] == 1)
-            .map(|e| edge_half_edges[edge_offsets[e] as usize])
-            .collect();
-        let mut boundary_vertex = vec![false; nv];
-        for &h in &boundary {
-            let (a, b) = half_edge_ends(tris, h);
-            boundary_vertex[a as usize] = true;
-            boundary_vertex[b as usize] = true;
-        }
-        let component_representatives = components(tris, &referenced);
+        // Two independent halves, side by side: vertex corners and components; edges and
+        // what follows from them (the larger half).
+        let ((corner_offsets, corner_list, referenced, component_representatives), edge_parts) =
+            rayon::join(
+                || {
+                    let (offsets, list) = csr(nv, tris.len() * 3, |c| tris[c / 3][c % 3]);
+                    let referenced: Vec<bool> = offsets.windows(2).map(|w| w[0] < w[1]).collect();
+                    let representatives = components(tris, &referenced);
+                    (offsets, list, referenced, representatives)
+                },
+                || {
+                    let (edges, edge_offsets, edge_half_edges) = build_edges(tris, nv);
+                    let (neighbors, boundary) = rayon::join(
+                        || build_neighbors(&edges, nv),
+                        || boundary_half_edges(tris, &edge_offsets, &edge_half_edges, nv),
+                    );
+                    (edges, edge_offsets, edge_half_edges, neighbors, boundary)
+                },
+            );
+        let (edges, edge_offsets, edge_half_edges, (neighbor_offsets, neighbor_list), boundary) =
+            edge_parts;
+        let (boundary_vertex, boundary_loops) = boundary;
         let used = referenced.iter().filter(|&&r| r).count() as i64;
         Topology {
-            boundary_loops: boundary_loops(tris, &boundary, nv),
+            boundary_loops,
             components: component_representatives.len(),
             euler_characteristic: used - edges.len() as i64 + tris.len() as i64,
             edges,
@@ -107,6 +114,26 @@ impl Topology {
     pub(crate) fn half_edges_of_edge(&self, e: usize) -> &[u32] {
         &self.edge_half_edges[self.edge_offsets[e] as usize..self.edge_offsets[e + 1] as usize]
     }
+}
+
+/// The boundary (edges with one half-edge): which vertices lie on it, and its loops.
+fn boundary_half_edges(
+    tris: &[[u32; 3]],
+    edge_offsets: &[u32],
+    edge_half_edges: &[u32],
+    nv: usize,
+) -> (Vec<bool>, Vec<Vec<u32>>) {
+    let boundary: Vec<u32> = (0..edge_offsets.len() - 1)
+        .filter(|&e| edge_offsets[e + 1] - edge_offsets[e] == 1)
+        .map(|e| edge_half_edges[edge_offsets[e] as usize])
+        .collect();
+    let mut boundary_vertex = vec![false; nv];
+    for &h in &boundary {
+        let (a, b) = half_edge_ends(tris, h);
+        boundary_vertex[a as usize] = true;
+        boundary_vertex[b as usize] = true;
+    }
+    (boundary_vertex, boundary_loops(tris, &boundary, nv))
 }
 
 /// Start and end vertex of half-edge `h`.

@@ -256,6 +256,15 @@ impl Collector {
         }
     }
 
+    /// Adds what `other` collected, as if its problems had been pushed here.
+    fn absorb(&mut self, other: Collector) {
+        for (i, listed) in other.listed.into_iter().enumerate() {
+            let room = LISTED_PER_KIND.saturating_sub(self.listed[i].len());
+            self.listed[i].extend(listed.into_iter().take(room));
+            self.counts[i] += other.counts[i];
+        }
+    }
+
     fn count(&self, kind: ProblemKind) -> usize {
         self.counts[kind as usize]
     }
@@ -287,12 +296,37 @@ pub fn validate(mesh: &Mesh) -> ValidationReport {
 /// [`validate`] with an already built topology (the solvers need it anyway).
 pub fn validate_with(mesh: &Mesh, topo: &Topology) -> ValidationReport {
     let tris = mesh.triangles();
+    // The checks are independent and each reports kinds of its own, which the report
+    // lists by kind: run side by side, merged in this fixed order, they give the same
+    // report as one after the other.
+    let run = |check: &(dyn Fn(&mut Collector) + Sync)| {
+        let mut c = Collector::new();
+        check(&mut c);
+        c
+    };
+    let ((corners, areas), (duplicates, (edges, fans))) = rayon::join(
+        || {
+            rayon::join(
+                || run(&|c| check_repeated_corners(tris, c)),
+                || run(&|c| check_zero_area(mesh, c)),
+            )
+        },
+        || {
+            rayon::join(
+                || run(&|c| check_duplicates(topo, tris, c)),
+                || {
+                    rayon::join(
+                        || run(&|c| check_edges(topo, tris, c)),
+                        || run(&|c| check_vertex_fans(topo, tris, c)),
+                    )
+                },
+            )
+        },
+    );
     let mut c = Collector::new();
-    check_repeated_corners(tris, &mut c);
-    check_zero_area(mesh, &mut c);
-    check_duplicates(topo, tris, &mut c);
-    check_edges(topo, tris, &mut c);
-    check_vertex_fans(topo, tris, &mut c);
+    for part in [corners, areas, duplicates, edges, fans] {
+        c.absorb(part);
+    }
     if c.count(ProblemKind::NonManifoldEdge) == 0 {
         check_global(topo, &mut c);
     }
