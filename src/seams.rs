@@ -148,18 +148,14 @@ fn write_lines<W: Write>(w: &mut W, cut: &CutMesh, uv: &[[f64; 2]]) -> std::io::
         w,
         "# uv units = 3D units (true scale); u = warp / grain direction, v = weft"
     )?;
-    let mut line = String::with_capacity(96);
     // Cut vertex v < n0 is original vertex v at the same position.
-    crate::export::obj::write_v_vt(w, &mesh.positions()[..n0], uv, &mut line)?;
+    crate::export::obj::write_v_vt(w, &mesh.positions()[..n0], uv)?;
     let map = cut.vertex_map();
-    for t in mesh.triangles() {
-        line.clear();
+    crate::export::obj::write_formatted(w, mesh.triangles(), |line, t| {
         line.push('f');
         for &c in t {
             let _ = write!(line, " {}/{}", map[c as usize] as u64 + 1, c as u64 + 1);
         }
         line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
-    Ok(())
+    })
 }

@@ -18,6 +18,7 @@
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
@@ -85,44 +86,67 @@ fn write_lines<W: Write>(w: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> std::io::Re
         w,
         "# uv units = 3D units (true scale); u = warp / grain direction, v = weft"
     )?;
-    let mut line = String::with_capacity(96);
-    write_v_vt(w, mesh.positions(), uv, &mut line)?;
-    for t in mesh.triangles() {
+    write_v_vt(w, mesh.positions(), uv)?;
+    write_formatted(w, mesh.triangles(), |line, t| {
         let (a, b, c) = (t[0] as u64 + 1, t[1] as u64 + 1, t[2] as u64 + 1);
-        line.clear();
         let _ = writeln!(line, "f {a}/{a} {b}/{b} {c}/{c}");
-        w.write_all(line.as_bytes())?;
-    }
-    Ok(())
+    })
 }
 
-/// The `v` lines of `positions` then the `vt` lines of `uv`, formatted line by line into one
-/// reused buffer (one write call per line is what costs). Shared with the cut-mesh writer.
+/// The `v` lines of `positions` then the `vt` lines of `uv`. Shared with the cut-mesh
+/// writer.
 pub(crate) fn write_v_vt<W: Write>(
     w: &mut W,
     positions: &[[f64; 3]],
     uv: &[[f64; 2]],
-    line: &mut String,
 ) -> std::io::Result<()> {
-    for p in positions {
-        line.clear();
+    write_formatted(w, positions, |line, p| {
         line.push('v');
         for &x in p {
             line.push(' ');
             push_f64(line, x);
         }
         line.push('\n');
-        w.write_all(line.as_bytes())?;
-    }
-    for t in uv {
-        line.clear();
+    })?;
+    write_formatted(w, uv, |line, t| {
         line.push_str("vt");
         for &x in t {
             line.push(' ');
             push_f64(line, x);
         }
         line.push('\n');
-        w.write_all(line.as_bytes())?;
+    })
+}
+
+/// Lines per formatting task.
+const LINES_PER_TASK: usize = 4096;
+
+/// Tasks formatted side by side before their text is written (bounds the memory held).
+const TASKS_PER_BATCH: usize = 32;
+
+/// Writes `format(item)` for every item, in order. Formatting numbers is most of a
+/// writer's time (1M faces: 2.5M shortest round-trip floats), so blocks of lines are
+/// formatted in parallel into their own buffers, then written one after the other: the
+/// bytes are the same for any thread count.
+pub(crate) fn write_formatted<W: Write, T: Sync>(
+    w: &mut W,
+    items: &[T],
+    format: impl Fn(&mut String, &T) + Sync,
+) -> std::io::Result<()> {
+    let format_block = |block: &[T]| {
+        let mut text = String::with_capacity(block.len() * 48);
+        block.iter().for_each(|item| format(&mut text, item));
+        text
+    };
+    for batch in items.chunks(LINES_PER_TASK * TASKS_PER_BATCH) {
+        if batch.len() <= LINES_PER_TASK {
+            w.write_all(format_block(batch).as_bytes())?;
+            continue;
+        }
+        let texts: Vec<String> = batch.par_chunks(LINES_PER_TASK).map(format_block).collect();
+        for text in &texts {
+            w.write_all(text.as_bytes())?;
+        }
     }
     Ok(())
 }

@@ -604,3 +604,44 @@ fn cli_export_and_flatten_write_pattern_files() {
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_large_obj_is_written_in_order_and_reads_back_bit_for_bit_for_any_thread_count() {
+    // 20402 vertices and 40000 faces: more lines than one formatting task or one batch
+    // holds, so blocks formatted side by side must come out in order.
+    let (mesh, _) = generate::irregular(100, 200, 0.3, 5, |s, t| [s, 2.0 * t, s * t]);
+    let uv: Vec<[f64; 2]> = mesh
+        .positions()
+        .iter()
+        .map(|p| [p[0] * std::f64::consts::PI, p[1] / 3.0 - 1e-7])
+        .collect();
+    let text = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| export::obj::to_obj_string(&mesh, &uv)).unwrap()
+    };
+    let one = text(1);
+    assert!(
+        one == text(2) && one == text(8),
+        "the bytes depend on the thread count"
+    );
+    let (back, back_uv) = weft::mesh::read_obj_with_uv_str(&one).unwrap();
+    assert!(back == mesh, "positions or faces changed");
+    let back_uv = back_uv.expect("every corner names its vertex's vt");
+    assert!(back_uv
+        .iter()
+        .zip(&uv)
+        .all(|(a, b)| a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()));
+    // Line k after the header is vertex k, then vt k, then face k.
+    let body: Vec<&str> = one.lines().filter(|l| !l.starts_with('#')).collect();
+    let nv = mesh.vertex_count();
+    assert_eq!(body.len(), 2 * nv + mesh.triangle_count());
+    let t = mesh.triangles()[mesh.triangle_count() - 1];
+    assert_eq!(
+        body[body.len() - 1],
+        format!("f {0}/{0} {1}/{1} {2}/{2}", t[0] + 1, t[1] + 1, t[2] + 1)
+    );
+    assert!(body[nv - 1].starts_with("v ") && body[nv].starts_with("vt "));
+}
