@@ -405,9 +405,9 @@ impl<T: Scalar> SparseCholesky<T> {
         let solve_req = symbolic.solve_in_place_scratch::<T>(max_rhs, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
             .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
-        // One-column workspaces, for the per-column solves of large systems only.
+        // One-column workspaces, for the per-column solves only.
         let column_req = symbolic.solve_in_place_scratch::<T>(1, Par::Seq);
-        let per_column = max_rhs > 1 && n >= COLUMNS_IN_PARALLEL_FROM;
+        let per_column = max_rhs > 1 && solves_by_column(&symbolic);
         let column_workspaces = (0..if per_column { max_rhs } else { 0 })
             .map(|_| MemBuffer::try_new(column_req))
             .collect::<std::result::Result<Vec<_>, _>>()
@@ -451,17 +451,17 @@ impl<T: Scalar> SparseCholesky<T> {
         self.solve_columns(rhs, ncols, false)
     }
 
-    /// The two triangular solves, on `x` in elimination order when `permuted`. From
-    /// [`COLUMNS_IN_PARALLEL_FROM`] unknowns on, each column is its own rayon task with
-    /// its own workspace: faer's solve is sequential, and two one-column solves side by
-    /// side beat one two-column solve by 20–30% there (`examples/phase_bench`). Which path
-    /// runs depends on the size only, and every column's arithmetic on nothing else, so
-    /// the result is the same for any thread count.
+    /// The two triangular solves, on `x` in elimination order when `permuted`. For the
+    /// factors of `solves_by_column`, each column is its own rayon task with its own
+    /// workspace: faer's solve is sequential, and two one-column solves side by side beat
+    /// one two-column solve (by 20–30% from 100k unknowns on). Which path runs depends on
+    /// the factor only, and every column's arithmetic on nothing else, so the result is
+    /// the same for any thread count.
     fn solve_columns(&mut self, x: &mut [T], ncols: usize, permuted: bool) -> Result<()> {
         let n = self.dim();
         assert!(ncols <= self.max_rhs && x.len() == n * ncols);
         let (symbolic, values) = (&self.symbolic, &self.values[..]);
-        if ncols > 1 && n >= COLUMNS_IN_PARALLEL_FROM {
+        if ncols > 1 && !self.column_workspaces.is_empty() {
             x.par_chunks_mut(n)
                 .zip(self.column_workspaces.par_iter_mut())
                 .for_each(|(column, workspace)| {
@@ -481,9 +481,25 @@ impl<T: Scalar> SparseCholesky<T> {
 }
 
 /// From this many unknowns on, solves with several right-hand sides run one column per
-/// rayon task (see `SparseCholesky::solve_columns`). Smaller systems keep the multi-column
-/// solve: no faster there, and their results stay bit-identical to earlier versions.
+/// rayon task (see `SparseCholesky::solve_columns`).
 pub const COLUMNS_IN_PARALLEL_FROM: usize = RENUMBER_FROM;
+
+/// A simplicial factor with this many entries solves its columns side by side whatever
+/// its size: there a one-column solve has exactly the arithmetic of its column in a
+/// multi-column one (results bit-identical), and the rayon worker, kept busy, is awake for
+/// the next local step. Measured: Octo_cut2 (15k unknowns, 190k entries) global + local
+/// step 1.8 -> 1.4 ms per iteration, whole process 1.33 -> 1.09 s (medians of 7
+/// alternations); below ~150k entries (bob: 68k) the hand-off cost more than it saved.
+pub const SIMPLICIAL_COLUMNS_IN_PARALLEL_FROM_ENTRIES: usize = 150_000;
+
+/// Whether solves with several right-hand sides run one column per task: large systems,
+/// and simplicial factors big enough to pay for the hand-off. Smaller supernodal ones keep
+/// the multi-column solve, whose last bits differ, so their results stay as they were.
+fn solves_by_column(symbolic: &SymbolicCholesky<u32>) -> bool {
+    let simplicial = matches!(symbolic.raw(), SymbolicCholeskyRaw::Simplicial(_));
+    symbolic.nrows() >= COLUMNS_IN_PARALLEL_FROM
+        || (simplicial && symbolic.len_val() >= SIMPLICIAL_COLUMNS_IN_PARALLEL_FROM_ENTRIES)
+}
 
 /// faer's forward and backward substitution on `ncols` column-major columns; `permuted`:
 /// `x` is already in elimination order, so both permutation passes are skipped (the
@@ -645,6 +661,60 @@ mod tests {
             .map(|(a, e)| (a - e).abs())
             .fold(0.0, f64::max);
         assert!(err < 1e-12, "largest error {err:e}");
+    }
+
+    #[test]
+    fn simplicial_factors_solve_by_column_with_the_bits_of_the_multi_column_solve() {
+        // A long 16 x 2000 grid: little fill, so faer keeps it simplicial, with enough
+        // entries for the per-column path.
+        let (rows, cols) = (16u32, 2000u32);
+        let n = (rows * cols) as usize;
+        let id = |i: u32, j: u32| i * cols + j;
+        let mut t = Vec::new();
+        for i in 0..rows {
+            for j in 0..cols {
+                t.push((id(i, j), id(i, j), 4.5));
+                if j + 1 < cols {
+                    t.push((id(i, j), id(i, j + 1), -1.0));
+                }
+                if i + 1 < rows {
+                    t.push((id(i, j), id(i + 1, j), -1.0));
+                }
+            }
+        }
+        let mut chol = SparseCholesky::<f64>::factor(n, t, 2).unwrap();
+        assert!(matches!(
+            chol.symbolic.raw(),
+            SymbolicCholeskyRaw::Simplicial(_)
+        ));
+        assert!(
+            n < COLUMNS_IN_PARALLEL_FROM && solves_by_column(&chol.symbolic),
+            "{n} unknowns, {} entries",
+            chol.symbolic.len_val()
+        );
+        let b: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.61).cos()).collect();
+        let mut together = b.clone();
+        let (symbolic, values) = (&chol.symbolic, &chol.values[..]);
+        triangular_solves(
+            symbolic,
+            values,
+            &mut together,
+            2,
+            false,
+            &mut chol.workspace,
+        );
+        for threads in [1, 2, 8] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut x = b.clone();
+            pool.install(|| chol.solve_in_place(&mut x, 2)).unwrap();
+            assert!(x
+                .iter()
+                .zip(&together)
+                .all(|(a, c)| a.to_bits() == c.to_bits()));
+        }
     }
 
     #[test]

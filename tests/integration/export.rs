@@ -620,7 +620,8 @@ fn a_large_obj_is_written_in_order_and_reads_back_bit_for_bit_for_any_thread_cou
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| export::obj::to_obj_string(&mesh, &uv)).unwrap()
+        pool.install(|| export::obj::to_obj_string(&mesh, &uv))
+            .unwrap()
     };
     let one = text(1);
     assert!(
