@@ -584,22 +584,29 @@ mod tests {
 
     type Triplets = Vec<(u32, u32, f64)>;
 
-    /// A 5-point grid Laplacian shifted by 0.5 (eigenvalues in [0.5, 8.5]) on `side²`
-    /// unknowns, as upper triplets, and its product with `x` (column-major columns).
-    fn grid_system(side: usize) -> (Triplets, impl Fn(&[f64]) -> Vec<f64>) {
-        let id = move |i: usize, j: usize| (i * side + j) as u32;
+    /// The upper triplets of a 5-point grid Laplacian shifted by 0.5 (eigenvalues in
+    /// [0.5, 8.5]) on `rows` x `cols` unknowns, unknown (i, j) = i cols + j.
+    fn grid_triplets(rows: usize, cols: usize) -> Triplets {
+        let id = |i: usize, j: usize| (i * cols + j) as u32;
         let mut t = Vec::new();
-        for i in 0..side {
-            for j in 0..side {
+        for i in 0..rows {
+            for j in 0..cols {
                 t.push((id(i, j), id(i, j), 4.5));
-                if j + 1 < side {
+                if j + 1 < cols {
                     t.push((id(i, j), id(i, j + 1), -1.0));
                 }
-                if i + 1 < side {
+                if i + 1 < rows {
                     t.push((id(i, j), id(i + 1, j), -1.0));
                 }
             }
         }
+        t
+    }
+
+    /// [`grid_triplets`] of a `side²` square and its product with `x` (column-major).
+    fn grid_system(side: usize) -> (Triplets, impl Fn(&[f64]) -> Vec<f64>) {
+        let id = move |i: usize, j: usize| (i * side + j) as u32;
+        let t = grid_triplets(side, side);
         let n = side * side;
         let apply = move |x: &[f64]| {
             let mut b = vec![0.0; x.len()];
@@ -667,21 +674,9 @@ mod tests {
     fn simplicial_factors_solve_by_column_with_the_bits_of_the_multi_column_solve() {
         // A long 16 x 2000 grid: little fill, so faer keeps it simplicial, with enough
         // entries for the per-column path.
-        let (rows, cols) = (16u32, 2000u32);
-        let n = (rows * cols) as usize;
-        let id = |i: u32, j: u32| i * cols + j;
-        let mut t = Vec::new();
-        for i in 0..rows {
-            for j in 0..cols {
-                t.push((id(i, j), id(i, j), 4.5));
-                if j + 1 < cols {
-                    t.push((id(i, j), id(i, j + 1), -1.0));
-                }
-                if i + 1 < rows {
-                    t.push((id(i, j), id(i + 1, j), -1.0));
-                }
-            }
-        }
+        let (rows, cols) = (16, 2000);
+        let n = rows * cols;
+        let t = grid_triplets(rows, cols);
         let mut chol = SparseCholesky::<f64>::factor(n, t, 2).unwrap();
         assert!(matches!(
             chol.symbolic.raw(),
