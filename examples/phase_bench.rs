@@ -169,7 +169,7 @@ fn main() {
                 ]
             });
             let mut global = time(&mut s, "GlobalStep::new", || {
-                GlobalStep::new(&geometry, mesh.triangles(), layouts).expect("global")
+                GlobalStep::new(&geometry, mesh.triangles(), layouts, None).expect("global")
             });
             let targets: Vec<[f64; 4]> = (0..mesh.triangle_count())
                 .map(|t| {
@@ -200,7 +200,7 @@ fn main() {
                             AxisLayout::new(0, r, &c, &[], anchor).unwrap(),
                             AxisLayout::new(1, r, &c, &[], anchor).unwrap(),
                         ];
-                        GlobalStep::new(&geometry, mesh.triangles(), l)
+                        GlobalStep::new(&geometry, mesh.triangles(), l, None)
                     },
                 )
             });

@@ -18,7 +18,7 @@
 use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
-use crate::linalg::{Mat2, SparseCholesky, CHUNK};
+use crate::linalg::{Mat2, SparseCholesky, CHUNK, RENUMBER_FROM};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -82,10 +82,15 @@ pub struct Gradient<'a> {
 }
 
 impl GlobalStep {
+    /// Assembles and factors the global step. `vertex_order`, a fill-reducing order of the
+    /// vertex graph already computed (by `lscm_start`), orders the factorisation of large
+    /// systems (from `RENUMBER_FROM` unknowns) instead of a fresh one; smaller systems and
+    /// `None` are ordered as `SparseCholesky::factor_csc` does.
     pub fn new(
         geometry: &FaceGeometry,
         triangles: &[[u32; 3]],
         layouts: [AxisLayout; 2],
+        vertex_order: Option<&[u32]>,
     ) -> Result<GlobalStep> {
         let n = layouts[0].slots.len();
         let (vertex_ptr, corners) = vertex_corners(n, triangles);
@@ -107,7 +112,10 @@ impl GlobalStep {
                     Some(geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]))
                 });
             let single_vertex = (0..unknowns.len()).all(|u| unknowns.vertices(u).len() == 1);
-            let (chol, _) = SparseCholesky::factor_csc(&matrix, None, axes.len())?;
+            let order = vertex_order
+                .filter(|_| unknowns.len() >= RENUMBER_FROM)
+                .map(|o| unknowns.order_from_vertices(o));
+            let (chol, _) = SparseCholesky::factor_csc(&matrix, order.as_deref(), axes.len())?;
             drop(matrix);
             let permuted = blocks.is_empty() && single_vertex;
             let mut coupling = coupling;

@@ -87,11 +87,30 @@ pub fn lscm_with_timings(
     constraints: &Constraints,
     weighting: LscmWeighting,
 ) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
+    let start = lscm_start(mesh, topology, constraints)?;
+    lscm_from_start(mesh, geometry, topology, constraints, weighting, &start)
+}
+
+/// What LSCM decides before assembling: the pins and constraint layouts, and on large
+/// meshes a fill-reducing order of the vertex graph (`order[k]` = vertex eliminated k-th),
+/// which the global step's factorisation can share.
+pub struct LscmStart {
+    layouts: [AxisLayout; 2],
+    pub vertex_order: Option<Vec<u32>>,
+    timings: LscmTimings,
+}
+
+/// The first stage of [`lscm_with_timings`]. On large meshes (from [`RENUMBER_FROM`]
+/// vertices) the pin search (two Dijkstra sweeps) and the fill-reducing ordering of the
+/// vertex graph, independent and both sequential, run side by side; that ordering,
+/// restricted to the free unknowns, then orders the reduced system. Small systems are
+/// ordered as numbered (see `SparseCholesky::factor_csc`).
+pub fn lscm_start(
+    mesh: &Mesh,
+    topology: &Topology,
+    constraints: &Constraints,
+) -> Result<LscmStart> {
     let mut tm = LscmTimings::default();
-    // On large meshes the pin search (two Dijkstra sweeps) and the fill-reducing ordering
-    // of the vertex graph, independent and both sequential, run side by side; that
-    // ordering, restricted to the free unknowns, then orders the reduced system. Small
-    // systems are ordered as numbered (see `SparseCholesky::factor_csc`).
     let large = mesh.vertex_count() >= RENUMBER_FROM;
     let ((layouts, pins_s, layouts_s), (vertex_order, order_s)) = rayon::join(
         || {
@@ -117,17 +136,34 @@ pub fn lscm_with_timings(
     );
     (tm.pins, tm.layouts, tm.order) = (pins_s, layouts_s, order_s);
     let (layouts, vertex_order) = (layouts?, vertex_order?);
-    let vertex_order = vertex_order.as_deref();
+    Ok(LscmStart {
+        layouts,
+        vertex_order,
+        timings: tm,
+    })
+}
+
+/// The rest of [`lscm_with_timings`]: assembly, factorisation, solve and scaling.
+pub fn lscm_from_start(
+    mesh: &Mesh,
+    geometry: &FaceGeometry,
+    topology: &Topology,
+    constraints: &Constraints,
+    weighting: LscmWeighting,
+    start: &LscmStart,
+) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
+    let (layouts, vertex_order) = (&start.layouts, start.vertex_order.as_deref());
+    let mut tm = start.timings;
     let hermitian = weighting == LscmWeighting::Area && layouts[0].slots == layouts[1].slots;
     let tris = mesh.triangles();
     let mut uv = if hermitian {
-        solve_hermitian(geometry, topology, tris, &layouts, vertex_order, &mut tm)?
+        solve_hermitian(geometry, topology, tris, layouts, vertex_order, &mut tm)?
     } else {
         solve(
             geometry,
             topology,
             tris,
-            &layouts,
+            layouts,
             weighting,
             vertex_order,
             &mut tm,

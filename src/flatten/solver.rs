@@ -12,7 +12,7 @@ use super::anderson::Anderson;
 use super::global::{GlobalStep, Gradient};
 use super::layout::AxisLayout;
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
-use super::lscm::lscm;
+use super::lscm::{lscm_from_start, lscm_start};
 use super::options::{Method, Report, SolverOptions};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
@@ -131,39 +131,45 @@ impl Solver {
 
     /// Starts from the LSCM flattening (honouring the constraints).
     pub fn init_lscm(&mut self) -> Result<()> {
-        // LSCM and the global step's factorisation are independent and each mostly serial,
-        // so the first start runs them side by side (1M faces: 1.3 s saved; both factors
-        // are alive at once, which the 2 GB budget allows).
+        // LSCM's pin search and vertex ordering come first, with the whole machine; then
+        // the rest of LSCM and the global step's factorisation, independent and each mostly
+        // serial, run side by side, the factorisation reusing LSCM's vertex order (1M
+        // faces: both factors are alive at once, which the 2 GB budget allows).
+        let t = Instant::now();
+        let start = lscm_start(&self.mesh, &self.topology, &self.constraints)?;
+        let start_seconds = t.elapsed().as_secs_f64();
         let factor_too = self.global.is_none() && self.options.method != Method::Lscm;
         let (uv, global) = rayon::join(
             || {
                 let t = Instant::now();
-                let uv = lscm(
+                let uv = lscm_from_start(
                     &self.mesh,
                     &self.geometry,
                     &self.topology,
                     &self.constraints,
                     self.options.lscm_weighting,
+                    &start,
                 );
                 (uv, t.elapsed().as_secs_f64())
             },
-            || factor_too.then(|| self.factor_global()),
+            || factor_too.then(|| self.factor_global(start.vertex_order.as_deref())),
         );
         if let Some((global, seconds)) = global {
             self.timings.factor += seconds;
             self.global = Some(global?);
         }
-        self.timings.lscm += uv.1;
-        self.start_from(uv.0?);
+        self.timings.lscm += start_seconds + uv.1;
+        self.start_from(uv.0?.0);
         Ok(())
     }
 
-    /// Assembles and factors the global step for the current constraints, with its time.
-    fn factor_global(&self) -> (Result<GlobalStep>, f64) {
+    /// Assembles and factors the global step for the current constraints, with its time;
+    /// `vertex_order` as for [`GlobalStep::new`].
+    fn factor_global(&self, vertex_order: Option<&[u32]>) -> (Result<GlobalStep>, f64) {
         let t = Instant::now();
-        let global = self
-            .layouts()
-            .and_then(|layouts| GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts));
+        let global = self.layouts().and_then(|layouts| {
+            GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts, vertex_order)
+        });
         (global, t.elapsed().as_secs_f64())
     }
 
@@ -289,7 +295,7 @@ impl Solver {
     /// One local–global iteration; returns (objective, relative uv change).
     fn iterate(&mut self) -> Result<(f64, f64)> {
         if self.global.is_none() {
-            let (global, seconds) = self.factor_global();
+            let (global, seconds) = self.factor_global(None);
             self.timings.factor += seconds;
             self.global = Some(global?);
         }
