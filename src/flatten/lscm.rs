@@ -8,6 +8,10 @@
 //! lines are eliminated as in the global step, so the start already satisfies them.
 //! Precondition: a validated disk mesh.
 //!
+//! Three stages, so that a caller can run other work beside the factorisation (the solver
+//! runs the global step's): [`lscm_start`] (pins, layouts, ordering), [`lscm_assemble`],
+//! [`LscmSystem::solve`] (factorisation, solve, scaling); [`lscm`] runs all three.
+//!
 //! Large meshes (from `linalg::RENUMBER_FROM` vertices): the pin search and the
 //! fill-reducing ordering of the vertex graph run side by side; the system is assembled
 //! directly in that elimination order (gathered per column from the corners of its vertex,
@@ -88,7 +92,7 @@ pub fn lscm_with_timings(
     weighting: LscmWeighting,
 ) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
     let start = lscm_start(mesh, topology, constraints)?;
-    lscm_from_start(mesh, geometry, topology, constraints, weighting, &start)
+    lscm_assemble(mesh, geometry, topology, weighting, &start).solve(mesh, geometry, constraints)
 }
 
 /// What LSCM decides before assembling: the pins and constraint layouts, and on large
@@ -143,23 +147,43 @@ pub fn lscm_start(
     })
 }
 
-/// The rest of [`lscm_with_timings`]: assembly, factorisation, solve and scaling.
-pub fn lscm_from_start(
+/// An LSCM system assembled from an [`LscmStart`], not yet factored.
+pub struct LscmSystem<'a> {
+    start: &'a LscmStart,
+    system: System,
+    timings: LscmTimings,
+}
+
+enum System {
+    Hermitian(Assembled<c64>),
+    Real(Assembled<f64>),
+}
+
+/// The second stage of [`lscm_with_timings`]: the assembly, as one complex Hermitian
+/// system when u and v share their slots with the textbook weighting, else as the real
+/// (u, v) system.
+pub fn lscm_assemble<'a>(
     mesh: &Mesh,
     geometry: &FaceGeometry,
     topology: &Topology,
-    constraints: &Constraints,
     weighting: LscmWeighting,
-    start: &LscmStart,
-) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
+    start: &'a LscmStart,
+) -> LscmSystem<'a> {
     let (layouts, vertex_order) = (&start.layouts, start.vertex_order.as_deref());
     let mut tm = start.timings;
     let hermitian = weighting == LscmWeighting::Area && layouts[0].slots == layouts[1].slots;
     let tris = mesh.triangles();
-    let mut uv = if hermitian {
-        solve_hermitian(geometry, topology, tris, layouts, vertex_order, &mut tm)?
+    let system = if hermitian {
+        System::Hermitian(assemble_hermitian(
+            geometry,
+            topology,
+            tris,
+            layouts,
+            vertex_order,
+            &mut tm,
+        ))
     } else {
-        solve(
+        System::Real(assemble_real(
             geometry,
             topology,
             tris,
@@ -167,10 +191,44 @@ pub fn lscm_from_start(
             weighting,
             vertex_order,
             &mut tm,
-        )?
+        ))
     };
+    LscmSystem {
+        start,
+        system,
+        timings: tm,
+    }
+}
+
+impl LscmSystem<'_> {
+    /// The last stage of [`lscm_with_timings`]: factorisation, solve, and the rescaling to
+    /// the 3-D area when no pin fixes the scale.
+    pub fn solve(
+        self,
+        mesh: &Mesh,
+        geometry: &FaceGeometry,
+        constraints: &Constraints,
+    ) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
+        let (layouts, mut tm) = (&self.start.layouts, self.timings);
+        let mut uv = match self.system {
+            System::Hermitian(a) => finish_hermitian(a, layouts, &mut tm)?,
+            System::Real(a) => finish_real(a, layouts, &mut tm)?,
+        };
+        rescale(mesh, geometry, constraints, &mut uv, &mut tm)?;
+        Ok((uv, tm))
+    }
+}
+
+/// Refuses a degenerate or inverted result; without pins, scales uv to the 3-D area.
+fn rescale(
+    mesh: &Mesh,
+    geometry: &FaceGeometry,
+    constraints: &Constraints,
+    uv: &mut [[f64; 2]],
+    tm: &mut LscmTimings,
+) -> Result<()> {
     let finish = Instant::now();
-    let uv_area = signed_area(mesh, &uv);
+    let uv_area = signed_area(mesh, uv);
     if uv_area.is_nan() || uv_area <= 0.0 {
         return Err(Error::solve_failed(format!(
             "LSCM produced a degenerate or inverted flattening (uv area {uv_area:e})"
@@ -181,7 +239,7 @@ pub fn lscm_from_start(
         uv.iter_mut().for_each(|w| *w = [w[0] * s, w[1] * s]);
     }
     tm.finish += finish.elapsed().as_secs_f64();
-    Ok((uv, tm))
+    Ok(())
 }
 
 /// Candidate extra pin sets, tried in order (the second turns the pair by 90° for when
@@ -225,10 +283,19 @@ fn layouts_with(
     Ok([lu, lv])
 }
 
+/// A system assembled in `order` (in elimination order; `None`: as numbered), with its
+/// right-hand side.
+struct Assembled<T> {
+    matrix: UpperCsc<T>,
+    rhs: Vec<T>,
+    order: Option<Vec<u32>>,
+}
+
 /// The real coupled system over (u, v): any weighting, any yarn lines. The form is
 /// Σ_t w_t [u; v]ᵀ [[G G, K], [Kᵀ, G G]] [u; v] per face, G G = ∇φ_i·∇φ_j and
 /// K_ij = ∇φ_i × ∇φ_j (the signed-area coupling).
-fn solve(
+/// Its right-hand side is in slot numbering.
+fn assemble_real(
     geometry: &FaceGeometry,
     topology: &Topology,
     triangles: &[[u32; 3]],
@@ -236,7 +303,7 @@ fn solve(
     weighting: LscmWeighting,
     vertex_order: Option<&[u32]>,
     tm: &mut LscmTimings,
-) -> Result<Vec<[f64; 2]>> {
+) -> Assembled<f64> {
     let clock = Instant::now();
     let unknowns = Unknowns::new(&[&layouts[0], &layouts[1]]);
     let order = vertex_order.map(|o| unknowns.order_from_vertices(o));
@@ -262,12 +329,21 @@ fn solve(
     );
     drop(coupling);
     let n = unknowns.len();
-    let mut x = fixed_rhs(geometry, triangles, layouts, weighting, n);
+    let rhs = fixed_rhs(geometry, triangles, layouts, weighting, n);
     drop(unknowns);
     tm.assembly = clock.elapsed().as_secs_f64();
-    let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
-    drop(matrix);
-    tm.add_factor(ft);
+    Assembled { matrix, rhs, order }
+}
+
+/// The factorisation, solve and scatter of [`assemble_real`]'s system.
+fn finish_real(
+    system: Assembled<f64>,
+    layouts: &[AxisLayout; 2],
+    tm: &mut LscmTimings,
+) -> Result<Vec<[f64; 2]>> {
+    let Assembled { matrix, rhs, order } = system;
+    let mut x = rhs;
+    let mut chol = factor_system(matrix, order.as_deref(), tm)?;
     let clock = Instant::now();
     solve_assembled(&mut chol, &mut x, order.as_deref())?;
     drop(chol);
@@ -284,6 +360,17 @@ fn solve(
         .collect();
     tm.finish = clock.elapsed().as_secs_f64();
     Ok(uv)
+}
+
+/// Factors an assembled matrix (dropped once factored), adding the stage timings.
+fn factor_system<T: Scalar>(
+    matrix: UpperCsc<T>,
+    order: Option<&[u32]>,
+    tm: &mut LscmTimings,
+) -> Result<SparseCholesky<T>> {
+    let (chol, ft) = factor_assembled(&matrix, order)?;
+    tm.add_factor(ft);
+    Ok(chol)
 }
 
 /// Factors a matrix assembled in `order` (already in elimination order), or as numbered.
@@ -355,26 +442,28 @@ fn fixed_rhs(
     x
 }
 
+/// The fixed value u + iv of fixed slot `k`.
+fn fixed_value(layouts: &[AxisLayout; 2], k: u32) -> c64 {
+    c64::new(
+        layouts[0].fixed_values[k as usize],
+        layouts[1].fixed_values[k as usize],
+    )
+}
+
 /// The same minimisation as one complex Hermitian system in z = u + iv, half the unknowns
 /// and a quarter of the entries of the real one: E = zᴴ H z with H = L − iK, L the
 /// cotangent Laplacian and K the antisymmetric area coupling (non-zero on boundary edges
 /// only). Requires u and v to share their slots (pins only, no yarn lines).
-fn solve_hermitian(
+/// Its right-hand side is in the assembled numbering.
+fn assemble_hermitian(
     geometry: &FaceGeometry,
     topology: &Topology,
     triangles: &[[u32; 3]],
     layouts: &[AxisLayout; 2],
     vertex_order: Option<&[u32]>,
     tm: &mut LscmTimings,
-) -> Result<Vec<[f64; 2]>> {
+) -> Assembled<c64> {
     let clock = Instant::now();
-    let slots = &layouts[0].slots;
-    let fixed = |k: u32| {
-        c64::new(
-            layouts[0].fixed_values[k as usize],
-            layouts[1].fixed_values[k as usize],
-        )
-    };
     let unknowns = Unknowns::new(&[&layouts[0]]);
     let order = vertex_order.map(|o| unknowns.order_from_vertices(o));
     // H[a][b] for a = tri[i], b = tri[j].
@@ -393,13 +482,24 @@ fn solve_hermitian(
     // Rows of the couplings are in the assembled numbering.
     let mut rhs = vec![c64::new(0.0, 0.0); unknowns.len()];
     for &(row, _, f, h) in &coupling {
-        rhs[row as usize] -= h * fixed(f);
+        rhs[row as usize] -= h * fixed_value(layouts, f);
     }
     drop(unknowns);
     tm.assembly = clock.elapsed().as_secs_f64();
-    let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
-    drop(matrix);
-    tm.add_factor(ft);
+    Assembled { matrix, rhs, order }
+}
+
+/// The factorisation, solve and scatter of [`assemble_hermitian`]'s system.
+fn finish_hermitian(
+    system: Assembled<c64>,
+    layouts: &[AxisLayout; 2],
+    tm: &mut LscmTimings,
+) -> Result<Vec<[f64; 2]>> {
+    let Assembled { matrix, rhs, order } = system;
+    let mut rhs = rhs;
+    let slots = &layouts[0].slots;
+    let fixed = |k: u32| fixed_value(layouts, k);
+    let mut chol = factor_system(matrix, order.as_deref(), tm)?;
     let clock = Instant::now();
     let done = chol.solve_in_place(&mut rhs, 1);
     drop(chol);
@@ -435,6 +535,39 @@ pub fn signed_area(mesh: &Mesh, uv: &[[f64; 2]]) -> f64 {
 mod tests {
     use super::*;
     use crate::generate;
+
+    fn solve(
+        geometry: &FaceGeometry,
+        topology: &Topology,
+        triangles: &[[u32; 3]],
+        layouts: &[AxisLayout; 2],
+        weighting: LscmWeighting,
+        vertex_order: Option<&[u32]>,
+        tm: &mut LscmTimings,
+    ) -> Result<Vec<[f64; 2]>> {
+        let system = assemble_real(
+            geometry,
+            topology,
+            triangles,
+            layouts,
+            weighting,
+            vertex_order,
+            tm,
+        );
+        finish_real(system, layouts, tm)
+    }
+
+    fn solve_hermitian(
+        geometry: &FaceGeometry,
+        topology: &Topology,
+        triangles: &[[u32; 3]],
+        layouts: &[AxisLayout; 2],
+        vertex_order: Option<&[u32]>,
+        tm: &mut LscmTimings,
+    ) -> Result<Vec<[f64; 2]>> {
+        let system = assemble_hermitian(geometry, topology, triangles, layouts, vertex_order, tm);
+        finish_hermitian(system, layouts, tm)
+    }
 
     #[test]
     fn hermitian_and_real_systems_agree() {

@@ -12,7 +12,7 @@ use super::anderson::Anderson;
 use super::global::{GlobalStep, Gradient};
 use super::layout::AxisLayout;
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
-use super::lscm::{lscm_from_start, lscm_start};
+use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
@@ -131,25 +131,26 @@ impl Solver {
 
     /// Starts from the LSCM flattening (honouring the constraints).
     pub fn init_lscm(&mut self) -> Result<()> {
-        // LSCM's pin search and vertex ordering come first, with the whole machine; then
-        // the rest of LSCM and the global step's factorisation, independent and each mostly
-        // serial, run side by side, the factorisation reusing LSCM's vertex order (1M
-        // faces: both factors are alive at once, which the 2 GB budget allows).
+        // LSCM's pin search and vertex ordering, then its (parallel) assembly, come first
+        // with the whole machine; then LSCM's factorisation and solve and the global step's
+        // factorisation, independent and each mostly serial, run side by side, the latter
+        // reusing LSCM's vertex order (1M faces: both factors are alive at once, which the
+        // 2 GB budget allows).
         let t = Instant::now();
         let start = lscm_start(&self.mesh, &self.topology, &self.constraints)?;
-        let start_seconds = t.elapsed().as_secs_f64();
+        let system = lscm_assemble(
+            &self.mesh,
+            &self.geometry,
+            &self.topology,
+            self.options.lscm_weighting,
+            &start,
+        );
+        let before = t.elapsed().as_secs_f64();
         let factor_too = self.global.is_none() && self.options.method != Method::Lscm;
         let (uv, global) = rayon::join(
             || {
                 let t = Instant::now();
-                let uv = lscm_from_start(
-                    &self.mesh,
-                    &self.geometry,
-                    &self.topology,
-                    &self.constraints,
-                    self.options.lscm_weighting,
-                    &start,
-                );
+                let uv = system.solve(&self.mesh, &self.geometry, &self.constraints);
                 (uv, t.elapsed().as_secs_f64())
             },
             || factor_too.then(|| self.factor_global(start.vertex_order.as_deref())),
@@ -158,7 +159,7 @@ impl Solver {
             self.timings.factor += seconds;
             self.global = Some(global?);
         }
-        self.timings.lscm += start_seconds + uv.1;
+        self.timings.lscm += before + uv.1;
         self.start_from(uv.0?.0);
         Ok(())
     }

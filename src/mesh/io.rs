@@ -268,30 +268,38 @@ const OBJ_KEYWORDS: &[&str] = &[
     "usemap",
 ];
 
-/// The first pass and tobj's parse of its output, side by side (see `chunk_pipe`): the
-/// ordering polygon needs the number of vertices up front, which a quick count of `v`
-/// lines gives. When that count disagrees with the scan's (blanks other than ASCII ones
-/// around a `v`), or no thread can be started, the two passes run one after the other.
-/// A scan error comes first; tobj's result is returned as is for the caller to rank.
+/// The first pass and tobj's parse of its output. From [`PIPE_FROM_BYTES`] on they run side
+/// by side (see `chunk_pipe`): the ordering polygon needs the number of vertices up front,
+/// which a quick count of `v` lines gives. When that count disagrees with the scan's
+/// (blanks other than ASCII ones around a `v`), or no thread can be started, or the text
+/// is short, the two passes run one after the other. A scan error comes first; tobj's
+/// result is returned as is for the caller to rank.
 fn scan_and_load(text: &str) -> Result<(ObjScan, Result<tobj::Mesh>)> {
-    let expected = count_vertex_statements(text);
-    let piped = chunk_pipe::pipe(
-        ordering_polygon(expected),
-        |sink| scan_obj(text, |body| sink.send(body)),
-        |reader| load_with_tobj(reader, text),
-    );
-    match piped {
-        Some((Err(e), _)) => Err(e),
-        Some((Ok(scan), model)) if scan.vertex_lines.len() == expected => Ok((scan, model)),
-        _ => {
-            let scan = scan_obj(text, |_| {})?;
-            let mut input = ordering_polygon(scan.vertex_lines.len());
-            input.push_str(&scan.body);
-            let model = load_with_tobj(&mut input.as_bytes(), text);
-            Ok((scan, model))
+    if text.len() >= PIPE_FROM_BYTES {
+        let expected = count_vertex_statements(text);
+        let piped = chunk_pipe::pipe(
+            ordering_polygon(expected),
+            |sink| scan_obj(text, |body| sink.send(body)),
+            |reader| load_with_tobj(reader, text),
+        );
+        match piped {
+            Some((Err(e), _)) => return Err(e),
+            Some((Ok(scan), model)) if scan.vertex_lines.len() == expected => {
+                return Ok((scan, model))
+            }
+            _ => {}
         }
     }
+    let scan = scan_obj(text, |_| {})?;
+    let mut input = ordering_polygon(scan.vertex_lines.len());
+    input.push_str(&scan.body);
+    let model = load_with_tobj(&mut input.as_bytes(), text);
+    Ok((scan, model))
 }
+
+/// Texts from this size on are read through `chunk_pipe`; below, a thread costs more than
+/// the overlap saves (and fuzzing, which feeds short texts, runs 3x faster without it).
+const PIPE_FROM_BYTES: usize = 4 * chunk_pipe::CHUNK_BYTES;
 
 /// Lines whose first word is `v`, counted with ASCII blanks only (the scan's count, but
 /// for other Unicode blanks, for which `scan_and_load` falls back).
