@@ -19,7 +19,7 @@ use super::quasi_newton::QuasiNewton;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
-use crate::linalg::{deterministic_sum, Mat2, CHUNK};
+use crate::linalg::{deterministic_sum, join_if, Mat2, CHUNK, PARALLEL_SETUP_FROM_FACES};
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use rayon::prelude::*;
@@ -70,7 +70,9 @@ impl Solver {
         // faces) and is discarded with an invalid mesh, so it is computed while the
         // mostly serial topology and validation run.
         let t = Instant::now();
-        let ((topology, report, validate), geometry) = rayon::join(
+        let parallel = mesh.triangle_count() >= PARALLEL_SETUP_FROM_FACES;
+        let ((topology, report, validate), geometry) = join_if(
+            parallel,
             || {
                 let topology = Topology::new(mesh);
                 let report = validate_with(mesh, &topology);

@@ -22,6 +22,25 @@ pub const CHUNK: usize = 2048;
 /// iteration cost bob (3.7k vertices) as much as its local step that way.
 pub const SEQUENTIAL_SUM_BELOW: usize = 1 << 16;
 
+/// Meshes with fewer faces than this build their topology, validate and precompute on the
+/// calling thread: the work is under a millisecond, less than a round trip to the rayon
+/// pool, and small inputs (the Miri tests, most C API calls) never start the pool.
+pub const PARALLEL_SETUP_FROM_FACES: usize = 1 << 14;
+
+/// `rayon::join(a, b)` when `parallel`, else `(a(), b())` on the calling thread. Either way
+/// the results are the same: use it only for independent closures.
+pub fn join_if<RA: Send, RB: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> RA + Send,
+    b: impl FnOnce() -> RB + Send,
+) -> (RA, RB) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
+    }
+}
+
 /// Σ f(i) for i in 0..len, bit-identical for any thread count: per-chunk partial sums
 /// (in parallel from [`SEQUENTIAL_SUM_BELOW`] terms on), then added in chunk order. Up to
 /// `STACK_CHUNKS` chunks (2M terms) the partial sums live on the stack, so the iterations'

@@ -11,6 +11,7 @@
 //! size apart from tiny per-vertex sorts, and deterministic.
 
 use super::Mesh;
+use crate::linalg::{join_if, PARALLEL_SETUP_FROM_FACES};
 
 /// Edges, boundary loops, components and adjacency of a mesh (see the module docs).
 #[derive(Debug, Clone)]
@@ -47,10 +48,12 @@ impl Topology {
     pub fn new(mesh: &Mesh) -> Topology {
         let tris = mesh.triangles();
         let nv = mesh.vertex_count();
-        // Two independent halves, side by side: vertex corners and components; edges and
-        // what follows from them (the larger half).
+        // Two independent halves, side by side on large meshes: vertex corners and
+        // components; edges and what follows from them (the larger half).
+        let parallel = tris.len() >= PARALLEL_SETUP_FROM_FACES;
         let ((corner_offsets, corner_list, referenced, component_representatives), edge_parts) =
-            rayon::join(
+            join_if(
+                parallel,
                 || {
                     let (offsets, list) = csr(nv, tris.len() * 3, |c| tris[c / 3][c % 3]);
                     let referenced: Vec<bool> = offsets.windows(2).map(|w| w[0] < w[1]).collect();
@@ -59,7 +62,8 @@ impl Topology {
                 },
                 || {
                     let (edges, edge_offsets, edge_half_edges) = build_edges(tris, nv);
-                    let (neighbors, boundary) = rayon::join(
+                    let (neighbors, boundary) = join_if(
+                        parallel,
                         || build_neighbors(&edges, nv),
                         || boundary_half_edges(tris, &edge_offsets, &edge_half_edges, nv),
                     );

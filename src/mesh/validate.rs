@@ -11,6 +11,7 @@
 use super::topology::{find, half_edge_ends, union, Topology};
 use super::Mesh;
 use crate::error::{Error, ErrorKind, Result};
+use crate::linalg::{join_if, PARALLEL_SETUP_FROM_FACES};
 use std::fmt;
 
 /// Largest accepted |coordinate|: squared lengths of differences must stay finite.
@@ -304,18 +305,23 @@ pub fn validate_with(mesh: &Mesh, topo: &Topology) -> ValidationReport {
         check(&mut c);
         c
     };
-    let ((corners, areas), (duplicates, (edges, fans))) = rayon::join(
+    let parallel = tris.len() >= PARALLEL_SETUP_FROM_FACES;
+    let ((corners, areas), (duplicates, (edges, fans))) = join_if(
+        parallel,
         || {
-            rayon::join(
+            join_if(
+                parallel,
                 || run(&|c| check_repeated_corners(tris, c)),
                 || run(&|c| check_zero_area(mesh, c)),
             )
         },
         || {
-            rayon::join(
+            join_if(
+                parallel,
                 || run(&|c| check_duplicates(topo, tris, c)),
                 || {
-                    rayon::join(
+                    join_if(
+                        parallel,
                         || run(&|c| check_edges(topo, tris, c)),
                         || run(&|c| check_vertex_fans(topo, tris, c)),
                     )

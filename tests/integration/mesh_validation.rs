@@ -325,6 +325,47 @@ fn duplicate_face_names_both() {
 }
 
 #[test]
+fn a_large_mesh_is_validated_side_by_side_with_the_same_report() {
+    // 20k faces: the topology and the checks run in parallel (from 16k faces). The same
+    // defects as in the small cases must be reported, in the same order, for any pool.
+    let (mut p, mut t) = grid_arrays(100, 100);
+    let n = t.len() as u32;
+    let [a, b, c] = t[3];
+    t.push([c, b, a]); // face n: duplicate of face 3
+    t.push([4, 1, 4]); // face n + 1: repeated corner
+    p.push([0.5, 0.0, 0.0]); // vertex 10201, on the edge 0-1
+    t.push([0, 1, 10201]); // face n + 2: zero area
+    let mesh = Mesh::new(p, t).unwrap();
+    let report = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| validate(&mesh))
+    };
+    let r = report(2);
+    for threads in [1, 8] {
+        assert_eq!(report(threads).to_string(), r.to_string());
+    }
+    let (d, rc, z) = (
+        only(&r, ProblemKind::DuplicateFace),
+        only(&r, ProblemKind::RepeatedCorner),
+        only(&r, ProblemKind::ZeroAreaFace),
+    );
+    assert_eq!((d.len(), rc.len(), z.len()), (1, 1, 1), "{r}");
+    assert_eq!(
+        (d[0].face, rc[0].face, z[0].face),
+        (Some(n), Some(n + 1), Some(n + 2))
+    );
+    // Kinds in the report's fixed order, the non-manifold edge 0-1 included.
+    let k = kinds(&r);
+    let mut sorted = k.clone();
+    sorted.sort_by_key(|&kind| kind as usize);
+    assert_eq!(k, sorted, "{r}");
+    assert!(k.contains(&ProblemKind::NonManifoldEdge), "{r}");
+}
+
+#[test]
 fn repeated_corner() {
     let (p, mut t) = grid_arrays(2, 1);
     t.push([4, 1, 4]);
