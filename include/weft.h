@@ -28,6 +28,10 @@
  *   handles concurrently, with results identical to a serial run.
  * - The progress callback runs on the calling thread, during the call.
  * - weft_last_error_message() is per thread.
+ * - weft computes with worker threads of its own: a pool of one thread per core, started
+ *   on first use and kept (RAYON_NUM_THREADS caps it), and one short-lived thread per read
+ *   of an OBJ text of 256 KiB or more. Every call returns only once that work is done, and
+ *   results do not depend on the number of threads.
  *
  * ABI: within one 0.MINOR series the ABI is stable (same functions, struct layouts and
  * enum values); a MINOR bump may change it. Status values are never renumbered.
