@@ -10,8 +10,9 @@
 //! later solve is two triangular solves on a preallocated workspace (no allocation per
 //! iteration), optionally on right-hand sides already in elimination order. Solves run with
 //! `Par::Seq`: faer's parallel triangular solves were measured 3.4x slower on 2 cores
-//! (DESIGN.md §4). Large systems instead solve their columns (u and v) side by side, one
-//! sequential solve per column (see [`COLUMNS_IN_PARALLEL_FROM`]).
+//! (DESIGN.md §4). Large systems (and simplicial ones with many entries) instead solve
+//! their columns (u and v) side by side, one sequential solve per column (see
+//! `solves_by_column`).
 
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -402,12 +403,14 @@ impl<T: Scalar> SparseCholesky<T> {
                 ))
             })?;
         drop(factor_mem);
-        let solve_req = symbolic.solve_in_place_scratch::<T>(max_rhs, Par::Seq);
+        // Factors solved by column need the multi-column workspace for one column only,
+        // plus one one-column workspace per column.
+        let per_column = max_rhs > 1 && solves_by_column(&symbolic);
+        let solve_cols = if per_column { 1 } else { max_rhs };
+        let solve_req = symbolic.solve_in_place_scratch::<T>(solve_cols, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
             .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
-        // One-column workspaces, for the per-column solves only.
         let column_req = symbolic.solve_in_place_scratch::<T>(1, Par::Seq);
-        let per_column = max_rhs > 1 && solves_by_column(&symbolic);
         let column_workspaces = (0..if per_column { max_rhs } else { 0 })
             .map(|_| MemBuffer::try_new(column_req))
             .collect::<std::result::Result<Vec<_>, _>>()
@@ -690,14 +693,9 @@ mod tests {
         let b: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.61).cos()).collect();
         let mut together = b.clone();
         let (symbolic, values) = (&chol.symbolic, &chol.values[..]);
-        triangular_solves(
-            symbolic,
-            values,
-            &mut together,
-            2,
-            false,
-            &mut chol.workspace,
-        );
+        let mut two_columns =
+            MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(2, Par::Seq)).unwrap();
+        triangular_solves(symbolic, values, &mut together, 2, false, &mut two_columns);
         for threads in [1, 2, 8] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)

@@ -11,8 +11,8 @@
 //! (1) drop `o`/`g`/`usemtl`/`mtllib` lines so there is a single model, (2) prepend one
 //! synthetic polygon `f 1 2 ... N` so first use equals file order and no vertex is unused,
 //! then discard its triangles, and (3) on a `tobj` error rescan the text to name the line.
-//! The rewriting pass runs on its own thread and hands its output to `tobj` in chunks
-//! (`chunk_pipe`), so the two passes overlap.
+//! For texts from 256 KiB on, the rewriting pass runs on its own thread and hands its
+//! output to `tobj` in chunks (`chunk_pipe`), so the two passes overlap.
 //!
 //! Vertex lines: `v x y z`, `v x y z r g b` (colours, dropped) and `v x y z w` (a homogeneous
 //! weight: the point is (x/w, y/w, z/w), tobj's reading).
@@ -298,7 +298,8 @@ fn scan_and_load(text: &str) -> Result<(ObjScan, Result<tobj::Mesh>)> {
 }
 
 /// Texts from this size on are read through `chunk_pipe`; below, a thread costs more than
-/// the overlap saves (and fuzzing, which feeds short texts, runs 3x faster without it).
+/// the overlap saves (the fuzzer, which feeds short texts, ran 650 inputs/s with a thread per
+/// read and 3.6k/s without).
 const PIPE_FROM_BYTES: usize = 4 * chunk_pipe::CHUNK_BYTES;
 
 /// Lines whose first word is `v`, counted with ASCII blanks only (the scan's count, but
@@ -317,7 +318,12 @@ fn count_vertex_statements(text: &str) -> usize {
 fn scan_obj(text: &str, mut spill: impl FnMut(&mut String)) -> Result<ObjScan> {
     let mut scan = ObjScan {
         vertex_lines: Vec::new(),
-        body: String::with_capacity((text.len() + 16).min(chunk_pipe::CHUNK_BYTES + 256)),
+        // A streamed body holds one chunk at a time; a collected one the whole text.
+        body: String::with_capacity(if text.len() >= PIPE_FROM_BYTES {
+            chunk_pipe::CHUNK_BYTES + 256
+        } else {
+            text.len() + 16
+        }),
         all_corners_have_vt: true,
         texcoord_count: 0,
         normal_count: 0,
