@@ -52,24 +52,16 @@ fn bob_matches_the_authors() {
     check("bob.obj", 1.01e-1, 0);
 }
 
-/// The result must not hinge on how the input happens to be written. Octo_cut2 is the
-/// mesh on which accelerated iterations once ended anywhere between error_avg 8e-2 and 2.5
-/// depending on float32 rounding, a rotation, a relabelling or a change of units (issue 2;
-/// a nearly collapsed uv triangle dominates the average). Five renderings of the mesh must
-/// now end within 5% of each other (measured: 1.344e-2…1.356e-2) and below the authors.
-#[test]
-fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
-    let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
-        return;
-    };
+/// Five renderings of Octo_cut2: as read, float32 coordinates, rotated, relabelled, in mm.
+fn octo_cut2_renderings() -> Option<Vec<(&'static str, weft::Mesh)>> {
+    let mesh = shared_mesh("Octo_cut2.obj")?;
     let p = mesh.positions();
     let t = mesh.triangles().to_vec();
     let remap = |f: &dyn Fn([f64; 3]) -> [f64; 3]| {
         weft::Mesh::new(p.iter().map(|&q| f(q)).collect(), t.clone()).unwrap()
     };
     let (c, s) = (0.6, 0.8);
-    let variants = [
-        ("as read", mesh.clone()),
+    Some(vec![
         ("float32", remap(&|q| q.map(|x| x as f32 as f64))),
         (
             "rotated",
@@ -77,14 +69,27 @@ fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
         ),
         ("relabelled", weft::generate::shuffle_vertices(&mesh, 9).0),
         ("in mm", remap(&|q| q.map(|x| 1000.0 * x))),
-    ];
+        ("as read", mesh),
+    ])
+}
+
+/// Flattens every rendering with `o`; each must end at or below the authors' error_avg
+/// and flipped faces, and all within `spread` (max / min error_avg) of each other.
+fn check_octo_cut2_renderings(o: &weft::SolverOptions, spread: f64) {
+    let Some(variants) = octo_cut2_renderings() else {
+        return;
+    };
     let errors: Vec<f64> = variants
         .iter()
         .map(|(name, m)| {
-            let e = solve(m, &Constraints::new(), &options(Method::Chebyshev)).error();
+            let s = solve(m, &Constraints::new(), o);
+            let e = s.error();
             println!(
-                "Octo_cut2 {name}: error_avg {:e}, flipped {}",
-                e.error_avg, e.flipped
+                "Octo_cut2 {name} (tol {:e}): {} iterations, error_avg {:e}, flipped {}",
+                o.tolerance,
+                s.iterations(),
+                e.error_avg,
+                e.flipped
             );
             assert!(e.error_avg <= 2.87e-1 && e.flipped <= 26, "{name}");
             e.error_avg
@@ -93,7 +98,30 @@ fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
     let (lo, hi) = errors
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
-    assert!(hi <= 1.05 * lo, "error_avg spread {lo:e}…{hi:e}");
+    assert!(hi <= spread * lo, "error_avg spread {lo:e}…{hi:e}");
+}
+
+/// The result must not hinge on how the input happens to be written. Octo_cut2 is the
+/// mesh on which accelerated iterations once ended anywhere between error_avg 8e-2 and 2.5
+/// depending on float32 rounding, a rotation, a relabelling or a change of units (issue 2;
+/// a nearly collapsed uv triangle dominates the average). Five renderings of the mesh must
+/// now end within 5% of each other (measured: 1.344e-2…1.356e-2) and below the authors.
+#[test]
+fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
+    check_octo_cut2_renderings(&options(Method::Chebyshev), 1.05);
+}
+
+/// The README's faster setting for hard pieces, `--tol 3e-4`, stops the same plain
+/// trajectory earlier (131 iterations instead of 643 on Octo_cut2): it must be as
+/// independent of the rendering (measured over 16 renderings: 3.07e-2…3.16e-2) and still
+/// below the authors' error.
+#[test]
+fn octo_cut2_at_tolerance_3e_4_is_as_independent_of_the_rendering() {
+    let o = weft::SolverOptions {
+        tolerance: 3e-4,
+        ..options(Method::Chebyshev)
+    };
+    check_octo_cut2_renderings(&o, 1.05);
 }
 
 /// L-BFGS (opt-in, `lbfgs_history`) on the authors' meshes: the same bars as the default
