@@ -47,8 +47,10 @@ pub struct SolverOptions {
     pub anderson_history: u32,
     /// L-BFGS history length (default 0 = off). When above 0, L-BFGS with the global
     /// step's Laplacian as initial Hessian replaces Anderson acceleration: many fewer
-    /// iterations on hard meshes (Octo_cut2: 643 → 70–90), the objective still
-    /// non-increasing. See `quasi_newton` for the method and BENCHMARKS.md for the
+    /// iterations on hard meshes (Octo_cut2: 643 → 47–90), the objective still
+    /// non-increasing, but there the final error depends on how the input is written
+    /// (Octo_cut2 over 16 renderings: error_avg 1.4e-2…35, against 1.34e-2…1.35e-2 for
+    /// the default). See `quasi_newton` for the method and BENCHMARKS.md for the
     /// measurements.
     pub lbfgs_history: u32,
 }

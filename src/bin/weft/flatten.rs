@@ -84,7 +84,9 @@ pub struct FlattenArgs {
     #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
     pub anderson: u32,
     /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
-    /// fewer iterations on hard meshes, the objective still non-increasing
+    /// fewer iterations on hard meshes, the objective still non-increasing, but there the
+    /// final error depends on rounding (how the input is written); --tol 3e-4 is the
+    /// rendering-independent way to stop sooner
     #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
     pub lbfgs: u32,
     /// Print one JSON object with the results on stdout
