@@ -284,7 +284,7 @@ fn layouts_with(
 }
 
 /// A system assembled in `order` (in elimination order; `None`: as numbered), with its
-/// right-hand side.
+/// right-hand side in slot numbering.
 struct Assembled<T> {
     matrix: UpperCsc<T>,
     rhs: Vec<T>,
@@ -294,7 +294,6 @@ struct Assembled<T> {
 /// The real coupled system over (u, v): any weighting, any yarn lines. The form is
 /// Σ_t w_t [u; v]ᵀ [[G G, K], [Kᵀ, G G]] [u; v] per face, G G = ∇φ_i·∇φ_j and
 /// K_ij = ∇φ_i × ∇φ_j (the signed-area coupling).
-/// Its right-hand side is in slot numbering.
 fn assemble_real(
     geometry: &FaceGeometry,
     topology: &Topology,
@@ -341,13 +340,7 @@ fn finish_real(
     layouts: &[AxisLayout; 2],
     tm: &mut LscmTimings,
 ) -> Result<Vec<[f64; 2]>> {
-    let Assembled { matrix, rhs, order } = system;
-    let mut x = rhs;
-    let mut chol = factor_system(matrix, order.as_deref(), tm)?;
-    let clock = Instant::now();
-    solve_assembled(&mut chol, &mut x, order.as_deref())?;
-    drop(chol);
-    tm.solve = clock.elapsed().as_secs_f64();
+    let x = system.solve(tm)?;
     let clock = Instant::now();
     let (xu, xv) = x.split_at(layouts[0].free_count);
     let uv = (0..layouts[0].slots.len())
@@ -362,15 +355,23 @@ fn finish_real(
     Ok(uv)
 }
 
-/// Factors an assembled matrix (dropped once factored), adding the stage timings.
-fn factor_system<T: Scalar>(
-    matrix: UpperCsc<T>,
-    order: Option<&[u32]>,
-    tm: &mut LscmTimings,
-) -> Result<SparseCholesky<T>> {
-    let (chol, ft) = factor_assembled(&matrix, order)?;
-    tm.add_factor(ft);
-    Ok(chol)
+impl<T: Scalar> Assembled<T> {
+    /// Factors the matrix (dropped once factored) and solves; returns the solution in
+    /// slot numbering, adding the stage timings.
+    fn solve(self, tm: &mut LscmTimings) -> Result<Vec<T>> {
+        let Assembled {
+            matrix,
+            mut rhs,
+            order,
+        } = self;
+        let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
+        drop(matrix);
+        tm.add_factor(ft);
+        let clock = Instant::now();
+        solve_assembled(&mut chol, &mut rhs, order.as_deref())?;
+        tm.solve = clock.elapsed().as_secs_f64();
+        Ok(rhs)
+    }
 }
 
 /// Factors a matrix assembled in `order` (already in elimination order), or as numbered.
@@ -383,11 +384,15 @@ fn factor_assembled<T: Scalar>(
 }
 
 /// Solves with `x` in slot numbering for a matrix assembled in `order`.
-fn solve_assembled(chol: &mut SparseCholesky, x: &mut [f64], order: Option<&[u32]>) -> Result<()> {
+fn solve_assembled<T: Scalar>(
+    chol: &mut SparseCholesky<T>,
+    x: &mut [T],
+    order: Option<&[u32]>,
+) -> Result<()> {
     let Some(order) = order else {
         return chol.solve_in_place(x, 1);
     };
-    let mut y: Vec<f64> = order.iter().map(|&u| x[u as usize]).collect();
+    let mut y: Vec<T> = order.iter().map(|&u| x[u as usize]).collect();
     chol.solve_in_place(&mut y, 1)?;
     for (k, &u) in order.iter().enumerate() {
         x[u as usize] = y[k];
@@ -454,7 +459,6 @@ fn fixed_value(layouts: &[AxisLayout; 2], k: u32) -> c64 {
 /// and a quarter of the entries of the real one: E = zᴴ H z with H = L − iK, L the
 /// cotangent Laplacian and K the antisymmetric area coupling (non-zero on boundary edges
 /// only). Requires u and v to share their slots (pins only, no yarn lines).
-/// Its right-hand side is in the assembled numbering.
 fn assemble_hermitian(
     geometry: &FaceGeometry,
     topology: &Topology,
@@ -479,10 +483,12 @@ fn assemble_hermitian(
         },
         order.as_deref(),
     );
-    // Rows of the couplings are in the assembled numbering.
+    // Rows of the couplings are in the assembled numbering; the right-hand side is kept
+    // in slot numbering, as the real system's.
     let mut rhs = vec![c64::new(0.0, 0.0); unknowns.len()];
     for &(row, _, f, h) in &coupling {
-        rhs[row as usize] -= h * fixed_value(layouts, f);
+        let slot = order.as_ref().map_or(row, |o| o[row as usize]);
+        rhs[slot as usize] -= h * fixed_value(layouts, f);
     }
     drop(unknowns);
     tm.assembly = clock.elapsed().as_secs_f64();
@@ -495,28 +501,13 @@ fn finish_hermitian(
     layouts: &[AxisLayout; 2],
     tm: &mut LscmTimings,
 ) -> Result<Vec<[f64; 2]>> {
-    let Assembled { matrix, rhs, order } = system;
-    let mut rhs = rhs;
+    let z = system.solve(tm)?;
     let slots = &layouts[0].slots;
     let fixed = |k: u32| fixed_value(layouts, k);
-    let mut chol = factor_system(matrix, order.as_deref(), tm)?;
-    let clock = Instant::now();
-    let done = chol.solve_in_place(&mut rhs, 1);
-    drop(chol);
-    done?;
-    if let Some(order) = &order {
-        // Back to slot numbering.
-        let assembled = std::mem::take(&mut rhs);
-        rhs = vec![c64::new(0.0, 0.0); assembled.len()];
-        for (k, &u) in order.iter().enumerate() {
-            rhs[u as usize] = assembled[k];
-        }
-    }
-    tm.solve = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let uv = (0..slots.len())
         .map(|v| match slots[v] {
-            Slot::Free(k) => [rhs[k as usize].re, rhs[k as usize].im],
+            Slot::Free(k) => [z[k as usize].re, z[k as usize].im],
             Slot::Fixed(f) => [fixed(f).re, fixed(f).im],
             Slot::Unused => [0.0, 0.0],
         })
