@@ -52,7 +52,7 @@ fn bob_matches_the_authors() {
     check("bob.obj", 1.01e-1, 0);
 }
 
-/// Five renderings of Octo_cut2: as read, float32 coordinates, rotated, relabelled, in mm.
+/// Five renderings of Octo_cut2: float32 coordinates, rotated, relabelled, in mm, as read.
 fn octo_cut2_renderings() -> Option<Vec<(&'static str, weft::Mesh)>> {
     let mesh = shared_mesh("Octo_cut2.obj")?;
     let p = mesh.positions();
