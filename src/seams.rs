@@ -96,15 +96,11 @@ fn check_uv(cut: &CutMesh, uv: &[[f64; 2]]) -> Result<()> {
 }
 
 /// Writes the original mesh of `cut` with the per-corner flattening `uv` (of the cut mesh)
-/// to the OBJ file `path` (created or truncated). See the module docs for the layout.
+/// to the OBJ file `path`, atomically ([`crate::export::write_file`]: a failed write keeps
+/// the old file). See the module docs for the layout.
 pub fn write_obj_cut(path: impl AsRef<Path>, cut: &CutMesh, uv: &[[f64; 2]]) -> Result<()> {
-    let path = path.as_ref();
     check_uv(cut, uv)?;
-    let io_error = |e: std::io::Error| Error::io(format!("cannot write {}: {e}", path.display()));
-    let file = std::fs::File::create(path).map_err(io_error)?;
-    let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
-    write_lines(&mut out, cut, uv).map_err(io_error)?;
-    out.flush().map_err(io_error)
+    crate::export::write_file(path, |mut w| write_lines(&mut w, cut, uv))
 }
 
 /// [`write_obj_cut`] to any writer.

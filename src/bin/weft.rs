@@ -2,9 +2,10 @@
 //! (Chebyshev nets), checks meshes, and benchmarks the solver.
 //!
 //! Exit status: 0 success, 2 bad input (unreadable or malformed mesh, a mesh that is not a
-//! disk, an option out of range; the message names the problem and the vertex or face),
-//! 1 any other failure. A bug never prints a panic message or backtrace: the panic hook
-//! prints one line and exits 1.
+//! disk, an option out of range or a usage error; the message names the problem and the
+//! vertex or face), 1 any other failure. Every error message starts with `weft: error:`.
+//! A bug never prints a panic message or backtrace: the panic hook prints one line and
+//! exits 1. A closed stdout (`weft check X | head -1`) is no error.
 
 // The modules live in src/bin/weft/ (a file directly in src/bin/ would be a binary of its own).
 #[path = "weft/bench.rs"]
@@ -19,6 +20,8 @@ mod export;
 mod flatten;
 #[path = "weft/isolines.rs"]
 mod isolines;
+#[path = "weft/output.rs"]
+mod output;
 #[path = "weft/pipeline.rs"]
 mod pipeline;
 
@@ -111,9 +114,35 @@ fn install_panic_hook() {
     }));
 }
 
+/// Help and version on stdout (exit 0); a usage error as `weft: error: ...` on stderr with
+/// clap's exit status (2).
+fn usage(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    let text = e.render().to_string();
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            if let Err(f) = output::print("the help", &text) {
+                eprintln!("weft: error: {}", f.message);
+                return ExitCode::from(f.code);
+            }
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprint!("weft: error: a command is required\n\n{text}");
+        }
+        _ => {
+            let body = text.strip_prefix("error: ").unwrap_or(&text);
+            eprint!("weft: error: {body}");
+        }
+    }
+    ExitCode::from(e.exit_code().clamp(0, 255) as u8)
+}
+
 fn main() -> ExitCode {
     install_panic_hook();
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage(e),
+    };
     let result = match cli.command {
         Command::Flatten(args) => flatten::run(&args),
         Command::Check(args) => check::run(&args),

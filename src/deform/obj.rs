@@ -128,22 +128,40 @@ pub fn read_obj_corner_uv(path: &Path) -> Result<(Mesh, CornerUv)> {
 }
 
 /// Writes `positions` (`#V by 3`) with the triangles of `mesh` and the per-corner uv `uv`
-/// as OBJ (`v`, `vt`, `f v/vt`, 1-based) to `path`.
+/// as OBJ (`v`, `vt`, `f v/vt`, 1-based) to `path`, atomically
+/// ([`crate::export::write_file`]: a failed write keeps the old file).
 pub fn write_obj_corner_uv(
     path: &Path,
     mesh: &Mesh,
     positions: &[[f64; 3]],
     uv: &CornerUv,
 ) -> Result<()> {
-    let io = |e: std::io::Error| Error::io(format!("cannot write {}: {e}", path.display()));
-    let file = std::fs::File::create(path).map_err(io)?;
-    let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "# weft {} deformation", env!("CARGO_PKG_VERSION")).map_err(io)?;
+    crate::export::write_file(path, |mut w| write_lines(&mut w, mesh, positions, uv))
+}
+
+/// [`write_obj_corner_uv`] to any writer (a `Vec<u8>`, stdout). A failed write is `Io`.
+pub fn write_obj_corner_uv_to_writer<W: Write>(
+    writer: &mut W,
+    mesh: &Mesh,
+    positions: &[[f64; 3]],
+    uv: &CornerUv,
+) -> Result<()> {
+    write_lines(writer, mesh, positions, uv)
+        .map_err(|e| Error::io(format!("cannot write OBJ output: {e}")))
+}
+
+fn write_lines<W: Write>(
+    out: &mut W,
+    mesh: &Mesh,
+    positions: &[[f64; 3]],
+    uv: &CornerUv,
+) -> std::io::Result<()> {
+    writeln!(out, "# weft {} deformation", env!("CARGO_PKG_VERSION"))?;
     for p in positions {
-        writeln!(out, "v {} {} {}", p[0], p[1], p[2]).map_err(io)?;
+        writeln!(out, "v {} {} {}", p[0], p[1], p[2])?;
     }
     for t in &uv.texcoords {
-        writeln!(out, "vt {} {}", t[0], t[1]).map_err(io)?;
+        writeln!(out, "vt {} {}", t[0], t[1])?;
     }
     for (tri, c) in mesh.triangles().iter().zip(&uv.corners) {
         writeln!(
@@ -155,8 +173,7 @@ pub fn write_obj_corner_uv(
             c[1] + 1,
             tri[2] + 1,
             c[2] + 1
-        )
-        .map_err(io)?;
+        )?;
     }
-    out.flush().map_err(io)
+    Ok(())
 }

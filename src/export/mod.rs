@@ -7,13 +7,18 @@
 //! - [`dxf`]: the pattern piece as DXF R12 (AC1009), with named layers or with the
 //!   AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain line, 8 internal lines, 14 sew line).
 //!
+//! - [`atomic`]: how every file is written ([`write_file`]): through a temporary file
+//!   renamed over the path, so a failed write keeps the old file.
+//!
 //! Scale: drawing coordinates are `scale · uv` in the drawing [`Units`] (default 1 mm per
 //! uv unit: a mesh modelled in millimetres draws at true size with the defaults).
 
+pub mod atomic;
 pub mod dxf;
 pub mod obj;
 pub mod svg;
 
+pub use self::atomic::write_file;
 pub use self::dxf::{to_dxf_string, write_dxf, DxfOptions};
 pub use obj::{write_obj, write_obj_to_writer};
 pub use svg::{field_svg, pattern_svg, write_field_svg, write_pattern_svg, FaceField, SvgOptions};
@@ -74,10 +79,9 @@ impl Units {
     }
 }
 
-/// Writes `text` to `path` (created or truncated); a failure is `Io` naming the path.
+/// Writes `text` to `path` ([`write_file`]); a failure is `Io` naming the path.
 pub(crate) fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text)
-        .map_err(|e| Error::io(format!("cannot write {}: {e}", path.display())))
+    write_file(path, |w| w.write_all(text.as_bytes()))
 }
 
 /// A finite positive scale, or `InvalidArgument`.

@@ -23,16 +23,12 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `mesh` with per-vertex `uv` (`#V by 2`) to the OBJ file `path` (created or
-/// truncated). See the module docs for the layout.
+/// Writes `mesh` with per-vertex `uv` (`#V by 2`) to the OBJ file `path`, atomically
+/// ([`super::write_file`]: a failed write keeps the old file). See the module docs for the
+/// layout.
 pub fn write_obj(path: impl AsRef<Path>, mesh: &Mesh, uv: &[[f64; 2]]) -> Result<()> {
-    let path = path.as_ref();
     check_uv(mesh, uv)?;
-    let io_error = |e: std::io::Error| Error::io(format!("cannot write {}: {e}", path.display()));
-    let file = std::fs::File::create(path).map_err(io_error)?;
-    let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
-    write_lines(&mut out, mesh, uv).map_err(io_error)?;
-    out.flush().map_err(io_error)
+    super::write_file(path, |mut w| write_lines(&mut w, mesh, uv))
 }
 
 /// Writes the OBJ text of `mesh` and `uv` to any writer (a `Vec<u8>`, a socket, stdout).

@@ -79,6 +79,11 @@ fn flatten_without_input_writes_the_bundled_piece() {
     assert!(stdout(&o).is_empty(), "no --json: nothing on stdout");
     assert_no_panic_text(&o);
     let input = Mesh::from_file(bundled()).unwrap();
+    assert_eq!(
+        files(dir.path()),
+        ["flattened.obj"],
+        "flatten writes its OBJ and nothing else"
+    );
     let out_path = dir.path().join("flattened.obj");
     let text = std::fs::read_to_string(&out_path).expect("flattened.obj in the current folder");
     // v lines: the input positions, bit for bit, in input order.
@@ -433,25 +438,314 @@ fn bench_prints_a_table_row_per_mesh() {
     assert_eq!(code(&missing), 2);
 }
 
-#[test]
-fn closed_stdout_is_a_failure_without_panic_text() {
-    // `weft flatten --json | true`: the reader is gone before the JSON is written.
-    let dir = TempDir::new("epipe");
+/// The names in `dir`, sorted (hidden temporaries too).
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs `weft ARGS` with stdout a pipe whose reader has gone before weft writes.
+fn with_closed_stdout(dir: &Path, args: &[&str]) -> Output {
     let mut child = Command::new(BIN)
-        .args(["flatten", "--json", "-q"])
-        .current_dir(dir.path())
+        .args(args)
+        .current_dir(dir)
         .env("RUST_BACKTRACE", "1")
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn closed_stdout_is_no_error() {
+    // `weft flatten --json | true`, `weft check X | head -1`, `weft flatten -o - | head`:
+    // the reader is gone, the work is done; exit as if it had read everything, quietly.
+    let dir = TempDir::new("epipe");
+    let saddle = bundled();
+    let saddle = saddle.to_str().unwrap();
+    for args in [
+        &["flatten", "--json", "-q"][..],
+        &["flatten", "-o", "-", "-q"],
+        &["check", saddle],
+        &["--help"],
+    ] {
+        let o = with_closed_stdout(dir.path(), args);
+        assert_eq!(code(&o), 0, "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+    // An invalid mesh keeps its verdict.
+    let bad = dir.path().join("two.obj");
+    std::fs::write(
+        &bad,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 0\nv 6 5 0\nv 5 6 0\nf 1 2 3\nf 4 5 6\n",
+    )
+    .unwrap();
+    let o = with_closed_stdout(dir.path(), &["check", bad.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+}
+
+#[test]
+fn check_piped_into_head_exits_zero() {
+    let dir = TempDir::new("head");
+    let script = format!(
+        "set -o pipefail; '{BIN}' check '{}' | head -c 1 >/dev/null",
+        bundled().display()
+    );
+    let o = Command::new("bash")
+        .arg("-c")
+        .arg(&script)
+        .output()
+        .unwrap();
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+    drop(dir);
+}
+
+#[test]
+fn usage_errors_start_with_weft_error_and_exit_2() {
+    let dir = TempDir::new("usage");
+    for args in [
+        &["flatten", "--bogus"][..],
+        &["flatten", "--method"],
+        &["flatten", "--svg"],
+        &["frobnicate"],
+        &[],
+        &[
+            "deform",
+            "flat.obj",
+            "--handles",
+            "h.txt",
+            "--gravity",
+            "1,2",
+        ],
+        &["flatten", "--svg", "a.svg", "--no-pattern"],
+    ] {
+        let o = weft(dir.path(), args);
+        assert_eq!(code(&o), 2, "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("weft: error: "),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert!(
+            !stderr(&o)[1..].contains("\nerror:"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert_no_panic_text(&o);
+    }
+    assert!(files(dir.path()).is_empty());
+}
+
+#[test]
+fn flatten_writes_no_file_it_was_not_asked_for() {
+    let dir = TempDir::new("implicit");
+    let d = dir.path();
+    // A pattern.svg of the user's beside the output stays as it is.
+    std::fs::create_dir(d.join("work")).unwrap();
+    let mine = d.join("work/pattern.svg");
+    std::fs::write(&mine, "<svg>mine</svg>").unwrap();
+    let o = weft(d, &["flatten", "-o", "work/out.obj", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "<svg>mine</svg>");
+    assert_eq!(files(&d.join("work")), ["out.obj", "pattern.svg"]);
+    // -o .../pattern.svg gets the OBJ, not an SVG written over it.
+    let o = weft(d, &["flatten", "-o", "work/pattern.svg", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(&mine).unwrap(),
+        std::fs::read(d.join("work/out.obj")).unwrap()
+    );
+}
+
+#[test]
+fn svg_is_drawn_from_the_solvers_uv() {
+    let dir = TempDir::new("svg");
+    let d = dir.path();
+    let o = weft(
+        d,
+        &["flatten", "-o", "piece.obj", "--svg", "piece.svg", "-q"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(files(d), ["piece.obj", "piece.svg"]);
+    // The SVG is exactly the pattern of the OBJ's v and vt.
+    let (mesh, uv) = weft::mesh::read_obj_with_uv(&d.join("piece.obj")).unwrap();
+    let piece = weft::Piece::new(&mesh, &uv.unwrap(), &Default::default()).unwrap();
+    let expected = weft::export::pattern_svg(&piece, &Default::default()).unwrap();
+    let svg = std::fs::read_to_string(d.join("piece.svg")).unwrap();
+    assert_eq!(svg, expected);
+    // Without reading the OBJ back: -o /dev/null still gives the same SVG.
+    let o = weft(
+        d,
+        &["flatten", "-o", "/dev/null", "--svg", "again.svg", "-q"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(d.join("again.svg")).unwrap(),
+        expected
+    );
+    // --svg - puts it on stdout.
+    let o = weft(d, &["flatten", "-o", "/dev/null", "--svg", "-", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(stdout(&o), expected);
+}
+
+#[test]
+fn dash_and_special_files_as_output() {
+    let dir = TempDir::new("stdout");
+    let d = dir.path();
+    let o = weft(d, &["flatten", "-o", "file.obj", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = weft(d, &["flatten", "-o", "-", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(o.stdout, std::fs::read(d.join("file.obj")).unwrap());
+    assert_eq!(files(d), ["file.obj"]);
+    // stdout holds one thing only.
+    let o = weft(d, &["flatten", "-o", "-", "--json", "-q"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("stdout") && stderr(&o).contains("--json"));
+    if Path::new("/dev/null").exists() {
+        let o = weft(d, &["flatten", "-o", "/dev/null"]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        assert_eq!(files(d), ["file.obj"]);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            let meta = std::fs::metadata("/dev/null").unwrap();
+            assert!(meta.file_type().is_char_device());
+        }
+    }
+    if Path::new("/dev/full").exists() {
+        let o = weft(d, &["flatten", "-o", "/dev/full", "-q"]);
+        assert_eq!(code(&o), 1, "{}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("weft: error: cannot write /dev/full: "),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn dev_stdout_into_a_closed_pipe_does_not_hang() {
+    // `weft flatten -o /dev/stdout | head -c 10`.
+    use std::io::Read;
+    if !Path::new("/dev/stdout").exists() {
+        return;
+    }
+    let dir = TempDir::new("devstdout");
+    let mut child = Command::new(BIN)
+        .args(["flatten", "-o", "/dev/stdout", "-q"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 10];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    assert_eq!(&head, b"# written ");
+    // The pipe is closed now; the process must end on its own.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("weft flatten -o /dev/stdout hangs after its reader has gone");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert_eq!(status.code(), Some(0));
+    assert_eq!(files(dir.path()), Vec::<String>::new());
+}
+
+#[test]
+fn output_equal_to_an_input_is_refused_unless_forced() {
+    let dir = TempDir::new("same");
+    let d = dir.path();
+    let original = std::fs::read(bundled()).unwrap();
+    std::fs::write(d.join("in.obj"), &original).unwrap();
+    let o = weft(d, &["flatten", "in.obj", "-o", "in.obj", "-q"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("cannot write the JSON report"),
+        stderr(&o).contains("-o in.obj is the input") && stderr(&o).contains("--force"),
         "{}",
         stderr(&o)
     );
-    assert_no_panic_text(&o);
+    // Also under another name of the same file.
+    std::fs::create_dir(d.join("sub")).unwrap();
+    let o = weft(d, &["flatten", "in.obj", "-o", "./sub/../in.obj", "-q"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert_eq!(std::fs::read(d.join("in.obj")).unwrap(), original);
+    let o = weft(d, &["flatten", "in.obj", "-o", "in.obj", "-q", "--force"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let (_, uv) = weft::mesh::read_obj_with_uv(&d.join("in.obj")).unwrap();
+    assert!(uv.is_some(), "--force replaced the input by the flattening");
+    // The other commands, and two outputs on one file.
+    std::fs::write(d.join("h.txt"), "0 0 0 0\n").unwrap();
+    for args in [
+        &["flatten", "in.obj", "-o", "a.obj", "--svg", "a.obj"][..],
+        &["isolines", "in.obj", "--spacing", "0.5", "-o", "in.obj"],
+        &["export", "in.obj", "--svg", "in.obj"],
+        &["export", "in.obj", "--svg", "p.svg", "--dxf", "p.svg"],
+        &["deform", "in.obj", "--handles", "h.txt", "-o", "in.obj"],
+        &["deform", "in.obj", "--handles", "h.txt", "-o", "h.txt"],
+    ] {
+        let before = files(d);
+        let o = weft(d, args);
+        assert_eq!(code(&o), 2, "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("weft: error: -"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+        assert_eq!(files(d), before, "{args:?}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_failed_write_keeps_the_previous_output() {
+    // A file size limit makes the write fail part way, as a full disk does: with SIGXFSZ
+    // ignored write(2) fails (EFBIG), without it the process is killed mid-write, as by
+    // Ctrl-C. Either way the previous result stays byte for byte.
+    let dir = TempDir::new("atomic");
+    let d = dir.path();
+    let o = weft(d, &["flatten", "-o", "out.obj", "-q"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let good = std::fs::read(d.join("out.obj")).unwrap();
+    assert!(
+        good.len() > 64 * 1024,
+        "the output is larger than the limit"
+    );
+    let limited = |trap: &str| {
+        Command::new("sh")
+            .arg("-c")
+            .arg(format!("{trap} ulimit -f 16 && exec \"$0\" \"$@\""))
+            .arg(BIN)
+            .args(["flatten", "--max-iters", "3", "-o", "out.obj", "-q"])
+            .current_dir(d)
+            .output()
+            .unwrap()
+    };
+    let o = limited("trap '' XFSZ;");
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).starts_with("weft: error: cannot write out.obj: "),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(d.join("out.obj")).unwrap(), good);
+    assert_eq!(files(d), ["out.obj"], "the temporary is removed");
+    let o = limited("");
+    assert!(!o.status.success(), "killed by SIGXFSZ");
+    assert_eq!(std::fs::read(d.join("out.obj")).unwrap(), good);
 }

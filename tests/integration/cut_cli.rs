@@ -44,6 +44,8 @@ fn tube_fails_uncut_and_flattens_developably_with_auto_cut() {
             "flatten",
             "tube.obj",
             "--auto-cut",
+            "--svg",
+            "tube.svg",
             "--json",
             "--tol",
             "1e-10",
@@ -88,7 +90,16 @@ fn tube_fails_uncut_and_flattens_developably_with_auto_cut() {
     );
     let back = weft::mesh::read_obj_str(&text).unwrap();
     assert_eq!(back.triangles(), tube(n, m, 1.0, h).triangles());
-    assert!(d.join("pattern.svg").is_file());
+    // --svg draws the cut piece from the solver's uv, the same as `weft export` of the OBJ;
+    // without --svg no SVG appears.
+    let (cut_mesh, cut_uv) = weft::mesh::read_obj_split_by_uv(&d.join("flattened.obj")).unwrap();
+    let piece = weft::Piece::new(&cut_mesh, &cut_uv, &Default::default()).unwrap();
+    let expected = weft::export::pattern_svg(&piece, &Default::default()).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(d.join("tube.svg")).unwrap(),
+        expected
+    );
+    assert!(!d.join("pattern.svg").exists());
     std::fs::remove_dir_all(d).unwrap();
 }
 

@@ -533,20 +533,32 @@ fn cli_export_and_flatten_write_pattern_files() {
         &vec![[0.0, 0.0]; mesh.vertex_count()],
     )
     .unwrap();
-    let o = weft_cli(&dir, &["flatten", "in.obj", "-o", "flat.obj", "-q"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let svg = std::fs::read_to_string(dir.join("pattern.svg")).expect("flatten writes pattern.svg");
-    roxmltree::Document::parse(&svg).unwrap();
-    std::fs::remove_file(dir.join("pattern.svg")).unwrap();
     let o = weft_cli(
         &dir,
-        &["flatten", "in.obj", "-o", "flat2.obj", "-q", "--no-pattern"],
+        &[
+            "flatten",
+            "in.obj",
+            "-o",
+            "flat.obj",
+            "-q",
+            "--svg",
+            "piece.svg",
+        ],
     );
-    assert!(o.status.success());
-    assert!(
-        !dir.join("pattern.svg").exists(),
-        "--no-pattern writes no SVG"
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(dir.join("piece.svg")).expect("--svg writes the SVG");
+    roxmltree::Document::parse(&svg).unwrap();
+    // No SVG unless asked for; --no-pattern is still accepted.
+    for extra in [None, Some("--no-pattern")] {
+        let mut args = vec!["flatten", "in.obj", "-o", "flat2.obj", "-q"];
+        args.extend(extra);
+        let o = weft_cli(&dir, &args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(
+            !dir.join("pattern.svg").exists(),
+            "{args:?} wrote pattern.svg"
+        );
+    }
     let o = weft_cli(
         &dir,
         &[

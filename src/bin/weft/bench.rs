@@ -11,7 +11,7 @@
 use crate::pipeline::{self, Outcome};
 use crate::Failure;
 use clap::{Args, ValueEnum};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use weft::{generate, Mesh, Method, SolverOptions};
@@ -218,10 +218,7 @@ fn bench_in(args: &BenchArgs, options: &SolverOptions, scratch: &Path) -> Result
         eprint!("\r{:60}\r", "");
     }
     let report = render(args, options, dir.as_deref(), &rows);
-    let mut out = std::io::stdout().lock();
-    out.write_all(report.as_bytes())
-        .and_then(|_| out.flush())
-        .map_err(|e| Failure::other(format!("cannot write the report to stdout: {e}")))?;
+    crate::output::print("the report", &report)?;
     let failed: Vec<&str> = rows
         .iter()
         .filter(|r| r.result.is_err())

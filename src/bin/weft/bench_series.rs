@@ -17,7 +17,7 @@ use super::{BenchArgs, Family};
 use crate::Failure;
 use clap::ValueEnum;
 use serde::{Deserialize, Serialize};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -178,15 +178,10 @@ fn series_in(
         .map(|f| fit(f, &rows))
         .collect();
     let report = render(args, options, &rows, &growth);
-    let mut out = std::io::stdout().lock();
-    out.write_all(report.as_bytes())
-        .and_then(|_| out.flush())
-        .map_err(|e| Failure::other(format!("cannot write the report to stdout: {e}")))?;
+    crate::output::print("the report", &report)?;
     if let Some(path) = &args.plot {
         let svg = plot(&rows).map_err(|e| Failure::other(format!("cannot draw the plot: {e}")))?;
-        std::fs::write(path, svg).map_err(|e| {
-            Failure::other(format!("cannot write the plot {}: {e}", path.display()))
-        })?;
+        crate::output::write_text(path, "the plot", &svg)?;
     }
     if let Some(path) = &args.json_out {
         let json = serde_json::json!({
@@ -206,8 +201,7 @@ fn series_in(
         });
         let text = serde_json::to_string_pretty(&json)
             .map_err(|e| Failure::other(format!("cannot encode the JSON rows: {e}")))?;
-        std::fs::write(path, text + "\n")
-            .map_err(|e| Failure::other(format!("cannot write {}: {e}", path.display())))?;
+        crate::output::write_text(path, "the JSON rows", &(text + "\n"))?;
     }
     let failed: Vec<&str> = rows
         .iter()
@@ -246,18 +240,16 @@ fn generate_mesh(family: &str, target: u64) -> Mesh {
 /// Writes `v` and `f` lines only: an input to be flattened has no uv, and zero `vt` lines
 /// (what `export::write_obj` would add) would inflate the child's read time by a third.
 fn write_plain_obj(path: &Path, mesh: &Mesh) -> Result<(), Failure> {
-    let fail = |e: std::io::Error| {
-        Failure::other(format!("cannot write the mesh {}: {e}", path.display()))
-    };
-    let file = std::fs::File::create(path).map_err(fail)?;
-    let mut w = BufWriter::new(file);
-    for p in mesh.positions() {
-        writeln!(w, "v {} {} {}", p[0], p[1], p[2]).map_err(fail)?;
-    }
-    for t in mesh.triangles() {
-        writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).map_err(fail)?;
-    }
-    w.flush().map_err(fail)
+    weft::export::write_file(path, |w| {
+        for p in mesh.positions() {
+            writeln!(w, "v {} {} {}", p[0], p[1], p[2])?;
+        }
+        for t in mesh.triangles() {
+            writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+        }
+        Ok(())
+    })
+    .map_err(|e| Failure::other(e.message))
 }
 
 /// The child's arguments: the mesh, the scratch output, and the solver options of `args`.

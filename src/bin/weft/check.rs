@@ -3,7 +3,6 @@
 use crate::pipeline;
 use crate::Failure;
 use clap::Args;
-use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -12,7 +11,8 @@ pub struct CheckArgs {
     pub input: PathBuf,
 }
 
-/// Prints the report on stdout; exit 0 when the mesh can be flattened as one piece, 2 when not.
+/// Prints the report on stdout; exit 0 when the mesh can be flattened as one piece, 2 when
+/// not (also when stdout is closed before the report is written).
 pub fn run(args: &CheckArgs) -> Result<u8, Failure> {
     let mesh = pipeline::load(&args.input)?;
     let report = mesh.validate();
@@ -21,9 +21,7 @@ pub fn run(args: &CheckArgs) -> Result<u8, Failure> {
     } else {
         "invalid: cannot be flattened as it is"
     };
-    let mut out = std::io::stdout().lock();
-    write!(out, "{}: {verdict}\n{report}", args.input.display())
-        .and_then(|_| out.flush())
-        .map_err(|e| Failure::other(format!("cannot write the report to stdout: {e}")))?;
+    let text = format!("{}: {verdict}\n{report}", args.input.display());
+    crate::output::print("the report", &text)?;
     Ok(if report.is_valid() { 0 } else { 2 })
 }

@@ -11,7 +11,7 @@
 //! it to a disk; `--auto-cut` alone cuts automatically.
 //!
 //! Output OBJ: the original `v` lines, one `vt` per cut vertex, `f a/ta b/tb c/tc`
-//! ([`weft::seams::write_obj_cut`]); `pattern.svg` is drawn from the cut mesh. The summary
+//! ([`weft::seams::write_obj_cut`]); the `--svg` pattern is drawn from the cut mesh. The summary
 //! and the JSON `cut` field list per seam the 3D length and both sides' uv lengths.
 
 use crate::pipeline::{self, Outcome};
@@ -20,7 +20,7 @@ use std::ops::ControlFlow;
 use std::path::Path;
 use std::time::Instant;
 use weft::mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh};
-use weft::seams::{seam_report, write_obj_cut, SeamLength};
+use weft::seams::{seam_report, SeamLength};
 use weft::SolverOptions;
 
 /// What the cut produced, for the summary and the JSON report.
@@ -70,14 +70,15 @@ pub fn parse_seams(text: &str) -> Result<(Vec<Vec<u32>>, Vec<usize>), String> {
     Ok((seams, lines))
 }
 
-/// Reads `input`, cuts it, flattens the cut mesh and writes `output` on the original mesh.
+/// Reads `input`, cuts it, flattens the cut mesh and has `write(cut, uv)` write the
+/// outputs (the OBJ on the original mesh: [`weft::seams::write_obj_cut`]).
 pub fn run(
     input: &Path,
-    output: &Path,
     options: &SolverOptions,
     auto_cut: bool,
     seams: Option<&Path>,
     progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
+    write: impl FnOnce(&CutMesh, &[[f64; 2]]) -> Result<(), Failure>,
 ) -> Result<(Outcome, CutRun), Failure> {
     options.check().map_err(|e| Failure::from_weft(&e))?;
     let start = Instant::now();
@@ -105,7 +106,7 @@ pub fn run(
     let seconds_cut = t.elapsed().as_secs_f64();
     let mut outcome = pipeline::flatten_mesh(cut.mesh(), input, options, progress)?;
     let t_write = Instant::now();
-    write_obj_cut(output, &cut, &outcome.uv).map_err(|e| Failure::from_weft(&e))?;
+    write(&cut, &outcome.uv)?;
     outcome.timings.read = t_read;
     outcome.timings.write = t_write.elapsed().as_secs_f64();
     outcome.timings.total = start.elapsed().as_secs_f64();
@@ -128,12 +129,6 @@ fn with_line(mut e: weft::Error, lines: &[usize]) -> weft::Error {
         }
     }
     e
-}
-
-/// Writes `pattern.svg` beside `obj`, drawn from the cut mesh and its uv.
-pub fn write_pattern(obj: &Path, run: &CutRun, uv: &[[f64; 2]]) -> Result<(), Failure> {
-    let path = obj.with_file_name("pattern.svg");
-    crate::export::write_default_pattern(run.cut.mesh(), uv, &path)
 }
 
 /// The summary lines added after the flatten summary.

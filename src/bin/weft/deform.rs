@@ -2,10 +2,11 @@
 //! that defines the yarns, per corner: seams cut open only in uv stay welded) with handles
 //! read from a text file; writes OBJ with the deformed v and the same vt.
 
+use crate::output::{self, Out};
 use crate::Failure;
 use clap::Args;
 use std::path::{Path, PathBuf};
-use weft::deform::obj::{read_obj_corner_uv, write_obj_corner_uv};
+use weft::deform::obj::{read_obj_corner_uv, write_obj_corner_uv, write_obj_corner_uv_to_writer};
 use weft::{Deformer, DeformerOptions};
 
 #[derive(Args, Debug)]
@@ -29,9 +30,12 @@ pub struct DeformArgs {
     /// Most iterations
     #[arg(long, value_name = "N", default_value_t = DeformerOptions::default().max_iterations)]
     pub iters: u32,
-    /// Output OBJ: v = deformed positions, vt and faces as in the input
+    /// Output OBJ: v = deformed positions, vt and faces as in the input; `-` = stdout
     #[arg(short, long, value_name = "OUT.obj", default_value = "deformed.obj")]
     pub output: PathBuf,
+    /// Write even when -o names the input file (which is then replaced)
+    #[arg(long)]
+    pub force: bool,
     /// Stop when no vertex moves more than T × √(uv area) in an iteration (0 = run all)
     #[arg(long, value_name = "T", default_value_t = DeformerOptions::default().tolerance)]
     pub tol: f64,
@@ -106,6 +110,11 @@ pub fn read_handles(path: &Path) -> Result<Vec<(u32, [f64; 3])>, Failure> {
 }
 
 pub fn run(args: &DeformArgs) -> Result<u8, Failure> {
+    let out = Out {
+        option: "-o",
+        path: &args.output,
+    };
+    output::check(&[&args.input, &args.handles], &[out], None, args.force)?;
     let (mesh, uv) = read_obj_corner_uv(&args.input).map_err(|e| Failure::from_weft(&e))?;
     let handles = read_handles(&args.handles)?;
     let options = DeformerOptions {
@@ -123,8 +132,12 @@ pub fn run(args: &DeformArgs) -> Result<u8, Failure> {
     d.set_handles(&handles)
         .map_err(|e| Failure::from_weft(&e))?;
     let report = d.deform().map_err(|e| Failure::from_weft(&e))?;
-    write_obj_corner_uv(&args.output, &mesh, d.positions(), &uv)
-        .map_err(|e| Failure::from_weft(&e))?;
+    output::emit(
+        &args.output,
+        "the OBJ",
+        |p| write_obj_corner_uv(p, &mesh, d.positions(), &uv),
+        |mut w| write_obj_corner_uv_to_writer(&mut w, &mesh, d.positions(), &uv),
+    )?;
     let shear = d.shear_angles_deg();
     let max_shear = shear.iter().copied().fold(0.0, f64::max);
     eprintln!(

@@ -1,6 +1,7 @@
 //! `weft export`: a flattened OBJ as a pattern piece for cutting: SVG and/or DXF, and the
 //! shear / Chebyshev-error pictures.
 
+use crate::output::{self, Out};
 use crate::Failure;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -31,8 +32,8 @@ impl From<UnitsArg> for Units {
 pub struct ExportArgs {
     /// Flattened OBJ (as written by `weft flatten`: v = 3D, vt = uv)
     pub input: PathBuf,
-    /// Write the pattern as SVG (true scale) [default: pattern.svg when neither --svg nor
-    /// --dxf is given]
+    /// Write the pattern as SVG (true scale; `-` = stdout) [default: pattern.svg when
+    /// neither --svg nor --dxf is given]
     #[arg(long, value_name = "OUT.svg")]
     pub svg: Option<PathBuf>,
     /// Write the pattern as DXF R12
@@ -69,6 +70,9 @@ pub struct ExportArgs {
     /// Also write the faces coloured by Chebyshev error (paper Fig. 4d) to this SVG
     #[arg(long, value_name = "OUT.svg")]
     pub error_svg: Option<PathBuf>,
+    /// Write even when an output names the input file (which is then replaced)
+    #[arg(long)]
+    pub force: bool,
     /// No summary on stderr
     #[arg(short, long)]
     pub quiet: bool,
@@ -89,15 +93,29 @@ pub fn load_flat(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>), Failure> {
     })
 }
 
-/// Writes the default pattern SVG of a flattening (used by `weft flatten`).
-pub fn write_default_pattern(mesh: &Mesh, uv: &[[f64; 2]], path: &Path) -> Result<(), Failure> {
+/// The SVG pattern of a flattening with the default options (`weft flatten --svg`).
+pub fn default_pattern(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<String, Failure> {
     let piece =
         Piece::new(mesh, uv, &PieceOptions::default()).map_err(|e| Failure::from_weft(&e))?;
-    export::write_pattern_svg(path, &piece, &SvgOptions::default())
-        .map_err(|e| Failure::from_weft(&e))
+    export::pattern_svg(&piece, &SvgOptions::default()).map_err(|e| Failure::from_weft(&e))
 }
 
 pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
+    let svg = match (&args.svg, &args.dxf) {
+        (None, None) => Some(PathBuf::from("pattern.svg")),
+        (s, _) => s.clone(),
+    };
+    let named = [
+        ("--svg", svg.as_deref()),
+        ("--dxf", args.dxf.as_deref()),
+        ("--shear-svg", args.shear_svg.as_deref()),
+        ("--error-svg", args.error_svg.as_deref()),
+    ];
+    let outputs: Vec<Out> = named
+        .iter()
+        .filter_map(|&(option, path)| path.map(|path| Out { option, path }))
+        .collect();
+    output::check(&[&args.input], &outputs, None, args.force)?;
     let (mesh, uv) = load_flat(&args.input)?;
     let options = PieceOptions {
         name: args.name.clone(),
@@ -112,14 +130,12 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
         scale: args.scale,
         ..SvgOptions::default()
     };
-    let mut written = Vec::new();
-    let svg = match (&args.svg, &args.dxf) {
-        (None, None) => Some(PathBuf::from("pattern.svg")),
-        (s, _) => s.clone(),
-    };
+    // Every text is made before the first file is written: a drawing that fails leaves
+    // no partial set of files.
+    let mut texts: Vec<(&Path, &str, String)> = Vec::new();
     if let Some(path) = &svg {
-        export::write_pattern_svg(path, &piece, &svg_options).map_err(weft_err)?;
-        written.push(path.display().to_string());
+        let text = export::pattern_svg(&piece, &svg_options).map_err(weft_err)?;
+        texts.push((path, "the SVG", text));
     }
     if let Some(path) = &args.dxf {
         let dxf_options = DxfOptions {
@@ -127,8 +143,8 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
             scale: args.scale,
             astm: args.astm,
         };
-        export::write_dxf(path, &piece, &dxf_options).map_err(weft_err)?;
-        written.push(path.display().to_string());
+        let text = export::to_dxf_string(&piece, &dxf_options).map_err(weft_err)?;
+        texts.push((path, "the DXF", text));
     }
     let pictures = [
         (&args.shear_svg, FaceField::Shear),
@@ -139,11 +155,16 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
         let metrics = weft::metrics::face_metrics(&mesh, &geometry, &uv);
         for (path, field) in pictures {
             if let Some(path) = path {
-                export::write_field_svg(path, &mesh, &uv, &metrics, field, &svg_options)
+                let text = export::field_svg(&mesh, &uv, &metrics, field, &svg_options)
                     .map_err(weft_err)?;
-                written.push(path.display().to_string());
+                texts.push((path, "the SVG", text));
             }
         }
+    }
+    let mut written = Vec::new();
+    for (path, what, text) in &texts {
+        output::write_text(path, what, text)?;
+        written.push(path.display().to_string());
     }
     if !args.quiet {
         eprintln!(

@@ -1,5 +1,7 @@
-//! `weft flatten`: flatten one mesh, write OBJ, report on stderr (and JSON on stdout).
+//! `weft flatten`: flatten one mesh, write OBJ (and the SVG pattern with `--svg`), report on
+//! stderr (and JSON on stdout). It writes no file that was not asked for.
 
+use crate::output::{self, Out};
 use crate::pipeline::{self, Outcome};
 use crate::Failure;
 use clap::{Args, ValueEnum};
@@ -40,9 +42,17 @@ pub struct FlattenArgs {
     /// Mesh to flatten (.obj, .off or .stl, one disk-topology piece) [default: the bundled
     /// examples/data/saddle.obj]
     pub input: Option<PathBuf>,
-    /// Output OBJ: v = the 3D positions unchanged, vt = uv (3D units), f a/a b/b c/c
+    /// Output OBJ: v = the 3D positions unchanged, vt = uv (3D units), f a/a b/b c/c;
+    /// `-` = stdout. Written atomically: a failed run keeps the previous file
     #[arg(short, long, value_name = "OUT.obj", default_value = "flattened.obj")]
     pub output: PathBuf,
+    /// Also write the piece as an SVG pattern at true scale (as `weft export --svg`), drawn
+    /// from the flattening; `-` = stdout
+    #[arg(long, value_name = "OUT.svg")]
+    pub svg: Option<PathBuf>,
+    /// Write even when -o names the input file (which is then replaced)
+    #[arg(long)]
+    pub force: bool,
     /// Energy to minimise
     #[arg(long, value_enum, default_value_t = MethodArg::Chebyshev)]
     pub method: MethodArg,
@@ -95,8 +105,8 @@ pub struct FlattenArgs {
     /// No summary on stderr (errors are still printed)
     #[arg(short, long)]
     pub quiet: bool,
-    /// Do not write pattern.svg (the piece at true scale) beside the output OBJ
-    #[arg(long)]
+    /// No SVG without --svg anyway; accepted so that scripts that pass it keep working
+    #[arg(long, hide = true, conflicts_with = "svg")]
     pub no_pattern: bool,
     /// Cut a non-disk mesh open first: tubes along shortest paths joining the boundary
     /// loops, closed surfaces along a slit, handles along a tree-cotree cut graph; with
@@ -148,37 +158,63 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         Some(p) => p.clone(),
         None => bundled_mesh()?,
     };
+    let mut inputs = vec![input.as_path()];
+    inputs.extend(args.seams.as_deref());
+    let mut outputs = vec![Out {
+        option: "-o",
+        path: &args.output,
+    }];
+    outputs.extend(args.svg.as_deref().map(|path| Out {
+        option: "--svg",
+        path,
+    }));
+    output::check(&inputs, &outputs, args.json.then_some("--json"), args.force)?;
     let mut progress = Progress::new(args.max_iters, options.method != Method::Lscm);
     let mut on_progress = |k, objective| {
         progress.update(k, objective);
         ControlFlow::Continue(())
     };
+    let svg = args.svg.as_deref();
     let mut cut_run = None;
     let result = if args.auto_cut || args.seams.is_some() {
         let seams = args.seams.as_deref();
+        let write = |cut: &weft::CutMesh, uv: &[[f64; 2]]| {
+            write_outputs(
+                &args.output,
+                svg,
+                cut.mesh(),
+                uv,
+                |p| weft::seams::write_obj_cut(p, cut, uv),
+                |mut w| weft::seams::write_obj_cut_to_writer(&mut w, cut, uv),
+            )
+        };
         cut::run(
             &input,
-            &args.output,
             &options,
             args.auto_cut,
             seams,
             &mut on_progress,
+            write,
         )
         .map(|(outcome, run)| {
             cut_run = Some(run);
             outcome
         })
     } else {
-        pipeline::run(&input, &args.output, &options, &mut on_progress)
+        let write = |mesh: &weft::Mesh, uv: &[[f64; 2]]| {
+            write_outputs(
+                &args.output,
+                svg,
+                mesh,
+                uv,
+                |p| weft::export::write_obj(p, mesh, uv),
+                |mut w| weft::export::write_obj_to_writer(&mut w, mesh, uv),
+            )
+        };
+        pipeline::run_with(&input, &options, &mut on_progress, write)
     };
     progress.finish();
     let outcome = result?;
-    if !args.no_pattern {
-        match &cut_run {
-            Some(run) => cut::write_pattern(&args.output, run, &outcome.uv)?,
-            None => write_pattern(&args.output)?,
-        }
-    }
     if !args.quiet {
         eprint!("{}", summary(&input, &args.output, &options, &outcome));
         if let Some(run) = &cut_run {
@@ -195,19 +231,30 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             }),
         }
         .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
-        let mut out = std::io::stdout().lock();
-        writeln!(out, "{json}")
-            .and_then(|_| out.flush())
-            .map_err(|e| Failure::other(format!("cannot write the JSON report to stdout: {e}")))?;
+        output::print("the JSON report", &format!("{json}\n"))?;
     }
     Ok(0)
 }
 
-/// Writes `pattern.svg` beside the OBJ just written, from that OBJ (bit-identical uv).
-fn write_pattern(obj: &Path) -> Result<(), Failure> {
-    let path = obj.with_file_name("pattern.svg");
-    let (mesh, uv) = crate::export::load_flat(obj)?;
-    crate::export::write_default_pattern(&mesh, &uv, &path)
+/// Writes the OBJ (`to_file` or `to_writer`) at `obj`, then the pattern of `mesh` and `uv`
+/// at `svg` when asked for. The pattern is drawn first, so a piece that cannot be drawn
+/// writes nothing.
+fn write_outputs(
+    obj: &Path,
+    svg: Option<&Path>,
+    mesh: &weft::Mesh,
+    uv: &[[f64; 2]],
+    to_file: impl FnOnce(&Path) -> weft::Result<()>,
+    to_writer: impl FnOnce(&mut dyn Write) -> weft::Result<()>,
+) -> Result<(), Failure> {
+    let pattern = svg
+        .map(|_| crate::export::default_pattern(mesh, uv))
+        .transpose()?;
+    output::emit(obj, "the OBJ", to_file, to_writer)?;
+    match (svg, pattern) {
+        (Some(path), Some(text)) => output::write_text(path, "the SVG", &text),
+        _ => Ok(()),
+    }
 }
 
 /// A progress bar on stderr, drawn only when stderr is a terminal.

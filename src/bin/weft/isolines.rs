@@ -1,5 +1,6 @@
 //! `weft isolines`: the u/v isolines (or the Chebyshev net) of a flattened OBJ as OBJ `l` lines.
 
+use crate::output::{self, Out};
 use crate::Failure;
 use clap::Args;
 use std::path::PathBuf;
@@ -23,9 +24,12 @@ pub struct IsolinesArgs {
     /// Offset of the v levels [default: --offset]
     #[arg(long, value_name = "C", allow_negative_numbers = true)]
     pub offset_v: Option<f64>,
-    /// Output OBJ: v = points, one `l` line per isoline (groups `g u`, `g v`)
+    /// Output OBJ: v = points, one `l` line per isoline (groups `g u`, `g v`); `-` = stdout
     #[arg(short, long, value_name = "OUT.obj", default_value = "net.obj")]
     pub output: PathBuf,
+    /// Write even when -o names the input file (which is then replaced)
+    #[arg(long)]
+    pub force: bool,
     /// Write the net instead: v = nodes where u = i·h and v = j·h, `l a b` = neighbours
     #[arg(long)]
     pub net: bool,
@@ -38,6 +42,11 @@ pub struct IsolinesArgs {
 }
 
 pub fn run(args: &IsolinesArgs) -> Result<u8, Failure> {
+    let out = Out {
+        option: "-o",
+        path: &args.output,
+    };
+    output::check(&[&args.input], &[out], None, args.force)?;
     let (mesh, uv) = crate::export::load_flat(&args.input)?;
     let offset_v = args.offset_v.unwrap_or(args.offset);
     let weft_err = |e: weft::Error| Failure::from_weft(&e);
@@ -60,8 +69,7 @@ pub fn run(args: &IsolinesArgs) -> Result<u8, Failure> {
         );
         (isolines::isolines_obj(&lines, args.uv), summary)
     };
-    std::fs::write(&args.output, text)
-        .map_err(|e| Failure::other(format!("cannot write {}: {e}", args.output.display())))?;
+    output::write_text(&args.output, "the isolines", &text)?;
     if !args.quiet {
         eprintln!(
             "weft: {} -> {}: {summary}, spacing {}",

@@ -18,7 +18,7 @@ pub struct Timings {
     pub lscm: f64,
     /// The iterations (the flattening alone, as the paper times it).
     pub iterate: f64,
-    /// Writing the output OBJ.
+    /// Writing the outputs (the OBJ, and the SVG when asked for).
     pub write: f64,
     /// Everything, read to write.
     pub total: f64,
@@ -62,13 +62,25 @@ pub fn run(
     options: &SolverOptions,
     progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
 ) -> Result<Outcome, Failure> {
+    run_with(input, options, progress, |mesh, uv| {
+        weft::export::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e))
+    })
+}
+
+/// [`run`] with the outputs written by `write(mesh, uv)` (timed as the write stage).
+pub fn run_with(
+    input: &Path,
+    options: &SolverOptions,
+    progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
+    write: impl FnOnce(&Mesh, &[[f64; 2]]) -> Result<(), Failure>,
+) -> Result<Outcome, Failure> {
     options.check().map_err(|e| Failure::from_weft(&e))?;
     let start = Instant::now();
     let mesh = load(input)?;
     let t_read = start.elapsed().as_secs_f64();
     let mut outcome = flatten_mesh(&mesh, input, options, progress)?;
     let t_write = Instant::now();
-    weft::export::write_obj(output, &mesh, &outcome.uv).map_err(|e| Failure::from_weft(&e))?;
+    write(&mesh, &outcome.uv)?;
     outcome.timings.read = t_read;
     outcome.timings.write = t_write.elapsed().as_secs_f64();
     outcome.timings.total = start.elapsed().as_secs_f64();
