@@ -7,6 +7,9 @@ Coordinates are ``scale`` x uv (default 1 drawing unit per uv unit).
 
 from __future__ import annotations
 
+import os
+import secrets
+import stat
 from collections import defaultdict
 from typing import Any, Dict, Iterable, List, Sequence, Tuple
 
@@ -18,16 +21,78 @@ from ._util import PathLike, as_f64, as_u32
 _INSUNITS = {"mm": 4, "cm": 5, "in": 1, "m": 6}
 
 
+def write_file(path: PathLike, chunks: Iterable[str], encoding: str = "utf-8") -> None:
+    """Write the text ``chunks`` to ``path`` the way the library writes every file: into a
+    temporary file in the same folder, flushed to disk, then renamed over ``path``, so a
+    failure part way (a full disk, an exception in ``chunks``) removes the temporary and
+    leaves an existing file as it was. The new file keeps the old one's permissions (a new
+    one gets 0666 less the umask); a symbolic link is followed and stays a link; an existing
+    path that is not a regular file (``/dev/null``, a FIFO) is written in place. Lines end
+    in ``\\n`` on every platform."""
+    target = os.fspath(path)
+    try:
+        old = os.stat(target)
+    except FileNotFoundError:
+        old = None
+    if old is not None and not stat.S_ISREG(old.st_mode):
+        with open(target, "w", encoding=encoding, newline="\n") as f:
+            f.writelines(chunks)
+        return
+    if os.path.islink(target):
+        target = os.path.realpath(target)
+    if old is not None:
+        # The rename needs only the folder to be writable; keep the file's own protection.
+        with open(target, "r+b"):
+            pass
+    folder = os.path.dirname(target) or "."
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    while True:
+        temp = os.path.join(folder, f".{os.path.basename(target)}.{secrets.token_hex(4)}.tmp")
+        try:
+            fd = os.open(temp, flags, 0o666)
+            break
+        except FileExistsError:
+            continue
+    try:
+        with os.fdopen(fd, "w", encoding=encoding, newline="\n") as f:
+            if old is not None:
+                os.chmod(temp, stat.S_IMODE(old.st_mode))
+            f.writelines(chunks)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(temp, target)
+    except BaseException:
+        try:
+            os.unlink(temp)
+        except OSError:
+            pass
+        raise
+    if hasattr(os, "O_DIRECTORY"):
+        # Makes the rename durable; best effort, the new file is already in place.
+        try:
+            dfd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+            try:
+                os.fsync(dfd)
+            finally:
+                os.close(dfd)
+        except OSError:
+            pass
+
+
 def write_obj(path: PathLike, positions: Any, triangles: Any, uv: Any) -> None:
-    """Write ``v`` = positions, ``vt`` = uv (one per vertex), ``f a/a b/b c/c`` (shortest round-trip floats)."""
+    """Write ``v`` = positions, ``vt`` = uv (one per vertex), ``f a/a b/b c/c`` (shortest
+    round-trip floats), atomically (:func:`write_file`)."""
     p = as_f64(positions, 3, "positions")
     t = as_u32(triangles, 3, "triangles")
     w = as_f64(uv, 2, "uv")
-    with open(path, "w", encoding="ascii") as f:
-        f.write("# written by the weft Python bindings; v = 3D positions, vt = flattening\n")
-        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in p.tolist())
-        f.writelines(f"vt {u!r} {v!r}\n" for u, v in w.tolist())
-        f.writelines(f"f {a}/{a} {b}/{b} {c}/{c}\n" for a, b, c in (t.astype(np.int64) + 1).tolist())
+
+    def lines() -> Iterable[str]:
+        yield "# written by the weft Python bindings; v = 3D positions, vt = flattening\n"
+        yield from (f"v {x!r} {y!r} {z!r}\n" for x, y, z in p.tolist())
+        yield from (f"vt {u!r} {v!r}\n" for u, v in w.tolist())
+        yield from (f"f {a}/{a} {b}/{b} {c}/{c}\n" for a, b, c in (t.astype(np.int64) + 1).tolist())
+
+    write_file(path, lines(), encoding="ascii")
 
 
 def read_obj_uv(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
@@ -154,8 +219,9 @@ class Pattern:
         return a[0] - sum(a[1:])
 
     def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
-        """Write DXF R12: closed ``POLYLINE`` outlines on ``CUT_LINE``, the grain ``LINE`` on
-        ``GRAIN_LINE``, isolines as open polylines on ``ISOLINES_U`` / ``ISOLINES_V``."""
+        """Write DXF R12 (atomically, :func:`write_file`): closed ``POLYLINE`` outlines on
+        ``CUT_LINE``, the grain ``LINE`` on ``GRAIN_LINE``, isolines as open polylines on
+        ``ISOLINES_U`` / ``ISOLINES_V``."""
         if units not in _INSUNITS:
             raise WeftError(Status.INVALID_ARGUMENT, f"units: {units!r} is not one of {', '.join(_INSUNITS)}")
         out: List[str] = []
@@ -193,12 +259,12 @@ class Pattern:
                 if len(pts) >= 2:
                     polyline(layer, pts, False)
         g(0, "ENDSEC"); g(0, "EOF")
-        with open(path, "w", encoding="ascii", newline="\n") as f:
-            f.write("".join(out))
+        write_file(path, out, encoding="ascii")
 
     def write_svg(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
-        """Write SVG at true scale (y up in uv becomes y down in SVG): groups ``cut_line``
-        (filled outline, even-odd for holes), ``grain_line``, ``isolines``."""
+        """Write SVG at true scale (atomically, :func:`write_file`; y up in uv becomes y down
+        in SVG): groups ``cut_line`` (filled outline, even-odd for holes), ``grain_line``,
+        ``isolines``."""
         allpts = np.vstack(self.outlines) * scale
         lo, hi = allpts.min(axis=0), allpts.max(axis=0)
         pad = 0.02 * float(max(hi - lo)) + 1e-9
@@ -222,5 +288,4 @@ class Pattern:
         for pts in self.isolines_u + self.isolines_v:
             parts.append(f'<polyline fill="none" stroke="blue" stroke-width="0.1" points="{pt(pts)}"/>')
         parts.append(f'</g>\n<g id="labels"><title>{self.name}</title></g>\n</svg>\n')
-        with open(path, "w", encoding="utf-8") as f:
-            f.write("".join(parts))
+        write_file(path, parts)
