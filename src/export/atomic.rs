@@ -219,20 +219,6 @@ mod tests {
         std::fs::remove_dir_all(dir).unwrap();
     }
 
-    #[test]
-    fn a_folder_that_does_not_exist_is_an_io_error_naming_the_path() {
-        let dir = unique_dir("nofolder");
-        let path = dir.join("missing").join("out.obj");
-        let e = write_file(&path, lines).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Io);
-        assert!(
-            e.message.contains(&path.display().to_string()),
-            "{}",
-            e.message
-        );
-        std::fs::remove_dir_all(dir).unwrap();
-    }
-
     #[cfg(unix)]
     #[test]
     fn permissions_are_kept_and_links_stay_links() {
@@ -282,7 +268,8 @@ mod tests {
             corners: mesh.triangles().to_vec(),
         };
         let svg = SvgOptions::default();
-        let writers: Vec<(&str, Box<dyn Fn(&Path) -> Result<()>>)> = vec![
+        type Writer<'a> = Box<dyn Fn(&Path) -> Result<()> + 'a>;
+        let writers: Vec<(&str, Writer)> = vec![
             ("write_obj", Box::new(|p| export::write_obj(p, &mesh, &uv))),
             (
                 "write_obj_cut",

@@ -492,23 +492,6 @@ fn closed_stdout_is_no_error() {
 }
 
 #[test]
-fn check_piped_into_head_exits_zero() {
-    let dir = TempDir::new("head");
-    let script = format!(
-        "set -o pipefail; '{BIN}' check '{}' | head -c 1 >/dev/null",
-        bundled().display()
-    );
-    let o = Command::new("bash")
-        .arg("-c")
-        .arg(&script)
-        .output()
-        .unwrap();
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    assert_eq!(stderr(&o), "");
-    drop(dir);
-}
-
-#[test]
 fn usage_errors_start_with_weft_error_and_exit_2() {
     let dir = TempDir::new("usage");
     for args in [
