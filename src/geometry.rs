@@ -27,6 +27,10 @@ pub struct FaceGeometry {
 
 impl FaceGeometry {
     pub fn new(mesh: &Mesh) -> FaceGeometry {
+        crate::parallel::install(|| FaceGeometry::compute(mesh))
+    }
+
+    fn compute(mesh: &Mesh) -> FaceGeometry {
         let p = mesh.positions();
         let per_face: Vec<FaceFrame> = mesh
             .triangles()

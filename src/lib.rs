@@ -27,6 +27,7 @@ pub mod isolines;
 pub mod linalg;
 pub mod mesh;
 pub mod metrics;
+mod parallel;
 pub mod pattern;
 pub mod seams;
 

@@ -82,11 +82,13 @@ pub struct ErrorSummary {
 
 /// Per-face metrics of the flattening `uv` (`#V by 2`).
 pub fn face_metrics(mesh: &Mesh, geometry: &FaceGeometry, uv: &[[f64; 2]]) -> Vec<FaceMetrics> {
-    mesh.triangles()
-        .par_iter()
-        .enumerate()
-        .map(|(t, tri)| FaceMetrics::from_jacobian(&geometry.jacobian(t, tri, uv)))
-        .collect()
+    crate::parallel::install(|| {
+        mesh.triangles()
+            .par_iter()
+            .enumerate()
+            .map(|(t, tri)| FaceMetrics::from_jacobian(&geometry.jacobian(t, tri, uv)))
+            .collect()
+    })
 }
 
 /// The summary of per-face metrics.

@@ -158,24 +158,26 @@ pub fn push_out_all(
     if colliders.is_empty() {
         return 0;
     }
-    x.par_chunks_mut(CHUNK)
-        .enumerate()
-        .map(|(c, chunk)| {
-            let mut moved = 0;
-            for (k, p) in chunk.iter_mut().enumerate() {
-                if !movable[c * CHUNK + k] {
-                    continue;
-                }
-                let mut hit = false;
-                for col in colliders {
-                    if let Some(q) = col.push_out(*p, margin) {
-                        *p = q;
-                        hit = true;
+    crate::parallel::install(|| {
+        x.par_chunks_mut(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                let mut moved = 0;
+                for (k, p) in chunk.iter_mut().enumerate() {
+                    if !movable[c * CHUNK + k] {
+                        continue;
                     }
+                    let mut hit = false;
+                    for col in colliders {
+                        if let Some(q) = col.push_out(*p, margin) {
+                            *p = q;
+                            hit = true;
+                        }
+                    }
+                    moved += u32::from(hit);
                 }
-                moved += u32::from(hit);
-            }
-            moved
-        })
-        .sum()
+                moved
+            })
+            .sum()
+    })
 }

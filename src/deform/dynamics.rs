@@ -37,34 +37,38 @@ impl Dynamics {
 
     /// y = x + h v + h² g.
     pub fn predict(&mut self, x: &[[f64; 3]], h: f64, gravity: [f64; 3]) {
-        let v = &self.velocity;
-        self.predicted
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, y) in chunk.iter_mut().enumerate() {
-                    let i = c * CHUNK + k;
-                    for d in 0..3 {
-                        y[d] = x[i][d] + h * v[i][d] + h * h * gravity[d];
+        let (v, predicted) = (&self.velocity, &mut self.predicted);
+        crate::parallel::install(|| {
+            predicted
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (k, y) in chunk.iter_mut().enumerate() {
+                        let i = c * CHUNK + k;
+                        for d in 0..3 {
+                            y[d] = x[i][d] + h * v[i][d] + h * h * gravity[d];
+                        }
                     }
-                }
-            });
+                })
+        });
     }
 
     /// v = (1 − damping)(x_new − x_old)/h.
     pub fn update_velocity(&mut self, old: &[[f64; 3]], new: &[[f64; 3]], h: f64, damping: f64) {
         let s = (1.0 - damping) / h;
-        self.velocity
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, v) in chunk.iter_mut().enumerate() {
-                    let i = c * CHUNK + k;
-                    for d in 0..3 {
-                        v[d] = s * (new[i][d] - old[i][d]);
+        crate::parallel::install(|| {
+            self.velocity
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (k, v) in chunk.iter_mut().enumerate() {
+                        let i = c * CHUNK + k;
+                        for d in 0..3 {
+                            v[d] = s * (new[i][d] - old[i][d]);
+                        }
                     }
-                }
-            });
+                })
+        });
     }
 }
 

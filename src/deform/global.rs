@@ -85,13 +85,15 @@ impl GlobalSystem {
         }
         self.chol.solve_in_place(&mut self.rhs, 3)?;
         let (slots, rhs) = (&self.slots, &self.rhs);
-        x.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
-            for (k, p) in chunk.iter_mut().enumerate() {
-                if let Slot::Free(i) = slots[c * CHUNK + k] {
-                    let i = i as usize;
-                    *p = [rhs[i], rhs[n + i], rhs[2 * n + i]];
+        crate::parallel::install(|| {
+            x.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+                for (k, p) in chunk.iter_mut().enumerate() {
+                    if let Slot::Free(i) = slots[c * CHUNK + k] {
+                        let i = i as usize;
+                        *p = [rhs[i], rhs[n + i], rhs[2 * n + i]];
+                    }
                 }
-            }
+            })
         });
         Ok(())
     }

@@ -94,30 +94,32 @@ pub fn local_step(
     face_energy: &mut [f64],
 ) {
     let inv = 1.0 / (1.0 + shear_weight);
-    targets
-        .par_chunks_mut(CHUNK)
-        .zip(face_energy.par_chunks_mut(CHUNK))
-        .enumerate()
-        .for_each(|(c, (targets, energies))| {
-            for (i, (target, energy)) in targets.iter_mut().zip(energies).enumerate() {
-                let t = c * CHUNK + i;
-                let j = domain.jacobian(t, &triangles[t], x);
-                let cheb = normalize_columns(&j);
-                let mut e = dist_sq(&j, &cheb);
-                if shear_weight > 0.0 {
-                    let r = nearest_orthonormal(&j);
-                    e += shear_weight * dist_sq(&j, &r);
-                    for k in 0..2 {
-                        for d in 0..3 {
-                            target[k][d] = (cheb[k][d] + shear_weight * r[k][d]) * inv;
+    crate::parallel::install(|| {
+        targets
+            .par_chunks_mut(CHUNK)
+            .zip(face_energy.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, (targets, energies))| {
+                for (i, (target, energy)) in targets.iter_mut().zip(energies).enumerate() {
+                    let t = c * CHUNK + i;
+                    let j = domain.jacobian(t, &triangles[t], x);
+                    let cheb = normalize_columns(&j);
+                    let mut e = dist_sq(&j, &cheb);
+                    if shear_weight > 0.0 {
+                        let r = nearest_orthonormal(&j);
+                        e += shear_weight * dist_sq(&j, &r);
+                        for k in 0..2 {
+                            for d in 0..3 {
+                                target[k][d] = (cheb[k][d] + shear_weight * r[k][d]) * inv;
+                            }
                         }
+                    } else {
+                        *target = cheb;
                     }
-                } else {
-                    *target = cheb;
+                    *energy = e;
                 }
-                *energy = e;
-            }
-        });
+            })
+    });
 }
 
 #[cfg(test)]

@@ -430,10 +430,12 @@ impl Deformer {
     /// J_t of the current positions, `#F` entries.
     pub fn jacobians(&self) -> Vec<Jacobian> {
         let (tris, x) = (self.mesh.triangles(), &self.x);
-        (0..tris.len())
-            .into_par_iter()
-            .map(|t| self.domain.jacobian(t, &tris[t], x))
-            .collect()
+        crate::parallel::install(|| {
+            (0..tris.len())
+                .into_par_iter()
+                .map(|t| self.domain.jacobian(t, &tris[t], x))
+                .collect()
+        })
     }
 
     /// Per-face yarn stretch (‖J1‖, ‖J2‖) of the current positions, `#F by 2`.
@@ -647,19 +649,20 @@ impl Deformer {
         }
         self.iterations += 1;
         let (x, prev) = (&self.x, &self.previous);
-        let max_sq = x
-            .par_chunks(CHUNK)
-            .zip(prev.par_chunks(CHUNK))
-            .map(|(a, b)| {
-                a.iter()
-                    .zip(b)
-                    .map(|(p, q)| {
-                        let d = crate::geometry::sub3(*p, *q);
-                        crate::geometry::dot3(d, d)
-                    })
-                    .fold(0.0, f64::max)
-            })
-            .reduce(|| 0.0, f64::max);
+        let max_sq = crate::parallel::install(|| {
+            x.par_chunks(CHUNK)
+                .zip(prev.par_chunks(CHUNK))
+                .map(|(a, b)| {
+                    a.iter()
+                        .zip(b)
+                        .map(|(p, q)| {
+                            let d = crate::geometry::sub3(*p, *q);
+                            crate::geometry::dot3(d, d)
+                        })
+                        .fold(0.0, f64::max)
+                })
+                .reduce(|| 0.0, f64::max)
+        });
         let change = max_sq.sqrt() / self.domain.total_area.sqrt();
         Ok((objective, change, pushed))
     }
@@ -672,32 +675,35 @@ impl Deformer {
         let (topo, dom, targets) = (&self.topology, &self.domain, &self.targets);
         let (mass, dynamic, h, g) = (&self.mass, o.dynamic(), o.time_step, o.gravity);
         let forces = dynamic || g != [0.0; 3];
-        let predicted = &self.dynamics.predicted;
-        self.vertex_rhs
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, b) in chunk.iter_mut().enumerate() {
-                    let v = c * CHUNK + k;
-                    let mut acc = [0.0; 3];
-                    for &corner in topo.corners_of_vertex(v as u32) {
-                        let (t, kk) = ((corner / 3) as usize, (corner % 3) as usize);
-                        let gk = dom.grad[t][kk];
-                        let y = &targets[t];
-                        let a = dom.area[t] * scale;
-                        for d in 0..3 {
-                            acc[d] += a * (y[0][d] * gk[0] + y[1][d] * gk[1]);
+        let (predicted, vertex_rhs) = (&self.dynamics.predicted, &mut self.vertex_rhs);
+        crate::parallel::install(|| {
+            vertex_rhs
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (k, b) in chunk.iter_mut().enumerate() {
+                        let v = c * CHUNK + k;
+                        let mut acc = [0.0; 3];
+                        for &corner in topo.corners_of_vertex(v as u32) {
+                            let (t, kk) = ((corner / 3) as usize, (corner % 3) as usize);
+                            let gk = dom.grad[t][kk];
+                            let y = &targets[t];
+                            let a = dom.area[t] * scale;
+                            for d in 0..3 {
+                                acc[d] += a * (y[0][d] * gk[0] + y[1][d] * gk[1]);
+                            }
                         }
-                    }
-                    if forces && mass[v] > 0.0 {
-                        let f = dynamics::force_rhs(mass[v], h, g, dynamic.then(|| predicted[v]));
-                        for d in 0..3 {
-                            acc[d] += f[d];
+                        if forces && mass[v] > 0.0 {
+                            let f =
+                                dynamics::force_rhs(mass[v], h, g, dynamic.then(|| predicted[v]));
+                            for d in 0..3 {
+                                acc[d] += f[d];
+                            }
                         }
+                        *b = acc;
                     }
-                    *b = acc;
-                }
-            });
+                })
+        });
     }
 }
 

@@ -143,7 +143,9 @@ pub(crate) fn write_formatted<W: Write, T: Sync>(
             w.write_all(format_block(batch).as_bytes())?;
             continue;
         }
-        let texts: Vec<String> = batch.par_chunks(LINES_PER_TASK).map(format_block).collect();
+        let texts: Vec<String> = crate::parallel::install(|| {
+            batch.par_chunks(LINES_PER_TASK).map(format_block).collect()
+        });
         for text in &texts {
             w.write_all(text.as_bytes())?;
         }

@@ -165,20 +165,24 @@ impl GlobalStep {
         for &v in &gather_order {
             corner_ptr.push(corner_ptr.last().unwrap() + corners_of(v).len() as u32);
         }
-        let corner_face = gather_order
-            .par_iter()
-            .flat_map_iter(|&v| corners_of(v).iter().map(|&c| c / 3))
-            .collect();
-        let corner_weight = gather_order
-            .par_iter()
-            .flat_map_iter(|&v| {
-                corners_of(v).iter().map(|&c| {
-                    let (t, k) = ((c / 3) as usize, (c % 3) as usize);
-                    let (a, g) = (geometry.area[t], geometry.grad[t][k]);
-                    [a, g[0], g[1]]
+        let corner_face = crate::parallel::install(|| {
+            gather_order
+                .par_iter()
+                .flat_map_iter(|&v| corners_of(v).iter().map(|&c| c / 3))
+                .collect()
+        });
+        let corner_weight = crate::parallel::install(|| {
+            gather_order
+                .par_iter()
+                .flat_map_iter(|&v| {
+                    corners_of(v).iter().map(|&c| {
+                        let (t, k) = ((c / 3) as usize, (c % 3) as usize);
+                        let (a, g) = (geometry.area[t], geometry.grad[t][k]);
+                        [a, g[0], g[1]]
+                    })
                 })
-            })
-            .collect();
+                .collect()
+        });
         drop(corners);
         let anchor_vertex = std::array::from_fn(|axis| {
             let l = &layouts[axis];
@@ -246,22 +250,26 @@ impl GlobalStep {
         // there is no request, else those past the first block's unknowns.
         let mut gathered = if residual.is_some() { 0 } else { n };
         if !self.vertex_rhs.is_empty() {
-            let rhs = self.vertex_rhs.par_chunks_mut(CHUNK).enumerate();
-            match &residual_gather {
-                Some(r) => rhs
-                    .zip(self.gradient_by_position.par_chunks_mut(CHUNK))
-                    .for_each(|((c, chunk), grad)| {
-                        for (k, (b, g)) in chunk.iter_mut().zip(grad).enumerate() {
+            let (vertex_rhs, gradient_by_position) =
+                (&mut self.vertex_rhs, &mut self.gradient_by_position);
+            crate::parallel::install(|| {
+                let rhs = vertex_rhs.par_chunks_mut(CHUNK).enumerate();
+                match &residual_gather {
+                    Some(r) => rhs
+                        .zip(gradient_by_position.par_chunks_mut(CHUNK))
+                        .for_each(|((c, chunk), grad)| {
+                            for (k, (b, g)) in chunk.iter_mut().zip(grad).enumerate() {
+                                *b = gather.at(c * CHUNK + k);
+                                *g = r.at(c * CHUNK + k);
+                            }
+                        }),
+                    None => rhs.for_each(|(c, chunk)| {
+                        for (k, b) in chunk.iter_mut().enumerate() {
                             *b = gather.at(c * CHUNK + k);
-                            *g = r.at(c * CHUNK + k);
                         }
                     }),
-                None => rhs.for_each(|(c, chunk)| {
-                    for (k, b) in chunk.iter_mut().enumerate() {
-                        *b = gather.at(c * CHUNK + k);
-                    }
-                }),
-            }
+                }
+            });
             gathered = n;
         }
         for block in &mut self.blocks {
@@ -278,32 +286,40 @@ impl GlobalStep {
                         .as_ref()
                         .expect("a request when not gathered");
                     let grad = &mut self.gradient_by_position[..m];
-                    ru.par_chunks_mut(CHUNK)
-                        .zip(rv.par_chunks_mut(CHUNK))
-                        .zip(grad.par_chunks_mut(CHUNK))
-                        .enumerate()
-                        .for_each(|(c, ((ru, rv), grad))| {
-                            for (k, ((ru, rv), g)) in ru.iter_mut().zip(rv).zip(grad).enumerate() {
-                                [*ru, *rv] = gather.at(c * CHUNK + k);
-                                *g = r.at(c * CHUNK + k);
-                            }
-                        });
+                    crate::parallel::install(|| {
+                        ru.par_chunks_mut(CHUNK)
+                            .zip(rv.par_chunks_mut(CHUNK))
+                            .zip(grad.par_chunks_mut(CHUNK))
+                            .enumerate()
+                            .for_each(|(c, ((ru, rv), grad))| {
+                                for (k, ((ru, rv), g)) in
+                                    ru.iter_mut().zip(rv).zip(grad).enumerate()
+                                {
+                                    [*ru, *rv] = gather.at(c * CHUNK + k);
+                                    *g = r.at(c * CHUNK + k);
+                                }
+                            })
+                    });
                     gathered = m;
                 } else if two {
                     // One gather per vertex fills both columns (it yields u and v at once).
-                    ru.par_chunks_mut(CHUNK)
-                        .zip(rv.par_chunks_mut(CHUNK))
-                        .enumerate()
-                        .for_each(|(c, (ru, rv))| {
-                            for (k, (ru, rv)) in ru.iter_mut().zip(rv).enumerate() {
-                                [*ru, *rv] = gather.at(c * CHUNK + k);
-                            }
-                        });
+                    crate::parallel::install(|| {
+                        ru.par_chunks_mut(CHUNK)
+                            .zip(rv.par_chunks_mut(CHUNK))
+                            .enumerate()
+                            .for_each(|(c, (ru, rv))| {
+                                for (k, (ru, rv)) in ru.iter_mut().zip(rv).enumerate() {
+                                    [*ru, *rv] = gather.at(c * CHUNK + k);
+                                }
+                            })
+                    });
                 } else {
-                    ru.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
-                        for (k, r) in r.iter_mut().enumerate() {
-                            *r = gather.at(c * CHUNK + k)[axis];
-                        }
+                    crate::parallel::install(|| {
+                        ru.par_chunks_mut(CHUNK).enumerate().for_each(|(c, r)| {
+                            for (k, r) in r.iter_mut().enumerate() {
+                                *r = gather.at(c * CHUNK + k)[axis];
+                            }
+                        })
                     });
                 }
             } else {
@@ -338,15 +354,17 @@ impl GlobalStep {
                 *g = r.at(p);
             }
             let (position, grad) = (&self.position, &self.gradient_by_position);
-            request
-                .out
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(c, out)| {
-                    for (k, o) in out.iter_mut().enumerate() {
-                        *o = grad[position[c * CHUNK + k] as usize];
-                    }
-                });
+            crate::parallel::install(|| {
+                request
+                    .out
+                    .par_chunks_mut(CHUNK)
+                    .enumerate()
+                    .for_each(|(c, out)| {
+                        for (k, o) in out.iter_mut().enumerate() {
+                            *o = grad[position[c * CHUNK + k] as usize];
+                        }
+                    })
+            });
         }
         self.timings.rhs += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
@@ -393,20 +411,23 @@ impl GlobalStep {
                 _ => layout.value(v, x),
             }
         };
-        uv.par_chunks_mut(CHUNK)
-            .zip(self.partial_sums.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, (chunk, s))| {
-                *s = [0.0; 2];
-                for (k, w) in chunk.iter_mut().enumerate() {
-                    for (axis, s) in s.iter_mut().enumerate() {
-                        if let Some(x) = value(c * CHUNK + k, axis) {
-                            w[axis] = x;
-                            *s += x;
+        let partial_sums = &mut self.partial_sums;
+        crate::parallel::install(|| {
+            uv.par_chunks_mut(CHUNK)
+                .zip(partial_sums.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, (chunk, s))| {
+                    *s = [0.0; 2];
+                    for (k, w) in chunk.iter_mut().enumerate() {
+                        for (axis, s) in s.iter_mut().enumerate() {
+                            if let Some(x) = value(c * CHUNK + k, axis) {
+                                w[axis] = x;
+                                *s += x;
+                            }
                         }
                     }
-                }
-            });
+                })
+        });
         let sums = &self.partial_sums;
         let mut shift = [0.0; 2];
         let mut any = false;
@@ -419,14 +440,16 @@ impl GlobalStep {
         }
         if any {
             let slots = [&self.layouts[0].slots, &self.layouts[1].slots];
-            uv.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
-                for (k, w) in chunk.iter_mut().enumerate() {
-                    for axis in 0..2 {
-                        if slots[axis][c * CHUNK + k] != Slot::Unused {
-                            w[axis] += shift[axis];
+            crate::parallel::install(|| {
+                uv.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+                    for (k, w) in chunk.iter_mut().enumerate() {
+                        for axis in 0..2 {
+                            if slots[axis][c * CHUNK + k] != Slot::Unused {
+                                w[axis] += shift[axis];
+                            }
                         }
                     }
-                }
+                })
             });
         }
     }
@@ -440,19 +463,22 @@ impl GlobalStep {
         let slots = [&self.layouts[0].slots, &self.layouts[1].slots];
         // Per fixed chunk, then in chunk order (as `linalg::deterministic_sum`), into a
         // buffer kept between calls.
-        uv.par_chunks(CHUNK)
-            .zip(self.partial_sums.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, (chunk, s))| {
-                *s = [0.0; 2];
-                for (k, w) in chunk.iter().enumerate() {
-                    for axis in 0..2 {
-                        if slots[axis][c * CHUNK + k] != Slot::Unused {
-                            s[axis] += w[axis];
+        let partial_sums = &mut self.partial_sums;
+        crate::parallel::install(|| {
+            uv.par_chunks(CHUNK)
+                .zip(partial_sums.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, (chunk, s))| {
+                    *s = [0.0; 2];
+                    for (k, w) in chunk.iter().enumerate() {
+                        for axis in 0..2 {
+                            if slots[axis][c * CHUNK + k] != Slot::Unused {
+                                s[axis] += w[axis];
+                            }
                         }
                     }
-                }
-            });
+                })
+        });
         let mut sum = [0.0; 2];
         for p in &self.partial_sums {
             sum[0] += p[0];

@@ -318,62 +318,64 @@ impl<'a> Unknowns<'a> {
         };
         let renumber = |u: u32| if rank.is_empty() { u } else { rank[u as usize] };
         type Piece<T> = (Vec<u32>, Vec<u32>, Vec<T>, Vec<Coupling<T>>);
-        let pieces: Vec<Piece<T>> = (0..n.div_ceil(ASSEMBLY_CHUNK))
-            .into_par_iter()
-            .map(|chunk| {
-                let cols = chunk * ASSEMBLY_CHUNK..((chunk + 1) * ASSEMBLY_CHUNK).min(n);
-                let mut counts = Vec::with_capacity(cols.len());
-                let mut rows = Vec::with_capacity(cols.len() * 8);
-                let mut vals = Vec::with_capacity(cols.len() * 8);
-                let mut couplings = Vec::new();
-                let mut acc: Vec<(u32, T)> = Vec::with_capacity(32);
-                for c in cols {
-                    let u = order.map_or(c, |o| o[c] as usize);
-                    let a = self.offsets.partition_point(|&o| o as usize <= u) - 1;
-                    acc.clear();
-                    for &v in self.vertices(u) {
-                        for &corner in corners(v) {
-                            let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
-                            for (i, &w) in triangles[t].iter().enumerate() {
-                                for (b, (l, &o)) in
-                                    self.layouts.iter().zip(&self.offsets).enumerate()
-                                {
-                                    let slot = l.slots[w as usize];
-                                    let r = match slot {
-                                        Slot::Free(s) => renumber(o + s),
-                                        Slot::Fixed(_) => u32::MAX,
-                                        Slot::Unused => continue,
-                                    };
-                                    if r != u32::MAX && r as usize > c {
-                                        continue;
-                                    }
-                                    if let Slot::Fixed(f) = slot {
-                                        // The entry of row c, column (fixed) (b, i).
-                                        if let Some(x) = entry(t, [a, k], [b, i]) {
-                                            couplings.push((c as u32, b as u8, f, x));
+        let pieces: Vec<Piece<T>> = crate::parallel::install(|| {
+            (0..n.div_ceil(ASSEMBLY_CHUNK))
+                .into_par_iter()
+                .map(|chunk| {
+                    let cols = chunk * ASSEMBLY_CHUNK..((chunk + 1) * ASSEMBLY_CHUNK).min(n);
+                    let mut counts = Vec::with_capacity(cols.len());
+                    let mut rows = Vec::with_capacity(cols.len() * 8);
+                    let mut vals = Vec::with_capacity(cols.len() * 8);
+                    let mut couplings = Vec::new();
+                    let mut acc: Vec<(u32, T)> = Vec::with_capacity(32);
+                    for c in cols {
+                        let u = order.map_or(c, |o| o[c] as usize);
+                        let a = self.offsets.partition_point(|&o| o as usize <= u) - 1;
+                        acc.clear();
+                        for &v in self.vertices(u) {
+                            for &corner in corners(v) {
+                                let (t, k) = ((corner / 3) as usize, (corner % 3) as usize);
+                                for (i, &w) in triangles[t].iter().enumerate() {
+                                    for (b, (l, &o)) in
+                                        self.layouts.iter().zip(&self.offsets).enumerate()
+                                    {
+                                        let slot = l.slots[w as usize];
+                                        let r = match slot {
+                                            Slot::Free(s) => renumber(o + s),
+                                            Slot::Fixed(_) => u32::MAX,
+                                            Slot::Unused => continue,
+                                        };
+                                        if r != u32::MAX && r as usize > c {
+                                            continue;
                                         }
-                                        continue;
-                                    }
-                                    let Some(x) = entry(t, [b, i], [a, k]) else {
-                                        continue;
-                                    };
-                                    if let Some(e) = acc.iter_mut().find(|e| e.0 == r) {
-                                        e.1 += x;
-                                    } else {
-                                        acc.push((r, x));
+                                        if let Slot::Fixed(f) = slot {
+                                            // The entry of row c, column (fixed) (b, i).
+                                            if let Some(x) = entry(t, [a, k], [b, i]) {
+                                                couplings.push((c as u32, b as u8, f, x));
+                                            }
+                                            continue;
+                                        }
+                                        let Some(x) = entry(t, [b, i], [a, k]) else {
+                                            continue;
+                                        };
+                                        if let Some(e) = acc.iter_mut().find(|e| e.0 == r) {
+                                            e.1 += x;
+                                        } else {
+                                            acc.push((r, x));
+                                        }
                                     }
                                 }
                             }
                         }
+                        acc.sort_unstable_by_key(|e| e.0);
+                        counts.push(acc.len() as u32);
+                        rows.extend(acc.iter().map(|e| e.0));
+                        vals.extend(acc.iter().map(|e| e.1));
                     }
-                    acc.sort_unstable_by_key(|e| e.0);
-                    counts.push(acc.len() as u32);
-                    rows.extend(acc.iter().map(|e| e.0));
-                    vals.extend(acc.iter().map(|e| e.1));
-                }
-                (counts, rows, vals, couplings)
-            })
-            .collect();
+                    (counts, rows, vals, couplings)
+                })
+                .collect()
+        });
         let nnz = pieces.iter().map(|p| p.1.len()).sum();
         let mut col_ptr = Vec::with_capacity(n + 1);
         col_ptr.push(0u32);

@@ -43,25 +43,27 @@ pub fn local_step(
         yarn,
         distance_sq,
     } = outputs;
-    targets
-        .par_chunks_mut(CHUNK)
-        .zip(yarn.par_chunks_mut(CHUNK))
-        .zip(distance_sq.par_chunks_mut(CHUNK))
-        .enumerate()
-        .map(|(c, ((targets, yarn), dist))| {
-            let first = c * CHUNK;
-            let jacobian = |i: usize| geometry.jacobian(first + i, &triangles[first + i], uv);
-            let chunk = ChunkOutputs {
-                targets,
-                yarn,
-                dist,
-            };
-            match method {
-                Method::Arap => rotation_chunk(jacobian, chunk),
-                _ => chebyshev_chunk(jacobian, chunk, (lo, hi)),
-            }
-        })
-        .sum()
+    crate::parallel::install(|| {
+        targets
+            .par_chunks_mut(CHUNK)
+            .zip(yarn.par_chunks_mut(CHUNK))
+            .zip(distance_sq.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(c, ((targets, yarn), dist))| {
+                let first = c * CHUNK;
+                let jacobian = |i: usize| geometry.jacobian(first + i, &triangles[first + i], uv);
+                let chunk = ChunkOutputs {
+                    targets,
+                    yarn,
+                    dist,
+                };
+                match method {
+                    Method::Arap => rotation_chunk(jacobian, chunk),
+                    _ => chebyshev_chunk(jacobian, chunk, (lo, hi)),
+                }
+            })
+            .sum()
+    })
 }
 
 struct ChunkOutputs<'a> {

@@ -116,7 +116,7 @@ pub fn lscm_start(
 ) -> Result<LscmStart> {
     let mut tm = LscmTimings::default();
     let large = mesh.vertex_count() >= RENUMBER_FROM;
-    let ((layouts, pins_s, layouts_s), (vertex_order, order_s)) = rayon::join(
+    let ((layouts, pins_s, layouts_s), (vertex_order, order_s)) = crate::parallel::join(
         || {
             let clock = Instant::now();
             let pins = default_pins(mesh, topology, constraints);

@@ -37,16 +37,18 @@ impl EdgeGraph {
             ptr.push(ptr.last().unwrap() + topology.neighbors(v).len() as u32);
         }
         let map = &new_of_old;
-        let adj = old_of_new
-            .par_iter()
-            .flat_map_iter(|&v| {
-                let pv = p[v as usize];
-                topology
-                    .neighbors(v)
-                    .iter()
-                    .map(move |&w| (map[w as usize], norm3(sub3(pv, p[w as usize]))))
-            })
-            .collect();
+        let adj = crate::parallel::install(|| {
+            old_of_new
+                .par_iter()
+                .flat_map_iter(|&v| {
+                    let pv = p[v as usize];
+                    topology
+                        .neighbors(v)
+                        .iter()
+                        .map(move |&w| (map[w as usize], norm3(sub3(pv, p[w as usize]))))
+                })
+                .collect()
+        });
         EdgeGraph {
             ptr,
             adj,

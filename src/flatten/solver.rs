@@ -149,7 +149,7 @@ impl Solver {
         );
         let before = t.elapsed().as_secs_f64();
         let factor_too = self.global.is_none() && self.options.method != Method::Lscm;
-        let (uv, global) = rayon::join(
+        let (uv, global) = crate::parallel::join(
             || {
                 let t = Instant::now();
                 let uv = system.solve(&self.mesh, &self.geometry, &self.constraints);
@@ -444,17 +444,19 @@ impl Solver {
             &self.uv,
             &self.targets,
         );
-        self.face_residual
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, r) in chunk.iter_mut().enumerate() {
-                    let t = c * CHUNK + k;
-                    let b = geometry.jacobian(t, &triangles[t], uv);
-                    let y = &targets[t];
-                    *r = std::array::from_fn(|i| b[i] - y[i]);
-                }
-            });
+        crate::parallel::install(|| {
+            self.face_residual
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    for (k, r) in chunk.iter_mut().enumerate() {
+                        let t = c * CHUNK + k;
+                        let b = geometry.jacobian(t, &triangles[t], uv);
+                        let y = &targets[t];
+                        *r = std::array::from_fn(|i| b[i] - y[i]);
+                    }
+                })
+        });
         self.timings.acceleration += t.elapsed().as_secs_f64();
     }
 

@@ -105,28 +105,30 @@ impl<T: Scalar> UpperCsc<T> {
         // count of column j goes to unique[j].
         let mut unique = vec![0u32; n];
         let ptr = &bucket_ptr;
-        split_by_columns(&mut bucket, ptr)
-            .into_par_iter()
-            .zip(unique.par_chunks_mut(COLUMN_CHUNK))
-            .for_each(|((first_col, chunk), unique)| {
-                let base = ptr[first_col] as usize;
-                for (k, u) in unique.iter_mut().enumerate() {
-                    let j = first_col + k;
-                    let col = &mut chunk[ptr[j] as usize - base..ptr[j + 1] as usize - base];
-                    col.sort_by_key(|e| e.0);
-                    let mut m = 0;
-                    for i in 0..col.len() {
-                        if m > 0 && col[m - 1].0 == col[i].0 {
-                            let v = col[i].1;
-                            col[m - 1].1 += v;
-                        } else {
-                            col[m] = col[i];
-                            m += 1;
+        crate::parallel::install(|| {
+            split_by_columns(&mut bucket, ptr)
+                .into_par_iter()
+                .zip(unique.par_chunks_mut(COLUMN_CHUNK))
+                .for_each(|((first_col, chunk), unique)| {
+                    let base = ptr[first_col] as usize;
+                    for (k, u) in unique.iter_mut().enumerate() {
+                        let j = first_col + k;
+                        let col = &mut chunk[ptr[j] as usize - base..ptr[j + 1] as usize - base];
+                        col.sort_by_key(|e| e.0);
+                        let mut m = 0;
+                        for i in 0..col.len() {
+                            if m > 0 && col[m - 1].0 == col[i].0 {
+                                let v = col[i].1;
+                                col[m - 1].1 += v;
+                            } else {
+                                col[m] = col[i];
+                                m += 1;
+                            }
                         }
+                        *u = m as u32;
                     }
-                    *u = m as u32;
-                }
-            });
+                })
+        });
         let mut col_ptr = vec![0u32; n + 1];
         for j in 0..n {
             col_ptr[j + 1] = col_ptr[j] + unique[j];
@@ -465,11 +467,14 @@ impl<T: Scalar> SparseCholesky<T> {
         assert!(ncols <= self.max_rhs && x.len() == n * ncols);
         let (symbolic, values) = (&self.symbolic, &self.values[..]);
         if ncols > 1 && !self.column_workspaces.is_empty() {
-            x.par_chunks_mut(n)
-                .zip(self.column_workspaces.par_iter_mut())
-                .for_each(|(column, workspace)| {
-                    triangular_solves(symbolic, values, column, 1, permuted, workspace)
-                });
+            let workspaces = &mut self.column_workspaces;
+            crate::parallel::install(|| {
+                x.par_chunks_mut(n).zip(workspaces.par_iter_mut()).for_each(
+                    |(column, workspace)| {
+                        triangular_solves(symbolic, values, column, 1, permuted, workspace)
+                    },
+                )
+            });
         } else {
             triangular_solves(symbolic, values, x, ncols, permuted, &mut self.workspace);
         }

@@ -10,6 +10,7 @@ pub use cholesky::{
 };
 pub use small::Mat2;
 
+use crate::parallel::install;
 use rayon::prelude::*;
 
 /// Faces (or vertices) per parallel work item. Fixed, so that reductions add the same
@@ -27,15 +28,15 @@ pub const SEQUENTIAL_SUM_BELOW: usize = 1 << 16;
 /// pool, and small inputs (the Miri tests, most C API calls) never start the pool.
 pub const PARALLEL_SETUP_FROM_FACES: usize = 1 << 14;
 
-/// `rayon::join(a, b)` when `parallel`, else `(a(), b())` on the calling thread. Either way
-/// the results are the same: use it only for independent closures.
+/// `a` and `b` side by side on weft's pool when `parallel`, else `(a(), b())` on the calling
+/// thread. Either way the results are the same: use it only for independent closures.
 pub fn join_if<RA: Send, RB: Send>(
     parallel: bool,
     a: impl FnOnce() -> RA + Send,
     b: impl FnOnce() -> RB + Send,
 ) -> (RA, RB) {
     if parallel {
-        rayon::join(a, b)
+        crate::parallel::join(a, b)
     } else {
         (a(), b())
     }
@@ -94,13 +95,15 @@ fn chunked_sum(len: usize, chunk_sum: impl Fn(usize) -> f64 + Sync) -> f64 {
     }
     if chunks <= STACK_CHUNKS {
         let mut partial = [0.0; STACK_CHUNKS];
-        partial[..chunks]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, p)| *p = chunk_sum(c));
+        install(|| {
+            partial[..chunks]
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(c, p)| *p = chunk_sum(c))
+        });
         return partial[..chunks].iter().sum();
     }
-    let partial: Vec<f64> = (0..chunks).into_par_iter().map(&chunk_sum).collect();
+    let partial: Vec<f64> = install(|| (0..chunks).into_par_iter().map(&chunk_sum).collect());
     partial.iter().sum()
 }
 
