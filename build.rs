@@ -2,10 +2,13 @@
 //! `$OUT_DIR/weft.h`; `WEFT_UPDATE_HEADER=1 cargo build` also writes `include/weft.h`
 //! (tests/ffi/ffi_header.rs fails while the checked-in header differs from the generated one).
 //! On Linux the shared library gets the soname `libweft.so.MAJOR.MINOR` (0.x) or
-//! `libweft.so.MAJOR` (from 1.0): the ABI policy of the header.
+//! `libweft.so.MAJOR` (from 1.0): the ABI policy of the header. A program linked against the
+//! cargo build (`-L target/release -lweft`) asks for that name at run time, so a symlink of
+//! that name to `libweft.so` is left beside the library (in `target/<profile>/` and its
+//! `deps/`); cargo's own artifacts are not touched.
 
 use std::env;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn main() {
     println!("cargo:rerun-if-changed=src/ffi");
@@ -47,5 +50,34 @@ fn main() {
             format!("libweft.so.{major}")
         };
         println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,{soname}");
+        soname_links(&out_dir, &soname);
+    }
+}
+
+/// Links `soname -> libweft.so` in the profile directory (`OUT_DIR` is
+/// `<profile>/build/weft-<hash>/out`) and its `deps/`, where cargo puts the library. The link
+/// is made before the library is linked and dangles until then. An existing file or link of
+/// that name is left alone; a failure is a warning, never a failed build.
+fn soname_links(out_dir: &Path, soname: &str) {
+    let Some(profile) = out_dir
+        .ancestors()
+        .nth(3)
+        .filter(|_| out_dir.ancestors().nth(2).and_then(Path::file_name) == Some("build".as_ref()))
+    else {
+        println!("cargo:warning=unexpected OUT_DIR layout, no {soname} link made");
+        return;
+    };
+    for dir in [profile.to_path_buf(), profile.join("deps")] {
+        let link = dir.join(soname);
+        if !dir.is_dir() || link.symlink_metadata().is_ok() {
+            continue;
+        }
+        #[cfg(unix)]
+        if let Err(e) = std::os::unix::fs::symlink("libweft.so", &link) {
+            println!(
+                "cargo:warning=cannot link {} to libweft.so: {e}",
+                link.display()
+            );
+        }
     }
 }

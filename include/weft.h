@@ -32,6 +32,12 @@
  *   on first use and kept (RAYON_NUM_THREADS caps it), and one short-lived thread per read
  *   of an OBJ text of 256 KiB or more. Every call returns only once that work is done, and
  *   results do not depend on the number of threads.
+ * - fork(): a forked child may call weft, also when the parent already has (a server that
+ *   forks workers, Python multiprocessing with the "fork" start method). The pool's threads
+ *   do not survive a fork, so the child's first call that needs them starts a pool of its
+ *   own; results equal the parent's bit for bit. Handles created before the fork are
+ *   usable in the child (as copies). Fork while no other thread is inside a weft call, as
+ *   with any library that uses threads: the child would inherit that call's half-done state.
  *
  * ABI: within one 0.MINOR series the ABI is stable (same functions, struct layouts and
  * enum values); a MINOR bump may change it. Status values are never renumbered.
@@ -746,6 +752,9 @@ const char *weft_last_error_message(void);
 /**
  * Builds a mesh from `positions` (`vertex_count x 3` doubles, x y z per vertex) and
  * `triangles` (`triangle_count x 3` vertex indices). The arrays are copied. Refused with
+ * `WEFT_ERR_INVALID_ARGUMENT` before anything is read or allocated: `vertex_count` above
+ * 4294967295 (2^32 - 1) or `triangle_count` above 1431655765 ((2^32 - 1) / 3), the message
+ * naming the count and the limit. Refused with
  * `WEFT_ERR_INVALID_MESH`: an empty mesh, an index out of range, a non-finite or huge
  * coordinate (the message names the face or vertex). Topological problems (degenerate,
  * non-manifold, not a disk) are reported by `weft_mesh_validate` and `weft_solver_new`.
@@ -1029,6 +1038,9 @@ uint32_t weft_solver_iterations(const struct weft_solver *solver);
 /**
  * Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
  * at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+ * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e. before the first
+ * `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or `weft_solver_flatten`
+ * (the message says so).
  */
 enum weft_status weft_solver_get_uv(const struct weft_solver *solver,
                                     double *uv_out,

@@ -136,4 +136,92 @@ mod tests {
         assert_eq!(second.install(|| rayon::join(|| 1, || 2)), (1, 2));
         assert!(Arc::ptr_eq(&second, &pool()));
     }
+
+    /// Set for the child process of `no_region_uses_rayons_global_pool`.
+    const DEAD_GLOBAL_POOL: &str = "WEFT_TEST_DEAD_GLOBAL_POOL";
+
+    /// The state a forked child finds rayon's global pool in, made on purpose: a pool whose
+    /// one worker never runs a job (it parks for good once started). The whole pipeline must still complete in that process, so no
+    /// parallel region may reach the global pool. A child that hangs is killed.
+    #[test]
+    fn no_region_uses_rayons_global_pool() {
+        use std::process::{Command, Stdio};
+        use std::time::{Duration, Instant};
+        let child_test = "parallel::tests::pipeline_with_a_dead_global_pool";
+        let mut child = Command::new(std::env::current_exe().expect("the test binary"))
+            .args(["--exact", child_test, "--ignored", "--test-threads=1"])
+            .env(DEAD_GLOBAL_POOL, "1")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the test binary runs");
+        // A watchdog, not a measurement: the child takes seconds; a hang is forever.
+        let deadline = Instant::now() + Duration::from_secs(600);
+        while child.try_wait().expect("waitable").is_none() {
+            if Instant::now() > deadline {
+                let _ = child.kill();
+                panic!("the pipeline hung: a parallel region ran on rayon's global pool");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let out = child.wait_with_output().expect("the child's output");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && stdout.contains("1 passed"),
+            "{}\n{stdout}\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+
+    #[test]
+    #[ignore = "run by no_region_uses_rayons_global_pool in a process of its own"]
+    fn pipeline_with_a_dead_global_pool() {
+        use crate::{generate, isolines, Axis, Collider, Constraints, Deformer, DeformerOptions};
+        use crate::{Solver, SolverOptions};
+        if std::env::var_os(DEAD_GLOBAL_POOL).is_none() {
+            return;
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .start_handler(|_| loop {
+                std::thread::park();
+            })
+            .build_global()
+            .expect("the global pool is not built yet");
+        // 18240 faces: above the size from which the setup runs in parallel.
+        let mesh = generate::hemisphere(48, 1.0);
+        assert!(mesh.triangle_count() >= crate::linalg::PARALLEL_SETUP_FROM_FACES);
+        assert!(mesh.validate().is_valid());
+        let cut = crate::cut_to_disk(&mesh).expect("a disk");
+        let piece = cut.mesh();
+        let options = SolverOptions {
+            max_iterations: 4,
+            ..SolverOptions::default()
+        };
+        let mut solver = Solver::new(piece, &Constraints::new(), &options).expect("valid");
+        solver.flatten().expect("flattens");
+        let uv = solver.uv().to_vec();
+        assert!(solver.error().error_avg.is_finite());
+        assert_eq!(solver.face_metrics().len(), mesh.triangle_count());
+        assert!(!isolines::isolines(piece, &uv, Axis::U, 0.1, 0.0)
+            .expect("isolines")
+            .is_empty());
+        let obj = crate::export::obj::to_obj_string(piece, &uv).expect("an OBJ");
+        assert_eq!(crate::mesh::read_obj_str(&obj).expect("reads back"), *piece);
+        let long: Vec<f64> = (0..100_000).map(f64::from).collect();
+        assert!(crate::linalg::deterministic_dot(&long, &long) > 0.0);
+        let deform = DeformerOptions {
+            gravity: [0.0, 0.0, -9.81],
+            max_iterations: 2,
+            ..DeformerOptions::default()
+        };
+        let mut deformer = Deformer::new(piece, &uv, &deform).expect("a deformer");
+        deformer
+            .set_handles(&[(0, piece.positions()[0])])
+            .expect("a handle");
+        deformer.add_collider(Collider::plane([0.0, 0.0, -0.5], [0.0, 0.0, 1.0]).expect("plane"));
+        deformer.step(2).expect("deforms");
+        assert_eq!(deformer.face_stretch().len(), mesh.triangle_count());
+    }
 }

@@ -4,6 +4,7 @@ use super::boundary::{
     check_capacity, ffi_call, ffi_value, output, reference, slice, write_array, Failure,
 };
 use super::status::weft_status;
+use crate::mesh::{MAX_TRIANGLES, MAX_VERTICES};
 use crate::Mesh;
 use std::ffi::{c_char, CStr};
 use std::path::PathBuf;
@@ -24,6 +25,9 @@ fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
 
 /// Builds a mesh from `positions` (`vertex_count x 3` doubles, x y z per vertex) and
 /// `triangles` (`triangle_count x 3` vertex indices). The arrays are copied. Refused with
+/// `WEFT_ERR_INVALID_ARGUMENT` before anything is read or allocated: `vertex_count` above
+/// 4294967295 (2^32 - 1) or `triangle_count` above 1431655765 ((2^32 - 1) / 3), the message
+/// naming the count and the limit. Refused with
 /// `WEFT_ERR_INVALID_MESH`: an empty mesh, an index out of range, a non-finite or huge
 /// coordinate (the message names the face or vertex). Topological problems (degenerate,
 /// non-manifold, not a disk) are reported by `weft_mesh_validate` and `weft_solver_new`.
@@ -38,17 +42,24 @@ pub unsafe extern "C" fn weft_mesh_new(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let nv = vertex_count
-            .checked_mul(3)
-            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-        let nt = triangle_count
-            .checked_mul(3)
-            .ok_or_else(|| Failure::invalid("triangle_count is too large"))?;
+        let nv = values(vertex_count, MAX_VERTICES, "vertex_count", "vertices")?;
+        let nt = values(triangle_count, MAX_TRIANGLES, "triangle_count", "triangles")?;
         let positions = unsafe { slice(positions, nv, "positions") }?;
         let triangles = unsafe { slice(triangles, nt, "triangles") }?;
         mesh_out(Mesh::from_flat(positions, triangles)?, out);
         Ok(())
     })
+}
+
+/// The number of values in `count` rows of 3, refused when `count` is above `limit` before
+/// the arrays are touched (past the limit they would be read and copied only to be refused).
+fn values(count: usize, limit: usize, what: &str, unit: &str) -> Result<usize, Failure> {
+    match count.checked_mul(3) {
+        Some(n) if count <= limit => Ok(n),
+        _ => Err(Failure::invalid(format!(
+            "{what} {count} is above the limit of {limit} {unit}"
+        ))),
+    }
 }
 
 fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {

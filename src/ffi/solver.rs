@@ -390,6 +390,9 @@ pub unsafe extern "C" fn weft_solver_iterations(solver: *const weft_solver) -> u
 
 /// Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
 /// at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+/// `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e. before the first
+/// `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or `weft_solver_flatten`
+/// (the message says so).
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_get_uv(
     solver: *const weft_solver,
@@ -400,6 +403,12 @@ pub unsafe extern "C" fn weft_solver_get_uv(
         let s = unsafe { reference(solver, "solver") }?;
         let uv = s.inner.uv();
         output(uv_out, "uv_out")?;
+        if !s.inner.has_uv() {
+            return Err(Failure::invalid(
+                "the solver has no uv yet: call weft_solver_init_lscm, weft_solver_set_uv, \
+                 weft_solver_step or weft_solver_flatten first",
+            ));
+        }
         check_capacity(vertex_count, uv.len(), "uv_out", "vertices")?;
         unsafe { write_array(uv_out, 2 * uv.len(), "uv_out", uv.iter().flatten().copied()) }
     })

@@ -493,9 +493,16 @@ impl Solver {
         self.timings
     }
 
-    /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)).
+    /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)); all zeros until a start
+    /// (see [`Solver::has_uv`]).
     pub fn uv(&self) -> &[[f64; 2]] {
         &self.uv
+    }
+
+    /// Whether a uv exists: after `init_lscm`, `set_uv`, or a `step` / `flatten` (which
+    /// start from LSCM when there is none).
+    pub fn has_uv(&self) -> bool {
+        self.has_uv
     }
 
     /// The local–global objective Σ A_t ‖B_t − Y_t‖² of the start uv (entry 0) and after

@@ -23,6 +23,11 @@ pub use validate::{validate, validate_with, Problem, ProblemKind, ValidationRepo
 use crate::error::{Error, Result};
 use std::path::Path;
 
+/// Most vertices a mesh may have: vertex ids are u32.
+pub const MAX_VERTICES: usize = u32::MAX as usize;
+/// Most triangles a mesh may have: corner ids 3 t + k are u32.
+pub const MAX_TRIANGLES: usize = (u32::MAX / 3) as usize;
+
 /// A triangle mesh: positions `#V by 3`, triangles `#F by 3` (counter-clockwise corners
 /// define the outward normal).
 #[derive(Debug, Clone, PartialEq)]

@@ -31,8 +31,7 @@ pub(crate) fn check_arrays(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Re
             triangles.len()
         )));
     }
-    // Corner ids 3f + k and vertex ids must fit in u32.
-    if positions.len() > u32::MAX as usize || triangles.len() > (u32::MAX / 3) as usize {
+    if positions.len() > super::MAX_VERTICES || triangles.len() > super::MAX_TRIANGLES {
         return Err(Error::invalid_mesh(format!(
             "the mesh is too large ({} vertices, {} triangles)",
             positions.len(),

@@ -102,6 +102,12 @@ if(WEFT_BUILD_EXAMPLES)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/saddle_uv.obj -P "${CMAKE_CURRENT_SOURCE_DIR}/run_example.cmake")
 endif()
 
+# A program linked straight against the cargo build (-L target/release -lweft) starts.
+add_test(NAME cargo_build_link
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/cargo_link_test.sh" "${WEFT_CARGO_TARGET_DIR}/release"
+                 "${WEFT_ROOT}/include" "${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer.c" "${CMAKE_C_COMPILER}"
+                 "${CMAKE_CURRENT_BINARY_DIR}/cargo-link-test")
+
 # Install into a scratch prefix and build + run a consumer with CMake and with pkg-config.
 add_test(NAME install_consumer
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}"

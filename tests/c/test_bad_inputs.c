@@ -66,7 +66,40 @@ static void test_arrays(void) {
         EXPECT(weft_mesh_new(g.positions, 16, g.triangles, 18, &out), WEFT_ERR_INVALID_MESH, "vertex 5", NULL);
         g.positions[3 * 5 + 1] = keep;
     }
+    /* Counts past the limits are refused before the (16-vertex) arrays are read or copied. */
+#if SIZE_MAX > UINT32_MAX
+    EXPECT(weft_mesh_new(g.positions, (size_t)UINT32_MAX + 1, g.triangles, 18, &out), WEFT_ERR_INVALID_ARGUMENT,
+           "vertex_count 4294967296", "limit of 4294967295 vertices");
+    EXPECT(weft_mesh_new(g.positions, SIZE_MAX, g.triangles, 18, &out), WEFT_ERR_INVALID_ARGUMENT,
+           "vertex_count 18446744073709551615", "limit of 4294967295 vertices");
+#endif
+    EXPECT(weft_mesh_new(g.positions, 16, g.triangles, (size_t)UINT32_MAX / 3 + 1, &out), WEFT_ERR_INVALID_ARGUMENT,
+           "triangle_count 1431655766", "limit of 1431655765 triangles");
     CHECK(out == sentinel, "out written on failure");
+    free_grid(&g);
+}
+
+/* Before any start the solver has no uv: get_uv says so (and which calls give one) and
+ * leaves the buffer alone; a refused set_uv gives none either. */
+static void test_uv_before_start(void) {
+    test_mesh g = grid3();
+    weft_mesh *mesh = mesh_of(&g);
+    weft_solver *s = NULL;
+    CHECK(weft_solver_new(mesh, NULL, NULL, &s) == WEFT_OK, "solver_new");
+    double uv[32];
+    for (int k = 0; k < 32; ++k) uv[k] = -7.0;
+    EXPECT(weft_solver_get_uv(s, uv, 16), WEFT_ERR_INVALID_ARGUMENT, "no uv yet", "weft_solver_init_lscm");
+    CHECK(uv[0] == -7.0 && uv[31] == -7.0, "uv_out written on failure");
+    uv[5] = NAN;
+    EXPECT(weft_solver_set_uv(s, uv, 16), WEFT_ERR_INVALID_ARGUMENT, "vertex 2", "not finite");
+    EXPECT(weft_solver_get_uv(s, uv, 16), WEFT_ERR_INVALID_ARGUMENT, "no uv yet", "weft_solver_flatten");
+    CHECK(weft_solver_init_lscm(s) == WEFT_OK, "init_lscm");
+    CHECK(weft_solver_get_uv(s, uv, 16) == WEFT_OK && uv[5] == uv[5] && uv[31] != -7.0, "get_uv after init_lscm");
+    weft_solver_free(s);
+    CHECK(weft_solver_new(mesh, NULL, NULL, &s) == WEFT_OK && weft_solver_step(s, 1, NULL) == WEFT_OK, "step");
+    CHECK(weft_solver_get_uv(s, uv, 16) == WEFT_OK, "get_uv after step");
+    weft_solver_free(s);
+    weft_mesh_free(mesh);
     free_grid(&g);
 }
 
@@ -316,6 +349,7 @@ int main(int argc, char **argv) {
     test_files();
     test_validation();
     test_constraints_and_options();
+    test_uv_before_start();
     test_solve_failed_keeps_uv();
     test_shared_const_handles();
     printf("%d checks, %d failures\n", checks, failures);

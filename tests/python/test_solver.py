@@ -128,6 +128,16 @@ def test_progress_callback_and_cancel():
         s.step(3)
 
 
+def test_uv_before_any_start_is_an_error(flat_grid):
+    s = weft.Solver(weft.Mesh(*flat_grid))
+    with pytest.raises(weft.WeftError) as ei:
+        s.uv()
+    assert ei.value.status == weft.Status.INVALID_ARGUMENT
+    assert "no uv yet" in ei.value.message and "weft_solver_init_lscm" in ei.value.message
+    s.init_lscm()
+    assert s.uv().shape == (flat_grid[0].shape[0], 2)
+
+
 def test_bad_mesh_errors_name_the_element():
     pos, tri = grid(2, 2)
     bad = tri.copy()

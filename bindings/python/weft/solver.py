@@ -233,7 +233,12 @@ class Solver(Handle):
     # -- results ---------------------------------------------------------------------------
 
     def uv(self) -> np.ndarray:
-        """The current ``n x 2`` float64 flattening (true scale; unreferenced vertices at 0)."""
+        """The current ``n x 2`` float64 flattening (true scale; unreferenced vertices at 0).
+
+        Raises:
+            WeftError: ``INVALID_ARGUMENT`` before the first ``init_lscm``, ``set_uv``,
+                ``step`` or ``flatten`` (there is no uv yet).
+        """
         out = np.empty((self.vertex_count, 2), dtype=np.float64)
         _lib.call("weft_solver_get_uv", self._handle, _lib.ptr(out, c_double), out.shape[0])
         return out
