@@ -196,7 +196,7 @@ public:
     std::size_t vertex_count() const noexcept { return weft_solver_vertex_count(handle_.get()); }
     std::size_t triangle_count() const noexcept { return weft_solver_triangle_count(handle_.get()); }
     std::uint32_t iterations() const noexcept { return weft_solver_iterations(handle_.get()); }
-    /** The current uv, 2 doubles per vertex. */
+    /** The current uv, 2 doubles per vertex; throws before the first start (no uv yet). */
     std::vector<double> uv() const {
         std::vector<double> out(2 * vertex_count());
         detail::check(weft_solver_get_uv(handle_.get(), out.data(), vertex_count()));

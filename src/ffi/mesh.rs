@@ -25,11 +25,11 @@ fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
 
 /// Builds a mesh from `positions` (`vertex_count x 3` doubles, x y z per vertex) and
 /// `triangles` (`triangle_count x 3` vertex indices). The arrays are copied. Refused with
-/// `WEFT_ERR_INVALID_ARGUMENT` before anything is read or allocated: `vertex_count` above
-/// 4294967295 (2^32 - 1) or `triangle_count` above 1431655765 ((2^32 - 1) / 3), the message
-/// naming the count and the limit. Refused with
-/// `WEFT_ERR_INVALID_MESH`: an empty mesh, an index out of range, a non-finite or huge
-/// coordinate (the message names the face or vertex). Topological problems (degenerate,
+/// `WEFT_ERR_INVALID_ARGUMENT`, before anything is read or allocated: `vertex_count` above
+/// 4294967295 or `triangle_count` above 1431655765 (vertex and corner ids are 32-bit; the
+/// message names the count and the limit). Refused with `WEFT_ERR_INVALID_MESH`: an empty
+/// mesh, an index out of range, a non-finite or huge coordinate (the message names the face
+/// or vertex). Topological problems (degenerate,
 /// non-manifold, not a disk) are reported by `weft_mesh_validate` and `weft_solver_new`.
 /// On success `*out` receives a new handle to free with `weft_mesh_free`.
 #[no_mangle]
