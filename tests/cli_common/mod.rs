@@ -17,3 +17,18 @@ pub fn weft(dir: &Path, args: &[&str]) -> Output {
         .output()
         .expect("the weft binary runs")
 }
+
+/// `weft flatten INPUT -o OUTPUT -q` in `dir`.
+pub fn flatten_quietly(dir: &Path, input: &Path, output: &Path) -> Output {
+    let (input, output) = (input.to_str().unwrap(), output.to_str().unwrap());
+    weft(dir, &["flatten", input, "-o", output, "-q"])
+}
+
+/// Everything a run printed: stdout, then stderr.
+pub fn printed(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}

@@ -3,17 +3,9 @@
 //! both `flatten` and `check`), no panic text, no output file; invalid options are exit 2
 //! naming the option.
 
-use crate::cli_common::weft;
+use crate::cli_common::{flatten_quietly, printed as text, weft};
 use crate::robustness_common::*;
 use std::process::Output;
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 fn no_panic_text(o: &Output) -> bool {
     let all = text(o);
@@ -30,16 +22,7 @@ fn every_bad_file_exits_2_naming_the_element_for_flatten_and_check() {
         let input = dir.write(case.file, &case.bytes);
         let out = dir.path().join("out.obj");
         let _ = std::fs::remove_file(&out);
-        let flat = weft(
-            dir.path(),
-            &[
-                "flatten",
-                input.to_str().unwrap(),
-                "-o",
-                out.to_str().unwrap(),
-                "-q",
-            ],
-        );
+        let flat = flatten_quietly(dir.path(), &input, &out);
         let stderr = String::from_utf8_lossy(&flat.stderr).into_owned();
         let missing: Vec<&&str> = case
             .needles
