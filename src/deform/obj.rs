@@ -117,14 +117,11 @@ pub fn read_corner_uv_str(text: &str, mesh: &Mesh) -> Result<CornerUv> {
 
 /// Reads a mesh and its per-corner uv from an OBJ file.
 pub fn read_obj_corner_uv(path: &Path) -> Result<(Mesh, CornerUv)> {
-    let mesh = crate::mesh::read_obj(path)?;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))?;
-    let uv = read_corner_uv_str(&text, &mesh).map_err(|mut e| {
-        e.message = format!("{}: {}", path.display(), e.message);
-        e
-    })?;
-    Ok((mesh, uv))
+    crate::mesh::read_obj_file(path, |text| {
+        let mesh = crate::mesh::read_obj_str(text)?;
+        let uv = read_corner_uv_str(text, &mesh)?;
+        Ok((mesh, uv))
+    })
 }
 
 /// Writes `positions` (`#V by 3`) with the triangles of `mesh` and the per-corner uv `uv`

@@ -1,9 +1,23 @@
-//! Reading meshes from Wavefront OBJ (through `tobj`) and OFF (hand-written).
+//! Reading meshes from Wavefront OBJ (through `tobj`), OFF and STL (both hand-written).
 //!
 //! Output: a [`Mesh`] with positions `#V by 3` in the file's vertex order and count, including
 //! vertices no face uses, and triangles `#F by 3` in file order (polygons fan-triangulated).
 //! `read_obj_with_uv` also returns per-vertex uv (`#V by 2`) when every corner of each vertex
-//! refers to one and the same `vt`.
+//! refers to one and the same `vt`. STL facets become triangles in file order; corners with
+//! equal coordinates (0 and -0 alike) are welded into one vertex, numbered and placed as at
+//! its first appearance.
+//!
+//! Text (OBJ, OFF, ASCII STL): a UTF-8 byte-order mark at the start is skipped. Bytes that are
+//! not UTF-8 (Latin-1 names from older exporters) are accepted where the reader drops the
+//! text anyway: OBJ and OFF comments, OBJ `o`/`g`/`s`/`usemtl`/`mtllib` lines and the ASCII
+//! STL `solid`/`endsolid` lines; anywhere else they are an error naming the line.
+//!
+//! No data of the file is dropped and none is made up: an OFF holding fewer or more vertices
+//! or faces than its header claims is refused with both counts; a binary STL must be
+//! 84 + 50·n bytes long, and a header count above n (a file cut at a facet boundary) is
+//! refused; a count below n (0 from streaming exporters, which cannot seek back to fill it
+//! in) is overruled by the n facets the file holds. An ASCII STL must end with `endsolid`
+//! (several `solid` blocks are read as one mesh).
 //!
 //! Why OBJ input is rewritten before `tobj` sees it: `tobj` renumbers vertices per model in
 //! first-use order, drops vertices no face uses, starts a new model (with its own vertex
@@ -15,14 +29,17 @@
 //! output to `tobj` in chunks (`chunk_pipe`), so the two passes overlap.
 //!
 //! Vertex lines: `v x y z`, `v x y z r g b` (colours, dropped) and `v x y z w` (a homogeneous
-//! weight: the point is (x/w, y/w, z/w), tobj's reading).
+//! weight, non-zero: the point is (x/w, y/w, z/w), tobj's reading).
 //!
-//! Errors: a missing/unreadable file is `Io` naming the path; anything malformed (invalid
-//! UTF-8, garbage, truncated lines, bad counts, indices out of range) is `InvalidMesh` naming
-//! the line. No input makes these functions panic.
+//! Errors: a missing/unreadable file is `Io` naming the path; anything malformed (bytes that
+//! are not text, garbage, truncated lines, bad counts, indices out of range) is
+//! `InvalidMesh` naming the line (text) or facet (binary STL), and for the readers given a
+//! path, the file. No input makes these functions panic.
 
 use super::{chunk_pipe, Mesh};
 use crate::error::{Error, Result};
+use std::borrow::Cow;
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -38,15 +55,14 @@ pub fn read_obj_str(text: &str) -> Result<Mesh> {
 
 /// Reads an OBJ file and, when consistent, its per-vertex uv (see [`read_obj_with_uv_str`]).
 pub fn read_obj_with_uv(path: &Path) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
-    let text = read_text(path)?;
-    read_obj_with_uv_str(&text).map_err(|e| prefix_path(e, path))
+    read_obj_file(path, read_obj_with_uv_str)
 }
 
 /// Reads OBJ text plus per-vertex uv: `Some` when the file has `vt`, every face corner names
 /// one, and all corners of each vertex name the same `vt` (as in `f a/a b/b c/c`); vertices
 /// no face uses get uv (0, 0). `None` otherwise.
 pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)> {
-    let (scan, model) = scan_and_load(text)?;
+    let (scan, model) = scan_and_load(without_bom(text))?;
     let model = model?;
     let injected = 3 * injected_triangles(scan.vertex_lines.len());
     if model.positions.len() != 3 * scan.vertex_lines.len() || model.indices.len() < injected {
@@ -81,12 +97,12 @@ pub fn read_obj_with_uv_str(text: &str) -> Result<(Mesh, Option<Vec<[f64; 2]>>)>
 /// `v`) as the disk it was flattened as; a file with one `vt` per vertex comes back with
 /// its referenced vertices in file order. Fails (InvalidMesh) when a corner has no `vt`.
 pub fn read_obj_split_by_uv(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>)> {
-    read_obj_split_by_uv_str(&read_text(path)?)
+    read_obj_file(path, read_obj_split_by_uv_str)
 }
 
 /// [`read_obj_split_by_uv`] from text.
 pub fn read_obj_split_by_uv_str(text: &str) -> Result<(Mesh, Vec<[f64; 2]>)> {
-    let (scan, model) = scan_and_load(text)?;
+    let (scan, model) = scan_and_load(without_bom(text))?;
     if !scan.all_corners_have_vt {
         return Err(Error::invalid_mesh("OBJ: not every face corner names a vt"));
     }
@@ -134,62 +150,141 @@ pub fn read_obj_split_by_uv_str(text: &str) -> Result<(Mesh, Vec<[f64; 2]>)> {
     Ok((mesh, uv))
 }
 
-/// Reads an STL file, ASCII or binary (via `stl_io`): vertices with equal coordinates are
-/// welded into one, in order of first appearance, so the facets become an indexed mesh.
-/// STL stores single-precision coordinates; they are widened exactly to f64.
+/// Reads an STL file, ASCII or binary (see the module docs for welding and counts). STL
+/// stores single-precision coordinates; they are widened exactly to f64.
 pub fn read_stl(path: &Path) -> Result<Mesh> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))?;
-    read_stl_bytes(&bytes)
+    let bytes = read_bytes(path)?;
+    read_stl_bytes(&bytes).map_err(|e| prefix_path(e, path))
 }
 
 /// [`read_stl`] from the file's bytes.
 pub fn read_stl_bytes(bytes: &[u8]) -> Result<Mesh> {
-    let mut cursor = std::io::Cursor::new(bytes);
-    let stl =
-        stl_io::read_stl(&mut cursor).map_err(|e| Error::invalid_mesh(format!("STL: {e}")))?;
-    let positions = stl
-        .vertices
-        .iter()
-        .map(|v| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])])
-        .collect();
-    let triangles = stl
-        .faces
-        .iter()
-        .map(|f| f.vertices.map(|i| i as u32))
-        .collect();
-    Mesh::new(positions, triangles)
+    let mut weld = Welder::default();
+    if is_ascii_stl(bytes) {
+        read_ascii_stl(&decode_text(bytes, &STL_TEXT)?, &mut weld)?;
+    } else {
+        read_binary_stl(bytes, &mut weld)?;
+    }
+    Mesh::new(weld.positions, weld.triangles)
 }
 
 /// Reads an OFF file (optional `OFF` header, counts, vertices, polygons; `#` comments).
 pub fn read_off(path: &Path) -> Result<Mesh> {
-    let text = read_text(path)?;
-    read_off_str(&text).map_err(|e| prefix_path(e, path))
+    read_file(path, &OFF_TEXT, read_off_str)
 }
 
 /// Reads OFF text; polygons are fan-triangulated, extra per-line values (colours) ignored.
 pub fn read_off_str(text: &str) -> Result<Mesh> {
-    let mut tokens = Tokens::new(text);
+    let mut tokens = Tokens::new(without_bom(text));
     let (nv, nf) = read_off_header(&mut tokens)?;
     let (positions, vertex_lines) = read_off_vertices(&mut tokens, nv)?;
     let triangles = read_off_faces(&mut tokens, nf, nv)?;
     Mesh::new(positions, triangles).map_err(|e| with_vertex_line(e, &vertex_lines))
 }
 
+/// Reads an OBJ file's text (decoded as the OBJ readers do) and hands it to `parse`; errors
+/// of either name the file.
+pub(crate) fn read_obj_file<T>(path: &Path, parse: impl FnOnce(&str) -> Result<T>) -> Result<T> {
+    read_file(path, &OBJ_TEXT, parse)
+}
+
 // ---------------------------------------------------------------------------------------
 // shared helpers
 
-fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))?;
-    String::from_utf8(bytes).map_err(|e| {
-        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
-        Error::invalid_mesh(format!(
-            "{}: line {line}: not valid UTF-8 text (not a mesh file?)",
-            path.display()
-        ))
-    })
+fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| Error::io(format!("cannot read {}: {e}", path.display())))
+}
+
+/// The decoded text of the file at `path` handed to `parse`; errors name the file.
+fn read_file<T>(path: &Path, free: &FreeText, parse: impl FnOnce(&str) -> Result<T>) -> Result<T> {
+    let bytes = read_bytes(path)?;
+    decode_text(&bytes, free)
+        .and_then(|text| parse(&text))
+        .map_err(|e| prefix_path(e, path))
+}
+
+const BOM: &str = "\u{feff}";
+
+/// Text without the byte-order mark some editors (Notepad) and exporters put first: it is no
+/// blank to `split_whitespace`, so it would hide the first statement.
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix(BOM).unwrap_or(text)
+}
+
+/// The parts of a text format's lines that its reader drops, where bytes that are not
+/// UTF-8 do no harm.
+struct FreeText {
+    /// `#` starts a comment.
+    comments: bool,
+    /// Lines whose first word is one of these carry a name.
+    name_lines: &'static [&'static str],
+    /// The above in words, for the error.
+    described: &'static str,
+}
+
+const OBJ_TEXT: FreeText = FreeText {
+    comments: true,
+    name_lines: &["o", "g", "s", "usemtl", "mtllib"],
+    described: "comments and o/g/s/usemtl/mtllib names",
+};
+const OFF_TEXT: FreeText = FreeText {
+    comments: true,
+    name_lines: &[],
+    described: "comments",
+};
+const STL_TEXT: FreeText = FreeText {
+    comments: false,
+    name_lines: &["solid", "endsolid"],
+    described: "the solid name",
+};
+
+impl FreeText {
+    /// Where the dropped part of `line` begins (its length when none is).
+    fn start(&self, line: &[u8]) -> usize {
+        let comment = self
+            .comments
+            .then(|| line.iter().position(|&b| b == b'#'))
+            .flatten();
+        let first = line
+            .iter()
+            .position(|b| !b.is_ascii_whitespace())
+            .unwrap_or(line.len());
+        let end = line[first..]
+            .iter()
+            .position(u8::is_ascii_whitespace)
+            .map_or(line.len(), |k| first + k);
+        let word = &line[first..end];
+        let name = self
+            .name_lines
+            .iter()
+            .any(|key| key.as_bytes() == word)
+            .then_some(end);
+        comment.into_iter().chain(name).min().unwrap_or(line.len())
+    }
+}
+
+/// A text file's bytes as text without its byte-order mark. Bytes that are not UTF-8 are
+/// replaced (by U+FFFD) where `free` allows them, and an error naming the line elsewhere.
+fn decode_text<'a>(bytes: &'a [u8], free: &FreeText) -> Result<Cow<'a, str>> {
+    let bytes = bytes.strip_prefix(BOM.as_bytes()).unwrap_or(bytes);
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        return Ok(Cow::Borrowed(text));
+    }
+    for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        if let Err(e) = std::str::from_utf8(line) {
+            if e.valid_up_to() < free.start(line) {
+                return Err(parse_error(
+                    i + 1,
+                    format!(
+                        "not valid UTF-8 text (other bytes are accepted only in {}; not a mesh \
+                         file?)",
+                        free.described
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(String::from_utf8_lossy(bytes))
 }
 
 fn prefix_path(mut e: Error, path: &Path) -> Error {
@@ -594,17 +689,27 @@ fn check_numbers(key: &str, rest: &[&str], need: usize) -> Option<(bool, String)
     if let Some(w) = bad {
         return Some((false, format!("'{key}': '{}' is not a number", shorten(w))));
     }
-    if key == "v" && (rest.len() == 5 || rest.len() > 6 || (rest.len() == 4 && !valid_w(rest[3]))) {
+    if key == "v" && rest.len() == 4 {
+        return match rest[3].parse::<f64>() {
+            // Matches -0 as well.
+            Ok(0.0) => Some((
+                false,
+                "'v' has w = 0: a homogeneous weight must be non-zero".to_string(),
+            )),
+            Ok(_) => None,
+            Err(_) => Some((
+                false,
+                format!("'v': the weight w '{}' is not a number", shorten(rest[3])),
+            )),
+        };
+    }
+    if key == "v" && (rest.len() == 5 || rest.len() > 6) {
         return Some((
             false,
             format!("'v' has {} values; expected 3, 4 or 6", rest.len()),
         ));
     }
     None
-}
-
-fn valid_w(w: &str) -> bool {
-    w.parse::<f64>().is_ok_and(|x| x != 0.0)
 }
 
 fn shorten(w: &str) -> String {
@@ -670,14 +775,30 @@ impl<'a> Tokens<'a> {
     }
 
     fn next_token(&mut self) -> Option<&'a str> {
+        let t = self.peek()?;
+        self.current.next();
+        Some(t)
+    }
+
+    /// The next token without taking it.
+    fn peek(&mut self) -> Option<&'a str> {
         loop {
-            if let Some(t) = self.current.next() {
+            if let Some(t) = self.current.clone().next() {
                 return Some(t);
             }
             let (i, raw) = self.lines.next()?;
             self.line = i + 1;
             self.current = strip_comment(raw).split_whitespace();
         }
+    }
+
+    /// Lines holding a token from here to the end (the current one included).
+    fn lines_left(&mut self) -> usize {
+        let current = usize::from(self.current.clone().next().is_some());
+        let rest = (&mut self.lines)
+            .filter(|(_, raw)| strip_comment(raw).split_whitespace().next().is_some())
+            .count();
+        current + rest
     }
 
     /// Drops what is left of the current line (colours, normals, the edge count).
@@ -745,6 +866,15 @@ fn read_off_vertices(tokens: &mut Tokens, nv: usize) -> Result<(Vec<[f64; 3]>, V
     let mut positions = Vec::with_capacity(nv.min(1 << 20));
     let mut lines = Vec::with_capacity(nv.min(1 << 20));
     for v in 0..nv {
+        if tokens.peek().is_none() {
+            return Err(parse_error(
+                tokens.line.max(1),
+                format!(
+                    "the file ends before vertex {v}: the header claims {nv} vertices, the file \
+                     has {v} (truncated?)"
+                ),
+            ));
+        }
         let what = format!("coordinate of vertex {v} (of {nv})");
         let p = [
             tokens.number(&what)?,
@@ -762,6 +892,15 @@ fn read_off_faces(tokens: &mut Tokens, nf: usize, nv: usize) -> Result<Vec<[u32;
     let mut triangles = Vec::with_capacity(nf.min(1 << 20));
     let mut corners = Vec::new();
     for f in 0..nf {
+        if tokens.peek().is_none() {
+            return Err(parse_error(
+                tokens.line.max(1),
+                format!(
+                    "the file ends before face {f}: the header claims {nf} faces (and {nv} \
+                     vertices), the file has {f} (truncated?)"
+                ),
+            ));
+        }
         let n: usize = tokens.number(&format!("the corner count of face {f} (of {nf})"))?;
         if n < 3 {
             return Err(parse_error(
@@ -783,5 +922,283 @@ fn read_off_faces(tokens: &mut Tokens, nf: usize, nv: usize) -> Result<Vec<[u32;
         triangles.extend((1..n - 1).map(|k| [corners[0], corners[k], corners[k + 1]]));
         tokens.skip_line();
     }
+    if tokens.peek().is_some() {
+        let line = tokens.line;
+        let found = nf + tokens.lines_left();
+        return Err(parse_error(
+            line,
+            format!(
+                "the header claims {nf} faces, but the file has {found} face lines: the rest \
+                 would be ignored (is the header's count wrong?)"
+            ),
+        ));
+    }
     Ok(triangles)
+}
+
+// ---------------------------------------------------------------------------------------
+// STL
+
+/// Binary STL: an 80-byte header, the facet count (u32, little-endian), then 50 bytes per
+/// facet: the normal, three corners (f32 x, y, z each, little-endian), 2 attribute bytes.
+const STL_HEADER: usize = 84;
+const STL_FACET: usize = 50;
+
+/// Facets to an indexed mesh (see the module docs).
+#[derive(Default)]
+struct Welder {
+    index: HashMap<[u32; 3], u32>,
+    positions: Vec<[f64; 3]>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Welder {
+    fn push(&mut self, corners: [[f32; 3]; 3]) -> Result<()> {
+        // Vertex ids stay below 3 #F, which this keeps within u32.
+        if self.triangles.len() >= (u32::MAX / 3) as usize {
+            return Err(Error::invalid_mesh(format!(
+                "the mesh is too large (more than {} triangles)",
+                self.triangles.len()
+            )));
+        }
+        let triangle = corners.map(|c| {
+            // Adding +0 turns -0 into 0: one point, one key. The vertex keeps the
+            // coordinates of its first appearance.
+            let key = c.map(|x| (x + 0.0).to_bits());
+            let next = self.positions.len() as u32;
+            *self.index.entry(key).or_insert_with(|| {
+                self.positions.push(c.map(f64::from));
+                next
+            })
+        });
+        self.triangles.push(triangle);
+        Ok(())
+    }
+}
+
+/// The header's facet count and the whole facets after it.
+fn binary_stl_counts(bytes: &[u8]) -> Option<(u64, u64)> {
+    let count = bytes.get(80..STL_HEADER)?;
+    let claimed = u32::from_le_bytes([count[0], count[1], count[2], count[3]]);
+    let held = (bytes.len() - STL_HEADER) / STL_FACET;
+    Some((u64::from(claimed), held as u64))
+}
+
+/// ASCII when the file begins (after a byte-order mark and blanks) with the word `solid` and
+/// has no NUL byte among its first 84. A binary header may begin with `solid` too, but below
+/// 2^24 facets the high byte of its count is NUL; and a file whose size is exactly what its
+/// count gives is binary whatever its header says.
+fn is_ascii_stl(bytes: &[u8]) -> bool {
+    let exact = binary_stl_counts(bytes).is_some_and(|(claimed, held)| {
+        claimed > 0 && claimed == held && (bytes.len() - STL_HEADER) % STL_FACET == 0
+    });
+    let text = bytes.strip_prefix(BOM.as_bytes()).unwrap_or(bytes);
+    let start = text
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(text.len());
+    let solid = text[start..].starts_with(b"solid")
+        && text
+            .get(start + 5)
+            .map_or(true, |b| b.is_ascii_whitespace());
+    !exact && solid && !bytes[..bytes.len().min(STL_HEADER)].contains(&0)
+}
+
+fn read_binary_stl(bytes: &[u8], weld: &mut Welder) -> Result<()> {
+    let size = bytes.len();
+    let Some((claimed, held)) = binary_stl_counts(bytes) else {
+        return Err(Error::invalid_mesh(format!(
+            "STL of {size} bytes: not ASCII (which begins with 'solid') and shorter than the \
+             84-byte header of a binary STL"
+        )));
+    };
+    let claimed_size = STL_HEADER as u64 + STL_FACET as u64 * claimed;
+    let partial = (size - STL_HEADER) % STL_FACET;
+    if partial != 0 {
+        return Err(Error::invalid_mesh(format!(
+            "binary STL of {size} bytes, not 84 + 50·n: {held} whole facets and {partial} bytes \
+             of another (truncated?); the header claims {claimed} facets ({claimed_size} bytes)"
+        )));
+    }
+    if claimed > held {
+        return Err(Error::invalid_mesh(format!(
+            "binary STL: the header claims {claimed} facets ({claimed_size} bytes), but the file \
+             ({size} bytes) holds {held} (truncated?)"
+        )));
+    }
+    for (k, facet) in bytes[STL_HEADER..].chunks_exact(STL_FACET).enumerate() {
+        let mut c = [0f32; 9];
+        for (x, b) in c.iter_mut().zip(facet[12..48].chunks_exact(4)) {
+            *x = f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+        }
+        if let Some(x) = c.iter().find(|x| !x.is_finite()) {
+            return Err(Error::invalid_mesh(format!(
+                "binary STL: facet {k} has a coordinate that is not finite ({x})"
+            ))
+            .at_face(k as u32));
+        }
+        weld.push([[c[0], c[1], c[2]], [c[3], c[4], c[5]], [c[6], c[7], c[8]]])?;
+    }
+    Ok(())
+}
+
+/// The non-blank lines of an ASCII STL as words, and the number of the last one taken.
+struct StlLines<'a> {
+    lines: std::iter::Enumerate<std::str::Lines<'a>>,
+    line: usize,
+}
+
+impl<'a> StlLines<'a> {
+    fn next(&mut self) -> Option<Vec<&'a str>> {
+        for (i, raw) in self.lines.by_ref() {
+            let words: Vec<&str> = raw.split_whitespace().collect();
+            if !words.is_empty() {
+                self.line = i + 1;
+                return Some(words);
+            }
+        }
+        None
+    }
+
+    /// The next line, which must begin with the words of `statement`; the words after them.
+    fn expect(&mut self, statement: &str, facet: usize) -> Result<Vec<&'a str>> {
+        let Some(words) = self.next() else {
+            return Err(parse_error(
+                self.line.max(1),
+                format!(
+                    "the file ends inside facet {facet}, where '{statement}' was expected \
+                     (truncated?)"
+                ),
+            ));
+        };
+        let want: Vec<&str> = statement.split_whitespace().collect();
+        if !words.starts_with(&want) {
+            return Err(parse_error(
+                self.line,
+                format!(
+                    "expected '{statement}' in facet {facet}, found '{}'",
+                    shorten(&words.join(" "))
+                ),
+            ));
+        }
+        Ok(words[want.len()..].to_vec())
+    }
+
+    /// The next line, which must be exactly `statement`.
+    fn expect_only(&mut self, statement: &str, facet: usize) -> Result<()> {
+        let rest = self.expect(statement, facet)?;
+        match rest.first() {
+            None => Ok(()),
+            Some(w) => Err(parse_error(
+                self.line,
+                format!("'{}' after '{statement}' in facet {facet}", shorten(w)),
+            )),
+        }
+    }
+
+    /// `n` numbers, the words of a `what` statement in facet `facet`.
+    fn numbers<const N: usize>(
+        &self,
+        words: &[&str],
+        what: &str,
+        facet: usize,
+    ) -> Result<[f32; N]> {
+        if words.len() != N {
+            return Err(parse_error(
+                self.line,
+                format!(
+                    "'{what}' needs {N} numbers, found {} (facet {facet})",
+                    words.len()
+                ),
+            ));
+        }
+        let mut out = [0f32; N];
+        for (x, w) in out.iter_mut().zip(words) {
+            *x = w.parse().map_err(|_| {
+                parse_error(
+                    self.line,
+                    format!("'{what}': '{}' is not a number (facet {facet})", shorten(w)),
+                )
+            })?;
+        }
+        Ok(out)
+    }
+}
+
+/// `solid NAME`, then facets (`facet normal` n n n, `outer loop`, three `vertex` x y z,
+/// `endloop`, `endfacet`), then `endsolid NAME`; further `solid` blocks may follow.
+fn read_ascii_stl(text: &str, weld: &mut Welder) -> Result<()> {
+    let mut lines = StlLines {
+        lines: without_bom(text).lines().enumerate(),
+        line: 0,
+    };
+    // The `solid` line (`is_ascii_stl` checked it); names are ignored.
+    lines.next();
+    let mut facets = 0;
+    loop {
+        let Some(words) = lines.next() else {
+            return Err(parse_error(
+                lines.line.max(1),
+                format!("the file ends after {facets} facets without 'endsolid' (truncated?)"),
+            ));
+        };
+        match words[0] {
+            "facet" => {
+                weld.push(read_stl_facet(&mut lines, &words, facets)?)?;
+                facets += 1;
+            }
+            "endsolid" => match lines.next() {
+                None => return Ok(()),
+                Some(next) if next[0] == "solid" => {}
+                Some(next) => {
+                    return Err(parse_error(
+                        lines.line,
+                        format!(
+                            "expected 'solid' or the end of the file after 'endsolid', found \
+                             '{}'",
+                            shorten(next[0])
+                        ),
+                    ))
+                }
+            },
+            other => {
+                return Err(parse_error(
+                    lines.line,
+                    format!(
+                        "expected 'facet' or 'endsolid' (after {facets} facets), found '{}'",
+                        shorten(other)
+                    ),
+                ))
+            }
+        }
+    }
+}
+
+fn read_stl_facet(lines: &mut StlLines, header: &[&str], k: usize) -> Result<[[f32; 3]; 3]> {
+    if header.get(1) != Some(&"normal") {
+        return Err(parse_error(
+            lines.line,
+            format!(
+                "expected 'facet normal' (facet {k}), found '{}'",
+                shorten(&header.join(" "))
+            ),
+        ));
+    }
+    // The normal is not used, but must be there.
+    lines.numbers::<3>(&header[2..], "facet normal", k)?;
+    lines.expect_only("outer loop", k)?;
+    let mut corners = [[0f32; 3]; 3];
+    for corner in &mut corners {
+        let words = lines.expect("vertex", k)?;
+        *corner = lines.numbers(&words, "vertex", k)?;
+        if let Some(x) = corner.iter().find(|x| !x.is_finite()) {
+            return Err(parse_error(
+                lines.line,
+                format!("a vertex coordinate of facet {k} is not a finite f32 number ({x})"),
+            ));
+        }
+    }
+    lines.expect_only("endloop", k)?;
+    lines.expect_only("endfacet", k)?;
+    Ok(corners)
 }

@@ -45,6 +45,7 @@ mod flatten_monotone;
 mod flatten_shared_meshes;
 mod flatten_step_api;
 mod generate_benchmark_meshes;
+mod mesh_readers;
 mod mesh_stl;
 mod mesh_validation;
 mod robustness_catalogue;
