@@ -20,6 +20,13 @@ pub enum ErrorKind {
     Io,
     /// A progress callback asked to stop.
     Cancelled,
+    /// The constraints force two distinct vertices to the same uv (their same-u and
+    /// same-v lines and pins together), which would collapse the faces between them.
+    InvalidConstraints,
+    /// The mesh is valid but its linear systems are too ill-conditioned for double
+    /// precision (e.g. a strip or sliver faces far thinner than they are long): a result
+    /// would be rounding noise, so none is returned.
+    IllConditioned,
 }
 
 /// A failure with a human-readable message. `vertex` / `face` name the offending element

@@ -76,6 +76,8 @@ pub struct ErrorSummary {
     pub face_max: f64,
     /// Faces with det B ≤ 0.
     pub flipped: u32,
+    /// The lowest-numbered face with det B ≤ 0, if any.
+    pub first_flipped: Option<u32>,
     /// Largest shear angle |90° − α| over the faces that are not flipped, degrees.
     pub max_shear_deg: f64,
 }
@@ -98,12 +100,16 @@ pub fn summarize(geometry: &FaceGeometry, faces: &[FaceMetrics]) -> ErrorSummary
         face_min: f64::INFINITY,
         face_max: 0.0,
         flipped: 0,
+        first_flipped: None,
         max_shear_deg: 0.0,
     };
-    for f in faces {
+    for (t, f) in faces.iter().enumerate() {
         s.face_min = s.face_min.min(f.error);
         s.face_max = s.face_max.max(f.error);
         s.flipped += f.flipped as u32;
+        if f.flipped && s.first_flipped.is_none() {
+            s.first_flipped = Some(t as u32);
+        }
         if !f.flipped {
             s.max_shear_deg = s.max_shear_deg.max(f.shear_deg());
         }

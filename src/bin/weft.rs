@@ -80,12 +80,14 @@ impl Failure {
         }
     }
 
-    /// Maps a library error: argument, mesh and topology errors are bad input (2),
-    /// everything else (solve failures, output I/O, cancellation) is 1.
+    /// Maps a library error: argument, mesh, topology, constraint and conditioning errors
+    /// are bad input (2), everything else (solve failures, output I/O, cancellation) is 1.
     pub fn from_weft(e: &weft::Error) -> Failure {
         use weft::ErrorKind::*;
         match e.kind {
-            InvalidArgument | InvalidMesh | NotDisk => Failure::input(e.message.clone()),
+            InvalidArgument | InvalidMesh | NotDisk | InvalidConstraints | IllConditioned => {
+                Failure::input(e.message.clone())
+            }
             _ => Failure::other(e.message.clone()),
         }
     }

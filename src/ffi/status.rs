@@ -35,6 +35,13 @@ pub enum weft_status {
     /// An internal error (a Rust panic) was caught at the API boundary. The handles passed
     /// to the failing call should be freed and not used further.
     WEFT_ERR_PANIC = 9,
+    /// The constraints force two distinct vertices to the same uv (e.g. one same-u and one
+    /// same-v line through both ends of an edge), which would collapse faces; the message
+    /// names the two vertices.
+    WEFT_ERR_INVALID_CONSTRAINTS = 10,
+    /// The mesh is valid but too ill-conditioned to flatten in double precision (a strip
+    /// or faces far thinner than they are long); the message names the worst face.
+    WEFT_ERR_ILL_CONDITIONED = 11,
 }
 
 /// Generates, from one list of the variants, the table of all statuses, their names (the C
@@ -82,6 +89,8 @@ status_table!(
     WEFT_ERR_IO,
     WEFT_ERR_CANCELLED,
     WEFT_ERR_PANIC,
+    WEFT_ERR_INVALID_CONSTRAINTS,
+    WEFT_ERR_ILL_CONDITIONED,
 );
 
 impl From<ErrorKind> for weft_status {
@@ -95,6 +104,8 @@ impl From<ErrorKind> for weft_status {
             ErrorKind::SolveFailed => weft_status::WEFT_ERR_SOLVE_FAILED,
             ErrorKind::Io => weft_status::WEFT_ERR_IO,
             ErrorKind::Cancelled => weft_status::WEFT_ERR_CANCELLED,
+            ErrorKind::InvalidConstraints => weft_status::WEFT_ERR_INVALID_CONSTRAINTS,
+            ErrorKind::IllConditioned => weft_status::WEFT_ERR_ILL_CONDITIONED,
         }
     }
 }
@@ -149,6 +160,8 @@ mod tests {
             SolveFailed,
             Io,
             Cancelled,
+            InvalidConstraints,
+            IllConditioned,
         ];
         let codes: HashSet<weft_status> = kinds.iter().map(|&k| k.into()).collect();
         assert_eq!(codes.len(), kinds.len());

@@ -15,6 +15,9 @@
 //! the solve needs no permutation, and the sums are those of the per-vertex gather of
 //! earlier versions (ascending corners), bit for bit.
 
+use super::conditioning::{
+    check_condition, condition_lower_bound, factor_failure, largest_diagonal,
+};
 use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
@@ -115,8 +118,17 @@ impl GlobalStep {
             let order = vertex_order
                 .filter(|_| unknowns.len() >= RENUMBER_FROM)
                 .map(|o| unknowns.order_from_vertices(o));
-            let (chol, _) = SparseCholesky::factor_csc(&matrix, order.as_deref(), axes.len())?;
+            let system = match axes.len() {
+                2 => "global step's system",
+                _ if axes[0] == 0 => "global step's u system",
+                _ => "global step's v system",
+            };
+            let (mut chol, _) = SparseCholesky::factor_csc(&matrix, order.as_deref(), axes.len())
+                .map_err(|e| factor_failure(e, system, geometry))?;
+            let largest = largest_diagonal(&matrix);
             drop(matrix);
+            let kappa = condition_lower_bound(&mut chol, largest);
+            check_condition(kappa, system, geometry)?;
             let permuted = blocks.is_empty() && single_vertex;
             let mut coupling = coupling;
             if permuted {

@@ -8,7 +8,7 @@
 //! couplings to fixed values that move to the right-hand side.
 
 use crate::constraints::Constraints;
-use crate::error::{Error, Result};
+use crate::error::{Error, ErrorKind, Result};
 use crate::linalg::{Scalar, UpperCsc};
 use rayon::prelude::*;
 
@@ -121,6 +121,62 @@ impl AxisLayout {
             Slot::Unused => None,
         }
     }
+}
+
+/// Refuses constraints that force two distinct referenced vertices to one uv: both share
+/// their u (one same-u class, or pins to the same u) and their v. Such a pair would
+/// coincide in every flattening, collapsing the faces between them (one same-u and one
+/// same-v line through the two ends of an edge is the simplest case). Only vertices named
+/// by a constraint can share a coordinate with another, so only they are compared.
+pub fn check_no_collapse(
+    layouts: [&AxisLayout; 2],
+    constraints: &Constraints,
+    triangles: &[[u32; 3]],
+) -> Result<()> {
+    // A coordinate's identity: its free unknown, or the value it is fixed to.
+    let identity = |axis: usize, v: u32| -> Option<(bool, u64)> {
+        let l = layouts[axis];
+        match l.slots[v as usize] {
+            Slot::Free(i) => Some((false, i as u64)),
+            // + 0.0 makes -0.0 and 0.0 one value.
+            Slot::Fixed(f) => Some((true, (l.fixed_values[f as usize] + 0.0).to_bits())),
+            Slot::Unused => None,
+        }
+    };
+    let named = constraints
+        .pins()
+        .iter()
+        .map(|p| p.0)
+        .chain(constraints.lines(0).iter().flatten().copied())
+        .chain(constraints.lines(1).iter().flatten().copied());
+    let mut keys: Vec<((bool, u64), (bool, u64), u32)> = named
+        .filter_map(|v| Some((identity(0, v)?, identity(1, v)?, v)))
+        .collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let Some(pair) = keys
+        .windows(2)
+        .find(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+    else {
+        return Ok(());
+    };
+    let (a, b) = (pair[0].2, pair[1].2);
+    let face = triangles
+        .iter()
+        .position(|t| t.contains(&a) && t.contains(&b));
+    let collapse = match face {
+        Some(f) => format!("; face {f}, which has both, would collapse"),
+        None => String::new(),
+    };
+    Err(Error::new(
+        ErrorKind::InvalidConstraints,
+        format!(
+            "conflicting constraints: vertices {a} and {b} are forced to the same u (same-u \
+             line or pin) and the same v (same-v line or pin), so they would coincide in the \
+             flattening{collapse}"
+        ),
+    )
+    .at_vertex(a))
 }
 
 fn axis_name(axis: usize) -> &'static str {

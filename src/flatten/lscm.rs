@@ -18,7 +18,9 @@
 //! each entry summing its faces in ascending order), with no triplets to sort. Smaller
 //! ones are assembled by slot and ordered by faer's AMD, bit-identical to earlier versions.
 
-use super::layout::{AxisLayout, Slot, Unknowns};
+use super::conditioning::condition_lower_bound;
+use super::conditioning::{check_condition, factor_failure, largest_diagonal, Entry};
+use super::layout::{check_no_collapse, AxisLayout, Slot, Unknowns};
 use super::pins::{far_boundary_pair, farthest_boundary_vertex};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
@@ -123,10 +125,10 @@ pub fn lscm_start(
             let pins_s = clock.elapsed().as_secs_f64();
             let layouts = match pins
                 .iter()
-                .find_map(|p| layouts_with(topology, constraints, p).ok())
+                .find_map(|p| layouts_with(topology, mesh.triangles(), constraints, p).ok())
             {
                 Some(l) => Ok(l),
-                None => layouts_with(topology, constraints, &pins[0]),
+                None => layouts_with(topology, mesh.triangles(), constraints, &pins[0]),
             };
             (layouts, pins_s, clock.elapsed().as_secs_f64() - pins_s)
         },
@@ -210,10 +212,13 @@ impl LscmSystem<'_> {
         constraints: &Constraints,
     ) -> Result<(Vec<[f64; 2]>, LscmTimings)> {
         let (layouts, mut tm) = (&self.start.layouts, self.timings);
-        let mut uv = match self.system {
-            System::Hermitian(a) => finish_hermitian(a, layouts, &mut tm)?,
-            System::Real(a) => finish_real(a, layouts, &mut tm)?,
-        };
+        const SYSTEM: &str = "LSCM system";
+        let (mut uv, kappa) = match self.system {
+            System::Hermitian(a) => finish_hermitian(a, layouts, &mut tm),
+            System::Real(a) => finish_real(a, layouts, &mut tm),
+        }
+        .map_err(|e| factor_failure(e, SYSTEM, geometry))?;
+        check_condition(kappa, SYSTEM, geometry)?;
         rescale(mesh, geometry, constraints, &mut uv, &mut tm)?;
         Ok((uv, tm))
     }
@@ -267,6 +272,7 @@ fn default_pins(mesh: &Mesh, topology: &Topology, c: &Constraints) -> Vec<Vec<(u
 
 fn layouts_with(
     topology: &Topology,
+    triangles: &[[u32; 3]],
     constraints: &Constraints,
     extra: &[(u32, [f64; 2])],
 ) -> Result<[AxisLayout; 2]> {
@@ -280,6 +286,7 @@ fn layouts_with(
             "every vertex is fixed: nothing to solve",
         ));
     }
+    check_no_collapse([&lu, &lv], constraints, triangles)?;
     Ok([lu, lv])
 }
 
@@ -339,8 +346,8 @@ fn finish_real(
     system: Assembled<f64>,
     layouts: &[AxisLayout; 2],
     tm: &mut LscmTimings,
-) -> Result<Vec<[f64; 2]>> {
-    let x = system.solve(tm)?;
+) -> Result<(Vec<[f64; 2]>, f64)> {
+    let (x, kappa) = system.solve(tm)?;
     let clock = Instant::now();
     let (xu, xv) = x.split_at(layouts[0].free_count);
     let uv = (0..layouts[0].slots.len())
@@ -352,25 +359,28 @@ fn finish_real(
         })
         .collect();
     tm.finish = clock.elapsed().as_secs_f64();
-    Ok(uv)
+    Ok((uv, kappa))
 }
 
-impl<T: Scalar> Assembled<T> {
+impl<T: Entry> Assembled<T> {
     /// Factors the matrix (dropped once factored) and solves; returns the solution in
-    /// slot numbering, adding the stage timings.
-    fn solve(self, tm: &mut LscmTimings) -> Result<Vec<T>> {
+    /// slot numbering and a lower bound of the matrix's condition number (see
+    /// `conditioning`), adding the stage timings.
+    fn solve(self, tm: &mut LscmTimings) -> Result<(Vec<T>, f64)> {
         let Assembled {
             matrix,
             mut rhs,
             order,
         } = self;
         let (mut chol, ft) = factor_assembled(&matrix, order.as_deref())?;
+        let largest = largest_diagonal(&matrix);
         drop(matrix);
         tm.add_factor(ft);
         let clock = Instant::now();
         solve_assembled(&mut chol, &mut rhs, order.as_deref())?;
         tm.solve = clock.elapsed().as_secs_f64();
-        Ok(rhs)
+        let kappa = condition_lower_bound(&mut chol, largest);
+        Ok((rhs, kappa))
     }
 }
 
@@ -500,8 +510,8 @@ fn finish_hermitian(
     system: Assembled<c64>,
     layouts: &[AxisLayout; 2],
     tm: &mut LscmTimings,
-) -> Result<Vec<[f64; 2]>> {
-    let z = system.solve(tm)?;
+) -> Result<(Vec<[f64; 2]>, f64)> {
+    let (z, kappa) = system.solve(tm)?;
     let slots = &layouts[0].slots;
     let fixed = |k: u32| fixed_value(layouts, k);
     let clock = Instant::now();
@@ -513,7 +523,7 @@ fn finish_hermitian(
         })
         .collect();
     tm.finish = clock.elapsed().as_secs_f64();
-    Ok(uv)
+    Ok((uv, kappa))
 }
 
 /// Σ of the signed uv areas of all faces.
@@ -567,7 +577,7 @@ mod tests {
         let topology = Topology::new(&mesh);
         let c = Constraints::new();
         let pins = default_pins(&mesh, &topology, &c);
-        let layouts = layouts_with(&topology, &c, &pins[0]).unwrap();
+        let layouts = layouts_with(&topology, mesh.triangles(), &c, &pins[0]).unwrap();
         let tm = &mut LscmTimings::default();
         let vertices: Vec<u32> = (0..mesh.vertex_count() as u32).collect();
         let reversed: Vec<u32> = vertices.iter().rev().copied().collect();

@@ -8,6 +8,7 @@
 mod anderson;
 pub mod chebyshev;
 mod chebyshev_batch;
+pub mod conditioning;
 pub mod global;
 pub mod layout;
 mod local_step;
@@ -19,7 +20,7 @@ mod solver;
 
 pub use lscm::LscmWeighting;
 pub use options::{Method, Report, SolverOptions};
-pub use solver::{Solver, Timings};
+pub use solver::{is_fabric_error, Solver, Timings, ERROR_AVG_LIMIT};
 
 use crate::constraints::Constraints;
 use crate::error::Result;

@@ -124,12 +124,19 @@ impl SolverOptions {
 pub struct Report {
     /// Iterations run by this call.
     pub iterations: u32,
-    /// Whether a stop rule was met.
+    /// Whether a stop rule was met and the result is a piece of fabric at all: false,
+    /// whatever the stop rule says, when `error_avg` is non-finite or at least
+    /// [`ERROR_AVG_LIMIT`](super::ERROR_AVG_LIMIT) (see `is_fabric_error`). A converged
+    /// result may still fold: check `flipped`.
     pub converged: bool,
     /// The local–global objective Σ A_t ‖B_t − Y_t‖² after the last iteration's local step.
     pub objective: f64,
     /// Σ A_t D²_t / Σ A_t of the current uv.
     pub error_avg: f64,
+    /// Faces of the current uv that are inverted or collapsed (det B ≤ 0): the piece
+    /// folds over itself when this is not 0. The call still succeeds; callers that need a
+    /// cuttable piece must check it.
+    pub flipped: u32,
     /// Wall time of the call.
     pub seconds: f64,
 }

@@ -10,7 +10,7 @@
 
 use super::anderson::Anderson;
 use super::global::{GlobalStep, Gradient};
-use super::layout::AxisLayout;
+use super::layout::{check_no_collapse, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions};
@@ -29,7 +29,15 @@ use std::time::Instant;
 /// A flattening in progress. One solver is used by one thread at a time; distinct solvers
 /// are independent.
 pub struct Solver {
+    /// The mesh as given (what `mesh()` returns and uv and pins are measured in).
     mesh: Mesh,
+    /// The mesh the solver works on: `mesh` scaled by `1 / scale`, held only when
+    /// `scale != 1` (see [`normalising_scale`]).
+    normalised: Option<Mesh>,
+    /// Internal lengths times `scale` are lengths of `mesh`: a power of two, exact.
+    scale: f64,
+    /// `uv` times `scale` (what `uv()` returns), kept only when `scale != 1`.
+    uv_out: Vec<[f64; 2]>,
     topology: Topology,
     geometry: FaceGeometry,
     constraints: Constraints,
@@ -66,6 +74,9 @@ impl Solver {
     /// Checks the mesh (it must be a valid disk), the constraints and the options.
     pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
         options.check()?;
+        let scale = normalising_scale(mesh);
+        let normalised = (scale != 1.0).then(|| scaled_mesh(mesh, 1.0 / scale));
+        let work = normalised.as_ref().unwrap_or(mesh);
         // The per-face geometry needs no valid topology (it is plain arithmetic on any
         // faces) and is discarded with an invalid mesh, so it is computed while the
         // mostly serial topology and validation run.
@@ -74,19 +85,22 @@ impl Solver {
         let ((topology, report, validate), geometry) = join_if(
             parallel,
             || {
-                let topology = Topology::new(mesh);
-                let report = validate_with(mesh, &topology);
+                let topology = Topology::new(work);
+                let report = validate_with(work, &topology);
                 (topology, report, t.elapsed().as_secs_f64())
             },
-            || FaceGeometry::new(mesh),
+            || FaceGeometry::new(work),
         );
         if let Some(e) = report.first_error() {
             return Err(e);
         }
         let n = mesh.vertex_count();
         let f = mesh.triangle_count();
-        let solver = Solver {
+        let mut solver = Solver {
             mesh: mesh.clone(),
+            normalised,
+            scale,
+            uv_out: Vec::new(),
             topology,
             geometry,
             constraints: constraints.clone(),
@@ -118,17 +132,51 @@ impl Solver {
             history: Vec::new(),
             iterations: 0,
         };
-        solver.layouts()?; // contradictions in the constraints surface here, not mid-run
+        // Contradictions in the constraints surface here, not mid-run, with the values
+        // as given; the solver then keeps the pins in its own units.
+        solver.layouts()?;
+        if scale != 1.0 {
+            for pin in &mut solver.constraints.pins {
+                pin.1 = [pin.1[0] / scale, pin.1[1] / scale];
+            }
+        }
         Ok(solver)
     }
 
+    /// The mesh in the solver's units.
+    fn work_mesh(&self) -> &Mesh {
+        self.normalised.as_ref().unwrap_or(&self.mesh)
+    }
+
+    /// Refreshes what `uv()` returns after `uv` changed.
+    fn publish_uv(&mut self) {
+        if self.scale != 1.0 {
+            let s = self.scale;
+            self.uv_out.clear();
+            self.uv_out
+                .extend(self.uv.iter().map(|w| [w[0] * s, w[1] * s]));
+        }
+    }
+
+    /// An internal objective (an area times a squared Jacobian difference) in the units
+    /// of the mesh as given.
+    fn objective_out(&self, e: f64) -> f64 {
+        e * self.scale * self.scale
+    }
+
     fn layouts(&self) -> Result<[AxisLayout; 2]> {
-        let anchor = geometric_anchor(&self.mesh, &self.topology);
+        let anchor = geometric_anchor(self.work_mesh(), &self.topology);
         let r = &self.topology.referenced;
-        Ok([
+        let layouts = [
             AxisLayout::new(0, r, &self.constraints, &[], anchor)?,
             AxisLayout::new(1, r, &self.constraints, &[], anchor)?,
-        ])
+        ];
+        check_no_collapse(
+            [&layouts[0], &layouts[1]],
+            &self.constraints,
+            self.mesh.triangles(),
+        )?;
+        Ok(layouts)
     }
 
     /// Starts from the LSCM flattening (honouring the constraints).
@@ -139,9 +187,9 @@ impl Solver {
         // reusing LSCM's vertex order (1M faces: both factors are alive at once, which the
         // 2 GB budget allows).
         let t = Instant::now();
-        let start = lscm_start(&self.mesh, &self.topology, &self.constraints)?;
+        let start = lscm_start(self.work_mesh(), &self.topology, &self.constraints)?;
         let system = lscm_assemble(
-            &self.mesh,
+            self.work_mesh(),
             &self.geometry,
             &self.topology,
             self.options.lscm_weighting,
@@ -152,7 +200,7 @@ impl Solver {
         let (uv, global) = rayon::join(
             || {
                 let t = Instant::now();
-                let uv = system.solve(&self.mesh, &self.geometry, &self.constraints);
+                let uv = system.solve(self.work_mesh(), &self.geometry, &self.constraints);
                 (uv, t.elapsed().as_secs_f64())
             },
             || factor_too.then(|| self.factor_global(start.vertex_order.as_deref())),
@@ -194,12 +242,14 @@ impl Solver {
                     .at_vertex(v as u32),
             );
         }
-        self.start_from(uv.to_vec());
+        let s = self.scale;
+        self.start_from(uv.iter().map(|w| [w[0] / s, w[1] / s]).collect());
         Ok(())
     }
 
     fn start_from(&mut self, uv: Vec<[f64; 2]>) {
         self.uv = uv;
+        self.publish_uv();
         self.has_uv = true;
         self.yarn.iter_mut().for_each(|a| *a = [f64::NAN; 2]);
         self.energy = f64::NAN;
@@ -241,15 +291,23 @@ impl Solver {
         k: u32,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
     ) -> Result<Report> {
+        let result = self.run_steps(k, progress);
+        self.publish_uv();
+        result
+    }
+
+    fn run_steps(
+        &mut self,
+        k: u32,
+        progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
+    ) -> Result<Report> {
         let start = Instant::now();
         let implicit_start = !self.has_uv;
         if implicit_start {
             self.init_lscm()?;
         }
-        let mut report = Report {
-            converged: self.options.method == Method::Lscm,
-            ..Report::default()
-        };
+        let mut report = Report::default();
+        let mut stop_rule_met = self.options.method == Method::Lscm;
         if self.options.method != Method::Lscm {
             for _ in 0..k {
                 let (objective, change) = match self.iterate() {
@@ -276,12 +334,15 @@ impl Solver {
                     ));
                 }
                 if self.stop_rule_met(change) {
-                    report.converged = true;
+                    stop_rule_met = true;
                     break;
                 }
             }
         }
-        report.error_avg = self.error().error_avg;
+        let error = self.error();
+        report.error_avg = error.error_avg;
+        report.flipped = error.flipped;
+        report.converged = stop_rule_met && is_fabric_error(error.error_avg);
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
     }
@@ -304,7 +365,7 @@ impl Solver {
         }
         if self.energy.is_nan() {
             (self.energy, self.flipped) = self.local_step_at(Candidate::Current);
-            self.history.push(self.energy);
+            self.history.push(self.objective_out(self.energy));
         }
         let t = Instant::now();
         self.previous_uv.copy_from_slice(&self.uv);
@@ -342,9 +403,9 @@ impl Solver {
             std::mem::swap(&mut self.uv, &mut self.plain);
             self.local_step_at(Candidate::Current)
         };
-        self.history.push(self.energy);
+        self.history.push(self.objective_out(self.energy));
         self.iterations += 1;
-        Ok((self.energy, change))
+        Ok((self.objective_out(self.energy), change))
     }
 
     /// The safeguard: keep the Anderson point only if it lowers the objective and flips no
@@ -493,7 +554,11 @@ impl Solver {
 
     /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)).
     pub fn uv(&self) -> &[[f64; 2]] {
-        &self.uv
+        if self.scale != 1.0 {
+            &self.uv_out
+        } else {
+            &self.uv
+        }
     }
 
     /// The local–global objective Σ A_t ‖B_t − Y_t‖² of the start uv (entry 0) and after
@@ -517,7 +582,7 @@ impl Solver {
 
     /// Per-face fabric measures of the current uv.
     pub fn face_metrics(&self) -> Vec<FaceMetrics> {
-        face_metrics(&self.mesh, &self.geometry, &self.uv)
+        face_metrics(self.work_mesh(), &self.geometry, &self.uv)
     }
 
     /// The Chebyshev error summary of the current uv.
@@ -581,6 +646,65 @@ fn relative_change(old: &[[f64; 2]], new: &[[f64; 2]], used: &[bool]) -> f64 {
 fn used_sum(used: &[bool], f: impl Fn(usize) -> f64 + Sync) -> f64 {
     deterministic_sum(used.len(), |i| if used[i] { f(i) } else { 0.0 })
 }
+
+/// The power of two the solver divides the mesh by before it works on it: 1 for every
+/// mesh whose bounding box's largest side lies in [2^-32, 2^32) (about 2.3e-10 to 4.3e9,
+/// every unit a mesh is likely written in), which therefore runs untouched; else the power
+/// of two that brings that side into [1, 2).
+///
+/// The Chebyshev problem is scale-equivariant: scaling the mesh by s scales the optimal uv
+/// by s, leaves the Jacobians (hence every error measure) unchanged and scales the
+/// objective by s². Scaling by a power of two is exact in floating point (only exponents
+/// change) and commutes with every operation the solver performs as long as nothing
+/// under- or overflows, so a mesh scaled by 2^k flattens to exactly 2^k times the uv of
+/// the original, bit for bit. Far from 1 something does: at 1e-160 the face areas
+/// (~1e-320) are subnormal and have lost their digits, and the Laplacian's entries (area
+/// × gradient², of order 1) with them; near 1e150 squared lengths overflow. Normalised,
+/// the areas of faces down to 2^-400 of the mesh's size stay normal.
+fn normalising_scale(mesh: &Mesh) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in mesh.positions() {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let side = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    if !side.is_normal() {
+        return 1.0; // a single point or subnormal extent: validation refuses its faces
+    }
+    // side = m · 2^e with m in [1, 2).
+    let e = ((side.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    if (-32..32).contains(&e) {
+        1.0
+    } else {
+        f64::from_bits(((e + 1023) as u64) << 52)
+    }
+}
+
+/// `mesh` with every coordinate multiplied by `factor` (a power of two: exact).
+fn scaled_mesh(mesh: &Mesh, factor: f64) -> Mesh {
+    let positions = mesh
+        .positions()
+        .iter()
+        .map(|p| [p[0] * factor, p[1] * factor, p[2] * factor])
+        .collect();
+    Mesh::new(positions, mesh.triangles().to_vec()).expect("the same arrays, scaled exactly")
+}
+
+/// Whether an error_avg describes a piece of fabric at all. Per face the Chebyshev error
+/// is D² = (‖J1‖ − 1)² + (‖J2‖ − 1)², ‖Ji‖ the length on the surface of a unit step along
+/// a yarn; D² ≥ 1 needs a yarn stretched to at least twice its length (or collapsed to
+/// nothing), which no woven fabric does. An area-weighted average of 1 or more, or a
+/// non-finite one, is therefore never the result of a converged flattening, whatever the
+/// stop rule says: it is a stalled iteration or a degenerate result.
+pub fn is_fabric_error(error_avg: f64) -> bool {
+    error_avg < ERROR_AVG_LIMIT
+}
+
+/// The smallest error_avg that is not a piece of fabric (see [`is_fabric_error`]).
+pub const ERROR_AVG_LIMIT: f64 = 1.0;
 
 #[cfg(test)]
 mod tests {

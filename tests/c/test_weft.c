@@ -63,8 +63,9 @@ static void test_version_and_status_names(void) {
     CHECK(strcmp(weft_version(), expected) == 0, "weft_version() = %s, header says %s", weft_version(), expected);
     const char *names[] = {"WEFT_OK", "WEFT_ERR_NULL_ARGUMENT", "WEFT_ERR_INVALID_ARGUMENT", "WEFT_ERR_INVALID_MESH",
                            "WEFT_ERR_NOT_DISK", "WEFT_ERR_BUFFER_TOO_SMALL", "WEFT_ERR_SOLVE_FAILED", "WEFT_ERR_IO",
-                           "WEFT_ERR_CANCELLED", "WEFT_ERR_PANIC"};
-    for (int s = 0; s <= (int)WEFT_ERR_PANIC; ++s) {
+                           "WEFT_ERR_CANCELLED", "WEFT_ERR_PANIC", "WEFT_ERR_INVALID_CONSTRAINTS",
+                           "WEFT_ERR_ILL_CONDITIONED"};
+    for (int s = 0; s <= (int)WEFT_ERR_ILL_CONDITIONED; ++s) {
         CHECK(strcmp(weft_status_name((weft_status)s), names[s]) == 0, "status %d named %s", s, weft_status_name((weft_status)s));
     }
     CHECK(WEFT_OK == 0 && WEFT_ERR_PANIC == 9, "status values");

@@ -18,6 +18,8 @@ class Status(enum.IntEnum):
     IO = 7
     CANCELLED = 8
     PANIC = 9
+    INVALID_CONSTRAINTS = 10
+    ILL_CONDITIONED = 11
 
 
 class WeftError(Exception):

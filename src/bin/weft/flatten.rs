@@ -109,6 +109,11 @@ pub struct FlattenArgs {
     /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
     #[arg(long, value_name = "seams.txt")]
     pub seams: Option<PathBuf>,
+    /// Accept a piece that folds over itself (flipped faces): the unconstrained result,
+    /// the overlaps reported in the summary and JSON, exit 0. Without it such a piece is
+    /// still written, but the exit status is 3
+    #[arg(long)]
+    pub allow_overlap: bool,
 }
 
 /// Where the bundled mesh may be: under the current directory, then under the source tree
@@ -186,7 +191,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         }
     }
     if args.json {
-        let report = JsonReport::new(&input, &args.output, &options, &outcome);
+        let report = JsonReport::new(&input, &args.output, &options, &outcome, args.allow_overlap);
         let json = match &cut_run {
             None => serde_json::to_string(&report),
             Some(run) => serde_json::to_value(&report).map(|mut value| {
@@ -200,7 +205,28 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             .and_then(|_| out.flush())
             .map_err(|e| Failure::other(format!("cannot write the JSON report to stdout: {e}")))?;
     }
-    Ok(0)
+    Ok(folding_exit(
+        &args.output,
+        &outcome.error,
+        args.allow_overlap,
+    ))
+}
+
+/// Exit status 3 (after everything was written) when the piece folds over itself and
+/// `--allow-overlap` was not given; 0 otherwise.
+fn folding_exit(output: &Path, e: &weft::ErrorSummary, allow_overlap: bool) -> u8 {
+    match e.first_flipped {
+        Some(first) if !allow_overlap => {
+            eprintln!(
+                "weft: written, but the piece folds: {} flipped faces, first face {first}; {} \
+                 overlaps itself when cut (--allow-overlap accepts it)",
+                e.flipped,
+                output.display()
+            );
+            3
+        }
+        _ => 0,
+    }
 }
 
 /// Writes `pattern.svg` beside the OBJ just written, from that OBJ (bit-identical uv).
@@ -254,6 +280,13 @@ fn stop_reason(options: &SolverOptions, outcome: &Outcome) -> String {
         "lscm: no iterations".to_string()
     } else if r.converged {
         "a stop rule was met".to_string()
+    } else if !weft::flatten::is_fabric_error(r.error_avg) {
+        format!(
+            "error_avg {:.4e} is not a fabric piece (at least {}: a yarn stretched to twice \
+             its length on average); the iterations stalled",
+            r.error_avg,
+            weft::flatten::ERROR_AVG_LIMIT
+        )
     } else {
         format!(
             "stopped at the iteration cap {}; raise --max-iters or --tol",
@@ -301,7 +334,13 @@ fn summary(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) ->
     );
     s += &format!("  error_sum       {:.4e}\n", e.error_sum);
     s += &format!("  face_error_max  {:.4e}\n", e.face_max);
-    s += &format!("  flipped         {}\n", e.flipped);
+    s += &match e.first_flipped {
+        Some(first) => format!(
+            "  flipped         {} (the piece folds over itself; first face {first})\n",
+            e.flipped
+        ),
+        None => format!("  flipped         {}\n", e.flipped),
+    };
     s += &format!("  max shear       {:.2}°\n", e.max_shear_deg);
     s
 }
@@ -330,6 +369,10 @@ struct JsonReport {
     face_error_min: f64,
     face_error_max: f64,
     flipped: u32,
+    /// The lowest-numbered flipped face (null when none): the piece folds over itself.
+    first_flipped_face: Option<u32>,
+    /// `--allow-overlap`: a folding piece exits 0 instead of 3.
+    allow_overlap: bool,
     max_shear_deg: f64,
     lscm_error_avg: f64,
     lscm_flipped: u32,
@@ -373,7 +416,13 @@ fn peak_memory_bytes() -> Option<u64> {
 }
 
 impl JsonReport {
-    fn new(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) -> JsonReport {
+    fn new(
+        input: &Path,
+        output: &Path,
+        options: &SolverOptions,
+        o: &Outcome,
+        allow_overlap: bool,
+    ) -> JsonReport {
         let t = &o.timings;
         JsonReport {
             weft_version: env!("CARGO_PKG_VERSION"),
@@ -396,6 +445,8 @@ impl JsonReport {
             face_error_min: o.error.face_min,
             face_error_max: o.error.face_max,
             flipped: o.error.flipped,
+            first_flipped_face: o.error.first_flipped,
+            allow_overlap,
             max_shear_deg: o.error.max_shear_deg,
             lscm_error_avg: o.lscm_error.error_avg,
             lscm_flipped: o.lscm_error.flipped,
