@@ -555,7 +555,7 @@ mod tests {
             vertex_order,
             tm,
         );
-        finish_real(system, layouts, tm)
+        finish_real(system, layouts, tm).map(|r| r.0)
     }
 
     fn solve_hermitian(
@@ -567,7 +567,7 @@ mod tests {
         tm: &mut LscmTimings,
     ) -> Result<Vec<[f64; 2]>> {
         let system = assemble_hermitian(geometry, topology, triangles, layouts, vertex_order, tm);
-        finish_hermitian(system, layouts, tm)
+        finish_hermitian(system, layouts, tm).map(|r| r.0)
     }
 
     #[test]

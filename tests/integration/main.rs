@@ -38,6 +38,7 @@ mod cut_topology;
 mod deform_bench;
 mod deform_chebyshev;
 mod export;
+mod flatten_conditioning;
 mod flatten_constraints;
 mod flatten_invariance;
 mod flatten_known_answers;

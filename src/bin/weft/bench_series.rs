@@ -275,6 +275,8 @@ fn child_args(case: &Case, args: &BenchArgs, out: &Path) -> Vec<String> {
         "--json".into(),
         "--no-pattern".into(),
         "-q".into(),
+        // A benchmark times pieces that fold too (Octo_cut2); their exit status 3 is no failure.
+        "--allow-overlap".into(),
         "--method".into(),
         method,
         "--max-iters".into(),

@@ -276,17 +276,22 @@ impl Progress {
 
 fn stop_reason(options: &SolverOptions, outcome: &Outcome) -> String {
     let r = &outcome.report;
+    let fabric = weft::flatten::is_fabric_error(r.error_avg);
+    let not_fabric = format!(
+        "error_avg {:.4e} is no piece of fabric (from {} on, yarns are stretched to twice \
+         their length on average)",
+        r.error_avg,
+        weft::flatten::ERROR_AVG_LIMIT
+    );
     if options.method == Method::Lscm {
-        "lscm: no iterations".to_string()
+        match fabric {
+            true => "lscm: no iterations".to_string(),
+            false => format!("lscm: no iterations; {not_fabric}"),
+        }
     } else if r.converged {
         "a stop rule was met".to_string()
-    } else if !weft::flatten::is_fabric_error(r.error_avg) {
-        format!(
-            "error_avg {:.4e} is not a fabric piece (at least {}: a yarn stretched to twice \
-             its length on average); the iterations stalled",
-            r.error_avg,
-            weft::flatten::ERROR_AVG_LIMIT
-        )
+    } else if r.iterations < options.max_iterations && !fabric {
+        format!("a stop rule was met, but {not_fabric}: the iterations stalled")
     } else {
         format!(
             "stopped at the iteration cap {}; raise --max-iters or --tol",
