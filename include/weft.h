@@ -119,6 +119,17 @@ typedef enum weft_status {
    * to the failing call should be freed and not used further.
    */
   WEFT_ERR_PANIC = 9,
+  /**
+   * The constraints force two distinct vertices to the same uv (e.g. one same-u and one
+   * same-v line through both ends of an edge), which would collapse faces; the message
+   * names the two vertices.
+   */
+  WEFT_ERR_INVALID_CONSTRAINTS = 10,
+  /**
+   * The mesh is valid but too ill-conditioned to flatten in double precision (a strip
+   * or faces far thinner than they are long); the message names the worst face.
+   */
+  WEFT_ERR_ILL_CONDITIONED = 11,
 } weft_status;
 
 /**

@@ -10,6 +10,7 @@
 #[path = "../cut_common/mod.rs"]
 mod cut_common;
 
+mod conditioning_ffi;
 mod cut_ffi;
 mod deform_cli_ffi;
 mod ffi_api;
