@@ -648,7 +648,7 @@ fn used_sum(used: &[bool], f: impl Fn(usize) -> f64 + Sync) -> f64 {
 }
 
 /// The power of two the solver divides the mesh by before it works on it: 1 for every
-/// mesh whose bounding box's largest side lies in [2^-32, 2^32) (about 2.3e-10 to 4.3e9,
+/// mesh whose bounding box (of the vertices faces use) has its largest side in [2^-32, 2^32) (about 2.3e-10 to 4.3e9,
 /// every unit a mesh is likely written in), which therefore runs untouched; else the power
 /// of two that brings that side into [1, 2).
 ///
@@ -662,12 +662,14 @@ fn used_sum(used: &[bool], f: impl Fn(usize) -> f64 + Sync) -> f64 {
 /// × gradient², of order 1) with them; near 1e150 squared lengths overflow. Normalised,
 /// the areas of faces down to 2^-400 of the mesh's size stay normal.
 fn normalising_scale(mesh: &Mesh) -> f64 {
+    // Over the vertices faces use: the solver ignores the others, wherever they are.
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for p in mesh.positions() {
+    let p = mesh.positions();
+    for &v in mesh.triangles().iter().flatten() {
         for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
+            lo[k] = lo[k].min(p[v as usize][k]);
+            hi[k] = hi[k].max(p[v as usize][k]);
         }
     }
     let side = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
