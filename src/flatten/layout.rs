@@ -134,7 +134,8 @@ pub fn check_no_collapse(
     triangles: &[[u32; 3]],
 ) -> Result<()> {
     // A coordinate's identity: its free unknown, or the value it is fixed to.
-    let identity = |axis: usize, v: u32| -> Option<(bool, u64)> {
+    type Identity = (bool, u64);
+    let identity = |axis: usize, v: u32| -> Option<Identity> {
         let l = layouts[axis];
         match l.slots[v as usize] {
             Slot::Free(i) => Some((false, i as u64)),
@@ -149,7 +150,7 @@ pub fn check_no_collapse(
         .map(|p| p.0)
         .chain(constraints.lines(0).iter().flatten().copied())
         .chain(constraints.lines(1).iter().flatten().copied());
-    let mut keys: Vec<((bool, u64), (bool, u64), u32)> = named
+    let mut keys: Vec<(Identity, Identity, u32)> = named
         .filter_map(|v| Some((identity(0, v)?, identity(1, v)?, v)))
         .collect();
     keys.sort_unstable();
