@@ -2,8 +2,9 @@
 //! (Chebyshev nets), checks meshes, and benchmarks the solver.
 //!
 //! Exit status: 0 success, 2 bad input (unreadable or malformed mesh, a mesh that is not a
-//! disk, an option out of range; the message names the problem and the vertex or face),
-//! 1 any other failure. A bug never prints a panic message or backtrace: the panic hook
+//! disk, an ill-conditioned mesh, an option out of range; the message names the problem and
+//! the vertex or face), 3 (`weft flatten`) written but the piece folds, unless
+//! --allow-overlap, 1 any other failure. A bug never prints a panic message or backtrace: the panic hook
 //! prints one line and exits 1.
 
 // The modules live in src/bin/weft/ (a file directly in src/bin/ would be a binary of its own).
@@ -33,7 +34,8 @@ use std::process::ExitCode;
     long_about = "Flatten 3D triangle-mesh patches into 2D pieces the way woven fabric behaves.\n\n\
         The flattening's inverse is as close as possible to a Chebyshev net: unit length along \
         the warp (u) and the weft (v), shear allowed. uv is written at true scale (3D units).\n\n\
-        Exit status: 0 success, 2 bad input, 1 any other failure."
+        Exit status: 0 success, 2 bad input, 3 written but the piece folds (flatten without \
+        --allow-overlap), 1 any other failure."
 )]
 struct Cli {
     #[command(subcommand)]
