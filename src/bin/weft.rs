@@ -2,10 +2,11 @@
 //! (Chebyshev nets), checks meshes, and benchmarks the solver.
 //!
 //! Exit status: 0 success, 2 bad input (unreadable or malformed mesh, a mesh that is not a
-//! disk, an option out of range or a usage error; the message names the problem and the
-//! vertex or face), 1 any other failure. Every error message starts with `weft: error:`.
-//! A bug never prints a panic message or backtrace: the panic hook prints one line and
-//! exits 1. A closed stdout (`weft check X | head -1`) is no error.
+//! disk, an ill-conditioned mesh, an option out of range or a usage error; the message names
+//! the problem and the vertex or face), 3 (`weft flatten`) written but the piece folds,
+//! unless --allow-overlap, 1 any other failure. Every error message starts with
+//! `weft: error:`. A bug never prints a panic message or backtrace: the panic hook prints
+//! one line and exits 1. A closed stdout (`weft check X | head -1`) is no error.
 
 // The modules live in src/bin/weft/ (a file directly in src/bin/ would be a binary of its own).
 #[path = "weft/bench.rs"]
@@ -36,7 +37,8 @@ use std::process::ExitCode;
     long_about = "Flatten 3D triangle-mesh patches into 2D pieces the way woven fabric behaves.\n\n\
         The flattening's inverse is as close as possible to a Chebyshev net: unit length along \
         the warp (u) and the weft (v), shear allowed. uv is written at true scale (3D units).\n\n\
-        Exit status: 0 success, 2 bad input, 1 any other failure."
+        Exit status: 0 success, 2 bad input, 3 written but the piece folds (flatten without \
+        --allow-overlap), 1 any other failure."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -83,12 +85,14 @@ impl Failure {
         }
     }
 
-    /// Maps a library error: argument, mesh and topology errors are bad input (2),
-    /// everything else (solve failures, output I/O, cancellation) is 1.
+    /// Maps a library error: argument, mesh, topology, constraint and conditioning errors
+    /// are bad input (2), everything else (solve failures, output I/O, cancellation) is 1.
     pub fn from_weft(e: &weft::Error) -> Failure {
         use weft::ErrorKind::*;
         match e.kind {
-            InvalidArgument | InvalidMesh | NotDisk => Failure::input(e.message.clone()),
+            InvalidArgument | InvalidMesh | NotDisk | InvalidConstraints | IllConditioned => {
+                Failure::input(e.message.clone())
+            }
             _ => Failure::other(e.message.clone()),
         }
     }
