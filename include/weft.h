@@ -756,8 +756,8 @@ const char *weft_last_error_message(void);
  * 4294967295 or `triangle_count` above 1431655765 (vertex and corner ids are 32-bit; the
  * message names the count and the limit). Refused with `WEFT_ERR_INVALID_MESH`: an empty
  * mesh, an index out of range, a non-finite or huge coordinate (the message names the face
- * or vertex). Topological problems (degenerate,
- * non-manifold, not a disk) are reported by `weft_mesh_validate` and `weft_solver_new`.
+ * or vertex). Topological problems (degenerate, non-manifold, not a disk) are reported by
+ * `weft_mesh_validate` and `weft_solver_new`.
  * On success `*out` receives a new handle to free with `weft_mesh_free`.
  */
 enum weft_status weft_mesh_new(const double *positions,

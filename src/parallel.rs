@@ -31,7 +31,7 @@ struct Slot {
     pool: Arc<ThreadPool>,
 }
 
-/// Held only to look up or replace the pool, never while work runs: a fork while another
+/// Held while the pool is looked up or built, never while work runs: a fork while another
 /// thread holds it would leave the child's copy locked.
 static POOL: Mutex<Option<Slot>> = Mutex::new(None);
 
@@ -155,7 +155,7 @@ mod tests {
             .stderr(Stdio::piped())
             .spawn()
             .expect("the test binary runs");
-        // A watchdog, not a measurement: the child takes seconds; a hang is forever.
+        // A watchdog, not a measurement: a hang would otherwise stall the test run for good.
         let deadline = Instant::now() + Duration::from_secs(600);
         while child.try_wait().expect("waitable").is_none() {
             if Instant::now() > deadline {
