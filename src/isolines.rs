@@ -1,11 +1,13 @@
-//! Isolines of a flattening and the Chebyshev net they form (DESIGN.md §2, paper Fig. 4).
+//! Isolines of a flattening and the Chebyshev net they form (paper Fig. 4).
 //!
 //! Inputs: a [`Mesh`] (`#V by 3` positions, `#F by 3` triangles) and its flattening `uv`
 //! (`#V by 2`, u = warp, v = weft, true scale). For a level c of one coordinate s (u or v)
 //! the level set is intersected with every triangle and the pieces are chained across shared
 //! edges into [`Isoline`]s: each a sequence of points in uv (`#P by 2`) and in 3D (`#P by 3`),
 //! open (both ends on the boundary) or closed (a loop). Levels are c = k·h + offset for every
-//! integer k whose level meets the piece.
+//! integer k whose level meets the piece (an offset beyond 2^20·h is first reduced modulo h,
+//! see [`level_offset`]). The work is bounded: a spacing that would make more than
+//! [`MAX_SEGMENTS`] segments (or net nodes) is refused.
 //!
 //! **Degenerate levels.** A vertex whose value equals the level counts as *above* it
 //! (a consistent symbolic perturbation of the level downwards). Then every triangle holds at
@@ -61,7 +63,8 @@ impl Axis {
 pub struct Isoline {
     /// The coordinate held constant.
     pub axis: Axis,
-    /// The level index k: `level = k * spacing + offset`.
+    /// The level index k: `level = k * spacing + offset`, with the offset as
+    /// [`level_offset`] reduces it.
     pub k: i64,
     /// The level value (exactly the level coordinate of every point).
     pub level: f64,
@@ -149,39 +152,146 @@ fn check_inputs(mesh: &Mesh, uv: &[[f64; 2]], spacing: f64, offset: f64) -> Resu
     Ok(())
 }
 
-/// The range of `axis` over the vertices faces use.
-fn value_range(mesh: &Mesh, uv: &[[f64; 2]], axis: Axis) -> (f64, f64) {
-    let a = axis.index();
-    let mut range = (f64::INFINITY, f64::NEG_INFINITY);
-    for tri in mesh.triangles() {
-        for &v in tri {
-            let s = uv[v as usize][a];
-            range = (range.0.min(s), range.1.max(s));
-        }
+/// The largest number of line segments one [`isolines`] call makes (each triangle a level
+/// crosses holds one segment; a point costs 56 bytes, so this is about 0.6 GB of points),
+/// and of nodes one [`net`] makes. A spacing that needs more is refused before any work.
+pub const MAX_SEGMENTS: usize = 10_000_000;
+
+/// Offsets up to this many spacings from 0 are used as given (so the levels and labels of
+/// ordinary offsets are exactly k·h + offset); larger ones are reduced modulo the spacing.
+const REDUCE_BEYOND: f64 = (1u64 << 20) as f64;
+
+/// Values (and offsets) more than this many spacings from 0 are refused: near 2^40·h the
+/// rounding of k·h + offset is already 2^-12·h, and growing.
+const RESOLVED_WITHIN: f64 = (1u64 << 40) as f64;
+
+/// The offset the levels k·spacing + offset actually use: `offset` itself when
+/// |offset| <= 2^20·spacing, otherwise `offset.rem_euclid(spacing)`, in [0, spacing]. The
+/// reduction describes the same set of levels (the remainder is exact; adding the spacing
+/// to a negative one rounds once), only the labels k count from the reduced offset. For a
+/// huge offset the level set is only as well defined as the offset's own float value: an
+/// offset of 1e20 is a multiple of 16384 away from its neighbours, so its remainder modulo
+/// a spacing of a few units is as good as arbitrary.
+pub fn level_offset(spacing: f64, offset: f64) -> f64 {
+    if offset.abs() <= REDUCE_BEYOND * spacing {
+        offset
+    } else {
+        offset.rem_euclid(spacing)
     }
-    range
 }
 
-/// The level indices k with `min < k·h + offset <= max` (the levels that can give a line).
-pub fn level_indices(min: f64, max: f64, spacing: f64, offset: f64) -> Vec<i64> {
-    if min.is_nan() || max.is_nan() || min > max || spacing.is_nan() || spacing <= 0.0 {
-        return Vec::new();
+/// The (min, max) of `axis` over the corners of every face.
+fn triangle_ranges(mesh: &Mesh, uv: &[[f64; 2]], axis: Axis) -> Vec<(f64, f64)> {
+    let a = axis.index();
+    mesh.triangles()
+        .iter()
+        .map(|tri| {
+            let s = tri.map(|v| uv[v as usize][a]);
+            (s[0].min(s[1]).min(s[2]), s[0].max(s[1]).max(s[2]))
+        })
+        .collect()
+}
+
+/// The range of `axis` over the vertices faces use.
+fn value_range(ranges: &[(f64, f64)]) -> (f64, f64) {
+    ranges
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |r, &(lo, hi)| {
+            (r.0.min(lo), r.1.max(hi))
+        })
+}
+
+/// Whether min, max and offset all lie within 2^40 spacings of 0, where consecutive levels
+/// are distinct and the level index fits an i64 with room.
+fn resolved(min: f64, max: f64, spacing: f64, offset: f64) -> bool {
+    let magnitude = min.abs().max(max.abs()).max(offset.abs());
+    magnitude / spacing <= RESOLVED_WITHIN
+}
+
+/// About how many levels lie in (lo, hi]: exact up to the rounding at the ends.
+fn level_count(lo: f64, hi: f64, spacing: f64, offset: f64) -> f64 {
+    (((hi - offset) / spacing).floor() - ((lo - offset) / spacing).floor()).max(0.0)
+}
+
+/// Calls `f` with every level index k with `min < k·spacing + offset <= max`, in order.
+/// Nothing for a NaN or empty range, a spacing that is not positive, or values beyond the
+/// resolved range (see [`level_indices`]).
+fn for_each_level(min: f64, max: f64, spacing: f64, offset: f64, mut f: impl FnMut(i64)) {
+    let usable = min <= max && spacing > 0.0 && resolved(min, max, spacing, offset);
+    if !usable {
+        return;
     }
     let mut k = ((min - offset) / spacing).floor() as i64 - 1;
-    let mut out = Vec::new();
-    while (k as f64) * spacing + offset <= max {
+    while k as f64 * spacing + offset <= max {
         let level = k as f64 * spacing + offset;
         if level > min {
-            out.push(k);
+            f(k);
         }
         k += 1;
     }
+}
+
+/// The level indices k with `min < k·h + offset <= max` (the levels that can give a line).
+/// Empty when the range is empty or NaN, the spacing is not positive, or any of min, max
+/// and offset lies more than 2^40 spacings from 0 (reduce a large offset first with
+/// [`level_offset`]; [`isolines`] refuses such values). The caller bounds the length,
+/// (max − min)/spacing + 1.
+pub fn level_indices(min: f64, max: f64, spacing: f64, offset: f64) -> Vec<i64> {
+    let mut out = Vec::new();
+    for_each_level(min, max, spacing, offset, |k| out.push(k));
     out
 }
 
+/// A number for a message: plain for ordinary magnitudes, in e-notation for tiny or huge ones
+/// (a spacing of 1e-300 is not 300 zeros, nor a count of 1e300 lines 300 digits).
+fn num(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Refuses levels that cannot be computed: more than [`MAX_SEGMENTS`] segments, or values
+/// too far from 0 for the spacing. `offset` is already reduced.
+fn check_levels(ranges: &[(f64, f64)], axis: Axis, spacing: f64, offset: f64) -> Result<()> {
+    let (min, max) = value_range(ranges);
+    if min > max {
+        return Ok(());
+    }
+    let name = axis.name();
+    // Finite whenever the values are resolved (at most 2^41 levels per face).
+    let segments: f64 = ranges
+        .iter()
+        .map(|&(lo, hi)| level_count(lo, hi, spacing, offset))
+        .sum();
+    if segments.is_finite() && segments > MAX_SEGMENTS as f64 {
+        let lines = level_count(min, max, spacing, offset);
+        return Err(Error::invalid_argument(format!(
+            "isoline spacing {} is too fine for this piece: {name} from {min} to {max} would \
+             make {} {name}-isolines with about {} segments, more than the limit of \
+             {MAX_SEGMENTS} segments",
+            num(spacing),
+            num(lines),
+            num(segments)
+        )));
+    }
+    if !resolved(min, max, spacing, offset) {
+        return Err(Error::invalid_argument(format!(
+            "isoline spacing {} is too fine for {name} values from {min} to {max}: levels \
+             more than 2^40 spacings from 0 are not resolved in double precision",
+            num(spacing)
+        )));
+    }
+    Ok(())
+}
+
 /// All isolines of `axis` at levels k·spacing + offset, ordered by k, then by the smallest
-/// edge they cross. Errors: `InvalidArgument` for a uv of the wrong length or non-finite,
-/// a spacing that is not positive or too fine (more than 10⁶ levels).
+/// edge they cross. An offset beyond 2^20 spacings is first reduced modulo the spacing (see
+/// [`level_offset`]; `k` and `level` of the lines then refer to the reduced offset).
+/// Errors: `InvalidArgument` for a uv of the wrong length or non-finite, a spacing that is
+/// not positive and finite, a non-finite offset, or a spacing too fine for the piece: more
+/// than [`MAX_SEGMENTS`] segments, or values more than 2^40 spacings from 0.
 pub fn isolines(
     mesh: &Mesh,
     uv: &[[f64; 2]],
@@ -190,23 +300,41 @@ pub fn isolines(
     offset: f64,
 ) -> Result<Vec<Isoline>> {
     check_inputs(mesh, uv, spacing, offset)?;
-    let (min, max) = value_range(mesh, uv, axis);
-    if (max - min) / spacing > 1e6 {
-        return Err(Error::invalid_argument(format!(
-            "isoline spacing {spacing} gives more than a million levels over the range \
-             [{min}, {max}]"
-        )));
+    let offset = level_offset(spacing, offset);
+    let ranges = triangle_ranges(mesh, uv, axis);
+    check_levels(&ranges, axis, spacing, offset)?;
+    // (level, triangle) for every triangle a level crosses, by level then triangle: each
+    // level visits only its own triangles, in mesh order as a scan of all would.
+    let mut crossed: Vec<(i64, u32)> = Vec::new();
+    for (t, &(lo, hi)) in ranges.iter().enumerate() {
+        for_each_level(lo, hi, spacing, offset, |k| crossed.push((k, t as u32)));
     }
+    crossed.sort_unstable();
+    let triangles = mesh.triangles();
     let mut out = Vec::new();
-    for k in level_indices(min, max, spacing, offset) {
+    for group in crossed.chunk_by(|x, y| x.0 == y.0) {
+        let k = group[0].0;
         let level = k as f64 * spacing + offset;
-        out.extend(isolines_at(mesh, uv, axis, level, k));
+        let faces = group.iter().map(|&(_, t)| &triangles[t as usize]);
+        out.extend(lines_at(mesh, uv, axis, level, k, faces));
     }
     Ok(out)
 }
 
 /// The isolines of `axis` at one `level` (labelled `k`). Preconditions as [`isolines`].
 pub fn isolines_at(mesh: &Mesh, uv: &[[f64; 2]], axis: Axis, level: f64, k: i64) -> Vec<Isoline> {
+    lines_at(mesh, uv, axis, level, k, mesh.triangles().iter())
+}
+
+/// The isolines at `level` through `faces` (every face the level crosses, in mesh order).
+fn lines_at<'a>(
+    mesh: &Mesh,
+    uv: &[[f64; 2]],
+    axis: Axis,
+    level: f64,
+    k: i64,
+    faces: impl Iterator<Item = &'a [u32; 3]>,
+) -> Vec<Isoline> {
     let a = axis.index();
     let above = |v: u32| uv[v as usize][a] >= level;
     // Directed segments per triangle: from the crossing of the above->below edge to the
@@ -214,7 +342,7 @@ pub fn isolines_at(mesh: &Mesh, uv: &[[f64; 2]], axis: Axis, level: f64, k: i64)
     // above the level lie on the left.
     let mut next: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
     let mut has_incoming: HashMap<(u32, u32), bool> = HashMap::new();
-    for tri in mesh.triangles() {
+    for tri in faces {
         let mut exit = None;
         let mut entry = None;
         for c in 0..3 {
@@ -416,7 +544,9 @@ impl NodeIndex {
 }
 
 /// The Chebyshev net of `uv` at spacing `spacing` with level offsets `offset_u`, `offset_v`
-/// (see the module docs). Errors as [`isolines`].
+/// (see the module docs; each offset reduced as [`level_offset`] does, the labels i, j
+/// count from the reduced offsets). Errors as [`isolines`], and `InvalidArgument` for a
+/// spacing that would make more than [`MAX_SEGMENTS`] nodes.
 pub fn net(
     mesh: &Mesh,
     uv: &[[f64; 2]],
@@ -424,8 +554,21 @@ pub fn net(
     offset_u: f64,
     offset_v: f64,
 ) -> Result<Net> {
+    check_inputs(mesh, uv, spacing, offset_u)?;
+    check_inputs(mesh, uv, spacing, offset_v)?;
+    // Refused before any line is made: the lines alone may be up to 2 × MAX_SEGMENTS.
+    check_nodes(
+        mesh,
+        uv,
+        spacing,
+        [offset_u, offset_v].map(|o| level_offset(spacing, o)),
+    )?;
     let u_lines = isolines(mesh, uv, Axis::U, spacing, offset_u)?;
     let v_lines = isolines(mesh, uv, Axis::V, spacing, offset_v)?;
+    let (offset_u, offset_v) = (
+        level_offset(spacing, offset_u),
+        level_offset(spacing, offset_v),
+    );
     let extent = mesh
         .positions()
         .iter()
@@ -446,6 +589,28 @@ pub fn net(
         }
     }
     Ok(net)
+}
+
+/// Refuses a net of more than [`MAX_SEGMENTS`] nodes, estimated as the sum over faces of
+/// (u-levels crossing it) × (v-levels crossing it). `offsets` are already reduced.
+fn check_nodes(mesh: &Mesh, uv: &[[f64; 2]], spacing: f64, offsets: [f64; 2]) -> Result<()> {
+    let [u, v] = [Axis::U, Axis::V].map(|axis| triangle_ranges(mesh, uv, axis));
+    let nodes: f64 = u
+        .iter()
+        .zip(&v)
+        .map(|(&(ulo, uhi), &(vlo, vhi))| {
+            level_count(ulo, uhi, spacing, offsets[0]) * level_count(vlo, vhi, spacing, offsets[1])
+        })
+        .sum();
+    if nodes > MAX_SEGMENTS as f64 {
+        return Err(Error::invalid_argument(format!(
+            "isoline spacing {} is too fine for a net of this piece: about {} nodes, more \
+             than the limit of {MAX_SEGMENTS} nodes",
+            num(spacing),
+            num(nodes)
+        )));
+    }
+    Ok(())
 }
 
 fn link(net: &mut Net, nodes: &[u32], closed: bool) {

@@ -69,9 +69,14 @@ fn lines_out(lines: Vec<Isoline>, out: *mut *mut weft_polylines) {
 /// Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
 /// levels k * spacing + offset of the flattening `uv` (`vertex_count x 2` doubles, u v per
 /// vertex; `vertex_count` must equal the mesh's) of `mesh`. A vertex whose value equals a
-/// level counts as above it, so lines never branch. `WEFT_ERR_INVALID_ARGUMENT` for a
-/// spacing that is not positive and finite, a non-finite offset or uv (naming the vertex),
-/// a bad axis. On success `*out` receives a handle to free with `weft_polylines_free`.
+/// level counts as above it, so lines never branch. An offset beyond 2^20 spacings is
+/// first reduced modulo the spacing (fmod, plus the spacing when negative: the same levels,
+/// as precise as the offset's own double value); the levels reported are then the reduced
+/// offset plus k * spacing. `WEFT_ERR_INVALID_ARGUMENT` for a spacing that is not positive
+/// and finite, a non-finite offset or uv (naming the vertex), a bad axis, and for a spacing
+/// too fine for the piece: more than 10^7 line segments per axis (the message gives the
+/// count), or uv values more than 2^40 spacings from 0. On success `*out` receives a
+/// handle to free with `weft_polylines_free`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_isolines_from_uv(
     mesh: *const weft_mesh,
@@ -250,8 +255,10 @@ fn net_out(
 }
 
 /// Computes the Chebyshev net of the flattening `uv` (`vertex_count x 2` doubles) of `mesh`
-/// at spacing `spacing` with level offsets `offset_u`, `offset_v`. Errors as
-/// `weft_isolines_from_uv`. On success `*out` receives a handle to free with `weft_net_free`.
+/// at spacing `spacing` with level offsets `offset_u`, `offset_v` (each reduced as in
+/// `weft_isolines_from_uv`; the labels count from the reduced offsets). Errors as
+/// `weft_isolines_from_uv`, and `WEFT_ERR_INVALID_ARGUMENT` for a spacing that would make
+/// more than 10^7 nodes. On success `*out` receives a handle to free with `weft_net_free`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_from_uv(
     mesh: *const weft_mesh,

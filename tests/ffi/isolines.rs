@@ -285,6 +285,177 @@ fn bad_arguments_are_refused() {
     assert_eq!(e.vertex, Some(4));
 }
 
+/// Every line, bit for bit: the isolines as a scan of every face at every level makes them
+/// (each level visits only the faces it crosses, in mesh order, which must not change them).
+#[test]
+fn isolines_are_those_of_a_scan_of_every_face_at_every_level() {
+    let saddle = generate::saddle(16, 2.0, 0.8);
+    let saddle_uv = flatten(&saddle);
+    let (plane, plane_uv) = generate::plane(8, 8, 1.0, 1.0);
+    let mut compared = 0;
+    for (mesh, uv) in [(&saddle, &saddle_uv), (&plane, &plane_uv)] {
+        for h in [0.125, 0.07] {
+            for offset in [0.0, 0.3 * h, -2.7 * h, 12.5] {
+                for axis in [Axis::U, Axis::V] {
+                    let a = axis.index();
+                    let (min, max) = uv
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), w| {
+                            (lo.min(w[a]), hi.max(w[a]))
+                        });
+                    let scan: Vec<Isoline> = isolines::level_indices(min, max, h, offset)
+                        .into_iter()
+                        .flat_map(|k| {
+                            isolines::isolines_at(mesh, uv, axis, k as f64 * h + offset, k)
+                        })
+                        .collect();
+                    let lines = isolines::isolines(mesh, uv, axis, h, offset).unwrap();
+                    assert!(!lines.is_empty());
+                    assert_eq!(lines, scan, "h {h}, offset {offset}, {axis:?}");
+                    compared += lines.len();
+                }
+            }
+        }
+    }
+    eprintln!("{compared} lines identical to the full scan");
+}
+
+/// The lines of u and v together (as the CLI writes them) for one offset.
+fn both_axes(mesh: &Mesh, uv: &[[f64; 2]], h: f64, offset: f64) -> Vec<Isoline> {
+    let mut lines = isolines::isolines(mesh, uv, Axis::U, h, offset).unwrap();
+    lines.extend(isolines::isolines(mesh, uv, Axis::V, h, offset).unwrap());
+    lines
+}
+
+#[test]
+fn huge_offsets_give_the_lines_of_their_remainder_modulo_the_spacing() {
+    let mesh = generate::saddle(16, 2.0, 0.8);
+    let uv = flatten(&mesh);
+    let h = 0.1;
+    let at_zero = both_axes(&mesh, &uv, h, 0.0).len();
+    // 1e20 first: it gave no line at all, -1e20 looped forever.
+    for offset in [1e20, -1e20, 1e300, -1e300, 9.3e18 * h, -9.3e18 * h] {
+        let r = offset.rem_euclid(h);
+        assert_eq!(isolines::level_offset(h, offset), r);
+        let lines = both_axes(&mesh, &uv, h, offset);
+        assert!(
+            lines.len().abs_diff(at_zero) <= 2,
+            "offset {offset:e}: {} lines, {at_zero} at offset 0",
+            lines.len()
+        );
+        assert_eq!(lines, both_axes(&mesh, &uv, h, r), "offset {offset:e}");
+        for l in &lines {
+            assert_eq!(l.level, l.k as f64 * h + r);
+        }
+    }
+    // Offsets within 2^20 spacings are used as given: the labels count from them.
+    let lines = isolines::isolines(&mesh, &uv, Axis::U, h, -2.7 * h).unwrap();
+    assert!(lines.iter().all(|l| l.level == l.k as f64 * h - 2.7 * h));
+    let net = isolines::net(&mesh, &uv, h, -1e20, 1e20).unwrap();
+    let reduced = isolines::net(
+        &mesh,
+        &uv,
+        h,
+        (-1e20f64).rem_euclid(h),
+        1e20f64.rem_euclid(h),
+    );
+    assert!(net.xyz.len() > 50);
+    assert_eq!(net, reduced.unwrap());
+}
+
+#[test]
+fn an_offset_plus_many_spacings_gives_the_same_lines_up_to_its_rounding() {
+    let mesh = generate::saddle(16, 2.0, 0.8);
+    let uv = flatten(&mesh);
+    let h = 0.1;
+    let base = 0.03;
+    let reference = both_axes(&mesh, &uv, h, base);
+    for shift in [
+        (1u64 << 21) as f64,
+        (1u64 << 30) as f64,
+        (1u64 << 40) as f64,
+    ] {
+        let offset = base + shift * h;
+        // The level set is only as precise as the offset's float value.
+        let precision = 2.0 * (offset * f64::EPSILON);
+        let lines = both_axes(&mesh, &uv, h, offset);
+        assert_eq!(lines.len(), reference.len(), "shift {shift:e}");
+        for (l, m) in lines.iter().zip(&reference) {
+            assert_eq!(
+                (l.axis, l.k, l.closed, l.len()),
+                (m.axis, m.k, m.closed, m.len())
+            );
+            assert!(
+                (l.level - m.level).abs() <= precision,
+                "shift {shift:e}: level {} against {}",
+                l.level,
+                m.level
+            );
+        }
+    }
+}
+
+#[test]
+fn a_too_fine_spacing_is_refused_naming_the_lines_and_the_limit() {
+    // A 1 m square at 1e-12: 1e12 lines, each crossing 4 of the 8 faces.
+    let (mesh, uv) = generate::plane(2, 2, 1.0, 1.0);
+    let e = isolines::isolines(&mesh, &uv, Axis::U, 1e-12, 0.0).unwrap_err();
+    assert_eq!(e.kind, weft::ErrorKind::InvalidArgument);
+    assert_eq!(
+        e.message,
+        "isoline spacing 1e-12 is too fine for this piece: u from 0 to 1 would make \
+         1000000000000 u-isolines with about 4000000000000 segments, more than the limit of \
+         10000000 segments"
+    );
+    // Few levels (1e5, which used to be accepted) over many faces: 2e7 segments.
+    let (mesh, uv) = generate::plane(100, 100, 1.0, 1.0);
+    let e = isolines::isolines(&mesh, &uv, Axis::V, 1e-5, 0.0).unwrap_err();
+    assert_eq!(
+        e.message,
+        "isoline spacing 1e-5 is too fine for this piece: v from 0 to 1 would make 99999 \
+         v-isolines with about 19999800 segments, more than the limit of 10000000 segments"
+    );
+    // The lines fit, their crossings do not: 2e4 lines on 8 faces, about 2e8 nodes.
+    let (mesh, uv) = generate::plane(2, 2, 1.0, 1.0);
+    assert!(isolines::isolines(&mesh, &uv, Axis::U, 1e-4, 0.0).is_ok());
+    let e = isolines::net(&mesh, &uv, 1e-4, 0.0, 0.0).unwrap_err();
+    assert_eq!(e.kind, weft::ErrorKind::InvalidArgument);
+    assert!(
+        e.message
+            .starts_with("isoline spacing 0.0001 is too fine for a net of this piece")
+            && e.message
+                .ends_with("nodes, more than the limit of 10000000 nodes"),
+        "{}",
+        e.message
+    );
+    // Values too far from 0 for the spacing: levels there would not be distinct.
+    let far: Vec<[f64; 2]> = uv.iter().map(|w| [w[0] * 1e-6 + 1e6, w[1]]).collect();
+    let e = isolines::isolines(&mesh, &far, Axis::U, 1e-7, 0.0).unwrap_err();
+    assert!(
+        e.message
+            .starts_with("isoline spacing 1e-7 is too fine for u values from 1000000 to")
+            && e.message.ends_with("not resolved in double precision"),
+        "{}",
+        e.message
+    );
+    assert_eq!(isolines::MAX_SEGMENTS, 10_000_000);
+}
+
+#[test]
+fn level_indices_of_unresolvable_values_are_empty_not_endless() {
+    assert_eq!(
+        isolines::level_indices(0.0, 1.0, 0.25, 0.0),
+        vec![1, 2, 3, 4]
+    );
+    // Offsets and values beyond 2^40 spacings: levels that round to one value (this range
+    // gave 9830400 indices for 6 distinct levels), an index that overflowed (and looped).
+    assert!(isolines::level_indices(1e20, 1e20 + 1e5, 0.01, 1e20).is_empty());
+    assert!(isolines::level_indices(0.0, 1.0, 0.01, 1e20).is_empty());
+    assert!(isolines::level_indices(0.0, 1.0, 0.01, -1e20).is_empty());
+    assert!(isolines::level_indices(0.0, 1.0, 0.01, f64::INFINITY).is_empty());
+    assert!(isolines::level_indices(f64::NAN, 1.0, 0.01, 0.0).is_empty());
+}
+
 mod ffi {
     use super::*;
     use weft::ffi::*;
@@ -368,6 +539,101 @@ mod ffi {
             );
             assert_eq!(bad, weft_status::WEFT_ERR_INVALID_ARGUMENT);
             assert!(untouched.is_null());
+            weft_mesh_free(m);
+        }
+    }
+
+    fn last_error() -> String {
+        let p = weft_last_error_message();
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    #[test]
+    fn c_isolines_and_nets_with_huge_offsets_are_those_of_the_remainder() {
+        let mesh = generate::saddle(12, 2.0, 0.8);
+        let uv = flatten(&mesh);
+        let flat: Vec<f64> = uv.iter().flatten().copied().collect();
+        let m = mesh_handle(&mesh);
+        let h = 0.1;
+        // 1e20 first: it gave no line, -1e20 looped forever.
+        for offset in [1e20f64, -1e20] {
+            let r = offset.rem_euclid(h);
+            let rust = super::both_axes(&mesh, &uv, h, r);
+            unsafe {
+                let mut p = std::ptr::null_mut();
+                let s = weft_isolines_from_uv(
+                    m,
+                    flat.as_ptr(),
+                    uv.len(),
+                    WEFT_AXIS_BOTH,
+                    h,
+                    offset,
+                    &mut p,
+                );
+                assert_eq!(s, weft_status::WEFT_OK, "{}", last_error());
+                assert!(rust.len() > 20);
+                assert_eq!(weft_polylines_count(p), rust.len(), "offset {offset:e}");
+                for (i, line) in rust.iter().enumerate() {
+                    assert_eq!(weft_polylines_level(p, i), line.level);
+                    assert_eq!(weft_polylines_length(p, i), line.len());
+                }
+                weft_polylines_free(p);
+                let rust_net = isolines::net(&mesh, &uv, h, r, (-offset).rem_euclid(h)).unwrap();
+                let mut net = std::ptr::null_mut();
+                let s = weft_net_from_uv(m, flat.as_ptr(), uv.len(), h, offset, -offset, &mut net);
+                assert_eq!(s, weft_status::WEFT_OK, "{}", last_error());
+                let n = weft_net_node_count(net);
+                assert!(n > 20);
+                assert_eq!(n, rust_net.xyz.len());
+                let mut ij = vec![0i64; 2 * n];
+                assert_eq!(
+                    weft_net_node_labels(net, ij.as_mut_ptr(), n),
+                    weft_status::WEFT_OK
+                );
+                assert_eq!(
+                    ij,
+                    rust_net.ij.iter().flatten().copied().collect::<Vec<_>>()
+                );
+                weft_net_free(net);
+            }
+        }
+        unsafe { weft_mesh_free(m) };
+    }
+
+    #[test]
+    fn c_isolines_and_nets_refuse_a_too_fine_spacing_with_the_message() {
+        let (mesh, uv) = generate::plane(2, 2, 1.0, 1.0);
+        let flat: Vec<f64> = uv.iter().flatten().copied().collect();
+        let m = mesh_handle(&mesh);
+        unsafe {
+            let mut p = std::ptr::null_mut();
+            let s =
+                weft_isolines_from_uv(m, flat.as_ptr(), uv.len(), WEFT_AXIS_V, 1e-12, 0.0, &mut p);
+            assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
+            assert!(p.is_null());
+            let message = last_error();
+            assert!(
+                message.starts_with("isoline spacing 1e-12 is too fine for this piece: v from")
+                    && message.ends_with("more than the limit of 10000000 segments"),
+                "{message}"
+            );
+            let mut net = std::ptr::null_mut();
+            let s = weft_net_from_uv(m, flat.as_ptr(), uv.len(), 1e-4, 0.0, 0.0, &mut net);
+            assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
+            assert!(net.is_null());
+            assert!(
+                last_error().ends_with("more than the limit of 10000000 nodes"),
+                "{}",
+                last_error()
+            );
+            for (spacing, offset) in [(f64::NAN, 0.0), (-0.1, 0.0), (0.1, f64::INFINITY)] {
+                let s =
+                    weft_net_from_uv(m, flat.as_ptr(), uv.len(), spacing, offset, 0.0, &mut net);
+                assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
+                assert!(net.is_null());
+            }
             weft_mesh_free(m);
         }
     }
@@ -497,5 +763,77 @@ fn cli_isolines_writes_obj_polylines_and_the_net() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs `weft ARGS`, killing it (and failing) when it has not finished within two minutes:
+/// a hang must fail the test, not stall the run.
+fn weft_within_deadline(args: &[&str]) -> std::process::Output {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_weft"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("weft {} did not finish", args.join(" "));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn cli_isolines_with_huge_offsets_finish_with_the_lines_of_offset_zero() {
+    let dir = std::env::temp_dir().join(format!("weft-isolines-huge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (mesh, uv) = generate::plane(10, 10, 1.0, 1.0);
+    let flat = dir.join("flat.obj");
+    weft::export::write_obj(&flat, &mesh, &uv).unwrap();
+    let out = dir.join("iso.obj");
+    let (flat, out_s) = (flat.to_str().unwrap(), out.to_str().unwrap());
+    let count = |offset: &str, net: bool| {
+        let mut args = vec!["isolines", flat, "--spacing", "0.1", "--offset", offset];
+        args.extend(["-o", out_s, "-q"]);
+        if net {
+            args.push("--net");
+        }
+        let o = weft_within_deadline(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "--offset {offset}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let text = std::fs::read_to_string(&out).unwrap();
+        let kind = if net { "v " } else { "l " };
+        text.lines().filter(|l| l.starts_with(kind)).count()
+    };
+    // Levels 0.1 … 1 of u and v: 20 lines, 100 net nodes.
+    assert_eq!(count("0", false), 20);
+    assert_eq!(count("0", true), 100);
+    for offset in ["-1e20", "1e20", "-1e300"] {
+        // Another phase: one level more or less at either end of each axis.
+        let lines = count(offset, false);
+        assert!(lines.abs_diff(20) <= 2, "--offset {offset}: {lines} lines");
+        let nodes = count(offset, true);
+        assert!(
+            nodes.abs_diff(100) <= 21,
+            "--offset {offset}: {nodes} nodes"
+        );
+    }
+    let o = weft_within_deadline(&["isolines", flat, "--spacing", "1e-12", "-o", out_s]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("isoline spacing 1e-12 is too fine for this piece: u from 0 to 1")
+            && stderr.contains("more than the limit of 10000000 segments"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
