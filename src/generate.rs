@@ -658,3 +658,126 @@ pub fn irregular_sheet(target_faces: usize, seed: u64) -> Mesh {
     });
     shuffle_vertices(&mesh, seed ^ 0x5EED_5A1F).0
 }
+
+/// A compass (fishnet) Chebyshev net of `(2n + 1)²` nodes on the surface `surface(x, y)`
+/// (with its partial derivatives), triangulated from its own nodes: the generators are
+/// the parameter lines y = 0 and x = 0 through `surface(0, 0)` (which must be geodesics,
+/// e.g. lines of mirror symmetry), with nodes at chord `h`; every further node is the
+/// point of the surface at chord h from its two predecessors, far from the third (the
+/// rhombus rule, solved by Newton in (x, y) from the parallelogram guess). Every
+/// triangle has a yarn edge along u and one along v of length h, so the ground truth
+/// uv = h (i, j) is an exact Chebyshev net (error 0 up to rounding). Vertex (i, j),
+/// −n ≤ i, j ≤ n, has index [`grid_index`]`(2n, i + n, j + n)`; normal ∂S/∂x × ∂S/∂y.
+pub fn compass_net(
+    n: usize,
+    h: f64,
+    surface: impl Fn(f64, f64) -> ([f64; 3], [f64; 3], [f64; 3]),
+) -> (Mesh, Vec<[f64; 2]>) {
+    let m = 2 * n + 1;
+    let idx = |i: i64, j: i64| ((j + n as i64) as usize) * m + (i + n as i64) as usize;
+    let mut xy = vec![[0.0f64; 2]; m * m];
+    let s = |q: [f64; 2]| surface(q[0], q[1]);
+    // Generators: Newton on |S(q) − S(prev)|² = h² along one parameter axis.
+    for axis in 0..2 {
+        for dir in [1.0, -1.0] {
+            let mut prev = [0.0, 0.0];
+            for k in 1..=n as i64 {
+                let mut q = prev;
+                q[axis] += dir * h;
+                let a = s(prev).0;
+                for _ in 0..50 {
+                    let (p, dx, dy) = s(q);
+                    let d = sub3(p, a);
+                    let f = dot(d, d) - h * h;
+                    let df = 2.0 * dot(d, if axis == 0 { dx } else { dy });
+                    let step = f / df;
+                    q[axis] -= step;
+                    if step.abs() < 1e-16 * h {
+                        break;
+                    }
+                }
+                let (i, j) = if axis == 0 {
+                    (dir as i64 * k, 0)
+                } else {
+                    (0, dir as i64 * k)
+                };
+                xy[idx(i, j)] = q;
+                prev = q;
+            }
+        }
+    }
+    let n = n as i64;
+    for (si, sj) in [(1i64, 1i64), (-1, 1), (-1, -1), (1, -1)] {
+        for j in 1..=n {
+            for i in 1..=n {
+                let qa = xy[idx(si * (i - 1), sj * j)];
+                let qb = xy[idx(si * i, sj * (j - 1))];
+                let qc = xy[idx(si * (i - 1), sj * (j - 1))];
+                let (a, b) = (s(qa).0, s(qb).0);
+                let mut q = [qa[0] + qb[0] - qc[0], qa[1] + qb[1] - qc[1]];
+                for _ in 0..50 {
+                    let (p, dx, dy) = s(q);
+                    let (da, db) = (sub3(p, a), sub3(p, b));
+                    let f = [dot(da, da) - h * h, dot(db, db) - h * h];
+                    let jac = [
+                        [2.0 * dot(da, dx), 2.0 * dot(da, dy)],
+                        [2.0 * dot(db, dx), 2.0 * dot(db, dy)],
+                    ];
+                    let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+                    let step = [
+                        (jac[1][1] * f[0] - jac[0][1] * f[1]) / det,
+                        (jac[0][0] * f[1] - jac[1][0] * f[0]) / det,
+                    ];
+                    q = [q[0] - step[0], q[1] - step[1]];
+                    if step[0].abs() + step[1].abs() < 1e-16 * h {
+                        break;
+                    }
+                }
+                xy[idx(si * i, sj * j)] = q;
+            }
+        }
+    }
+    let positions = xy.iter().map(|&q| s(q).0).collect();
+    let mesh = mesh_from(positions, grid_triangles(2 * n as usize, 2 * n as usize));
+    let uv = (0..m * m)
+        .map(|v| {
+            let (i, j) = ((v % m) as i64 - n, (v / m) as i64 - n);
+            [h * i as f64, h * j as f64]
+        })
+        .collect();
+    (mesh, uv)
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The saddle z = k (x² − y²) / 2 meshed by its exact compass net with the warp along the
+/// x centre line (see [`compass_net`]).
+pub fn compass_saddle(n: usize, h: f64, k: f64) -> (Mesh, Vec<[f64; 2]>) {
+    compass_net(n, h, |x, y| {
+        (
+            [x, y, 0.5 * k * (x * x - y * y)],
+            [1.0, 0.0, k * x],
+            [0.0, 1.0, -k * y],
+        )
+    })
+}
+
+/// A fishnet on the sphere of radius `radius` around (0, 0, −radius) (so the north pole
+/// is at the origin): the exact compass net whose generators are the great circles
+/// through the pole in the xz and yz planes (see [`compass_net`]; the sphere is
+/// parametrised by the central projection S(x, y) = R (x, y, 1) / |(x, y, 1)| − (0, 0, R)).
+/// Normal outward.
+pub fn sphere_fishnet(n: usize, h: f64, radius: f64) -> (Mesh, Vec<[f64; 2]>) {
+    compass_net(n, h, |x, y| {
+        let (a, b) = (x / radius, y / radius);
+        let l = (1.0 + a * a + b * b).sqrt();
+        let l3 = l * l * l;
+        let p = [radius * a / l, radius * b / l, radius / l - radius];
+        // d/da of (a, b, 1)/l = (1, 0, 0)/l − a (a, b, 1)/l³; times R · (1/R).
+        let dx = [1.0 / l - a * a / l3, -a * b / l3, -a / l3];
+        let dy = [-a * b / l3, 1.0 / l - b * b / l3, -b / l3];
+        (p, dx, dy)
+    })
+}

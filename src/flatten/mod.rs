@@ -8,7 +8,9 @@
 mod anderson;
 pub mod chebyshev;
 mod chebyshev_batch;
+pub mod drape;
 pub mod global;
+mod grain;
 pub mod layout;
 mod local_step;
 pub mod lscm;
@@ -17,6 +19,7 @@ pub mod pins;
 mod quasi_newton;
 mod solver;
 
+pub use grain::GrainReport;
 pub use lscm::LscmWeighting;
 pub use options::{Method, Report, SolverOptions};
 pub use solver::{Solver, Timings};

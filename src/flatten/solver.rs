@@ -9,7 +9,9 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
+use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
+use super::grain::{draped_uv, seed_for, GrainReport};
 use super::layout::AxisLayout;
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
@@ -34,6 +36,8 @@ pub struct Solver {
     geometry: FaceGeometry,
     constraints: Constraints,
     options: SolverOptions,
+    /// Where the draped start begins (from the grain, the grain curve or a yarn line).
+    seed: Option<Seed>,
     global: Option<GlobalStep>,
     uv: Vec<[f64; 2]>,
     has_uv: bool,
@@ -83,14 +87,21 @@ impl Solver {
         if let Some(e) = report.first_error() {
             return Err(e);
         }
+        let seed = seed_for(mesh, &topology, &geometry, constraints, options.method)?;
+        // The grain curve is one warp yarn: its vertices share their v.
+        let mut constraints = constraints.clone();
+        if let Some(curve) = constraints.grain_curve().map(<[u32]>::to_vec) {
+            constraints.same_v(&curve);
+        }
         let n = mesh.vertex_count();
         let f = mesh.triangle_count();
         let solver = Solver {
             mesh: mesh.clone(),
             topology,
             geometry,
-            constraints: constraints.clone(),
+            constraints,
             options: options.clone(),
+            seed,
             global: None,
             uv: vec![[0.0; 2]; n],
             has_uv: false,
@@ -166,6 +177,51 @@ impl Solver {
         Ok(())
     }
 
+    /// Starts from the draped net (see `grain`): a compass Chebyshev net walked on the
+    /// surface from the seed along the grain, LSCM filling what it does not reach. The
+    /// seed is the grain curve's, the grain's, or (Chebyshev method, no pins) the longest
+    /// same-v or same-u edge path's; with none of them this is an `InvalidArgument`.
+    pub fn init_drape(&mut self) -> Result<()> {
+        let Some(seed) = self.seed.clone() else {
+            return Err(Error::invalid_argument(
+                "no grain to drape along: set a grain, a grain curve, or a same-u/same-v \
+                 line that is an edge path",
+            ));
+        };
+        let t = Instant::now();
+        let factor_too = self.global.is_none() && self.options.method != Method::Lscm;
+        let (uv, global) = rayon::join(
+            || {
+                draped_uv(
+                    &self.mesh,
+                    &self.topology,
+                    &self.geometry,
+                    &self.constraints,
+                    &seed,
+                    &self.options,
+                )
+            },
+            || factor_too.then(|| self.factor_global(None)),
+        );
+        let mut seconds = t.elapsed().as_secs_f64();
+        if let Some((global, factor)) = global {
+            self.timings.factor += factor;
+            seconds -= factor.min(seconds);
+            self.global = Some(global?);
+        }
+        self.timings.lscm += seconds;
+        self.start_from(uv?);
+        Ok(())
+    }
+
+    /// Where the warp runs against the grain at the seed, for the current uv; `None` when
+    /// no grain, grain curve or seeding yarn line is set.
+    pub fn grain_report(&self) -> Option<GrainReport> {
+        self.seed.as_ref().map(|seed| {
+            super::grain::report(&self.mesh, &self.topology, &self.geometry, seed, &self.uv)
+        })
+    }
+
     /// Assembles and factors the global step for the current constraints, with its time;
     /// `vertex_order` as for [`GlobalStep::new`].
     fn factor_global(&self, vertex_order: Option<&[u32]>) -> (Result<GlobalStep>, f64) {
@@ -214,8 +270,8 @@ impl Solver {
         self.acceleration_off = false;
     }
 
-    /// Runs up to `k` iterations, fewer when a stop rule is met. Starts from LSCM when no
-    /// uv has been set. On failure (`SolveFailed`, `Cancelled`) the solver keeps the uv of
+    /// Runs up to `k` iterations, fewer when a stop rule is met. When no uv has been set,
+    /// starts from the draped net if a grain (or seeding line) is set, else from LSCM. On failure (`SolveFailed`, `Cancelled`) the solver keeps the uv of
     /// the last completed iteration — never a non-finite one — and can continue.
     pub fn step(&mut self, k: u32) -> Result<Report> {
         self.step_with_progress(k, &mut |_, _| ControlFlow::Continue(()))
@@ -244,7 +300,12 @@ impl Solver {
         let start = Instant::now();
         let implicit_start = !self.has_uv;
         if implicit_start {
-            self.init_lscm()?;
+            // The draped start follows the grain; LSCM-only flattenings stay LSCM.
+            if self.seed.is_some() && self.options.method != Method::Lscm {
+                self.init_drape()?;
+            } else {
+                self.init_lscm()?;
+            }
         }
         let mut report = Report {
             converged: self.options.method == Method::Lscm,

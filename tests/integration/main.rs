@@ -39,6 +39,7 @@ mod deform_bench;
 mod deform_chebyshev;
 mod export;
 mod flatten_constraints;
+mod flatten_grain;
 mod flatten_invariance;
 mod flatten_known_answers;
 mod flatten_monotone;

@@ -1,0 +1,1010 @@
+//! The draped start: a compass (fishnet, kinematic-draping) Chebyshev net walked on the mesh
+//! from a seed along the user's grain, turned into a start uv.
+//!
+//! Construction (Chebyshev 1878; Mack & Taylor 1956; van West et al. 1990; Aono et al.
+//! 1994, 2001): two crossing yarns through the seed vertex V — the warp along the unit
+//! tangent g, the weft across it — are laid on the surface and dropped a node every chord
+//! h; every further node X(i, j) is the point of the surface at chord h from both X(i−1, j)
+//! and X(i, j−1) (the rhombus rule), on the far side from X(i−1, j−1). So every net edge
+//! has length exactly h, and a net triangulated from its own nodes is an exact discrete
+//! Chebyshev net with uv = h (i, j).
+//!
+//! - Generators: straightest geodesics (Polthier & Schmies 1998) traced across the faces:
+//!   a direction crossing an edge keeps its angle to the edge; one through a vertex leaves
+//!   it with half the vertex's total angle on either side; the weft leaves the seed a
+//!   quarter of the total angle from the warp. A vertex path (a grain curve, or a same-u /
+//!   same-v line when it seeds the start) replaces the warp (or weft) geodesic.
+//! - Rhombus rule: the circle {|X − A| = |X − B| = h} (in the bisector plane of AB) cut
+//!   with the plane of each face near the parallelogram guess A + B − C (a walk over the
+//!   faces from those of A and B, bounded by a ball of radius 1.5 h), solving
+//!   α cos φ + β sin φ = γ per face and keeping roots inside the face; the root nearest the
+//!   guess wins.
+//! - A branch stops where the circles do not meet the surface, a yarn angle of the new
+//!   cell leaves [α_min, 180° − α_min] (α_min = the larger of the solver's smallest yarn
+//!   angle and [`MIN_DRAPE_YARN_ANGLE_DEG`]; a negative angle is a fold), or the point
+//!   leaves the mesh. Nodes are made in a fixed order, so the net is deterministic.
+//! - Every mesh vertex in a net cell gets uv = h (i + s, j + t), (s, t) the bilinear
+//!   coordinates of its nearest point on the cell (Gauss–Newton); the vertices no cell
+//!   reaches are filled by LSCM with the reached ones pinned (done by the solver).
+//!
+//! Shapes: `uv` is `#V by 2`; net indices are `(i, j)` in `i32`. Preconditions: a
+//! validated, consistently oriented disk mesh; `g` a unit vector tangent at the seed.
+//! Yarn length h: half the mean edge length by default ([`default_yarn_length`]): nodes
+//! close enough that the bilinear interpolation of a cell follows the mesh.
+
+use crate::error::{Error, Result};
+use crate::geometry::{cross3, dot3, norm3, scale3, sub3, FaceGeometry};
+use crate::mesh::{Mesh, Topology};
+use std::collections::HashMap;
+
+/// The drape stops a branch at yarn angles below this (degrees) even without a shear limit:
+/// past it the cells are so thin that their bilinear inverse is ill-conditioned, and LSCM
+/// fills the rest better.
+pub const MIN_DRAPE_YARN_ANGLE_DEG: f64 = 30.0;
+
+/// Half the mean edge length (see the module docs).
+pub fn default_yarn_length(mesh: &Mesh, topology: &Topology) -> f64 {
+    let p = mesh.positions();
+    let e = &topology.edges;
+    let sum = crate::linalg::deterministic_sum(e.len(), |k| {
+        norm3(sub3(p[e[k][0] as usize], p[e[k][1] as usize]))
+    });
+    0.5 * sum / e.len().max(1) as f64
+}
+
+/// What the drape starts from: the seed vertex, the warp's unit tangent there, and
+/// optionally vertex paths that are the warp (same v) or the weft (same u) yarn.
+#[derive(Debug, Clone)]
+pub struct Seed {
+    pub vertex: u32,
+    pub direction: [f64; 3],
+    pub warp_path: Option<Vec<u32>>,
+    pub weft_path: Option<Vec<u32>>,
+}
+
+/// One net node: its position and a face containing it.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    p: [f64; 3],
+    face: u32,
+}
+
+/// The mesh's face adjacency and per-face frames, built once per drape.
+struct Surface<'a> {
+    mesh: &'a Mesh,
+    topology: &'a Topology,
+    geometry: &'a FaceGeometry,
+    /// Per half-edge 3f + k (corner k to k + 1): the face across it, or `u32::MAX`.
+    across: Vec<u32>,
+    normal: Vec<[f64; 3]>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl<'a> Surface<'a> {
+    fn new(mesh: &'a Mesh, topology: &'a Topology, geometry: &'a FaceGeometry) -> Self {
+        let tris = mesh.triangles();
+        let mut across = vec![NONE; 3 * tris.len()];
+        for e in 0..topology.edges.len() {
+            if let [a, b] = *topology.half_edges_of_edge(e) {
+                across[a as usize] = b / 3;
+                across[b as usize] = a / 3;
+            }
+        }
+        let p = mesh.positions();
+        let normal = tris
+            .iter()
+            .map(|t| {
+                let n = cross3(
+                    sub3(p[t[1] as usize], p[t[0] as usize]),
+                    sub3(p[t[2] as usize], p[t[0] as usize]),
+                );
+                scale3(n, 1.0 / norm3(n))
+            })
+            .collect();
+        Surface {
+            mesh,
+            topology,
+            geometry,
+            across,
+            normal,
+        }
+    }
+
+    fn corner(&self, f: u32, k: usize) -> [f64; 3] {
+        self.mesh.positions()[self.mesh.triangles()[f as usize][k] as usize]
+    }
+
+    /// The corners of `v` in counter-clockwise order around it, as (face, corner index);
+    /// the first one starts at the boundary for a boundary vertex. Returns whether `v` is
+    /// interior (the fan closes).
+    fn fan(&self, v: u32) -> (Vec<(u32, usize)>, bool) {
+        let tris = self.mesh.triangles();
+        let corners = self.topology.corners_of_vertex(v);
+        let interior = !self.topology.is_boundary_vertex(v);
+        // Start at the corner whose incoming edge (previous face clockwise) is missing.
+        let mut start = corners[0];
+        if !interior {
+            for &c in corners {
+                let (f, k) = (c / 3, c % 3);
+                let h_out = 3 * f + k; // v -> next corner: the clockwise neighbour shares it
+                if self.across[h_out as usize] == NONE {
+                    start = c;
+                    break;
+                }
+            }
+        }
+        let mut fan = Vec::with_capacity(corners.len());
+        let (mut f, mut k) = (start / 3, (start % 3) as usize);
+        for _ in 0..corners.len() {
+            fan.push((f, k));
+            // The next face counter-clockwise shares the edge (corner k + 2) -> v.
+            let h_in = 3 * f as usize + (k + 2) % 3;
+            let g = self.across[h_in];
+            if g == NONE {
+                break;
+            }
+            let kg = tris[g as usize].iter().position(|&w| w == v);
+            match kg {
+                Some(kg) if g != start / 3 => (f, k) = (g, kg),
+                _ => break,
+            }
+        }
+        (fan, interior)
+    }
+
+    /// The corner angle of face `f` at its corner `k`.
+    fn corner_angle(&self, f: u32, k: usize) -> f64 {
+        let o = self.corner(f, k);
+        let a = sub3(self.corner(f, (k + 1) % 3), o);
+        let b = sub3(self.corner(f, (k + 2) % 3), o);
+        norm3(cross3(a, b)).atan2(dot3(a, b))
+    }
+}
+
+/// The polar chart of a vertex's 1-ring (its fan with cumulative corner angles).
+struct Polar {
+    fan: Vec<(u32, usize)>,
+    /// Polar angle where each fan corner starts; the last entry is the total angle.
+    start: Vec<f64>,
+    interior: bool,
+}
+
+impl Polar {
+    fn new(s: &Surface, v: u32) -> Polar {
+        let (fan, interior) = s.fan(v);
+        let mut start = Vec::with_capacity(fan.len() + 1);
+        start.push(0.0);
+        for &(f, k) in &fan {
+            start.push(start.last().unwrap() + s.corner_angle(f, k));
+        }
+        Polar {
+            fan,
+            start,
+            interior,
+        }
+    }
+
+    fn total(&self) -> f64 {
+        *self.start.last().unwrap()
+    }
+
+    /// The polar angle of a 3-D direction `d` at the vertex: in the fan corner whose sector
+    /// contains d's projection onto the corner's plane, else the corner it misses least.
+    fn angle_of(&self, s: &Surface, d: [f64; 3]) -> f64 {
+        let mut best = (f64::INFINITY, 0.0);
+        for (m, &(f, k)) in self.fan.iter().enumerate() {
+            let n = s.normal[f as usize];
+            let o = s.corner(f, k);
+            let e = unit(sub3(s.corner(f, (k + 1) % 3), o));
+            let w = cross3(n, e);
+            let psi = dot3(d, w).atan2(dot3(d, e));
+            let width = self.start[m + 1] - self.start[m];
+            let miss = if psi < 0.0 {
+                -psi
+            } else if psi > width {
+                psi - width
+            } else {
+                0.0
+            };
+            if miss < best.0 {
+                best = (miss, self.start[m] + psi.clamp(0.0, width));
+            }
+        }
+        best.1
+    }
+
+    /// The direction at polar angle `a`: (face, corner index, 3-D unit direction, whether
+    /// it runs along the corner's first edge, second edge or neither). `None` outside a
+    /// boundary vertex's fan.
+    fn direction(&self, s: &Surface, a: f64) -> Option<(u32, usize, [f64; 3], Along)> {
+        let total = self.total();
+        let a = if self.interior {
+            a.rem_euclid(total)
+        } else if (-ANGLE_EPS..=total + ANGLE_EPS).contains(&a) {
+            a.clamp(0.0, total)
+        } else {
+            return None;
+        };
+        let m = (self.start.partition_point(|&x| x <= a).max(1) - 1).min(self.fan.len() - 1);
+        let (f, k) = self.fan[m];
+        let (psi, width) = (a - self.start[m], self.start[m + 1] - self.start[m]);
+        let along = if psi <= ANGLE_EPS {
+            Along::First
+        } else if psi >= width - ANGLE_EPS {
+            Along::Second
+        } else {
+            Along::Neither
+        };
+        let o = s.corner(f, k);
+        let e = unit(sub3(s.corner(f, (k + 1) % 3), o));
+        let w = cross3(s.normal[f as usize], e);
+        let d = add3(scale3(e, psi.cos()), scale3(w, psi.sin()));
+        Some((f, k, d, along))
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Along {
+    First,
+    Second,
+    Neither,
+}
+
+/// Angles closer than this (radians) to an edge follow the edge.
+const ANGLE_EPS: f64 = 1e-9;
+/// Exit points closer than this (in edge parameter) to a corner pass through the corner.
+const CORNER_EPS: f64 = 1e-9;
+
+/// Drops nodes at chord h along a polyline that is being traced.
+struct Dropper {
+    h: f64,
+    last: [f64; 3],
+    nodes: Vec<Node>,
+    max_nodes: usize,
+}
+
+impl Dropper {
+    /// Extends the trace by the segment p → q lying in `face`; returns false once enough
+    /// nodes are dropped.
+    fn segment(&mut self, p: [f64; 3], q: [f64; 3], face: u32) -> bool {
+        let mut p = p;
+        while norm3(sub3(q, self.last)) >= self.h {
+            // |p + s (q − p) − last| = h with |p − last| < h: one root in (0, 1].
+            let d = sub3(q, p);
+            let w = sub3(p, self.last);
+            let (a, b, c) = (dot3(d, d), 2.0 * dot3(d, w), dot3(w, w) - self.h * self.h);
+            let disc = (b * b - 4.0 * a * c).max(0.0);
+            let s = ((-b + disc.sqrt()) / (2.0 * a)).clamp(0.0, 1.0);
+            let x = add3(p, scale3(d, s));
+            self.nodes.push(Node { p: x, face });
+            if self.nodes.len() >= self.max_nodes {
+                return false;
+            }
+            self.last = x;
+            p = x;
+        }
+        true
+    }
+}
+
+/// Traces the straightest geodesic leaving vertex `v` at polar angle `a` and returns its
+/// nodes at chord h (the seed excluded), in order.
+fn trace_geodesic(s: &Surface, v: u32, a: f64, h: f64) -> Vec<Node> {
+    let p = s.mesh.positions();
+    let mut drop = Dropper {
+        h,
+        last: p[v as usize],
+        nodes: Vec::new(),
+        max_nodes: 4 * s.mesh.triangle_count() + 16,
+    };
+    let tris = s.mesh.triangles();
+    let mut steps = 0usize;
+    let max_steps = 8 * s.mesh.triangle_count() + 64;
+    // Either at a vertex with an outgoing polar angle, or inside a face with a point on
+    // its entry edge and a direction.
+    let mut at_vertex = Some((v, a));
+    let mut state: Option<(u32, [f64; 3], [f64; 3], usize)> = None; // face, point, dir, entry edge
+    while steps < max_steps {
+        steps += 1;
+        if let Some((w, angle)) = at_vertex.take() {
+            let polar = Polar::new(s, w);
+            let Some((f, k, d, along)) = polar.direction(s, angle) else {
+                break;
+            };
+            let o = p[w as usize];
+            match along {
+                Along::First | Along::Second => {
+                    let kk = if along == Along::First { 1 } else { 2 };
+                    let next = tris[f as usize][(k + kk) % 3];
+                    if !drop.segment(o, p[next as usize], f) {
+                        break;
+                    }
+                    // Arriving at `next` along the edge from w: continue straight.
+                    let back = polar_of_edge(s, next, w);
+                    let Some(back) = back else { break };
+                    let pn = Polar::new(s, next);
+                    if !pn.interior {
+                        break;
+                    }
+                    at_vertex = Some((next, back + 0.5 * pn.total()));
+                }
+                Along::Neither => {
+                    // The ray leaves the corner through the opposite edge (k + 1, k + 2).
+                    state = Some((f, o, d, k));
+                }
+            }
+            if at_vertex.is_some() {
+                continue;
+            }
+        }
+        let Some((f, x, d, entry)) = state.take() else {
+            break;
+        };
+        let Some((edge, tau)) = exit_edge(s, f, x, d, entry) else {
+            break;
+        };
+        let t = tris[f as usize];
+        let (ia, ib) = (edge, (edge + 1) % 3);
+        let (pa, pb) = (p[t[ia] as usize], p[t[ib] as usize]);
+        if tau <= CORNER_EPS || tau >= 1.0 - CORNER_EPS {
+            let w = if tau <= CORNER_EPS { t[ia] } else { t[ib] };
+            if !drop.segment(x, p[w as usize], f) {
+                break;
+            }
+            let pw = Polar::new(s, w);
+            if !pw.interior {
+                break;
+            }
+            // Incoming direction d: the way back is −d in face f at corner w.
+            let back = pw.angle_in_face(s, f, scale3(d, -1.0));
+            let Some(back) = back else { break };
+            at_vertex = Some((w, back + 0.5 * pw.total()));
+            continue;
+        }
+        let q = add3(pa, scale3(sub3(pb, pa), tau));
+        if !drop.segment(x, q, f) {
+            break;
+        }
+        let g = s.across[3 * f as usize + edge];
+        if g == NONE {
+            break;
+        }
+        let e = unit(sub3(pb, pa));
+        let mf = cross3(s.normal[f as usize], e);
+        let ng = s.normal[g as usize];
+        let d2 = unit(add3(
+            scale3(e, dot3(d, e)),
+            scale3(cross3(ng, e), dot3(d, mf)),
+        ));
+        let tg = tris[g as usize];
+        // The entry edge of g is the one running b -> a.
+        let entry_g = (0..3)
+            .find(|&k| tg[k] == t[ib] && tg[(k + 1) % 3] == t[ia])
+            .unwrap_or(usize::MAX);
+        state = Some((g, q, d2, entry_g));
+    }
+    drop.nodes
+}
+
+impl Polar {
+    /// The polar angle of direction `d` (in the plane of face `f`, one of the fan's faces).
+    fn angle_in_face(&self, s: &Surface, f: u32, d: [f64; 3]) -> Option<f64> {
+        let m = self.fan.iter().position(|&(g, _)| g == f)?;
+        let (_, k) = self.fan[m];
+        let o = s.corner(f, k);
+        let e = unit(sub3(s.corner(f, (k + 1) % 3), o));
+        let w = cross3(s.normal[f as usize], e);
+        let width = self.start[m + 1] - self.start[m];
+        let psi = dot3(d, w).atan2(dot3(d, e)).clamp(0.0, width);
+        Some(self.start[m] + psi)
+    }
+}
+
+/// The polar angle at `v` of the edge towards `w`.
+fn polar_of_edge(s: &Surface, v: u32, w: u32) -> Option<f64> {
+    let polar = Polar::new(s, v);
+    let tris = s.mesh.triangles();
+    for (m, &(f, k)) in polar.fan.iter().enumerate() {
+        let t = tris[f as usize];
+        if t[(k + 1) % 3] == w {
+            return Some(polar.start[m]);
+        }
+        if t[(k + 2) % 3] == w {
+            return Some(polar.start[m + 1]);
+        }
+    }
+    None
+}
+
+/// Where the ray x + s d (in face f, x on edge `entry` or at a corner) leaves f: the edge
+/// index k (corner k to k + 1) and the parameter along it.
+fn exit_edge(s: &Surface, f: u32, x: [f64; 3], d: [f64; 3], entry: usize) -> Option<(usize, f64)> {
+    let q = &s.geometry.local[f as usize];
+    let o = s.corner(f, 0);
+    let t1 = unit(sub3(s.corner(f, 1), o));
+    let t2 = cross3(s.normal[f as usize], t1);
+    let xo = sub3(x, o);
+    let x2 = [dot3(xo, t1), dot3(xo, t2)];
+    let d2 = [dot3(d, t1), dot3(d, t2)];
+    let scale = q[1][0].abs().max(q[2][0].abs()).max(q[2][1].abs());
+    let mut best: Option<(f64, usize, f64)> = None;
+    for k in 0..3 {
+        if k == entry {
+            continue;
+        }
+        let (a, b) = (q[k], q[(k + 1) % 3]);
+        let e = [b[0] - a[0], b[1] - a[1]];
+        let denom = cross2(d2, e);
+        if denom.abs() < 1e-300 {
+            continue;
+        }
+        let ax = [a[0] - x2[0], a[1] - x2[1]];
+        let sr = cross2(ax, e) / denom;
+        let tau = cross2(ax, d2) / denom;
+        if sr > 1e-12 * scale && (-1e-9..=1.0 + 1e-9).contains(&tau) {
+            if best.is_none_or(|b| sr < b.0) {
+                best = Some((sr, k, tau.clamp(0.0, 1.0)));
+            }
+        }
+    }
+    best.map(|b| (b.1, b.2))
+}
+
+/// The drape itself: nodes by net index, in the order they were made.
+pub struct Net {
+    pub h: f64,
+    nodes: HashMap<(i32, i32), Node>,
+    order: Vec<(i32, i32)>,
+}
+
+/// Walks the compass net from `seed` (see the module docs); `min_yarn_angle` in radians.
+pub fn drape(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    h: f64,
+    min_yarn_angle: f64,
+) -> Net {
+    let s = Surface::new(mesh, topology, geometry);
+    let v = seed.vertex;
+    let polar = Polar::new(&s, v);
+    let a0 = polar.angle_of(&s, seed.direction);
+    let quarter = 0.25 * polar.total();
+    let seed_face = polar.fan[0].0;
+    let mut net = Net {
+        h,
+        nodes: HashMap::new(),
+        order: Vec::new(),
+    };
+    net.insert(
+        (0, 0),
+        Node {
+            p: mesh.positions()[v as usize],
+            face: seed_face,
+        },
+    );
+    // Generators: +u, −u (warp), +v, −v (weft).
+    let arms: [((i32, i32), f64, Option<&Vec<u32>>, bool); 4] = [
+        ((1, 0), a0, seed.warp_path.as_ref(), true),
+        ((-1, 0), a0 + 2.0 * quarter, seed.warp_path.as_ref(), false),
+        ((0, 1), a0 + quarter, seed.weft_path.as_ref(), true),
+        ((0, -1), a0 + 3.0 * quarter, seed.weft_path.as_ref(), false),
+    ];
+    for (step, angle, path, forward) in arms {
+        let nodes = match path {
+            Some(path) => trace_path(&s, path, v, forward, h),
+            None => trace_geodesic(&s, v, angle, h),
+        };
+        for (k, node) in nodes.into_iter().enumerate() {
+            let k = k as i32 + 1;
+            net.insert((step.0 * k, step.1 * k), node);
+        }
+    }
+    let extent = |di: i32, dj: i32| {
+        let mut k = 0;
+        while net.nodes.contains_key(&(di * (k + 1), dj * (k + 1))) {
+            k += 1;
+        }
+        k
+    };
+    let (up, um, vp, vm) = (extent(1, 0), extent(-1, 0), extent(0, 1), extent(0, -1));
+    let cos_limit = min_yarn_angle.cos();
+    for (si, sj, ni, nj) in [
+        (1, 1, up, vp),
+        (-1, 1, um, vp),
+        (-1, -1, um, vm),
+        (1, -1, up, vm),
+    ] {
+        for j in 1..=nj {
+            for i in 1..=ni {
+                let key = (si * i, sj * j);
+                let a = net.nodes.get(&(si * (i - 1), sj * j)).copied();
+                let b = net.nodes.get(&(si * i, sj * (j - 1))).copied();
+                let c = net.nodes.get(&(si * (i - 1), sj * (j - 1))).copied();
+                let (Some(a), Some(b), Some(c)) = (a, b, c) else {
+                    continue;
+                };
+                let Some(x) = rhombus(&s, a, b, c, h) else {
+                    continue;
+                };
+                // The cell's corners in index order: P00 = (min i, min j).
+                let lo = (key.0.min(key.0 - si), key.1.min(key.1 - sj));
+                let get = |ci: i32, cj: i32| {
+                    if (ci, cj) == key {
+                        x
+                    } else {
+                        net.nodes[&(ci, cj)]
+                    }
+                };
+                let p00 = get(lo.0, lo.1);
+                let p10 = get(lo.0 + 1, lo.1);
+                let p01 = get(lo.0, lo.1 + 1);
+                let p11 = get(lo.0 + 1, lo.1 + 1);
+                if cell_is_good(&s, [p00, p10, p01, p11], cos_limit) {
+                    net.insert(key, x);
+                }
+            }
+        }
+    }
+    net
+}
+
+/// All four yarn angles of the cell P00, P10, P01, P11 within [α_min, π − α_min], measured
+/// with the sign of the surface normal (a fold gives a negative sine).
+fn cell_is_good(s: &Surface, c: [Node; 4], cos_limit: f64) -> bool {
+    let [p00, p10, p01, p11] = c;
+    // (corner, u-edge, v-edge) at each corner.
+    let corners = [
+        (p00, sub3(p10.p, p00.p), sub3(p01.p, p00.p)),
+        (p10, sub3(p10.p, p00.p), sub3(p11.p, p10.p)),
+        (p01, sub3(p11.p, p01.p), sub3(p01.p, p00.p)),
+        (p11, sub3(p11.p, p01.p), sub3(p11.p, p10.p)),
+    ];
+    corners.iter().all(|(node, eu, ev)| {
+        let n = s.normal[node.face as usize];
+        let (lu, lv) = (norm3(*eu), norm3(*ev));
+        let sin = dot3(cross3(*eu, *ev), n) / (lu * lv);
+        let cos = dot3(*eu, *ev) / (lu * lv);
+        sin > 0.0 && cos.abs() <= cos_limit
+    })
+}
+
+/// The rhombus rule: the point X of the surface with |X − A| = |X − B| = h nearest the
+/// parallelogram guess A + B − C.
+fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
+    let ab = sub3(b.p, a.p);
+    let l = norm3(ab);
+    if !(l > 0.0) || l >= 2.0 * h {
+        return None;
+    }
+    let m = scale3(add3(a.p, b.p), 0.5);
+    let r = (h * h - 0.25 * l * l).sqrt();
+    let axis = scale3(ab, 1.0 / l);
+    let guess = sub3(add3(a.p, b.p), c.p);
+    // e1 towards the guess (away from C) in the bisector plane, e2 = axis × e1.
+    let toward = sub3(guess, m);
+    let mut e1 = sub3(toward, scale3(axis, dot3(toward, axis)));
+    if norm3(e1) < 1e-12 * h {
+        e1 = any_perpendicular(axis);
+    }
+    let e1 = unit(e1);
+    let e2 = cross3(axis, e1);
+    let tris = s.mesh.triangles();
+    let p = s.mesh.positions();
+    let radius = 1.5 * h;
+    let mut best: Option<(f64, Node)> = None;
+    let mut seen = std::collections::HashSet::new();
+    let mut queue = vec![a.face, b.face];
+    let mut head = 0;
+    seen.insert(a.face);
+    seen.insert(b.face);
+    while head < queue.len() && head < MAX_FACES_PER_NODE {
+        let f = queue[head];
+        head += 1;
+        let t = tris[f as usize];
+        let n = s.normal[f as usize];
+        let p0 = p[t[0] as usize];
+        let (alpha, beta, gamma) = (r * dot3(n, e1), r * dot3(n, e2), dot3(n, sub3(p0, m)));
+        let big_r = alpha.hypot(beta);
+        if big_r > 0.0 && gamma.abs() <= big_r {
+            let phi0 = beta.atan2(alpha);
+            let dphi = (gamma / big_r).clamp(-1.0, 1.0).acos();
+            for phi in [phi0 - dphi, phi0 + dphi] {
+                let x = add3(
+                    m,
+                    add3(scale3(e1, r * phi.cos()), scale3(e2, r * phi.sin())),
+                );
+                if inside(s, f, x) {
+                    let d = norm3(sub3(x, guess));
+                    if best.is_none_or(|b| d < b.0) {
+                        best = Some((d, Node { p: x, face: f }));
+                    }
+                }
+            }
+        }
+        for k in 0..3 {
+            let g = s.across[3 * f as usize + k];
+            if g == NONE || seen.contains(&g) {
+                continue;
+            }
+            // The face's bounding sphere (about its centroid) meets the search ball.
+            let tg = tris[g as usize];
+            let o = centroid(p, tg);
+            let spread = tg
+                .iter()
+                .map(|&w| norm3(sub3(p[w as usize], o)))
+                .fold(0.0, f64::max);
+            let near = norm3(sub3(o, guess)) <= radius + spread;
+            if near {
+                seen.insert(g);
+                queue.push(g);
+            }
+        }
+    }
+    // The root must be the far one: C itself lies on the circle.
+    best.filter(|b| norm3(sub3(b.1.p, c.p)) > 1e-3 * h)
+        .map(|b| b.1)
+}
+
+/// Faces one rhombus step may search.
+const MAX_FACES_PER_NODE: usize = 4096;
+
+fn centroid(p: &[[f64; 3]], t: [u32; 3]) -> [f64; 3] {
+    let s = add3(add3(p[t[0] as usize], p[t[1] as usize]), p[t[2] as usize]);
+    scale3(s, 1.0 / 3.0)
+}
+
+/// Is x (in the plane of face f) inside f, with a relative tolerance?
+fn inside(s: &Surface, f: u32, x: [f64; 3]) -> bool {
+    let n = s.normal[f as usize];
+    (0..3).all(|k| {
+        let a = s.corner(f, k);
+        let b = s.corner(f, (k + 1) % 3);
+        let e = sub3(b, a);
+        dot3(cross3(e, sub3(x, a)), n) >= -1e-10 * dot3(e, e)
+    })
+}
+
+/// Nodes at chord h along the vertex path from the seed (which must be on it) forwards or
+/// backwards.
+fn trace_path(s: &Surface, path: &[u32], seed: u32, forward: bool, h: f64) -> Vec<Node> {
+    let p = s.mesh.positions();
+    let Some(at) = path.iter().position(|&w| w == seed) else {
+        return Vec::new();
+    };
+    let walk: Vec<u32> = if forward {
+        path[at..].to_vec()
+    } else {
+        path[..=at].iter().rev().copied().collect()
+    };
+    let mut drop = Dropper {
+        h,
+        last: p[seed as usize],
+        nodes: Vec::new(),
+        max_nodes: usize::MAX,
+    };
+    for w in walk.windows(2) {
+        let f = edge_face(s, w[0], w[1]);
+        drop.segment(p[w[0] as usize], p[w[1] as usize], f);
+    }
+    drop.nodes
+}
+
+/// A face containing the edge (a, b) (the lowest-numbered of the fan order).
+fn edge_face(s: &Surface, a: u32, b: u32) -> u32 {
+    let tris = s.mesh.triangles();
+    s.topology
+        .corners_of_vertex(a)
+        .iter()
+        .map(|&c| c / 3)
+        .find(|&f| tris[f as usize].contains(&b))
+        .unwrap_or(s.topology.corners_of_vertex(a)[0] / 3)
+}
+
+impl Net {
+    fn insert(&mut self, key: (i32, i32), node: Node) {
+        self.nodes.insert(key, node);
+        self.order.push(key);
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// uv of every vertex that lies in a net cell (`None` elsewhere and for unreferenced
+    /// vertices): h (i + s, j + t) with (s, t) the bilinear coordinates of its nearest point
+    /// on the nearest cell within a quarter of h.
+    pub fn vertex_uv(&self, mesh: &Mesh, referenced: &[bool]) -> Vec<Option<[f64; 2]>> {
+        let h = self.h;
+        let voxel = |x: [f64; 3]| {
+            (
+                (x[0] / h).floor() as i64,
+                (x[1] / h).floor() as i64,
+                (x[2] / h).floor() as i64,
+            )
+        };
+        let mut cells: Vec<((i32, i32), [[f64; 3]; 4])> = Vec::new();
+        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
+        for &(i, j) in &self.order {
+            let get = |a: i32, b: i32| self.nodes.get(&(i + a, j + b)).map(|n| n.p);
+            let (Some(p00), Some(p10), Some(p01), Some(p11)) =
+                (get(0, 0), get(1, 0), get(0, 1), get(1, 1))
+            else {
+                continue;
+            };
+            let id = cells.len() as u32;
+            cells.push(((i, j), [p00, p10, p01, p11]));
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for q in [p00, p10, p01, p11] {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(q[k] - 0.25 * h);
+                    hi[k] = hi[k].max(q[k] + 0.25 * h);
+                }
+            }
+            let (a, b) = (voxel(lo), voxel(hi));
+            for x in a.0..=b.0 {
+                for y in a.1..=b.1 {
+                    for z in a.2..=b.2 {
+                        grid.entry((x, y, z)).or_default().push(id);
+                    }
+                }
+            }
+        }
+        mesh.positions()
+            .iter()
+            .enumerate()
+            .map(|(v, &x)| {
+                if !referenced[v] {
+                    return None;
+                }
+                let mut best: Option<(f64, [f64; 2])> = None;
+                for &id in grid.get(&voxel(x)).map(|c| &c[..]).unwrap_or(&[]) {
+                    let ((i, j), q) = &cells[id as usize];
+                    let Some((st, dist)) = bilinear_inverse(q, x) else {
+                        continue;
+                    };
+                    let tol = 1e-9;
+                    let within =
+                        (-tol..=1.0 + tol).contains(&st[0]) && (-tol..=1.0 + tol).contains(&st[1]);
+                    if within && dist <= 0.25 * h && best.is_none_or(|b| dist < b.0) {
+                        let uv = [h * (*i as f64 + st[0]), h * (*j as f64 + st[1])];
+                        best = Some((dist, uv));
+                    }
+                }
+                best.map(|b| b.1)
+            })
+            .collect()
+    }
+}
+
+/// The bilinear coordinates (s, t) of the point of the patch q (P00, P10, P01, P11)
+/// nearest x, by Gauss–Newton from the centre, and the distance; `None` if it diverges.
+fn bilinear_inverse(q: &[[f64; 3]; 4], x: [f64; 3]) -> Option<([f64; 2], f64)> {
+    let [p00, p10, p01, p11] = *q;
+    let (mut s, mut t) = (0.5, 0.5);
+    let at = |s: f64, t: f64| {
+        let mut r = [0.0; 3];
+        for k in 0..3 {
+            r[k] = (1.0 - s) * (1.0 - t) * p00[k]
+                + s * (1.0 - t) * p10[k]
+                + (1.0 - s) * t * p01[k]
+                + s * t * p11[k];
+        }
+        r
+    };
+    for _ in 0..12 {
+        let r = sub3(at(s, t), x);
+        let mut xs = [0.0; 3];
+        let mut xt = [0.0; 3];
+        for k in 0..3 {
+            xs[k] = (1.0 - t) * (p10[k] - p00[k]) + t * (p11[k] - p01[k]);
+            xt[k] = (1.0 - s) * (p01[k] - p00[k]) + s * (p11[k] - p10[k]);
+        }
+        let (a, b, c) = (dot3(xs, xs), dot3(xs, xt), dot3(xt, xt));
+        let det = a * c - b * b;
+        if !(det > 0.0) {
+            return None;
+        }
+        let (gs, gt) = (dot3(xs, r), dot3(xt, r));
+        let ds = (c * gs - b * gt) / det;
+        let dt = (a * gt - b * gs) / det;
+        s -= ds;
+        t -= dt;
+        if !(s.is_finite() && t.is_finite()) || s.abs() > 4.0 || t.abs() > 4.0 {
+            return None;
+        }
+        if ds.abs() + dt.abs() < 1e-14 {
+            break;
+        }
+    }
+    Some(([s, t], norm3(sub3(at(s, t), x))))
+}
+
+fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    scale3(a, 1.0 / norm3(a))
+}
+
+fn cross2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn any_perpendicular(a: [f64; 3]) -> [f64; 3] {
+    let c = if a[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    unit(cross3(a, c))
+}
+
+/// Area-weighted unit normal at vertex `v`.
+pub fn vertex_normal(mesh: &Mesh, topology: &Topology, v: u32) -> [f64; 3] {
+    let p = mesh.positions();
+    let tris = mesh.triangles();
+    let mut n = [0.0; 3];
+    for &c in topology.corners_of_vertex(v) {
+        let t = tris[(c / 3) as usize];
+        let w = cross3(
+            sub3(p[t[1] as usize], p[t[0] as usize]),
+            sub3(p[t[2] as usize], p[t[0] as usize]),
+        );
+        n = add3(n, w);
+    }
+    let l = norm3(n);
+    if l > 0.0 {
+        scale3(n, 1.0 / l)
+    } else {
+        n
+    }
+}
+
+/// `d` projected onto the tangent plane at `v`, made unit; an error naming `v` when it is
+/// not finite, zero, or (within 1e-6 rad) along the normal.
+pub fn project_grain(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> Result<[f64; 3]> {
+    let l = norm3(d);
+    if !(l.is_finite() && l > 0.0) {
+        return Err(Error::invalid_argument(format!(
+            "the grain direction ({}, {}, {}) must be finite and not zero",
+            d[0], d[1], d[2]
+        ))
+        .at_vertex(v));
+    }
+    let n = vertex_normal(mesh, topology, v);
+    let d = scale3(d, 1.0 / l);
+    let t = sub3(d, scale3(n, dot3(d, n)));
+    let lt = norm3(t);
+    if !(lt > 1e-6) {
+        return Err(Error::invalid_argument(format!(
+            "the grain direction ({}, {}, {}) is along the surface normal at vertex {v}",
+            d[0], d[1], d[2]
+        ))
+        .at_vertex(v));
+    }
+    Ok(scale3(t, 1.0 / lt))
+}
+
+/// The referenced vertex nearest the area centroid of the faces (lowest index on ties).
+pub fn central_vertex(mesh: &Mesh, geometry: &FaceGeometry, referenced: &[bool]) -> u32 {
+    let p = mesh.positions();
+    let tris = mesh.triangles();
+    let mut c = [0.0; 3];
+    for k in 0..3 {
+        c[k] = crate::linalg::deterministic_sum(tris.len(), |t| {
+            geometry.area[t] * centroid(p, tris[t])[k]
+        }) / geometry.total_area;
+    }
+    let mut best = (0u32, f64::INFINITY);
+    for (v, q) in p.iter().enumerate() {
+        let d = norm3(sub3(*q, c));
+        if referenced[v] && d < best.1 {
+            best = (v as u32, d);
+        }
+    }
+    best.0
+}
+
+/// The final warp direction at `v`: the 3-D image of ∂/∂u (the first column of J = B⁻¹)
+/// averaged over the faces around v weighted by area, made unit; `None` when it vanishes.
+pub fn warp_direction(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    uv: &[[f64; 2]],
+    v: u32,
+) -> Option<[f64; 3]> {
+    let p = mesh.positions();
+    let tris = mesh.triangles();
+    let mut sum = [0.0; 3];
+    for &c in topology.corners_of_vertex(v) {
+        let f = (c / 3) as usize;
+        let t = tris[f];
+        let b = geometry.jacobian(f, &t, uv);
+        let j = crate::linalg::small::inverse(&b)?;
+        let o = p[t[0] as usize];
+        let t1 = unit(sub3(p[t[1] as usize], o));
+        let n = cross3(t1, sub3(p[t[2] as usize], o));
+        let t2 = unit(cross3(n, t1));
+        let w = add3(scale3(t1, j[0]), scale3(t2, j[2]));
+        sum = add3(sum, scale3(w, geometry.area[f]));
+    }
+    let l = norm3(sum);
+    (l > 0.0 && l.is_finite()).then(|| scale3(sum, 1.0 / l))
+}
+
+/// Checks that `path` is an edge path of distinct vertices (at least two).
+pub fn check_edge_path(topology: &Topology, path: &[u32], n: usize, what: &str) -> Result<()> {
+    if path.len() < 2 {
+        return Err(Error::invalid_argument(format!(
+            "the {what} needs at least two vertices, got {}",
+            path.len()
+        )));
+    }
+    let mut seen = std::collections::HashSet::new();
+    for (k, &v) in path.iter().enumerate() {
+        if v as usize >= n {
+            return Err(Error::invalid_argument(format!(
+                "the {what} names vertex {v}, but the mesh has {n} vertices"
+            ))
+            .at_vertex(v));
+        }
+        if !seen.insert(v) {
+            return Err(
+                Error::invalid_argument(format!("the {what} visits vertex {v} twice")).at_vertex(v),
+            );
+        }
+        if k > 0 && topology.neighbors(path[k - 1]).binary_search(&v).is_err() {
+            return Err(Error::invalid_argument(format!(
+                "the {what} is not an edge path: vertices {} and {v} share no edge",
+                path[k - 1]
+            ))
+            .at_vertex(v));
+        }
+    }
+    Ok(())
+}
+
+/// Is `path` an edge path (consecutive vertices share an edge, all distinct)?
+pub fn is_edge_path(topology: &Topology, path: &[u32]) -> bool {
+    check_edge_path(topology, path, topology.referenced.len(), "line").is_ok()
+}
+
+/// The unit tangent of a vertex path at its vertex `at` (central difference of the
+/// neighbouring path vertices).
+pub fn path_tangent(mesh: &Mesh, path: &[u32], at: usize) -> [f64; 3] {
+    let p = mesh.positions();
+    let a = path[at.saturating_sub(1)];
+    let b = path[(at + 1).min(path.len() - 1)];
+    unit(sub3(p[b as usize], p[a as usize]))
+}
+
+/// The path vertex nearest its arc-length midpoint (its index in the path).
+pub fn path_middle(mesh: &Mesh, path: &[u32]) -> usize {
+    let p = mesh.positions();
+    let mut acc = vec![0.0];
+    for w in path.windows(2) {
+        let l = norm3(sub3(p[w[1] as usize], p[w[0] as usize]));
+        acc.push(acc.last().unwrap() + l);
+    }
+    let half = 0.5 * acc.last().unwrap();
+    (0..path.len())
+        .min_by(|&a, &b| (acc[a] - half).abs().total_cmp(&(acc[b] - half).abs()))
+        .unwrap_or(0)
+}
+
+/// The tangent at `v` perpendicular to `d` with (d, n × d) positively oriented.
+pub fn weft_direction(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> [f64; 3] {
+    unit(cross3(vertex_normal(mesh, topology, v), d))
+}
+
+#[cfg(test)]
+pub(crate) fn net_nodes(net: &Net) -> Vec<((i32, i32), [f64; 3])> {
+    net.order.iter().map(|k| (*k, net.nodes[k].p)).collect()
+}

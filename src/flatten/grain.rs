@@ -1,0 +1,251 @@
+//! Grain control: which seed and direction the draped start uses, the start uv it gives,
+//! and the report of where the warp ended up.
+//!
+//! The seed comes from, in this order: the grain curve (the warp yarn is that vertex path;
+//! the grain vertex, when given, must lie on it), the grain (direction projected onto the
+//! surface at its vertex), or — for the Chebyshev method with no pins — the longest
+//! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
+//! The start: the net of [`drape`] gives uv to the vertices it reaches; LSCM with those
+//! pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
+//! lines). User pins keep their place: the draped uv is translated onto them on average.
+
+use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
+use super::lscm::{lscm, LscmWeighting};
+use super::options::{Method, SolverOptions};
+use crate::constraints::Constraints;
+use crate::error::{Error, Result};
+use crate::geometry::{cross3, dot3, norm3, FaceGeometry};
+use crate::mesh::{Mesh, Topology};
+
+/// Where the warp ended up against the grain that was asked for.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct GrainReport {
+    /// The grain direction used: projected onto the surface at `vertex`, unit.
+    pub direction: [f64; 3],
+    /// The seed vertex: the grain's vertex, else the vertex nearest the area centroid (or
+    /// the middle of the grain curve or the seeding line).
+    pub vertex: u32,
+    /// Angle in degrees between `direction` and the final warp at `vertex` (the 3-D image
+    /// of ∂/∂u, area-averaged over the faces around it); NaN when the uv is degenerate
+    /// there.
+    pub angle_deg: f64,
+}
+
+/// The drape seed for these constraints, if any (see the module docs); errors name the
+/// offending vertex.
+pub fn seed_for(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    constraints: &Constraints,
+    method: Method,
+) -> Result<Option<Seed>> {
+    let n = mesh.vertex_count();
+    let grain = constraints.grain();
+    if let Some(g) = grain {
+        if let Some(v) = g.at_vertex {
+            if v as usize >= n || !topology.referenced[v as usize] {
+                return Err(Error::invalid_argument(format!(
+                    "the grain names vertex {v}, but the mesh has {n} vertices{}",
+                    if (v as usize) < n {
+                        " and no face uses it"
+                    } else {
+                        ""
+                    }
+                ))
+                .at_vertex(v));
+            }
+        }
+    }
+    if let Some(curve) = constraints.grain_curve() {
+        drape::check_edge_path(topology, curve, n, "grain curve")?;
+        let mut path = curve.to_vec();
+        let at = match grain.and_then(|g| g.at_vertex) {
+            Some(v) => path.iter().position(|&w| w == v).ok_or_else(|| {
+                Error::invalid_argument(format!("the grain vertex {v} is not on the grain curve"))
+                    .at_vertex(v)
+            })?,
+            None => drape::path_middle(mesh, &path),
+        };
+        let v = path[at];
+        let mut t = drape::path_tangent(mesh, &path, at);
+        if let Some(g) = grain {
+            let d = drape::project_grain(mesh, topology, v, g.direction)?;
+            if dot3(d, t) < 0.0 {
+                path.reverse();
+                t = t.map(|x| -x);
+            }
+        }
+        return Ok(Some(Seed {
+            vertex: v,
+            direction: t,
+            warp_path: Some(path),
+            weft_path: None,
+        }));
+    }
+    if let Some(g) = grain {
+        let v = g
+            .at_vertex
+            .unwrap_or_else(|| drape::central_vertex(mesh, geometry, &topology.referenced));
+        let d = drape::project_grain(mesh, topology, v, g.direction)?;
+        return Ok(Some(Seed {
+            vertex: v,
+            direction: d,
+            warp_path: None,
+            weft_path: None,
+        }));
+    }
+    if method != Method::Chebyshev || !constraints.pins().is_empty() {
+        return Ok(None);
+    }
+    // The longest yarn line that is an edge path seeds the drape.
+    let mut best: Option<(f64, usize, &Vec<u32>)> = None;
+    for axis in [1, 0] {
+        for line in constraints.lines(axis) {
+            if line.len() < 3 || !drape::is_edge_path(topology, line) {
+                continue;
+            }
+            let l = path_length(mesh, line);
+            if best.is_none_or(|b| l > b.0) {
+                best = Some((l, axis, line));
+            }
+        }
+    }
+    Ok(best.map(|(_, axis, line)| {
+        let at = drape::path_middle(mesh, line);
+        let v = line[at];
+        let t = drape::path_tangent(mesh, line, at);
+        if axis == 1 {
+            Seed {
+                vertex: v,
+                direction: t,
+                warp_path: Some(line.clone()),
+                weft_path: None,
+            }
+        } else {
+            // The weft runs along the line; the warp u = t × n makes (u, t) positive.
+            let nrm = drape::vertex_normal(mesh, topology, v);
+            let u = cross3(t, nrm);
+            let l = norm3(u);
+            Seed {
+                vertex: v,
+                direction: u.map(|x| x / l),
+                warp_path: None,
+                weft_path: Some(line.clone()),
+            }
+        }
+    }))
+}
+
+fn path_length(mesh: &Mesh, path: &[u32]) -> f64 {
+    let p = mesh.positions();
+    path.windows(2)
+        .map(|w| norm3(crate::geometry::sub3(p[w[1] as usize], p[w[0] as usize])))
+        .sum()
+}
+
+/// The draped start uv (see the module docs). Falls back to LSCM turned so that its warp
+/// at the seed runs along the grain when the net reaches fewer than two vertices.
+pub fn draped_uv(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    constraints: &Constraints,
+    seed: &Seed,
+    options: &SolverOptions,
+) -> Result<Vec<[f64; 2]>> {
+    let h = default_yarn_length(mesh, topology);
+    let min_angle = options
+        .yarn_angle_range()
+        .0
+        .max(MIN_DRAPE_YARN_ANGLE_DEG.to_radians());
+    let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
+    let mut reached = net.vertex_uv(mesh, &topology.referenced);
+    // Vertices on yarn lines or pinned by the user keep their own constraints.
+    let n = mesh.vertex_count();
+    let mut constrained = vec![false; n];
+    for axis in 0..2 {
+        for line in constraints.lines(axis) {
+            line.iter().for_each(|&v| constrained[v as usize] = true);
+        }
+    }
+    let pins = constraints.pins();
+    let offsets: Vec<[f64; 2]> = pins
+        .iter()
+        .filter_map(|&(v, at)| reached[v as usize].map(|w| [at[0] - w[0], at[1] - w[1]]))
+        .collect();
+    if !offsets.is_empty() {
+        let k = offsets.len() as f64;
+        let du = offsets.iter().map(|o| o[0]).sum::<f64>() / k;
+        let dv = offsets.iter().map(|o| o[1]).sum::<f64>() / k;
+        for w in reached.iter_mut().flatten() {
+            *w = [w[0] + du, w[1] + dv];
+        }
+    }
+    for &(v, _) in pins {
+        constrained[v as usize] = true;
+    }
+    let mut fill = constraints.clone();
+    let mut count = 0;
+    for (v, w) in reached.iter().enumerate() {
+        if let (Some(w), false) = (w, constrained[v]) {
+            fill.pin_uv(v as u32, w[0], w[1]);
+            count += 1;
+        }
+    }
+    if count >= 2 {
+        if let Ok(uv) = lscm(mesh, geometry, topology, &fill, options.lscm_weighting) {
+            return Ok(uv);
+        }
+    }
+    let mut uv = lscm(mesh, geometry, topology, constraints, LscmWeighting::Area)?;
+    if pins.is_empty() {
+        turn_to_grain(mesh, topology, geometry, seed, &mut uv);
+    }
+    Ok(uv)
+}
+
+/// Rotates `uv` about the seed so that its warp there runs along the seed's direction.
+fn turn_to_grain(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    uv: &mut [[f64; 2]],
+) {
+    let v = seed.vertex;
+    let Some(w) = drape::warp_direction(mesh, topology, geometry, uv, v) else {
+        return;
+    };
+    let nrm = drape::vertex_normal(mesh, topology, v);
+    let g = seed.direction;
+    let theta = dot3(cross3(w, g), nrm).atan2(dot3(w, g));
+    // Turning uv by −θ turns the images of the uv axes on the surface by +θ.
+    let (s, c) = (-theta).sin_cos();
+    let o = uv[v as usize];
+    for q in uv.iter_mut() {
+        let (x, y) = (q[0] - o[0], q[1] - o[1]);
+        *q = [o[0] + c * x - s * y, o[1] + s * x + c * y];
+    }
+}
+
+/// The report for `seed` and the current `uv`.
+pub fn report(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    uv: &[[f64; 2]],
+) -> GrainReport {
+    let angle_deg = drape::warp_direction(mesh, topology, geometry, uv, seed.vertex)
+        .map(|w| {
+            let g = seed.direction;
+            norm3(cross3(w, g)).atan2(dot3(w, g)).to_degrees()
+        })
+        .unwrap_or(f64::NAN);
+    GrainReport {
+        direction: seed.direction,
+        vertex: seed.vertex,
+        angle_deg,
+    }
+}
