@@ -781,3 +781,34 @@ pub fn sphere_fishnet(n: usize, h: f64, radius: f64) -> (Mesh, Vec<[f64; 2]>) {
         (p, dx, dy)
     })
 }
+
+/// A bodice front with a bust bulge: 0.3 × 0.4 (x across, y up the body), two Gaussian
+/// bulges of height 0.04 and a gentle roll across, on an [`irregular`] `n × 4n/3` grid
+/// (jitter 0.3) whose edges follow no yarn. Normal up. The natural grain is y.
+pub fn bodice_front(n: usize, seed: u64) -> Mesh {
+    irregular(n, (4 * n).div_ceil(3), 0.3, seed, |s, t| {
+        let (x, y) = (0.3 * s, 0.4 * t);
+        let bump = |cx: f64, cy: f64| (-((x - cx).powi(2) + (y - cy).powi(2)) / 0.004).exp();
+        [
+            x,
+            y,
+            0.04 * (bump(0.1, 0.25) + bump(0.2, 0.25)) + 0.1 * (x - 0.15).powi(2),
+        ]
+    })
+    .0
+}
+
+/// A gently doubly curved panel, 0.5 × 0.5, shaped like a bicubic (B-spline-like) patch:
+/// z = 0.05 σ(s) (1 − σ(t)) + 0.08 s t with σ the smoothstep, on an [`irregular`] `n × n`
+/// grid (jitter 0.3). Normal up. The natural grain is y.
+pub fn spline_panel(n: usize, seed: u64) -> Mesh {
+    irregular(n, n, 0.3, seed, |s, t| {
+        let smooth = |a: f64| a * a * (3.0 - 2.0 * a);
+        [
+            0.5 * s,
+            0.5 * t,
+            0.05 * smooth(s) * (1.0 - smooth(t)) + 0.08 * s * t,
+        ]
+    })
+    .0
+}

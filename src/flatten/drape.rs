@@ -1008,3 +1008,96 @@ pub fn weft_direction(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> 
 pub(crate) fn net_nodes(net: &Net) -> Vec<((i32, i32), [f64; 3])> {
     net.order.iter().map(|k| (*k, net.nodes[k].p)).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate;
+
+    fn net_on(mesh: &Mesh, seed: u32, g: [f64; 3], h: f64, min_deg: f64) -> Net {
+        let topology = Topology::new(mesh);
+        let geometry = FaceGeometry::new(mesh);
+        let seed = Seed {
+            vertex: seed,
+            direction: g,
+            warp_path: None,
+            weft_path: None,
+        };
+        drape(mesh, &topology, &geometry, &seed, h, min_deg.to_radians())
+    }
+
+    /// On a flat irregular sheet the geodesics are straight lines (also through vertices
+    /// and along edges) and the rhombus rule makes squares: node (i, j) sits at
+    /// seed + h (i cos θ − j sin θ, i sin θ + j cos θ).
+    #[test]
+    fn on_a_plane_the_net_is_the_square_grid_along_the_grain() {
+        let (mesh, _) = generate::irregular(16, 16, 0.3, 3, |s, t| [s, t, 0.0]);
+        let centre = generate::grid_index(16, 8, 8);
+        let o = mesh.positions()[centre as usize];
+        for theta in [0.0f64, 0.3, -1.1] {
+            let g = [theta.cos(), theta.sin(), 0.0];
+            let h = 0.037;
+            let net = net_on(&mesh, centre, g, h, 30.0);
+            let nodes = net_nodes(&net);
+            assert!(nodes.len() > 300, "θ {theta}: only {} nodes", nodes.len());
+            for ((i, j), p) in nodes {
+                let (i, j) = (i as f64, j as f64);
+                let want = [
+                    o[0] + h * (i * g[0] - j * g[1]),
+                    o[1] + h * (i * g[1] + j * g[0]),
+                ];
+                let d = (p[0] - want[0]).hypot(p[1] - want[1]);
+                assert!(d < 1e-12, "θ {theta}: node ({i}, {j}) {d:e} off the grid");
+            }
+            // Every reached vertex gets its exact coordinates along and across the grain.
+            let topology = Topology::new(&mesh);
+            let uv = net.vertex_uv(&mesh, &topology.referenced);
+            let reached = uv.iter().flatten().count();
+            assert!(reached > 150, "θ {theta}: {reached} vertices reached");
+            for (v, w) in uv.iter().enumerate() {
+                if let Some(w) = w {
+                    let q = mesh.positions()[v];
+                    let (x, y) = (q[0] - o[0], q[1] - o[1]);
+                    let want = [x * g[0] + y * g[1], -x * g[1] + y * g[0]];
+                    let d = (w[0] - want[0]).hypot(w[1] - want[1]);
+                    assert!(d < 1e-12, "θ {theta}: vertex {v} off by {d:e}");
+                }
+            }
+        }
+    }
+
+    /// On a curved mesh every net edge is a chord of length h, every node lies on the
+    /// mesh, and no cell's yarn angle leaves the limit.
+    #[test]
+    fn on_a_sphere_net_edges_are_chords_h_and_shear_stays_in_the_limit() {
+        let mesh = generate::hemisphere(24, 1.0);
+        let h = 0.04;
+        let limit = 60.0;
+        let net = net_on(&mesh, 0, [1.0, 0.0, 0.0], h, limit);
+        let nodes: HashMap<(i32, i32), [f64; 3]> = net_nodes(&net).into_iter().collect();
+        assert!(nodes.len() > 1000, "{} nodes", nodes.len());
+        let mut cells = 0;
+        for (&(i, j), &p) in &nodes {
+            assert!((norm3(p) - 1.0).abs() < 2e-3, "node ({i}, {j}) off the sphere");
+            for q in [(i + 1, j), (i, j + 1)] {
+                if let Some(&r) = nodes.get(&q) {
+                    let l = norm3(sub3(r, p));
+                    assert!((l - h).abs() < 1e-12 * h, "edge ({i}, {j})–{q:?}: {l}");
+                }
+            }
+            let (Some(a), Some(b)) = (nodes.get(&(i + 1, j)), nodes.get(&(i, j + 1))) else {
+                continue;
+            };
+            let (eu, ev) = (sub3(*a, p), sub3(*b, p));
+            let angle = norm3(cross3(eu, ev)).atan2(dot3(eu, ev)).to_degrees();
+            if nodes.contains_key(&(i + 1, j + 1)) {
+                cells += 1;
+                assert!(
+                    (limit - 1e-9..=180.0 - limit + 1e-9).contains(&angle),
+                    "cell ({i}, {j}): yarn angle {angle}°"
+                );
+            }
+        }
+        assert!(cells > 800, "{cells} cells");
+    }
+}

@@ -224,27 +224,8 @@ fn grain_curve_is_one_warp_yarn() {
 /// error at most twice that of the same piece without a grain.
 #[test]
 fn garment_like_pieces_keep_the_grain() {
-    // A bodice front with a bust bulge, and a gently doubly curved (B-spline-like) panel,
-    // both on irregular triangulations not aligned with the grain.
-    let bodice = generate::irregular(24, 32, 0.3, 5, |s, t| {
-        let (x, y) = (0.3 * s, 0.4 * t);
-        let bump = |cx: f64, cy: f64| (-((x - cx).powi(2) + (y - cy).powi(2)) / 0.004).exp();
-        [
-            x,
-            y,
-            0.04 * (bump(0.1, 0.25) + bump(0.2, 0.25)) + 0.1 * (x - 0.15).powi(2),
-        ]
-    })
-    .0;
-    let panel = generate::irregular(24, 24, 0.3, 9, |s, t| {
-        let (x, y) = (0.5 * s, 0.5 * t);
-        [
-            x,
-            y,
-            0.05 * (s * s * (3.0 - 2.0 * s)) * (1.0 - t * t * (3.0 - 2.0 * t)) + 0.08 * s * t,
-        ]
-    })
-    .0;
+    let bodice = generate::bodice_front(24, 5);
+    let panel = generate::spline_panel(24, 9);
     for (name, mesh) in [("bodice", bodice), ("panel", panel)] {
         let o = SolverOptions::default();
         let s = run(&mesh, &grain([0.0, 1.0, 0.0]), &o);

@@ -1,0 +1,131 @@
+//! Default flattening against the draped start along a grain: error_avg, iterations, wall
+//! time (median of `--runs`, default 3) and the warp angle at the seed.
+//!
+//! ```text
+//! cargo run --release --example grain_bench -- [--shared DIR] [--runs N]
+//! ```
+//! The shared meshes (DIR, default `../shared/meshes`, skipped when absent) get the grain
+//! along their principal axis (the largest-variance direction of the vertices); the
+//! generated pieces along their natural axis.
+
+use std::time::Instant;
+use weft::{generate, Constraints, Mesh, Solver, SolverOptions};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// The largest-variance direction of the vertex positions (power iteration).
+fn principal_axis(mesh: &Mesh) -> [f64; 3] {
+    let p = mesh.positions();
+    let n = p.len() as f64;
+    let mut c = [0.0; 3];
+    for q in p {
+        (0..3).for_each(|k| c[k] += q[k] / n);
+    }
+    let mut m = [[0.0; 3]; 3];
+    for q in p {
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += (q[i] - c[i]) * (q[j] - c[j]);
+            }
+        }
+    }
+    let mut v = [1.0, 0.7, 0.3];
+    for _ in 0..200 {
+        let w: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
+            .collect();
+        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        v = [w[0] / l, w[1] / l, w[2] / l];
+    }
+    v
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1).cloned())
+    };
+    let runs: usize = value("--runs").map_or(3, |r| r.parse().expect("--runs N"));
+    let shared = value("--shared").unwrap_or_else(|| "../shared/meshes".into());
+    let mut pieces: Vec<(String, Mesh, [f64; 3])> = Vec::new();
+    for name in [
+        "pringles2",
+        "cathead",
+        "bob",
+        "Octo_cut2",
+        "hemisphere",
+    ] {
+        let path = std::path::Path::new(&shared).join(format!("{name}.obj"));
+        if let Ok(mesh) = Mesh::from_file(&path) {
+            let axis = principal_axis(&mesh);
+            pieces.push((name.into(), mesh, axis));
+        } else {
+            eprintln!("skipping {name}: {} not readable", path.display());
+        }
+    }
+    let y = [0.0, 1.0, 0.0];
+    pieces.push(("bodice_front(48)".into(), generate::bodice_front(48, 5), y));
+    pieces.push(("spline_panel(48)".into(), generate::spline_panel(48, 9), y));
+    pieces.push((
+        "irregular_sheet(20k)".into(),
+        generate::irregular_sheet(20_000, 3),
+        y,
+    ));
+    pieces.push((
+        "compass_saddle(10, 10, 1/200)".into(),
+        generate::compass_saddle(10, 10.0, 1.0 / 200.0).0,
+        [1.0, 0.0, 0.0],
+    ));
+    pieces.push((
+        "sphere_fishnet(7, 0.1, 1)".into(),
+        generate::sphere_fishnet(7, 0.1, 1.0).0,
+        [1.0, 0.0, 0.0],
+    ));
+    pieces.push((
+        "cylinder_patch(12, 16)".into(),
+        generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0).0,
+        y,
+    ));
+    println!(
+        "| mesh | faces | start | iterations | seconds | error_avg | max shear ° | warp angle at seed ° |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let options = SolverOptions::default();
+    for (name, mesh, axis) in &pieces {
+        for with_grain in [false, true] {
+            let mut c = Constraints::new();
+            if with_grain {
+                c.set_grain(*axis, None);
+            }
+            let mut seconds = Vec::new();
+            let mut last = None;
+            for _ in 0..runs {
+                let t = Instant::now();
+                let mut s = Solver::new(mesh, &c, &options).expect("solver");
+                let report = s.flatten().expect("flatten");
+                seconds.push(t.elapsed().as_secs_f64());
+                last = Some((s, report));
+            }
+            let (s, report) = last.expect("at least one run");
+            let e = s.error();
+            let angle = match s.grain_report() {
+                Some(r) => format!("{:.3}", r.angle_deg),
+                None => "—".into(),
+            };
+            println!(
+                "| {name} | {} | {} | {} | {:.3} | {:.3e} | {:.1} | {angle} |",
+                mesh.triangle_count(),
+                if with_grain { "drape" } else { "LSCM" },
+                report.iterations,
+                median(seconds),
+                e.error_avg,
+                e.max_shear_deg,
+            );
+        }
+    }
+}
