@@ -35,7 +35,37 @@
 use crate::error::{Error, Result};
 use crate::geometry::{cross3, dot3, norm3, scale3, sub3, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
+use rayon::prelude::*;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// A multiply–xor hasher for small integer keys (net indices, voxels): the standard
+/// SipHash made the net's lookups the larger part of the drape's time.
+#[derive(Default)]
+pub struct IndexHasher(u64);
+
+impl Hasher for IndexHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        bytes.iter().for_each(|&b| self.write_u64(b as u64));
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(26) ^ x).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(x as u64);
+    }
+    fn write_i32(&mut self, x: i32) {
+        self.write_u64(x as u32 as u64);
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+}
+
+type IndexMap<K, V> = HashMap<K, V, BuildHasherDefault<IndexHasher>>;
 
 /// The drape stops a branch at yarn angles below this (degrees) even without a shear limit:
 /// past it the cells are so thin that their bilinear inverse is ill-conditioned, and LSCM
@@ -454,7 +484,7 @@ fn exit_edge(s: &Surface, f: u32, x: [f64; 3], d: [f64; 3], entry: usize) -> Opt
 /// The drape itself: nodes by net index, in the order they were made.
 pub struct Net {
     pub h: f64,
-    nodes: HashMap<(i32, i32), Node>,
+    nodes: IndexMap<(i32, i32), Node>,
     order: Vec<(i32, i32)>,
 }
 
@@ -475,7 +505,7 @@ pub fn drape(
     let seed_face = polar.fan[0].0;
     let mut net = Net {
         h,
-        nodes: HashMap::new(),
+        nodes: IndexMap::default(),
         order: Vec::new(),
     };
     net.insert(
@@ -511,44 +541,76 @@ pub fn drape(
     };
     let (up, um, vp, vm) = (extent(1, 0), extent(-1, 0), extent(0, 1), extent(0, -1));
     let cos_limit = min_yarn_angle.cos();
-    for (si, sj, ni, nj) in [
+    // The four quadrants depend only on the generators: made side by side, each in its
+    // fixed order, and added in quadrant order.
+    let quadrants = [
         (1, 1, up, vp),
         (-1, 1, um, vp),
         (-1, -1, um, vm),
         (1, -1, up, vm),
-    ] {
-        for j in 1..=nj {
-            for i in 1..=ni {
-                let key = (si * i, sj * j);
-                let a = net.nodes.get(&(si * (i - 1), sj * j)).copied();
-                let b = net.nodes.get(&(si * i, sj * (j - 1))).copied();
-                let c = net.nodes.get(&(si * (i - 1), sj * (j - 1))).copied();
-                let (Some(a), Some(b), Some(c)) = (a, b, c) else {
-                    continue;
-                };
-                let Some(x) = rhombus(&s, a, b, c, h) else {
-                    continue;
-                };
-                // The cell's corners in index order: P00 = (min i, min j).
-                let lo = (key.0.min(key.0 - si), key.1.min(key.1 - sj));
-                let get = |ci: i32, cj: i32| {
-                    if (ci, cj) == key {
-                        x
-                    } else {
-                        net.nodes[&(ci, cj)]
-                    }
-                };
-                let p00 = get(lo.0, lo.1);
-                let p10 = get(lo.0 + 1, lo.1);
-                let p01 = get(lo.0, lo.1 + 1);
-                let p11 = get(lo.0 + 1, lo.1 + 1);
-                if cell_is_good(&s, [p00, p10, p01, p11], cos_limit) {
-                    net.insert(key, x);
+    ];
+    let made: Vec<Vec<((i32, i32), Node)>> = quadrants
+        .par_iter()
+        .map(|&(si, sj, ni, nj)| quadrant(&s, &net.nodes, (si, sj), (ni, nj), h, cos_limit))
+        .collect();
+    for (key, node) in made.into_iter().flatten() {
+        net.insert(key, node);
+    }
+    net
+}
+
+/// The nodes of the quadrant of signs (si, sj) up to the generators' extents (ni, nj), row
+/// by row, by the rhombus rule from the generator nodes in `generators`.
+fn quadrant(
+    s: &Surface,
+    generators: &IndexMap<(i32, i32), Node>,
+    (si, sj): (i32, i32),
+    (ni, nj): (i32, i32),
+    h: f64,
+    cos_limit: f64,
+) -> Vec<((i32, i32), Node)> {
+    let mut search = Search {
+        stamp: vec![0; s.mesh.triangle_count()],
+        round: 0,
+        queue: Vec::new(),
+    };
+    let mut own: IndexMap<(i32, i32), Node> = IndexMap::default();
+    let mut order = Vec::new();
+    for j in 1..=nj {
+        for i in 1..=ni {
+            let key = (si * i, sj * j);
+            let node = |k: (i32, i32)| own.get(&k).or_else(|| generators.get(&k)).copied();
+            let a = node((si * (i - 1), sj * j));
+            let b = node((si * i, sj * (j - 1)));
+            let c = node((si * (i - 1), sj * (j - 1)));
+            let (Some(a), Some(b), Some(c)) = (a, b, c) else {
+                continue;
+            };
+            let Some(x) = rhombus(s, &mut search, a, b, c, h) else {
+                continue;
+            };
+            // The cell's corners in index order: P00 = (min i, min j).
+            let lo = (key.0.min(key.0 - si), key.1.min(key.1 - sj));
+            let get = |ci: i32, cj: i32| {
+                if (ci, cj) == key {
+                    x
+                } else {
+                    node((ci, cj)).expect("a, b and c are the other corners")
                 }
+            };
+            let corners = [
+                get(lo.0, lo.1),
+                get(lo.0 + 1, lo.1),
+                get(lo.0, lo.1 + 1),
+                get(lo.0 + 1, lo.1 + 1),
+            ];
+            if cell_is_good(s, corners, cos_limit) {
+                own.insert(key, x);
+                order.push((key, x));
             }
         }
     }
-    net
+    order
 }
 
 /// All four yarn angles of the cell P00, P10, P01, P11 within [α_min, π − α_min], measured
@@ -571,9 +633,16 @@ fn cell_is_good(s: &Surface, c: [Node; 4], cos_limit: f64) -> bool {
     })
 }
 
+/// The face walk of [`rhombus`]: faces stamped with the current round are seen.
+struct Search {
+    stamp: Vec<u32>,
+    round: u32,
+    queue: Vec<u32>,
+}
+
 /// The rhombus rule: the point X of the surface with |X − A| = |X − B| = h nearest the
 /// parallelogram guess A + B − C.
-fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
+fn rhombus(s: &Surface, search: &mut Search, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
     let ab = sub3(b.p, a.p);
     let l = norm3(ab);
     if !(l > 0.0) || l >= 2.0 * h {
@@ -593,15 +662,26 @@ fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
     let e2 = cross3(axis, e1);
     let tris = s.mesh.triangles();
     let p = s.mesh.positions();
-    let radius = 1.5 * h;
+    // X is within h of A and of B, so the faces between them and X are within h of the
+    // guess (up to the curvature's O(h²) offset of X from the guess).
+    let radius = 1.1 * h;
     let mut best: Option<(f64, Node)> = None;
-    let mut seen = std::collections::HashSet::new();
-    let mut queue = vec![a.face, b.face];
+    search.round = search.round.wrapping_add(1);
+    if search.round == 0 {
+        search.stamp.iter_mut().for_each(|x| *x = u32::MAX);
+        search.round = 1;
+    }
+    let round = search.round;
+    search.queue.clear();
+    for f in [a.face, b.face] {
+        if search.stamp[f as usize] != round {
+            search.stamp[f as usize] = round;
+            search.queue.push(f);
+        }
+    }
     let mut head = 0;
-    seen.insert(a.face);
-    seen.insert(b.face);
-    while head < queue.len() && head < MAX_FACES_PER_NODE {
-        let f = queue[head];
+    while head < search.queue.len() && head < MAX_FACES_PER_NODE {
+        let f = search.queue[head];
         head += 1;
         let t = tris[f as usize];
         let n = s.normal[f as usize];
@@ -609,13 +689,12 @@ fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
         let (alpha, beta, gamma) = (r * dot3(n, e1), r * dot3(n, e2), dot3(n, sub3(p0, m)));
         let big_r = alpha.hypot(beta);
         if big_r > 0.0 && gamma.abs() <= big_r {
-            let phi0 = beta.atan2(alpha);
-            let dphi = (gamma / big_r).clamp(-1.0, 1.0).acos();
-            for phi in [phi0 - dphi, phi0 + dphi] {
-                let x = add3(
-                    m,
-                    add3(scale3(e1, r * phi.cos()), scale3(e2, r * phi.sin())),
-                );
+            // (cos φ, sin φ) = k (c0, s0) ± √(1 − k²) (−s0, c0), (c0, s0) = (α, β) / R.
+            let (c0, s0, k) = (alpha / big_r, beta / big_r, gamma / big_r);
+            let w = (1.0 - k * k).max(0.0).sqrt();
+            for sign in [-1.0, 1.0] {
+                let (cos, sin) = (k * c0 - sign * w * s0, k * s0 + sign * w * c0);
+                let x = add3(m, add3(scale3(e1, r * cos), scale3(e2, r * sin)));
                 if inside(s, f, x) {
                     let d = norm3(sub3(x, guess));
                     if best.is_none_or(|b| d < b.0) {
@@ -626,7 +705,7 @@ fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
         }
         for k in 0..3 {
             let g = s.across[3 * f as usize + k];
-            if g == NONE || seen.contains(&g) {
+            if g == NONE || search.stamp[g as usize] == round {
                 continue;
             }
             // The face's bounding sphere (about its centroid) meets the search ball.
@@ -636,10 +715,9 @@ fn rhombus(s: &Surface, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
                 .iter()
                 .map(|&w| norm3(sub3(p[w as usize], o)))
                 .fold(0.0, f64::max);
-            let near = norm3(sub3(o, guess)) <= radius + spread;
-            if near {
-                seen.insert(g);
-                queue.push(g);
+            if norm3(sub3(o, guess)) <= radius + spread {
+                search.stamp[g as usize] = round;
+                search.queue.push(g);
             }
         }
     }
@@ -719,15 +797,19 @@ impl Net {
     /// on the nearest cell within a quarter of h.
     pub fn vertex_uv(&self, mesh: &Mesh, referenced: &[bool]) -> Vec<Option<[f64; 2]>> {
         let h = self.h;
+        // Each cell in the voxel of its centre; a vertex searches the 27 voxels around its
+        // own, which hold every centre within one voxel side (≥ the 1.25 h below).
+        let side = 1.25 * h;
         let voxel = |x: [f64; 3]| {
             (
-                (x[0] / h).floor() as i64,
-                (x[1] / h).floor() as i64,
-                (x[2] / h).floor() as i64,
+                (x[0] / side).floor() as i64,
+                (x[1] / side).floor() as i64,
+                (x[2] / side).floor() as i64,
             )
         };
         let mut cells: Vec<((i32, i32), [[f64; 3]; 4])> = Vec::new();
-        let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
+        let mut centres: Vec<[f64; 3]> = Vec::new();
+        let mut grid: IndexMap<(i64, i64, i64), Vec<u32>> = IndexMap::default();
         for &(i, j) in &self.order {
             let get = |a: i32, b: i32| self.nodes.get(&(i + a, j + b)).map(|n| n.p);
             let (Some(p00), Some(p10), Some(p01), Some(p11)) =
@@ -736,33 +818,31 @@ impl Net {
                 continue;
             };
             let id = cells.len() as u32;
+            let centre = scale3(add3(add3(p00, p10), add3(p01, p11)), 0.25);
             cells.push(((i, j), [p00, p10, p01, p11]));
-            let mut lo = [f64::INFINITY; 3];
-            let mut hi = [f64::NEG_INFINITY; 3];
-            for q in [p00, p10, p01, p11] {
-                for k in 0..3 {
-                    lo[k] = lo[k].min(q[k] - 0.25 * h);
-                    hi[k] = hi[k].max(q[k] + 0.25 * h);
-                }
-            }
-            let (a, b) = (voxel(lo), voxel(hi));
-            for x in a.0..=b.0 {
-                for y in a.1..=b.1 {
-                    for z in a.2..=b.2 {
-                        grid.entry((x, y, z)).or_default().push(id);
-                    }
-                }
-            }
+            centres.push(centre);
+            grid.entry(voxel(centre)).or_default().push(id);
         }
+        let empty = Vec::new();
         mesh.positions()
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(v, &x)| {
                 if !referenced[v] {
                     return None;
                 }
                 let mut best: Option<(f64, [f64; 2])> = None;
-                for &id in grid.get(&voxel(x)).map(|c| &c[..]).unwrap_or(&[]) {
+                let (cx, cy, cz) = voxel(x);
+                let near = (0..27).flat_map(|k| {
+                    let key = (cx + k % 3 - 1, cy + (k / 3) % 3 - 1, cz + k / 9 - 1);
+                    grid.get(&key).unwrap_or(&empty).iter().copied()
+                });
+                for id in near {
+                    // A point of a cell (sides h, yarn angles of 30° or more) is within
+                    // h cos 15° < 0.97 h of its centre, and the vertex within h/4 of it.
+                    if norm3(sub3(x, centres[id as usize])) > 1.25 * h {
+                        continue;
+                    }
                     let ((i, j), q) = &cells[id as usize];
                     let Some((st, dist)) = bilinear_inverse(q, x) else {
                         continue;
@@ -1078,7 +1158,10 @@ mod tests {
         assert!(nodes.len() > 1000, "{} nodes", nodes.len());
         let mut cells = 0;
         for (&(i, j), &p) in &nodes {
-            assert!((norm3(p) - 1.0).abs() < 2e-3, "node ({i}, {j}) off the sphere");
+            assert!(
+                (norm3(p) - 1.0).abs() < 2e-3,
+                "node ({i}, {j}) off the sphere"
+            );
             for q in [(i + 1, j), (i, j + 1)] {
                 if let Some(&r) = nodes.get(&q) {
                     let l = norm3(sub3(r, p));

@@ -10,12 +10,13 @@
 //! lines). User pins keep their place: the draped uv is translated onto them on average.
 
 use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
-use super::lscm::{lscm, LscmWeighting};
+use super::lscm::lscm;
 use super::options::{Method, SolverOptions};
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::geometry::{cross3, dot3, norm3, FaceGeometry};
+use crate::geometry::{cross3, dot3, norm3, uv_signed_area, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
+use crate::metrics::FaceMetrics;
 
 /// Where the warp ended up against the grain that was asked for.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -161,6 +162,7 @@ pub fn draped_uv(
         .max(MIN_DRAPE_YARN_ANGLE_DEG.to_radians());
     let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
     let mut reached = net.vertex_uv(mesh, &topology.referenced);
+    keep_consistent(mesh, geometry, topology, seed.vertex, &mut reached);
     // Vertices on yarn lines or pinned by the user keep their own constraints.
     let n = mesh.vertex_count();
     let mut constrained = vec![false; n];
@@ -195,14 +197,84 @@ pub fn draped_uv(
     }
     if count >= 2 {
         if let Ok(uv) = lscm(mesh, geometry, topology, &fill, options.lscm_weighting) {
-            return Ok(uv);
+            if !mesh
+                .triangles()
+                .iter()
+                .any(|t| uv_signed_area(t, &uv) <= 0.0)
+            {
+                return Ok(uv);
+            }
         }
     }
-    let mut uv = lscm(mesh, geometry, topology, constraints, LscmWeighting::Area)?;
+    let mut uv = lscm(
+        mesh,
+        geometry,
+        topology,
+        constraints,
+        options.lscm_weighting,
+    )?;
     if pins.is_empty() {
         turn_to_grain(mesh, topology, geometry, seed, &mut uv);
     }
     Ok(uv)
+}
+
+/// Keeps the draped uv only where it is a plausible net: on the faces reachable from the
+/// seed across faces whose three corners are reached, not inverted, and within a factor
+/// of two of true yarn length (a net that wraps over itself on a strongly curved piece
+/// gives some vertices the uv of another layer).
+fn keep_consistent(
+    mesh: &Mesh,
+    geometry: &FaceGeometry,
+    topology: &Topology,
+    seed: u32,
+    reached: &mut [Option<[f64; 2]>],
+) {
+    let tris = mesh.triangles();
+    let good: Vec<bool> = tris
+        .iter()
+        .enumerate()
+        .map(|(t, tri)| {
+            let Some(w) = tri
+                .iter()
+                .map(|&v| reached[v as usize])
+                .collect::<Option<Vec<_>>>()
+            else {
+                return false;
+            };
+            let uv = [[0.0; 2], w[0], w[1], w[2]];
+            let local = [1, 2, 3];
+            let b = geometry.jacobian(t, &local, &uv);
+            let m = FaceMetrics::from_jacobian(&b);
+            !m.flipped && (0.5..=2.0).contains(&m.stretch_u) && (0.5..=2.0).contains(&m.stretch_v)
+        })
+        .collect();
+    // Flood from the seed's good faces through vertices shared by good faces.
+    let mut keep = vec![false; reached.len()];
+    let mut stack = vec![seed];
+    keep[seed as usize] = reached[seed as usize].is_some();
+    if !keep[seed as usize] {
+        stack.clear();
+    }
+    while let Some(v) = stack.pop() {
+        for &c in topology.corners_of_vertex(v) {
+            let t = (c / 3) as usize;
+            if !good[t] {
+                continue;
+            }
+            for &w in &tris[t] {
+                if !keep[w as usize] {
+                    keep[w as usize] = true;
+                    stack.push(w);
+                }
+            }
+        }
+    }
+    for (r, k) in reached.iter_mut().zip(&keep) {
+        if !k {
+            *r = None;
+        }
+    }
 }
 
 /// Rotates `uv` about the seed so that its warp there runs along the seed's direction.

@@ -32,6 +32,21 @@ fn fine() -> SolverOptions {
     tight(Method::Chebyshev, 1e-9, 5000)
 }
 
+/// Runs the implicit start and then iterations in rounds of 10 until error_avg is at most
+/// `target` or 5000 iterations have run; returns the solver (its `iterations()` says how
+/// many it took).
+fn until(mesh: &Mesh, c: &Constraints, target: f64) -> Solver {
+    let options = tight(Method::Chebyshev, 0.0, 5000);
+    let mut s = Solver::new(mesh, c, &options).expect("solver");
+    while s.iterations() < 5000 {
+        s.step(10).expect("step");
+        if s.error().error_avg <= target {
+            break;
+        }
+    }
+    s
+}
+
 /// The vertex of net node (i, j) in a `compass_net` of half-size n.
 fn node(n: usize, i: i64, j: i64) -> u32 {
     generate::grid_index(2 * n, (i + n as i64) as usize, (j + n as i64) as usize)
@@ -56,7 +71,7 @@ fn the_generated_nets_are_exact() {
 #[test]
 fn saddle_net_with_grain_along_x_is_found() {
     let (mesh, _) = saddle_net();
-    let s = run(&mesh, &grain([1.0, 0.0, 0.0]), &fine());
+    let s = until(&mesh, &grain([1.0, 0.0, 0.0]), 1e-8);
     let e = s.error();
     let r = s.grain_report().expect("a grain is set");
     println!(
@@ -83,7 +98,7 @@ fn saddle_net_with_grain_along_x_is_found() {
 #[test]
 fn sphere_fishnet_with_grain_along_its_yarn_is_found() {
     let (mesh, _) = sphere_net();
-    let s = run(&mesh, &grain([1.0, 0.0, 0.0]), &fine());
+    let s = until(&mesh, &grain([1.0, 0.0, 0.0]), 1e-8);
     let e = s.error();
     let r = s.grain_report().unwrap();
     println!(
@@ -167,7 +182,7 @@ fn same_u_and_same_v_along_an_exact_yarn_reach_the_exact_net() {
     let mut along_u = Constraints::new();
     along_u.same_u(&weft);
     for (name, c) in [("same_v", along_v), ("same_u", along_u)] {
-        let s = run(&mesh, &c, &fine());
+        let s = until(&mesh, &c, 1e-8);
         let e = s.error();
         println!(
             "{name}: {} iterations, error_avg {:e}, max shear {:.2}°",
@@ -198,7 +213,7 @@ fn grain_curve_is_one_warp_yarn() {
     let curve: Vec<u32> = (-10..=10).rev().map(|i| node(n, i, 0)).collect();
     let mut c = Constraints::new();
     c.set_grain_curve(&curve).set_grain([1.0, 0.0, 0.0], None);
-    let s = run(&mesh, &c, &fine());
+    let s = until(&mesh, &c, 1e-8);
     let e = s.error();
     let r = s.grain_report().unwrap();
     println!("curve: error_avg {:e}, grain {r:?}", e.error_avg);
