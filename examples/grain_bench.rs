@@ -1,5 +1,6 @@
 //! Default flattening against the draped start along a grain: error_avg, iterations, wall
-//! time (median of `--runs`, default 3) and the warp angle at the seed.
+//! time (median and minimum of `--runs`, default 3, the two starts interleaved so that a
+//! busy machine slows both alike) and the warp angle at the seed.
 //!
 //! ```text
 //! cargo run --release --example grain_bench -- [--shared DIR] [--runs N]
@@ -86,37 +87,40 @@ fn main() {
         y,
     ));
     println!(
-        "| mesh | faces | start | iterations | seconds | error_avg | max shear ° | warp angle at seed ° |"
+        "| mesh | faces | start | iterations | seconds (median / min) | error_avg | max shear ° | warp angle at seed ° |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     let options = SolverOptions::default();
     for (name, mesh, axis) in &pieces {
-        for with_grain in [false, true] {
-            let mut c = Constraints::new();
-            if with_grain {
-                c.set_grain(*axis, None);
-            }
-            let mut seconds = Vec::new();
-            let mut last = None;
-            for _ in 0..runs {
+        let mut with = Constraints::new();
+        with.set_grain(*axis, None);
+        let setups = [Constraints::new(), with];
+        let mut seconds = [Vec::new(), Vec::new()];
+        let mut last = [None, None];
+        for _ in 0..runs {
+            for (k, c) in setups.iter().enumerate() {
                 let t = Instant::now();
-                let mut s = Solver::new(mesh, &c, &options).expect("solver");
+                let mut s = Solver::new(mesh, c, &options).expect("solver");
                 let report = s.flatten().expect("flatten");
-                seconds.push(t.elapsed().as_secs_f64());
-                last = Some((s, report));
+                seconds[k].push(t.elapsed().as_secs_f64());
+                last[k] = Some((s, report));
             }
-            let (s, report) = last.expect("at least one run");
+        }
+        for k in 0..2 {
+            let (s, report) = last[k].take().expect("at least one run");
             let e = s.error();
             let angle = match s.grain_report() {
                 Some(r) => format!("{:.3}", r.angle_deg),
                 None => "—".into(),
             };
+            let min = seconds[k].iter().copied().fold(f64::INFINITY, f64::min);
             println!(
-                "| {name} | {} | {} | {} | {:.3} | {:.3e} | {:.1} | {angle} |",
+                "| {name} | {} | {} | {} | {:.3} / {:.3} | {:.3e} | {:.1} | {angle} |",
                 mesh.triangle_count(),
-                if with_grain { "drape" } else { "LSCM" },
+                if k == 1 { "drape" } else { "LSCM" },
                 report.iterations,
-                median(seconds),
+                median(seconds[k].clone()),
+                min,
                 e.error_avg,
                 e.max_shear_deg,
             );

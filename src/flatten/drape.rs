@@ -29,8 +29,9 @@
 //!
 //! Shapes: `uv` is `#V by 2`; net indices are `(i, j)` in `i32`. Preconditions: a
 //! validated, consistently oriented disk mesh; `g` a unit vector tangent at the seed.
-//! Yarn length h: half the mean edge length by default ([`default_yarn_length`]): nodes
-//! close enough that the bilinear interpolation of a cell follows the mesh.
+//! Yarn length h: the mean edge length by default ([`default_yarn_length`]): cells about
+//! the size of the faces, so that a cell's bilinear interpolation follows the mesh, at a
+//! cost of about one node per vertex.
 
 use crate::error::{Error, Result};
 use crate::geometry::{cross3, dot3, norm3, scale3, sub3, FaceGeometry};
@@ -72,14 +73,18 @@ type IndexMap<K, V> = HashMap<K, V, BuildHasherDefault<IndexHasher>>;
 /// fills the rest better.
 pub const MIN_DRAPE_YARN_ANGLE_DEG: f64 = 30.0;
 
-/// Half the mean edge length (see the module docs).
+/// The default yarn length over the mean edge length: measured against 0.5 on the shared
+/// and generated pieces, the same errors after the iterations at a quarter of the nodes.
+pub const YARN_FACTOR: f64 = 1.0;
+
+/// The mean edge length times [`YARN_FACTOR`] (see the module docs).
 pub fn default_yarn_length(mesh: &Mesh, topology: &Topology) -> f64 {
     let p = mesh.positions();
     let e = &topology.edges;
     let sum = crate::linalg::deterministic_sum(e.len(), |k| {
         norm3(sub3(p[e[k][0] as usize], p[e[k][1] as usize]))
     });
-    0.5 * sum / e.len().max(1) as f64
+    YARN_FACTOR * sum / e.len().max(1) as f64
 }
 
 /// What the drape starts from: the seed vertex, the warp's unit tangent there, and
@@ -831,7 +836,7 @@ impl Net {
                 if !referenced[v] {
                     return None;
                 }
-                let mut best: Option<(f64, [f64; 2])> = None;
+                let mut best: Option<((f64, f64), [f64; 2])> = None;
                 let (cx, cy, cz) = voxel(x);
                 let near = (0..27).flat_map(|k| {
                     let key = (cx + k % 3 - 1, cy + (k / 3) % 3 - 1, cz + k / 9 - 1);
@@ -847,12 +852,19 @@ impl Net {
                     let Some((st, dist)) = bilinear_inverse(q, x) else {
                         continue;
                     };
-                    let tol = 1e-9;
-                    let within =
-                        (-tol..=1.0 + tol).contains(&st[0]) && (-tol..=1.0 + tol).contains(&st[1]);
-                    if within && dist <= 0.25 * h && best.is_none_or(|b| dist < b.0) {
+                    // How far the nearest point falls outside the cell, in cell units: a
+                    // vertex on a curved yarn between two cells can fall just outside both
+                    // (the cells' sides are chords), so up to a quarter is accepted, the
+                    // least outside cell first, then the nearest.
+                    let out = [-st[0], st[0] - 1.0, -st[1], st[1] - 1.0]
+                        .into_iter()
+                        .fold(0.0, f64::max);
+                    let key = (if out <= 1e-9 { 0.0 } else { out }, dist);
+                    let better =
+                        best.is_none_or(|b| key.0 < b.0 .0 || (key.0 == b.0 .0 && key.1 < b.0 .1));
+                    if out <= 0.25 && dist <= 0.25 * h && better {
                         let uv = [h * (*i as f64 + st[0]), h * (*j as f64 + st[1])];
-                        best = Some((dist, uv));
+                        best = Some((key, uv));
                     }
                 }
                 best.map(|b| b.1)

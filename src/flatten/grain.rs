@@ -195,15 +195,22 @@ pub fn draped_uv(
             count += 1;
         }
     }
-    if count >= 2 {
-        if let Ok(uv) = lscm(mesh, geometry, topology, &fill, options.lscm_weighting) {
-            if !mesh
-                .triangles()
-                .iter()
-                .any(|t| uv_signed_area(t, &uv) <= 0.0)
-            {
-                return Ok(uv);
-            }
+    let referenced = topology.referenced.iter().filter(|&&r| r).count();
+    let filled = if count == referenced {
+        // The net reaches every vertex: nothing to fill.
+        Some(reached.iter().map(|w| w.unwrap_or([0.0; 2])).collect())
+    } else if count >= 2 {
+        lscm(mesh, geometry, topology, &fill, options.lscm_weighting).ok()
+    } else {
+        None
+    };
+    if let Some(uv) = filled {
+        if !mesh
+            .triangles()
+            .iter()
+            .any(|t| uv_signed_area(t, &uv) <= 0.0)
+        {
+            return Ok(uv);
         }
     }
     let mut uv = lscm(

@@ -214,6 +214,17 @@ impl Solver {
         Ok(())
     }
 
+    /// The start `step` and `flatten` make when no uv is set: [`Solver::init_drape`] when
+    /// a grain, a grain curve or a seeding yarn line is set and the method iterates, else
+    /// [`Solver::init_lscm`].
+    pub fn init_start(&mut self) -> Result<()> {
+        if self.seed.is_some() && self.options.method != Method::Lscm {
+            self.init_drape()
+        } else {
+            self.init_lscm()
+        }
+    }
+
     /// Where the warp runs against the grain at the seed, for the current uv; `None` when
     /// no grain, grain curve or seeding yarn line is set.
     pub fn grain_report(&self) -> Option<GrainReport> {
@@ -300,12 +311,7 @@ impl Solver {
         let start = Instant::now();
         let implicit_start = !self.has_uv;
         if implicit_start {
-            // The draped start follows the grain; LSCM-only flattenings stay LSCM.
-            if self.seed.is_some() && self.options.method != Method::Lscm {
-                self.init_drape()?;
-            } else {
-                self.init_lscm()?;
-            }
+            self.init_start()?;
         }
         let mut report = Report {
             converged: self.options.method == Method::Lscm,
@@ -592,7 +598,7 @@ impl Solver {
 pub struct Timings {
     /// Topology and validation of the mesh (in `Solver::new`).
     pub validate: f64,
-    /// LSCM start (assembly, factorisation, solve).
+    /// The start: LSCM (assembly, factorisation, solve), or the draped net and its LSCM fill.
     pub lscm: f64,
     /// Assembly and factorisation of the global system.
     pub factor: f64,

@@ -68,51 +68,37 @@ fn the_generated_nets_are_exact() {
     }
 }
 
+/// The saddle and the sphere fishnet, each meshed by its exact compass net, with the grain
+/// along the x yarn at the centre: the exact net (error_avg ≤ 1e-8 within 5000 iterations,
+/// the warp within 1° of x); without a grain the solver lands elsewhere (the LSCM
+/// basin), printed for comparison.
 #[test]
-fn saddle_net_with_grain_along_x_is_found() {
-    let (mesh, _) = saddle_net();
-    let s = until(&mesh, &grain([1.0, 0.0, 0.0]), 1e-8);
-    let e = s.error();
-    let r = s.grain_report().expect("a grain is set");
-    println!(
-        "saddle: {} iterations, error_avg {:e}, max shear {:.2}°, grain {r:?}",
-        s.iterations(),
-        e.error_avg,
-        e.max_shear_deg
-    );
-    assert_eq!(
-        r.vertex,
-        node(10, 0, 0),
-        "the centre node is nearest the centroid"
-    );
-    assert!(e.error_avg <= 1e-8, "error_avg {:e}", e.error_avg);
-    assert!(r.angle_deg <= 1.0, "warp {}° off x", r.angle_deg);
-    // Without a grain the solver lands elsewhere (the LSCM basin).
-    let plain = run(&mesh, &Constraints::new(), &fine());
-    println!(
-        "saddle without grain: error_avg {:e}",
-        plain.error().error_avg
-    );
-}
-
-#[test]
-fn sphere_fishnet_with_grain_along_its_yarn_is_found() {
-    let (mesh, _) = sphere_net();
-    let s = until(&mesh, &grain([1.0, 0.0, 0.0]), 1e-8);
-    let e = s.error();
-    let r = s.grain_report().unwrap();
-    println!(
-        "sphere: {} iterations, error_avg {:e}, grain {r:?}",
-        s.iterations(),
-        e.error_avg
-    );
-    assert!(e.error_avg <= 1e-8, "error_avg {:e}", e.error_avg);
-    assert!(r.angle_deg <= 1.0, "warp {}° off x", r.angle_deg);
-    let plain = run(&mesh, &Constraints::new(), &fine());
-    println!(
-        "sphere without grain: error_avg {:e}",
-        plain.error().error_avg
-    );
+fn nets_with_grain_along_their_x_yarn_are_found() {
+    for (name, (mesh, _), centre) in [
+        ("saddle", saddle_net(), node(10, 0, 0)),
+        ("sphere", sphere_net(), node(7, 0, 0)),
+    ] {
+        let s = until(&mesh, &grain([1.0, 0.0, 0.0]), 1e-8);
+        let e = s.error();
+        let r = s.grain_report().expect("a grain is set");
+        println!(
+            "{name}: {} iterations, error_avg {:e}, max shear {:.2}°, grain {r:?}",
+            s.iterations(),
+            e.error_avg,
+            e.max_shear_deg
+        );
+        assert_eq!(
+            r.vertex, centre,
+            "{name}: the centre node is nearest the centroid"
+        );
+        assert!(e.error_avg <= 1e-8, "{name}: error_avg {:e}", e.error_avg);
+        assert!(r.angle_deg <= 1.0, "{name}: warp {}° off x", r.angle_deg);
+        let plain = run(&mesh, &Constraints::new(), &fine());
+        println!(
+            "{name} without grain: error_avg {:e}",
+            plain.error().error_avg
+        );
+    }
 }
 
 /// A cylinder part with the grain along the axis: the development with u along the axis,
