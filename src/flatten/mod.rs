@@ -9,7 +9,9 @@ mod anderson;
 pub mod chebyshev;
 mod chebyshev_batch;
 pub mod conditioning;
+pub mod drape;
 pub mod global;
+mod grain;
 pub mod layout;
 mod local_step;
 pub mod lscm;
@@ -18,6 +20,7 @@ pub mod pins;
 mod quasi_newton;
 mod solver;
 
+pub use grain::GrainReport;
 pub use lscm::LscmWeighting;
 pub use options::{Method, Report, SolverOptions};
 pub use solver::{is_fabric_error, Solver, Timings, ERROR_AVG_LIMIT};
