@@ -53,13 +53,7 @@ fn main() {
     let runs: usize = value("--runs").map_or(3, |r| r.parse().expect("--runs N"));
     let shared = value("--shared").unwrap_or_else(|| "../shared/meshes".into());
     let mut pieces: Vec<(String, Mesh, [f64; 3])> = Vec::new();
-    for name in [
-        "pringles2",
-        "cathead",
-        "bob",
-        "Octo_cut2",
-        "hemisphere",
-    ] {
+    for name in ["pringles2", "cathead", "bob", "Octo_cut2", "hemisphere"] {
         let path = std::path::Path::new(&shared).join(format!("{name}.obj"));
         if let Ok(mesh) = Mesh::from_file(&path) {
             let axis = principal_axis(&mesh);

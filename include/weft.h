@@ -370,6 +370,26 @@ typedef struct weft_report {
 } weft_report;
 
 /**
+ * Where the warp ended up against the requested grain (see `weft_solver_grain`).
+ */
+typedef struct weft_grain_report {
+  /**
+   * The grain direction used: projected onto the surface at `vertex`, unit length.
+   */
+  double direction[3];
+  /**
+   * The seed vertex: the grain's, else the one nearest the area centroid (or the middle
+   * of the grain curve or of the seeding yarn line).
+   */
+  uint32_t vertex;
+  /**
+   * Angle in degrees between `direction` and the final warp (the 3D image of du) at
+   * `vertex`; NaN when the uv is degenerate there.
+   */
+  double angle_deg;
+} weft_grain_report;
+
+/**
  * The Chebyshev error (paper Eq. 12) of the current uv; areas are 3D areas.
  */
 typedef struct weft_error_summary {
@@ -474,6 +494,36 @@ enum weft_status weft_constraints_same_u(struct weft_constraints *constraints,
 enum weft_status weft_constraints_same_v(struct weft_constraints *constraints,
                                          const uint32_t *vertices,
                                          size_t count);
+
+/**
+ * Sets the grain: the warp yarn through `vertex` runs along `(x, y, z)` projected onto the
+ * surface there, u increasing along it; `vertex` -1 picks the vertex nearest the area
+ * centroid. The direction must be three finite numbers, not all zero, and `vertex` -1 or
+ * a 32-bit vertex index (`WEFT_ERR_INVALID_ARGUMENT`); that the vertex exists and the
+ * direction is not along the normal there is checked by `weft_solver_new`. A solver built
+ * with a grain starts from the draped net (see `weft_solver_init_drape`).
+ */
+enum weft_status weft_constraints_set_grain(struct weft_constraints *constraints,
+                                            double x,
+                                            double y,
+                                            double z,
+                                            int64_t vertex);
+
+/**
+ * Sets the grain curve: the `count` vertices are an edge path that is one warp yarn (they
+ * share their v). With a grain too, u increases along the grain direction, and the grain
+ * vertex (if not -1) must lie on the curve. `count` must be at least 2; vertices are
+ * checked by `weft_solver_new` (out of range, repeated, or not joined by an edge:
+ * `WEFT_ERR_INVALID_ARGUMENT` naming the vertex).
+ */
+enum weft_status weft_constraints_set_grain_curve(struct weft_constraints *constraints,
+                                                  const uint32_t *vertices,
+                                                  size_t count);
+
+/**
+ * Removes the grain and the grain curve.
+ */
+enum weft_status weft_constraints_clear_grain(struct weft_constraints *constraints);
 
 /**
  * Cuts `mesh` open into a topological disk automatically: several boundary loops (a tube)
@@ -995,6 +1045,14 @@ enum weft_status weft_solver_set_progress(struct weft_solver *solver,
 enum weft_status weft_solver_init_lscm(struct weft_solver *solver);
 
 /**
+ * Starts (again) from the draped net: a Chebyshev net walked on the surface from the grain
+ * vertex along the grain, LSCM filling what it does not reach. Optional: the first step
+ * starts from it when a grain is set. `WEFT_ERR_INVALID_ARGUMENT` when there is no grain,
+ * grain curve or same-u/same-v edge path to drape along.
+ */
+enum weft_status weft_solver_init_drape(struct weft_solver *solver);
+
+/**
  * Starts from the given uv (warm start): `vertex_count x 2` doubles, u v per vertex;
  * `vertex_count` must equal the mesh's and every value must be finite
  * (`WEFT_ERR_INVALID_ARGUMENT`, naming the vertex).
@@ -1045,6 +1103,13 @@ uint32_t weft_solver_iterations(const struct weft_solver *solver);
 enum weft_status weft_solver_get_uv(const struct weft_solver *solver,
                                     double *uv_out,
                                     size_t vertex_count);
+
+/**
+ * Writes to `*out` where the warp of the current uv runs against the grain.
+ * `WEFT_ERR_INVALID_ARGUMENT` (`*out` untouched) when the solver has no grain, grain curve
+ * or seeding yarn line, or no uv yet (the message says which).
+ */
+enum weft_status weft_solver_grain(const struct weft_solver *solver, struct weft_grain_report *out);
 
 /**
  * Writes the Chebyshev error summary of the current uv to `*out`.

@@ -144,6 +144,21 @@ public:
         detail::check(weft_constraints_same_v(handle_.get(), vertices.data(), vertices.size()));
         return *this;
     }
+    /** The warp through `vertex` (-1: the vertex nearest the area centroid) runs along
+     *  (x, y, z) projected onto the surface, u increasing along it. */
+    Constraints &set_grain(double x, double y, double z, std::int64_t vertex = -1) {
+        detail::check(weft_constraints_set_grain(handle_.get(), x, y, z, vertex));
+        return *this;
+    }
+    /** The vertices (an edge path) are one warp yarn. */
+    Constraints &set_grain_curve(const std::vector<std::uint32_t> &vertices) {
+        detail::check(weft_constraints_set_grain_curve(handle_.get(), vertices.data(), vertices.size()));
+        return *this;
+    }
+    Constraints &clear_grain() {
+        detail::check(weft_constraints_clear_grain(handle_.get()));
+        return *this;
+    }
     /** The C handle (owned by this object). */
     const weft_constraints *get() const noexcept { return handle_.get(); }
 
@@ -177,6 +192,8 @@ public:
     /** Sets (or, with an empty function, removes) the progress callback. */
     void set_progress(Progress progress) { progress_ = std::move(progress); }
     void init_lscm() { detail::check(weft_solver_init_lscm(handle_.get())); }
+    /** Starts from the net draped along the grain; throws without a grain. */
+    void init_drape() { detail::check(weft_solver_init_drape(handle_.get())); }
     /** Warm start: 2 doubles per vertex. */
     void set_uv(const std::vector<double> &uv) {
         if (uv.size() % 2 != 0) {
@@ -205,6 +222,12 @@ public:
     weft_error_summary error() const {
         weft_error_summary out{};
         detail::check(weft_solver_error(handle_.get(), &out));
+        return out;
+    }
+    /** Where the warp runs against the grain; throws without a grain or before a start. */
+    weft_grain_report grain() const {
+        weft_grain_report out{};
+        detail::check(weft_solver_grain(handle_.get(), &out));
         return out;
     }
     std::vector<double> face_errors() const {

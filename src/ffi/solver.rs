@@ -121,6 +121,21 @@ pub struct weft_error_summary {
     pub max_shear_deg: f64,
 }
 
+/// Where the warp ended up against the requested grain (see `weft_solver_grain`).
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct weft_grain_report {
+    /// The grain direction used: projected onto the surface at `vertex`, unit length.
+    pub direction: [f64; 3],
+    /// The seed vertex: the grain's, else the one nearest the area centroid (or the middle
+    /// of the grain curve or of the seeding yarn line).
+    pub vertex: u32,
+    /// Angle in degrees between `direction` and the final warp (the 3D image of du) at
+    /// `vertex`; NaN when the uv is degenerate there.
+    pub angle_deg: f64,
+}
+
 /// Fabric measures of one face of the current uv.
 #[repr(C)]
 #[allow(non_camel_case_types)]
@@ -282,6 +297,19 @@ pub unsafe extern "C" fn weft_solver_init_lscm(solver: *mut weft_solver) -> weft
     })
 }
 
+/// Starts (again) from the draped net: a Chebyshev net walked on the surface from the grain
+/// vertex along the grain, LSCM filling what it does not reach. Optional: the first step
+/// starts from it when a grain is set. `WEFT_ERR_INVALID_ARGUMENT` when there is no grain,
+/// grain curve or same-u/same-v edge path to drape along.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_init_drape(solver: *mut weft_solver) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        s.inner.init_drape()?;
+        Ok(())
+    })
+}
+
 /// Starts from the given uv (warm start): `vertex_count x 2` doubles, u v per vertex;
 /// `vertex_count` must equal the mesh's and every value must be finite
 /// (`WEFT_ERR_INVALID_ARGUMENT`, naming the vertex).
@@ -411,6 +439,40 @@ pub unsafe extern "C" fn weft_solver_get_uv(
         }
         check_capacity(vertex_count, uv.len(), "uv_out", "vertices")?;
         unsafe { write_array(uv_out, 2 * uv.len(), "uv_out", uv.iter().flatten().copied()) }
+    })
+}
+
+/// Writes to `*out` where the warp of the current uv runs against the grain.
+/// `WEFT_ERR_INVALID_ARGUMENT` (`*out` untouched) when the solver has no grain, grain curve
+/// or seeding yarn line, or no uv yet (the message says which).
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_grain(
+    solver: *const weft_solver,
+    out: *mut weft_grain_report,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        let out = output(out, "out")?;
+        let Some(g) = s.inner.grain_report() else {
+            return Err(Failure::invalid(
+                "the solver has no grain: set one with weft_constraints_set_grain or \
+                 weft_constraints_set_grain_curve before weft_solver_new",
+            ));
+        };
+        if !s.inner.has_uv() {
+            return Err(Failure::invalid(
+                "the solver has no uv yet: call weft_solver_init_drape, weft_solver_init_lscm, \
+                 weft_solver_set_uv, weft_solver_step or weft_solver_flatten first",
+            ));
+        }
+        let report = weft_grain_report {
+            direction: g.direction,
+            vertex: g.vertex,
+            angle_deg: g.angle_deg,
+        };
+        // SAFETY: checked non-null and aligned.
+        unsafe { out.write(report) };
+        Ok(())
     })
 }
 

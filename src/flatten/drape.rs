@@ -1078,7 +1078,10 @@ mod tests {
         assert!(nodes.len() > 1000, "{} nodes", nodes.len());
         let mut cells = 0;
         for (&(i, j), &p) in &nodes {
-            assert!((norm3(p) - 1.0).abs() < 2e-3, "node ({i}, {j}) off the sphere");
+            assert!(
+                (norm3(p) - 1.0).abs() < 2e-3,
+                "node ({i}, {j}) off the sphere"
+            );
             for q in [(i + 1, j), (i, j + 1)] {
                 if let Some(&r) = nodes.get(&q) {
                     let l = norm3(sub3(r, p));

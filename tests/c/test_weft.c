@@ -478,6 +478,91 @@ static void test_threads(void) {
     free_grid(&g);
 }
 
+/* Grain control: the warp along the axis of the cylinder grid, the report, and bad values. */
+static void test_grain(void) {
+    test_mesh g = make_grid(12, 10, 1);
+    weft_mesh *mesh = new_mesh(&g);
+    weft_constraints *c = NULL;
+    CHECK_STATUS(weft_constraints_new(&c), WEFT_OK);
+    CHECK_STATUS(weft_constraints_set_grain(c, 0.0, 0.0, 0.0, -1), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("(0, 0, 0)");
+    CHECK_STATUS(weft_constraints_set_grain(c, NAN, 0.0, 1.0, -1), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_STATUS(weft_constraints_set_grain(c, 0.0, 0.0, 1.0, -2), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("-2");
+    CHECK_STATUS(weft_constraints_set_grain(c, 0.0, 0.0, 1.0, (int64_t)1 << 33), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_STATUS(weft_constraints_set_grain(NULL, 0.0, 0.0, 1.0, -1), WEFT_ERR_NULL_ARGUMENT);
+    uint32_t one = 0;
+    CHECK_STATUS(weft_constraints_set_grain_curve(c, &one, 1), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("two vertices");
+    CHECK_STATUS(weft_constraints_set_grain_curve(c, NULL, 2), WEFT_ERR_NULL_ARGUMENT);
+
+    weft_solver_options o = weft_solver_options_default();
+    o.tolerance = 1e-9;
+    o.max_iterations = 5000;
+    weft_solver *s = NULL;
+    /* A vertex out of range is named by weft_solver_new. */
+    CHECK_STATUS(weft_constraints_set_grain(c, 0.0, 0.0, 1.0, 500), WEFT_OK);
+    CHECK_STATUS(weft_solver_new(mesh, c, &o, &s), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("vertex 500");
+    /* A grain curve that is not an edge path. */
+    uint32_t gap[2] = {0, 5};
+    CHECK_STATUS(weft_constraints_clear_grain(c), WEFT_OK);
+    CHECK_STATUS(weft_constraints_set_grain_curve(c, gap, 2), WEFT_OK);
+    CHECK_STATUS(weft_solver_new(mesh, c, &o, &s), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("vertices 0 and 5 share no edge");
+    CHECK(s == NULL, "solver written on failure");
+
+    /* No grain: no report, *out untouched. */
+    weft_grain_report r;
+    r.vertex = 12345;
+    CHECK_STATUS(weft_constraints_clear_grain(c), WEFT_OK);
+    CHECK_STATUS(weft_solver_new(mesh, c, &o, &s), WEFT_OK);
+    CHECK_STATUS(weft_solver_init_drape(s), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_STATUS(weft_solver_flatten(s, NULL), WEFT_OK);
+    CHECK_STATUS(weft_solver_grain(s, &r), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("no grain");
+    CHECK(r.vertex == 12345, "report written on failure");
+    weft_solver_free(s);
+    s = NULL;
+
+    /* The grain along the axis through vertex 5 + 4 * 13. */
+    uint32_t at = 5 + 4 * 13;
+    CHECK_STATUS(weft_constraints_set_grain(c, 0.0, 0.0, 1.0, at), WEFT_OK);
+    CHECK_STATUS(weft_solver_new(mesh, c, &o, &s), WEFT_OK);
+    CHECK_STATUS(weft_solver_grain(s, &r), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("no uv yet");
+    CHECK_STATUS(weft_solver_grain(s, NULL), WEFT_ERR_NULL_ARGUMENT);
+    weft_report rep;
+    CHECK_STATUS(weft_solver_flatten(s, &rep), WEFT_OK);
+    CHECK_STATUS(weft_solver_grain(s, &r), WEFT_OK);
+    weft_error_summary e;
+    CHECK_STATUS(weft_solver_error(s, &e), WEFT_OK);
+    printf("grain: vertex %u, angle %.3e deg, direction (%g, %g, %g), error_avg %.3e, %u iterations\n", r.vertex,
+           r.angle_deg, r.direction[0], r.direction[1], r.direction[2], e.error_avg, rep.iterations);
+    CHECK(r.vertex == at, "grain vertex %u", r.vertex);
+    CHECK(r.angle_deg <= 0.5, "grain angle %g", r.angle_deg);
+    CHECK(fabs(r.direction[2] - 1.0) < 1e-9, "direction z %g", r.direction[2]);
+    CHECK(e.error_avg <= 1e-12, "error_avg %g", e.error_avg);
+    weft_solver_free(s);
+    s = NULL;
+
+    /* A grain curve up column 3, drawn from the top down: u increases downwards. */
+    uint32_t column[11];
+    for (uint32_t j = 0; j <= 10; ++j) column[j] = 3 + (10 - j) * 13;
+    CHECK_STATUS(weft_constraints_clear_grain(c), WEFT_OK);
+    CHECK_STATUS(weft_constraints_set_grain_curve(c, column, 11), WEFT_OK);
+    CHECK_STATUS(weft_solver_new(mesh, c, &o, &s), WEFT_OK);
+    CHECK_STATUS(weft_solver_flatten(s, NULL), WEFT_OK);
+    CHECK_STATUS(weft_solver_grain(s, &r), WEFT_OK);
+    CHECK(r.angle_deg <= 0.5, "curve grain angle %g", r.angle_deg);
+    CHECK(fabs(r.direction[2] + 1.0) < 1e-9, "curve direction z %g", r.direction[2]);
+    CHECK(r.vertex % 13 == 3, "curve vertex %u", r.vertex);
+    weft_solver_free(s);
+    weft_constraints_free(c);
+    weft_mesh_free(mesh);
+    free_grid(&g);
+}
+
 int main(int argc, char **argv) {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
     test_struct_layouts();
@@ -488,6 +573,7 @@ int main(int argc, char **argv) {
     test_obj_files();
     test_solver();
     test_threads();
+    test_grain();
     printf("weft C tests: %d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

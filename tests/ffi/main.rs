@@ -14,4 +14,5 @@ mod cut_ffi;
 mod deform_cli_ffi;
 mod ffi_api;
 mod ffi_header;
+mod grain_ffi;
 mod isolines;

@@ -40,6 +40,7 @@ mod deform_chebyshev;
 mod export;
 mod flatten_constraints;
 mod flatten_grain;
+mod flatten_grain_cli;
 mod flatten_invariance;
 mod flatten_known_answers;
 mod flatten_monotone;

@@ -23,13 +23,13 @@ from .deform import Deformer, DeformReport, deformer_options
 from .export import Pattern, boundary_loops, grain_line, polygon_area, read_obj_uv, write_obj
 from .isolines import AXIS_BOTH, AXIS_U, AXIS_V, Net, Polyline, isolines, net
 from .mesh import Mesh
-from .solver import ErrorSummary, FaceMetrics, Report, Solver, flatten, solver_options
+from .solver import ErrorSummary, FaceMetrics, GrainReport, Report, Solver, flatten, solver_options
 
 __version__ = "0.1.0"
 
 __all__ = [
     "AXIS_BOTH", "AXIS_U", "AXIS_V", "Constraints", "Cut", "DeformReport", "Deformer",
-    "ErrorSummary", "FaceMetrics", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
+    "ErrorSummary", "FaceMetrics", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
     "Polyline", "Report", "Seam", "Solver", "Status", "WeftError", "boundary_loops",
     "cut_along", "cut_to_disk", "deformer_options", "flatten", "grain_line", "has",
     "isolines", "library_path", "net", "polygon_area", "read_obj_uv", "solver_options",

@@ -74,6 +74,16 @@ class ErrorSummary(Structure):
     ]
 
 
+class GrainReport(Structure):
+    """``struct weft_grain_report``."""
+
+    _fields_ = [
+        ("direction", c_double * 3),
+        ("vertex", c_uint32),
+        ("angle_deg", c_double),
+    ]
+
+
 class FaceMetrics(Structure):
     """``struct weft_face_metrics``."""
 
@@ -121,6 +131,7 @@ STRUCTS: Dict[str, type] = {
     "weft_solver_options": SolverOptions,
     "weft_report": Report,
     "weft_error_summary": ErrorSummary,
+    "weft_grain_report": GrainReport,
     "weft_face_metrics": FaceMetrics,
     "weft_deformer_options": DeformerOptions,
     "weft_deform_report": DeformReport,
@@ -157,12 +168,16 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_constraints_pin_uv": (_S, [_P, c_uint32, c_double, c_double]),
     "weft_constraints_same_u": (_S, [_P, _U32, c_size_t]),
     "weft_constraints_same_v": (_S, [_P, _U32, c_size_t]),
+    "weft_constraints_set_grain": (_S, [_P, c_double, c_double, c_double, c_int64]),
+    "weft_constraints_set_grain_curve": (_S, [_P, _U32, c_size_t]),
+    "weft_constraints_clear_grain": (_S, [_P]),
     # solver
     "weft_solver_options_default": (SolverOptions, []),
     "weft_solver_new": (_S, [_P, _P, POINTER(SolverOptions), _PP]),
     "weft_solver_free": (None, [_P]),
     "weft_solver_set_progress": (_S, [_P, c_void_p, c_void_p]),
     "weft_solver_init_lscm": (_S, [_P]),
+    "weft_solver_init_drape": (_S, [_P]),
     "weft_solver_set_uv": (_S, [_P, _D, c_size_t]),
     "weft_solver_step": (_S, [_P, c_uint32, POINTER(Report)]),
     "weft_solver_flatten": (_S, [_P, POINTER(Report)]),
@@ -171,6 +186,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_solver_iterations": (c_uint32, [_P]),
     "weft_solver_get_uv": (_S, [_P, _D, c_size_t]),
     "weft_solver_error": (_S, [_P, POINTER(ErrorSummary)]),
+    "weft_solver_grain": (_S, [_P, POINTER(GrainReport)]),
     "weft_solver_face_errors": (_S, [_P, _D, c_size_t]),
     "weft_solver_shear_angles": (_S, [_P, _D, c_size_t]),
     "weft_solver_face_metrics": (_S, [_P, POINTER(FaceMetrics), c_size_t]),

@@ -65,6 +65,18 @@ class ErrorSummary(_DictLike):
 
 
 @dataclass(frozen=True)
+class GrainReport(_DictLike):
+    """Where the warp ended up against the grain (``weft_grain_report``)."""
+
+    #: The grain direction used: projected onto the surface at ``vertex``, unit.
+    direction: "tuple[float, float, float]"
+    #: The grain's vertex (given, or chosen: nearest the centroid / the curve's middle).
+    vertex: int
+    #: Degrees between ``direction`` and the final warp at ``vertex``.
+    angle_deg: float
+
+
+@dataclass(frozen=True)
 class FaceMetrics:
     """Per-face fabric measures of the current uv, one array entry per face."""
 
@@ -203,6 +215,11 @@ class Solver(Handle):
         """Start (again) from the LSCM flattening, honouring the constraints."""
         _lib.call("weft_solver_init_lscm", self._handle)
 
+    def init_drape(self) -> None:
+        """Start (again) from the net draped along the grain (the default start when the
+        constraints set a grain); ``INVALID_ARGUMENT`` without one."""
+        _lib.call("weft_solver_init_drape", self._handle)
+
     def set_uv(self, uv: Any) -> None:
         """Start from the given ``n x 2`` uv (warm start)."""
         a = as_f64(uv, 2, "uv")
@@ -251,6 +268,20 @@ class Solver(Handle):
             float(e.error_sum), float(e.error_avg), float(e.face_min), float(e.face_max),
             int(e.flipped), float(e.max_shear_deg),
         )
+
+    def grain(self) -> Optional[GrainReport]:
+        """Where the warp of the current uv runs against the grain; None when the
+        constraints set no grain (or grain curve).
+
+        Raises:
+            WeftError: ``INVALID_ARGUMENT`` before the solver has a uv.
+        """
+        g = _lib.GrainReport()
+        status = _lib.fn("weft_solver_grain")(self._handle, byref(g))
+        if status == Status.INVALID_ARGUMENT and "has no grain" in _lib.last_error_message():
+            return None
+        _lib.check(status)
+        return GrainReport(tuple(float(d) for d in g.direction), int(g.vertex), float(g.angle_deg))
 
     def _per_face(self, name: str) -> np.ndarray:
         out = np.empty(self.triangle_count, dtype=np.float64)

@@ -71,9 +71,12 @@ pub fn parse_seams(text: &str) -> Result<(Vec<Vec<u32>>, Vec<usize>), String> {
 }
 
 /// Reads `input`, cuts it, flattens the cut mesh and has `write(cut, uv)` write the
-/// outputs (the OBJ on the original mesh: [`weft::seams::write_obj_cut`]).
+/// outputs (the OBJ on the original mesh: [`weft::seams::write_obj_cut`]). The cut keeps
+/// every original vertex index, so `constraints` name vertices of the mesh as given (a
+/// grain curve must then not cross a seam: its edges must survive the cut).
 pub fn run(
     input: &Path,
+    constraints: &weft::Constraints,
     options: &SolverOptions,
     auto_cut: bool,
     seams: Option<&Path>,
@@ -104,7 +107,11 @@ pub fn run(
         _ => cut_to_disk(&mesh).map_err(|e| label(e, &input.display().to_string()))?,
     };
     let seconds_cut = t.elapsed().as_secs_f64();
-    let mut outcome = pipeline::flatten_mesh(cut.mesh(), input, options, progress)?;
+    let mut outcome = pipeline::flatten_mesh(cut.mesh(), input, constraints, options, progress)?;
+    // The report names the vertex of the mesh as given, not of the cut mesh.
+    if let Some(g) = &mut outcome.grain {
+        g.vertex = cut.vertex_map()[g.vertex as usize];
+    }
     let t_write = Instant::now();
     write(&cut, &outcome.uv)?;
     outcome.timings.read = t_read;

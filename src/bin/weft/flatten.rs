@@ -119,6 +119,97 @@ pub struct FlattenArgs {
     /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
     #[arg(long, value_name = "seams.txt")]
     pub seams: Option<PathBuf>,
+    /// Grain line: the warp yarn through --grain-at runs along X,Y,Z projected onto the
+    /// surface there, u increasing along it; the flattening starts from a net draped along
+    /// it
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_direction, allow_hyphen_values = true)]
+    pub grain: Option<[f64; 3]>,
+    /// The vertex (0-based) the grain runs through [default: the vertex nearest the area
+    /// centroid; with --grain-curve, its middle]
+    #[arg(long, value_name = "V")]
+    pub grain_at: Option<u32>,
+    /// A vertex path that must be one warp yarn (e.g. the centre front): 0-based vertex
+    /// indices along an edge path, separated by whitespace or commas, over any number of
+    /// lines ('#' starts a comment); u increases along the file's order, or along --grain
+    #[arg(long, value_name = "curve.txt")]
+    pub grain_curve: Option<PathBuf>,
+}
+
+/// Parses `X,Y,Z`: three finite numbers, not all zero.
+fn parse_direction(text: &str) -> Result<[f64; 3], String> {
+    let words: Vec<&str> = text.split(',').map(str::trim).collect();
+    let numbers: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
+    if words.len() != 3 || numbers.len() != 3 || numbers.iter().any(|x| !x.is_finite()) {
+        return Err(format!("{text:?} is not three finite numbers X,Y,Z"));
+    }
+    if numbers.iter().all(|&x| x == 0.0) {
+        return Err(format!(
+            "{text:?} is the zero vector; the grain needs a direction"
+        ));
+    }
+    Ok([numbers[0], numbers[1], numbers[2]])
+}
+
+/// Reads a grain curve file (see `--grain-curve`); errors name the file and the line.
+fn read_grain_curve(path: &Path) -> Result<Vec<u32>, Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Failure::input(format!(
+            "cannot read the grain curve file {}: {e}",
+            path.display()
+        ))
+    })?;
+    parse_grain_curve(&text).map_err(|m| Failure::input(format!("{}: {m}", path.display())))
+}
+
+fn parse_grain_curve(text: &str) -> Result<Vec<u32>, String> {
+    let mut curve = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for word in line.split(|c: char| c == ',' || c.is_whitespace()) {
+            if word.is_empty() {
+                continue;
+            }
+            curve.push(word.parse::<u32>().map_err(|_| {
+                format!(
+                    "line {}: {word:?} is not a vertex index (0-based, non-negative)",
+                    i + 1
+                )
+            })?);
+        }
+    }
+    if curve.len() < 2 {
+        return Err(format!(
+            "the grain curve needs at least two vertices along an edge path, got {}",
+            curve.len()
+        ));
+    }
+    Ok(curve)
+}
+
+/// The grain constraints of the command line.
+fn grain_constraints(args: &FlattenArgs) -> Result<weft::Constraints, Failure> {
+    let mut c = weft::Constraints::new();
+    if let Some(path) = &args.grain_curve {
+        c.set_grain_curve(&read_grain_curve(path)?);
+    }
+    match (args.grain, args.grain_at) {
+        (Some(d), at) => {
+            c.set_grain(d, at);
+        }
+        (None, Some(v)) => {
+            return Err(Failure::input(format!(
+                "--grain-at {v} needs --grain X,Y,Z (a grain curve alone runs through its \
+                 middle)"
+            )));
+        }
+        (None, None) => {}
+    }
+    if args.method == MethodArg::Lscm && (c.grain().is_some() || c.grain_curve().is_some()) {
+        return Err(Failure::input(
+            "--grain and --grain-curve need --method chebyshev or arap (lscm has no draped start)",
+        ));
+    }
+    Ok(c)
 }
 
 /// Where the bundled mesh may be: under the current directory, then under the source tree
@@ -158,8 +249,10 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         Some(p) => p.clone(),
         None => bundled_mesh()?,
     };
+    let constraints = grain_constraints(args)?;
     let mut inputs = vec![input.as_path()];
     inputs.extend(args.seams.as_deref());
+    inputs.extend(args.grain_curve.as_deref());
     let mut outputs = vec![Out {
         option: "-o",
         path: &args.output,
@@ -190,6 +283,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         };
         cut::run(
             &input,
+            &constraints,
             &options,
             args.auto_cut,
             seams,
@@ -211,7 +305,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
                 |mut w| weft::export::write_obj_to_writer(&mut w, mesh, uv),
             )
         };
-        pipeline::run_with(&input, &options, &mut on_progress, write)
+        pipeline::run_with(&input, &constraints, &options, &mut on_progress, write)
     };
     progress.finish();
     let outcome = result?;
@@ -343,13 +437,21 @@ fn summary(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) ->
         t.total, t.read, t.setup, t.lscm, t.iterate, t.write
     );
     s += &format!(
-        "  error_avg       {:.4e}  (Σ A·D² / Σ A; LSCM start {:.4e})\n",
-        e.error_avg, o.lscm_error.error_avg
+        "  error_avg       {:.4e}  (Σ A·D² / Σ A; {} start {:.4e})\n",
+        e.error_avg,
+        if o.grain.is_some() { "draped" } else { "LSCM" },
+        o.lscm_error.error_avg
     );
     s += &format!("  error_sum       {:.4e}\n", e.error_sum);
     s += &format!("  face_error_max  {:.4e}\n", e.face_max);
     s += &format!("  flipped         {}\n", e.flipped);
     s += &format!("  max shear       {:.2}°\n", e.max_shear_deg);
+    if let Some(g) = &o.grain {
+        s += &format!(
+            "  grain           vertex {}, warp {:.3}° off the grain\n",
+            g.vertex, g.angle_deg
+        );
+    }
     s
 }
 
@@ -378,6 +480,10 @@ struct JsonReport {
     face_error_max: f64,
     flipped: u32,
     max_shear_deg: f64,
+    /// The grain used and where the warp ended up (`direction`, `vertex`, `angle_deg`);
+    /// null without --grain / --grain-curve.
+    grain: Option<weft::GrainReport>,
+    /// The error of the start: LSCM, or the draped net with a grain.
     lscm_error_avg: f64,
     lscm_flipped: u32,
     objective: Option<f64>,
@@ -444,6 +550,7 @@ impl JsonReport {
             face_error_max: o.error.face_max,
             flipped: o.error.flipped,
             max_shear_deg: o.error.max_shear_deg,
+            grain: o.grain,
             lscm_error_avg: o.lscm_error.error_avg,
             lscm_flipped: o.lscm_error.flipped,
             objective: o.objective_last,

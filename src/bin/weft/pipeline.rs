@@ -5,7 +5,9 @@ use crate::Failure;
 use std::ops::ControlFlow;
 use std::path::Path;
 use std::time::Instant;
-use weft::{Constraints, ErrorKind, ErrorSummary, Mesh, Report, Solver, SolverOptions};
+use weft::{
+    Constraints, ErrorKind, ErrorSummary, GrainReport, Mesh, Report, Solver, SolverOptions,
+};
 
 /// Wall-clock seconds of each stage.
 #[derive(Debug, Clone, Copy, Default)]
@@ -30,8 +32,10 @@ pub struct Outcome {
     pub faces: usize,
     pub unreferenced: usize,
     pub report: Report,
-    /// The error of the LSCM start.
+    /// The error of the start (LSCM, or the draped net when a grain is set).
     pub lscm_error: ErrorSummary,
+    /// Where the warp ended up against the grain; `None` without a grain.
+    pub grain: Option<GrainReport>,
     /// The error of the final uv.
     pub error: ErrorSummary,
     /// The objective of the first and the last iteration (None without iterations).
@@ -62,14 +66,16 @@ pub fn run(
     options: &SolverOptions,
     progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
 ) -> Result<Outcome, Failure> {
-    run_with(input, options, progress, |mesh, uv| {
+    run_with(input, &Constraints::new(), options, progress, |mesh, uv| {
         weft::export::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e))
     })
 }
 
-/// [`run`] with the outputs written by `write(mesh, uv)` (timed as the write stage).
+/// [`run`] with `constraints` and the outputs written by `write(mesh, uv)` (timed as the
+/// write stage).
 pub fn run_with(
     input: &Path,
+    constraints: &Constraints,
     options: &SolverOptions,
     progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
     write: impl FnOnce(&Mesh, &[[f64; 2]]) -> Result<(), Failure>,
@@ -78,7 +84,7 @@ pub fn run_with(
     let start = Instant::now();
     let mesh = load(input)?;
     let t_read = start.elapsed().as_secs_f64();
-    let mut outcome = flatten_mesh(&mesh, input, options, progress)?;
+    let mut outcome = flatten_mesh(&mesh, input, constraints, options, progress)?;
     let t_write = Instant::now();
     write(&mesh, &outcome.uv)?;
     outcome.timings.read = t_read;
@@ -87,15 +93,17 @@ pub fn run_with(
     Ok(outcome)
 }
 
-/// Validates, starts from LSCM and iterates; `name` labels mesh errors.
+/// Validates, starts (from the draped net when `constraints` set a grain, else from LSCM)
+/// and iterates; `name` labels mesh errors.
 pub fn flatten_mesh(
     mesh: &Mesh,
     name: &Path,
+    constraints: &Constraints,
     options: &SolverOptions,
     progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
 ) -> Result<Outcome, Failure> {
     let t = Instant::now();
-    let mut solver = Solver::new(mesh, &Constraints::new(), options).map_err(|e| {
+    let mut solver = Solver::new(mesh, constraints, options).map_err(|e| {
         let mut f = Failure::from_weft(&e);
         if matches!(e.kind, ErrorKind::InvalidMesh | ErrorKind::NotDisk) {
             f.message = format!("{}: {}", name.display(), f.message);
@@ -104,7 +112,13 @@ pub fn flatten_mesh(
     })?;
     let setup = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    solver.init_lscm().map_err(|e| Failure::from_weft(&e))?;
+    let grain = constraints.grain().is_some() || constraints.grain_curve().is_some();
+    if grain && options.method != weft::Method::Lscm {
+        solver.init_drape()
+    } else {
+        solver.init_lscm()
+    }
+    .map_err(|e| Failure::from_weft(&e))?;
     let lscm = t.elapsed().as_secs_f64();
     let lscm_error = solver.error();
     let t = Instant::now();
@@ -127,6 +141,7 @@ pub fn flatten_mesh(
         report,
         lscm_error,
         error,
+        grain: solver.grain_report().filter(|_| grain),
         objective_first: history.first().copied(),
         objective_last: history.last().copied(),
         uv: solver.uv().to_vec(),
