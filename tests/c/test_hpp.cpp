@@ -54,6 +54,28 @@ int main() {
     EXPECT(solver.error().flipped == 0);
 
     // Errors are exceptions carrying status and message.
+    {
+        // The grain along the cylinder's axis (z) through vertex 4 + 3 * 17.
+        weft::Constraints grain;
+        grain.set_grain(0.0, 0.0, 1.0, 4 + 3 * 17);
+        weft::Solver g(mesh, grain, o);
+        g.flatten();
+        weft_grain_report gr = g.grain();
+        EXPECT(gr.vertex == 4 + 3 * 17 && gr.angle_deg <= 0.5 && std::fabs(gr.direction[2] - 1.0) < 1e-9);
+        EXPECT(g.error().error_avg <= 1e-12);
+        try {
+            grain.set_grain(0.0, 0.0, 0.0);
+            EXPECT(false);
+        } catch (const weft::Error &e) {
+            EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT);
+        }
+        try {
+            (void)solver.grain();
+            EXPECT(false);
+        } catch (const weft::Error &e) {
+            EXPECT(e.message().find("no grain") != std::string::npos);
+        }
+    }
     try {
         weft::Mesh bad({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 7});
         EXPECT(false);
