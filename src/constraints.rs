@@ -61,8 +61,13 @@ impl Constraints {
         }
     }
 
+    /// No pins, no yarn lines, no grain and no grain curve.
     pub fn is_empty(&self) -> bool {
-        self.pins.is_empty() && self.same_u.is_empty() && self.same_v.is_empty()
+        self.pins.is_empty()
+            && self.same_u.is_empty()
+            && self.same_v.is_empty()
+            && self.grain.is_none()
+            && self.grain_curve.is_none()
     }
 
     /// Sets the grain: the warp yarn through `at_vertex` (default: the vertex nearest the

@@ -25,7 +25,7 @@
 //!   leaves the mesh. Nodes are made in a fixed order, so the net is deterministic.
 //! - Every mesh vertex in a net cell gets uv = h (i + s, j + t), (s, t) the bilinear
 //!   coordinates of its nearest point on the cell (Gauss–Newton); the vertices no cell
-//!   reaches are filled by LSCM with the reached ones pinned (done by the solver).
+//!   reaches are filled by LSCM with the reached ones pinned (in `grain`).
 //!
 //! Shapes: `uv` is `#V by 2`; net indices are `(i, j)` in `i32`. Preconditions: a
 //! validated, consistently oriented disk mesh; `g` a unit vector tangent at the seed.
@@ -477,10 +477,11 @@ fn exit_edge(s: &Surface, f: u32, x: [f64; 3], d: [f64; 3], entry: usize) -> Opt
         let ax = [a[0] - x2[0], a[1] - x2[1]];
         let sr = cross2(ax, e) / denom;
         let tau = cross2(ax, d2) / denom;
-        if sr > 1e-12 * scale && (-1e-9..=1.0 + 1e-9).contains(&tau) {
-            if best.is_none_or(|b| sr < b.0) {
-                best = Some((sr, k, tau.clamp(0.0, 1.0)));
-            }
+        if sr > 1e-12 * scale
+            && (-1e-9..=1.0 + 1e-9).contains(&tau)
+            && best.map_or(true, |b| sr < b.0)
+        {
+            best = Some((sr, k, tau.clamp(0.0, 1.0)));
         }
     }
     best.map(|b| (b.1, b.2))
@@ -521,7 +522,9 @@ pub fn drape(
         },
     );
     // Generators: +u, −u (warp), +v, −v (weft).
-    let arms: [((i32, i32), f64, Option<&Vec<u32>>, bool); 4] = [
+    // (index step, polar angle, vertex path, whether the path is walked forwards)
+    type Arm<'p> = ((i32, i32), f64, Option<&'p Vec<u32>>, bool);
+    let arms: [Arm; 4] = [
         ((1, 0), a0, seed.warp_path.as_ref(), true),
         ((-1, 0), a0 + 2.0 * quarter, seed.warp_path.as_ref(), false),
         ((0, 1), a0 + quarter, seed.weft_path.as_ref(), true),
@@ -650,7 +653,7 @@ struct Search {
 fn rhombus(s: &Surface, search: &mut Search, a: Node, b: Node, c: Node, h: f64) -> Option<Node> {
     let ab = sub3(b.p, a.p);
     let l = norm3(ab);
-    if !(l > 0.0) || l >= 2.0 * h {
+    if l.is_nan() || l <= 0.0 || l >= 2.0 * h {
         return None;
     }
     let m = scale3(add3(a.p, b.p), 0.5);
@@ -702,7 +705,7 @@ fn rhombus(s: &Surface, search: &mut Search, a: Node, b: Node, c: Node, h: f64) 
                 let x = add3(m, add3(scale3(e1, r * cos), scale3(e2, r * sin)));
                 if inside(s, f, x) {
                     let d = norm3(sub3(x, guess));
-                    if best.is_none_or(|b| d < b.0) {
+                    if best.map_or(true, |b| d < b.0) {
                         best = Some((d, Node { p: x, face: f }));
                     }
                 }
@@ -797,6 +800,11 @@ impl Net {
         self.order.len()
     }
 
+    /// No nodes (never: the seed is one).
+    pub fn is_empty(&self) -> bool {
+        self.order.is_empty()
+    }
+
     /// uv of every vertex that lies in a net cell (`None` elsewhere and for unreferenced
     /// vertices): h (i + s, j + t) with (s, t) the bilinear coordinates of its nearest point
     /// on the nearest cell within a quarter of h.
@@ -812,7 +820,9 @@ impl Net {
                 (x[2] / side).floor() as i64,
             )
         };
-        let mut cells: Vec<((i32, i32), [[f64; 3]; 4])> = Vec::new();
+        // (index of P00, the corners P00, P10, P01, P11)
+        type Cell = ((i32, i32), [[f64; 3]; 4]);
+        let mut cells: Vec<Cell> = Vec::new();
         let mut centres: Vec<[f64; 3]> = Vec::new();
         let mut grid: IndexMap<(i64, i64, i64), Vec<u32>> = IndexMap::default();
         for &(i, j) in &self.order {
@@ -860,8 +870,9 @@ impl Net {
                         .into_iter()
                         .fold(0.0, f64::max);
                     let key = (if out <= 1e-9 { 0.0 } else { out }, dist);
-                    let better =
-                        best.is_none_or(|b| key.0 < b.0 .0 || (key.0 == b.0 .0 && key.1 < b.0 .1));
+                    let better = best.map_or(true, |b| {
+                        key.0 < b.0 .0 || (key.0 == b.0 .0 && key.1 < b.0 .1)
+                    });
                     if out <= 0.25 && dist <= 0.25 * h && better {
                         let uv = [h * (*i as f64 + st[0]), h * (*j as f64 + st[1])];
                         best = Some((key, uv));
@@ -898,7 +909,7 @@ fn bilinear_inverse(q: &[[f64; 3]; 4], x: [f64; 3]) -> Option<([f64; 2], f64)> {
         }
         let (a, b, c) = (dot3(xs, xs), dot3(xs, xt), dot3(xt, xt));
         let det = a * c - b * b;
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             return None;
         }
         let (gs, gt) = (dot3(xs, r), dot3(xt, r));
@@ -973,7 +984,7 @@ pub fn project_grain(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> R
     let d = scale3(d, 1.0 / l);
     let t = sub3(d, scale3(n, dot3(d, n)));
     let lt = norm3(t);
-    if !(lt > 1e-6) {
+    if lt.is_nan() || lt <= 1e-6 {
         return Err(Error::invalid_argument(format!(
             "the grain direction ({}, {}, {}) is along the surface normal at vertex {v}",
             d[0], d[1], d[2]
@@ -987,12 +998,10 @@ pub fn project_grain(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> R
 pub fn central_vertex(mesh: &Mesh, geometry: &FaceGeometry, referenced: &[bool]) -> u32 {
     let p = mesh.positions();
     let tris = mesh.triangles();
-    let mut c = [0.0; 3];
-    for k in 0..3 {
-        c[k] = crate::linalg::deterministic_sum(tris.len(), |t| {
-            geometry.area[t] * centroid(p, tris[t])[k]
-        }) / geometry.total_area;
-    }
+    let c: [f64; 3] = std::array::from_fn(|k| {
+        crate::linalg::deterministic_sum(tris.len(), |t| geometry.area[t] * centroid(p, tris[t])[k])
+            / geometry.total_area
+    });
     let mut best = (0u32, f64::INFINITY);
     for (v, q) in p.iter().enumerate() {
         let d = norm3(sub3(*q, c));

@@ -107,7 +107,7 @@ pub fn seed_for(
                 continue;
             }
             let l = path_length(mesh, line);
-            if best.is_none_or(|b| l > b.0) {
+            if best.map_or(true, |b| l > b.0) {
                 best = Some((l, axis, line));
             }
         }

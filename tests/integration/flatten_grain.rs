@@ -123,6 +123,12 @@ fn cylinder_grain_along_the_axis_is_exact_and_straight() {
         worst <= 0.5,
         "the warp is {worst}° off the axis on some face"
     );
+    // Without a grain the development is just as exact but turned: the warp spirals.
+    let plain = run(&mesh, &Constraints::new(), &fine());
+    let spiral = warp_angles_to(&mesh, plain.uv(), [0.0, 1.0, 0.0])
+        .into_iter()
+        .fold(0.0, f64::max);
+    println!("cylinder without grain: the warp up to {spiral:.1}° off the axis");
 }
 
 /// Per face, the angle in degrees between the warp (image of ∂/∂u) and the line `axis`.
@@ -312,4 +318,28 @@ fn bad_grains_are_refused_naming_the_vertex() {
     let e = s.init_drape().unwrap_err();
     assert_eq!(e.kind, ErrorKind::InvalidArgument);
     assert!(s.grain_report().is_none());
+}
+
+/// The draped start (quadrants made side by side, vertices located in parallel) and the
+/// iterations after it are bit-identical in pools of 1, 2 and 8 threads.
+#[test]
+fn draped_flattening_is_bit_identical_for_any_thread_count() {
+    let mesh = generate::bodice_front(48, 5);
+    let run = || {
+        let s = run(&mesh, &grain([0.0, 1.0, 0.0]), &SolverOptions::default());
+        let bits: Vec<u64> = s.uv().iter().flatten().map(|x| x.to_bits()).collect();
+        (bits, s.iterations())
+    };
+    let serial = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(run);
+    for threads in [2, 8] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        assert!(pool.install(run) == serial, "{threads} threads: uv differs");
+    }
 }
