@@ -45,14 +45,15 @@ pub fn seed_for(
     let grain = constraints.grain();
     if let Some(g) = grain {
         if let Some(v) = g.at_vertex {
-            if v as usize >= n || !topology.referenced[v as usize] {
+            if v as usize >= n {
                 return Err(Error::invalid_argument(format!(
-                    "the grain names vertex {v}, but the mesh has {n} vertices{}",
-                    if (v as usize) < n {
-                        " and no face uses it"
-                    } else {
-                        ""
-                    }
+                    "the grain names vertex {v}, but the mesh has {n} vertices"
+                ))
+                .at_vertex(v));
+            }
+            if !topology.referenced[v as usize] {
+                return Err(Error::invalid_argument(format!(
+                    "the grain names vertex {v}, which no face uses"
                 ))
                 .at_vertex(v));
             }
