@@ -1100,11 +1100,6 @@ pub fn path_middle(mesh: &Mesh, path: &[u32]) -> usize {
         .unwrap_or(0)
 }
 
-/// The tangent at `v` perpendicular to `d` with (d, n × d) positively oriented.
-pub fn weft_direction(mesh: &Mesh, topology: &Topology, v: u32, d: [f64; 3]) -> [f64; 3] {
-    unit(cross3(vertex_normal(mesh, topology, v), d))
-}
-
 #[cfg(test)]
 pub(crate) fn net_nodes(net: &Net) -> Vec<((i32, i32), [f64; 3])> {
     net.order.iter().map(|k| (*k, net.nodes[k].p)).collect()
