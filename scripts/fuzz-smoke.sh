@@ -1,15 +1,26 @@
 #!/usr/bin/env bash
-# Smoke run of weft's cargo-fuzz targets (fuzz/): each target for FUZZ_SECONDS (default 20,
-# so ~60 s for the three) over its in-tree corpus fuzz/corpus/<target>, seeds only read
-# (new inputs go to a scratch dir). Any crash, leak or timeout fails the script; the
-# reproducer lands in fuzz/artifacts/<target>/.
+# Smoke run of weft's cargo-fuzz targets (fuzz/): FUZZ_TOTAL_SECONDS (default 60) of fuzzing
+# divided evenly among the targets (FUZZ_SECONDS per target overrides the share), over each
+# target's in-tree corpus fuzz/corpus/<target>, seeds only read (new inputs go to a scratch
+# dir). Any crash, leak, timeout or out-of-memory fails the script; the reproducer lands in
+# fuzz/artifacts/<target>/.
 # Needs the nightly toolchain and cargo-fuzz; when they are missing and cannot be installed
 # (offline), prints "SKIPPED: ..." naming what is missing and exits 0.
-# Long runs:  cargo +nightly fuzz run <target> fuzz/corpus/<target> -- -max_total_time=600
+#
+# Long runs, e.g. an hour per target (the same build, limits and scratch corpora):
+#   FUZZ_SECONDS=3600 bash scripts/fuzz-smoke.sh
+# or one target, keeping what it finds in its corpus (minimise it with
+# `cargo +nightly fuzz cmin <target>` before committing):
+#   cargo +nightly fuzz run --target-dir ~/.cache/weft/fuzz-target <target> \
+#       fuzz/corpus/<target> -- -max_total_time=3600 -rss_limit_mb=2048 -timeout=20
+# Reproduce a crash: the same command with fuzz/artifacts/<target>/<file> for the corpus.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${FUZZ_SECONDS:-20}
-targets=(obj_off_reader validator c_api_sequence)
+targets=(obj_off_reader validator c_api_sequence stl_reader seams_reader handles_reader
+    isolines_options)
+total=${FUZZ_TOTAL_SECONDS:-60}
+seconds=${FUZZ_SECONDS:-$(( total / ${#targets[@]} ))}
+(( seconds >= 1 )) || seconds=1
 
 skip() { echo "SKIPPED fuzz smoke: $*"; exit 0; }
 

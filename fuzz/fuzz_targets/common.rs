@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 use arbitrary::Arbitrary;
+use weft::{ErrorKind, Mesh};
 
 /// A mesh description: either raw arrays or a grid with edits.
 #[derive(Arbitrary, Debug, Clone)]
@@ -176,4 +177,44 @@ pub fn names_elements(message: &str, vertex: Option<u32>, face: Option<u32>) -> 
         .collect();
     let has = |x: u32| numbers.contains(&x.to_string().as_str());
     vertex.is_none_or(has) && face.is_none_or(has)
+}
+
+/// What every mesh a reader returns must satisfy: non-empty, indices in range, finite
+/// coordinates (within the readers' 1e150), and a validation report that can be built and
+/// printed whose first error has a mesh kind and a message.
+pub fn check_read_mesh(m: &Mesh) {
+    let nv = m.vertex_count();
+    assert!(nv > 0 && m.triangle_count() > 0, "empty mesh accepted");
+    for t in m.triangles() {
+        assert!(
+            t.iter().all(|&i| (i as usize) < nv),
+            "index out of range accepted: {t:?}"
+        );
+    }
+    for p in m.positions() {
+        assert!(
+            p.iter().all(|c| c.is_finite() && c.abs() <= 1e150),
+            "bad coordinate accepted: {p:?}"
+        );
+    }
+    let report = m.validate();
+    let _ = report.to_string();
+    if let Some(e) = report.first_error() {
+        assert!(matches!(
+            e.kind,
+            ErrorKind::InvalidMesh | ErrorKind::NotDisk
+        ));
+        assert!(!e.message.is_empty());
+    }
+}
+
+/// A reader's refusal of in-memory bytes: `InvalidMesh` (never `Io`) with a message.
+pub fn check_read_error(e: &weft::Error) {
+    assert_eq!(
+        e.kind,
+        ErrorKind::InvalidMesh,
+        "unexpected kind for {:?}",
+        e
+    );
+    assert!(!e.message.is_empty());
 }

@@ -5,44 +5,11 @@
 //! per vertex.
 #![no_main]
 
+#[path = "common.rs"]
+mod common;
+
+use common::{check_read_error as check_error, check_read_mesh as check_mesh};
 use libfuzzer_sys::fuzz_target;
-use weft::{ErrorKind, Mesh};
-
-fn check_mesh(m: &Mesh) {
-    let nv = m.vertex_count();
-    assert!(nv > 0 && m.triangle_count() > 0, "empty mesh accepted");
-    for t in m.triangles() {
-        assert!(
-            t.iter().all(|&i| (i as usize) < nv),
-            "index out of range accepted: {t:?}"
-        );
-    }
-    for p in m.positions() {
-        assert!(
-            p.iter().all(|c| c.is_finite() && c.abs() <= 1e150),
-            "bad coordinate accepted: {p:?}"
-        );
-    }
-    let report = m.validate();
-    let _ = report.to_string();
-    if let Some(e) = report.first_error() {
-        assert!(matches!(
-            e.kind,
-            ErrorKind::InvalidMesh | ErrorKind::NotDisk
-        ));
-        assert!(!e.message.is_empty());
-    }
-}
-
-fn check_error(e: &weft::Error) {
-    assert_eq!(
-        e.kind,
-        ErrorKind::InvalidMesh,
-        "unexpected kind for {:?}",
-        e
-    );
-    assert!(!e.message.is_empty());
-}
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);

@@ -25,6 +25,7 @@ pub mod colliders;
 pub mod domain;
 pub mod dynamics;
 pub mod global;
+pub mod handles;
 pub mod local;
 pub mod obj;
 

@@ -151,6 +151,41 @@ impl CutMesh {
     }
 }
 
+/// Parses a seam file (the `--seams` file of `weft flatten`): one seam per line,
+/// whitespace-separated 0-based vertex indices along an edge path; blank lines and text
+/// after `#` are ignored. Returns the seams and the (1-based) line of each, for
+/// [`cut_along`] / [`cut_to_disk_along`] and for naming the line of a seam they refuse.
+/// `InvalidArgument` naming the line for a word that is not a vertex index, and for a text
+/// with no seam at all. Whether the indices and edges exist is the cut's check.
+pub fn parse_seams(text: &str) -> Result<(Vec<Vec<u32>>, Vec<usize>)> {
+    let mut seams = Vec::new();
+    let mut lines = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        let mut seam = Vec::new();
+        for word in line.split_whitespace() {
+            let v = word.parse::<u32>().map_err(|_| {
+                Error::invalid_argument(format!(
+                    "line {}: {word:?} is not a vertex index (0-based, non-negative)",
+                    i + 1
+                ))
+            })?;
+            seam.push(v);
+        }
+        if !seam.is_empty() {
+            seams.push(seam);
+            lines.push(i + 1);
+        }
+    }
+    if seams.is_empty() {
+        return Err(Error::invalid_argument(
+            "the seam file holds no seam (one seam per line: 0-based vertex indices along an \
+             edge path)",
+        ));
+    }
+    Ok((seams, lines))
+}
+
 /// Cuts `mesh` open along exactly the given seams (see the module docs for the format and
 /// the errors). The result may still not be a disk; [`cut_to_disk_along`] completes it.
 pub fn cut_along(mesh: &Mesh, seams: &[Vec<u32>]) -> Result<CutMesh> {

@@ -12,7 +12,9 @@ mod io;
 mod topology;
 mod validate;
 
-pub use cut::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Seam, SeamEdge, SeamOrigin};
+pub use cut::{
+    cut_along, cut_to_disk, cut_to_disk_along, parse_seams, CutMesh, Seam, SeamEdge, SeamOrigin,
+};
 pub use io::{
     read_obj, read_obj_split_by_uv, read_obj_split_by_uv_str, read_obj_str, read_obj_with_uv,
     read_obj_with_uv_str, read_off, read_off_str, read_stl, read_stl_bytes,

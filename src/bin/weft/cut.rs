@@ -41,33 +41,7 @@ pub fn read_seams(path: &Path) -> Result<(Vec<Vec<u32>>, Vec<usize>), Failure> {
 
 /// Parses seam text into the seams and the (1-based) line of each; the error names the line.
 pub fn parse_seams(text: &str) -> Result<(Vec<Vec<u32>>, Vec<usize>), String> {
-    let mut seams = Vec::new();
-    let mut lines = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.split('#').next().unwrap_or("");
-        let mut seam = Vec::new();
-        for word in line.split_whitespace() {
-            let v = word.parse::<u32>().map_err(|_| {
-                format!(
-                    "line {}: {word:?} is not a vertex index (0-based, non-negative)",
-                    i + 1
-                )
-            })?;
-            seam.push(v);
-        }
-        if !seam.is_empty() {
-            seams.push(seam);
-            lines.push(i + 1);
-        }
-    }
-    if seams.is_empty() {
-        return Err(
-            "the seam file holds no seam (one seam per line: 0-based vertex \
-                    indices along an edge path)"
-                .to_string(),
-        );
-    }
-    Ok((seams, lines))
+    weft::mesh::parse_seams(text).map_err(|e| e.message)
 }
 
 /// Reads `input`, cuts it, flattens the cut mesh and writes `output` on the original mesh.

@@ -74,35 +74,8 @@ fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
 pub fn read_handles(path: &Path) -> Result<Vec<(u32, [f64; 3])>, Failure> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let bad = |what: &str| {
-            Failure::input(format!(
-                "{}: line {}: {what} (expected `vertex x y z`, vertex 0-based)",
-                path.display(),
-                i + 1
-            ))
-        };
-        let tokens: Vec<&str> = line.split_whitespace().collect();
-        if tokens.len() != 4 {
-            return Err(bad(&format!("{} values", tokens.len())));
-        }
-        let v: u32 = tokens[0]
-            .parse()
-            .map_err(|_| bad(&format!("'{}' is not a vertex index", tokens[0])))?;
-        let mut p = [0.0; 3];
-        for (c, t) in p.iter_mut().zip(&tokens[1..]) {
-            *c = t
-                .parse()
-                .map_err(|_| bad(&format!("'{t}' is not a number")))?;
-        }
-        out.push((v, p));
-    }
-    Ok(out)
+    weft::deform::handles::parse_handles(&text)
+        .map_err(|e| Failure::input(format!("{}: {}", path.display(), e.message)))
 }
 
 pub fn run(args: &DeformArgs) -> Result<u8, Failure> {
