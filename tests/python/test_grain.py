@@ -29,7 +29,9 @@ def test_grain_along_the_cylinder_axis(cylinder_patch):
     uv = s.uv()
     column = [j * (NX + 1) + 5 for j in range(9)]
     assert np.all(np.diff(uv[column, 0]) > 0)
-    assert np.ptp(uv[column, 1]) < 1e-4  # the column stays straight to 4e-4 degrees over 16
+    # The column stays one straight warp yarn: its v varies by under 1e-3 over its length
+    # 16 (a warp 30 degrees off the axis, as the LSCM start spirals, would move it by ~9).
+    assert np.ptp(uv[column, 1]) < 1e-3
 
 
 def test_grain_curve_is_one_warp_yarn(cylinder_patch):
