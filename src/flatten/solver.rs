@@ -316,7 +316,18 @@ impl Solver {
             );
         }
         let s = self.scale;
-        self.start_from(uv.iter().map(|w| [w[0] / s, w[1] / s]).collect());
+        let scaled: Vec<[f64; 2]> = uv.iter().map(|w| [w[0] / s, w[1] / s]).collect();
+        // A finite uv can overflow when brought to the solver's normalised units.
+        if let Some(v) = scaled
+            .iter()
+            .position(|w| !(w[0].is_finite() && w[1].is_finite()))
+        {
+            return Err(Error::invalid_argument(format!(
+                "uv of vertex {v} is too large for this mesh (it overflows at the mesh's scale)"
+            ))
+            .at_vertex(v as u32));
+        }
+        self.start_from(scaled);
         Ok(())
     }
 
