@@ -223,10 +223,11 @@ impl State {
     fn uv_of(&self, solver: *mut weft_solver) -> Vec<f64> {
         let n = unsafe { weft_solver_vertex_count(solver) };
         let mut uv = vec![SENTINEL; 2 * n];
-        assert!(ok(
-            unsafe { weft_solver_get_uv(solver, uv.as_mut_ptr(), n) },
-            "get_uv"
-        ));
+        // Before any start the solver has no uv: an error that leaves the buffer untouched.
+        let status = unsafe { weft_solver_get_uv(solver, uv.as_mut_ptr(), n) };
+        if status != weft_status::WEFT_OK {
+            assert!(uv.iter().all(|x| x.to_bits() == SENTINEL.to_bits()), "get_uv wrote on failure");
+        }
         uv
     }
 
