@@ -226,7 +226,10 @@ impl State {
         // Before any start the solver has no uv: an error that leaves the buffer untouched.
         let status = unsafe { weft_solver_get_uv(solver, uv.as_mut_ptr(), n) };
         if status != weft_status::WEFT_OK {
-            assert!(uv.iter().all(|x| x.to_bits() == SENTINEL.to_bits()), "get_uv wrote on failure");
+            assert!(
+                uv.iter().all(|x| x.to_bits() == SENTINEL.to_bits()),
+                "get_uv wrote on failure"
+            );
         }
         uv
     }
