@@ -1,4 +1,4 @@
-//! Deterministic generators of the test-mesh catalogue (DESIGN.md §6).
+//! Deterministic generators of the test-mesh catalogue.
 //!
 //! Every generator returns a disk-topology [`Mesh`] whose triangles are counter-clockwise
 //! seen from the side the normal points to ("outward" for the hemisphere, cylinder and

@@ -10,7 +10,7 @@
 //! Per face t with uv corners w0, w1, w2 and signed uv area A (≠ 0), the hat function of
 //! corner k has the uv gradient ∇φ_k = (−(b_v − a_v), b_u − a_u) / (2A), a = w_{k+1},
 //! b = w_{k+2} (valid for either orientation). J_t = ∂x/∂(u, v) = Σ_k x_k ∇φ_kᵀ (3×2), stored
-//! as its two columns. Weights are |A| (the uv area A^uv_t of DESIGN.md §2).
+//! as its two columns. Weights are |A| (the uv area A^uv_t).
 //! Preconditions checked by [`UvDomain::new`]: one corner uv triple per face, finite values,
 //! no face with zero uv area (the error names the face).
 

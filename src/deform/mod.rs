@@ -1,4 +1,4 @@
-//! Chebyshev deformation (paper Sec. 5.3, Eq. 14; DESIGN.md §2 "Deformation"): move a piece
+//! Chebyshev deformation (paper Sec. 5.3, Eq. 14): move a piece
 //! of woven fabric in 3D while its yarns keep their length and the weave shears.
 //!
 //! Unknowns: the 3D positions x (`#V by 3`, one per original vertex). Fixed: a uv per face

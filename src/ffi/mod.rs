@@ -1,4 +1,4 @@
-//! The C ABI (DESIGN.md §5): opaque handles, status codes, the thread-local last error and
+//! The C ABI (rules in include/weft.h): opaque handles, status codes, the thread-local last error and
 //! the panic boundary. This layer converts pointers to slices, calls the Rust API and maps
 //! errors to status codes; no algorithm lives here. `include/weft.h` is generated from this
 //! module by `build.rs` (cbindgen); the conventions and the thread-safety rules are stated in

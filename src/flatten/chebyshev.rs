@@ -1,5 +1,5 @@
 //! The Chebyshev local step: the closest Chebyshev Jacobian Y ∈ 𝔅 to a face Jacobian B
-//! (paper Eq. 8), computed exactly (DESIGN.md §2).
+//! (paper Eq. 8), computed exactly.
 //!
 //! 𝔅 = { R Σ Vᵀ : R = R_{π/4}, Σ = diag(λ1, λ2), 1/λ1² + 1/λ2² = 2, V ∈ SO(2) }. With
 //! 1/λ1 = √2 cos θ, 1/λ2 = √2 sin θ the yarn angle is α = 2θ. For fixed α the best V is a

@@ -2,7 +2,7 @@
 //! written without branches so the compiler turns each line into one SIMD instruction.
 //!
 //! Every iteration after the first starts each face from its previous yarn angle, which is
-//! close to the new minimum, so a fixed number of Newton steps on F(α) (DESIGN.md §2, the
+//! close to the new minimum, so a fixed number of Newton steps on F(α) (the
 //! F of `chebyshev.rs`) settles almost every face. The yarn angle is carried as
 //! (cos α, sin α) and moved by rotations (short Taylor series), so no face calls `sin_cos`.
 //! A lane is accepted only when the result is as good as the scalar path's would be:

@@ -1,4 +1,4 @@
-//! Elimination of constraints by substitution (DESIGN.md §2, "Constraints").
+//! Elimination of constraints by substitution.
 //!
 //! Per axis (0 = u, 1 = v) every vertex gets a [`Slot`]: a free unknown, a fixed value, or
 //! unused (a vertex no face references). Vertices on one yarn line share a slot, pinned

@@ -10,7 +10,7 @@
 //! later solve is two triangular solves on a preallocated workspace (no allocation per
 //! iteration), optionally on right-hand sides already in elimination order. Solves run with
 //! `Par::Seq`: faer's parallel triangular solves were measured 3.4x slower on 2 cores
-//! (DESIGN.md §4). Large systems (and simplicial ones with many entries) instead solve
+//! (BENCHMARKS.md). Large systems (and simplicial ones with many entries) instead solve
 //! their columns (u and v) side by side, one sequential solve per column (see
 //! `solves_by_column`).
 

@@ -1,4 +1,4 @@
-//! Known answers (DESIGN.md §6): planar, developable and translational meshes, and the
+//! Known answers: planar, developable and translational meshes, and the
 //! sheared square of paper Fig. 7. Every tolerance is tied to what the maths guarantees.
 
 use crate::common::*;

@@ -1,4 +1,4 @@
-//! The local–global objective never rises (DESIGN.md §2: each block step is an exact
+//! The local–global objective never rises (each block step is an exact
 //! minimisation), on every catalogue mesh, for Chebyshev, ARAP and Chebyshev with a shear
 //! limit; and the shear limit acts.
 

@@ -1,4 +1,4 @@
-//! The authors' meshes (DESIGN.md §3): weft must match or beat the paper's code's error and
+//! The authors' meshes (BENCHMARKS.md): weft must match or beat the paper's code's error and
 //! flip no more faces. Skipped, with a note, where ../shared/meshes is absent.
 
 use crate::common::*;

@@ -100,7 +100,7 @@ pub enum Family {
     All,
 }
 
-/// The authors' code on ../shared/meshes (DESIGN.md §3): iterations, seconds (flattening
+/// The authors' code on ../shared/meshes (BENCHMARKS.md): iterations, seconds (flattening
 /// only), error_avg, flipped.
 const AUTHORS: [(&str, u32, f64, f64, u32); 4] = [
     ("pringles2", 59, 0.08, 5.91e-5, 0),
