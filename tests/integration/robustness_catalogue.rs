@@ -435,7 +435,17 @@ fn extreme_inputs_never_give_nan() {
                 let uv: Vec<[f64; 2]> = (0..ps.len())
                     .map(|v| [w * ((v % 7) as f64 / 7.0), -w * ((v % 3) as f64 / 3.0)])
                     .collect();
-                s.set_uv(&uv).unwrap();
+                // A warm start that overflows in the solver's normalised units (a tiny
+                // piece with a huge uv) is refused up front and leaves the solver as it was.
+                let kept = s.uv().to_vec();
+                if let Err(e) = s.set_uv(&uv) {
+                    assert_eq!(e.kind, ErrorKind::InvalidArgument, "scale {scale}: {e:?}");
+                    assert!(e.message.contains("overflows"), "{e:?}");
+                    assert!(e.vertex.is_some(), "{e:?}");
+                    assert_eq!(bits(s.uv()), bits(&kept), "uv changed by a refused set_uv");
+                    outcomes.push(format!("scale {scale:e} warm {warm:?}: refused"));
+                    continue;
+                }
             }
             let before = s.uv().to_vec();
             match s.step(5) {
