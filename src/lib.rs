@@ -27,6 +27,7 @@ pub mod isolines;
 pub mod linalg;
 pub mod mesh;
 pub mod metrics;
+pub mod outline;
 mod parallel;
 pub mod pattern;
 pub mod seams;
