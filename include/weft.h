@@ -1136,6 +1136,15 @@ enum weft_status weft_solver_error(const struct weft_solver *solver,
                                    struct weft_error_summary *out);
 
 /**
+ * Writes to `*out_count` the number of pairs of outline (boundary) edges of the current
+ * uv that cross or touch: the piece overlaps itself in the plane and cannot be cut as it
+ * is. Edges sharing a vertex count only when they overlap along a stretch; the counting
+ * stops at 2^24 pairs. `*out_count` is written only on success;
+ * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv (the message says so).
+ */
+enum weft_status weft_solver_overlaps(const struct weft_solver *solver, uint32_t *out_count);
+
+/**
  * Writes the Chebyshev error D^2 of every face (`triangle_count` doubles, infinite for a
  * collapsed face); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
  */

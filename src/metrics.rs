@@ -80,6 +80,12 @@ pub struct ErrorSummary {
     pub first_flipped: Option<u32>,
     /// Largest shear angle |90° − α| over the faces that are not flipped, degrees.
     pub max_shear_deg: f64,
+    /// Pairs of outline edges that cross or touch in uv (see [`crate::outline`]): the
+    /// piece overlaps itself in the plane. Filled by `Solver::error`; 0 from [`summarize`].
+    pub overlaps: u32,
+    /// The first such pair, each edge as its two vertex indices (see
+    /// [`crate::outline::Overlaps::first`]).
+    pub first_overlap: Option<[[u32; 2]; 2]>,
 }
 
 /// Per-face metrics of the flattening `uv` (`#V by 2`).
@@ -104,6 +110,8 @@ pub fn summarize(geometry: &FaceGeometry, faces: &[FaceMetrics]) -> ErrorSummary
         flipped: 0,
         first_flipped: None,
         max_shear_deg: 0.0,
+        overlaps: 0,
+        first_overlap: None,
     };
     for (t, f) in faces.iter().enumerate() {
         s.face_min = s.face_min.min(f.error);

@@ -37,8 +37,8 @@ use std::process::ExitCode;
     long_about = "Flatten 3D triangle-mesh patches into 2D pieces the way woven fabric behaves.\n\n\
         The flattening's inverse is as close as possible to a Chebyshev net: unit length along \
         the warp (u) and the weft (v), shear allowed. uv is written at true scale (3D units).\n\n\
-        Exit status: 0 success, 2 bad input, 3 written but the piece folds (flatten without \
-        --allow-overlap), 1 any other failure."
+        Exit status: 0 success, 2 bad input, 3 written but the piece folds or its outline \
+        crosses itself (flatten without --allow-overlap), 1 any other failure."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -49,7 +49,8 @@ struct Cli {
 enum Command {
     /// Flatten a disk-topology mesh and write OBJ with v = 3D positions, vt = uv
     Flatten(flatten::FlattenArgs),
-    /// Print the validation report of a mesh (exit 0 valid, 2 invalid)
+    /// Print the validation report of a mesh, and of a flattened OBJ its flipped faces and
+    /// outline crossings (exit 0 valid, 2 invalid)
     Check(check::CheckArgs),
     /// Time the whole pipeline and the flattening on test meshes; markdown table on stdout
     Bench(bench::BenchArgs),

@@ -459,12 +459,7 @@ pub unsafe extern "C" fn weft_solver_grain(
                  weft_constraints_set_grain_curve before weft_solver_new",
             ));
         };
-        if !s.inner.has_uv() {
-            return Err(Failure::invalid(
-                "the solver has no uv yet: call weft_solver_init_drape, weft_solver_init_lscm, \
-                 weft_solver_set_uv, weft_solver_step or weft_solver_flatten first",
-            ));
-        }
+        require_uv(s)?;
         let report = weft_grain_report {
             direction: g.direction,
             vertex: g.vertex,
@@ -496,6 +491,38 @@ pub unsafe extern "C" fn weft_solver_error(
         };
         // SAFETY: checked non-null and aligned.
         unsafe { out.write(summary) };
+        Ok(())
+    })
+}
+
+/// Refuses a solver that has no uv yet (before any start).
+fn require_uv(s: &weft_solver) -> Result<(), Failure> {
+    if s.inner.has_uv() {
+        return Ok(());
+    }
+    Err(Failure::invalid(
+        "the solver has no uv yet: call weft_solver_init_drape, weft_solver_init_lscm, \
+         weft_solver_set_uv, weft_solver_step or weft_solver_flatten first",
+    ))
+}
+
+/// Writes to `*out_count` the number of pairs of outline (boundary) edges of the current
+/// uv that cross or touch: the piece overlaps itself in the plane and cannot be cut as it
+/// is. Edges sharing a vertex count only when they overlap along a stretch; the counting
+/// stops at 2^24 pairs. `*out_count` is written only on success;
+/// `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv (the message says so).
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_overlaps(
+    solver: *const weft_solver,
+    out_count: *mut u32,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference(solver, "solver") }?;
+        let out = output(out_count, "out_count")?;
+        require_uv(s)?;
+        let count = s.inner.overlaps().count;
+        // SAFETY: checked non-null and aligned.
+        unsafe { out.write(count) };
         Ok(())
     })
 }

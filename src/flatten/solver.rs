@@ -24,6 +24,7 @@ use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, join_if, Mat2, CHUNK, PARALLEL_SETUP_FROM_FACES};
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
+use crate::outline::{edge_crossings, outline_edges, Overlaps};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -678,9 +679,25 @@ impl Solver {
         face_metrics(self.work_mesh(), &self.geometry, &self.uv)
     }
 
-    /// The Chebyshev error summary of the current uv.
+    /// The Chebyshev error summary of the current uv, with the overlaps of its outline
+    /// (none before a start: there is no layout yet).
     pub fn error(&self) -> ErrorSummary {
-        summarize(&self.geometry, &self.face_metrics())
+        let mut summary = summarize(&self.geometry, &self.face_metrics());
+        let overlaps = self.overlaps();
+        summary.overlaps = overlaps.count;
+        summary.first_overlap = overlaps.first;
+        summary
+    }
+
+    /// The pairs of outline edges of the current uv that cross or touch (see
+    /// [`crate::outline`]); none before a start. The internal uv is the output scaled by a
+    /// power of two, which changes no orientation or comparison.
+    pub fn overlaps(&self) -> Overlaps {
+        if !self.has_uv {
+            return Overlaps::default();
+        }
+        let edges = outline_edges(self.work_mesh(), &self.topology);
+        edge_crossings(&edges, &self.uv)
     }
 }
 

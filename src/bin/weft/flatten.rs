@@ -119,9 +119,9 @@ pub struct FlattenArgs {
     /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
     #[arg(long, value_name = "seams.txt")]
     pub seams: Option<PathBuf>,
-    /// Accept a piece that folds over itself (flipped faces): the unconstrained result,
-    /// the overlaps reported in the summary and JSON, exit 0. Without it such a piece is
-    /// still written, but the exit status is 3
+    /// Accept a piece that overlaps itself (flipped faces, or an outline that crosses
+    /// itself): the unconstrained result, the overlaps reported in the summary and JSON,
+    /// exit 0. Without it such a piece is still written, but the exit status is 3
     #[arg(long)]
     pub allow_overlap: bool,
     /// Grain line: the warp yarn through --grain-at runs along X,Y,Z projected onto the
@@ -339,21 +339,39 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
     ))
 }
 
-/// Exit status 3 (after everything was written) when the piece folds over itself and
-/// `--allow-overlap` was not given; 0 otherwise.
+/// Exit status 3 (after everything was written) when the piece folds over itself (flipped
+/// faces) or its outline crosses itself, and `--allow-overlap` was not given; 0 otherwise.
 fn folding_exit(output: &Path, e: &weft::ErrorSummary, allow_overlap: bool) -> u8 {
-    match e.first_flipped {
-        Some(first) if !allow_overlap => {
-            eprintln!(
-                "weft: written, but the piece folds: {} flipped faces, first face {first}; {} \
-                 overlaps itself when cut (--allow-overlap accepts it)",
-                e.flipped,
-                output.display()
-            );
-            3
-        }
-        _ => 0,
+    if allow_overlap {
+        return 0;
     }
+    let mut code = 0;
+    if let Some(first) = e.first_flipped {
+        eprintln!(
+            "weft: written, but the piece folds: {} flipped faces, first face {first}; {} \
+             overlaps itself when cut (--allow-overlap accepts it)",
+            e.flipped,
+            output.display()
+        );
+        code = 3;
+    }
+    if let Some(first) = e.first_overlap {
+        eprintln!(
+            "weft: written, but the outline crosses itself: {} pairs of outline edges \
+             overlap, first {}; {} overlaps itself when cut (--allow-overlap accepts it)",
+            e.overlaps,
+            edge_pair(first),
+            output.display()
+        );
+        code = 3;
+    }
+    code
+}
+
+/// "edges A-B and C-D" (vertex indices).
+pub fn edge_pair(pair: [[u32; 2]; 2]) -> String {
+    let [[a, b], [c, d]] = pair;
+    format!("edges {a}-{b} and {c}-{d}")
 }
 
 /// Writes the OBJ (`to_file` or `to_writer`) at `obj`, then the pattern of `mesh` and `uv`
@@ -489,6 +507,14 @@ fn summary(input: &Path, output: &Path, options: &SolverOptions, o: &Outcome) ->
         ),
         None => format!("  flipped         {}\n", e.flipped),
     };
+    s += &match e.first_overlap {
+        Some(first) => format!(
+            "  overlaps        {} (the outline crosses itself; first {})\n",
+            e.overlaps,
+            edge_pair(first)
+        ),
+        None => format!("  overlaps        {}\n", e.overlaps),
+    };
     s += &format!("  max shear       {:.2}°\n", e.max_shear_deg);
     if let Some(g) = &o.grain {
         s += &format!(
@@ -525,7 +551,12 @@ struct JsonReport {
     flipped: u32,
     /// The lowest-numbered flipped face (null when none): the piece folds over itself.
     first_flipped_face: Option<u32>,
-    /// `--allow-overlap`: a folding piece exits 0 instead of 3.
+    /// Pairs of outline edges that cross or touch in uv: the outline crosses itself.
+    overlaps: u32,
+    /// The first such pair, `[[a, b], [c, d]]` (vertex indices; null when none).
+    first_overlap: Option<[[u32; 2]; 2]>,
+    /// `--allow-overlap`: a piece that folds or whose outline crosses itself exits 0
+    /// instead of 3.
     allow_overlap: bool,
     max_shear_deg: f64,
     /// The grain used and where the warp ended up (`direction`, `vertex`, `angle_deg`);
@@ -604,6 +635,8 @@ impl JsonReport {
             face_error_max: o.error.face_max,
             flipped: o.error.flipped,
             first_flipped_face: o.error.first_flipped,
+            overlaps: o.error.overlaps,
+            first_overlap: o.error.first_overlap,
             allow_overlap,
             max_shear_deg: o.error.max_shear_deg,
             grain: o.grain,
