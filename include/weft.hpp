@@ -224,6 +224,13 @@ public:
         detail::check(weft_solver_error(handle_.get(), &out));
         return out;
     }
+    /** Pairs of outline edges of the current uv that cross or touch (the piece overlaps
+     *  itself); throws before the first start (no uv yet). */
+    std::uint32_t overlaps() const {
+        std::uint32_t out = 0;
+        detail::check(weft_solver_overlaps(handle_.get(), &out));
+        return out;
+    }
     /** Where the warp runs against the grain; throws without a grain or before a start. */
     weft_grain_report grain() const {
         weft_grain_report out{};

@@ -52,6 +52,17 @@ int main() {
     EXPECT(solver.objective_history().size() == weft_solver_objective_history_length(solver.get()));
     EXPECT(solver.objective_history().size() > solver.iterations());
     EXPECT(solver.error().flipped == 0);
+    EXPECT(solver.overlaps() == 0);  // a developable patch unrolls without overlap
+    {
+        weft::Solver fresh(mesh, nullptr, o);
+        bool threw = false;
+        try {
+            fresh.overlaps();  // no uv yet
+        } catch (const weft::Error &e) {
+            threw = e.status() == WEFT_ERR_INVALID_ARGUMENT;
+        }
+        EXPECT(threw);
+    }
 
     // Errors are exceptions carrying status and message.
     {

@@ -564,6 +564,45 @@ static void test_grain(void) {
     free_grid(&g);
 }
 
+/* weft_solver_overlaps: a strip of 10 cells wound 1.25 turns (a square spiral, exact
+ * binary coordinates, no face flipped) touches its own outline 4 times: inner vertex 8
+ * lies on the start edge 0-11 (2 pairs) and outer vertex 13 on the end edge 10-21 (2). */
+static void test_overlaps(void) {
+    const uint32_t nx = 10;
+    test_mesh g = make_grid(nx, 1, 0);
+    weft_mesh *m = new_mesh(&g);
+    weft_solver *s = NULL;
+    CHECK_STATUS(weft_solver_new(m, NULL, NULL, &s), WEFT_OK);
+    uint32_t count = 77;
+    CHECK_STATUS(weft_solver_overlaps(s, &count), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("no uv yet");
+    CHECK(count == 77, "out_count written on failure");
+    CHECK_STATUS(weft_solver_overlaps(NULL, &count), WEFT_ERR_NULL_ARGUMENT);
+    CHECK_STATUS(weft_solver_overlaps(s, NULL), WEFT_ERR_NULL_ARGUMENT);
+    static const double dir[8][2] = {{1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    double uv[2 * 22];
+    for (uint32_t i = 0; i <= nx; ++i) {
+        for (uint32_t j = 0; j < 2; ++j) {
+            double r = (j == 0 ? 1.0 : 3.0) + i / 8.0;
+            uv[2 * (j * (nx + 1) + i)] = r * dir[i % 8][0];
+            uv[2 * (j * (nx + 1) + i) + 1] = r * dir[i % 8][1];
+        }
+    }
+    CHECK_STATUS(weft_solver_set_uv(s, uv, 2 * (nx + 1)), WEFT_OK);
+    weft_error_summary e;
+    CHECK_STATUS(weft_solver_error(s, &e), WEFT_OK);
+    CHECK(e.flipped == 0, "the spiral keeps its faces (%u flipped)", e.flipped);
+    CHECK_STATUS(weft_solver_overlaps(s, &count), WEFT_OK);
+    CHECK(count == 4, "spiral overlaps %u, expected 4", count);
+    /* Unwound: the flattening of the flat strip overlaps nowhere. */
+    CHECK_STATUS(weft_solver_init_lscm(s), WEFT_OK);
+    CHECK_STATUS(weft_solver_overlaps(s, &count), WEFT_OK);
+    CHECK(count == 0, "flat strip overlaps %u", count);
+    weft_solver_free(s);
+    weft_mesh_free(m);
+    free_grid(&g);
+}
+
 int main(int argc, char **argv) {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
     test_struct_layouts();
@@ -575,6 +614,7 @@ int main(int argc, char **argv) {
     test_solver();
     test_threads();
     test_grain();
+    test_overlaps();
     printf("weft C tests: %d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

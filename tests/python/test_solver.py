@@ -306,3 +306,23 @@ def test_pip_install(tmp_path):
     out = subprocess.run([sys.executable, "-c", "import weft; print(weft.__file__, weft.Mesh)"],
                          env=env, capture_output=True, text=True, check=True, cwd=tmp_path)
     assert str(target) in out.stdout
+
+
+def test_overlaps_of_a_wound_strip():
+    """A strip of 10 cells wound 1.25 turns (a square spiral in exact binary coordinates,
+    no face flipped) touches its own outline 4 times: inner vertex 8 on the start edge
+    0-11, outer vertex 13 on the end edge 10-21, two outline edges at each."""
+    pos, tri = grid(10, 1)
+    s = weft.Solver(weft.Mesh(pos, tri))
+    with pytest.raises(weft.WeftError) as err:
+        s.overlaps()
+    assert err.value.status == weft.Status.INVALID_ARGUMENT and "no uv yet" in str(err.value)
+    assert s.error().overlaps == 0
+    dirs = [(1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1), (0, 1), (1, 1)]
+    uv = np.array([[(1.0 + 2 * j + i / 8) * c for c in dirs[i % 8]] for j in range(2) for i in range(11)])
+    s.set_uv(uv)
+    assert s.overlaps() == 4
+    e = s.error()
+    assert e.overlaps == 4 and e["overlaps"] == 4 and e.flipped == 0
+    s.init_lscm()
+    assert s.overlaps() == 0 and s.error().overlaps == 0

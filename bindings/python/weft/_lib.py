@@ -186,6 +186,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_solver_iterations": (c_uint32, [_P]),
     "weft_solver_get_uv": (_S, [_P, _D, c_size_t]),
     "weft_solver_error": (_S, [_P, POINTER(ErrorSummary)]),
+    "weft_solver_overlaps": (_S, [_P, POINTER(c_uint32)]),
     "weft_solver_grain": (_S, [_P, POINTER(GrainReport)]),
     "weft_solver_face_errors": (_S, [_P, _D, c_size_t]),
     "weft_solver_shear_angles": (_S, [_P, _D, c_size_t]),

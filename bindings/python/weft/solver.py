@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import ctypes
-from ctypes import byref, c_double
+from ctypes import byref, c_double, c_uint32
 from dataclasses import asdict, dataclass
 from typing import Any, Callable, Dict, List, Optional, Union
 
@@ -62,6 +62,9 @@ class ErrorSummary(_DictLike):
     face_max: float
     flipped: int
     max_shear_deg: float
+    #: Pairs of outline edges that cross or touch in uv (``weft_solver_overlaps``); 0
+    #: before the solver has a uv.
+    overlaps: int = 0
 
 
 @dataclass(frozen=True)
@@ -261,13 +264,30 @@ class Solver(Handle):
         return out
 
     def error(self) -> ErrorSummary:
-        """The Chebyshev error summary of the current uv."""
+        """The Chebyshev error summary of the current uv, with its outline overlaps."""
         e = _lib.ErrorSummary()
         _lib.call("weft_solver_error", self._handle, byref(e))
+        try:
+            overlaps = self.overlaps()
+        except WeftError as err:
+            if err.status != Status.INVALID_ARGUMENT:
+                raise
+            overlaps = 0  # no uv yet
         return ErrorSummary(
             float(e.error_sum), float(e.error_avg), float(e.face_min), float(e.face_max),
-            int(e.flipped), float(e.max_shear_deg),
+            int(e.flipped), float(e.max_shear_deg), overlaps,
         )
+
+    def overlaps(self) -> int:
+        """Pairs of outline edges of the current uv that cross or touch: the piece
+        overlaps itself in the plane (0 for a piece that can be cut as it is).
+
+        Raises:
+            WeftError: ``INVALID_ARGUMENT`` before the solver has a uv.
+        """
+        out = c_uint32(0)
+        _lib.call("weft_solver_overlaps", self._handle, byref(out))
+        return int(out.value)
 
     def grain(self) -> Optional[GrainReport]:
         """Where the warp of the current uv runs against the grain; None when the
