@@ -51,6 +51,7 @@ mod generate_benchmark_meshes;
 mod mesh_readers;
 mod mesh_stl;
 mod mesh_validation;
+mod outline_overlaps;
 mod robustness_catalogue;
 mod robustness_concurrency;
 mod robustness_determinism;
