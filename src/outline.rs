@@ -22,7 +22,8 @@
 //! Edges with a non-finite uv coordinate are left out. All tests are exact: orientations
 //! by Shewchuk's adaptive predicates (the `robust` crate), everything else by comparisons
 //! of the input coordinates, so touching and collinear cases are decided exactly, with no
-//! tolerance.
+//! tolerance, for coordinates up to about 1e150 in magnitude (beyond, the predicate's
+//! products overflow; the solver's uv is far inside that range).
 //!
 //! Cost: the edges are binned into a uniform grid whose cells are about one edge long
 //! (coarsened until every edge sits in few cells), and only pairs sharing a cell are
@@ -76,7 +77,7 @@ pub fn outline_crossings(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> Result<Over
 }
 
 /// The overlapping pairs among `edges` (`#B by 2` vertex indices into `uv`): the grid count.
-/// Indices must be below `uv.len()`.
+/// An edge with an end past `uv` or not finite is left out.
 pub fn edge_crossings(edges: &[[u32; 2]], uv: &[[f64; 2]]) -> Overlaps {
     let boxes: Vec<(usize, [f64; 4])> = edges
         .iter()
@@ -90,7 +91,7 @@ pub fn edge_crossings(edges: &[[u32; 2]], uv: &[[f64; 2]]) -> Overlaps {
     let (offsets, items) = grid.bin(&boxes);
     let mut found = Found::default();
     'cells: for c in 0..offsets.len() - 1 {
-        let cell = &items[offsets[c] as usize..offsets[c + 1] as usize];
+        let cell = &items[offsets[c]..offsets[c + 1]];
         for (k, &p) in cell.iter().enumerate() {
             let (i, bi) = boxes[p as usize];
             for &q in &cell[k + 1..] {
@@ -132,8 +133,11 @@ pub fn edge_crossings_brute_force(edges: &[[u32; 2]], uv: &[[f64; 2]]) -> Overla
 }
 
 /// Do outline edges `e` and `f` (vertex indices into `uv`) overlap by the rule of the
-/// module docs?
+/// module docs? False when an end is past `uv` or not finite (such edges are left out).
 pub fn edges_overlap(e: [u32; 2], f: [u32; 2], uv: &[[f64; 2]]) -> bool {
+    if edge_box(uv, e).is_none() || edge_box(uv, f).is_none() {
+        return false;
+    }
     let p = |v: u32| uv[v as usize];
     let shared = [e[0], e[1]].into_iter().find(|v| f.contains(v));
     match shared {
@@ -165,9 +169,10 @@ impl Found {
     }
 }
 
-/// Bounding box [x0, y0, x1, y1] of edge `e`, or `None` when a coordinate is not finite.
+/// Bounding box [x0, y0, x1, y1] of edge `e`, or `None` when an end is past `uv` or a
+/// coordinate is not finite.
 fn edge_box(uv: &[[f64; 2]], e: [u32; 2]) -> Option<[f64; 4]> {
-    let (a, b) = (uv[e[0] as usize], uv[e[1] as usize]);
+    let (a, b) = (*uv.get(e[0] as usize)?, *uv.get(e[1] as usize)?);
     a.iter().chain(&b).all(|x| x.is_finite()).then(|| {
         [
             a[0].min(b[0]),
@@ -302,8 +307,8 @@ impl Grid {
 
     /// CSR of the cells: offsets (`cells + 1`) and, per cell, the positions in `boxes` of
     /// the edges whose box covers it, ascending.
-    fn bin(&self, boxes: &[(usize, [f64; 4])]) -> (Vec<u32>, Vec<u32>) {
-        let mut offsets = vec![0u32; self.nx * self.ny + 1];
+    fn bin(&self, boxes: &[(usize, [f64; 4])]) -> (Vec<usize>, Vec<u32>) {
+        let mut offsets = vec![0usize; self.nx * self.ny + 1];
         let each = |f: &mut dyn FnMut(usize, u32)| {
             for (p, (_, b)) in boxes.iter().enumerate() {
                 let (x0, y0, x1, y1) = self.span(b);
@@ -319,9 +324,9 @@ impl Grid {
             offsets[c + 1] += offsets[c];
         }
         let mut cursor = offsets.clone();
-        let mut items = vec![0u32; offsets[self.nx * self.ny] as usize];
+        let mut items = vec![0u32; offsets[self.nx * self.ny]];
         each(&mut |c, p| {
-            items[cursor[c] as usize] = p;
+            items[cursor[c]] = p;
             cursor[c] += 1;
         });
         (offsets, items)
@@ -490,6 +495,9 @@ mod tests {
         assert_eq!(counted(&uv, &edges).count, 0);
         uv[3] = [f64::INFINITY, 2.0];
         assert_eq!(counted(&uv, &edges).count, 0);
+        let past = [[0, 1], [2, 9]];
+        assert_eq!(counted(&uv, &past).count, 0);
+        assert!(!edges_overlap([0, 1], [1, 3], &uv), "a non-finite end");
     }
 
     #[test]
