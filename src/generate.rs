@@ -8,7 +8,7 @@
 //! | generator | ground truth | its Chebyshev error |
 //! |---|---|---|
 //! | [`plane`], [`sheared_square`] | the parameter domain | 0 (up to rounding) |
-//! | [`cylinder_patch`], [`cone_patch`], [`wavy_plane`] | the exact development | 0 (up to rounding): the cells are planar |
+//! | [`cylinder_patch`], [`cone_patch`], [`wavy_plane`], [`ruffle`] | the exact development | 0 (up to rounding): the cells are planar |
 //! | [`translational`] | the arc lengths (s, t) | O(h⁴ κ⁴): chords are shorter than arcs |
 //! | [`saddle`], [`egg_crate`], [`hemisphere`] | none (doubly curved, not a known net) | — |
 //!
@@ -213,22 +213,30 @@ pub fn cone_patch(
         let p = s * sweep;
         [sb * p.cos(), sb * p.sin(), cb]
     };
-    let mesh = grid(nx, ny, |s, t| {
-        let (d, r) = (ruling(s), r0 + t * (r1 - r0));
-        [r * d[0], r * d[1], r * d[2]]
-    });
-    // Unrolled angles: the angle between consecutive rulings, accumulated clockwise so the
-    // development is orientation-preserving (d/dφ × d/dr is the outward normal, and in the
-    // plane (ψ, r) must map to a counter-clockwise pair).
+    let rulings: Vec<[f64; 3]> = (0..=nx).map(|i| ruling(i as f64 / nx as f64)).collect();
+    cone_over(&rulings, ny, r0, r1)
+}
+
+/// The cone over unit `rulings` (`nx + 1` directions from the apex at the origin, in
+/// order), cut to distances [r0, r1] from the apex with `ny` cells along the rulings: grid
+/// vertex (i, j) (see [`grid_index`]) at r_j `rulings[i]`, r_j = r0 + (j / ny)(r1 − r0).
+/// Every cell lies in the plane of two rulings, so the mesh is exactly developable; its
+/// development r (cos ψ_i, sin ψ_i), ψ_i the 3-D angles between consecutive rulings
+/// accumulated clockwise (ψ_i ≤ 0), keeps the orientation (d/dφ × d/dr is the normal of
+/// the mesh, and in the plane (ψ, r) must map to a counter-clockwise pair). Error 0.
+fn cone_over(rulings: &[[f64; 3]], ny: usize, r0: f64, r1: f64) -> (Mesh, Vec<[f64; 2]>) {
+    let nx = rulings.len() - 1;
+    let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
+    for j in 0..=ny {
+        let r = r0 + (j as f64 / ny as f64) * (r1 - r0);
+        positions.extend(rulings.iter().map(|d| [r * d[0], r * d[1], r * d[2]]));
+    }
+    let mesh = mesh_from(positions, grid_triangles(nx, ny));
     let mut psi = vec![0.0; nx + 1];
     for i in 1..=nx {
-        let (a, b) = (
-            ruling((i - 1) as f64 / nx as f64),
-            ruling(i as f64 / nx as f64),
-        );
+        let (a, b) = (rulings[i - 1], rulings[i]);
         let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let cross = cross3(a, b);
-        psi[i] = psi[i - 1] - norm3(cross).atan2(dot);
+        psi[i] = psi[i - 1] - norm3(cross3(a, b)).atan2(dot);
     }
     let uv = (0..(nx + 1) * (ny + 1))
         .map(|v| {
@@ -238,6 +246,167 @@ pub fn cone_patch(
         })
         .collect();
     (mesh, uv)
+}
+
+/// The number of waves of a [`ruffle`] with cone angle above 2π.
+pub const RUFFLE_WAVES: usize = 6;
+
+/// A ruffle (a frill, a circle-skirt hem): the developable cone annulus of total cone angle
+/// `cone_angle` Θ, cut open along one ruling. Vertex (i, j) (see [`grid_index`], `ns`
+/// cells along the hem, `nr` along the rulings) is r_j γ(s_i) with r_j = r1 + (j / nr)(r2 −
+/// r1) the distance from the apex and s_i = i Θ / ns the arc length along γ, a unit-speed
+/// closed curve of length Θ on the unit sphere:
+///
+/// - Θ ≤ 2π: the circle of latitude of radius sin β = Θ / 2π (a cone of half opening angle
+///   β around +z; Θ = 2π is the flat annulus);
+/// - Θ > 2π: the wavy curve around the equator whose latitude is A sin(k φ) at longitude
+///   φ, k = [`RUFFLE_WAVES`], with A solved (bisection on the spectrally accurate trapezoid
+///   length) so that its length is Θ, and reparametrised by arc length (Gauss–Legendre
+///   cumulative length, Newton per vertex): the flounces of a hem with more fabric than
+///   the circle it hangs from.
+///
+/// The two ends s = 0 and s = Θ are separate vertices at the same points (the cut), so the
+/// mesh is a disk; the normal is ∂/∂s × ∂/∂r. Every cell lies in the plane of two
+/// rulings, so the mesh is exactly developable: the returned ground truth is its
+/// isometric development, the planar annular sector r (cos ψ_i, sin ψ_i), ψ_i the
+/// accumulated 3-D angles between consecutive rulings (clockwise, ψ_i ≤ 0; in all a little
+/// under Θ, as chords are shorter than arcs), Chebyshev error 0 up to rounding. For Θ > 2π
+/// that sector overlaps itself (the hem wraps more than once round the plane), for Θ < 2π
+/// it does not: the two test cases of an injective flattening.
+pub fn ruffle(cone_angle: f64, ns: usize, nr: usize, r1: f64, r2: f64) -> (Mesh, Vec<[f64; 2]>) {
+    assert!(cone_angle > 0.0 && cone_angle.is_finite() && ns >= 3 && nr > 0);
+    assert!(0.0 < r1 && r1 < r2);
+    let theta = cone_angle;
+    let mut rulings: Vec<[f64; 3]> = if theta <= 2.0 * PI {
+        let sb = theta / (2.0 * PI);
+        let cb = (1.0 - sb * sb).max(0.0).sqrt();
+        (0..=ns)
+            .map(|i| {
+                let p = (i as f64 / ns as f64) * 2.0 * PI;
+                [sb * p.cos(), sb * p.sin(), cb]
+            })
+            .collect()
+    } else {
+        let curve = WavyLatitude::with_length(theta, RUFFLE_WAVES as f64);
+        curve.unit_speed_points(ns)
+    };
+    // The cut: both ends at exactly the same point.
+    rulings[ns] = rulings[0];
+    cone_over(&rulings, nr, r1, r2)
+}
+
+/// The curve φ ↦ (cos λ cos φ, cos λ sin φ, sin λ), λ = A sin(k φ), φ ∈ [0, 2π], on the unit
+/// sphere (see [`ruffle`]).
+struct WavyLatitude {
+    amplitude: f64,
+    waves: f64,
+}
+
+impl WavyLatitude {
+    fn point(&self, phi: f64) -> [f64; 3] {
+        let lat = self.amplitude * (self.waves * phi).sin();
+        let (sl, cl) = lat.sin_cos();
+        [cl * phi.cos(), cl * phi.sin(), sl]
+    }
+
+    fn speed(&self, phi: f64) -> f64 {
+        let lat = self.amplitude * (self.waves * phi).sin();
+        let dlat = self.amplitude * self.waves * (self.waves * phi).cos();
+        lat.cos().hypot(dlat)
+    }
+
+    /// The length by the trapezoid rule, spectrally accurate for a smooth periodic speed.
+    fn length(&self) -> f64 {
+        let n = 4096;
+        let h = 2.0 * PI / n as f64;
+        (0..n).map(|m| self.speed(m as f64 * h)).sum::<f64>() * h
+    }
+
+    /// The curve of length `length` (> 2π): the amplitude by bisection (the length grows
+    /// with it, from 2π at A = 0).
+    fn with_length(length: f64, waves: f64) -> WavyLatitude {
+        let (mut lo, mut hi) = (0.0, 0.5 * PI);
+        assert!(
+            WavyLatitude {
+                amplitude: hi,
+                waves
+            }
+            .length()
+                > length,
+            "cone angle {length} is too large for {waves} waves"
+        );
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if (WavyLatitude {
+                amplitude: mid,
+                waves,
+            })
+            .length()
+                < length
+            {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-16 * hi {
+                break;
+            }
+        }
+        WavyLatitude {
+            amplitude: 0.5 * (lo + hi),
+            waves,
+        }
+    }
+
+    /// The length from a to b by 5-point Gauss–Legendre.
+    fn arc(&self, a: f64, b: f64) -> f64 {
+        const X: [f64; 5] = [
+            0.0,
+            0.538_469_310_105_683_1,
+            -0.538_469_310_105_683_1,
+            0.906_179_845_938_664,
+            -0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            128.0 / 225.0,
+            0.478_628_670_499_366_5,
+            0.478_628_670_499_366_5,
+            0.236_926_885_056_189_1,
+            0.236_926_885_056_189_1,
+        ];
+        let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+        h * X
+            .iter()
+            .zip(W)
+            .map(|(x, w)| w * self.speed(c + h * x))
+            .sum::<f64>()
+    }
+
+    /// `n + 1` points at equal arc length steps, from φ = 0 to φ = 2π.
+    fn unit_speed_points(&self, n: usize) -> Vec<[f64; 3]> {
+        let fine = 64 * n;
+        let h = 2.0 * PI / fine as f64;
+        let mut cumulative = vec![0.0; fine + 1];
+        for m in 0..fine {
+            cumulative[m + 1] = cumulative[m] + self.arc(m as f64 * h, (m + 1) as f64 * h);
+        }
+        let total = cumulative[fine];
+        let mut m = 0;
+        (0..=n)
+            .map(|i| {
+                let s = total * i as f64 / n as f64;
+                while m + 1 < fine && cumulative[m + 1] <= s {
+                    m += 1;
+                }
+                let start = m as f64 * h;
+                let mut phi = start + (s - cumulative[m]) / self.speed(start);
+                for _ in 0..4 {
+                    phi -= (cumulative[m] + self.arc(start, phi) - s) / self.speed(phi);
+                }
+                self.point(phi)
+            })
+            .collect()
+    }
 }
 
 /// The upper hemisphere of radius `radius` centred at the origin, as a disk open at the

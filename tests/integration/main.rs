@@ -54,3 +54,4 @@ mod mesh_validation;
 mod robustness_catalogue;
 mod robustness_concurrency;
 mod robustness_determinism;
+mod ruffle_darts;

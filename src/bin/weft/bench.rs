@@ -270,7 +270,7 @@ fn shared_cases(dir: Option<&Path>) -> Result<(Option<PathBuf>, Vec<Case>), Fail
 }
 
 /// The generated catalogue: doubly curved (saddle, hemisphere, dome, egg crate), developable
-/// (cylinder, cone), irregularly sampled, and one large saddle for scaling.
+/// (cylinder, cone, ruffles whose development does / does not overlap), irregularly sampled, and one large saddle for scaling.
 fn generated_meshes() -> Vec<(&'static str, Mesh)> {
     use std::f64::consts::PI;
     let saddle_fn = |s: f64, t: f64| {
@@ -296,6 +296,14 @@ fn generated_meshes() -> Vec<(&'static str, Mesh)> {
         (
             "irregular saddle 64x64",
             generate::irregular(64, 64, 0.35, 7, saddle_fn).0,
+        ),
+        (
+            "ruffle 1.9π 240x8",
+            generate::ruffle(1.9 * PI, 240, 8, 0.5, 1.0).0,
+        ),
+        (
+            "ruffle 3π 240x8",
+            generate::ruffle(3.0 * PI, 240, 8, 0.5, 1.0).0,
         ),
         ("saddle 256x256", generate::saddle(256, 1.0, 2.0)),
     ]
