@@ -16,6 +16,7 @@
 //! ```
 
 pub mod constraints;
+pub mod darts;
 pub mod deform;
 pub mod error;
 pub mod export;
@@ -32,6 +33,7 @@ pub mod pattern;
 pub mod seams;
 
 pub use constraints::{Constraints, Grain};
+pub use darts::{flatten_with_darts, Dart, DartOptions, DartedPiece};
 pub use deform::{Collider, DeformReport, Deformer, DeformerOptions};
 pub use error::{Error, ErrorKind, Result};
 pub use flatten::{flatten, GrainReport, LscmWeighting, Method, Report, Solver, SolverOptions};

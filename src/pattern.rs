@@ -290,6 +290,10 @@ pub struct Piece {
     pub isolines: Vec<Isoline>,
     /// The uv area of the piece (= the outline's signed area).
     pub area: f64,
+    /// Darts: per dart its two sides in uv (polylines from the point to the opening on the
+    /// outline), drawn as sew lines; empty from [`Piece::new`] (see
+    /// [`crate::darts::DartedPiece::dart_sides`]).
+    pub darts: Vec<[Vec<[f64; 2]>; 2]>,
 }
 
 impl Piece {
@@ -319,6 +323,7 @@ impl Piece {
             seam_allowance,
             seam_distance: options.seam_allowance.unwrap_or(0.0),
             isolines: lines,
+            darts: Vec::new(),
         })
     }
 

@@ -14,14 +14,16 @@
 //!
 //! Layers, plain ([`DxfOptions::astm`] false), all in model space: `CUT_LINE` (the
 //! seam-allowance outline as a closed POLYLINE with bulges, or the outline), `SEW_LINE`
-//! (the outline, when there is a seam allowance), `GRAIN_LINE` (a LINE from start to end,
+//! (the outline, when there is a seam allowance, and both sides of every dart as an open
+//! POLYLINE), `GRAIN_LINE` (a LINE from start to end,
 //! towards +u), `ISOLINES_U`, `ISOLINES_V` (one POLYLINE per isoline; closed flag for
 //! loops), `LABELS` (the piece name as TEXT).
 //!
 //! AAMA/ASTM ([`DxfOptions::astm`] true): the piece is a BLOCK named after the piece,
 //! inserted once in model space; inside it layer `1` the piece boundary (the cut line,
 //! arcs split into points every 5° because ASTM readers expect plain vertices), `14` the
-//! sew line, `7` the grain line (LINE), `8` the internal lines (isolines), and TEXT on
+//! sew lines (the outline with a seam allowance, and both sides of every dart: the legs
+//! are stitched, so they are sew lines, not internal lines), `7` the grain line (LINE), `8` the internal lines (isolines), and TEXT on
 //! layer `1`: `Piece Name: NAME`, `Quantity: 1`. Model space also has TEXT
 //! `Units: METRIC` (or `ENGLISH` for inches) on layer `1`.
 
@@ -277,6 +279,7 @@ fn plain_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
         }
         None => w.polyline2("CUT_LINE", &piece.outline.points, true),
     }
+    dart_lines(w, piece, "SEW_LINE");
     w.line("GRAIN_LINE", piece.grain[0], piece.grain[1]);
     for line in &piece.isolines {
         let layer = match line.axis {
@@ -289,6 +292,13 @@ fn plain_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
     w.text("LABELS", c, text_height(piece, options), &piece.name);
 }
 
+/// Both sides of every dart, open polylines on the sew-line `layer`.
+fn dart_lines(w: &mut Writer, piece: &Piece, layer: &str) {
+    for side in piece.darts.iter().flatten() {
+        w.polyline2(layer, side, false);
+    }
+}
+
 fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
     match &piece.seam_allowance {
         Some(pl) => {
@@ -298,6 +308,7 @@ fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
         }
         None => w.polyline2("1", &piece.outline.points, true),
     }
+    dart_lines(w, piece, "14");
     w.line("7", piece.grain[0], piece.grain[1]);
     for line in &piece.isolines {
         w.polyline2("8", &line.uv, line.closed);

@@ -8,7 +8,9 @@
 //!
 //! The pattern ([`pattern_svg`]) has one group per kind of line, with these ids:
 //! `cut_line` (the seam-allowance outline, or the outline without one), `sew_line` (the
-//! outline when there is a seam allowance; empty otherwise), `grain_line` (a line along u
+//! outline when there is a seam allowance, and both sides of every dart as a `polyline`
+//! with `data-dart` (its index) and `data-side` (`left` / `right`); empty when there is
+//! neither), `grain_line` (a line along u
 //! with arrow heads), `isolines` (subgroups `isolines_u`, `isolines_v`, one `polyline` each)
 //! and `labels` (piece name, area, scale). The field pictures ([`field_svg`]) draw every face
 //! as a `polygon` filled by a colour map (group `faces`), the outline, and a `legend` group
@@ -195,6 +197,15 @@ pub fn pattern_svg(piece: &Piece, options: &SvgOptions) -> Result<String> {
             "<polygon points=\"{}\"/>",
             points_attr(&frame, &piece.outline.points)
         );
+    }
+    for (i, sides) in piece.darts.iter().enumerate() {
+        for (side, line) in ["left", "right"].iter().zip(sides) {
+            let _ = writeln!(
+                s,
+                "<polyline data-dart=\"{i}\" data-side=\"{side}\" points=\"{}\"/>",
+                points_attr(&frame, line)
+            );
+        }
     }
     s += "</g>\n";
     s += &grain_group(&frame, piece, options);

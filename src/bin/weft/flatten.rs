@@ -13,6 +13,9 @@ use weft::{Method, SolverOptions};
 // Cutting non-disk meshes open (--auto-cut, --seams); src/bin/weft/cut.rs.
 #[path = "cut.rs"]
 mod cut;
+// Darts where the piece is out of limits (--darts); src/bin/weft/darts.rs.
+#[path = "darts.rs"]
+mod darts;
 
 /// The mesh `weft flatten` uses when no INPUT is given, relative to the repository root.
 pub const BUNDLED_MESH: &str = "examples/data/saddle.obj";
@@ -124,6 +127,24 @@ pub struct FlattenArgs {
     /// still written, but the exit status is 3
     #[arg(long)]
     pub allow_overlap: bool,
+    /// Cut darts where the piece is out of limits (error_avg above --max-error, shear above
+    /// --shear-limit, flipped faces or an outline that crosses itself): slits along mesh
+    /// edges from the worst interior vertex to the nearest outline vertex, flattening again
+    /// after each. OUT.obj then has per-corner vt as with --seams; --svg draws the darts as
+    /// sew lines
+    #[arg(long, conflicts_with_all = ["auto_cut", "seams"])]
+    pub darts: bool,
+    /// --darts: the error_avg to reach (1e-4: an RMS yarn strain of 1% along one yarn)
+    #[arg(
+        long,
+        value_name = "E",
+        requires = "darts",
+        allow_negative_numbers = true
+    )]
+    pub max_error: Option<f64>,
+    /// --darts: the most darts to cut (0 = none)
+    #[arg(long, value_name = "N", requires = "darts", default_value_t = weft::darts::DEFAULT_MAX_DARTS)]
+    pub max_darts: usize,
     /// Grain line: the warp yarn through --grain-at runs along X,Y,Z projected onto the
     /// surface there, u increasing along it; the flattening starts from a net draped along
     /// it
@@ -274,14 +295,40 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
     };
     let svg = args.svg.as_deref();
     let mut cut_run = None;
-    let result = if args.auto_cut || args.seams.is_some() {
-        let seams = args.seams.as_deref();
-        let write = |cut: &weft::CutMesh, uv: &[[f64; 2]]| {
+    let mut dart_run = None;
+    let dart_options = weft::DartOptions {
+        max_error: args.max_error.unwrap_or(weft::darts::DEFAULT_MAX_ERROR),
+        shear_limit_deg: args.shear_limit,
+        max_darts: args.max_darts,
+    };
+    let result = if args.darts {
+        let write = |piece: &weft::DartedPiece, pattern: &dyn Fn() -> Result<String, Failure>| {
             write_outputs(
                 &args.output,
-                svg,
-                cut.mesh(),
-                uv,
+                svg.map(|p| (p, pattern)),
+                |p| weft::seams::write_obj_cut(p, &piece.cut, &piece.uv),
+                |mut w| weft::seams::write_obj_cut_to_writer(&mut w, &piece.cut, &piece.uv),
+            )
+        };
+        darts::run(
+            &input,
+            &constraints,
+            &options,
+            &dart_options,
+            &mut on_progress,
+            write,
+        )
+        .map(|(outcome, piece)| {
+            dart_run = Some(piece);
+            outcome
+        })
+    } else if args.auto_cut || args.seams.is_some() {
+        let seams = args.seams.as_deref();
+        let write = |cut: &weft::CutMesh, uv: &[[f64; 2]]| {
+            let pattern = || crate::export::default_pattern(cut.mesh(), uv);
+            write_outputs(
+                &args.output,
+                svg.map(|p| (p, &pattern as &dyn Fn() -> Result<String, Failure>)),
                 |p| weft::seams::write_obj_cut(p, cut, uv),
                 |mut w| weft::seams::write_obj_cut_to_writer(&mut w, cut, uv),
             )
@@ -301,11 +348,10 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         })
     } else {
         let write = |mesh: &weft::Mesh, uv: &[[f64; 2]]| {
+            let pattern = || crate::export::default_pattern(mesh, uv);
             write_outputs(
                 &args.output,
-                svg,
-                mesh,
-                uv,
+                svg.map(|p| (p, &pattern as &dyn Fn() -> Result<String, Failure>)),
                 |p| weft::export::write_obj(p, mesh, uv),
                 |mut w| weft::export::write_obj_to_writer(&mut w, mesh, uv),
             )
@@ -319,17 +365,23 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         if let Some(run) = &cut_run {
             eprint!("{}", cut::summary(run));
         }
+        if let Some(piece) = &dart_run {
+            eprint!("{}", darts::summary(piece, &dart_options));
+        }
     }
     if args.json {
         let report = JsonReport::new(&input, &args.output, &options, &outcome, args.allow_overlap);
-        let json = match &cut_run {
-            None => serde_json::to_string(&report),
-            Some(run) => serde_json::to_value(&report).map(|mut value| {
-                value["cut"] = cut::json(run);
+        let json = serde_json::to_value(&report)
+            .map(|mut value| {
+                if let Some(run) = &cut_run {
+                    value["cut"] = cut::json(run);
+                }
+                if let Some(piece) = &dart_run {
+                    (value["darts"], value["dart_limits"]) = darts::json(piece, &dart_options);
+                }
                 value.to_string()
-            }),
-        }
-        .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
+            })
+            .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
         output::print("the JSON report", &format!("{json}\n"))?;
     }
     Ok(folding_exit(
@@ -356,20 +408,18 @@ fn folding_exit(output: &Path, e: &weft::ErrorSummary, allow_overlap: bool) -> u
     }
 }
 
-/// Writes the OBJ (`to_file` or `to_writer`) at `obj`, then the pattern of `mesh` and `uv`
-/// at `svg` when asked for. The pattern is drawn first, so a piece that cannot be drawn
-/// writes nothing.
+/// Writes the OBJ (`to_file` or `to_writer`) at `obj`, then, when asked for, the pattern
+/// made by `svg`'s function at its path. The pattern is drawn first, so a piece that cannot
+/// be drawn writes nothing.
+#[allow(clippy::type_complexity)]
 fn write_outputs(
     obj: &Path,
-    svg: Option<&Path>,
-    mesh: &weft::Mesh,
-    uv: &[[f64; 2]],
+    svg: Option<(&Path, &dyn Fn() -> Result<String, Failure>)>,
     to_file: impl FnOnce(&Path) -> weft::Result<()>,
     to_writer: impl FnOnce(&mut dyn Write) -> weft::Result<()>,
 ) -> Result<(), Failure> {
-    let pattern = svg
-        .map(|_| crate::export::default_pattern(mesh, uv))
-        .transpose()?;
+    let pattern = svg.map(|(_, draw)| draw()).transpose()?;
+    let svg = svg.map(|(path, _)| path);
     output::emit(obj, "the OBJ", to_file, to_writer)?;
     match (svg, pattern) {
         (Some(path), Some(text)) => output::write_text(path, "the SVG", &text),

@@ -1,0 +1,485 @@
+//! Darts: slits cut from the outline into a piece where the fabric cannot follow the
+//! surface, the way a pattern maker takes in fullness.
+//!
+//! A piece whose flattening is out of limits — the average Chebyshev error above
+//! [`DartOptions::max_error`], the shear above [`DartOptions::shear_limit_deg`], flipped
+//! faces, or an outline that crosses itself — gets a dart: an edge path from the interior
+//! vertex where the flattening is worst (its *point*, the vertex whose incident faces have
+//! the highest area-weighted mean error, or shear excess) to the nearest outline vertex (the
+//! *opening*), by Dijkstra over the 3-D edge lengths (ties to the lower vertex index). The
+//! mesh is cut open along it ([`crate::mesh::cut_along`], as `--seams` does: the point
+//! stays one vertex, the others split into the two sides), flattened again from scratch,
+//! and so on until the limits hold or [`DartOptions::max_darts`] darts are cut. This is how
+//! darts are placed in pattern making: the point at the peak of curvature (where the
+//! fabric must stretch or shear most), the opening on the seam line.
+//!
+//! Anchors: OptCuts (Li, Kaufman, Kim, Sorkine-Hornung, Sheffer 2018, "OptCuts: joint
+//! optimization of surface cuts and parameterization") alternates a parameterisation with
+//! topology steps that open (or close) boundary-to-interior edge paths where the distortion
+//! is highest; Autocuts (Poranne, Tarini, Huber, Panozzo, Sorkine-Hornung 2017) optimises
+//! the cuts and the map jointly. The simplification here: greedy, error-driven path cuts
+//! only (OptCuts' boundary-split topology step without its merges, its interior splits or
+//! its energy-balanced acceptance test): a dart is never closed again, each is the shortest
+//! path to the outline, and each round re-flattens from the solver's own start.
+//!
+//! Default target ([`DEFAULT_MAX_ERROR`] = 1e-4): D² = (s_u − 1)² + (s_v − 1)² per face, so
+//! an average of 1e-4 is an RMS yarn strain of 1% when one yarn takes it all (√1e-4), 0.71%
+//! on each when both share it. That is below what a woven cloth gives under its own weight
+//! and handling (crimp interchange lets plain weaves extend a few percent along the yarns
+//! before the yarns themselves stretch), so a piece within it hangs as cut; 1e-3 (3.2%)
+//! would already show as puckering on a stiff cloth.
+//!
+//! Outputs ([`DartedPiece`]): the cut mesh ([`CutMesh`]: the original vertices plus one copy
+//! per dart side, written back with per-corner vt by [`crate::seams::write_obj_cut`]), its
+//! uv, and per dart its vertex path in original indices (point first), its 3-D length and
+//! the uv lengths of its two sides: sewn back together they must match, and do to within
+//! the stretch the error allows (a side of length L changes by at most about L √D²).
+//!
+//! Errors: the options are checked (`InvalidArgument`); the mesh and the solver errors pass
+//! through. No printing; the result is a pure function of the inputs (deterministic ties
+//! and the solver's bit-identical results).
+
+use crate::error::{Error, Result};
+use crate::geometry::{norm3, sub3, FaceGeometry};
+use crate::mesh::heap::HeapItem;
+use crate::mesh::{cut_along, CutMesh, Mesh, Topology};
+use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
+use crate::{Constraints, Report, Solver, SolverOptions};
+use std::collections::BinaryHeap;
+
+/// The default error target of [`DartOptions::max_error`] (see the module docs).
+pub const DEFAULT_MAX_ERROR: f64 = 1e-4;
+
+/// The default number of darts at most.
+pub const DEFAULT_MAX_DARTS: usize = 8;
+
+/// When a piece is within limits, and how many darts may be cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DartOptions {
+    /// Largest accepted error_avg (Σ A D² / Σ A); default [`DEFAULT_MAX_ERROR`].
+    pub max_error: f64,
+    /// Smallest accepted yarn angle α0 in degrees (as `SolverOptions::shear_limit_deg`):
+    /// the shear may be at most 90° − α0; 0 = no shear limit (the default).
+    pub shear_limit_deg: f64,
+    /// Most darts cut; 0 cuts none (the piece is flattened once).
+    pub max_darts: usize,
+}
+
+impl Default for DartOptions {
+    fn default() -> DartOptions {
+        DartOptions {
+            max_error: DEFAULT_MAX_ERROR,
+            shear_limit_deg: 0.0,
+            max_darts: DEFAULT_MAX_DARTS,
+        }
+    }
+}
+
+impl DartOptions {
+    /// `InvalidArgument` naming the field for a target that is not a finite positive
+    /// error, or a yarn angle outside [0, 90).
+    pub fn check(&self) -> Result<()> {
+        if !(self.max_error.is_finite() && self.max_error > 0.0) {
+            return Err(Error::invalid_argument(format!(
+                "the dart error target (max_error) must be positive and finite, got {}",
+                self.max_error
+            )));
+        }
+        if !(self.shear_limit_deg.is_finite() && (0.0..90.0).contains(&self.shear_limit_deg)) {
+            return Err(Error::invalid_argument(format!(
+                "the dart shear limit (smallest yarn angle, degrees) must be in [0, 90), got {}",
+                self.shear_limit_deg
+            )));
+        }
+        Ok(())
+    }
+
+    /// The largest accepted shear angle |90° − α| in degrees (90 without a limit).
+    pub fn max_shear_deg(&self) -> f64 {
+        90.0 - self.shear_limit_deg
+    }
+}
+
+/// Which limit a dart was cut for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DartReason {
+    /// error_avg above the target: the point is the vertex of highest mean error.
+    Error,
+    /// Shear above the limit: the point is the vertex of highest mean shear excess.
+    Shear,
+    /// Flipped faces: the point is where the flipped area (then the error) is highest.
+    Flipped,
+    /// The outline crosses itself: the point is where the error is highest.
+    Overlap,
+}
+
+/// One dart.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Dart {
+    /// Original vertex indices along the dart, from its point (apex) to its opening on the
+    /// outline.
+    pub path: Vec<u32>,
+    /// Its length on the surface.
+    pub length_3d: f64,
+    /// The uv lengths of its two sides (left, right as in [`crate::mesh::SeamEdge`]).
+    pub uv_lengths: [f64; 2],
+    /// Why it was cut.
+    pub reason: DartReason,
+}
+
+/// The quality of one flattening of the loop.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DartRound {
+    /// Darts cut before this flattening.
+    pub darts: usize,
+    pub error_avg: f64,
+    pub max_shear_deg: f64,
+    pub flipped: u32,
+    /// Pairs of outline edges that cross in uv.
+    pub overlaps: usize,
+    pub iterations: u32,
+}
+
+/// The result of [`flatten_with_darts`].
+#[derive(Debug, Clone)]
+pub struct DartedPiece {
+    /// The mesh cut open along the darts (identity when none was cut).
+    pub cut: CutMesh,
+    /// The flattening of `cut.mesh()`, `#V_cut by 2`.
+    pub uv: Vec<[f64; 2]>,
+    /// The darts, in the order they were cut (seam i of `cut` is dart i).
+    pub darts: Vec<Dart>,
+    /// The last flattening's report and error.
+    pub report: Report,
+    pub error: ErrorSummary,
+    /// Pairs of outline edges of the final uv that cross.
+    pub overlaps: usize,
+    /// Whether the final flattening is within the limits.
+    pub within_limits: bool,
+    /// Every flattening of the loop, first (no dart) to last.
+    pub rounds: Vec<DartRound>,
+}
+
+impl DartedPiece {
+    /// The two sides of dart `i` in uv (left, right), each from the point to the opening.
+    pub fn dart_sides(&self, i: usize) -> [Vec<[f64; 2]>; 2] {
+        dart_sides(&self.cut, &self.uv, i)
+    }
+}
+
+/// The two sides of seam `i` of `cut` in `uv` (left, right), each a polyline along the
+/// seam's direction.
+pub fn dart_sides(cut: &CutMesh, uv: &[[f64; 2]], i: usize) -> [Vec<[f64; 2]>; 2] {
+    let edges = &cut.seam_edges()[cut.seams()[i].edges.clone()];
+    let side = |pick: fn(&crate::mesh::SeamEdge) -> [u32; 2]| {
+        let mut line = Vec::with_capacity(edges.len() + 1);
+        for (k, e) in edges.iter().enumerate() {
+            let [a, b] = pick(e);
+            if k == 0 {
+                line.push(uv[a as usize]);
+            }
+            line.push(uv[b as usize]);
+        }
+        line
+    };
+    [side(|e| e.left), side(|e| e.right)]
+}
+
+/// Flattens `mesh` (a disk) with `options`, cutting darts until the flattening is within
+/// `darts`' limits or `darts.max_darts` are cut (see the module docs). `constraints` name
+/// vertices of `mesh`; the cut keeps their numbers.
+pub fn flatten_with_darts(
+    mesh: &Mesh,
+    constraints: &Constraints,
+    options: &SolverOptions,
+    darts: &DartOptions,
+) -> Result<DartedPiece> {
+    flatten_with_darts_by(mesh, darts, &mut |m: &Mesh| {
+        let mut solver = Solver::new(m, constraints, options)?;
+        let report = solver.flatten()?;
+        Ok((solver.uv().to_vec(), report))
+    })
+}
+
+/// [`flatten_with_darts`] with the flattening done by `flatten(mesh)` (returning the uv
+/// and its report), e.g. to time it or keep more of the solver's output. `flatten` is
+/// called once per round, on the cut mesh of that round.
+pub fn flatten_with_darts_by(
+    mesh: &Mesh,
+    options: &DartOptions,
+    flatten: &mut dyn FnMut(&Mesh) -> Result<(Vec<[f64; 2]>, Report)>,
+) -> Result<DartedPiece> {
+    options.check()?;
+    let mut paths: Vec<Vec<u32>> = Vec::new();
+    let mut reasons: Vec<DartReason> = Vec::new();
+    let mut rounds = Vec::new();
+    let mut cut = cut_along(mesh, &[])?;
+    loop {
+        let current = cut.mesh();
+        let (uv, report) = flatten(current)?;
+        let geometry = FaceGeometry::new(current);
+        let faces = face_metrics(current, &geometry, &uv);
+        let error = summarize(&geometry, &faces);
+        let topology = Topology::new(current);
+        let overlaps = outline_crossings(&topology, &uv);
+        rounds.push(DartRound {
+            darts: paths.len(),
+            error_avg: error.error_avg,
+            max_shear_deg: error.max_shear_deg,
+            flipped: error.flipped,
+            overlaps,
+            iterations: report.iterations,
+        });
+        let reason = violated(options, &error, overlaps);
+        let point = match reason {
+            Some(r) if paths.len() < options.max_darts => {
+                worst_vertex(&topology, &geometry, &faces, options, r).map(|v| (v, r))
+            }
+            _ => None,
+        };
+        let Some((apex, reason)) = point else {
+            return Ok(finish(
+                cut, uv, paths, reasons, report, error, overlaps, reason, rounds,
+            ));
+        };
+        let path = path_to_outline(current, &topology, apex);
+        paths.push(path.iter().map(|&v| cut.vertex_map()[v as usize]).collect());
+        reasons.push(reason);
+        cut = cut_along(mesh, &paths)?;
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    cut: CutMesh,
+    uv: Vec<[f64; 2]>,
+    paths: Vec<Vec<u32>>,
+    reasons: Vec<DartReason>,
+    report: Report,
+    error: ErrorSummary,
+    overlaps: usize,
+    violated: Option<DartReason>,
+    rounds: Vec<DartRound>,
+) -> DartedPiece {
+    let lengths = crate::seams::seam_report(&cut, &uv).expect("the uv is the cut mesh's");
+    let darts = paths
+        .into_iter()
+        .zip(reasons)
+        .zip(lengths)
+        .map(|((path, reason), s)| Dart {
+            path,
+            length_3d: s.length_3d,
+            uv_lengths: [s.left_uv, s.right_uv],
+            reason,
+        })
+        .collect();
+    DartedPiece {
+        cut,
+        uv,
+        darts,
+        report,
+        error,
+        overlaps,
+        within_limits: violated.is_none(),
+        rounds,
+    }
+}
+
+/// The first limit the flattening breaks, if any.
+fn violated(options: &DartOptions, e: &ErrorSummary, overlaps: usize) -> Option<DartReason> {
+    if e.flipped > 0 {
+        Some(DartReason::Flipped)
+    } else if !(e.error_avg <= options.max_error) {
+        Some(DartReason::Error)
+    } else if options.shear_limit_deg > 0.0 && e.max_shear_deg > options.max_shear_deg() {
+        Some(DartReason::Shear)
+    } else if overlaps > 0 {
+        Some(DartReason::Overlap)
+    } else {
+        None
+    }
+}
+
+/// The interior vertex whose incident faces have the highest area-weighted mean score
+/// (ties to the lower index); `None` when every vertex is on the outline.
+fn worst_vertex(
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    faces: &[FaceMetrics],
+    options: &DartOptions,
+    reason: DartReason,
+) -> Option<u32> {
+    let score = |t: usize| {
+        let f = &faces[t];
+        let error = if f.error.is_finite() {
+            f.error
+        } else {
+            f64::MAX
+        };
+        match reason {
+            DartReason::Shear if !f.flipped => (f.shear_deg() - options.max_shear_deg()).max(0.0),
+            DartReason::Flipped => f.flipped as u8 as f64 * (1.0 + error),
+            _ => error,
+        }
+    };
+    let mut best: Option<(f64, u32)> = None;
+    for v in 0..topology.referenced.len() as u32 {
+        if !topology.referenced[v as usize] || topology.is_boundary_vertex(v) {
+            continue;
+        }
+        let (mut weighted, mut area) = (0.0, 0.0);
+        for &c in topology.corners_of_vertex(v) {
+            let t = c as usize / 3;
+            weighted += geometry.area[t] * score(t);
+            area += geometry.area[t];
+        }
+        let mean = if area > 0.0 { weighted / area } else { 0.0 };
+        if best.map_or(true, |(b, _)| mean > b) {
+            best = Some((mean, v));
+        }
+    }
+    best.map(|(_, v)| v)
+}
+
+/// The shortest edge path (3-D lengths, ties to the lower vertex index) from the interior
+/// vertex `apex` to the nearest outline vertex, apex first; only its last vertex is on
+/// the outline.
+fn path_to_outline(mesh: &Mesh, topology: &Topology, apex: u32) -> Vec<u32> {
+    let p = mesh.positions();
+    let n = mesh.vertex_count();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut prev = vec![u32::MAX; n];
+    let mut heap = BinaryHeap::new();
+    dist[apex as usize] = 0.0;
+    heap.push(HeapItem(0.0, apex));
+    while let Some(HeapItem(d, v)) = heap.pop() {
+        if d > dist[v as usize] {
+            continue;
+        }
+        if topology.is_boundary_vertex(v) {
+            let mut path = vec![v];
+            let mut w = v;
+            while w != apex {
+                w = prev[w as usize];
+                path.push(w);
+            }
+            path.reverse();
+            return path;
+        }
+        for &w in topology.neighbors(v) {
+            let nd = d + norm3(sub3(p[v as usize], p[w as usize]));
+            if nd < dist[w as usize] || (nd == dist[w as usize] && v < prev[w as usize]) {
+                dist[w as usize] = nd;
+                prev[w as usize] = v;
+                heap.push(HeapItem(nd, w));
+            }
+        }
+    }
+    // A disk's interior vertex always reaches its outline.
+    unreachable!("vertex {apex} of a disk does not reach the outline")
+}
+
+/// Pairs of boundary edges that cross in `uv` (edges sharing a vertex do not count; a
+/// crossing changes sign strictly on both segments). Sorted sweep over the edges' u
+/// ranges, so the cost is the boundary size times the overlap of those ranges.
+fn outline_crossings(topology: &Topology, uv: &[[f64; 2]]) -> usize {
+    let mut edges: Vec<[u32; 2]> = Vec::new();
+    for l in &topology.boundary_loops {
+        for (k, &a) in l.iter().enumerate() {
+            edges.push([a, l[(k + 1) % l.len()]]);
+        }
+    }
+    let lo = |e: &[u32; 2]| uv[e[0] as usize][0].min(uv[e[1] as usize][0]);
+    let hi = |e: &[u32; 2]| uv[e[0] as usize][0].max(uv[e[1] as usize][0]);
+    edges.sort_by(|a, b| lo(a).total_cmp(&lo(b)).then(a.cmp(b)));
+    let orient = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    };
+    let mut count = 0;
+    for (i, e) in edges.iter().enumerate() {
+        let end = hi(e);
+        for f in &edges[i + 1..] {
+            if lo(f) > end {
+                break;
+            }
+            if e.iter().any(|v| f.contains(v)) {
+                continue;
+            }
+            let [a, b] = e.map(|v| uv[v as usize]);
+            let [c, d] = f.map(|v| uv[v as usize]);
+            if orient(a, b, c) * orient(a, b, d) < 0.0 && orient(c, d, a) * orient(c, d, b) < 0.0 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_are_checked_and_name_the_field() {
+        assert!(DartOptions::default().check().is_ok());
+        let bad = DartOptions {
+            max_error: 0.0,
+            ..DartOptions::default()
+        };
+        assert!(bad.check().unwrap_err().message.contains("max_error"));
+        let bad = DartOptions {
+            shear_limit_deg: 90.0,
+            ..DartOptions::default()
+        };
+        assert!(bad.check().unwrap_err().message.contains("shear limit"));
+    }
+
+    #[test]
+    fn crossings_of_a_figure_eight_outline() {
+        // A bow tie: the square 0-1-2-3 with 2 and 3 swapped in uv crosses once.
+        let mesh = Mesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .unwrap();
+        let topology = Topology::new(&mesh);
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(outline_crossings(&topology, &square), 0);
+        let bow = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+        assert_eq!(outline_crossings(&topology, &bow), 1);
+    }
+
+    #[test]
+    fn the_dart_runs_from_the_worst_vertex_to_the_nearest_outline_vertex() {
+        // A 4 x 4 plane with all the error at the centre vertex (2, 2): the point is the
+        // centre, the path the two edges straight down to the outline (ties to the lower
+        // index: the four directions are equally long).
+        let (mesh, _) = crate::generate::plane(4, 4, 1.0, 1.0);
+        let topology = Topology::new(&mesh);
+        let geometry = FaceGeometry::new(&mesh);
+        let centre = crate::generate::grid_index(4, 2, 2);
+        let faces: Vec<FaceMetrics> = mesh
+            .triangles()
+            .iter()
+            .map(|t| FaceMetrics {
+                error: if t.contains(&centre) { 0.5 } else { 0.01 },
+                stretch_u: 1.0,
+                stretch_v: 1.0,
+                yarn_angle: std::f64::consts::FRAC_PI_2,
+                flipped: false,
+            })
+            .collect();
+        let options = DartOptions::default();
+        let apex = worst_vertex(&topology, &geometry, &faces, &options, DartReason::Error);
+        assert_eq!(apex, Some(centre));
+        let path = path_to_outline(&mesh, &topology, centre);
+        let g = |i, j| crate::generate::grid_index(4, i, j);
+        assert_eq!(path, vec![centre, g(2, 1), g(2, 0)]);
+    }
+}
