@@ -112,3 +112,283 @@ fn ruffle_below_two_pi_flattens_exactly_by_default() {
         "{e:?}, {c} crossings"
     );
 }
+
+/// Writes `mesh` as an OBJ (positions only matter: `weft flatten` ignores the vt).
+fn write_mesh(path: &std::path::Path, mesh: &Mesh) {
+    weft::export::write_obj(path, mesh, &vec![[0.0; 2]; mesh.vertex_count()]).unwrap();
+}
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", crate::cli_common::printed(out));
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+/// Checks the JSON `darts` against the written cut OBJ and returns (error_avg, crossings
+/// of the written piece, number of darts).
+fn check_darted(
+    dir: &std::path::Path,
+    report: &serde_json::Value,
+    obj: &str,
+) -> (f64, usize, usize) {
+    let (mesh, uv) = weft::mesh::read_obj_split_by_uv(&dir.join(obj)).unwrap();
+    let e = error_of(&mesh, &uv);
+    let error_avg = report["error_avg"].as_f64().unwrap();
+    assert!((e.error_avg - error_avg).abs() <= 1e-9 * error_avg.max(1e-300) + 1e-30);
+    let darts = report["darts"].as_array().expect("a darts list");
+    // Sewn back, the two sides must match: an edge of a face with yarn stretches s_u, s_v
+    // and no shear changes length by a factor within [min s, max s]⁻¹, and |s − 1| ≤ √D²,
+    // so a side of 3D length L is within L √(face max D²) of L (plus rounding).
+    let face_max = report["face_error_max"].as_f64().unwrap();
+    assert!(report["max_shear_deg"].as_f64().unwrap() < 1e-6);
+    for d in darts {
+        let path: Vec<u64> = d["path"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert!(path.len() >= 2, "{d}");
+        let l = d["length_3d"].as_f64().unwrap();
+        let [a, b] = [0, 1].map(|k| d["uv_lengths"][k].as_f64().unwrap());
+        let tol = 2.0 * l * face_max.sqrt() + 1e-9 * l;
+        assert!(
+            l > 0.0 && (a - b).abs() <= tol,
+            "{d}: |a − b| = {:e} > {tol:e}",
+            (a - b).abs()
+        );
+        assert!(["error", "shear", "flipped", "overlap"].contains(&d["reason"].as_str().unwrap()));
+    }
+    let limits = &report["dart_limits"];
+    let c = crossings(&mesh, &uv);
+    assert_eq!(limits["overlaps"].as_u64(), Some(c as u64), "{limits}");
+    assert_eq!(
+        limits["within_limits"].as_bool(),
+        Some(error_avg <= 1e-4 && c == 0 && report["flipped"] == 0)
+    );
+    (error_avg, c, darts.len())
+}
+
+#[test]
+fn darts_on_the_three_pi_ruffle_keep_the_error_and_sides_match() {
+    let scratch = crate::temp_dir::TempDir::new("darts-ruffle");
+    let d = scratch.path();
+    write_mesh(&d.join("ruffle.obj"), &ruffle(3.0 * PI).0);
+    let t = std::time::Instant::now();
+    let out = crate::cli_common::weft(
+        d,
+        &[
+            "flatten",
+            "ruffle.obj",
+            "-o",
+            "cut.obj",
+            "--darts",
+            "--json",
+            "-q",
+            "--svg",
+            "cut.svg",
+        ],
+    );
+    let seconds = t.elapsed().as_secs_f64();
+    let report = json(&out);
+    let (error, c, n) = check_darted(d, &report, "cut.obj");
+    println!("ruffle 3π --darts: {n} darts, error_avg {error:e}, {c} crossings, {seconds:.2} s");
+    assert!(error <= 1e-4, "error_avg {error:e}");
+    // Every dart is a seam of the written piece: the OBJ has one vt per cut vertex, the
+    // original 241 × 9 plus one per split dart vertex (every path vertex but the point).
+    let text = std::fs::read_to_string(d.join("cut.obj")).unwrap();
+    let vt = text.lines().filter(|l| l.starts_with("vt ")).count();
+    let split: usize = report["darts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["path"].as_array().unwrap().len() - 1)
+        .sum();
+    assert_eq!(vt, 241 * 9 + split);
+    assert_eq!(
+        report["dart_limits"]["cut_vertices"].as_u64(),
+        Some(vt as u64)
+    );
+    // The SVG draws both sides of every dart on the sew line.
+    let svg = std::fs::read_to_string(d.join("cut.svg")).unwrap();
+    let sew = &svg[svg.find("<g id=\"sew_line\"").unwrap()..];
+    let sew = &sew[..sew.find("</g>").unwrap()];
+    assert_eq!(sew.matches("<polyline data-dart=").count(), 2 * n);
+    assert!(n == 0 || sew.contains("data-dart=\"0\" data-side=\"right\""));
+}
+
+/// The target for darts on the 3π ruffle: 0 outline crossings at error ≤ 1e-4. It
+/// needs the injective solver: without it every flattening of the ruffle is its isometric
+/// development, which overlaps itself however it is slit short of cutting it through.
+#[test]
+#[ignore = "needs the injective default solver (darts alone leave the development's crossings)"]
+fn darts_on_the_three_pi_ruffle_reach_zero_crossings() {
+    let scratch = crate::temp_dir::TempDir::new("darts-ruffle-injective");
+    let d = scratch.path();
+    write_mesh(&d.join("ruffle.obj"), &ruffle(3.0 * PI).0);
+    let out = crate::cli_common::weft(
+        d,
+        &[
+            "flatten",
+            "ruffle.obj",
+            "-o",
+            "cut.obj",
+            "--darts",
+            "--json",
+            "-q",
+        ],
+    );
+    let report = json(&out);
+    let (error, c, n) = check_darted(d, &report, "cut.obj");
+    println!("ruffle 3π --darts: {n} darts, error_avg {error:e}, {c} crossings");
+    assert!(
+        error <= 1e-4 && c == 0,
+        "error_avg {error:e}, {c} crossings"
+    );
+}
+
+#[test]
+fn max_darts_zero_cuts_nothing_and_bad_targets_are_refused() {
+    let scratch = crate::temp_dir::TempDir::new("darts-none");
+    let d = scratch.path();
+    let mesh = generate::hemisphere(8, 1.0);
+    write_mesh(&d.join("hemi.obj"), &mesh);
+    let out = crate::cli_common::weft(
+        d,
+        &[
+            "flatten",
+            "hemi.obj",
+            "-o",
+            "cut.obj",
+            "--darts",
+            "--max-darts",
+            "0",
+            "--json",
+            "-q",
+        ],
+    );
+    let report = json(&out);
+    assert_eq!(report["darts"], serde_json::json!([]));
+    assert_eq!(report["dart_limits"]["within_limits"], false);
+    assert_eq!(report["dart_limits"]["rounds"].as_array().unwrap().len(), 1);
+    let text = std::fs::read_to_string(d.join("cut.obj")).unwrap();
+    let vt = text.lines().filter(|l| l.starts_with("vt ")).count();
+    assert_eq!(vt, mesh.vertex_count());
+    // The hemisphere (error_avg 3.9e-4 uncut) gets darts by default, each one lowering
+    // the error; the limits are not reached within the default 8.
+    let out = crate::cli_common::weft(
+        d,
+        &[
+            "flatten", "hemi.obj", "-o", "cut8.obj", "--darts", "--json", "-q",
+        ],
+    );
+    let report = json(&out);
+    let rounds = report["dart_limits"]["rounds"].as_array().unwrap();
+    let errors: Vec<f64> = rounds
+        .iter()
+        .map(|r| r["error_avg"].as_f64().unwrap())
+        .collect();
+    println!("hemisphere --darts: error_avg per round {errors:?}");
+    assert_eq!(
+        report["darts"].as_array().unwrap().len(),
+        weft::darts::DEFAULT_MAX_DARTS
+    );
+    assert!(errors[errors.len() - 1] < 0.9 * errors[0], "{errors:?}");
+    for (args, needle) in [
+        (vec!["--darts", "--max-error", "0"], "max_error"),
+        (vec!["--darts", "--max-error", "nan"], "max_error"),
+        (vec!["--max-error", "1e-3"], "--darts"),
+        (vec!["--darts", "--auto-cut"], "--auto-cut"),
+    ] {
+        let mut a = vec!["flatten", "hemi.obj", "-o", "bad.obj", "-q"];
+        a.extend(args.iter());
+        let out = crate::cli_common::weft(d, &a);
+        let text = crate::cli_common::printed(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {text}");
+        assert!(
+            text.contains(needle) && !text.contains("panicked"),
+            "{args:?}: {text}"
+        );
+        assert!(!d.join("bad.obj").exists());
+    }
+}
+
+#[test]
+fn dart_sides_are_sew_lines_in_dxf_and_svg() {
+    let mesh = generate::hemisphere(8, 1.0);
+    let options = weft::DartOptions {
+        max_darts: 2,
+        ..weft::DartOptions::default()
+    };
+    let piece = weft::flatten_with_darts(
+        &mesh,
+        &weft::Constraints::new(),
+        &weft::SolverOptions::default(),
+        &options,
+    )
+    .unwrap();
+    assert_eq!(piece.darts.len(), 2);
+    assert_eq!(piece.cut.seams().len(), 2);
+    let mut p =
+        weft::Piece::new(piece.cut.mesh(), &piece.uv, &weft::PieceOptions::default()).unwrap();
+    p.darts = (0..2).map(|i| piece.dart_sides(i)).collect();
+    for sides in &p.darts {
+        // Both sides start at the point (one vertex, not split) and have the path's length.
+        assert_eq!(sides[0][0], sides[1][0]);
+    }
+    let sides = &p.darts[0];
+    let n = piece.darts[0].path.len();
+    assert!(sides[0].len() == n && sides[1].len() == n);
+    // ASTM: layer 14 holds the sew lines (here only the darts: no seam allowance), open.
+    let astm = weft::export::to_dxf_string(
+        &p,
+        &weft::export::DxfOptions {
+            astm: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(polylines_on(&astm, "14"), vec![(false, n); 4]);
+    let plain = weft::export::to_dxf_string(&p, &Default::default()).unwrap();
+    assert_eq!(polylines_on(&plain, "SEW_LINE"), vec![(false, n); 4]);
+    // Without darts, no sew line at all.
+    let mut bare = p.clone();
+    bare.darts.clear();
+    let astm = weft::export::to_dxf_string(
+        &bare,
+        &weft::export::DxfOptions {
+            astm: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(polylines_on(&astm, "14").is_empty());
+    let svg = weft::export::pattern_svg(&p, &Default::default()).unwrap();
+    assert_eq!(svg.matches("<polyline data-dart=").count(), 4);
+}
+
+/// (closed, vertex count) of every POLYLINE on `layer` of a DXF text.
+fn polylines_on(dxf: &str, layer: &str) -> Vec<(bool, usize)> {
+    let lines: Vec<&str> = dxf.lines().map(str::trim).collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 1 < lines.len() {
+        if lines[i] == "0" && lines[i + 1] == "POLYLINE" && lines[i + 3] == layer {
+            let mut closed = false;
+            let mut vertices = 0;
+            let mut j = i + 2;
+            while !(lines[j] == "0" && lines[j + 1] == "SEQEND") {
+                if lines[j] == "70" {
+                    closed = lines[j + 1] == "1";
+                }
+                if lines[j] == "0" && lines[j + 1] == "VERTEX" {
+                    vertices += 1;
+                }
+                j += 2;
+            }
+            out.push((closed, vertices));
+            i = j;
+        }
+        i += 2;
+    }
+    out
+}
