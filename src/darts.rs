@@ -202,13 +202,16 @@ pub fn flatten_with_darts(
     })
 }
 
+/// One flattening of the dart loop: the uv of the given (cut) mesh and its report.
+pub type FlattenFn<'a> = dyn FnMut(&Mesh) -> Result<(Vec<[f64; 2]>, Report)> + 'a;
+
 /// [`flatten_with_darts`] with the flattening done by `flatten(mesh)` (returning the uv
 /// and its report), e.g. to time it or keep more of the solver's output. `flatten` is
 /// called once per round, on the cut mesh of that round.
 pub fn flatten_with_darts_by(
     mesh: &Mesh,
     options: &DartOptions,
-    flatten: &mut dyn FnMut(&Mesh) -> Result<(Vec<[f64; 2]>, Report)>,
+    flatten: &mut FlattenFn<'_>,
 ) -> Result<DartedPiece> {
     options.check()?;
     let mut paths: Vec<Vec<u32>> = Vec::new();
@@ -290,7 +293,7 @@ fn finish(
 fn violated(options: &DartOptions, e: &ErrorSummary, overlaps: usize) -> Option<DartReason> {
     if e.flipped > 0 {
         Some(DartReason::Flipped)
-    } else if !(e.error_avg <= options.max_error) {
+    } else if e.error_avg.is_nan() || e.error_avg > options.max_error {
         Some(DartReason::Error)
     } else if options.shear_limit_deg > 0.0 && e.max_shear_deg > options.max_shear_deg() {
         Some(DartReason::Shear)
