@@ -30,7 +30,8 @@
 //! would already show as puckering on a stiff cloth.
 //!
 //! Outputs ([`DartedPiece`]): the cut mesh ([`CutMesh`]: the original vertices plus one copy
-//! per dart side, written back with per-corner vt by [`crate::seams::write_obj_cut`]), its
+//! per dart side, written back with per-corner vt by [`to_obj_string`], the format of
+//! [`crate::seams::write_obj_cut`] plus comments naming the vt of each dart side), its
 //! uv, and per dart its vertex path in original indices (point first), its 3-D length and
 //! the uv lengths of its two sides: sewn back together they must match, and do to within
 //! the stretch the error allows (a side of length L changes by at most about L √D²).
@@ -171,19 +172,116 @@ impl DartedPiece {
 /// The two sides of seam `i` of `cut` in `uv` (left, right), each a polyline along the
 /// seam's direction.
 pub fn dart_sides(cut: &CutMesh, uv: &[[f64; 2]], i: usize) -> [Vec<[f64; 2]>; 2] {
+    side_vertices(cut, i).map(|side| side.iter().map(|&v| uv[v as usize]).collect())
+}
+
+/// The cut vertices along both sides of seam `i` (left, right).
+fn side_vertices(cut: &CutMesh, i: usize) -> [Vec<u32>; 2] {
     let edges = &cut.seam_edges()[cut.seams()[i].edges.clone()];
     let side = |pick: fn(&crate::mesh::SeamEdge) -> [u32; 2]| {
         let mut line = Vec::with_capacity(edges.len() + 1);
         for (k, e) in edges.iter().enumerate() {
             let [a, b] = pick(e);
             if k == 0 {
-                line.push(uv[a as usize]);
+                line.push(a);
             }
-            line.push(uv[b as usize]);
+            line.push(b);
         }
         line
     };
     [side(|e| e.left), side(|e| e.right)]
+}
+
+/// The start of the comment line naming one side of a dart in [`to_obj_string`].
+const DART_COMMENT: &str = "# dart ";
+
+/// The OBJ text of a darted piece: [`crate::seams::to_obj_cut_string`] (per-corner vt) with,
+/// after the header comments, one comment per dart side, `# dart I left vt A B C ...` and
+/// `# dart I right vt ...` (1-based vt indices from the point to the opening), so that
+/// readers of the flattened OBJ ([`read_dart_sides`], `weft export`) can draw the darts.
+pub fn to_obj_string(piece: &DartedPiece) -> Result<String> {
+    let text = crate::seams::to_obj_cut_string(&piece.cut, &piece.uv)?;
+    let header_end = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .map(|l| l.len() + 1)
+        .sum::<usize>();
+    let mut comments = String::new();
+    for i in 0..piece.darts.len() {
+        for (name, side) in ["left", "right"].iter().zip(side_vertices(&piece.cut, i)) {
+            comments += &format!("{DART_COMMENT}{i} {name} vt");
+            for v in side {
+                comments += &format!(" {}", v as u64 + 1);
+            }
+            comments.push('\n');
+        }
+    }
+    Ok(format!(
+        "{}{comments}{}",
+        &text[..header_end],
+        &text[header_end..]
+    ))
+}
+
+/// The dart sides of an OBJ text written by [`to_obj_string`], in uv (from its `vt` lines):
+/// per dart (left, right). Comment lines that are not well-formed dart sides, or that
+/// name a missing vt, are `InvalidArgument` naming the line; a text without darts gives
+/// none.
+pub fn read_dart_sides(text: &str) -> Result<Vec<[Vec<[f64; 2]>; 2]>> {
+    let mut vt: Vec<[f64; 2]> = Vec::new();
+    let mut sides: Vec<(usize, usize, Vec<usize>, usize)> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if let Some(rest) = line.strip_prefix("vt ") {
+            let w: Vec<f64> = rest
+                .split_whitespace()
+                .take(2)
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            vt.push([
+                w.first().copied().unwrap_or(0.0),
+                w.get(1).copied().unwrap_or(0.0),
+            ]);
+        } else if let Some(rest) = line.strip_prefix(DART_COMMENT) {
+            let bad = || {
+                Error::invalid_argument(format!(
+                    "line {}: {line:?} is not a dart side (`# dart I left|right vt A B ...`)",
+                    n + 1
+                ))
+            };
+            let words: Vec<&str> = rest.split_whitespace().collect();
+            let dart: usize = words.first().and_then(|w| w.parse().ok()).ok_or_else(bad)?;
+            let side = match words.get(1) {
+                Some(&"left") => 0,
+                Some(&"right") => 1,
+                _ => return Err(bad()),
+            };
+            if words.get(2) != Some(&"vt") || words.len() < 5 {
+                return Err(bad());
+            }
+            let indices = words[3..]
+                .iter()
+                .map(|w| w.parse::<usize>().ok().filter(|&k| k > 0))
+                .collect::<Option<Vec<usize>>>()
+                .ok_or_else(bad)?;
+            sides.push((dart, side, indices, n + 1));
+        }
+    }
+    let count = sides.iter().map(|s| s.0 + 1).max().unwrap_or(0);
+    let mut out = vec![[Vec::new(), Vec::new()]; count];
+    for (dart, side, indices, line) in sides {
+        let mut points = Vec::with_capacity(indices.len());
+        for k in indices {
+            let p = vt.get(k - 1).ok_or_else(|| {
+                Error::invalid_argument(format!(
+                    "line {line}: dart {dart} names vt {k}, the file has {}",
+                    vt.len()
+                ))
+            })?;
+            points.push(*p);
+        }
+        out[dart][side] = points;
+    }
+    Ok(out)
 }
 
 /// Flattens `mesh` (a disk) with `options`, cutting darts until the flattening is within

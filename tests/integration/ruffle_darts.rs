@@ -214,6 +214,34 @@ fn darts_on_the_three_pi_ruffle_keep_the_error_and_sides_match() {
     let sew = &sew[..sew.find("</g>").unwrap()];
     assert_eq!(sew.matches("<polyline data-dart=").count(), 2 * n);
     assert!(n == 0 || sew.contains("data-dart=\"0\" data-side=\"right\""));
+    // The OBJ names the vt of both sides of every dart; `weft export` draws them as sew
+    // lines: ASTM layer 14, open polylines of the path's length.
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("# dart ")).count(),
+        2 * n
+    );
+    let out = crate::cli_common::weft(
+        d,
+        &["export", "cut.obj", "--dxf", "cut.dxf", "--astm", "-q"],
+    );
+    assert!(out.status.success(), "{}", crate::cli_common::printed(&out));
+    let dxf = std::fs::read_to_string(d.join("cut.dxf")).unwrap();
+    let expected: Vec<(bool, usize)> = report["darts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| [(false, x["path"].as_array().unwrap().len()); 2])
+        .collect();
+    assert_eq!(polylines_on(&dxf, "14"), expected);
+    // A damaged dart comment is bad input naming the line.
+    let broken = text.replacen("# dart 0 left vt", "# dart 0 middle vt", 1);
+    std::fs::write(d.join("broken.obj"), broken).unwrap();
+    let out = crate::cli_common::weft(d, &["export", "broken.obj", "--dxf", "b.dxf", "-q"]);
+    let msg = crate::cli_common::printed(&out);
+    assert!(
+        out.status.code() == Some(2) && msg.contains("line 5") && msg.contains("dart"),
+        "{msg}"
+    );
 }
 
 /// The target for darts on the 3π ruffle: 0 outline crossings at error ≤ 1e-4. It

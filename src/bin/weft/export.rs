@@ -124,7 +124,12 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
         ..PieceOptions::default()
     };
     let weft_err = |e: weft::Error| Failure::from_weft(&e);
-    let piece = Piece::new(&mesh, &uv, &options).map_err(weft_err)?;
+    let mut piece = Piece::new(&mesh, &uv, &options).map_err(weft_err)?;
+    // Darts written by `weft flatten --darts` are drawn as sew lines.
+    if let Ok(text) = std::fs::read_to_string(&args.input) {
+        piece.darts = weft::darts::read_dart_sides(&text)
+            .map_err(|e| Failure::input(format!("{}: {}", args.input.display(), e.message)))?;
+    }
     let svg_options = SvgOptions {
         units: args.units.into(),
         scale: args.scale,

@@ -303,11 +303,15 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
     };
     let result = if args.darts {
         let write = |piece: &weft::DartedPiece, pattern: &dyn Fn() -> Result<String, Failure>| {
+            let text = weft::darts::to_obj_string(piece).map_err(|e| Failure::from_weft(&e))?;
             write_outputs(
                 &args.output,
                 svg.map(|p| (p, pattern)),
-                |p| weft::seams::write_obj_cut(p, &piece.cut, &piece.uv),
-                |mut w| weft::seams::write_obj_cut_to_writer(&mut w, &piece.cut, &piece.uv),
+                |p| weft::export::write_file(p, |w| w.write_all(text.as_bytes())),
+                |w| {
+                    w.write_all(text.as_bytes())
+                        .map_err(|e| weft::Error::io(format!("cannot write OBJ output: {e}")))
+                },
             )
         };
         darts::run(
