@@ -55,3 +55,4 @@ mod outline_overlaps;
 mod robustness_catalogue;
 mod robustness_concurrency;
 mod robustness_determinism;
+mod ruffle_darts;
