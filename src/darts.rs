@@ -45,6 +45,7 @@ use crate::geometry::{norm3, sub3, FaceGeometry};
 use crate::mesh::heap::HeapItem;
 use crate::mesh::{cut_along, CutMesh, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
+use crate::outline::outline_edges;
 use crate::{Constraints, Report, Solver, SolverOptions};
 use std::collections::BinaryHeap;
 
@@ -323,7 +324,8 @@ pub fn flatten_with_darts_by(
         let faces = face_metrics(current, &geometry, &uv);
         let error = summarize(&geometry, &faces);
         let topology = Topology::new(current);
-        let overlaps = outline_crossings(&topology, &uv);
+        let overlaps =
+            crate::outline::edge_crossings(&outline_edges(current, &topology), &uv).count as usize;
         rounds.push(DartRound {
             darts: paths.len(),
             error_avg: error.error_avg,
@@ -481,42 +483,6 @@ fn path_to_outline(mesh: &Mesh, topology: &Topology, apex: u32) -> Vec<u32> {
     unreachable!("vertex {apex} of a disk does not reach the outline")
 }
 
-/// Pairs of boundary edges that cross in `uv` (edges sharing a vertex do not count; a
-/// crossing changes sign strictly on both segments). Sorted sweep over the edges' u
-/// ranges, so the cost is the boundary size times the overlap of those ranges.
-fn outline_crossings(topology: &Topology, uv: &[[f64; 2]]) -> usize {
-    let mut edges: Vec<[u32; 2]> = Vec::new();
-    for l in &topology.boundary_loops {
-        for (k, &a) in l.iter().enumerate() {
-            edges.push([a, l[(k + 1) % l.len()]]);
-        }
-    }
-    let lo = |e: &[u32; 2]| uv[e[0] as usize][0].min(uv[e[1] as usize][0]);
-    let hi = |e: &[u32; 2]| uv[e[0] as usize][0].max(uv[e[1] as usize][0]);
-    edges.sort_by(|a, b| lo(a).total_cmp(&lo(b)).then(a.cmp(b)));
-    let orient = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
-        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-    };
-    let mut count = 0;
-    for (i, e) in edges.iter().enumerate() {
-        let end = hi(e);
-        for f in &edges[i + 1..] {
-            if lo(f) > end {
-                break;
-            }
-            if e.iter().any(|v| f.contains(v)) {
-                continue;
-            }
-            let [a, b] = e.map(|v| uv[v as usize]);
-            let [c, d] = f.map(|v| uv[v as usize]);
-            if orient(a, b, c) * orient(a, b, d) < 0.0 && orient(c, d, a) * orient(c, d, b) < 0.0 {
-                count += 1;
-            }
-        }
-    }
-    count
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -534,26 +500,6 @@ mod tests {
             ..DartOptions::default()
         };
         assert!(bad.check().unwrap_err().message.contains("shear limit"));
-    }
-
-    #[test]
-    fn crossings_of_a_figure_eight_outline() {
-        // A bow tie: the square 0-1-2-3 with 2 and 3 swapped in uv crosses once.
-        let mesh = Mesh::new(
-            vec![
-                [0.0, 0.0, 0.0],
-                [1.0, 0.0, 0.0],
-                [1.0, 1.0, 0.0],
-                [0.0, 1.0, 0.0],
-            ],
-            vec![[0, 1, 2], [0, 2, 3]],
-        )
-        .unwrap();
-        let topology = Topology::new(&mesh);
-        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        assert_eq!(outline_crossings(&topology, &square), 0);
-        let bow = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
-        assert_eq!(outline_crossings(&topology, &bow), 1);
     }
 
     #[test]
