@@ -182,6 +182,8 @@ fn darts_on_the_three_pi_ruffle_keep_the_error_and_sides_match() {
             "-o",
             "cut.obj",
             "--darts",
+            // Error and sides only: whether the outline still crosses is the next test's.
+            "--allow-overlap",
             "--json",
             "-q",
             "--svg",
