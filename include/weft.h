@@ -171,6 +171,23 @@ typedef enum weft_lscm_weighting {
 } weft_lscm_weighting;
 
 /**
+ * When `weft_solver_flatten` stops iterating (set with `weft_solver_set_stop_rule`).
+ */
+typedef enum weft_stop_rule {
+  /**
+   * When the result has settled (the default): the objective fell by at most 2 % over
+   * the last 40 iterations, or the piece is exact to rounding, or the relative uv change
+   * is below a thousandth of `tolerance`.
+   */
+  WEFT_STOP_RULE_QUALITY = 0,
+  /**
+   * The paper's rule: when the relative uv change of one iteration falls below
+   * `tolerance`.
+   */
+  WEFT_STOP_RULE_MOTION = 1,
+} weft_stop_rule;
+
+/**
  * A set of constraints for a flattening: pinned uv positions and yarn lines (vertices
  * sharing their u or their v). Indices are checked against the mesh by `weft_solver_new`.
  */
@@ -321,8 +338,10 @@ typedef struct weft_solver_options {
    */
   uint32_t max_iterations;
   /**
-   * Stop when the relative uv change of one iteration falls below this (default 1e-4,
-   * the paper's rule; 0 disables it).
+   * The motion tolerance (default 1e-4; 0 disables the motion test): with
+   * `WEFT_STOP_RULE_MOTION` (the paper's rule) stop when the relative uv change of one
+   * iteration falls below it; with the default `WEFT_STOP_RULE_QUALITY` a thousandth of it
+   * is the rule's motion floor. The rule itself: `weft_solver_set_stop_rule`.
    */
   double tolerance;
   /**
@@ -1026,7 +1045,7 @@ enum weft_status weft_net_node_labels(const struct weft_net *net,
 enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t edge_capacity);
 
 /**
- * The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,
+ * The default options: Chebyshev, 1000 iterations, motion tolerance 1e-4,
  * no energy tolerance, no shear limit, area-weighted LSCM start, Anderson history 5, no
  * progress callback.
  */
@@ -1048,6 +1067,13 @@ enum weft_status weft_solver_new(const struct weft_mesh *mesh,
  * Releases a solver. NULL is a no-op.
  */
 void weft_solver_free(struct weft_solver *solver);
+
+/**
+ * Sets the stop rule of the following `weft_solver_step` / `weft_solver_flatten` calls
+ * (the default is `WEFT_STOP_RULE_QUALITY`). `WEFT_ERR_INVALID_ARGUMENT` for a value that
+ * is not a `weft_stop_rule`.
+ */
+enum weft_status weft_solver_set_stop_rule(struct weft_solver *solver, weft_stop_rule rule);
 
 /**
  * Replaces the progress callback and its user data (`progress` NULL for none).

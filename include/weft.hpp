@@ -191,6 +191,11 @@ public:
 
     /** Sets (or, with an empty function, removes) the progress callback. */
     void set_progress(Progress progress) { progress_ = std::move(progress); }
+    /** The stop rule of the following step() / flatten() calls (default
+     *  WEFT_STOP_RULE_QUALITY; WEFT_STOP_RULE_MOTION is the paper's rule). */
+    void set_stop_rule(weft_stop_rule rule) {
+        detail::check(weft_solver_set_stop_rule(handle_.get(), rule));
+    }
     void init_lscm() { detail::check(weft_solver_init_lscm(handle_.get())); }
     /** Starts from the net draped along the grain; throws without a grain. */
     void init_drape() { detail::check(weft_solver_init_drape(handle_.get())); }

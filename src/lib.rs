@@ -34,7 +34,9 @@ pub mod seams;
 pub use constraints::{Constraints, Grain};
 pub use deform::{Collider, DeformReport, Deformer, DeformerOptions};
 pub use error::{Error, ErrorKind, Result};
-pub use flatten::{flatten, GrainReport, LscmWeighting, Method, Report, Solver, SolverOptions};
+pub use flatten::{
+    flatten, GrainReport, LscmWeighting, Method, Report, Solver, SolverOptions, StopRule,
+};
 pub use isolines::{Axis, Isoline, Net};
 pub use mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Mesh, ValidationReport};
 pub use metrics::{ErrorSummary, FaceMetrics};

@@ -7,7 +7,7 @@ use super::boundary::{
 use super::constraints::weft_constraints;
 use super::mesh::weft_mesh;
 use super::status::weft_status;
-use crate::{Constraints, LscmWeighting, Method, Report, Solver, SolverOptions};
+use crate::{Constraints, LscmWeighting, Method, Report, Solver, SolverOptions, StopRule};
 use std::ffi::{c_int, c_void};
 use std::ops::ControlFlow;
 
@@ -34,6 +34,26 @@ pub enum weft_lscm_weighting {
     /// Faces weighted by their squared area (as CGAL does).
     AreaSquared = 1,
 }
+
+/// When `weft_solver_flatten` stops iterating (set with `weft_solver_set_stop_rule`).
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum weft_stop_rule {
+    /// When the result has settled (the default): the objective fell by at most 2 % over
+    /// the last 40 iterations, or the piece is exact to rounding, or the relative uv change
+    /// is below a thousandth of `tolerance`.
+    Quality = 0,
+    /// The paper's rule: when the relative uv change of one iteration falls below
+    /// `tolerance`.
+    Motion = 1,
+}
+
+/// A `weft_stop_rule` as passed by C: any 32-bit value, checked by
+/// `weft_solver_set_stop_rule`.
+#[repr(transparent)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RawStopRule(pub u32);
 
 /// A `weft_method` as stored by C: any 32-bit value, checked by `weft_solver_new`.
 #[repr(transparent)]
@@ -65,8 +85,10 @@ pub struct weft_solver_options {
     /// Most iterations one `weft_solver_flatten` call runs (default 1000; at least 1 unless
     /// the method is `WEFT_METHOD_LSCM`).
     pub max_iterations: u32,
-    /// Stop when the relative uv change of one iteration falls below this (default 1e-4,
-    /// the paper's rule; 0 disables it).
+    /// The motion tolerance (default 1e-4; 0 disables the motion test): with
+    /// `WEFT_STOP_RULE_MOTION` (the paper's rule) stop when the relative uv change of one
+    /// iteration falls below it; with the default `WEFT_STOP_RULE_QUALITY` a thousandth of it
+    /// is the rule's motion floor. The rule itself: `weft_solver_set_stop_rule`.
     pub tolerance: f64,
     /// Stop when the objective's relative decrease in one iteration falls below this
     /// (default 0 = off).
@@ -164,7 +186,7 @@ pub struct weft_solver {
     user_data: *mut c_void,
 }
 
-/// The default options (the paper's settings): Chebyshev, 1000 iterations, tolerance 1e-4,
+/// The default options: Chebyshev, 1000 iterations, motion tolerance 1e-4,
 /// no energy tolerance, no shear limit, area-weighted LSCM start, Anderson history 5, no
 /// progress callback.
 #[no_mangle]
@@ -268,6 +290,30 @@ pub unsafe extern "C" fn weft_solver_free(solver: *mut weft_solver) {
             // SAFETY: a non-null handle came from `Box::into_raw` in `weft_solver_new`.
             drop(unsafe { Box::from_raw(solver) });
         }
+    })
+}
+
+/// Sets the stop rule of the following `weft_solver_step` / `weft_solver_flatten` calls
+/// (the default is `WEFT_STOP_RULE_QUALITY`). `WEFT_ERR_INVALID_ARGUMENT` for a value that
+/// is not a `weft_stop_rule`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_set_stop_rule(
+    solver: *mut weft_solver,
+    rule: RawStopRule,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        let rule = match rule.0 {
+            r if r == weft_stop_rule::Quality as u32 => StopRule::Quality,
+            r if r == weft_stop_rule::Motion as u32 => StopRule::Motion,
+            r => {
+                return Err(Failure::invalid(format!(
+                    "stop rule {r} is not a weft_stop_rule"
+                )))
+            }
+        };
+        s.inner.set_stop_rule(rule);
+        Ok(())
     })
 }
 

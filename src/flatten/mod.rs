@@ -3,7 +3,7 @@
 //! - local step: [`chebyshev`] (exact projection onto Chebyshev Jacobians), applied to
 //!   all faces by `local_step` (batched, SIMD fast path in `chebyshev_batch`)
 //! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
-//! - the loop and the step API: [`solver`]
+//! - the loop and the step API: [`solver`]; when it stops: [`stop`]
 
 mod anderson;
 pub mod chebyshev;
@@ -19,10 +19,11 @@ mod options;
 pub mod pins;
 mod quasi_newton;
 mod solver;
+pub mod stop;
 
 pub use grain::GrainReport;
 pub use lscm::LscmWeighting;
-pub use options::{Method, Report, SolverOptions};
+pub use options::{Method, Report, SolverOptions, StopRule};
 pub use solver::{is_fabric_error, Solver, Timings, ERROR_AVG_LIMIT};
 
 use crate::constraints::Constraints;

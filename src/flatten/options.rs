@@ -26,14 +26,43 @@ impl Method {
     }
 }
 
-/// Solver options; `Default` gives the paper's settings.
+/// When `flatten` stops iterating.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopRule {
+    /// When the result has settled (the default): the objective fell by at most 2 % over
+    /// the last 40 iterations (a windowed relative function-value test), or the objective
+    /// per unit area is at rounding level (an exact piece), or the relative uv change is
+    /// below a thousandth of `tolerance` (nothing moves any more). See `flatten::stop`.
+    #[default]
+    Quality,
+    /// The paper's rule: when the relative uv change of one iteration falls below
+    /// `tolerance`. It ends accelerated runs early on some pieces.
+    Motion,
+}
+
+impl StopRule {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopRule::Quality => "quality",
+            StopRule::Motion => "motion",
+        }
+    }
+}
+
+/// Solver options; `Default` gives the paper's settings but for the stop rule (see
+/// [`StopRule`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverOptions {
     pub method: Method,
     /// Most iterations one `flatten()` call runs (default 1000).
     pub max_iterations: u32,
-    /// Stop when ‖UV_k − UV_{k−1}‖_F / ‖UV_{k−1} − centroid‖_F falls below this
-    /// (default 1e-4, the paper's rule; 0 disables it).
+    /// The stop rule (default [`StopRule::Quality`]).
+    pub stop_rule: StopRule,
+    /// The motion tolerance: with [`StopRule::Motion`], stop when
+    /// ‖UV_k − UV_{k−1}‖_F / ‖UV_{k−1} − centroid‖_F falls below this (default 1e-4, the
+    /// paper's rule; 0 disables it); with [`StopRule::Quality`], a thousandth of it is the
+    /// rule's motion floor.
     pub tolerance: f64,
     /// Stop when the objective's relative decrease in one iteration falls below this
     /// (default 0 = off).
@@ -60,6 +89,7 @@ impl Default for SolverOptions {
         SolverOptions {
             method: Method::Chebyshev,
             max_iterations: 1000,
+            stop_rule: StopRule::Quality,
             tolerance: 1e-4,
             energy_tolerance: 0.0,
             shear_limit_deg: 0.0,

@@ -15,9 +15,10 @@ use super::grain::{draped_uv, seed_for, GrainReport};
 use super::layout::{check_no_collapse, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
-use super::options::{Method, Report, SolverOptions};
+use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
+use super::stop::{objective_settled, MOTION_FLOOR};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
@@ -437,7 +438,21 @@ impl Solver {
         let energy_stalled = o.energy_tolerance > 0.0
             && h.len() >= 2
             && (h[h.len() - 2] - h[h.len() - 1]) <= o.energy_tolerance * h[h.len() - 2];
-        change < o.tolerance || energy_stalled
+        match o.stop_rule {
+            StopRule::Motion => change < o.tolerance || energy_stalled,
+            StopRule::Quality => {
+                // The history is in the caller's units: so is the area it is set against.
+                let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t])
+                    * self.scale
+                    * self.scale;
+                change < o.tolerance * MOTION_FLOOR || energy_stalled || objective_settled(h, area)
+            }
+        }
+    }
+
+    /// Changes the stop rule for the following `step` / `flatten` calls.
+    pub fn set_stop_rule(&mut self, rule: StopRule) {
+        self.options.stop_rule = rule;
     }
 
     /// One local–global iteration; returns (objective, relative uv change).

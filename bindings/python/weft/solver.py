@@ -20,6 +20,8 @@ from .mesh import Mesh
 METHODS: Dict[str, int] = {"chebyshev": 0, "arap": 1, "lscm": 2}
 #: ``weft_lscm_weighting`` by name.
 LSCM_WEIGHTINGS: Dict[str, int] = {"area": 0, "area_squared": 1}
+#: ``weft_stop_rule`` by name.
+STOP_RULES: Dict[str, int] = {"quality": 0, "motion": 1}
 
 #: ``progress(iteration, objective)``; return True (or any truthy value) to cancel.
 ProgressFn = Callable[[int, float], Optional[bool]]
@@ -94,6 +96,8 @@ def solver_options(**options: Any) -> _lib.SolverOptions:
     Keys: ``method`` ("chebyshev", "arap", "lscm"), ``max_iterations``, ``tolerance``,
     ``energy_tolerance``, ``shear_limit_deg``, ``lscm_weighting`` ("area", "area_squared"),
     ``anderson_history``. Unknown keys raise :class:`WeftError` (``INVALID_ARGUMENT``).
+    ``stop_rule`` is no field of this struct: :class:`Solver` takes it and calls
+    :meth:`Solver.set_stop_rule`.
     """
     o = _lib.fn("weft_solver_options_default")()
     for key, value in options.items():
@@ -131,7 +135,9 @@ class Solver(Handle):
         progress: optional ``progress(iteration, objective)`` called after every iteration;
             a truthy return cancels (``WeftError`` with ``CANCELLED``; the solver keeps the
             last completed iteration). An exception raised in it cancels and is re-raised.
-        **options: solver options, see :func:`solver_options`.
+        **options: solver options, see :func:`solver_options`, and ``stop_rule``
+            ("quality", the default: stop when the result has settled; "motion": the paper's
+            rule, relative uv change below ``tolerance``).
 
     Raises:
         WeftError: ``INVALID_MESH`` / ``NOT_DISK`` naming the offending vertex or face,
@@ -154,6 +160,7 @@ class Solver(Handle):
                 Status.INVALID_ARGUMENT,
                 f"constraints: expected a weft.Constraints, got {type(constraints).__name__}",
             )
+        stop_rule = options.pop("stop_rule", None)
         opts = solver_options(**options)
         out = _lib.new_handle()
         _lib.call(
@@ -170,6 +177,8 @@ class Solver(Handle):
         self._progress_exc: Optional[BaseException] = None
         if progress is not None:
             self.set_progress(progress)
+        if stop_rule is not None:
+            self.set_stop_rule(stop_rule)
 
     # -- setup -----------------------------------------------------------------------------
 
@@ -192,6 +201,11 @@ class Solver(Handle):
     def iterations(self) -> int:
         """Iterations since the last start (LSCM or :meth:`set_uv`)."""
         return int(_lib.fn("weft_solver_iterations")(self._handle))
+
+    def set_stop_rule(self, rule: Union[str, int]) -> None:
+        """The stop rule of the following ``step`` / ``flatten`` calls: "quality" (the
+        default) or "motion" (the paper's rule)."""
+        _lib.call("weft_solver_set_stop_rule", self._handle, _enum(rule, STOP_RULES, "stop_rule"))
 
     def set_progress(self, progress: Optional[ProgressFn]) -> None:
         """Replace the progress callback (None for none)."""

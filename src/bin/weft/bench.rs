@@ -42,7 +42,11 @@ pub struct BenchArgs {
         allow_negative_numbers = true
     )]
     pub max_iters: u32,
-    /// Stop rule: relative uv change below T
+    /// When to stop iterating (see `weft flatten --help`)
+    #[arg(long, value_enum, default_value_t = crate::flatten::StopRuleArg::Quality)]
+    pub stop_rule: crate::flatten::StopRuleArg,
+    /// The motion tolerance: with --stop-rule motion, stop when the relative uv change is
+    /// below T; with the quality rule, T/1000 is its motion floor
     #[arg(
         long,
         value_name = "T",
@@ -140,6 +144,7 @@ pub fn solver_options(args: &BenchArgs) -> Result<SolverOptions, Failure> {
     let options = SolverOptions {
         method: args.method.into(),
         max_iterations: args.max_iters,
+        stop_rule: args.stop_rule.into(),
         tolerance: args.tol,
         anderson_history: args.anderson,
         lbfgs_history: args.lbfgs,
@@ -343,10 +348,11 @@ pub fn report_header(title: &str, args: &BenchArgs, options: &SolverOptions, how
     s += &format!("- command: `{}`\n", command_line());
     s += &format!("- date (UTC): {}\n", utc_date());
     s += &format!(
-        "- method {}, Anderson history {}, L-BFGS history {}, stop rule: relative uv change < {:e}, at most {} iterations; medians of {} run(s){how}\n",
+        "- method {}, Anderson history {}, L-BFGS history {}, stop rule {} (motion tolerance {:e}), at most {} iterations; medians of {} run(s){how}\n",
         options.method.name(),
         options.anderson_history,
         options.lbfgs_history,
+        options.stop_rule.name(),
         options.tolerance,
         options.max_iterations,
         args.runs

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use weft::{Method, SolverOptions};
+use weft::{Method, SolverOptions, StopRule};
 
 // Cutting non-disk meshes open (--auto-cut, --seams); src/bin/weft/cut.rs.
 #[path = "cut.rs"]
@@ -33,6 +33,25 @@ impl From<MethodArg> for Method {
             MethodArg::Chebyshev => Method::Chebyshev,
             MethodArg::Arap => Method::Arap,
             MethodArg::Lscm => Method::Lscm,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StopRuleArg {
+    /// When the result has settled: the objective fell by at most 2 % over the last 40
+    /// iterations, or the piece is exact to rounding, or the uv change is below --tol/1000
+    /// (the default)
+    Quality,
+    /// The paper's rule: when the relative uv change of one iteration is below --tol
+    Motion,
+}
+
+impl From<StopRuleArg> for StopRule {
+    fn from(r: StopRuleArg) -> StopRule {
+        match r {
+            StopRuleArg::Quality => StopRule::Quality,
+            StopRuleArg::Motion => StopRule::Motion,
         }
     }
 }
@@ -73,8 +92,12 @@ pub struct FlattenArgs {
         allow_negative_numbers = true
     )]
     pub max_iters: u32,
-    /// Stop when the relative uv change of one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T
-    /// (0 = run all iterations)
+    /// When to stop iterating
+    #[arg(long, value_enum, default_value_t = StopRuleArg::Quality)]
+    pub stop_rule: StopRuleArg,
+    /// The motion tolerance: with --stop-rule motion, stop when the relative uv change of
+    /// one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T; with the quality rule, T/1000 is
+    /// its motion floor (0 = no motion test)
     #[arg(
         long,
         value_name = "T",
@@ -242,6 +265,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
     let options = SolverOptions {
         method: args.method.into(),
         max_iterations: args.max_iters,
+        stop_rule: args.stop_rule.into(),
         tolerance: args.tol,
         energy_tolerance: args.energy_tol,
         shear_limit_deg: args.shear_limit,
@@ -537,6 +561,8 @@ struct JsonReport {
     objective: Option<f64>,
     objective_initial: Option<f64>,
     shear_limit_deg: f64,
+    /// "quality" (the default) or "motion" (the paper's).
+    stop_rule: weft::StopRule,
     tolerance: f64,
     max_iterations: u32,
     anderson_history: u32,
@@ -612,6 +638,7 @@ impl JsonReport {
             objective: o.objective_last,
             objective_initial: o.objective_first,
             shear_limit_deg: options.shear_limit_deg,
+            stop_rule: options.stop_rule,
             tolerance: options.tolerance,
             max_iterations: options.max_iterations,
             anderson_history: options.anderson_history,

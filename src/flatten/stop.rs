@@ -1,0 +1,90 @@
+//! The quality stop rule: stop when the objective has settled, not when the uv stops
+//! moving.
+//!
+//! The test is the relative function-value test of quasi-Newton codes (L-BFGS-B's
+//! `factr` / SciPy's `ftol`: (f_k − f_{k+1}) / f_k ≤ ε; Nocedal & Wright, *Numerical
+//! Optimization*, 2nd ed., Sec. 3.3 and the stopping tests of Byrd, Lu, Nocedal & Zhu
+//! 1995), taken over a window of iterations instead of one: accelerated local–global runs
+//! alternate stretches where the objective barely moves (rejected candidates, a slowly
+//! bending limb) with stretches of real progress, and a one-iteration test stops in the
+//! first stall. Two floors keep it from running on where there is nothing left to gain:
+//! the objective per unit area at rounding level (an exact net or a developable piece),
+//! and the motion rule at a thousandth of the motion tolerance (a piece that no longer
+//! moves at all).
+
+/// Iterations the objective's decrease is measured over.
+pub const QUALITY_WINDOW: usize = 40;
+
+/// The objective has settled when it fell by at most this fraction of its value over the
+/// last [`QUALITY_WINDOW`] iterations (0.05 % per iteration on average).
+pub const QUALITY_DECREASE: f64 = 0.02;
+
+/// Objective per unit area (Σ A_t ‖B_t − Y_t‖² / Σ A_t) at which the piece is exact to
+/// rounding: a residual of 1e-10 per Jacobian entry, far below anything a fabric shows.
+pub const OBJECTIVE_FLOOR: f64 = 1e-20;
+
+/// The quality rule's motion floor as a fraction of the motion tolerance.
+pub const MOTION_FLOOR: f64 = 1e-3;
+
+/// Whether the objective history (`history[0]` the start's objective, one entry per
+/// iteration after it, non-increasing) has settled by the windowed relative-decrease
+/// test, or has reached [`OBJECTIVE_FLOOR`] relative to `area` (the pieces' area, in the
+/// same units as the objective).
+pub fn objective_settled(history: &[f64], area: f64) -> bool {
+    let Some(&last) = history.last() else {
+        return false;
+    };
+    if last <= OBJECTIVE_FLOOR * area {
+        return true;
+    }
+    if history.len() <= QUALITY_WINDOW {
+        return false;
+    }
+    let before = history[history.len() - 1 - QUALITY_WINDOW];
+    before - last <= QUALITY_DECREASE * before
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A geometric decrease (an exact net being approached: 3 % per iteration) never
+    /// settles until the floor; a stall longer than one iteration but shorter than the
+    /// window does not stop it; a creep of 0.01 % per iteration settles exactly when the
+    /// window has filled.
+    #[test]
+    fn windowed_rule_on_synthetic_histories() {
+        let geometric: Vec<f64> = (0..2000).map(|k| 0.97f64.powi(k)).collect();
+        let first = (1..=geometric.len())
+            .find(|&n| objective_settled(&geometric[..n], 1.0))
+            .expect("reaches the floor");
+        // 0.97^k ≤ 1e-20 first at k = 1512.
+        assert_eq!(first, 1513);
+        assert!(geometric[first - 1] <= 1e-20 && geometric[first - 2] > 1e-20);
+
+        // Progress, a 30-iteration stall, progress again: no stop in the stall.
+        let mut stalled = Vec::new();
+        let mut f = 1.0;
+        for k in 0..200 {
+            if !(50..80).contains(&k) {
+                f *= 0.99;
+            }
+            stalled.push(f);
+        }
+        assert!((1..=200).all(|n| !objective_settled(&stalled[..n], 1.0)));
+
+        // A creep of 1e-4 per iteration: 0.4 % over the window, settled at once.
+        let creep: Vec<f64> = (0..100).map(|k| 1.0 - 1e-4 * k as f64).collect();
+        let first = (1..=creep.len())
+            .find(|&n| objective_settled(&creep[..n], 1.0))
+            .unwrap();
+        assert_eq!(first, QUALITY_WINDOW + 1);
+        // The same creep measured against a 2 % line: 1 % per iteration never settles.
+        let fast: Vec<f64> = (0..100).map(|k| 0.99f64.powi(k)).collect();
+        assert!((1..=100).all(|n| !objective_settled(&fast[..n], 1.0)));
+        // The floor is relative to the area: 1e-21 is exact for area 1, not for 1e-3.
+        assert!(objective_settled(&[1.0, 1e-21], 1.0));
+        assert!(!objective_settled(&[1.0, 1e-21], 1e-3));
+        assert!(!objective_settled(&[], 1.0));
+    }
+}
