@@ -47,6 +47,7 @@ mod flatten_known_answers;
 mod flatten_monotone;
 mod flatten_shared_meshes;
 mod flatten_step_api;
+mod flatten_stop_rule;
 mod generate_benchmark_meshes;
 mod mesh_readers;
 mod mesh_stl;
