@@ -72,6 +72,9 @@ pub struct Solver {
     /// Set when acceleration met a chaotic trajectory (see the safeguard); cleared on start.
     acceleration_off: bool,
     history: Vec<f64>,
+    /// The same objectives in the solver's units, for the stop rule: far from unit scale
+    /// `history` (the caller's units) can underflow.
+    energies: Vec<f64>,
     iterations: u32,
 }
 
@@ -142,6 +145,7 @@ impl Solver {
             },
             acceleration_off: false,
             history: Vec::new(),
+            energies: Vec::new(),
             iterations: 0,
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
@@ -345,6 +349,7 @@ impl Solver {
             q.reset();
         }
         self.history.clear();
+        self.energies.clear();
         self.iterations = 0;
         self.acceleration_off = false;
     }
@@ -441,11 +446,11 @@ impl Solver {
         match o.stop_rule {
             StopRule::Motion => change < o.tolerance || energy_stalled,
             StopRule::Quality => {
-                // The history is in the caller's units: so is the area it is set against.
-                let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t])
-                    * self.scale
-                    * self.scale;
-                change < o.tolerance * MOTION_FLOOR || energy_stalled || objective_settled(h, area)
+                // In the solver's units, where neither the objectives nor the area underflow.
+                let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t]);
+                change < o.tolerance * MOTION_FLOOR
+                    || energy_stalled
+                    || objective_settled(&self.energies, area)
             }
         }
     }
@@ -465,6 +470,7 @@ impl Solver {
         if self.energy.is_nan() {
             (self.energy, self.flipped) = self.local_step_at(Candidate::Current);
             self.history.push(self.objective_out(self.energy));
+            self.energies.push(self.energy);
         }
         let t = Instant::now();
         self.previous_uv.copy_from_slice(&self.uv);
@@ -503,6 +509,7 @@ impl Solver {
             self.local_step_at(Candidate::Current)
         };
         self.history.push(self.objective_out(self.energy));
+        self.energies.push(self.energy);
         self.iterations += 1;
         Ok((self.objective_out(self.energy), change))
     }

@@ -16,7 +16,9 @@
 pub const QUALITY_WINDOW: usize = 40;
 
 /// The objective has settled when it fell by at most this fraction of its value over the
-/// last [`QUALITY_WINDOW`] iterations (0.05 % per iteration on average).
+/// last [`QUALITY_WINDOW`] iterations (0.05 % per iteration on average; over the first
+/// iterations after a start, the same average over the iterations there are, so that a
+/// warm start from a settled result stops at once).
 pub const QUALITY_DECREASE: f64 = 0.02;
 
 /// Objective per unit area (Σ A_t ‖B_t − Y_t‖² / Σ A_t) at which the piece is exact to
@@ -28,7 +30,7 @@ pub const MOTION_FLOOR: f64 = 1e-3;
 
 /// Whether the objective history (`history[0]` the start's objective, one entry per
 /// iteration after it, non-increasing) has settled by the windowed relative-decrease
-/// test, or has reached [`OBJECTIVE_FLOOR`] relative to `area` (the pieces' area, in the
+/// test, or has reached [`OBJECTIVE_FLOOR`] relative to `area` (the piece's area, in the
 /// same units as the objective).
 pub fn objective_settled(history: &[f64], area: f64) -> bool {
     let Some(&last) = history.last() else {
@@ -37,11 +39,12 @@ pub fn objective_settled(history: &[f64], area: f64) -> bool {
     if last <= OBJECTIVE_FLOOR * area {
         return true;
     }
-    if history.len() <= QUALITY_WINDOW {
+    let window = QUALITY_WINDOW.min(history.len() - 1);
+    if window == 0 {
         return false;
     }
-    let before = history[history.len() - 1 - QUALITY_WINDOW];
-    before - last <= QUALITY_DECREASE * before
+    let before = history[history.len() - 1 - window];
+    before - last <= QUALITY_DECREASE * (window as f64 / QUALITY_WINDOW as f64) * before
 }
 
 #[cfg(test)]
@@ -50,8 +53,8 @@ mod tests {
 
     /// A geometric decrease (an exact net being approached: 3 % per iteration) never
     /// settles until the floor; a stall longer than one iteration but shorter than the
-    /// window does not stop it; a creep of 0.01 % per iteration settles exactly when the
-    /// window has filled.
+    /// window does not stop it, early or late; a creep of 0.01 % per iteration settles at
+    /// once, and one of 1 % never; the window's average rate holds before it has filled.
     #[test]
     fn windowed_rule_on_synthetic_histories() {
         let geometric: Vec<f64> = (0..2000).map(|k| 0.97f64.powi(k)).collect();
@@ -62,26 +65,47 @@ mod tests {
         assert_eq!(first, 1513);
         assert!(geometric[first - 1] <= 1e-20 && geometric[first - 2] > 1e-20);
 
-        // Progress, a 30-iteration stall, progress again: no stop in the stall.
-        let mut stalled = Vec::new();
-        let mut f = 1.0;
-        for k in 0..200 {
-            if !(50..80).contains(&k) {
-                f *= 0.99;
-            }
-            stalled.push(f);
+        // Progress (1 % per iteration), a 30-iteration stall, progress again: no stop in
+        // the stall. Nor in a stall of 2 iterations after 2 of progress.
+        let stall = |from: usize, to: usize| {
+            let mut f = 1.0;
+            (0..200)
+                .map(|k| {
+                    if !(from..to).contains(&k) {
+                        f *= 0.99;
+                    }
+                    f
+                })
+                .collect::<Vec<f64>>()
+        };
+        for (from, to) in [(50, 80), (3, 5)] {
+            let h = stall(from, to);
+            assert!(
+                (1..=200).all(|n| !objective_settled(&h[..n], 1.0)),
+                "stall {from}..{to}"
+            );
         }
-        assert!((1..=200).all(|n| !objective_settled(&stalled[..n], 1.0)));
+        // Falling 1.9 % over the 40 iterations settles, 2.1 % does not.
+        let over = |total: f64| {
+            (0..=40)
+                .map(|k| 1.0 - total * k as f64 / 40.0)
+                .collect::<Vec<_>>()
+        };
+        assert!(objective_settled(&over(0.019), 1.0));
+        assert!(!objective_settled(&over(0.021), 1.0));
+        assert!(!objective_settled(&over(0.021)[..21], 1.0));
 
-        // A creep of 1e-4 per iteration: 0.4 % over the window, settled at once.
+        // A creep of 1e-4 per iteration: below the 5e-4 average, settled at the first
+        // iteration (a warm start from a settled result).
         let creep: Vec<f64> = (0..100).map(|k| 1.0 - 1e-4 * k as f64).collect();
         let first = (1..=creep.len())
             .find(|&n| objective_settled(&creep[..n], 1.0))
             .unwrap();
-        assert_eq!(first, QUALITY_WINDOW + 1);
-        // The same creep measured against a 2 % line: 1 % per iteration never settles.
+        assert_eq!(first, 2);
+        // 1 % per iteration never settles.
         let fast: Vec<f64> = (0..100).map(|k| 0.99f64.powi(k)).collect();
         assert!((1..=100).all(|n| !objective_settled(&fast[..n], 1.0)));
+        assert!(!objective_settled(&[1.0], 1.0));
         // The floor is relative to the area: 1e-21 is exact for area 1, not for 1e-3.
         assert!(objective_settled(&[1.0, 1e-21], 1.0));
         assert!(!objective_settled(&[1.0, 1e-21], 1e-3));

@@ -14,10 +14,12 @@ pub fn options(method: Method) -> SolverOptions {
     }
 }
 
-/// Options that iterate to (near) the fixed point: relative uv change below `tol`.
+/// Options that iterate to (near) the fixed point: the motion rule, relative uv change
+/// below `tol` (0: every iteration runs).
 pub fn tight(method: Method, tol: f64, max_iterations: u32) -> SolverOptions {
     SolverOptions {
         method,
+        stop_rule: weft::StopRule::Motion,
         tolerance: tol,
         max_iterations,
         ..SolverOptions::default()

@@ -314,6 +314,12 @@ fn cancel_from_the_callback_then_continue() {
         o.max_iterations = 10;
         let mut s = null_mut();
         assert_eq!(weft_solver_new(m, null(), &o, &mut s), weft_status::WEFT_OK);
+        // The motion rule at tolerance 0 never stops: every iteration runs (the quality
+        // rule would stop this exact cylinder at once).
+        assert_eq!(
+            weft_solver_set_stop_rule(s, RawStopRule(weft_stop_rule::Motion as u32)),
+            weft_status::WEFT_OK
+        );
         let mut r = weft_report {
             iterations: 777,
             ..Default::default()

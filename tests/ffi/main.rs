@@ -17,3 +17,4 @@ mod ffi_api;
 mod ffi_header;
 mod grain_ffi;
 mod isolines;
+mod stop_rule_ffi;

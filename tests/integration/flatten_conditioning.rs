@@ -280,6 +280,7 @@ fn a_folding_piece_exits_3_unless_overlap_is_allowed() {
 fn a_huge_error_is_never_converged() {
     let mesh = sphere_with_tiny_hole(24, 32);
     let options = SolverOptions {
+        stop_rule: weft::StopRule::Motion,
         tolerance: 10.0,
         ..SolverOptions::default()
     };

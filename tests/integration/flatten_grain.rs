@@ -234,7 +234,12 @@ fn garment_like_pieces_keep_the_grain() {
     let bodice = generate::bodice_front(24, 5);
     let panel = generate::spline_panel(24, 9);
     for (name, mesh) in [("bodice", bodice), ("panel", panel)] {
-        let o = SolverOptions::default();
+        // The motion rule: under the quality rule the bodice's iterations go on to turn
+        // the warp at the seed 2.9° off the grain (the grain is a start, not a constraint).
+        let o = SolverOptions {
+            stop_rule: weft::StopRule::Motion,
+            ..SolverOptions::default()
+        };
         let s = run(&mesh, &grain([0.0, 1.0, 0.0]), &o);
         let plain = run(&mesh, &Constraints::new(), &o);
         let r = s.grain_report().unwrap();

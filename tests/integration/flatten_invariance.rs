@@ -13,13 +13,25 @@ fn test_mesh() -> Mesh {
     .0
 }
 
+/// The default options but the motion stop rule: its 8 accelerated iterations keep the
+/// amplified rounding far below the bounds below. The quality rule runs this piece 53
+/// iterations, after which the same rounding has grown to 1.9e-4 relative in error_avg
+/// (3e-5 for the rigid motion): a property of long accelerated runs, not of the labels.
+fn motion(method: Method) -> weft::SolverOptions {
+    weft::SolverOptions {
+        stop_rule: weft::StopRule::Motion,
+        ..options(method)
+    }
+}
+
 #[test]
 fn rigid_motion_of_the_mesh_gives_the_same_error_and_a_congruent_uv() {
     let mesh = test_mesh();
     let moved = generate::rigid_motion(&mesh, [0.3, -1.0, 0.7], 2.1, [10.0, -3.0, 7.5]);
     for method in [Method::Chebyshev, Method::Arap] {
-        let a = solve(&mesh, &Constraints::new(), &options(method));
-        let b = solve(&moved, &Constraints::new(), &options(method));
+        let o = motion(method);
+        let a = solve(&mesh, &Constraints::new(), &o);
+        let b = solve(&moved, &Constraints::new(), &o);
         let (ea, eb) = (a.error().error_avg, b.error().error_avg);
         let rel = (ea - eb).abs() / ea;
         let dev = pairwise_distance_deviation(a.uv(), b.uv());
@@ -69,7 +81,7 @@ fn relabelled(options: &weft::SolverOptions) -> (f64, f64, f64, u32, u32) {
 #[test]
 fn relabelling_the_vertices_gives_the_same_error_and_a_congruent_uv() {
     for method in [Method::Chebyshev, Method::Arap] {
-        let (ea, eb, dev, _, _) = relabelled(&options(method));
+        let (ea, eb, dev, _, _) = relabelled(&motion(method));
         assert!(
             (ea - eb).abs() <= 1e-7 * ea,
             "{method:?}: error_avg {ea:e} vs {eb:e}"

@@ -17,9 +17,11 @@ fn check_all(method: Method, shear_limit_deg: f64) {
 }
 
 fn check_all_with(method: Method, shear_limit_deg: f64, lbfgs_history: u32) {
-    // tolerance 0: run the full 150 iterations so the late, tiny decreases are checked too.
+    // The motion rule at tolerance 0: run the full 150 iterations so the late, tiny
+    // decreases are checked too.
     let o = SolverOptions {
         method,
+        stop_rule: weft::StopRule::Motion,
         tolerance: 0.0,
         max_iterations: 150,
         shear_limit_deg,

@@ -111,13 +111,14 @@ fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
     check_octo_cut2_renderings(&options(Method::Chebyshev), 1.05);
 }
 
-/// The README's faster setting for hard pieces, `--tol 3e-4`, stops the same plain
+/// The README's faster setting for hard pieces, `--stop-rule motion --tol 3e-4`, stops the same plain
 /// trajectory earlier (131 iterations instead of 643 on Octo_cut2): it must be as
 /// independent of the rendering (measured over 16 renderings: 3.07e-2…3.16e-2) and still
 /// below the authors' error.
 #[test]
 fn octo_cut2_at_tolerance_3e_4_is_as_independent_of_the_rendering() {
     let o = weft::SolverOptions {
+        stop_rule: weft::StopRule::Motion,
         tolerance: 3e-4,
         ..options(Method::Chebyshev)
     };
@@ -131,7 +132,10 @@ fn octo_cut2_at_tolerance_3e_4_is_as_independent_of_the_rendering() {
 /// 2.76e-2; bob 56, 2.00e-3; cathead 136, 9.41e-3; pringles2 20, 4.16e-5.
 #[test]
 fn lbfgs_matches_the_authors_and_cuts_octo_cut2s_iterations() {
+    // Under the motion rule, as measured (the quality rule lets L-BFGS run on: 324
+    // iterations on Octo_cut2).
     let o = weft::SolverOptions {
+        stop_rule: weft::StopRule::Motion,
         lbfgs_history: 5,
         ..options(Method::Chebyshev)
     };

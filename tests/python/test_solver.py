@@ -306,3 +306,33 @@ def test_pip_install(tmp_path):
     out = subprocess.run([sys.executable, "-c", "import weft; print(weft.__file__, weft.Mesh)"],
                          env=env, capture_output=True, text=True, check=True, cwd=tmp_path)
     assert str(target) in out.stdout
+
+
+def torus_patch():
+    """Tube radius 1 around radius 2, half-way around the axis and the tube."""
+    pos, tri = grid(64, 32)
+    a, b = (pos[:, 0] / 64 - 0.5) * np.pi, (pos[:, 1] / 32 - 0.5) * np.pi
+    rho = 2.0 + np.cos(b)
+    return np.column_stack([rho * np.cos(a), rho * np.sin(a), np.sin(b)]), tri
+
+
+def test_stop_rule_quality_by_default_and_motion_on_request():
+    mesh = weft.Mesh(*torus_patch())
+    quality = weft.Solver(mesh)
+    q = quality.flatten()
+    motion = weft.Solver(mesh, stop_rule="motion")
+    m = motion.flatten()
+    assert q.converged and m.converged
+    # The motion rule stops the accelerated run early; the quality rule runs on.
+    assert m.iterations < 40 < q.iterations
+    assert quality.error().error_avg < 0.5 * motion.error().error_avg
+    # Switching on a running solver: the motion rule's result goes on to the quality one's.
+    motion.set_stop_rule("quality")
+    more = motion.flatten()
+    assert more.iterations > 0 and motion.error().error_avg < 0.5 * m.error_avg
+    with pytest.raises(weft.WeftError) as info:
+        weft.Solver(mesh, stop_rule="fast")
+    assert info.value.status == weft.Status.INVALID_ARGUMENT and "fast" in str(info.value)
+    with pytest.raises(weft.WeftError) as info:
+        quality.set_stop_rule(7)
+    assert info.value.status == weft.Status.INVALID_ARGUMENT and "7" in str(info.value)

@@ -161,6 +161,8 @@ class Solver(Handle):
                 f"constraints: expected a weft.Constraints, got {type(constraints).__name__}",
             )
         stop_rule = options.pop("stop_rule", None)
+        if stop_rule is not None:
+            stop_rule = _enum(stop_rule, STOP_RULES, "stop_rule")
         opts = solver_options(**options)
         out = _lib.new_handle()
         _lib.call(

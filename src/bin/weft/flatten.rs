@@ -97,7 +97,7 @@ pub struct FlattenArgs {
     pub stop_rule: StopRuleArg,
     /// The motion tolerance: with --stop-rule motion, stop when the relative uv change of
     /// one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T; with the quality rule, T/1000 is
-    /// its motion floor (0 = no motion test)
+    /// its motion floor (0 = no motion test; with motion, 0 runs every iteration)
     #[arg(
         long,
         value_name = "T",
