@@ -97,6 +97,9 @@ int main() {
     o2.tolerance = 0.0;
     o2.max_iterations = 6;
     weft::Solver s2(mesh, nullptr, o2);
+    // Every iteration runs under the motion rule at tolerance 0; the quality rule would stop
+    // this exact cylinder at once.
+    s2.set_stop_rule(WEFT_STOP_RULE_MOTION);
     unsigned calls = 0;
     s2.set_progress([&](std::uint32_t it, double) { ++calls; return it < 2; });
     try {

@@ -347,6 +347,11 @@ static void test_solver(void) {
     o.progress = cancel_cb;
     o.user_data = &st;
     CHECK_STATUS(weft_solver_new(cm, NULL, &o, &s), WEFT_OK);
+    /* The motion rule at tolerance 0 runs every iteration (the quality rule would stop this
+     * exact cylinder at once); a value that is no weft_stop_rule is refused. */
+    CHECK_STATUS(weft_solver_set_stop_rule(s, (weft_stop_rule)9), WEFT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("stop rule 9");
+    CHECK_STATUS(weft_solver_set_stop_rule(s, WEFT_STOP_RULE_MOTION), WEFT_OK);
     r.iterations = 12345;
     CHECK_STATUS(weft_solver_flatten(s, &r), WEFT_ERR_CANCELLED);
     CHECK_MESSAGE("iteration 3");
