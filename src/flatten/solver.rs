@@ -15,9 +15,10 @@ use super::grain::{draped_uv, seed_for, GrainReport};
 use super::layout::{check_no_collapse, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
-use super::options::{Method, Report, SolverOptions};
+use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
+use super::stop::{objective_settled, MOTION_FLOOR};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
@@ -72,6 +73,9 @@ pub struct Solver {
     /// Set when acceleration met a chaotic trajectory (see the safeguard); cleared on start.
     acceleration_off: bool,
     history: Vec<f64>,
+    /// The same objectives in the solver's units, for the stop rule: far from unit scale
+    /// `history` (the caller's units) can underflow.
+    energies: Vec<f64>,
     iterations: u32,
 }
 
@@ -142,6 +146,7 @@ impl Solver {
             },
             acceleration_off: false,
             history: Vec::new(),
+            energies: Vec::new(),
             iterations: 0,
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
@@ -345,6 +350,7 @@ impl Solver {
             q.reset();
         }
         self.history.clear();
+        self.energies.clear();
         self.iterations = 0;
         self.acceleration_off = false;
     }
@@ -438,7 +444,21 @@ impl Solver {
         let energy_stalled = o.energy_tolerance > 0.0
             && h.len() >= 2
             && (h[h.len() - 2] - h[h.len() - 1]) <= o.energy_tolerance * h[h.len() - 2];
-        change < o.tolerance || energy_stalled
+        match o.stop_rule {
+            StopRule::Motion => change < o.tolerance || energy_stalled,
+            StopRule::Quality => {
+                // In the solver's units, where neither the objectives nor the area underflow.
+                let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t]);
+                change < o.tolerance * MOTION_FLOOR
+                    || energy_stalled
+                    || objective_settled(&self.energies, area)
+            }
+        }
+    }
+
+    /// Changes the stop rule for the following `step` / `flatten` calls.
+    pub fn set_stop_rule(&mut self, rule: StopRule) {
+        self.options.stop_rule = rule;
     }
 
     /// One local–global iteration; returns (objective, relative uv change).
@@ -451,6 +471,7 @@ impl Solver {
         if self.energy.is_nan() {
             (self.energy, self.flipped) = self.local_step_at(Candidate::Current);
             self.history.push(self.objective_out(self.energy));
+            self.energies.push(self.energy);
         }
         let t = Instant::now();
         self.previous_uv.copy_from_slice(&self.uv);
@@ -489,6 +510,7 @@ impl Solver {
             self.local_step_at(Candidate::Current)
         };
         self.history.push(self.objective_out(self.energy));
+        self.energies.push(self.energy);
         self.iterations += 1;
         Ok((self.objective_out(self.energy), change))
     }

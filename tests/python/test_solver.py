@@ -326,3 +326,33 @@ def test_overlaps_of_a_wound_strip():
     assert e.overlaps == 4 and e["overlaps"] == 4 and e.flipped == 0
     s.init_lscm()
     assert s.overlaps() == 0 and s.error().overlaps == 0
+
+
+def torus_patch():
+    """Tube radius 1 around radius 2, half-way around the axis and the tube."""
+    pos, tri = grid(64, 32)
+    a, b = (pos[:, 0] / 64 - 0.5) * np.pi, (pos[:, 1] / 32 - 0.5) * np.pi
+    rho = 2.0 + np.cos(b)
+    return np.column_stack([rho * np.cos(a), rho * np.sin(a), np.sin(b)]), tri
+
+
+def test_stop_rule_quality_by_default_and_motion_on_request():
+    mesh = weft.Mesh(*torus_patch())
+    quality = weft.Solver(mesh)
+    q = quality.flatten()
+    motion = weft.Solver(mesh, stop_rule="motion")
+    m = motion.flatten()
+    assert q.converged and m.converged
+    # The motion rule stops the accelerated run early; the quality rule runs on.
+    assert m.iterations < 40 < q.iterations
+    assert quality.error().error_avg < 0.5 * motion.error().error_avg
+    # Switching on a running solver: the motion rule's result goes on to the quality one's.
+    motion.set_stop_rule("quality")
+    more = motion.flatten()
+    assert more.iterations > 0 and motion.error().error_avg < 0.5 * m.error_avg
+    with pytest.raises(weft.WeftError) as info:
+        weft.Solver(mesh, stop_rule="fast")
+    assert info.value.status == weft.Status.INVALID_ARGUMENT and "fast" in str(info.value)
+    with pytest.raises(weft.WeftError) as info:
+        quality.set_stop_rule(7)
+    assert info.value.status == weft.Status.INVALID_ARGUMENT and "7" in str(info.value)
