@@ -67,15 +67,19 @@ fn pair_text(first: [[u32; 2]; 2]) -> String {
     format!("first edges {a}-{b} and {c}-{d}")
 }
 
-/// Octo_cut2 with the solver's default options (the unconstrained local–global result of
-/// the paper, whose limbs lie on top of each other): 26 crossing pairs, as the brute force
-/// counts, and `Solver::error` names the same first pair.
+/// Octo_cut2 with the paper's settings (the unconstrained local–global result with the
+/// paper's motion stop rule, whose limbs lie on top of each other): 26 crossing pairs, as
+/// the brute force counts, and `Solver::error` names the same first pair.
 #[test]
-fn octo_cut2_default_result_crosses_its_outline_26_times() {
+fn octo_cut2_paper_result_crosses_its_outline_26_times() {
     let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
         return;
     };
-    let mut solver = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    let paper = SolverOptions {
+        stop_rule: weft::StopRule::Motion,
+        ..SolverOptions::default()
+    };
+    let mut solver = Solver::new(&mesh, &Constraints::new(), &paper).unwrap();
     solver.flatten().unwrap();
     let e = solver.error();
     let reference = brute_force(&mesh, solver.uv());
