@@ -297,12 +297,17 @@ struct Dropper {
     last: [f64; 3],
     nodes: Vec<Node>,
     max_nodes: usize,
+    /// When kept: every piece (face, from, to) of the trace, face by face.
+    pieces: Option<Vec<(u32, [f64; 3], [f64; 3])>>,
 }
 
 impl Dropper {
     /// Extends the trace by the segment p → q lying in `face`; returns false once enough
     /// nodes are dropped.
     fn segment(&mut self, p: [f64; 3], q: [f64; 3], face: u32) -> bool {
+        if let Some(pieces) = &mut self.pieces {
+            pieces.push((face, p, q));
+        }
         let mut p = p;
         while norm3(sub3(q, self.last)) >= self.h {
             // |p + s (q − p) − last| = h with |p − last| < h: one root in (0, 1].
@@ -326,13 +331,19 @@ impl Dropper {
 /// Traces the straightest geodesic leaving vertex `v` at polar angle `a` and returns its
 /// nodes at chord h (the seed excluded), in order.
 fn trace_geodesic(s: &Surface, v: u32, a: f64, h: f64) -> Vec<Node> {
-    let p = s.mesh.positions();
-    let mut drop = Dropper {
+    let drop = Dropper {
         h,
-        last: p[v as usize],
+        last: s.mesh.positions()[v as usize],
         nodes: Vec::new(),
         max_nodes: 4 * s.mesh.triangle_count() + 16,
+        pieces: None,
     };
+    trace_geodesic_with(s, v, a, drop).nodes
+}
+
+/// Traces as [`trace_geodesic`] with `drop`, which it returns.
+fn trace_geodesic_with(s: &Surface, v: u32, a: f64, mut drop: Dropper) -> Dropper {
+    let p = s.mesh.positions();
     let tris = s.mesh.triangles();
     let mut steps = 0usize;
     let max_steps = 8 * s.mesh.triangle_count() + 64;
@@ -419,7 +430,7 @@ fn trace_geodesic(s: &Surface, v: u32, a: f64, h: f64) -> Vec<Node> {
             .unwrap_or(usize::MAX);
         state = Some((g, q, d2, entry_g));
     }
-    drop.nodes
+    drop
 }
 
 impl Polar {
@@ -772,6 +783,7 @@ fn trace_path(s: &Surface, path: &[u32], seed: u32, forward: bool, h: f64) -> Ve
         last: p[seed as usize],
         nodes: Vec::new(),
         max_nodes: usize::MAX,
+        pieces: None,
     };
     for w in walk.windows(2) {
         let f = edge_face(s, w[0], w[1]);
@@ -1042,6 +1054,34 @@ pub fn warp_direction(
     }
     let l = norm3(sum);
     (l > 0.0 && l.is_finite()).then(|| scale3(sum, 1.0 / l))
+}
+
+/// The warp generator through the seed, as the draped start traces it, along +u and along
+/// −u for at most `max_nodes` chords of `h` each way: its pieces (face, from, to), one per
+/// face it crosses, in order from the seed.
+pub fn warp_generator(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    h: f64,
+    max_nodes: usize,
+) -> [Vec<(u32, [f64; 3], [f64; 3])>; 2] {
+    let s = Surface::new(mesh, topology, geometry);
+    let polar = Polar::new(&s, seed.vertex);
+    let a0 = polar.angle_of(&s, seed.direction);
+    [a0, a0 + 0.5 * polar.total()].map(|a| {
+        let drop = Dropper {
+            h,
+            last: mesh.positions()[seed.vertex as usize],
+            nodes: Vec::new(),
+            max_nodes: max_nodes.max(1),
+            pieces: Some(Vec::new()),
+        };
+        trace_geodesic_with(&s, seed.vertex, a, drop)
+            .pieces
+            .unwrap_or_default()
+    })
 }
 
 /// Checks that `path` is an edge path of distinct vertices (at least two).

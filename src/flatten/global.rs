@@ -18,6 +18,7 @@
 use super::conditioning::{
     check_condition, condition_lower_bound, factor_failure, largest_diagonal,
 };
+use super::grain_line::GrainLine;
 use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
@@ -95,15 +96,29 @@ impl GlobalStep {
         layouts: [AxisLayout; 2],
         vertex_order: Option<&[u32]>,
     ) -> Result<GlobalStep> {
+        GlobalStep::with_grain_line(geometry, triangles, layouts, vertex_order, None)
+    }
+
+    /// [`new`](Self::new) with a grain line's penalty added to the v system (see
+    /// `grain_line`); u and v then have their own factorisations.
+    pub fn with_grain_line(
+        geometry: &FaceGeometry,
+        triangles: &[[u32; 3]],
+        layouts: [AxisLayout; 2],
+        vertex_order: Option<&[u32]>,
+        grain_line: Option<&GrainLine>,
+    ) -> Result<GlobalStep> {
         let n = layouts[0].slots.len();
         let (vertex_ptr, corners) = vertex_corners(n, triangles);
         let corners_of =
             |v: u32| &corners[vertex_ptr[v as usize] as usize..vertex_ptr[v as usize + 1] as usize];
-        let groups: Vec<Vec<usize>> = if layouts[0].slots == layouts[1].slots {
-            vec![vec![0, 1]]
-        } else {
-            vec![vec![0], vec![1]]
-        };
+        let grain_line = grain_line.filter(|l| !l.is_empty());
+        let groups: Vec<Vec<usize>> =
+            if layouts[0].slots == layouts[1].slots && grain_line.is_none() {
+                vec![vec![0, 1]]
+            } else {
+                vec![vec![0], vec![1]]
+            };
         let mut blocks = Vec::new();
         let mut gather_order = Vec::new();
         for axes in groups {
@@ -112,7 +127,11 @@ impl GlobalStep {
             let (matrix, coupling) =
                 unknowns.assemble(triangles, corners_of, |t, [_, i], [_, j]| {
                     let g = &geometry.grad[t];
-                    Some(geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]))
+                    let laplacian = geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
+                    Some(match grain_line {
+                        Some(line) if axes == [1] => laplacian + line.entry(t, i, j),
+                        _ => laplacian,
+                    })
                 });
             let single_vertex = (0..unknowns.len()).all(|u| unknowns.vertices(u).len() == 1);
             let order = vertex_order

@@ -14,7 +14,7 @@ use super::lscm::lscm;
 use super::options::{Method, SolverOptions};
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::geometry::{cross3, dot3, norm3, uv_signed_area, FaceGeometry};
+use crate::geometry::{cross3, dot3, norm3, scale3, sub3, uv_signed_area, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
 use crate::metrics::FaceMetrics;
 
@@ -146,8 +146,17 @@ fn path_length(mesh: &Mesh, path: &[u32]) -> f64 {
         .sum()
 }
 
-/// The draped start uv (see the module docs). Falls back to LSCM turned so that its warp
-/// at the seed runs along the grain when the net reaches fewer than two vertices.
+/// A draped start.
+pub struct DrapedStart {
+    /// `#V by 2`.
+    pub uv: Vec<[f64; 2]>,
+    /// Per vertex, whether the net gave it its uv; `None` when the start is the fallback.
+    pub net_reached: Option<Vec<bool>>,
+}
+
+/// The draped start (see the module docs). Falls back to LSCM turned so that its warp at
+/// the seed runs along the grain when the net reaches fewer than two vertices or its fill
+/// folds.
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -155,7 +164,7 @@ pub fn draped_uv(
     constraints: &Constraints,
     seed: &Seed,
     options: &SolverOptions,
-) -> Result<Vec<[f64; 2]>> {
+) -> Result<DrapedStart> {
     let h = default_yarn_length(mesh, topology);
     let min_angle = options
         .yarn_angle_range()
@@ -211,7 +220,8 @@ pub fn draped_uv(
             .iter()
             .any(|t| uv_signed_area(t, &uv) <= 0.0)
         {
-            return Ok(uv);
+            let net_reached = Some(reached.iter().map(Option::is_some).collect());
+            return Ok(DrapedStart { uv, net_reached });
         }
     }
     let mut uv = lscm(
@@ -224,7 +234,10 @@ pub fn draped_uv(
     if pins.is_empty() {
         turn_to_grain(mesh, topology, geometry, seed, &mut uv);
     }
-    Ok(uv)
+    Ok(DrapedStart {
+        uv,
+        net_reached: None,
+    })
 }
 
 /// Keeps the draped uv only where it is a plausible net: on the faces reachable from the
@@ -317,8 +330,12 @@ pub fn report(
     seed: &Seed,
     uv: &[[f64; 2]],
 ) -> GrainReport {
+    let nrm = drape::vertex_normal(mesh, topology, seed.vertex);
     let angle_deg = drape::warp_direction(mesh, topology, geometry, uv, seed.vertex)
         .map(|w| {
+            // In the tangent plane at the vertex, where the grain was projected: the
+            // faces around it tilt, and their mean warp leaves the plane a little.
+            let w = sub3(w, scale3(nrm, dot3(w, nrm)));
             let g = seed.direction;
             norm3(cross3(w, g)).atan2(dot3(w, g)).to_degrees()
         })

@@ -12,6 +12,7 @@ pub mod conditioning;
 pub mod drape;
 pub mod global;
 mod grain;
+mod grain_line;
 pub mod layout;
 mod local_step;
 pub mod lscm;

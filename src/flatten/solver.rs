@@ -9,9 +9,11 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
+use super::drape::default_yarn_length;
 use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
 use super::grain::{draped_uv, seed_for, GrainReport};
+use super::grain_line::GrainLine;
 use super::layout::{check_no_collapse, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
@@ -46,6 +48,9 @@ pub struct Solver {
     options: SolverOptions,
     /// Where the draped start begins (from the grain, the grain curve or a yarn line).
     seed: Option<Seed>,
+    /// Keeps the warp through the grain vertex on the grain; set by a draped start from
+    /// a grain (see [`Solver::init_drape`]); part of the global step and of the objective.
+    grain_line: Option<GrainLine>,
     global: Option<GlobalStep>,
     uv: Vec<[f64; 2]>,
     has_uv: bool,
@@ -116,6 +121,7 @@ impl Solver {
             constraints,
             options: options.clone(),
             seed,
+            grain_line: None,
             global: None,
             uv: vec![[0.0; 2]; n],
             has_uv: false,
@@ -190,8 +196,26 @@ impl Solver {
         Ok(layouts)
     }
 
+    /// Sets the grain line; the global step is factored again when that changes its v
+    /// system.
+    fn set_grain_line(&mut self, line: Option<GrainLine>) {
+        if line != self.grain_line {
+            self.grain_line = line;
+            self.global = None;
+        }
+    }
+
+    /// Whether a draped start from this solver's seed gets a grain line: a grain given
+    /// as a direction (a grain curve is a same-v line already), for the Chebyshev method.
+    fn wants_grain_line(&self) -> bool {
+        self.constraints.grain().is_some()
+            && self.constraints.grain_curve().is_none()
+            && self.options.method == Method::Chebyshev
+    }
+
     /// Starts from the LSCM flattening (honouring the constraints).
     pub fn init_lscm(&mut self) -> Result<()> {
+        self.set_grain_line(None);
         // LSCM's pin search and vertex ordering, then its (parallel) assembly, come first
         // with the whole machine; then LSCM's factorisation and solve and the global step's
         // factorisation, independent and each mostly serial, run side by side, the latter
@@ -237,8 +261,11 @@ impl Solver {
             ));
         };
         let t = Instant::now();
-        let factor_too = self.global.is_none() && self.options.method != Method::Lscm;
-        let (uv, global) = crate::parallel::join(
+        let with_line = self.wants_grain_line();
+        // Without a grain line the global step does not depend on the start: it is
+        // factored beside the drape. With one it needs the drape's net first.
+        let factor_too = !with_line && self.global.is_none() && self.options.method != Method::Lscm;
+        let (start, global) = crate::parallel::join(
             || {
                 draped_uv(
                     self.work_mesh(),
@@ -257,8 +284,26 @@ impl Solver {
             seconds -= factor.min(seconds);
             self.global = Some(global?);
         }
+        let start = start?;
+        if with_line {
+            // Only a start the net gave has the line as its warp yarn (a turned LSCM
+            // start does not), and only as far as the net reached.
+            let line = start.net_reached.as_ref().map(|reached| {
+                let h = default_yarn_length(self.work_mesh(), &self.topology);
+                GrainLine::new(
+                    self.work_mesh(),
+                    &self.topology,
+                    &self.geometry,
+                    &seed,
+                    h,
+                    reached,
+                )
+            });
+            self.set_grain_line(line.filter(|l| !l.is_empty()));
+        }
         self.timings.lscm += seconds;
-        self.start_from(uv?);
+        let uv = start.uv;
+        self.start_from(uv);
         Ok(())
     }
 
@@ -292,7 +337,13 @@ impl Solver {
     fn factor_global(&self, vertex_order: Option<&[u32]>) -> (Result<GlobalStep>, f64) {
         let t = Instant::now();
         let global = self.layouts().and_then(|layouts| {
-            GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts, vertex_order)
+            GlobalStep::with_grain_line(
+                &self.geometry,
+                self.mesh.triangles(),
+                layouts,
+                vertex_order,
+                self.grain_line.as_ref(),
+            )
         });
         (global, t.elapsed().as_secs_f64())
     }
@@ -627,7 +678,10 @@ impl Solver {
             },
         );
         let (area, dist) = (&self.geometry.area, &self.distance);
-        let e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
+        let mut e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
+        if let Some(line) = &self.grain_line {
+            e += line.energy(self.mesh.triangles(), uv);
+        }
         self.timings.local += start.elapsed().as_secs_f64();
         self.timings.local_steps += 1;
         (if e.is_finite() { e } else { f64::INFINITY }, flipped)

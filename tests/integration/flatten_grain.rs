@@ -343,3 +343,26 @@ fn draped_flattening_is_bit_identical_for_any_thread_count() {
         assert!(pool.install(run) == serial, "{threads} threads: uv differs");
     }
 }
+
+/// On a dome the iterations turn the net towards the orientation the surface favours; the
+/// grain line holds the warp through the seed on the grain (without it the shared
+/// hemisphere ends 3.1° off along its principal axis). Within 0.5°, as the generated pieces,
+/// at an error at most twice that without a grain.
+#[test]
+fn the_grain_line_holds_the_warp_on_a_dome() {
+    let Some(mesh) = shared_mesh("hemisphere.obj") else {
+        return;
+    };
+    let o = SolverOptions::default();
+    let plain = run(&mesh, &Constraints::new(), &o);
+    // Grains at 20°, 35° (its principal axis, as weft's grain benchmark takes it) and 60° to x.
+    for deg in [20.0f64, 35.0, 60.0] {
+        let direction = [deg.to_radians().cos(), deg.to_radians().sin(), 0.0];
+        let s = run(&mesh, &grain(direction), &o);
+        let r = s.grain_report().unwrap();
+        let (e, e0) = (s.error().error_avg, plain.error().error_avg);
+        println!("hemisphere grain at {deg}°: {r:?}, error_avg {e:e} (without {e0:e})");
+        assert!(r.angle_deg <= 0.5, "{deg}°: warp {}° off", r.angle_deg);
+        assert!(e <= 2.0 * e0, "{deg}°: {e:e} against {e0:e}");
+    }
+}
