@@ -291,6 +291,9 @@ const ANGLE_EPS: f64 = 1e-9;
 /// Exit points closer than this (in edge parameter) to a corner pass through the corner.
 const CORNER_EPS: f64 = 1e-9;
 
+/// A piece of a traced curve inside one face: (face, from, to).
+pub type Piece = (u32, [f64; 3], [f64; 3]);
+
 /// Drops nodes at chord h along a polyline that is being traced.
 struct Dropper {
     h: f64,
@@ -298,7 +301,7 @@ struct Dropper {
     nodes: Vec<Node>,
     max_nodes: usize,
     /// When kept: every piece (face, from, to) of the trace, face by face.
-    pieces: Option<Vec<(u32, [f64; 3], [f64; 3])>>,
+    pieces: Option<Vec<Piece>>,
 }
 
 impl Dropper {
@@ -1066,7 +1069,7 @@ pub fn warp_generator(
     seed: &Seed,
     h: f64,
     max_nodes: usize,
-) -> [Vec<(u32, [f64; 3], [f64; 3])>; 2] {
+) -> [Vec<Piece>; 2] {
     let s = Surface::new(mesh, topology, geometry);
     let polar = Polar::new(&s, seed.vertex);
     let a0 = polar.angle_of(&s, seed.direction);
