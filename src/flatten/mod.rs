@@ -12,6 +12,7 @@ pub mod conditioning;
 pub mod drape;
 pub mod global;
 mod grain;
+pub mod injective;
 pub mod layout;
 mod local_step;
 pub mod lscm;
@@ -19,6 +20,7 @@ mod options;
 pub mod pins;
 mod quasi_newton;
 mod solver;
+pub mod tutte;
 
 pub use grain::GrainReport;
 pub use lscm::LscmWeighting;

@@ -53,6 +53,12 @@ pub struct SolverOptions {
     /// the default). See `quasi_newton` for the method and BENCHMARKS.md for the
     /// measurements.
     pub lbfgs_history: u32,
+    /// Keep the piece cuttable (default true): a flip-free start (the Tutte embedding when
+    /// the LSCM or draped start folds or its outline crosses itself, and no pin or yarn
+    /// line constrains the start) and a line search that stops every step short of a
+    /// face inverting or the outline touching itself (see `injective`). False gives the
+    /// paper's unconstrained iterations, which may fold.
+    pub injective: bool,
 }
 
 impl Default for SolverOptions {
@@ -66,6 +72,7 @@ impl Default for SolverOptions {
             lscm_weighting: LscmWeighting::Area,
             anderson_history: 5,
             lbfgs_history: 0,
+            injective: true,
         }
     }
 }

@@ -12,12 +12,16 @@ use super::anderson::Anderson;
 use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
 use super::grain::{draped_uv, seed_for, GrainReport};
+use super::injective::{
+    faces_max_step, inverted_faces, outline_contact, outline_is_simple, STEP_FRACTION,
+};
 use super::layout::{check_no_collapse, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
+use super::tutte::tutte_embedding;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::FaceGeometry;
@@ -72,6 +76,9 @@ pub struct Solver {
     acceleration_off: bool,
     history: Vec<f64>,
     iterations: u32,
+    /// The line search's step along the plain global step of this iteration (1 without
+    /// `injective`).
+    plain_step: f64,
 }
 
 impl Solver {
@@ -142,6 +149,7 @@ impl Solver {
             acceleration_off: false,
             history: Vec::new(),
             iterations: 0,
+            plain_step: 1.0,
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -191,6 +199,12 @@ impl Solver {
     }
 
     /// Starts from the LSCM flattening (honouring the constraints).
+    ///
+    /// With `injective` (the default; not for the LSCM method) and no pin or yarn line, a
+    /// start whose faces invert or collapse or whose outline crosses itself is replaced
+    /// by the Tutte embedding (see `tutte`), which does neither. Pins and yarn lines are
+    /// honoured by the LSCM and draped starts but not by Tutte's, so a constrained start
+    /// is kept as it is; the line search then never adds an inverted face to it.
     pub fn init_lscm(&mut self) -> Result<()> {
         // LSCM's pin search and vertex ordering, then its (parallel) assembly, come first
         // with the whole machine; then LSCM's factorisation and solve and the global step's
@@ -222,13 +236,19 @@ impl Solver {
         }
         self.timings.lscm += before + uv.1;
         self.start_from(uv.0?.0);
-        Ok(())
+        self.make_start_injective()
     }
 
     /// Starts from the draped net (see `grain`): a compass Chebyshev net walked on the
     /// surface from the seed along the grain, LSCM filling what it does not reach. The
     /// seed is the grain curve's, the grain's, or (Chebyshev method, no pins) the longest
     /// same-v or same-u edge path's; with none of them this is an `InvalidArgument`.
+    ///
+    /// With `injective` (the default; not for the LSCM method) and no pin or yarn line, a
+    /// start whose faces invert or collapse or whose outline crosses itself is replaced
+    /// by the Tutte embedding (see `tutte`), which does neither. Pins and yarn lines are
+    /// honoured by the draped start but not by Tutte's, so a constrained start
+    /// is kept as it is; the line search then never adds an inverted face to it.
     pub fn init_drape(&mut self) -> Result<()> {
         let Some(seed) = self.seed.clone() else {
             return Err(Error::invalid_argument(
@@ -259,7 +279,7 @@ impl Solver {
         }
         self.timings.lscm += seconds;
         self.start_from(uv?);
-        Ok(())
+        self.make_start_injective()
     }
 
     /// The start `step` and `flatten` make when no uv is set: [`Solver::init_drape`] when
@@ -271,6 +291,34 @@ impl Solver {
         } else {
             self.init_lscm()
         }
+    }
+
+    /// With `injective` (not for the LSCM method), replaces a folding start by the Tutte
+    /// embedding when no constraint forbids it.
+    fn make_start_injective(&mut self) -> Result<()> {
+        if !self.options.injective || self.options.method == Method::Lscm {
+            return Ok(());
+        }
+        let c = &self.constraints;
+        let constrained = !c.pins().is_empty() || !c.lines(0).is_empty() || !c.lines(1).is_empty();
+        if constrained || self.start_is_injective() || std::env::var_os("WEFT_DEBUG_NOTUTTE").is_some() {
+            return Ok(());
+        }
+        let t = Instant::now();
+        let uv = tutte_embedding(self.work_mesh(), &self.topology, self.geometry.total_area)?;
+        self.timings.lscm += t.elapsed().as_secs_f64();
+        self.start_from(uv);
+        Ok(())
+    }
+
+    /// No face of `uv` is inverted or collapsed and its outline is a simple curve.
+    fn start_is_injective(&self) -> bool {
+        inverted_faces(self.mesh.triangles(), &self.uv) == 0
+            && self
+                .topology
+                .boundary_loops
+                .iter()
+                .all(|outline| outline_is_simple(outline, &self.uv))
     }
 
     /// Where the warp runs against the grain at the seed, for the current uv; `None` when
@@ -478,14 +526,23 @@ impl Solver {
                 "the global step produced non-finite uv; the previous uv is kept",
             ));
         }
-        let change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
+        let mut change =
+            relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
+        self.plain_step = 1.0;
+        if self.options.injective {
+            // The stop rule then measures the plain step the line search allows: pieces
+            // pressed against each other stop moving, and the run ends.
+            self.plain_step = self.safe_step(Candidate::Plain);
+            if self.plain_step < 1.0 {
+                change *= self.plain_step;
+            }
+        }
         (self.energy, self.flipped) = if self.quasi_newton.is_some() {
             self.accept_quasi_newton_or_plain()
         } else if self.anderson.is_some() && !self.acceleration_off {
             self.accept_accelerated_or_plain()
         } else {
-            std::mem::swap(&mut self.uv, &mut self.plain);
-            self.local_step_at(Candidate::Current)
+            self.take_plain()
         };
         self.history.push(self.objective_out(self.energy));
         self.iterations += 1;
@@ -516,11 +573,15 @@ impl Solver {
             self.accelerated.as_flattened_mut(),
         );
         self.saved_yarn.copy_from_slice(&self.yarn);
-        let (e, flipped) = self.local_step_at(Candidate::Accelerated);
         let finite = self
             .accelerated
             .iter()
             .all(|w| w[0].is_finite() && w[1].is_finite());
+        if self.options.injective && finite {
+            let t = self.safe_step(Candidate::Accelerated);
+            line_point(&self.uv, &mut self.accelerated, t);
+        }
+        let (e, flipped) = self.local_step_at(Candidate::Accelerated);
         let lower = finite && e < self.energy;
         if lower && flipped <= self.flipped {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
@@ -530,8 +591,44 @@ impl Solver {
             self.acceleration_off = true;
         }
         self.yarn.copy_from_slice(&self.saved_yarn);
+        self.take_plain()
+    }
+
+    /// Takes the plain global step, cut to the line search's `plain_step` (1 without
+    /// `injective`), and runs its local step.
+    ///
+    /// The cut step never increases the objective. With the targets Y of uv fixed, the
+    /// global step minimises the convex quadratic Q(x) = Σ A_t ‖B_t(x) − Y_t‖² over the
+    /// uv the constraints allow, at x* (the plain point); Q(uv) is the current objective
+    /// E(uv). On the segment x(t) = uv + t (x* − uv), Q is convex with its minimum at
+    /// t = 1, hence non-increasing on [0, 1]: Q(x(t)) ≤ Q(uv). The local step then picks
+    /// for each face the target nearest B_t(x(t)), so E(x(t)) ≤ Q(x(t)) ≤ E(uv). Pins and
+    /// yarn lines hold on the segment, as they hold at both ends and are linear.
+    fn take_plain(&mut self) -> (f64, u32) {
+        line_point(&self.uv, &mut self.plain, self.plain_step);
         std::mem::swap(&mut self.uv, &mut self.plain);
         self.local_step_at(Candidate::Current)
+    }
+
+    /// The step t = min(1, 0.8·t_max) from uv towards the candidate, t_max the first
+    /// time a face that is positive in uv collapses or a vertex of the outline touches an
+    /// edge of it (see `injective`).
+    fn safe_step(&self, which: Candidate) -> f64 {
+        let to = match which {
+            Candidate::Plain => &self.plain,
+            Candidate::Accelerated => &self.accelerated,
+            Candidate::Current => return 1.0,
+        };
+        let faces = faces_max_step(self.mesh.triangles(), &self.uv, to);
+        let horizon = faces.min(1.0 / STEP_FRACTION);
+        let contact = self
+            .topology
+            .boundary_loops
+            .iter()
+            .map(|outline| outline_contact(outline, &self.uv, to, horizon))
+            .fold(f64::INFINITY, f64::min);
+        if std::env::var_os("WEFT_DEBUG_STEP").is_some() { eprintln!("DEBUG it {} faces {faces:e} contact {contact:e} simple {}", self.iterations, self.start_is_injective()); }
+        (STEP_FRACTION * faces.min(contact)).min(1.0)
     }
 
     /// The L-BFGS candidate (see `quasi_newton`) under the same safeguard as Anderson's,
@@ -555,6 +652,13 @@ impl Solver {
         self.timings.acceleration += t.elapsed().as_secs_f64();
         if let Some(slope) = slope {
             self.saved_yarn.copy_from_slice(&self.yarn);
+            // The line search's cut scales the decrease the slope promises.
+            let mut cut = 1.0;
+            if self.options.injective && self.accelerated.iter().all(|w| w[0].is_finite() && w[1].is_finite()) {
+                cut = self.safe_step(Candidate::Accelerated);
+                line_point(&self.uv, &mut self.accelerated, cut);
+            }
+            let slope = if cut < 1.0 { cut * slope } else { slope };
             for step in [1.0, 0.5] {
                 if step < 1.0 {
                     for (a, x) in self.accelerated.iter_mut().zip(&self.uv) {
@@ -575,8 +679,7 @@ impl Solver {
                 self.yarn.copy_from_slice(&self.saved_yarn);
             }
         }
-        std::mem::swap(&mut self.uv, &mut self.plain);
-        self.local_step_at(Candidate::Current)
+        self.take_plain()
     }
 
     /// B_t − Y_t per face for `uv` and its targets, from which the global step gathers the
@@ -612,6 +715,7 @@ impl Solver {
         let start = Instant::now();
         let uv = match which {
             Candidate::Current => &self.uv,
+            Candidate::Plain => &self.plain,
             Candidate::Accelerated => &self.accelerated,
         };
         let flipped = local_step(
@@ -711,7 +815,18 @@ const ARMIJO: f64 = 1e-4;
 #[derive(Clone, Copy)]
 enum Candidate {
     Current,
+    Plain,
     Accelerated,
+}
+
+/// Moves `to` to the point `from + t (to − from)` of the segment between them; t = 1
+/// leaves it untouched (bit for bit).
+fn line_point(from: &[[f64; 2]], to: &mut [[f64; 2]], t: f64) {
+    if t < 1.0 {
+        for (w, x) in to.iter_mut().zip(from) {
+            *w = [x[0] + t * (w[0] - x[0]), x[1] + t * (w[1] - x[1])];
+        }
+    }
 }
 
 /// ‖new − old‖_F / ‖old − centroid(old)‖_F over the `used` (referenced) vertices: the

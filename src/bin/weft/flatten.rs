@@ -119,9 +119,11 @@ pub struct FlattenArgs {
     /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
     #[arg(long, value_name = "seams.txt")]
     pub seams: Option<PathBuf>,
-    /// Accept a piece that folds over itself (flipped faces): the unconstrained result,
-    /// the overlaps reported in the summary and JSON, exit 0. Without it such a piece is
-    /// still written, but the exit status is 3
+    /// The paper's unconstrained result: no flip-free start or line search, so the piece
+    /// may fold over itself (flipped faces, reported in the summary and JSON) and exits
+    /// 0. Without it the flattening keeps every face and the outline from folding; a
+    /// piece that still folds (constraints that start it folded) is written, but the
+    /// exit status is 3
     #[arg(long)]
     pub allow_overlap: bool,
     /// Grain line: the warp yarn through --grain-at runs along X,Y,Z projected onto the
@@ -247,6 +249,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         shear_limit_deg: args.shear_limit,
         anderson_history: args.anderson,
         lbfgs_history: args.lbfgs,
+        injective: !args.allow_overlap,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;

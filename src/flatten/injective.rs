@@ -1,0 +1,371 @@
+//! Injectivity safeguards of the local–global step: how far a linear motion of the uv
+//! can go before a triangle inverts or the outline touches itself.
+//!
+//! A step moves every vertex along a straight line, uv(t) = uv + t·d, t ≥ 0.
+//!
+//! - Per face (Smith & Schaefer 2015, "Bijective parameterization with free boundaries",
+//!   Sec. 4; also SLIM, Rabinovich et al. 2017): the signed double area of a uv triangle
+//!   along the motion is a quadratic in t, det(t) = a t² + b t + c with c > 0 for a face
+//!   that starts positive; the face first collapses at its smallest positive root
+//!   ([`face_max_step`]). Faces that start collapsed or inverted do not limit the step
+//!   (they can only recover), so the number of inverted faces never grows.
+//! - Outline (continuous collision detection): two boundary edges that do not cross at
+//!   t = 0 can only start crossing after a boundary vertex touches a boundary edge. For a
+//!   vertex p(t) and an edge a(t)b(t), contact means cross(b − a, p − a) = 0 (again a
+//!   quadratic in t) with p between a and b ([`vertex_edge_contact`]). A uniform grid
+//!   over the swept boxes of the boundary edges makes the test O(boundary) per step for
+//!   steps that are short against the piece ([`outline_contact`]).
+//!
+//! A locally injective map of a disk whose outline is a simple closed curve is globally
+//! injective, so the two tests together keep the piece cuttable. Shapes: uv and d are
+//! `#V by 2`, triangles `#F by 3`, the outline one boundary loop of vertex indices.
+
+use crate::linalg::CHUNK;
+use rayon::prelude::*;
+
+/// The fraction of the largest safe step that is taken, t = min(1, 0.8·t_max): the value
+/// of libigl's `flip_avoiding_line_search`, SLIM's reference implementation. Any factor
+/// below 1 keeps every face strictly positive; 0.8 leaves room for rounding and still
+/// covers most of the way to the barrier.
+pub const STEP_FRACTION: f64 = 0.8;
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+/// The real roots of a t² + b t + c in ascending order (none, one or two), computed
+/// without cancellation; a = 0 is the linear case.
+fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
+    if a == 0.0 {
+        if b == 0.0 {
+            return ([0.0; 2], 0);
+        }
+        return ([-c / b, 0.0], 1);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return ([0.0; 2], 0);
+    }
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
+    if q == 0.0 {
+        // b = 0 and c = 0: a double root at 0.
+        return ([0.0, 0.0], 2);
+    }
+    let (r1, r2) = (q / a, c / q);
+    if r1 <= r2 {
+        ([r1, r2], 2)
+    } else {
+        ([r2, r1], 2)
+    }
+}
+
+/// The largest t such that the uv triangle `p` moved by `d` (per corner) keeps a positive
+/// signed area on [0, t): its smallest positive root, or infinity. A triangle that starts
+/// with area ≤ 0 does not limit the step (infinity).
+pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
+    let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
+    let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
+    let c = cross(e1, e2);
+    if !(c > 0.0) {
+        return f64::INFINITY;
+    }
+    let b = cross(e1, f2) + cross(f1, e2);
+    let a = cross(f1, f2);
+    let (roots, n) = quadratic_roots(a, b, c);
+    roots[..n]
+        .iter()
+        .copied()
+        .filter(|&t| t > 0.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The smallest face max step over all faces for the motion `to − from`, in parallel over
+/// fixed chunks (a minimum is exact in any order, so the result is the same for any
+/// thread count).
+pub fn faces_max_step(triangles: &[[u32; 3]], from: &[[f64; 2]], to: &[[f64; 2]]) -> f64 {
+    crate::parallel::install(|| {
+        triangles
+            .par_chunks(CHUNK)
+            .map(|chunk| {
+                chunk.iter().fold(f64::INFINITY, |m, t| {
+                    let p = t.map(|v| from[v as usize]);
+                    let d = t.map(|v| sub(to[v as usize], from[v as usize]));
+                    m.min(face_max_step(p, d))
+                })
+            })
+            .reduce(|| f64::INFINITY, f64::min)
+    })
+}
+
+/// The first t in [0, horizon] at which the point p + t·dp lies on the segment from
+/// a + t·da to b + t·db, or infinity. A point that starts on the segment's line outside
+/// the segment is not a contact.
+pub fn vertex_edge_contact(
+    p: [f64; 2],
+    dp: [f64; 2],
+    a: [f64; 2],
+    da: [f64; 2],
+    b: [f64; 2],
+    db: [f64; 2],
+    horizon: f64,
+) -> f64 {
+    let (q0, dq) = (sub(p, a), sub(dp, da));
+    let (e0, de) = (sub(b, a), sub(db, da));
+    let c = cross(e0, q0);
+    let bb = cross(e0, dq) + cross(de, q0);
+    let aa = cross(de, dq);
+    let (roots, n) = quadratic_roots(aa, bb, c);
+    for &t in &roots[..n] {
+        if !(0.0..=horizon).contains(&t) {
+            continue;
+        }
+        let q = [q0[0] + t * dq[0], q0[1] + t * dq[1]];
+        let e = [e0[0] + t * de[0], e0[1] + t * de[1]];
+        let s = q[0] * e[0] + q[1] * e[1];
+        if s >= 0.0 && s <= e[0] * e[0] + e[1] * e[1] {
+            return t;
+        }
+    }
+    f64::INFINITY
+}
+
+/// A uniform grid over boxes: each box is entered into every cell it overlaps.
+struct Grid {
+    lo: [f64; 2],
+    cell: f64,
+    dims: [usize; 2],
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+type Box2 = [[f64; 2]; 2];
+
+impl Grid {
+    /// About one cell per box, the cell side the mean box extent.
+    fn new(boxes: &[Box2]) -> Grid {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        let mut extent = 0.0;
+        for b in boxes {
+            for k in 0..2 {
+                lo[k] = lo[k].min(b[0][k]);
+                hi[k] = hi[k].max(b[1][k]);
+            }
+            extent += (b[1][0] - b[0][0]).max(b[1][1] - b[0][1]);
+        }
+        let span = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        // At least as large as the mean box and at most 2^20 cells.
+        let limit = span / 1024.0;
+        let mut cell = (extent / boxes.len().max(1) as f64).max(limit);
+        if !(cell > 0.0 && cell.is_finite()) {
+            cell = 1.0;
+        }
+        let dims = [0, 1].map(|k| (((hi[k] - lo[k]) / cell) as usize + 1).clamp(1, 1024));
+        let mut grid = Grid {
+            lo,
+            cell,
+            dims,
+            offsets: vec![0; dims[0] * dims[1] + 1],
+            items: Vec::new(),
+        };
+        let offsets = &mut grid.offsets;
+        for b in boxes {
+            cells_of(lo, cell, dims, b, |c| offsets[c + 1] += 1);
+        }
+        for i in 1..grid.offsets.len() {
+            grid.offsets[i] += grid.offsets[i - 1];
+        }
+        // fill[c + 1] starts at the end of cell c's range.
+        let mut fill = grid.offsets.clone();
+        grid.items = vec![0; *grid.offsets.last().expect("dims > 0") as usize];
+        // Each cell's range is filled from its end, boxes in reverse, so each cell
+        // lists its boxes in ascending order.
+        let items = &mut grid.items;
+        for (i, b) in boxes.iter().enumerate().rev() {
+            cells_of(lo, cell, dims, b, |c| {
+                fill[c + 1] -= 1;
+                items[fill[c + 1] as usize] = i as u32;
+            });
+        }
+        grid
+    }
+
+    fn for_cells(&self, b: &Box2, f: impl FnMut(usize)) {
+        cells_of(self.lo, self.cell, self.dims, b, f)
+    }
+
+    fn cell_items(&self, c: usize) -> &[u32] {
+        &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize]
+    }
+}
+
+fn cells_of(lo: [f64; 2], cell: f64, dims: [usize; 2], b: &Box2, mut f: impl FnMut(usize)) {
+    let index = |x: f64, k: usize| (((x - lo[k]) / cell).max(0.0) as usize).min(dims[k] - 1);
+    let (i0, i1) = (index(b[0][0], 0), index(b[1][0], 0));
+    let (j0, j1) = (index(b[0][1], 1), index(b[1][1], 1));
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            f(j * dims[0] + i);
+        }
+    }
+}
+
+fn swept_box(points: &[[f64; 2]], margin: f64) -> Box2 {
+    let mut b = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
+    for p in points {
+        for k in 0..2 {
+            b[0][k] = b[0][k].min(p[k] - margin);
+            b[1][k] = b[1][k].max(p[k] + margin);
+        }
+    }
+    b
+}
+
+fn overlap(a: &Box2, b: &Box2) -> bool {
+    (0..2).all(|k| a[0][k] <= b[1][k] && b[0][k] <= a[1][k])
+}
+
+/// The first t in [0, horizon] at which a vertex of the closed `outline` touches an edge
+/// of it that it is not an end of, for the motion uv + t·(to − uv); infinity when none.
+/// Deterministic: the earliest contact over all pairs, found through a grid over the
+/// swept boxes of the edges.
+pub fn outline_contact(outline: &[u32], uv: &[[f64; 2]], to: &[[f64; 2]], horizon: f64) -> f64 {
+    let n = outline.len();
+    if n < 3 {
+        return f64::INFINITY;
+    }
+    let at = |v: u32, t: f64| {
+        let (p, q) = (uv[v as usize], to[v as usize]);
+        [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]
+    };
+    let motion = |v: u32| sub(to[v as usize], uv[v as usize]);
+    let edge_boxes: Vec<Box2> = (0..n)
+        .map(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            swept_box(&[uv[a as usize], uv[b as usize], at(a, horizon), at(b, horizon)], 0.0)
+        })
+        .collect();
+    let grid = Grid::new(&edge_boxes);
+    let mut first = f64::INFINITY;
+    let mut seen: Vec<u32> = Vec::new();
+    for i in 0..n {
+        let v = outline[i];
+        let vbox = swept_box(&[uv[v as usize], at(v, horizon)], 0.0);
+        seen.clear();
+        grid.for_cells(&vbox, |c| seen.extend_from_slice(grid.cell_items(c)));
+        seen.sort_unstable();
+        seen.dedup();
+        for &e in &seen {
+            let e = e as usize;
+            // The two edges v is an end of.
+            if e == i || (e + 1) % n == i || !overlap(&vbox, &edge_boxes[e]) {
+                continue;
+            }
+            let (a, b) = (outline[e], outline[(e + 1) % n]);
+            let t = vertex_edge_contact(
+                uv[v as usize],
+                motion(v),
+                uv[a as usize],
+                motion(a),
+                uv[b as usize],
+                motion(b),
+                first.min(horizon),
+            );
+            first = first.min(t);
+        }
+    }
+    first
+}
+
+/// Whether the closed `outline` in `uv` is a simple curve: no two of its edges that are
+/// not neighbours along it share a point, and no two neighbours overlap along a segment.
+pub fn outline_is_simple(outline: &[u32], uv: &[[f64; 2]]) -> bool {
+    let n = outline.len();
+    if n < 3 {
+        return false;
+    }
+    let seg = |i: usize| (uv[outline[i] as usize], uv[outline[(i + 1) % n] as usize]);
+    let boxes: Vec<Box2> = (0..n)
+        .map(|i| {
+            let (a, b) = seg(i);
+            swept_box(&[a, b], 0.0)
+        })
+        .collect();
+    let grid = Grid::new(&boxes);
+    let mut seen: Vec<u32> = Vec::new();
+    for i in 0..n {
+        seen.clear();
+        grid.for_cells(&boxes[i], |c| seen.extend_from_slice(grid.cell_items(c)));
+        seen.sort_unstable();
+        seen.dedup();
+        for &j in &seen {
+            let j = j as usize;
+            if j <= i || !overlap(&boxes[i], &boxes[j]) {
+                continue;
+            }
+            let (a, b) = seg(i);
+            let (c, d) = seg(j);
+            let neighbours = j == i + 1 || (i == 0 && j == n - 1);
+            if neighbours {
+                // They share one end; they overlap when the other ends fold back onto
+                // each other (collinear and pointing the same way).
+                let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+                let (u, w) = (sub(p, shared), sub(q, shared));
+                if cross(u, w) == 0.0 && u[0] * w[0] + u[1] * w[1] > 0.0 {
+                    return false;
+                }
+            } else if segments_touch(a, b, c, d) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the closed segments ab and cd share a point (exact orientation signs).
+fn segments_touch(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let o = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| cross(sub(q, p), sub(r, p)).signum_or_zero();
+    let within = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        (0..2).all(|k| r[k] >= p[k].min(q[k]) && r[k] <= p[k].max(q[k]))
+    };
+    let (o1, o2, o3, o4) = (o(a, b, c), o(a, b, d), o(c, d, a), o(c, d, b));
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        return true;
+    }
+    (o1 == 0.0 && within(a, b, c))
+        || (o2 == 0.0 && within(a, b, d))
+        || (o3 == 0.0 && within(c, d, a))
+        || (o4 == 0.0 && within(c, d, b))
+}
+
+trait SignumOrZero {
+    fn signum_or_zero(self) -> f64;
+}
+
+impl SignumOrZero for f64 {
+    fn signum_or_zero(self) -> f64 {
+        if self > 0.0 {
+            1.0
+        } else if self < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Faces of `uv` with signed area ≤ 0 (det B ≤ 0: the face frames are positively
+/// oriented).
+pub fn inverted_faces(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> usize {
+    triangles
+        .iter()
+        .filter(|t| {
+            let p = t.map(|v| uv[v as usize]);
+            !(cross(sub(p[1], p[0]), sub(p[2], p[0])) > 0.0)
+        })
+        .count()
+}
