@@ -286,6 +286,24 @@ pub unsafe extern "C" fn weft_solver_set_progress(
     })
 }
 
+/// Switches the injectivity safeguards for the starts and iterations that follow (on by
+/// default): a flip-free start (the Tutte embedding when the LSCM or draped start folds
+/// and no pin or yarn line is set) and a line search that never lets a face invert or
+/// the outline cross itself. `false` gives the paper's unconstrained iterations, which
+/// may fold (the `--allow-overlap` of the CLI). Kept out of `weft_solver_options`, whose
+/// layout is fixed within 0.1.
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_set_injective(
+    solver: *mut weft_solver,
+    injective: bool,
+) -> weft_status {
+    ffi_call(|| {
+        let s = unsafe { reference_mut(solver, "solver") }?;
+        s.inner.set_injective(injective);
+        Ok(())
+    })
+}
+
 /// Starts (again) from the LSCM flattening, honouring the constraints. Optional: the first
 /// step starts from LSCM when no uv was set.
 #[no_mangle]

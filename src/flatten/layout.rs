@@ -180,6 +180,64 @@ pub fn check_no_collapse(
     .at_vertex(a))
 }
 
+/// Refuses constraints under which a face cannot keep a positive orientation, which a
+/// flattening that must not fold needs: a face whose three vertices are forced to one u
+/// or one v (same-u or same-v line, or pins to one value) collapses to a segment, and a
+/// face whose three vertices are all pinned (both coordinates) keeps the orientation of
+/// its pins. Names the face and its vertices.
+pub fn check_no_forced_fold(layouts: [&AxisLayout; 2], triangles: &[[u32; 3]]) -> Result<()> {
+    let fixed = |axis: usize, v: u32| -> Option<f64> {
+        let l = layouts[axis];
+        match l.slots[v as usize] {
+            Slot::Fixed(f) if l.anchor != Some(f) => Some(l.fixed_values[f as usize]),
+            _ => None,
+        }
+    };
+    for (f, t) in triangles.iter().enumerate() {
+        for axis in 0..2 {
+            let l = layouts[axis];
+            let same = t[1..].iter().all(|&v| match (l.slots[t[0] as usize], l.slots[v as usize]) {
+                (Slot::Free(a), Slot::Free(b)) => a == b,
+                (Slot::Fixed(a), Slot::Fixed(b)) => {
+                    l.fixed_values[a as usize] == l.fixed_values[b as usize]
+                }
+                _ => false,
+            });
+            if same {
+                let a = axis_name(axis);
+                return Err(Error::new(
+                    ErrorKind::InvalidConstraints,
+                    format!(
+                        "conflicting constraints: the vertices {}, {} and {} of face {f} are                          forced to the same {a} (same-{a} line or pins), so the face would                          collapse",
+                        t[0], t[1], t[2]
+                    ),
+                )
+                .at_face(f as u32));
+            }
+        }
+        let p: Option<Vec<[f64; 2]>> = t
+            .iter()
+            .map(|&v| Some([fixed(0, v)?, fixed(1, v)?]))
+            .collect();
+        if let Some(p) = p {
+            let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
+                - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+            if !(area > 0.0) {
+                let how = if area < 0.0 { "inverted" } else { "collapsed" };
+                return Err(Error::new(
+                    ErrorKind::InvalidConstraints,
+                    format!(
+                        "the pins of vertices {}, {} and {} put face {f} {how} (its pinned                          corners run clockwise against the face's orientation, or lie on a                          line); a flattening that must not fold cannot honour them                          (--allow-overlap, or injective = false, accepts it)",
+                        t[0], t[1], t[2]
+                    ),
+                )
+                .at_face(f as u32));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn axis_name(axis: usize) -> &'static str {
     if axis == 0 {
         "u"

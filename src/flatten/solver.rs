@@ -15,7 +15,7 @@ use super::grain::{draped_uv, seed_for, GrainReport};
 use super::injective::{
     faces_max_step, inverted_faces, outline_contact, outline_is_simple, STEP_FRACTION,
 };
-use super::layout::{check_no_collapse, AxisLayout};
+use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions};
@@ -195,6 +195,9 @@ impl Solver {
             &self.constraints,
             self.mesh.triangles(),
         )?;
+        if self.options.injective {
+            check_no_forced_fold([&layouts[0], &layouts[1]], self.mesh.triangles())?;
+        }
         Ok(layouts)
     }
 
@@ -301,7 +304,7 @@ impl Solver {
         }
         let c = &self.constraints;
         let constrained = !c.pins().is_empty() || !c.lines(0).is_empty() || !c.lines(1).is_empty();
-        if constrained || self.start_is_injective() || std::env::var_os("WEFT_DEBUG_NOTUTTE").is_some() {
+        if constrained || self.start_is_injective() {
             return Ok(());
         }
         let t = Instant::now();
@@ -627,7 +630,6 @@ impl Solver {
             .iter()
             .map(|outline| outline_contact(outline, &self.uv, to, horizon))
             .fold(f64::INFINITY, f64::min);
-        if std::env::var_os("WEFT_DEBUG_STEP").is_some() { eprintln!("DEBUG it {} faces {faces:e} contact {contact:e} simple {}", self.iterations, self.start_is_injective()); }
         (STEP_FRACTION * faces.min(contact)).min(1.0)
     }
 
@@ -775,6 +777,12 @@ impl Solver {
 
     pub fn options(&self) -> &SolverOptions {
         &self.options
+    }
+
+    /// Switches the injectivity safeguards (see [`SolverOptions::injective`]) for the
+    /// starts and iterations that follow; the current uv is kept.
+    pub fn set_injective(&mut self, injective: bool) {
+        self.options.injective = injective;
     }
 
     /// Per-face fabric measures of the current uv.

@@ -176,6 +176,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_solver_new": (_S, [_P, _P, POINTER(SolverOptions), _PP]),
     "weft_solver_free": (None, [_P]),
     "weft_solver_set_progress": (_S, [_P, c_void_p, c_void_p]),
+    "weft_solver_set_injective": (_S, [_P, c_bool]),
     "weft_solver_init_lscm": (_S, [_P]),
     "weft_solver_init_drape": (_S, [_P]),
     "weft_solver_set_uv": (_S, [_P, _D, c_size_t]),

@@ -131,7 +131,8 @@ class Solver(Handle):
         progress: optional ``progress(iteration, objective)`` called after every iteration;
             a truthy return cancels (``WeftError`` with ``CANCELLED``; the solver keeps the
             last completed iteration). An exception raised in it cancels and is re-raised.
-        **options: solver options, see :func:`solver_options`.
+        **options: solver options, see :func:`solver_options`; also ``injective`` (default
+            True, see :meth:`set_injective`).
 
     Raises:
         WeftError: ``INVALID_MESH`` / ``NOT_DISK`` naming the offending vertex or face,
@@ -154,6 +155,7 @@ class Solver(Handle):
                 Status.INVALID_ARGUMENT,
                 f"constraints: expected a weft.Constraints, got {type(constraints).__name__}",
             )
+        injective = options.pop("injective", True)
         opts = solver_options(**options)
         out = _lib.new_handle()
         _lib.call(
@@ -170,6 +172,8 @@ class Solver(Handle):
         self._progress_exc: Optional[BaseException] = None
         if progress is not None:
             self.set_progress(progress)
+        if not injective:
+            self.set_injective(False)
 
     # -- setup -----------------------------------------------------------------------------
 
@@ -210,6 +214,11 @@ class Solver(Handle):
         cb = _lib.PROGRESS_FN(trampoline)
         _lib.call("weft_solver_set_progress", self._handle, ctypes.cast(cb, ctypes.c_void_p), None)
         self._callback, self._progress = cb, progress
+
+    def set_injective(self, injective: bool) -> None:
+        """Switch the injectivity safeguards (on by default) for what follows: False gives
+        the paper's unconstrained iterations, which may fold."""
+        _lib.call("weft_solver_set_injective", self._handle, bool(injective))
 
     def init_lscm(self) -> None:
         """Start (again) from the LSCM flattening, honouring the constraints."""
