@@ -246,7 +246,15 @@ pub fn outline_contact(outline: &[u32], uv: &[[f64; 2]], to: &[[f64; 2]], horizo
     let edge_boxes: Vec<Box2> = (0..n)
         .map(|i| {
             let (a, b) = (outline[i], outline[(i + 1) % n]);
-            swept_box(&[uv[a as usize], uv[b as usize], at(a, horizon), at(b, horizon)], 0.0)
+            swept_box(
+                &[
+                    uv[a as usize],
+                    uv[b as usize],
+                    at(a, horizon),
+                    at(b, horizon),
+                ],
+                0.0,
+            )
         })
         .collect();
     let grid = Grid::new(&edge_boxes);

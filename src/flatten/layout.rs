@@ -196,13 +196,16 @@ pub fn check_no_forced_fold(layouts: [&AxisLayout; 2], triangles: &[[u32; 3]]) -
     for (f, t) in triangles.iter().enumerate() {
         for axis in 0..2 {
             let l = layouts[axis];
-            let same = t[1..].iter().all(|&v| match (l.slots[t[0] as usize], l.slots[v as usize]) {
-                (Slot::Free(a), Slot::Free(b)) => a == b,
-                (Slot::Fixed(a), Slot::Fixed(b)) => {
-                    l.fixed_values[a as usize] == l.fixed_values[b as usize]
-                }
-                _ => false,
-            });
+            let same =
+                t[1..]
+                    .iter()
+                    .all(|&v| match (l.slots[t[0] as usize], l.slots[v as usize]) {
+                        (Slot::Free(a), Slot::Free(b)) => a == b,
+                        (Slot::Fixed(a), Slot::Fixed(b)) => {
+                            l.fixed_values[a as usize] == l.fixed_values[b as usize]
+                        }
+                        _ => false,
+                    });
             if same {
                 let a = axis_name(axis);
                 return Err(Error::new(

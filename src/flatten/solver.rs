@@ -529,8 +529,7 @@ impl Solver {
                 "the global step produced non-finite uv; the previous uv is kept",
             ));
         }
-        let mut change =
-            relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
+        let mut change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
         self.plain_step = 1.0;
         if self.options.injective {
             // The stop rule then measures the plain step the line search allows: pieces
@@ -656,7 +655,12 @@ impl Solver {
             self.saved_yarn.copy_from_slice(&self.yarn);
             // The line search's cut scales the decrease the slope promises.
             let mut cut = 1.0;
-            if self.options.injective && self.accelerated.iter().all(|w| w[0].is_finite() && w[1].is_finite()) {
+            if self.options.injective
+                && self
+                    .accelerated
+                    .iter()
+                    .all(|w| w[0].is_finite() && w[1].is_finite())
+            {
                 cut = self.safe_step(Candidate::Accelerated);
                 line_point(&self.uv, &mut self.accelerated, cut);
             }

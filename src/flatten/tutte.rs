@@ -32,7 +32,9 @@ pub fn tutte_embedding(mesh: &Mesh, topology: &Topology, area: f64) -> Result<Ve
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
     };
     let m = outline.len();
-    let perimeter: f64 = (0..m).map(|i| length(outline[i], outline[(i + 1) % m])).sum();
+    let perimeter: f64 = (0..m)
+        .map(|i| length(outline[i], outline[(i + 1) % m]))
+        .sum();
     let radius = (area / std::f64::consts::PI).sqrt();
     let mut uv = vec![[0.0; 2]; n];
     // The loop follows the faces' orientation, so increasing angles make it

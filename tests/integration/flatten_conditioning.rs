@@ -232,16 +232,22 @@ fn sphere_with_tiny_hole(rings: usize, segments: usize) -> Mesh {
     Mesh::new(p, t).unwrap()
 }
 
-/// Before: exit 0 with 107 flipped faces and "not converged". Now exit 3 after writing,
-/// naming the count and the first flipped face; `--allow-overlap` exits 0 and the JSON
-/// still reports the overlaps.
+/// The unconstrained iterations (`injective: false`, `--allow-overlap`) fold this piece;
+/// the default never does: the JSON reports 0 flipped faces and no fold message, while
+/// `--allow-overlap` reports the unconstrained run's flipped faces and exits 0.
 #[test]
-fn a_folding_piece_exits_3_unless_overlap_is_allowed() {
+fn a_folding_piece_folds_only_with_overlap_allowed() {
     let dir = TempDir::new("sphere_hole");
     let mesh = sphere_with_tiny_hole(24, 32);
-    let (_, report) = flatten(&mesh, Method::Chebyshev).unwrap();
+    let options = weft::SolverOptions {
+        injective: false,
+        ..weft::SolverOptions::default()
+    };
+    let (_, report, _) = weft::flatten(&mesh, &options).unwrap();
     assert!(report.flipped > 0, "the sphere no longer folds: {report:?}");
     assert!(!report.converged);
+    let (_, default, _) = weft::flatten(&mesh, &weft::SolverOptions::default()).unwrap();
+    assert_eq!(default.flipped, 0, "{default:?}");
     let uv = vec![[0.0; 2]; mesh.vertex_count()];
     weft::export::write_obj(dir.path().join("sphere.obj"), &mesh, &uv).unwrap();
     let args = [
@@ -253,24 +259,19 @@ fn a_folding_piece_exits_3_unless_overlap_is_allowed() {
         "--json",
     ];
     let o = weft(dir.path(), &args);
-    assert_eq!(code(&o), 3, "{}", text(&o.stderr));
     let v: Value = serde_json::from_str(text(&o.stdout).trim()).unwrap();
-    let flipped = v["flipped"].as_u64().unwrap();
-    let first = v["first_flipped_face"].as_u64().unwrap();
-    assert_eq!(flipped, report.flipped as u64);
-    assert_eq!(v["converged"], Value::Bool(false));
-    let line = format!("written, but the piece folds: {flipped} flipped faces, first face {first}");
-    assert!(text(&o.stderr).contains(&line), "{}", text(&o.stderr));
-    assert!(text(&o.stderr).contains("(the piece folds over itself; first face"));
-    assert!(!text(&o.stderr).contains("converged       true"));
+    assert_eq!(v["flipped"].as_u64(), Some(0), "{}", text(&o.stderr));
+    assert!(!text(&o.stderr).contains("written, but the piece folds"));
     assert!(dir.path().join("out.obj").is_file());
     let mut allowed = args.to_vec();
     allowed.push("--allow-overlap");
     let o = weft(dir.path(), &allowed);
     assert_eq!(code(&o), 0, "{}", text(&o.stderr));
     let v: Value = serde_json::from_str(text(&o.stdout).trim()).unwrap();
-    assert_eq!(v["flipped"].as_u64(), Some(flipped));
+    assert_eq!(v["flipped"].as_u64(), Some(report.flipped as u64));
+    assert_eq!(v["converged"], Value::Bool(false));
     assert_eq!(v["allow_overlap"], Value::Bool(true));
+    assert!(text(&o.stderr).contains("(the piece folds over itself; first face"));
     assert!(!text(&o.stderr).contains("written, but the piece folds"));
 }
 

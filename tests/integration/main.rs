@@ -42,6 +42,7 @@ mod flatten_conditioning;
 mod flatten_constraints;
 mod flatten_grain;
 mod flatten_grain_cli;
+mod flatten_injective;
 mod flatten_invariance;
 mod flatten_known_answers;
 mod flatten_monotone;
