@@ -70,7 +70,7 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
     let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
     let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
     let c = cross(e1, e2);
-    if !(c > 0.0) {
+    if c.is_nan() || c <= 0.0 {
         return f64::INFINITY;
     }
     let b = cross(e1, f2) + cross(f1, e2);
@@ -373,7 +373,8 @@ pub fn inverted_faces(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> usize {
         .iter()
         .filter(|t| {
             let p = t.map(|v| uv[v as usize]);
-            !(cross(sub(p[1], p[0]), sub(p[2], p[0])) > 0.0)
+            let c = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            c.is_nan() || c <= 0.0
         })
         .count()
 }

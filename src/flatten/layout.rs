@@ -194,8 +194,7 @@ pub fn check_no_forced_fold(layouts: [&AxisLayout; 2], triangles: &[[u32; 3]]) -
         }
     };
     for (f, t) in triangles.iter().enumerate() {
-        for axis in 0..2 {
-            let l = layouts[axis];
+        for (axis, l) in layouts.iter().enumerate() {
             let same =
                 t[1..]
                     .iter()
@@ -225,7 +224,7 @@ pub fn check_no_forced_fold(layouts: [&AxisLayout; 2], triangles: &[[u32; 3]]) -
         if let Some(p) = p {
             let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
                 - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-            if !(area > 0.0) {
+            if area.is_nan() || area <= 0.0 {
                 let how = if area < 0.0 { "inverted" } else { "collapsed" };
                 return Err(Error::new(
                     ErrorKind::InvalidConstraints,

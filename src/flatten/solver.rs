@@ -76,8 +76,8 @@ pub struct Solver {
     acceleration_off: bool,
     history: Vec<f64>,
     iterations: u32,
-    /// The line search's step along the plain global step of this iteration (1 without
-    /// `injective`).
+    /// The line search's step along the plain global step of this iteration when it was
+    /// taken (else 1).
     plain_step: f64,
 }
 
@@ -531,14 +531,6 @@ impl Solver {
         }
         let mut change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
         self.plain_step = 1.0;
-        if self.options.injective {
-            // The stop rule then measures the plain step the line search allows: pieces
-            // pressed against each other stop moving, and the run ends.
-            self.plain_step = self.safe_step(Candidate::Plain);
-            if self.plain_step < 1.0 {
-                change *= self.plain_step;
-            }
-        }
         (self.energy, self.flipped) = if self.quasi_newton.is_some() {
             self.accept_quasi_newton_or_plain()
         } else if self.anderson.is_some() && !self.acceleration_off {
@@ -546,6 +538,12 @@ impl Solver {
         } else {
             self.take_plain()
         };
+        // When the plain step was taken, the stop rule measures the part of it the line
+        // search allowed: pieces pressed on each other or faces on collapse stop moving,
+        // and the run ends.
+        if self.plain_step < 1.0 {
+            change *= self.plain_step;
+        }
         self.history.push(self.objective_out(self.energy));
         self.iterations += 1;
         Ok((self.objective_out(self.energy), change))
@@ -596,7 +594,7 @@ impl Solver {
         self.take_plain()
     }
 
-    /// Takes the plain global step, cut to the line search's `plain_step` (1 without
+    /// Takes the plain global step, cut by the line search (`plain_step`; not without
     /// `injective`), and runs its local step.
     ///
     /// The cut step never increases the objective. With the targets Y of uv fixed, the
@@ -607,6 +605,9 @@ impl Solver {
     /// for each face the target nearest B_t(x(t)), so E(x(t)) ≤ Q(x(t)) ≤ E(uv). Pins and
     /// yarn lines hold on the segment, as they hold at both ends and are linear.
     fn take_plain(&mut self) -> (f64, u32) {
+        if self.options.injective {
+            self.plain_step = self.safe_step(Candidate::Plain);
+        }
         line_point(&self.uv, &mut self.plain, self.plain_step);
         std::mem::swap(&mut self.uv, &mut self.plain);
         self.local_step_at(Candidate::Current)

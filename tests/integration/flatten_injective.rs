@@ -19,7 +19,9 @@ fn det(p: [[f64; 2]; 3]) -> f64 {
 fn flipped(mesh: &Mesh, uv: &[[f64; 2]]) -> usize {
     mesh.triangles()
         .iter()
-        .filter(|t| !(det(t.map(|v| uv[v as usize])) > 0.0))
+        .filter(|t| {
+            det(t.map(|v| uv[v as usize])).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        })
         .count()
 }
 
