@@ -153,7 +153,7 @@ impl Solver {
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
-        solver.layouts()?;
+        solver.layouts(false)?;
         if scale != 1.0 {
             for pin in &mut solver.constraints.pins {
                 pin.1 = [pin.1[0] / scale, pin.1[1] / scale];
@@ -183,7 +183,10 @@ impl Solver {
         e * self.scale * self.scale
     }
 
-    fn layouts(&self) -> Result<[AxisLayout; 2]> {
+    /// The layouts of both axes, checked; `forced_fold` also refuses constraints that
+    /// force a face to fold (checked when the global step is built, so that
+    /// `set_injective(false)` after `new` can still accept them).
+    fn layouts(&self, forced_fold: bool) -> Result<[AxisLayout; 2]> {
         let anchor = geometric_anchor(self.work_mesh(), &self.topology);
         let r = &self.topology.referenced;
         let layouts = [
@@ -195,7 +198,7 @@ impl Solver {
             &self.constraints,
             self.mesh.triangles(),
         )?;
-        if self.options.injective {
+        if forced_fold {
             check_no_forced_fold([&layouts[0], &layouts[1]], self.mesh.triangles())?;
         }
         Ok(layouts)
@@ -342,7 +345,7 @@ impl Solver {
     /// `vertex_order` as for [`GlobalStep::new`].
     fn factor_global(&self, vertex_order: Option<&[u32]>) -> (Result<GlobalStep>, f64) {
         let t = Instant::now();
-        let global = self.layouts().and_then(|layouts| {
+        let global = self.layouts(self.options.injective).and_then(|layouts| {
             GlobalStep::new(&self.geometry, self.mesh.triangles(), layouts, vertex_order)
         });
         (global, t.elapsed().as_secs_f64())
@@ -604,13 +607,33 @@ impl Solver {
     /// t = 1, hence non-increasing on [0, 1]: Q(x(t)) ≤ Q(uv). The local step then picks
     /// for each face the target nearest B_t(x(t)), so E(x(t)) ≤ Q(x(t)) ≤ E(uv). Pins and
     /// yarn lines hold on the segment, as they hold at both ends and are linear.
+    ///
+    /// A face driven towards collapse over many steps can still round to det ≤ 0; the
+    /// step is then halved (at most `ROUNDING_RETRIES` times, then not taken), so the
+    /// count of inverted faces never grows.
     fn take_plain(&mut self) -> (f64, u32) {
-        if self.options.injective {
-            self.plain_step = self.safe_step(Candidate::Plain);
+        if !self.options.injective {
+            std::mem::swap(&mut self.uv, &mut self.plain);
+            return self.local_step_at(Candidate::Current);
         }
-        line_point(&self.uv, &mut self.plain, self.plain_step);
-        std::mem::swap(&mut self.uv, &mut self.plain);
-        self.local_step_at(Candidate::Current)
+        self.plain_step = self.safe_step(Candidate::Plain);
+        self.saved_yarn.copy_from_slice(&self.yarn);
+        self.accelerated.copy_from_slice(&self.plain);
+        for retry in 0..=ROUNDING_RETRIES {
+            if retry == ROUNDING_RETRIES {
+                self.plain_step = 0.0;
+            }
+            line_point(&self.uv, &mut self.plain, self.plain_step);
+            let (e, flipped) = self.local_step_at(Candidate::Plain);
+            if flipped <= self.flipped || self.plain_step == 0.0 {
+                std::mem::swap(&mut self.uv, &mut self.plain);
+                return (e, flipped);
+            }
+            self.yarn.copy_from_slice(&self.saved_yarn);
+            self.plain.copy_from_slice(&self.accelerated);
+            self.plain_step *= 0.5;
+        }
+        unreachable!("the last retry takes no step")
     }
 
     /// The step t = min(1, 0.8·t_max) from uv towards the candidate, t_max the first
@@ -820,6 +843,9 @@ pub struct Timings {
     /// steps count under `local`).
     pub acceleration: f64,
 }
+
+/// How often the plain step is halved when rounding inverts a face (see `take_plain`).
+const ROUNDING_RETRIES: u32 = 8;
 
 /// The Armijo constant of the L-BFGS line search.
 const ARMIJO: f64 = 1e-4;

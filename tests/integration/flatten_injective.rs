@@ -264,10 +264,11 @@ fn pins_that_invert_a_face_are_refused() {
     pins.pin_uv(t[0], 0.0, 0.0)
         .pin_uv(t[1], 0.0, 1.0)
         .pin_uv(t[2], 1.0, 0.0);
-    let e = match Solver::new(&mesh, &pins, &SolverOptions::default()) {
-        Err(e) => e,
-        Ok(_) => panic!("inverted pins accepted"),
+    let refusal = |c: &Constraints| {
+        let mut s = Solver::new(&mesh, c, &SolverOptions::default()).unwrap();
+        s.flatten().err().expect("refused")
     };
+    let e = refusal(&pins);
     assert_eq!(e.kind, ErrorKind::InvalidConstraints);
     assert!(
         e.message.contains("face 0") && e.message.contains("inverted"),
@@ -275,17 +276,14 @@ fn pins_that_invert_a_face_are_refused() {
         e.message
     );
     // Without the safeguards they are honoured as before.
-    let off = SolverOptions {
-        injective: false,
-        ..SolverOptions::default()
-    };
-    assert!(Solver::new(&mesh, &pins, &off).is_ok());
+    let mut s = Solver::new(&mesh, &pins, &SolverOptions::default()).unwrap();
+    s.set_injective(false);
+    let report = s.flatten().unwrap();
+    assert!(report.flipped > 0);
     // Three corners of one face on one same-u line collapse it.
     let mut line = Constraints::new();
     line.same_u(&[t[0], t[1], t[2]]);
-    let e = Solver::new(&mesh, &line, &SolverOptions::default())
-        .err()
-        .expect("refused");
+    let e = refusal(&line);
     assert!(
         e.message.contains("face 0") && e.message.contains("collapse"),
         "{}",

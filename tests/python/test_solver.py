@@ -306,3 +306,16 @@ def test_pip_install(tmp_path):
     out = subprocess.run([sys.executable, "-c", "import weft; print(weft.__file__, weft.Mesh)"],
                          env=env, capture_output=True, text=True, check=True, cwd=tmp_path)
     assert str(target) in out.stdout
+
+
+def test_injective_switch(flat_grid):
+    pos, tri = flat_grid
+    t = tri[0]
+    # The corners of face 0 pinned clockwise: a fold the default refuses, naming the face.
+    c = weft.Constraints(pins=[(int(t[0]), 0.0, 0.0), (int(t[1]), 0.0, 1.0), (int(t[2]), 1.0, 0.0)])
+    with pytest.raises(weft.WeftError) as ei:
+        weft.Solver(weft.Mesh(pos, tri), c).flatten()
+    assert ei.value.status == weft.Status.INVALID_CONSTRAINTS and "face 0" in ei.value.message
+    s = weft.Solver(weft.Mesh(pos, tri), c, injective=False)
+    s.flatten()
+    assert s.error().flipped > 0
