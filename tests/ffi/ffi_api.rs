@@ -466,3 +466,45 @@ fn overhead_c_api_vs_rust_api() {
         (c_best / rust_best - 1.0) * 100.0
     );
 }
+
+/// `weft_solver_set_injective`: pins that invert a face are refused by default, naming
+/// the face; switched off, the same pins are honoured and the piece folds.
+#[test]
+fn set_injective_switches_the_forced_fold_refusal() {
+    let (p, t) = grid(3, 3, |x, y| [x, y, 0.0]);
+    let f = [t[0], t[1], t[2]];
+    unsafe {
+        let m = mesh(&p, &t);
+        let mut c = null_mut();
+        assert_eq!(weft_constraints_new(&mut c), weft_status::WEFT_OK);
+        for (v, u, w) in [(f[0], 0.0, 0.0), (f[1], 0.0, 1.0), (f[2], 1.0, 0.0)] {
+            assert_eq!(weft_constraints_pin_uv(c, v, u, w), weft_status::WEFT_OK);
+        }
+        for injective in [true, false] {
+            let mut s = null_mut();
+            assert_eq!(weft_solver_new(m, c, null(), &mut s), weft_status::WEFT_OK);
+            assert_eq!(
+                weft_solver_set_injective(s, injective),
+                weft_status::WEFT_OK
+            );
+            let mut r = weft_report::default();
+            let status = weft_solver_flatten(s, &mut r);
+            if injective {
+                assert_eq!(status, weft_status::WEFT_ERR_INVALID_CONSTRAINTS);
+                assert!(last_error().contains("face 0"), "{}", last_error());
+            } else {
+                assert_eq!(status, weft_status::WEFT_OK);
+                let mut e = weft_error_summary::default();
+                assert_eq!(weft_solver_error(s, &mut e), weft_status::WEFT_OK);
+                assert!(e.flipped > 0, "{e:?}");
+            }
+            weft_solver_free(s);
+        }
+        assert_eq!(
+            weft_solver_set_injective(null_mut(), true),
+            weft_status::WEFT_ERR_NULL_ARGUMENT
+        );
+        weft_constraints_free(c);
+        weft_mesh_free(m);
+    }
+}

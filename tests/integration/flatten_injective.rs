@@ -266,7 +266,7 @@ fn pins_that_invert_a_face_are_refused() {
         .pin_uv(t[2], 1.0, 0.0);
     let refusal = |c: &Constraints| {
         let mut s = Solver::new(&mesh, c, &SolverOptions::default()).unwrap();
-        s.flatten().err().expect("refused")
+        s.flatten().expect_err("refused")
     };
     let e = refusal(&pins);
     assert_eq!(e.kind, ErrorKind::InvalidConstraints);
