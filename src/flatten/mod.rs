@@ -13,6 +13,7 @@ pub mod drape;
 pub mod global;
 mod grain;
 mod grain_line;
+pub mod injective;
 pub mod layout;
 mod local_step;
 pub mod lscm;
@@ -21,6 +22,7 @@ pub mod pins;
 mod quasi_newton;
 mod solver;
 pub mod stop;
+pub mod tutte;
 
 pub use grain::GrainReport;
 pub use lscm::LscmWeighting;

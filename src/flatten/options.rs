@@ -82,6 +82,12 @@ pub struct SolverOptions {
     /// the default). See `quasi_newton` for the method and BENCHMARKS.md for the
     /// measurements.
     pub lbfgs_history: u32,
+    /// Keep the piece cuttable (default true): a flip-free start (the Tutte embedding when
+    /// the LSCM or draped start folds or its outline crosses itself, and no pin or yarn
+    /// line constrains the start) and a line search that stops every step short of a
+    /// face inverting or the outline touching itself (see `injective`). False gives the
+    /// paper's unconstrained iterations, which may fold.
+    pub injective: bool,
 }
 
 impl Default for SolverOptions {
@@ -96,6 +102,7 @@ impl Default for SolverOptions {
             lscm_weighting: LscmWeighting::Area,
             anderson_history: 5,
             lbfgs_history: 0,
+            injective: true,
         }
     }
 }
@@ -169,4 +176,8 @@ pub struct Report {
     pub flipped: u32,
     /// Wall time of the call.
     pub seconds: f64,
+    /// `flatten` found no injective result at fabric error and returned the unconstrained
+    /// one instead (see `Solver::flatten_with_progress`); `flipped` and the outline's
+    /// overlaps then say how it folds.
+    pub injective_abandoned: bool,
 }

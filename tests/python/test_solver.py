@@ -356,3 +356,14 @@ def test_stop_rule_quality_by_default_and_motion_on_request():
     with pytest.raises(weft.WeftError) as info:
         quality.set_stop_rule(7)
     assert info.value.status == weft.Status.INVALID_ARGUMENT and "7" in str(info.value)
+def test_injective_switch(flat_grid):
+    pos, tri = flat_grid
+    t = tri[0]
+    # The corners of face 0 pinned clockwise: a fold the default refuses, naming the face.
+    c = weft.Constraints(pins=[(int(t[0]), 0.0, 0.0), (int(t[1]), 0.0, 1.0), (int(t[2]), 1.0, 0.0)])
+    with pytest.raises(weft.WeftError) as ei:
+        weft.Solver(weft.Mesh(pos, tri), c).flatten()
+    assert ei.value.status == weft.Status.INVALID_CONSTRAINTS and "face 0" in ei.value.message
+    s = weft.Solver(weft.Mesh(pos, tri), c, injective=False)
+    s.flatten()
+    assert s.error().flipped > 0

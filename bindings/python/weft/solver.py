@@ -138,9 +138,10 @@ class Solver(Handle):
         progress: optional ``progress(iteration, objective)`` called after every iteration;
             a truthy return cancels (``WeftError`` with ``CANCELLED``; the solver keeps the
             last completed iteration). An exception raised in it cancels and is re-raised.
-        **options: solver options, see :func:`solver_options`, and ``stop_rule``
+        **options: solver options, see :func:`solver_options`; also ``stop_rule``
             ("quality", the default: stop when the result has settled; "motion": the paper's
-            rule, relative uv change below ``tolerance``).
+            rule, relative uv change below ``tolerance``) and ``injective`` (default True,
+            see :meth:`set_injective`).
 
     Raises:
         WeftError: ``INVALID_MESH`` / ``NOT_DISK`` naming the offending vertex or face,
@@ -166,6 +167,7 @@ class Solver(Handle):
         stop_rule = options.pop("stop_rule", None)
         if stop_rule is not None:
             stop_rule = _enum(stop_rule, STOP_RULES, "stop_rule")
+        injective = options.pop("injective", True)
         opts = solver_options(**options)
         out = _lib.new_handle()
         _lib.call(
@@ -184,6 +186,8 @@ class Solver(Handle):
             self.set_progress(progress)
         if stop_rule is not None:
             self.set_stop_rule(stop_rule)
+        if not injective:
+            self.set_injective(False)
 
     # -- setup -----------------------------------------------------------------------------
 
@@ -229,6 +233,11 @@ class Solver(Handle):
         cb = _lib.PROGRESS_FN(trampoline)
         _lib.call("weft_solver_set_progress", self._handle, ctypes.cast(cb, ctypes.c_void_p), None)
         self._callback, self._progress = cb, progress
+
+    def set_injective(self, injective: bool) -> None:
+        """Switch the injectivity safeguards (on by default) for what follows: False gives
+        the paper's unconstrained iterations, which may fold."""
+        _lib.call("weft_solver_set_injective", self._handle, bool(injective))
 
     def init_lscm(self) -> None:
         """Start (again) from the LSCM flattening, honouring the constraints."""

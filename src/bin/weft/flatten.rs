@@ -145,9 +145,11 @@ pub struct FlattenArgs {
     /// '#' starts a comment). Add --auto-cut when the seams alone do not make a disk
     #[arg(long, value_name = "seams.txt")]
     pub seams: Option<PathBuf>,
-    /// Accept a piece that overlaps itself (flipped faces, or an outline that crosses
-    /// itself): the unconstrained result, the overlaps reported in the summary and JSON,
-    /// exit 0. Without it such a piece is still written, but the exit status is 3
+    /// The paper's unconstrained result: no flip-free start or line search, so the piece
+    /// may fold over itself (flipped faces, or an outline that crosses itself, reported in
+    /// the summary and JSON) and exits 0. Without it the flattening keeps every face and
+    /// the outline from folding; a piece that still overlaps is written, but the exit
+    /// status is 3
     #[arg(long)]
     pub allow_overlap: bool,
     /// Cut darts where the piece is out of limits (error_avg above --max-error, shear above
@@ -292,6 +294,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         shear_limit_deg: args.shear_limit,
         anderson_history: args.anderson,
         lbfgs_history: args.lbfgs,
+        injective: !args.allow_overlap,
         ..SolverOptions::default()
     };
     options.check().map_err(|e| Failure::from_weft(&e))?;
@@ -411,6 +414,13 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             })
             .map_err(|e| Failure::other(format!("cannot encode the JSON report: {e}")))?;
         output::print("the JSON report", &format!("{json}\n"))?;
+    }
+    if outcome.report.injective_abandoned && !args.allow_overlap {
+        eprintln!(
+            "weft: no flattening without overlap was found at a fabric error (the \
+             flip-free steps stalled); the unconstrained result is written (--darts may cut \
+             the piece so that it lies flat)"
+        );
     }
     Ok(folding_exit(
         &args.output,
@@ -636,6 +646,8 @@ struct JsonReport {
     /// `--allow-overlap`: a piece that folds or whose outline crosses itself exits 0
     /// instead of 3.
     allow_overlap: bool,
+    /// No injective result at fabric error was found; the unconstrained one was written.
+    injective_abandoned: bool,
     max_shear_deg: f64,
     /// The grain used and where the warp ended up (`direction`, `vertex`, `angle_deg`);
     /// null without --grain / --grain-curve.
@@ -718,6 +730,7 @@ impl JsonReport {
             overlaps: o.error.overlaps,
             first_overlap: o.error.first_overlap,
             allow_overlap,
+            injective_abandoned: o.report.injective_abandoned,
             max_shear_deg: o.error.max_shear_deg,
             grain: o.grain,
             lscm_error_avg: o.lscm_error.error_avg,
