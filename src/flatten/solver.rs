@@ -480,7 +480,8 @@ impl Solver {
     /// limbs pressed on each other from the Tutte start), the solver gives up on
     /// injectivity for this call: it starts again from LSCM without the safeguards and
     /// returns that result with `injective_abandoned` set, its folds and overlaps in
-    /// [`Solver::error`], rather than a piece at error_avg 1e5. The option stays on.
+    /// [`Solver::error`], rather than a piece at error_avg 1e5; when that result is no
+    /// fabric either, the injective one is kept. The option stays on.
     pub fn flatten_with_progress(
         &mut self,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
@@ -492,12 +493,19 @@ impl Solver {
         {
             return Ok(first);
         }
+        let injective_uv = self.uv().to_vec();
         self.options.injective = false;
         let second = self
             .init_lscm()
             .and_then(|()| self.step_with_progress(self.options.max_iterations, progress));
         self.options.injective = true;
         let mut report = second?;
+        if !is_fabric_error(report.error_avg) {
+            // No fabric either way (e.g. a closed surface with a pin hole): the piece that
+            // does not fold is the better answer.
+            self.set_uv(&injective_uv)?;
+            return Ok(first);
+        }
         report.iterations += first.iterations;
         report.seconds += first.seconds;
         report.injective_abandoned = true;

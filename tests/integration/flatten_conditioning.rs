@@ -283,6 +283,8 @@ fn a_huge_error_is_never_converged() {
     let options = SolverOptions {
         stop_rule: weft::StopRule::Motion,
         tolerance: 10.0,
+        // One run: with the safeguards on, flatten would start again unconstrained.
+        injective: false,
         ..SolverOptions::default()
     };
     let mut s = Solver::new(&mesh, &Constraints::new(), &options).unwrap();

@@ -302,9 +302,9 @@ fn shared_meshes_flatten_injectively() {
 }
 
 /// Octo_cut2's target, not met: the line search alone stalls there (faces pressed on
-/// collapse cut every step short) at error_avg ~3.6e3; it needs a barrier.
+/// collapse cut every step short) at error_avg ~1e5; it needs a barrier.
 #[test]
-#[ignore]
+#[ignore = "not met: the flip-free line search stalls on Octo_cut2 (needs a barrier)"]
 fn octo_cut2_flattens_injectively() {
     check_shared(&[("Octo_cut2.obj", 0.287)]);
 }
@@ -349,6 +349,55 @@ fn non_folding_shared_meshes_are_unchanged() {
             "{name}: error_avg {:e} against {:e}",
             on.error_avg,
             off.error_avg
+        );
+    }
+}
+
+/// Where the injective run stalls at no fabric error (Octo_cut2), `flatten` gives up on
+/// injectivity and says so: the result is the unconstrained solver's (the same uv, bit for
+/// bit, as `injective: false` from LSCM), at its error, with its folds reported.
+#[test]
+fn a_stalled_injective_run_falls_back_to_the_unconstrained_result() {
+    let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
+        return;
+    };
+    let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    let report = s.flatten().unwrap();
+    assert!(report.injective_abandoned, "{report:?}");
+    assert!(report.error_avg <= 0.287, "{report:?}");
+    let unconstrained = SolverOptions {
+        injective: false,
+        ..SolverOptions::default()
+    };
+    let mut u = Solver::new(&mesh, &Constraints::new(), &unconstrained).unwrap();
+    let plain = u.flatten().unwrap();
+    assert!(!plain.injective_abandoned);
+    assert_eq!(s.uv(), u.uv());
+    assert_eq!(report.flipped, plain.flipped);
+    assert_eq!(report.flipped as usize, flipped(&mesh, s.uv()));
+    assert!(
+        report.iterations > plain.iterations,
+        "the injective attempt counts"
+    );
+}
+
+/// The ruffle of cone angle 3π (a circle-skirt hem): its isometric development winds 1.5
+/// times round; by default the piece shears instead, with no flip and no crossing, at
+/// error_avg ≤ 1e-3 (the target); the 1.9π one stays exact.
+#[test]
+fn ruffles_flatten_without_overlap_by_default() {
+    for (angle, target) in [(3.0, 1e-3), (1.9, 1e-6)] {
+        let (mesh, _) = weft::generate::ruffle(angle * std::f64::consts::PI, 240, 8, 0.5, 1.0);
+        let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+        let report = s.flatten().unwrap();
+        println!("ruffle {angle}π: {report:?}");
+        assert!(!report.injective_abandoned);
+        assert_eq!(flipped(&mesh, s.uv()), 0, "{angle}π");
+        assert_eq!(crossings(&mesh, s.uv()), 0, "{angle}π");
+        assert!(
+            report.error_avg <= target,
+            "{angle}π: {:e}",
+            report.error_avg
         );
     }
 }

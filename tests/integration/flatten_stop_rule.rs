@@ -91,7 +91,11 @@ fn torus_patch_is_not_stopped_early() {
 /// BENCHMARKS.md (generated meshes; the shared ones where ../shared is present).
 #[test]
 fn motion_rule_keeps_the_old_iteration_counts() {
-    let motion = with(StopRule::Motion, 1e-4);
+    // The old counts are the unconstrained solver's (Octo_cut2 folds).
+    let motion = SolverOptions {
+        injective: false,
+        ..with(StopRule::Motion, 1e-4)
+    };
     for (name, mesh, iterations, error_avg) in [
         ("saddle 64x64", generate::saddle(64, 1.0, 2.0), 10, 5.085e-5),
         (

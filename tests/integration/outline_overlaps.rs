@@ -92,7 +92,12 @@ fn octo_cut2_paper_result_crosses_its_outline_26_times() {
 #[test]
 fn the_library_reports_the_crossings_of_the_wound_cone() {
     let mesh = wound_cone();
-    let mut solver = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    // The development itself: without the safeguards, which replace a winding start.
+    let unconstrained = SolverOptions {
+        injective: false,
+        ..SolverOptions::default()
+    };
+    let mut solver = Solver::new(&mesh, &Constraints::new(), &unconstrained).unwrap();
     assert_eq!(solver.error().overlaps, 0, "no uv yet: nothing is laid out");
     solver.init_lscm().unwrap();
     let lscm = brute_force(&mesh, solver.uv());
@@ -212,7 +217,12 @@ fn a_clean_piece_reports_no_overlap() {
 fn check_reports_the_overlaps_of_a_flattened_obj() {
     let dir = TempDir::new("check_overlaps");
     let mesh = wound_cone();
-    let mut solver = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    // The development itself: without the safeguards, which replace a winding start.
+    let unconstrained = SolverOptions {
+        injective: false,
+        ..SolverOptions::default()
+    };
+    let mut solver = Solver::new(&mesh, &Constraints::new(), &unconstrained).unwrap();
     solver.init_lscm().unwrap();
     let uv = solver.uv().to_vec();
     weft::export::write_obj(dir.path().join("flat.obj"), &mesh, &uv).unwrap();

@@ -139,7 +139,11 @@ fn check_darted(
     // and no shear changes length by a factor within [min s, max s]⁻¹, and |s − 1| ≤ √D²,
     // so a side of 3D length L is within L √(face max D²) of L (plus rounding).
     let face_max = report["face_error_max"].as_f64().unwrap();
-    assert!(report["max_shear_deg"].as_f64().unwrap() < 1e-6);
+    // The bound needs an unsheared piece; a sheared one (the injective 3π ruffle) needs no
+    // dart, so there are none to check.
+    if !darts.is_empty() {
+        assert!(report["max_shear_deg"].as_f64().unwrap() < 1e-6);
+    }
     for d in darts {
         let path: Vec<u64> = d["path"]
             .as_array()
@@ -250,7 +254,6 @@ fn darts_on_the_three_pi_ruffle_keep_the_error_and_sides_match() {
 /// needs the injective solver: without it every flattening of the ruffle is its isometric
 /// development, which overlaps itself however it is slit short of cutting it through.
 #[test]
-#[ignore = "needs the injective default solver (darts alone leave the development's crossings)"]
 fn darts_on_the_three_pi_ruffle_reach_zero_crossings() {
     let scratch = crate::temp_dir::TempDir::new("darts-ruffle-injective");
     let d = scratch.path();
