@@ -478,10 +478,10 @@ impl Solver {
     /// With `injective` on, when the injective run ends at no fabric at all (error_avg
     /// non-finite or at least [`ERROR_AVG_LIMIT`]: the step limit stalled, e.g. Octo_cut2's
     /// limbs pressed on each other from the Tutte start), the solver gives up on
-    /// injectivity for this call: it starts again from LSCM without the safeguards and
-    /// returns that result with `injective_abandoned` set, its folds and overlaps in
-    /// [`Solver::error`], rather than a piece at error_avg 1e5; when that result is no
-    /// fabric either, the injective one is kept. The option stays on.
+    /// injectivity for this call: it starts again (as [`Solver::init_start`]) without the
+    /// safeguards and returns that result with `injective_abandoned` set, its folds and
+    /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
+    /// result is no fabric either, the injective one is kept. The option stays on.
     pub fn flatten_with_progress(
         &mut self,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
@@ -495,8 +495,9 @@ impl Solver {
         }
         let injective_uv = self.uv().to_vec();
         self.options.injective = false;
+        // The same kind of start as an implicit one (the draped net with a grain).
         let second = self
-            .init_lscm()
+            .init_start()
             .and_then(|()| self.step_with_progress(self.options.max_iterations, progress));
         self.options.injective = true;
         let mut report = second?;
