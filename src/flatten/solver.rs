@@ -481,7 +481,7 @@ impl Solver {
     /// injectivity for this call: it starts again (as [`Solver::init_start`]) without the
     /// safeguards and returns that result with `injective_abandoned` set, its folds and
     /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
-    /// result is no fabric either, the injective one is kept. The option stays on.
+    /// result is not lower in error_avg, the injective one is kept. The option stays on.
     pub fn flatten_with_progress(
         &mut self,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
@@ -501,9 +501,9 @@ impl Solver {
             .and_then(|()| self.step_with_progress(self.options.max_iterations, progress));
         self.options.injective = true;
         let mut report = second?;
-        if !is_fabric_error(report.error_avg) {
-            // No fabric either way (e.g. a closed surface with a pin hole): the piece that
-            // does not fold is the better answer.
+        if !(report.error_avg < first.error_avg) {
+            // No better without the safeguards (e.g. a closed surface with a pin hole):
+            // the piece that does not fold is the answer.
             self.set_uv(&injective_uv)?;
             return Ok(first);
         }

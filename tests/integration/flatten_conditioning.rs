@@ -232,9 +232,11 @@ fn sphere_with_tiny_hole(rings: usize, segments: usize) -> Mesh {
     Mesh::new(p, t).unwrap()
 }
 
-/// The unconstrained iterations (`injective: false`, `--allow-overlap`) fold this piece;
-/// the default never does: the JSON reports 0 flipped faces and no fold message, while
-/// `--allow-overlap` reports the unconstrained run's flipped faces and exits 0.
+/// The unconstrained iterations (`injective: false`, `--allow-overlap`) fold this piece (a
+/// sphere with a pin hole cannot lie flat). The injective run ends at no fabric error
+/// either and higher, so the default gives up on injectivity and says so: the same folded
+/// result, `injective_abandoned` in the report and the JSON, exit 3 with the note and the
+/// fold named; `--allow-overlap` reports the same faces and exits 0.
 #[test]
 fn a_folding_piece_folds_only_with_overlap_allowed() {
     let dir = TempDir::new("sphere_hole");
@@ -247,7 +249,8 @@ fn a_folding_piece_folds_only_with_overlap_allowed() {
     assert!(report.flipped > 0, "the sphere no longer folds: {report:?}");
     assert!(!report.converged);
     let (_, default, _) = weft::flatten(&mesh, &weft::SolverOptions::default()).unwrap();
-    assert_eq!(default.flipped, 0, "{default:?}");
+    assert!(default.injective_abandoned, "{default:?}");
+    assert_eq!(default.flipped, report.flipped, "{default:?}");
     let uv = vec![[0.0; 2]; mesh.vertex_count()];
     weft::export::write_obj(dir.path().join("sphere.obj"), &mesh, &uv).unwrap();
     let args = [
@@ -259,9 +262,12 @@ fn a_folding_piece_folds_only_with_overlap_allowed() {
         "--json",
     ];
     let o = weft(dir.path(), &args);
+    assert_eq!(code(&o), 3, "{}", text(&o.stderr));
     let v: Value = serde_json::from_str(text(&o.stdout).trim()).unwrap();
-    assert_eq!(v["flipped"].as_u64(), Some(0), "{}", text(&o.stderr));
-    assert!(!text(&o.stderr).contains("written, but the piece folds"));
+    assert_eq!(v["flipped"].as_u64(), Some(report.flipped as u64));
+    assert_eq!(v["injective_abandoned"], Value::Bool(true));
+    assert!(text(&o.stderr).contains("no flattening without overlap was found"));
+    assert!(text(&o.stderr).contains("written, but the piece folds"));
     assert!(dir.path().join("out.obj").is_file());
     let mut allowed = args.to_vec();
     allowed.push("--allow-overlap");
