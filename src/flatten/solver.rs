@@ -501,7 +501,10 @@ impl Solver {
             .and_then(|()| self.step_with_progress(self.options.max_iterations, progress));
         self.options.injective = true;
         let mut report = second?;
-        if !(report.error_avg < first.error_avg) {
+        // NaN compares as not lower.
+        let lower =
+            report.error_avg.partial_cmp(&first.error_avg) == Some(std::cmp::Ordering::Less);
+        if !lower {
             // No better without the safeguards (e.g. a closed surface with a pin hole):
             // the piece that does not fold is the answer.
             self.set_uv(&injective_uv)?;
