@@ -461,12 +461,20 @@ impl State {
                 let (sv, _) = self.solver(*s);
                 let status = weft_solver_init_lscm(sv);
                 if !ok(status, "init_lscm") {
-                    let expected = if sv.is_null() {
-                        weft_status::WEFT_ERR_NULL_ARGUMENT
+                    if sv.is_null() {
+                        assert_eq!(status, weft_status::WEFT_ERR_NULL_ARGUMENT);
                     } else {
-                        weft_status::WEFT_ERR_SOLVE_FAILED
-                    };
-                    assert_eq!(status, expected);
+                        // Constraints that force a fold are refused when the injective
+                        // global step is first built.
+                        assert!(
+                            matches!(
+                                status,
+                                weft_status::WEFT_ERR_SOLVE_FAILED
+                                    | weft_status::WEFT_ERR_INVALID_CONSTRAINTS
+                            ),
+                            "init_lscm returned {status:?}"
+                        );
+                    }
                 }
             }
             Op::SetUv {
@@ -655,7 +663,7 @@ impl State {
             match status {
                 weft_status::WEFT_ERR_NULL_ARGUMENT => assert!(sv.is_null()),
                 weft_status::WEFT_ERR_CANCELLED => {}
-                weft_status::WEFT_ERR_SOLVE_FAILED => {
+                weft_status::WEFT_ERR_SOLVE_FAILED | weft_status::WEFT_ERR_INVALID_CONSTRAINTS => {
                     let after = self.uv_of(sv);
                     assert_eq!(
                         after.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),

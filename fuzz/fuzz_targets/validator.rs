@@ -141,9 +141,20 @@ fuzz_target!(|input: Input| {
             }
             Err(e) => {
                 assert!(
-                    matches!(e.kind, ErrorKind::SolveFailed | ErrorKind::InvalidArgument),
+                    matches!(
+                        e.kind,
+                        ErrorKind::SolveFailed
+                            | ErrorKind::InvalidArgument
+                            | ErrorKind::InvalidConstraints
+                    ),
                     "{e:?}"
                 );
+                // Constraints that force a fold are refused when the injective global
+                // step is first built, naming the face.
+                if e.kind == ErrorKind::InvalidConstraints {
+                    assert!(e.face.is_some() && e.message.contains("face"), "{e:?}");
+                    assert!(!e.message.contains("  "), "{e:?}");
+                }
                 if e.kind == ErrorKind::SolveFailed {
                     // A failed call keeps the uv of its last completed iteration (the call's
                     // start if none completed): never a corrupted, non-finite one.

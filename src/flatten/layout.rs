@@ -210,7 +210,9 @@ pub fn check_no_forced_fold(layouts: [&AxisLayout; 2], triangles: &[[u32; 3]]) -
                 return Err(Error::new(
                     ErrorKind::InvalidConstraints,
                     format!(
-                        "conflicting constraints: the vertices {}, {} and {} of face {f} are                          forced to the same {a} (same-{a} line or pins), so the face would                          collapse",
+                        "conflicting constraints: the vertices {}, {} and {} of face {f} are \
+                         forced to the same {a} (same-{a} line or pins), so the face would \
+                         collapse",
                         t[0], t[1], t[2]
                     ),
                 )
