@@ -14,9 +14,7 @@ use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
 use super::grain::{draped_uv, seed_for, GrainReport};
 use super::grain_line::GrainLine;
-use super::injective::{
-    faces_max_step, inverted_faces, outline_contact, outline_is_simple, STEP_FRACTION,
-};
+use super::injective::{faces_max_step, outline_contact, STEP_FRACTION};
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
@@ -27,7 +25,7 @@ use super::stop::{objective_settled, MOTION_FLOOR};
 use super::tutte::tutte_embedding;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
-use crate::geometry::FaceGeometry;
+use crate::geometry::{uv_signed_area, FaceGeometry};
 use crate::linalg::{deterministic_sum, join_if, Mat2, CHUNK, PARALLEL_SETUP_FROM_FACES};
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
@@ -368,14 +366,11 @@ impl Solver {
         Ok(())
     }
 
-    /// No face of `uv` is inverted or collapsed and its outline is a simple curve.
+    /// No face of `uv` is inverted or collapsed and no two outline edges meet (the count
+    /// the solver reports, see `outline`).
     fn start_is_injective(&self) -> bool {
-        inverted_faces(self.mesh.triangles(), &self.uv) == 0
-            && self
-                .topology
-                .boundary_loops
-                .iter()
-                .all(|outline| outline_is_simple(outline, &self.uv))
+        let triangles = self.mesh.triangles();
+        triangles.iter().all(|t| uv_signed_area(t, &self.uv) > 0.0) && self.overlaps().count == 0
     }
 
     /// Where the warp runs against the grain at the seed, for the current uv; `None` when
