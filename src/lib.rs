@@ -15,6 +15,13 @@
 //! # Ok::<(), weft::Error>(())
 //! ```
 
+// A library embedded in CAD programs must not write to their terminal: every message goes
+// into an `Error` or a report. Tests may print their measurements.
+#![cfg_attr(
+    not(test),
+    deny(clippy::print_stdout, clippy::print_stderr, clippy::dbg_macro)
+)]
+
 pub mod constraints;
 pub mod darts;
 pub mod deform;
