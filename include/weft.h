@@ -29,9 +29,11 @@
  * - The progress callback runs on the calling thread, during the call.
  * - weft_last_error_message() is per thread.
  * - weft computes with worker threads of its own: a pool of one thread per core, started
- *   on first use and kept (RAYON_NUM_THREADS caps it), and one short-lived thread per read
- *   of an OBJ text of 256 KiB or more. Every call returns only once that work is done, and
- *   results do not depend on the number of threads.
+ *   on first use and kept (RAYON_NUM_THREADS caps it; weft_set_threads sets the count, 1 =
+ *   the calling thread only, no pool), and one short-lived thread per read of an OBJ text of
+ *   256 KiB or more. Every call returns only once that work is done, and results do not
+ *   depend on the number of threads. Beside a host's own pool (TBB, OpenMP) set a count
+ *   that leaves it room, or 1.
  * - fork(): a forked child may call weft, also when the parent already has (a server that
  *   forks workers, Python multiprocessing with the "fork" start method). The pool's threads
  *   do not survive a fork, so the child's first call that needs them starts a pool of its
@@ -489,6 +491,23 @@ extern "C" {
  * never NULL.
  */
 const char *weft_version(void);
+
+/**
+ * Sets the number of threads weft computes with, for every later call in this process:
+ * 0 = automatic (the default: `RAYON_NUM_THREADS`, else one per core), 1 = the calling
+ * thread only (no worker thread is started at all), n = a pool of n worker threads (the
+ * calling thread waits while they work). Calls already running finish with the count they
+ * started with; a pool of an earlier count is stopped once they return. Results are bit for
+ * bit the same for every count. Above 4096: WEFT_ERR_INVALID_ARGUMENT, nothing changed.
+ * Beside a host's own pool (TBB, OpenMP) 1 avoids oversubscription.
+ */
+enum weft_status weft_set_threads(size_t threads);
+
+/**
+ * The number of threads the next call computes with: the count given to
+ * `weft_set_threads`, or for 0 the automatic count. Never 0.
+ */
+size_t weft_threads(void);
 
 /**
  * Creates an empty constraint set; `*out` receives a handle to free with

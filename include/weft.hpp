@@ -78,6 +78,13 @@ private:
 /** The library version string, e.g. "0.1.0". */
 inline std::string version() { return weft_version(); }
 
+/** Sets the number of threads weft computes with in this process (0 = automatic, 1 = the
+ *  calling thread only, no pool); see weft_set_threads. Throws weft::Error above 4096. */
+inline void set_threads(std::size_t threads) { detail::check(weft_set_threads(threads)); }
+
+/** The number of threads the next call computes with (never 0). */
+inline std::size_t threads() { return weft_threads(); }
+
 /** An immutable triangle mesh. */
 class Mesh {
 public:

@@ -37,6 +37,7 @@ pub mod mesh;
 pub mod metrics;
 pub mod outline;
 mod parallel;
+pub use parallel::{set_threads, threads, MAX_THREADS};
 pub mod pattern;
 pub mod seams;
 

@@ -14,20 +14,31 @@
 //! see its thread-locals. From inside a rayon worker (a nested region, or a Rust caller that
 //! runs weft inside its own pool with `ThreadPool::install`) a region runs on that pool.
 //!
-//! The pool has `RAYON_NUM_THREADS` threads (default: the available parallelism). Results
-//! never depend on the count: every reduction adds fixed chunks in a fixed order. A
-//! configurable count would be a second key of [`Slot`] beside the process id (a different
-//! count: a new pool, the old one dropped, as its threads are alive); a count of one,
-//! meaning "the calling thread only", needs no pool at all but needs every region's
-//! sequential path (as [`crate::linalg::join_if`] has), since a parallel iterator outside
-//! any pool would use rayon's global one.
+//! The thread count is [`set_threads`]' (0, the default: `RAYON_NUM_THREADS`, else the
+//! available parallelism). A changed count builds a new pool on the next region; the old
+//! one is dropped once the calls still running on it return. A count of one means the
+//! calling thread only: each calling thread gets a pool of its own that has no worker
+//! threads — rayon's `use_current_thread`, which registers the caller as the pool's only
+//! worker, so every parallel iterator and join runs inline on it. Results never depend on
+//! the count: every reduction adds fixed chunks in a fixed order.
 
+use crate::error::{Error, Result};
 use rayon::ThreadPool;
+use std::cell::{Cell, RefCell};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 
-/// The pool and the process that built it.
+/// The largest count [`set_threads`] accepts: far beyond any machine weft runs on, low
+/// enough that a garbage value is refused before threads are spawned for it.
+pub const MAX_THREADS: usize = 4096;
+
+/// The requested thread count; 0 = automatic.
+static THREADS: AtomicUsize = AtomicUsize::new(0);
+
+/// The shared pool, the process that built it and the count it was built for.
 struct Slot {
     pid: u32,
+    threads: usize,
     pool: Arc<ThreadPool>,
 }
 
@@ -35,14 +46,60 @@ struct Slot {
 /// thread holds it would leave the child's copy locked.
 static POOL: Mutex<Option<Slot>> = Mutex::new(None);
 
-/// Runs `op` on weft's pool (built on first use, rebuilt in a forked child), so that the
-/// parallel iterators and joins inside it use that pool. On a rayon worker already, `op`
-/// runs right there.
+thread_local! {
+    /// The calling thread's own pool for a count of one (built on first use; the thread
+    /// is its only worker).
+    static CALLER_POOL: RefCell<Option<Arc<ThreadPool>>> = const { RefCell::new(None) };
+    /// Whether this thread is registered as the worker of its [`CALLER_POOL`]: rayon then
+    /// reports it as a worker thread, which must not be mistaken for a caller's own pool.
+    static IN_CALLER_POOL: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Sets the number of threads weft computes with, for every later call in this process:
+/// 0 = automatic (`RAYON_NUM_THREADS`, else one per available core), 1 = the calling thread
+/// only (no worker thread is started), n = a pool of n workers. Calls already running finish
+/// with the count they started with. Results are bit-identical for every count.
+pub fn set_threads(threads: usize) -> Result<()> {
+    if threads > MAX_THREADS {
+        return Err(Error::invalid_argument(format!(
+            "thread count {threads} is above the limit of {MAX_THREADS} (0 = automatic)"
+        )));
+    }
+    THREADS.store(threads, Ordering::SeqCst);
+    Ok(())
+}
+
+/// The number of threads the next call computes with (the count [`set_threads`] was given,
+/// or for 0 the automatic one).
+pub fn threads() -> usize {
+    match THREADS.load(Ordering::SeqCst) {
+        0 => automatic_threads(),
+        n => n,
+    }
+}
+
+/// rayon's default count: `RAYON_NUM_THREADS` when it is a positive number, else the
+/// available parallelism.
+fn automatic_threads() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
+/// Runs `op` on weft's pool (built on first use, rebuilt in a forked child or for a new
+/// thread count), so that the parallel iterators and joins inside it use that pool. On a
+/// rayon worker of a caller's pool already, `op` runs right there.
 pub fn install<R: Send>(op: impl FnOnce() -> R + Send) -> R {
-    if rayon::current_thread_index().is_some() {
+    let in_caller_pool = IN_CALLER_POOL.with(Cell::get);
+    if rayon::current_thread_index().is_some() && !in_caller_pool {
         return op();
     }
-    pool().install(op)
+    match THREADS.load(Ordering::SeqCst) {
+        1 => caller_pool().install(op),
+        n => shared_pool(n).install(op),
+    }
 }
 
 /// `rayon::join(a, b)` on weft's pool.
@@ -53,28 +110,66 @@ pub fn join<RA: Send, RB: Send>(
     install(|| rayon::join(a, b))
 }
 
-/// The pool of this process, built when there is none or when it was built by another
-/// process (this one is a forked child of that one).
-fn pool() -> Arc<ThreadPool> {
+/// This thread's pool without worker threads. A forked child's copy stays valid: its only
+/// worker is the thread that forked, which is the one thread the child has.
+fn caller_pool() -> Arc<ThreadPool> {
+    CALLER_POOL.with(|slot| {
+        let mut slot = slot.borrow_mut();
+        if let Some(pool) = slot.as_ref() {
+            return Arc::clone(pool);
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .use_current_thread()
+            .thread_name(|i| format!("weft-worker-{i}"))
+            .build();
+        match pool {
+            Ok(pool) => {
+                IN_CALLER_POOL.with(|c| c.set(true));
+                let pool = Arc::new(pool);
+                *slot = Some(Arc::clone(&pool));
+                pool
+            }
+            // Building a pool without threads has no resource to run out of; should rayon
+            // still refuse, one shared worker keeps the single-thread promise for the work.
+            Err(_) => shared_pool(1),
+        }
+    })
+}
+
+/// The shared pool of this process for `threads` (0 = automatic), built when there is none,
+/// when it was built for another count, or when it was built by another process (this one
+/// is a forked child of that one).
+fn shared_pool(threads: usize) -> Arc<ThreadPool> {
     let pid = std::process::id();
     let mut slot = POOL.lock().unwrap_or_else(PoisonError::into_inner);
-    if let Some(s) = slot.as_ref().filter(|s| s.pid == pid) {
+    if let Some(s) = slot
+        .as_ref()
+        .filter(|s| s.pid == pid && s.threads == threads)
+    {
         return Arc::clone(&s.pool);
     }
     if let Some(stale) = slot.take() {
-        // Built by the parent: see the module documentation.
-        std::mem::forget(stale.pool);
+        if stale.pid != pid {
+            // Built by the parent: see the module documentation.
+            std::mem::forget(stale.pool);
+        }
     }
-    let pool = Arc::new(build());
+    let pool = Arc::new(build(threads));
     *slot = Some(Slot {
         pid,
+        threads,
         pool: Arc::clone(&pool),
     });
     pool
 }
 
-fn build() -> ThreadPool {
-    let builder = || rayon::ThreadPoolBuilder::new().thread_name(|i| format!("weft-worker-{i}"));
+fn build(threads: usize) -> ThreadPool {
+    let builder = || {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("weft-worker-{i}"))
+    };
     // A process short of threads still gets a pool of one worker; without any, weft cannot
     // run (rayon's own global pool panics the same way).
     builder()
@@ -124,33 +219,30 @@ mod tests {
     /// new pool works; the same process keeps its pool.
     #[test]
     fn a_pool_built_by_another_process_is_replaced() {
-        let first = pool();
-        assert!(Arc::ptr_eq(&first, &pool()));
+        let first = shared_pool(0);
+        assert!(Arc::ptr_eq(&first, &shared_pool(0)));
         {
             let mut slot = POOL.lock().unwrap();
             let s = slot.as_mut().expect("built above");
             s.pid = s.pid.wrapping_add(1);
         }
-        let second = pool();
+        let second = shared_pool(0);
         assert!(!Arc::ptr_eq(&first, &second));
         assert_eq!(second.install(|| rayon::join(|| 1, || 2)), (1, 2));
-        assert!(Arc::ptr_eq(&second, &pool()));
+        assert!(Arc::ptr_eq(&second, &shared_pool(0)));
     }
 
     /// Set for the child process of `no_region_uses_rayons_global_pool`.
     const DEAD_GLOBAL_POOL: &str = "WEFT_TEST_DEAD_GLOBAL_POOL";
 
-    /// The state a forked child finds rayon's global pool in, made on purpose: a pool whose
-    /// one worker never runs a job (it parks for good once started). The whole pipeline must still complete in that process, so no
-    /// parallel region may reach the global pool. A child that hangs is killed.
-    #[test]
-    fn no_region_uses_rayons_global_pool() {
+    /// Runs the ignored test `name` of this binary in a process of its own with `env_var`
+    /// set, and asserts that it passed. A child that hangs is killed.
+    fn run_in_child(name: &str, env_var: &str) {
         use std::process::{Command, Stdio};
         use std::time::{Duration, Instant};
-        let child_test = "parallel::tests::pipeline_with_a_dead_global_pool";
         let mut child = Command::new(std::env::current_exe().expect("the test binary"))
-            .args(["--exact", child_test, "--ignored", "--test-threads=1"])
-            .env(DEAD_GLOBAL_POOL, "1")
+            .args(["--exact", name, "--ignored", "--test-threads=1"])
+            .env(env_var, "1")
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -160,7 +252,7 @@ mod tests {
         while child.try_wait().expect("waitable").is_none() {
             if Instant::now() > deadline {
                 let _ = child.kill();
-                panic!("the pipeline hung: a parallel region ran on rayon's global pool");
+                panic!("{name} hung");
             }
             std::thread::sleep(Duration::from_millis(50));
         }
@@ -172,6 +264,90 @@ mod tests {
             out.status,
             String::from_utf8_lossy(&out.stderr)
         );
+    }
+
+    /// The state a forked child finds rayon's global pool in, made on purpose: a pool whose
+    /// one worker never runs a job (it parks for good once started). The whole pipeline must
+    /// still complete in that process, so no parallel region may reach the global pool.
+    #[test]
+    fn no_region_uses_rayons_global_pool() {
+        run_in_child(
+            "parallel::tests::pipeline_with_a_dead_global_pool",
+            DEAD_GLOBAL_POOL,
+        );
+    }
+
+    /// Set for the child process of `thread_counts_give_the_same_bits`.
+    const THREAD_COUNTS: &str = "WEFT_TEST_THREAD_COUNTS";
+
+    /// `set_threads` changes the process-wide count, so its test runs in a process of its own.
+    #[test]
+    fn thread_counts_give_the_same_bits() {
+        run_in_child(
+            "parallel::tests::thread_counts_in_a_process_of_their_own",
+            THREAD_COUNTS,
+        );
+    }
+
+    /// The threads of this process (Linux: one entry per thread in /proc/self/task).
+    fn thread_count() -> usize {
+        std::fs::read_dir("/proc/self/task").map_or(0, Iterator::count)
+    }
+
+    /// uv bits of 6 iterations on an 18240-face piece (the setup's parallel paths run too).
+    fn flatten_bits() -> Vec<u64> {
+        use crate::{generate, Constraints, Solver, SolverOptions};
+        let mesh = generate::hemisphere(48, 1.0);
+        let cut = crate::cut_to_disk(&mesh).expect("a disk");
+        let options = SolverOptions {
+            max_iterations: 6,
+            ..SolverOptions::default()
+        };
+        let mut solver = Solver::new(cut.mesh(), &Constraints::new(), &options).expect("valid");
+        solver.flatten().expect("flattens");
+        solver.uv().iter().flatten().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    #[ignore = "run by thread_counts_give_the_same_bits in a process of its own"]
+    fn thread_counts_in_a_process_of_their_own() {
+        if std::env::var_os(THREAD_COUNTS).is_none() {
+            return;
+        }
+        let before = thread_count();
+        set_threads(1).expect("a valid count");
+        assert_eq!(threads(), 1);
+        let caller = std::thread::current().id();
+        let (a, b) = join(
+            || std::thread::current().id(),
+            || std::thread::current().id(),
+        );
+        assert_eq!((a, b), (caller, caller), "a count of 1 runs on the caller");
+        let one = flatten_bits();
+        assert_eq!(thread_count(), before, "a count of 1 starts no thread");
+
+        set_threads(3).expect("a valid count");
+        assert_eq!(threads(), 3);
+        assert_eq!(flatten_bits(), one, "3 threads give the bits of 1");
+        assert_eq!(thread_count(), before + 3, "a pool of 3 workers");
+        assert_eq!(install(rayon::current_num_threads), 3);
+
+        set_threads(2).expect("a valid count");
+        assert_eq!(flatten_bits(), one, "2 threads give the bits of 1");
+        assert_eq!(install(rayon::current_num_threads), 2);
+
+        let refused = set_threads(MAX_THREADS + 1).expect_err("above the limit");
+        assert_eq!(refused.kind, crate::ErrorKind::InvalidArgument);
+        assert!(refused.to_string().contains("4097"), "{refused}");
+        assert_eq!(threads(), 2, "a refused count changes nothing");
+
+        set_threads(0).expect("automatic");
+        assert_eq!(
+            flatten_bits(),
+            one,
+            "the automatic count gives the bits of 1"
+        );
+        assert!(threads() >= 1);
     }
 
     #[test]

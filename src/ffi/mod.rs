@@ -40,3 +40,22 @@ pub extern "C" fn weft_version() -> *const c_char {
     const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
     boundary::ffi_value(c"".as_ptr(), || VERSION.as_ptr().cast())
 }
+
+/// Sets the number of threads weft computes with, for every later call in this process:
+/// 0 = automatic (the default: `RAYON_NUM_THREADS`, else one per core), 1 = the calling
+/// thread only (no worker thread is started at all), n = a pool of n worker threads (the
+/// calling thread waits while they work). Calls already running finish with the count they
+/// started with; a pool of an earlier count is stopped once they return. Results are bit for
+/// bit the same for every count. Above 4096: WEFT_ERR_INVALID_ARGUMENT, nothing changed.
+/// Beside a host's own pool (TBB, OpenMP) 1 avoids oversubscription.
+#[no_mangle]
+pub extern "C" fn weft_set_threads(threads: usize) -> weft_status {
+    boundary::ffi_call(|| Ok(crate::parallel::set_threads(threads)?))
+}
+
+/// The number of threads the next call computes with: the count given to
+/// `weft_set_threads`, or for 0 the automatic count. Never 0.
+#[no_mangle]
+pub extern "C" fn weft_threads() -> usize {
+    boundary::ffi_value(1, crate::parallel::threads)
+}

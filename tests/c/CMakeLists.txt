@@ -61,6 +61,10 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
+# weft_set_threads: 1 = no thread besides the caller's, n = n workers, the same bits for all.
+weft_c_program(weft_c_threads SOURCES test_threads.c LIBS Weft::weft_static)
+add_test(NAME c_threads COMMAND weft_c_threads)
+
 find_program(WEFT_VALGRIND valgrind)
 if(WEFT_VALGRIND)
   add_test(NAME c_api_valgrind

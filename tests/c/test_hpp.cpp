@@ -54,6 +54,23 @@ int main() {
     EXPECT(solver.error().flipped == 0);
     EXPECT(solver.overlaps() == 0);  // a developable patch unrolls without overlap
     {
+        // One thread (the caller's) gives the bits of the automatic count.
+        weft::set_threads(1);
+        EXPECT(weft::threads() == 1);
+        weft::Solver serial(mesh, nullptr, o);
+        serial.flatten();
+        EXPECT(serial.uv() == solver.uv());
+        bool threw = false;
+        try {
+            weft::set_threads(5000);
+        } catch (const weft::Error &) {
+            threw = true;
+        }
+        EXPECT(threw && weft::threads() == 1);
+        weft::set_threads(0);
+        EXPECT(weft::threads() >= 1);
+    }
+    {
         weft::Solver fresh(mesh, nullptr, o);
         bool threw = false;
         try {

@@ -16,7 +16,7 @@ library's message. The package never prints.
 from __future__ import annotations
 
 from ._errors import LibraryNotFoundError, Status, WeftError
-from ._lib import has, library_path, status_name, version
+from ._lib import has, library_path, set_threads, status_name, threads, version
 from .constraints import Constraints
 from .cut import Cut, Seam, cut_along, cut_to_disk
 from .deform import Deformer, DeformReport, deformer_options
@@ -32,6 +32,6 @@ __all__ = [
     "ErrorSummary", "FaceMetrics", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
     "Polyline", "Report", "Seam", "Solver", "Status", "WeftError", "boundary_loops",
     "cut_along", "cut_to_disk", "deformer_options", "flatten", "grain_line", "has",
-    "isolines", "library_path", "net", "polygon_area", "read_obj_uv", "solver_options",
-    "status_name", "version", "write_obj",
+    "isolines", "library_path", "net", "polygon_area", "read_obj_uv", "set_threads",
+    "solver_options", "status_name", "threads", "version", "write_obj",
 ]

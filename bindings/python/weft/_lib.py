@@ -150,6 +150,8 @@ _S = c_int  # enum weft_status
 
 PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_version": (c_char_p, []),
+    "weft_set_threads": (c_int, [c_size_t]),
+    "weft_threads": (c_size_t, []),
     "weft_last_error_message": (c_char_p, []),
     "weft_status_name": (c_char_p, [c_int]),
     # mesh
@@ -376,6 +378,20 @@ def call(name: str, *args: Any) -> None:
 def version() -> str:
     """``weft_version()``: the library version ``"MAJOR.MINOR.PATCH"``."""
     return fn("weft_version")().decode()
+
+
+def set_threads(threads: int) -> None:
+    """``weft_set_threads()``: the number of threads weft computes with in this process
+    (0 = automatic, 1 = the calling thread only, no pool; at most 4096). Results are the
+    same bits for every count."""
+    if threads < 0:
+        raise ValueError(f"threads must be >= 0, got {threads}")
+    call("weft_set_threads", int(threads))
+
+
+def threads() -> int:
+    """``weft_threads()``: the number of threads the next call computes with."""
+    return int(fn("weft_threads")())
 
 
 def status_name(status: int) -> str:
