@@ -138,6 +138,12 @@ typedef enum weft_status {
    * or faces far thinner than they are long); the message names the worst face.
    */
   WEFT_ERR_ILL_CONDITIONED = 11,
+  /**
+   * The handle is in use by the weft call that is running the caller's callback (a
+   * progress callback used the solver it reports on, or freed it); nothing was done. For
+   * a live preview call `weft_solver_step` in a loop and read the solver between calls.
+   */
+  WEFT_ERR_BUSY = 12,
 } weft_status;
 
 /**
@@ -320,8 +326,11 @@ typedef struct weft_deform_report {
  * Progress callback, called after every iteration with the number of iterations since the
  * last start and the local-global objective. Return 0 to continue; non-zero stops the call
  * with `WEFT_ERR_CANCELLED` (the solver keeps the uv of the last completed iteration and can
- * continue). It runs on the thread that called `weft_solver_step` / `weft_solver_flatten`
- * and must not use that solver; it must not unwind (no C++ exception may leave it).
+ * continue). It runs on the thread that called `weft_solver_step` / `weft_solver_flatten`;
+ * it must not unwind (no C++ exception may leave it). Any weft call that is given the
+ * solver being iterated from inside its callback does nothing and returns
+ * `WEFT_ERR_BUSY` (`weft_solver_free` leaves it alive): the solver is mid-iteration. For a
+ * live preview, call `weft_solver_step` in a loop and read the solver between the calls.
  */
 typedef int (*weft_progress_fn)(uint32_t iteration, double objective, void *user_data);
 

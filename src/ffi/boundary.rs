@@ -158,22 +158,121 @@ pub fn ffi_value<T>(fallback: T, body: impl FnOnce() -> T) -> T {
     guarded(|| Ok(body())).unwrap_or(fallback)
 }
 
-/// `ptr` as a shared reference; NULL is `WEFT_ERR_NULL_ARGUMENT`.
+/// `ptr` as a shared reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a handle in use by the
+/// call running the current callback `WEFT_ERR_BUSY`.
 ///
 /// # Safety
 /// `ptr` is NULL or points to a live `T` not mutated during `'a`.
 pub unsafe fn reference<'a, T>(ptr: *const T, what: &str) -> Result<&'a T, Failure> {
+    check_not_busy(ptr, what)?;
     // SAFETY: non-null checked; validity is the caller's contract.
     unsafe { ptr.as_ref() }.ok_or_else(|| Failure::null(what))
 }
 
-/// `ptr` as an exclusive reference; NULL is `WEFT_ERR_NULL_ARGUMENT`.
+/// `ptr` as an exclusive reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a busy handle
+/// `WEFT_ERR_BUSY`.
 ///
 /// # Safety
 /// `ptr` is NULL or points to a live `T` not accessed elsewhere during `'a`.
 pub unsafe fn reference_mut<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
+    check_not_busy(ptr, what)?;
     // SAFETY: as for `reference`.
     unsafe { ptr.as_mut() }.ok_or_else(|| Failure::null(what))
+}
+
+/// `ptr` as an optional shared reference, for the exports that answer NULL with a value
+/// (counts are 0 for NULL); a busy handle is `WEFT_ERR_BUSY`.
+///
+/// # Safety
+/// As for [`reference`].
+pub unsafe fn nullable<'a, T>(ptr: *const T, what: &str) -> Result<Option<&'a T>, Failure> {
+    check_not_busy(ptr, what)?;
+    // SAFETY: as for `reference`.
+    Ok(unsafe { ptr.as_ref() })
+}
+
+/// Releases a handle made by `Box::into_raw`; NULL is a no-op. A busy handle is not freed
+/// (its call is still using it): the call records `WEFT_ERR_BUSY`'s message instead.
+///
+/// # Safety
+/// `ptr` is NULL or came from `Box::into_raw` and was not freed since.
+pub unsafe fn free_handle<T>(ptr: *mut T, what: &str) {
+    if ptr.is_null() {
+        return;
+    }
+    match check_not_busy(ptr, what) {
+        // SAFETY: non-null, from `Box::into_raw` (the caller's contract), not in use.
+        Ok(()) => drop(unsafe { Box::from_raw(ptr) }),
+        Err(f) => last_error::set(&f.message),
+    }
+}
+
+/// The body of an export that answers a query on a nullable handle with a value: `f` of
+/// the handle, or `fallback` for NULL, for a busy handle (its message recorded) and on a
+/// panic.
+///
+/// # Safety
+/// As for [`reference`].
+pub unsafe fn query<T, R: Copy>(
+    ptr: *const T,
+    what: &str,
+    fallback: R,
+    f: impl FnOnce(&T) -> R,
+) -> R {
+    ffi_value(fallback, || match unsafe { nullable(ptr, what) } {
+        Ok(Some(handle)) => f(handle),
+        Ok(None) => fallback,
+        Err(failure) => {
+            last_error::set(&failure.message);
+            fallback
+        }
+    })
+}
+
+thread_local! {
+    /// The handles this thread's running weft calls are using while they run a caller's
+    /// callback (addresses; a callback may start another call, so there can be several).
+    static BUSY: RefCell<Vec<usize>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Marks a handle as in use until the guard drops: any export that then receives it on
+/// this thread (from the callback the call runs) refuses with `WEFT_ERR_BUSY` instead of
+/// aliasing the call's exclusive reference. Callbacks run on the calling thread, so a
+/// thread-local list sees every re-entry; the list is never read through the handle.
+pub struct BusyGuard(usize);
+
+impl BusyGuard {
+    pub fn mark<T>(ptr: *const T) -> BusyGuard {
+        let address = ptr as usize;
+        BUSY.with(|b| b.borrow_mut().push(address));
+        BusyGuard(address)
+    }
+}
+
+impl Drop for BusyGuard {
+    fn drop(&mut self) {
+        let _ = BUSY.try_with(|b| {
+            let mut busy = b.borrow_mut();
+            if let Some(i) = busy.iter().rposition(|&a| a == self.0) {
+                busy.remove(i);
+            }
+        });
+    }
+}
+
+fn check_not_busy<T>(ptr: *const T, what: &str) -> Result<(), Failure> {
+    let address = ptr as usize;
+    if address != 0 && BUSY.with(|b| b.borrow().contains(&address)) {
+        return Err(Failure::new(
+            weft_status::WEFT_ERR_BUSY,
+            format!(
+                "the {what} is in use by the weft call that runs this callback; it cannot be \
+                 used from inside its own progress callback (for a live preview, call \
+                 weft_solver_step in a loop and read the {what} between the calls)"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// An output pointer: checked for NULL (and alignment) before any work, written on success.

@@ -1,6 +1,6 @@
 //! `weft_constraints`: pins and yarn lines.
 
-use super::boundary::{ffi_call, ffi_value, output, reference_mut, slice, Failure};
+use super::boundary::{ffi_call, ffi_value, free_handle, output, reference_mut, slice, Failure};
 use super::status::weft_status;
 use crate::Constraints;
 
@@ -29,12 +29,7 @@ pub unsafe extern "C" fn weft_constraints_new(out: *mut *mut weft_constraints) -
 /// Releases a constraint set. NULL is a no-op. Solvers built with it keep their own copy.
 #[no_mangle]
 pub unsafe extern "C" fn weft_constraints_free(constraints: *mut weft_constraints) {
-    ffi_value((), || {
-        if !constraints.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in `weft_constraints_new`.
-            drop(unsafe { Box::from_raw(constraints) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(constraints, "constraints") })
 }
 
 /// Pins `vertex` at `(u, v)`. `u` and `v` must be finite (`WEFT_ERR_INVALID_ARGUMENT`).

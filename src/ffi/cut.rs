@@ -3,7 +3,8 @@
 //! and `crate::seams`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, slice, uv_rows, write_array, Failure,
+    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, slice, uv_rows,
+    write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -95,12 +96,7 @@ pub unsafe extern "C" fn weft_mesh_cut_along(
 /// Releases a cut. NULL is a no-op. Meshes obtained from it stay valid.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_free(cut: *mut weft_cut) {
-    ffi_value((), || {
-        if !cut.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in this module.
-            drop(unsafe { Box::from_raw(cut) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(cut, "cut") })
 }
 
 /// The cut mesh as a new mesh handle (a copy; free it with `weft_mesh_free`): flatten it
@@ -125,17 +121,13 @@ pub unsafe extern "C" fn weft_cut_get_mesh(
 /// The number of vertices of the cut mesh; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_vertex_count(cut: *const weft_cut) -> usize {
-    ffi_value(0, || {
-        unsafe { cut.as_ref() }.map_or(0, |c| c.inner.mesh().vertex_count())
-    })
+    unsafe { query(cut, "cut", 0, |c| c.inner.mesh().vertex_count()) }
 }
 
 /// The number of vertices of the original mesh; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_original_vertex_count(cut: *const weft_cut) -> usize {
-    ffi_value(0, || {
-        unsafe { cut.as_ref() }.map_or(0, |c| c.inner.original_vertex_count())
-    })
+    unsafe { query(cut, "cut", 0, |c| c.inner.original_vertex_count()) }
 }
 
 /// Copies the vertex map into `map_out` (`vertex_capacity` uint32: per cut vertex, its
@@ -159,9 +151,7 @@ pub unsafe extern "C" fn weft_cut_get_vertex_map(
 /// The number of seam pairs (cut edges); 0 for NULL or an uncut mesh.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_seam_pair_count(cut: *const weft_cut) -> usize {
-    ffi_value(0, || {
-        unsafe { cut.as_ref() }.map_or(0, |c| c.inner.seam_edges().len())
-    })
+    unsafe { query(cut, "cut", 0, |c| c.inner.seam_edges().len()) }
 }
 
 /// Copies the seam pairs into `pairs_out` (`pair_capacity x 6` uint32 per pair: the
@@ -197,9 +187,7 @@ pub unsafe extern "C" fn weft_cut_get_seam_pairs(
 /// The number of seams (user seams first, then automatic ones); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_seam_count(cut: *const weft_cut) -> usize {
-    ffi_value(0, || {
-        unsafe { cut.as_ref() }.map_or(0, |c| c.inner.seams().len())
-    })
+    unsafe { query(cut, "cut", 0, |c| c.inner.seams().len()) }
 }
 
 /// Copies, per seam, its range of seam pairs into `ranges_out` (`seam_capacity x 2` size_t:

@@ -2,8 +2,8 @@
 //! positions and per-face stretch / shear).
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, uv_rows,
-    write_array, Failure,
+    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
+    slice, uv_rows, write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -169,12 +169,7 @@ pub unsafe extern "C" fn weft_deformer_new_corner_uv(
 /// Releases a deformer. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_free(deformer: *mut weft_deformer) {
-    ffi_value((), || {
-        if !deformer.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in `new_deformer`.
-            drop(unsafe { Box::from_raw(deformer) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(deformer, "deformer") })
 }
 
 /// Replaces the options (NULL is an error). The next step refactors only when the shear or
@@ -377,17 +372,13 @@ pub unsafe extern "C" fn weft_deformer_deform(
 /// The mesh's vertex count (the rows of the positions); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_vertex_count(deformer: *const weft_deformer) -> usize {
-    ffi_value(0, || {
-        unsafe { deformer.as_ref() }.map_or(0, |d| d.inner.mesh().vertex_count())
-    })
+    unsafe { query(deformer, "deformer", 0, |d| d.inner.mesh().vertex_count()) }
 }
 
 /// The mesh's triangle count (the length of per-face outputs); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_triangle_count(deformer: *const weft_deformer) -> usize {
-    ffi_value(0, || {
-        unsafe { deformer.as_ref() }.map_or(0, |d| d.inner.mesh().triangle_count())
-    })
+    unsafe { query(deformer, "deformer", 0, |d| d.inner.mesh().triangle_count()) }
 }
 
 /// Copies the current positions into `positions_out` (`vertex_count x 3` doubles);

@@ -1,7 +1,8 @@
 //! `weft_mesh`: construction from flat arrays and files, queries, validation.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, slice, write_array, Failure,
+    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, slice, write_array,
+    Failure,
 };
 use super::status::weft_status;
 use crate::mesh::{MAX_TRIANGLES, MAX_VERTICES};
@@ -117,28 +118,19 @@ pub unsafe extern "C" fn weft_mesh_from_file(
 /// Releases a mesh. NULL is a no-op. Solvers built from the mesh stay valid (they own a copy).
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_free(mesh: *mut weft_mesh) {
-    ffi_value((), || {
-        if !mesh.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in this module.
-            drop(unsafe { Box::from_raw(mesh) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(mesh, "mesh") })
 }
 
 /// The number of vertices; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_vertex_count(mesh: *const weft_mesh) -> usize {
-    ffi_value(0, || {
-        unsafe { mesh.as_ref() }.map_or(0, |m| m.inner.vertex_count())
-    })
+    unsafe { query(mesh, "mesh", 0, |m| m.inner.vertex_count()) }
 }
 
 /// The number of triangles; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_triangle_count(mesh: *const weft_mesh) -> usize {
-    ffi_value(0, || {
-        unsafe { mesh.as_ref() }.map_or(0, |m| m.inner.triangle_count())
-    })
+    unsafe { query(mesh, "mesh", 0, |m| m.inner.triangle_count()) }
 }
 
 /// Checks that the mesh can be flattened: `WEFT_OK` for a valid disk; otherwise the status

@@ -2,7 +2,8 @@
 //! isoline crossings): construction from (mesh, uv) or from a solver, queries, `_free`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, uv_rows, write_array, Failure,
+    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, uv_rows,
+    write_array, Failure,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -119,12 +120,7 @@ pub unsafe extern "C" fn weft_isolines_from_solver(
 /// Releases polylines. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_free(polylines: *mut weft_polylines) {
-    ffi_value((), || {
-        if !polylines.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in this module.
-            drop(unsafe { Box::from_raw(polylines) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(polylines, "polylines") })
 }
 
 fn line_at<'a>(p: *const weft_polylines, index: usize) -> Option<&'a Isoline> {
@@ -135,9 +131,7 @@ fn line_at<'a>(p: *const weft_polylines, index: usize) -> Option<&'a Isoline> {
 /// The number of polylines; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_count(polylines: *const weft_polylines) -> usize {
-    ffi_value(0, || {
-        unsafe { polylines.as_ref() }.map_or(0, |p| p.lines.len())
-    })
+    unsafe { query(polylines, "polylines", 0, |p| p.lines.len()) }
 }
 
 /// The number of points of polyline `index`; 0 for NULL or an index out of range.
@@ -302,26 +296,19 @@ pub unsafe extern "C" fn weft_net_from_solver(
 /// Releases a net. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_free(net: *mut weft_net) {
-    ffi_value((), || {
-        if !net.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in this module.
-            drop(unsafe { Box::from_raw(net) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(net, "net") })
 }
 
 /// The number of nodes; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_node_count(net: *const weft_net) -> usize {
-    ffi_value(0, || unsafe { net.as_ref() }.map_or(0, |n| n.net.xyz.len()))
+    unsafe { query(net, "net", 0, |n| n.net.xyz.len()) }
 }
 
 /// The number of edges; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_edge_count(net: *const weft_net) -> usize {
-    ffi_value(0, || {
-        unsafe { net.as_ref() }.map_or(0, |n| n.net.edges.len())
-    })
+    unsafe { query(net, "net", 0, |n| n.net.edges.len()) }
 }
 
 fn net_array<T: Copy, const N: usize>(

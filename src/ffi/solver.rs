@@ -1,8 +1,8 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, uv_rows, write_array,
-    Failure,
+    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
+    uv_rows, write_array, BusyGuard, Failure,
 };
 use super::constraints::weft_constraints;
 use super::mesh::weft_mesh;
@@ -68,8 +68,11 @@ pub struct RawLscmWeighting(pub u32);
 /// Progress callback, called after every iteration with the number of iterations since the
 /// last start and the local-global objective. Return 0 to continue; non-zero stops the call
 /// with `WEFT_ERR_CANCELLED` (the solver keeps the uv of the last completed iteration and can
-/// continue). It runs on the thread that called `weft_solver_step` / `weft_solver_flatten`
-/// and must not use that solver; it must not unwind (no C++ exception may leave it).
+/// continue). It runs on the thread that called `weft_solver_step` / `weft_solver_flatten`;
+/// it must not unwind (no C++ exception may leave it). Any weft call that is given the
+/// solver being iterated from inside its callback does nothing and returns
+/// `WEFT_ERR_BUSY` (`weft_solver_free` leaves it alive): the solver is mid-iteration. For a
+/// live preview, call `weft_solver_step` in a loop and read the solver between the calls.
 #[allow(non_camel_case_types)]
 pub type weft_progress_fn =
     Option<unsafe extern "C" fn(iteration: u32, objective: f64, user_data: *mut c_void) -> c_int>;
@@ -285,12 +288,7 @@ pub unsafe extern "C" fn weft_solver_new(
 /// Releases a solver. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_free(solver: *mut weft_solver) {
-    ffi_value((), || {
-        if !solver.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in `weft_solver_new`.
-            drop(unsafe { Box::from_raw(solver) });
-        }
-    })
+    ffi_value((), || unsafe { free_handle(solver, "solver") })
 }
 
 /// Sets the stop rule of the following `weft_solver_step` / `weft_solver_flatten` calls
@@ -416,6 +414,9 @@ fn run(
         if !report.is_null() {
             output(report, "report")?;
         }
+        // The callback may hand the solver back to weft: such calls are refused while `s`
+        // is borrowed here.
+        let _busy = BusyGuard::mark(solver);
         let (progress, user_data) = (s.progress, s.user_data);
         let mut callback = |iteration: u32, objective: f64| match progress {
             // SAFETY: the caller registered `progress` with this `user_data`.
@@ -459,25 +460,19 @@ pub unsafe extern "C" fn weft_solver_flatten(
 /// The mesh's vertex count (the rows of the uv); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_vertex_count(solver: *const weft_solver) -> usize {
-    ffi_value(0, || {
-        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.mesh().vertex_count())
-    })
+    unsafe { query(solver, "solver", 0, |s| s.inner.mesh().vertex_count()) }
 }
 
 /// The mesh's triangle count (the length of per-face outputs); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_triangle_count(solver: *const weft_solver) -> usize {
-    ffi_value(0, || {
-        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.mesh().triangle_count())
-    })
+    unsafe { query(solver, "solver", 0, |s| s.inner.mesh().triangle_count()) }
 }
 
 /// Iterations since the last start (LSCM or `weft_solver_set_uv`); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_iterations(solver: *const weft_solver) -> u32 {
-    ffi_value(0, || {
-        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.iterations())
-    })
+    unsafe { query(solver, "solver", 0, |s| s.inner.iterations()) }
 }
 
 /// Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
@@ -655,9 +650,7 @@ pub unsafe extern "C" fn weft_solver_face_metrics(
 /// uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_objective_history_length(solver: *const weft_solver) -> usize {
-    ffi_value(0, || {
-        unsafe { solver.as_ref() }.map_or(0, |s| s.inner.objective_history().len())
-    })
+    unsafe { query(solver, "solver", 0, |s| s.inner.objective_history().len()) }
 }
 
 /// Writes the local-global objective history since the last start

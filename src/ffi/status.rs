@@ -42,6 +42,10 @@ pub enum weft_status {
     /// The mesh is valid but too ill-conditioned to flatten in double precision (a strip
     /// or faces far thinner than they are long); the message names the worst face.
     WEFT_ERR_ILL_CONDITIONED = 11,
+    /// The handle is in use by the weft call that is running the caller's callback (a
+    /// progress callback used the solver it reports on, or freed it); nothing was done. For
+    /// a live preview call `weft_solver_step` in a loop and read the solver between calls.
+    WEFT_ERR_BUSY = 12,
 }
 
 /// Generates, from one list of the variants, the table of all statuses, their names (the C
@@ -91,6 +95,7 @@ status_table!(
     WEFT_ERR_PANIC,
     WEFT_ERR_INVALID_CONSTRAINTS,
     WEFT_ERR_ILL_CONDITIONED,
+    WEFT_ERR_BUSY,
 );
 
 impl From<ErrorKind> for weft_status {

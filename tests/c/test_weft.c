@@ -64,8 +64,8 @@ static void test_version_and_status_names(void) {
     const char *names[] = {"WEFT_OK", "WEFT_ERR_NULL_ARGUMENT", "WEFT_ERR_INVALID_ARGUMENT", "WEFT_ERR_INVALID_MESH",
                            "WEFT_ERR_NOT_DISK", "WEFT_ERR_BUFFER_TOO_SMALL", "WEFT_ERR_SOLVE_FAILED", "WEFT_ERR_IO",
                            "WEFT_ERR_CANCELLED", "WEFT_ERR_PANIC", "WEFT_ERR_INVALID_CONSTRAINTS",
-                           "WEFT_ERR_ILL_CONDITIONED"};
-    for (int s = 0; s <= (int)WEFT_ERR_ILL_CONDITIONED; ++s) {
+                           "WEFT_ERR_ILL_CONDITIONED", "WEFT_ERR_BUSY"};
+    for (int s = 0; s <= (int)WEFT_ERR_BUSY; ++s) {
         CHECK(strcmp(weft_status_name((weft_status)s), names[s]) == 0, "status %d named %s", s, weft_status_name((weft_status)s));
     }
     CHECK(WEFT_OK == 0 && WEFT_ERR_PANIC == 9, "status values");
@@ -254,6 +254,68 @@ static int cancel_cb(uint32_t iteration, double objective, void *user_data) {
     ++st->calls;
     st->last_objective = objective;
     return iteration == st->cancel_at;
+}
+
+/* What a progress callback that uses the solver it reports on gets back. */
+typedef struct reentry_state {
+    weft_solver *solver;
+    double *uv;
+    size_t nv;
+    uint32_t calls, busy, zero_counts;
+    int message_ok;
+} reentry_state;
+
+static int reentry_cb(uint32_t iteration, double objective, void *user_data) {
+    reentry_state *st = (reentry_state *)user_data;
+    (void)iteration;
+    (void)objective;
+    ++st->calls;
+    weft_report r;
+    st->busy += weft_solver_get_uv(st->solver, st->uv, st->nv) == WEFT_ERR_BUSY;
+    st->message_ok += strstr(weft_last_error_message(), "weft_solver_step in a loop") != NULL;
+    st->busy += weft_solver_step(st->solver, 1, &r) == WEFT_ERR_BUSY;
+    st->busy += weft_solver_set_injective(st->solver, false) == WEFT_ERR_BUSY;
+    st->zero_counts += weft_solver_vertex_count(st->solver) == 0 && weft_solver_iterations(st->solver) == 0;
+    weft_solver_free(st->solver); /* refused: the solver stays alive */
+    return 0;
+}
+
+/* A progress callback that hands its solver back to weft is refused (WEFT_ERR_BUSY), also
+ * weft_solver_free; the run completes as without those calls, and afterwards the solver is
+ * usable again. */
+static void test_reentry(void) {
+    test_mesh g = make_grid(12, 8, 1);
+    weft_mesh *m = NULL;
+    CHECK_STATUS(weft_mesh_new(g.positions, g.vertex_count, g.triangles, g.triangle_count, &m), WEFT_OK);
+    double *uv = (double *)malloc(2 * g.vertex_count * sizeof(double));
+    double *plain = (double *)malloc(2 * g.vertex_count * sizeof(double));
+    weft_solver_options o = weft_solver_options_default();
+    o.tolerance = 0.0;
+    o.max_iterations = 5;
+    weft_solver *reference_solver = NULL;
+    CHECK_STATUS(weft_solver_new(m, NULL, &o, &reference_solver), WEFT_OK);
+    CHECK_STATUS(weft_solver_set_stop_rule(reference_solver, WEFT_STOP_RULE_MOTION), WEFT_OK);
+    CHECK_STATUS(weft_solver_flatten(reference_solver, NULL), WEFT_OK);
+    CHECK_STATUS(weft_solver_get_uv(reference_solver, plain, g.vertex_count), WEFT_OK);
+    weft_solver_free(reference_solver);
+
+    reentry_state st = {NULL, uv, g.vertex_count, 0, 0, 0, 0};
+    o.progress = reentry_cb;
+    o.user_data = &st;
+    CHECK_STATUS(weft_solver_new(m, NULL, &o, &st.solver), WEFT_OK);
+    CHECK_STATUS(weft_solver_set_stop_rule(st.solver, WEFT_STOP_RULE_MOTION), WEFT_OK);
+    weft_report r;
+    CHECK_STATUS(weft_solver_flatten(st.solver, &r), WEFT_OK);
+    CHECK(st.calls == 5 && st.busy == 15 && st.message_ok == 5 && st.zero_counts == 5,
+          "calls %u busy %u messages %u zero counts %u", st.calls, st.busy, st.message_ok, st.zero_counts);
+    CHECK(r.iterations == 5 && weft_solver_iterations(st.solver) == 5, "the run was not disturbed");
+    CHECK_STATUS(weft_solver_get_uv(st.solver, uv, g.vertex_count), WEFT_OK);
+    CHECK(memcmp(uv, plain, 2 * g.vertex_count * sizeof(double)) == 0, "the same uv as without the callback");
+    weft_solver_free(st.solver);
+    weft_mesh_free(m);
+    free(uv);
+    free(plain);
+    free_grid(&g);
 }
 
 static void test_solver(void) {
@@ -617,6 +679,7 @@ int main(int argc, char **argv) {
     test_bad_meshes();
     test_obj_files();
     test_solver();
+    test_reentry();
     test_threads();
     test_grain();
     test_overlaps();

@@ -20,6 +20,7 @@ class Status(enum.IntEnum):
     PANIC = 9
     INVALID_CONSTRAINTS = 10
     ILL_CONDITIONED = 11
+    BUSY = 12
 
 
 class WeftError(Exception):
