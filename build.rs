@@ -52,6 +52,11 @@ fn main() {
         println!("cargo:rustc-cdylib-link-arg=-Wl,-soname,{soname}");
         soname_links(&out_dir, &soname);
     }
+    if env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("macos") {
+        // Programs record the install name; @rpath lets them find the dylib wherever the
+        // package is installed (CMake gives its programs the matching rpath).
+        println!("cargo:rustc-cdylib-link-arg=-Wl,-install_name,@rpath/libweft.dylib");
+    }
 }
 
 /// Links `soname -> libweft.so` in the profile directory (`OUT_DIR` is

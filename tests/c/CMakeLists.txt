@@ -64,6 +64,14 @@ endif()
 # weft_set_threads: 1 = no thread besides the caller's, n = n workers, the same bits for all.
 weft_c_program(weft_c_threads SOURCES test_threads.c LIBS Weft::weft_static)
 add_test(NAME c_threads COMMAND weft_c_threads)
+if(WEFT_TEST_SANITIZERS)
+  # The suppressions weft installs for ThreadSanitizer users must silence every report that
+  # comes from the uninstrumented library.
+  weft_c_program(weft_c_threads_tsan SOURCES test_threads.c LIBS Weft::weft_static FLAGS -fsanitize=thread)
+  add_test(NAME c_threads_tsan COMMAND weft_c_threads_tsan)
+  set_tests_properties(c_threads_tsan PROPERTIES
+    ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+endif()
 
 find_program(WEFT_VALGRIND valgrind)
 if(WEFT_VALGRIND)

@@ -1,6 +1,7 @@
 /* weft_set_threads: a count of 1 computes on the calling thread alone (the process never
  * gets a second thread), a count of n starts a pool of n workers, and every count gives the
- * same uv bit for bit. Linux: threads are counted in /proc/self/task. The mesh has more
+ * same uv bit for bit. Linux: threads are counted in /proc/self/task. Also built with
+ * ThreadSanitizer and run with the installed suppressions (tests/c/tsan.supp). The mesh has more
  * than 16384 faces, so the setup's parallel paths run too. */
 #include "weft.h"
 #include "meshes.h"
@@ -22,16 +23,29 @@ static int failures = 0;
         }                                                                                  \
     } while (0)
 
-static size_t thread_count(void) {
+/* Threads of this process whose name starts with `prefix` (all of them for ""). */
+static size_t thread_count_named(const char *prefix) {
     size_t n = 0;
     DIR *dir = opendir("/proc/self/task");
     if (!dir) return 0;
     struct dirent *e;
-    while ((e = readdir(dir)) != NULL)
-        if (e->d_name[0] != '.') ++n;
+    while ((e = readdir(dir)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        char path[300], name[64] = "";
+        snprintf(path, sizeof path, "/proc/self/task/%s/comm", e->d_name);
+        FILE *f = fopen(path, "r");
+        if (f) {
+            if (!fgets(name, sizeof name, f)) name[0] = '\0';
+            fclose(f);
+        }
+        n += strncmp(name, prefix, strlen(prefix)) == 0;
+    }
     closedir(dir);
     return n;
 }
+
+static size_t thread_count(void) { return thread_count_named(""); }
+static size_t weft_workers(void) { return thread_count_named("weft-worker"); }
 
 /* 8 iterations of the default solver on g; the uv (nv x 2) is malloc'ed, NULL on failure. */
 static double *flatten(const test_mesh *g) {
@@ -59,20 +73,22 @@ static double *flatten(const test_mesh *g) {
 int main(void) {
     test_mesh g = make_grid(120, 70, 1);
     size_t bytes = 2 * g.vertex_count * sizeof(double);
-    CHECK(thread_count() == 1, "the test starts single-threaded: %zu", thread_count());
+    /* 1 thread (ThreadSanitizer may add its own background thread at any time). */
+    size_t base = thread_count();
+    CHECK(base >= 1 && weft_workers() == 0, "threads are counted: %zu", base);
 
     CHECK(weft_set_threads(1) == WEFT_OK, "count 1");
     CHECK(weft_threads() == 1, "weft_threads %zu", weft_threads());
     double *one = flatten(&g);
     CHECK(one != NULL, "flattens with 1 thread");
-    CHECK(thread_count() == 1, "a count of 1 started a thread: %zu threads", thread_count());
+    CHECK(weft_workers() == 0, "a count of 1 started %zu workers", weft_workers());
 
     CHECK(weft_set_threads(3) == WEFT_OK, "count 3");
     CHECK(weft_threads() == 3, "weft_threads %zu", weft_threads());
     double *three = flatten(&g);
     CHECK(three != NULL && one != NULL && memcmp(one, three, bytes) == 0,
           "3 threads give the bits of 1");
-    CHECK(thread_count() == 4, "the caller and 3 workers: %zu threads", thread_count());
+    CHECK(weft_workers() == 3, "3 workers: %zu", weft_workers());
 
     CHECK(weft_set_threads(4097) == WEFT_ERR_INVALID_ARGUMENT, "above the limit");
     CHECK(strstr(weft_last_error_message(), "4097") != NULL, "the message names the count");
