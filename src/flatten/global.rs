@@ -252,7 +252,20 @@ impl GlobalStep {
         &mut self,
         targets: &[Mat2],
         uv: &mut [[f64; 2]],
+        gradient: Option<Gradient<'_>>,
+    ) -> Result<()> {
+        self.solve_with_load(targets, uv, gradient, None)
+    }
+
+    /// [`solve`](Self::solve) with a per-vertex load (`#V by 2`) subtracted from the
+    /// right-hand side at the free vertices: the minimiser of the global step's quadratic
+    /// plus Σ_v 2 load_vᵀ uv_v (a half-gradient added to the targets' one).
+    pub fn solve_with_load(
+        &mut self,
+        targets: &[Mat2],
+        uv: &mut [[f64; 2]],
         mut gradient: Option<Gradient<'_>>,
+        load: Option<&[[f64; 2]]>,
     ) -> Result<()> {
         let clock = Instant::now();
         let before = self.free_axis_means(uv);
@@ -360,6 +373,21 @@ impl GlobalStep {
                     for (v, slot) in layout.slots.iter().enumerate() {
                         if let Slot::Free(i) = slot {
                             rhs[*i as usize] += self.vertex_rhs[self.position[v] as usize][axis];
+                        }
+                    }
+                }
+            }
+            if let Some(load) = load {
+                for (col, &axis) in block.axes.iter().enumerate() {
+                    let rhs = &mut block.rhs[col * m..(col + 1) * m];
+                    for (v, slot) in layout.slots.iter().enumerate() {
+                        if let Slot::Free(i) = slot {
+                            let k = if block.permuted {
+                                self.position[v] as usize
+                            } else {
+                                *i as usize
+                            };
+                            rhs[k] -= load[v][axis];
                         }
                     }
                 }

@@ -134,7 +134,7 @@ pub fn vertex_edge_contact(
 }
 
 /// A uniform grid over boxes: each box is entered into every cell it overlaps.
-struct Grid {
+pub(crate) struct Grid {
     lo: [f64; 2],
     cell: f64,
     dims: [usize; 2],
@@ -142,11 +142,11 @@ struct Grid {
     items: Vec<u32>,
 }
 
-type Box2 = [[f64; 2]; 2];
+pub(crate) type Box2 = [[f64; 2]; 2];
 
 impl Grid {
     /// About one cell per box, the cell side the mean box extent.
-    fn new(boxes: &[Box2]) -> Grid {
+    pub(crate) fn new(boxes: &[Box2]) -> Grid {
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
         let mut extent = 0.0;
@@ -194,11 +194,11 @@ impl Grid {
         grid
     }
 
-    fn for_cells(&self, b: &Box2, f: impl FnMut(usize)) {
+    pub(crate) fn for_cells(&self, b: &Box2, f: impl FnMut(usize)) {
         cells_of(self.lo, self.cell, self.dims, b, f)
     }
 
-    fn cell_items(&self, c: usize) -> &[u32] {
+    pub(crate) fn cell_items(&self, c: usize) -> &[u32] {
         &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize]
     }
 }

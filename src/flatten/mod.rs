@@ -6,6 +6,7 @@
 //! - the loop and the step API: [`solver`]; when it stops: [`stop`]
 
 mod anderson;
+pub mod barrier;
 pub mod chebyshev;
 mod chebyshev_batch;
 pub mod conditioning;

@@ -9,6 +9,7 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
+use super::barrier::{apply_barrier, OutlineBarrier};
 use super::drape::default_yarn_length;
 use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
@@ -87,6 +88,13 @@ pub struct Solver {
     /// The line search's step along the plain global step of this iteration when it was
     /// taken (else 1).
     plain_step: f64,
+    /// The collapse barrier (see `barrier`) is part of the objective: set when the start
+    /// had to be replaced by the Tutte embedding, whose squeezed faces the plain step
+    /// would drive onto collapse; cleared on every other start.
+    barrier: bool,
+    /// The outline part of the barrier and its load on the global step (with `barrier`).
+    outline_barrier: Option<OutlineBarrier>,
+    load: Vec<[f64; 2]>,
 }
 
 impl Solver {
@@ -160,6 +168,9 @@ impl Solver {
             energies: Vec::new(),
             iterations: 0,
             plain_step: 1.0,
+            barrier: false,
+            outline_barrier: None,
+            load: Vec::new(),
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -363,6 +374,14 @@ impl Solver {
         let uv = tutte_embedding(self.work_mesh(), &self.topology, self.geometry.total_area)?;
         self.timings.lscm += t.elapsed().as_secs_f64();
         self.start_from(uv);
+        self.barrier = true;
+        if self.outline_barrier.is_none() {
+            self.outline_barrier = Some(OutlineBarrier::new(
+                &self.topology.boundary_loops,
+                self.work_mesh().positions(),
+            ));
+            self.load = vec![[0.0; 2]; self.mesh.vertex_count()];
+        }
         Ok(())
     }
 
@@ -453,6 +472,7 @@ impl Solver {
         self.energies.clear();
         self.iterations = 0;
         self.acceleration_off = false;
+        self.barrier = false;
     }
 
     /// Runs up to `k` iterations, fewer when a stop rule is met. When no uv has been set,
@@ -621,8 +641,18 @@ impl Solver {
             }
             false => None,
         };
+        let load = match (
+            &self.outline_barrier,
+            self.barrier && self.options.injective,
+        ) {
+            (Some(outline), true) => {
+                outline.load(&self.uv, &mut self.load);
+                Some(&self.load[..])
+            }
+            _ => None,
+        };
         let global = self.global.as_mut().expect("built above");
-        global.solve(&self.targets, &mut self.plain, gradient)?;
+        global.solve_with_load(&self.targets, &mut self.plain, gradient, load)?;
         self.timings.global += t.elapsed().as_secs_f64();
         // The stop rule measures one plain local–global step, G(x) − x, whether or not the
         // accelerated point is taken: an accelerated step can be short far from the optimum.
@@ -686,6 +716,10 @@ impl Solver {
             .all(|w| w[0].is_finite() && w[1].is_finite());
         if self.options.injective && finite {
             let t = self.safe_step(Candidate::Accelerated);
+            if self.barrier && t < 1.0 {
+                self.yarn.copy_from_slice(&self.saved_yarn);
+                return self.take_plain();
+            }
             line_point(&self.uv, &mut self.accelerated, t);
         }
         let (e, flipped) = self.local_step_at(Candidate::Accelerated);
@@ -723,13 +757,21 @@ impl Solver {
         self.plain_step = self.safe_step(Candidate::Plain);
         self.saved_yarn.copy_from_slice(&self.yarn);
         self.accelerated.copy_from_slice(&self.plain);
-        for retry in 0..=ROUNDING_RETRIES {
-            if retry == ROUNDING_RETRIES {
+        // With the barrier the plain step is a descent direction of the combined energy
+        // but not its minimiser along the segment: backtrack until it does not increase.
+        let retries = if self.barrier {
+            BARRIER_RETRIES
+        } else {
+            ROUNDING_RETRIES
+        };
+        for retry in 0..=retries {
+            if retry == retries {
                 self.plain_step = 0.0;
             }
             line_point(&self.uv, &mut self.plain, self.plain_step);
             let (e, flipped) = self.local_step_at(Candidate::Plain);
-            if flipped <= self.flipped || self.plain_step == 0.0 {
+            let descent = !self.barrier || e <= self.energy;
+            if (flipped <= self.flipped && descent) || self.plain_step == 0.0 {
                 std::mem::swap(&mut self.uv, &mut self.plain);
                 return (e, flipped);
             }
@@ -869,6 +911,12 @@ impl Solver {
         if let Some(line) = &self.grain_line {
             e += line.energy(self.mesh.triangles(), uv);
         }
+        if self.barrier && self.options.injective {
+            e += apply_barrier(&self.geometry, self.mesh.triangles(), uv, &mut self.targets);
+            if let Some(outline) = &self.outline_barrier {
+                e += outline.energy(uv);
+            }
+        }
         self.timings.local += start.elapsed().as_secs_f64();
         self.timings.local_steps += 1;
         (if e.is_finite() { e } else { f64::INFINITY }, flipped)
@@ -969,6 +1017,9 @@ pub struct Timings {
 
 /// How often the plain step is halved when rounding inverts a face (see `take_plain`).
 const ROUNDING_RETRIES: u32 = 8;
+
+/// How often the plain step is halved when it raises the combined energy of the barrier.
+const BARRIER_RETRIES: u32 = 30;
 
 /// The Armijo constant of the L-BFGS line search.
 const ARMIJO: f64 = 1e-4;

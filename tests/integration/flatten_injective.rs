@@ -301,10 +301,11 @@ fn shared_meshes_flatten_injectively() {
     ]);
 }
 
-/// Octo_cut2's target, not met: the line search alone stalls there (faces pressed on
-/// collapse cut every step short) at error_avg ~1e5; it needs a barrier.
+/// Octo_cut2: its LSCM start's outline crosses itself, so the run starts from Tutte's
+/// embedding with the collapse and outline barrier (see `flatten::barrier`); the flip-free
+/// line search alone stalled there at error_avg ~2e5 and the default fell back to the
+/// unconstrained result (5 flips, 27 crossings).
 #[test]
-#[ignore = "not met: the flip-free line search stalls on Octo_cut2 (needs a barrier)"]
 fn octo_cut2_flattens_injectively() {
     check_shared(&[("Octo_cut2.obj", 0.287)]);
 }
@@ -316,6 +317,7 @@ fn check_shared(meshes: &[(&str, f64)]) {
         };
         let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
         let report = s.flatten().unwrap();
+        assert!(!report.injective_abandoned, "{name}: {report:?}");
         assert_eq!(flipped(&mesh, s.uv()), 0, "{name}: flipped");
         assert_eq!(crossings(&mesh, s.uv()), 0, "{name}: crossings");
         assert!(
@@ -353,32 +355,28 @@ fn non_folding_shared_meshes_are_unchanged() {
     }
 }
 
-/// Where the injective run stalls at no fabric error (Octo_cut2), `flatten` gives up on
-/// injectivity and says so: the result is the unconstrained solver's (the same uv, bit for
-/// bit, as `injective: false` from LSCM), at its error, with its folds reported.
+/// Octo_cut2's unconstrained optimum folds (its limbs lie on each other); the default
+/// result does not, and it is the injective run's own, not a fallback.
 #[test]
-fn a_stalled_injective_run_falls_back_to_the_unconstrained_result() {
+fn octo_cut2_folds_only_without_the_safeguards() {
     let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
         return;
     };
-    let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
-    let report = s.flatten().unwrap();
-    assert!(report.injective_abandoned, "{report:?}");
-    assert!(report.error_avg <= 0.287, "{report:?}");
     let unconstrained = SolverOptions {
         injective: false,
         ..SolverOptions::default()
     };
     let mut u = Solver::new(&mesh, &Constraints::new(), &unconstrained).unwrap();
     let plain = u.flatten().unwrap();
-    assert!(!plain.injective_abandoned);
-    assert_eq!(s.uv(), u.uv());
-    assert_eq!(report.flipped, plain.flipped);
-    assert_eq!(report.flipped as usize, flipped(&mesh, s.uv()));
-    assert!(
-        report.iterations > plain.iterations,
-        "the injective attempt counts"
-    );
+    assert!(flipped(&mesh, u.uv()) > 0, "{plain:?}");
+    assert!(crossings(&mesh, u.uv()) > 0, "{plain:?}");
+    let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    let report = s.flatten().unwrap();
+    assert!(!report.injective_abandoned, "{report:?}");
+    assert!(report.converged, "{report:?}");
+    assert_eq!(report.flipped, 0);
+    assert_eq!(s.error().overlaps, 0);
+    assert_eq!(report.iterations as usize + 1, s.objective_history().len());
 }
 
 /// The ruffle of cone angle 3π (a circle-skirt hem): its isometric development winds 1.5

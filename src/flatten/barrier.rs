@@ -1,0 +1,232 @@
+//! A collapse barrier for the local–global step: a per-face term that grows without bound
+//! as a uv triangle collapses, so that the step direction itself turns away from collapse
+//! instead of only being cut short by the line search.
+//!
+//! The barrier is the clamped log barrier of Incremental Potential Contact (Li et al.
+//! 2020, "Incremental potential contact"), applied to the area ratio d = det B_t of each
+//! face: b(d) = −(d − d̂)² ln(d / d̂) for 0 < d < d̂, 0 for d ≥ d̂ (C² at d̂, infinite at
+//! 0). The combined energy is
+//!
+//!   E_c(uv) = Σ_t A_t ‖B_t − Y_t‖² + μ Σ_t A_t b(det B_t),
+//!
+//! Y_t the local step's target. It enters the prefactored global step as a Sobolev
+//! (Laplacian-preconditioned) gradient step, as in the accelerated quadratic proxy
+//! (Kovalsky et al. 2016, "Accelerated quadratic proxy for geometric optimization"):
+//! the half-gradient of face t's term with respect to B_t is
+//! A_t [(B_t − Y_t) + (μ/2) b'(d) cof(B_t)], so the global step with the target
+//! Y'_t = Y_t − (μ/2) b'(d) cof(B_t) moves uv by −L⁻¹ ∇E_c / 2, a descent direction of E_c
+//! (L, the global step's matrix, is positive definite). With no face below d̂, Y' = Y
+//! and the step is the paper's. The quadratic bound that makes the plain step monotone
+//! does not hold for the barrier term, so a step is kept only when E_c does not increase
+//! (the solver backtracks); the monotone quantity is E_c.
+//!
+//! Shapes: `targets` and the face arrays have one entry per face, uv is `#V by 2`.
+//! Precondition: every face of uv has d > 0 or does not take part (faces with d ≤ 0
+//! get no barrier: the flip-free line search never lets a positive face reach 0).
+
+use super::injective::{Box2, Grid};
+use crate::geometry::FaceGeometry;
+use crate::linalg::{deterministic_sum, Mat2, CHUNK};
+use rayon::prelude::*;
+
+/// The area ratio below which the barrier acts: a face squeezed to a tenth of its area
+/// (or sheared to a yarn angle under 5.7° at unit yarn length).
+pub const BARRIER_WIDTH: f64 = 0.1;
+
+/// μ, the barrier's weight against the Chebyshev term.
+pub const BARRIER_WEIGHT: f64 = 100.0;
+
+/// b(d) and b'(d) of the clamped log barrier (see the module) of width [`BARRIER_WIDTH`].
+pub fn barrier(d: f64) -> (f64, f64) {
+    log_barrier(d, BARRIER_WIDTH)
+}
+
+/// b(d) and b'(d) of the clamped log barrier of width h.
+pub fn log_barrier(d: f64, h: f64) -> (f64, f64) {
+    if d >= h || d.is_nan() {
+        return (0.0, 0.0);
+    }
+    if d <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let (r, l) = (d - h, (d / h).ln());
+    (-r * r * l, -2.0 * r * l - r * r / d)
+}
+
+/// Adds the barrier to the local step's targets of `uv` (Y' of the module, in place) and
+/// returns μ Σ A_t b(det B_t), summed in fixed chunks (the same for any thread count).
+pub fn apply_barrier(
+    geometry: &FaceGeometry,
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+    targets: &mut [Mat2],
+) -> f64 {
+    let det_of = |t: usize| {
+        let b = geometry.jacobian(t, &triangles[t], uv);
+        (b, b[0] * b[3] - b[1] * b[2])
+    };
+    crate::parallel::install(|| {
+        targets
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                for (k, y) in chunk.iter_mut().enumerate() {
+                    let (b, d) = det_of(c * CHUNK + k);
+                    let (_, slope) = barrier(d);
+                    if slope != 0.0 {
+                        let s = 0.5 * BARRIER_WEIGHT * slope;
+                        let cofactor = [b[3], -b[2], -b[1], b[0]];
+                        for i in 0..4 {
+                            y[i] -= s * cofactor[i];
+                        }
+                    }
+                }
+            })
+    });
+    let area = &geometry.area;
+    BARRIER_WEIGHT * deterministic_sum(triangles.len(), |t| area[t] * barrier(det_of(t).1).0)
+}
+
+/// The outline barrier (Smith & Schaefer 2015, Sec. 5: a barrier on the distance of every
+/// outline vertex to every outline edge it is not next to, zero beyond a width ε): here
+/// the same clamped log barrier, κ Σ b_ε(dist(p, ab)), over pairs closer than ε. It enters
+/// the global step as a load (its half-gradient) at the outline vertices; the pairs
+/// within ε are found through a grid over the edges' boxes grown by ε.
+pub struct OutlineBarrier {
+    loops: Vec<Vec<u32>>,
+    width: f64,
+    weight: f64,
+}
+
+/// ε as a multiple of the mean 3D length of the outline's edges.
+pub const OUTLINE_WIDTH: f64 = 0.5;
+
+/// κ, the outline barrier's weight.
+pub const OUTLINE_WEIGHT: f64 = 1.0;
+
+impl OutlineBarrier {
+    /// For the boundary `loops` of a mesh with 3D `positions`.
+    pub fn new(loops: &[Vec<u32>], positions: &[[f64; 3]]) -> OutlineBarrier {
+        let (mut total, mut count) = (0.0, 0usize);
+        for outline in loops {
+            for i in 0..outline.len() {
+                let (a, b) = (
+                    positions[outline[i] as usize],
+                    positions[outline[(i + 1) % outline.len()] as usize],
+                );
+                total +=
+                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+                count += 1;
+            }
+        }
+        OutlineBarrier {
+            loops: loops.to_vec(),
+            width: OUTLINE_WIDTH * total / count.max(1) as f64,
+            weight: OUTLINE_WEIGHT,
+        }
+    }
+
+    /// Calls `f(p, a, b, s, d, n)` for every outline vertex p closer than ε to an outline
+    /// edge ab that p is not an end of (see the exception for the next edges): the closest point
+    /// a + s (b − a), the distance d > 0 and the unit direction n from it to p. In a fixed
+    /// order.
+    fn visit(&self, uv: &[[f64; 2]], mut f: impl FnMut(u32, u32, u32, f64, f64, [f64; 2])) {
+        let eps = self.width;
+        let mut seen: Vec<u32> = Vec::new();
+        for outline in &self.loops {
+            let n = outline.len();
+            if n < 5 {
+                continue;
+            }
+            let boxes: Vec<Box2> = (0..n)
+                .map(|i| {
+                    let (a, b) = (uv[outline[i] as usize], uv[outline[(i + 1) % n] as usize]);
+                    [
+                        [a[0].min(b[0]) - eps, a[1].min(b[1]) - eps],
+                        [a[0].max(b[0]) + eps, a[1].max(b[1]) + eps],
+                    ]
+                })
+                .collect();
+            let grid = Grid::new(&boxes);
+            for i in 0..n {
+                let p = uv[outline[i] as usize];
+                seen.clear();
+                grid.for_cells(&[p, p], |c| seen.extend_from_slice(grid.cell_items(c)));
+                seen.sort_unstable();
+                seen.dedup();
+                for &e in &seen {
+                    let e = e as usize;
+                    // The edges p is an end of; the next ones (i + 1 and i − 2) share a
+                    // neighbour of p and count only when p's nearest point on them is
+                    // not that shared end: a notch closing at the neighbour.
+                    let (after, before) = ((e + n - i) % n, (i + n - e) % n);
+                    if after == 0 || before == 1 {
+                        continue;
+                    }
+                    let (ia, ib) = (outline[e], outline[(e + 1) % n]);
+                    let (a, b) = (uv[ia as usize], uv[ib as usize]);
+                    let ab = [b[0] - a[0], b[1] - a[1]];
+                    let ap = [p[0] - a[0], p[1] - a[1]];
+                    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+                    let s = if len2 > 0.0 {
+                        ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    if (after == 1 && s <= 0.0) || (before == 2 && s >= 1.0) {
+                        continue;
+                    }
+                    let q = [ap[0] - s * ab[0], ap[1] - s * ab[1]];
+                    let d = (q[0] * q[0] + q[1] * q[1]).sqrt();
+                    if d > 0.0 && d < eps {
+                        f(outline[i], ia, ib, s, d, [q[0] / d, q[1] / d]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// κ Σ b_ε(d) over the pairs closer than ε.
+    pub fn energy(&self, uv: &[[f64; 2]]) -> f64 {
+        let mut e = 0.0;
+        self.visit(uv, |_, _, _, _, d, _| e += log_barrier(d, self.width).0);
+        self.weight * e
+    }
+
+    /// Writes the half-gradient of [`energy`](Self::energy) into `load` (`#V by 2`).
+    pub fn load(&self, uv: &[[f64; 2]], load: &mut [[f64; 2]]) {
+        load.iter_mut().for_each(|l| *l = [0.0; 2]);
+        self.visit(uv, |p, a, b, s, d, n| {
+            let g = 0.5 * self.weight * log_barrier(d, self.width).1;
+            for (v, w) in [(p, 1.0), (a, -(1.0 - s)), (b, -s)] {
+                let l = &mut load[v as usize];
+                l[0] += g * w * n[0];
+                l[1] += g * w * n[1];
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn barrier_is_c1_at_the_width_and_its_slope_is_the_derivative() {
+        let h = BARRIER_WIDTH;
+        assert_eq!(barrier(h), (0.0, 0.0));
+        let (v, s) = barrier(h * (1.0 - 1e-9));
+        assert!(v.abs() < 1e-18 && s.abs() < 1e-9, "{v:e} {s:e}");
+        for d in [1e-6, 1e-3, 0.03, 0.09] {
+            let e = 1e-7 * d;
+            let numeric = (barrier(d + e).0 - barrier(d - e).0) / (2.0 * e);
+            let (_, slope) = barrier(d);
+            assert!(
+                ((numeric - slope) / slope).abs() < 1e-6,
+                "d {d}: {numeric:e} against {slope:e}"
+            );
+            assert!(slope < 0.0, "the barrier falls towards d̂");
+        }
+        assert!(barrier(1e-300).0 > barrier(1e-3).0);
+    }
+}
