@@ -138,9 +138,11 @@ fn motion_rule_keeps_the_old_iteration_counts() {
     }
 }
 
-/// The shared meshes by default: error_avg at or below the authors' (their README), at
-/// or below the motion rule's, and Octo_cut2 in fewer iterations than the motion rule's
-/// 643 (measured: 391, error_avg 1.07e-2 against 1.35e-2).
+/// The shared meshes by default: error_avg at or below the authors' (their README) and at
+/// or below the motion rule's (Octo_cut2, from the Tutte start with the barrier: 923
+/// iterations at 8.2e-2 against the motion rule's 197 at 3.5e-1). Unconstrained, the
+/// quality rule ends Octo_cut2 in fewer iterations than the motion rule's 643 (measured:
+/// 391, error_avg 1.07e-2 against 1.35e-2).
 #[test]
 fn shared_meshes_end_below_the_authors_by_default() {
     for (name, authors) in [
@@ -161,7 +163,18 @@ fn shared_meshes_end_below_the_authors_by_default() {
         assert!(r.error_avg <= authors, "{name}: {:e}", r.error_avg);
         assert!(r.error_avg <= old.error_avg, "{name}: {:e}", r.error_avg);
         if name == "Octo_cut2.obj" {
+            let free = |o: SolverOptions| SolverOptions {
+                injective: false,
+                ..o
+            };
+            let (_, r) = run(&mesh, &Constraints::new(), &free(SolverOptions::default()));
+            let (_, old) = run(
+                &mesh,
+                &Constraints::new(),
+                &free(with(StopRule::Motion, 1e-4)),
+            );
             assert!(r.iterations < old.iterations, "{name}: {}", r.iterations);
+            assert!(r.error_avg <= old.error_avg, "{name}: {:e}", r.error_avg);
         }
     }
 }

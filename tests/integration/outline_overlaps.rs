@@ -77,6 +77,7 @@ fn octo_cut2_paper_result_crosses_its_outline_26_times() {
     };
     let paper = SolverOptions {
         stop_rule: weft::StopRule::Motion,
+        injective: false,
         ..SolverOptions::default()
     };
     let mut solver = Solver::new(&mesh, &Constraints::new(), &paper).unwrap();
