@@ -89,9 +89,12 @@ pub struct Solver {
     /// taken (else 1).
     plain_step: f64,
     /// The collapse barrier (see `barrier`) is part of the objective: set when the start
-    /// had to be replaced by the Tutte embedding, whose squeezed faces the plain step
-    /// would drive onto collapse; cleared on every other start.
+    /// had to be replaced by the Tutte embedding while `barrier_wanted`; cleared on every
+    /// other start.
     barrier: bool,
+    /// Set by `flatten` for its second injective attempt, when the flip-free line search
+    /// alone stalled.
+    barrier_wanted: bool,
     /// The outline part of the barrier and its load on the global step (with `barrier`).
     outline_barrier: Option<OutlineBarrier>,
     load: Vec<[f64; 2]>,
@@ -169,6 +172,7 @@ impl Solver {
             iterations: 0,
             plain_step: 1.0,
             barrier: false,
+            barrier_wanted: false,
             outline_barrier: None,
             load: Vec::new(),
         };
@@ -374,8 +378,8 @@ impl Solver {
         let uv = tutte_embedding(self.work_mesh(), &self.topology, self.geometry.total_area)?;
         self.timings.lscm += t.elapsed().as_secs_f64();
         self.start_from(uv);
-        self.barrier = true;
-        if self.outline_barrier.is_none() {
+        self.barrier = self.barrier_wanted;
+        if self.barrier && self.outline_barrier.is_none() {
             self.outline_barrier = Some(OutlineBarrier::new(
                 &self.topology.boundary_loops,
                 self.work_mesh().positions(),
@@ -492,7 +496,10 @@ impl Solver {
     ///
     /// With `injective` on, when the injective run ends at no fabric at all (error_avg
     /// non-finite or at least [`ERROR_AVG_LIMIT`]: the step limit stalled, e.g. Octo_cut2's
-    /// limbs pressed on each other from the Tutte start), the solver gives up on
+    /// faces and limbs pressed on collapse and on each other from the Tutte start), it
+    /// starts again with the collapse and outline barrier (see `barrier`) on the runs
+    /// from the Tutte start, whose step direction turns away from collapse (Octo_cut2:
+    /// error_avg 8.2e-2, no fold). When that too ends at no fabric, the solver gives up on
     /// injectivity for this call: it starts again (as [`Solver::init_start`]) without the
     /// safeguards and returns that result with `injective_abandoned` set, its folds and
     /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
@@ -501,12 +508,27 @@ impl Solver {
         &mut self,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
     ) -> Result<Report> {
-        let first = self.step_with_progress(self.options.max_iterations, progress)?;
+        let mut first = self.step_with_progress(self.options.max_iterations, progress)?;
         if !(self.options.injective
             && self.options.method != Method::Lscm
             && !is_fabric_error(first.error_avg))
         {
             return Ok(first);
+        }
+        if !self.barrier {
+            // Again from the start, with the barrier where the start is Tutte's.
+            self.barrier_wanted = true;
+            let again = self
+                .init_start()
+                .and_then(|()| self.step_with_progress(self.options.max_iterations, progress));
+            self.barrier_wanted = false;
+            let mut again = again?;
+            again.iterations += first.iterations;
+            again.seconds += first.seconds;
+            if is_fabric_error(again.error_avg) {
+                return Ok(again);
+            }
+            first = again;
         }
         let injective_uv = self.uv().to_vec();
         self.options.injective = false;

@@ -302,9 +302,9 @@ fn shared_meshes_flatten_injectively() {
 }
 
 /// Octo_cut2: its LSCM start's outline crosses itself, so the run starts from Tutte's
-/// embedding with the collapse and outline barrier (see `flatten::barrier`); the flip-free
-/// line search alone stalled there at error_avg ~2e5 and the default fell back to the
-/// unconstrained result (5 flips, 27 crossings).
+/// embedding; the flip-free line search alone stalls there at error_avg ~2e5, and
+/// `flatten` runs again with the collapse and outline barrier (see `flatten::barrier`)
+/// instead of falling back to the unconstrained result (5 flips, 27 crossings).
 #[test]
 fn octo_cut2_flattens_injectively() {
     check_shared(&[("Octo_cut2.obj", 0.287)]);
@@ -376,7 +376,7 @@ fn octo_cut2_folds_only_without_the_safeguards() {
     assert!(report.converged, "{report:?}");
     assert_eq!(report.flipped, 0);
     assert_eq!(s.error().overlaps, 0);
-    assert_eq!(report.iterations as usize + 1, s.objective_history().len());
+    assert!(report.error_avg <= 0.287, "{report:?}");
 }
 
 /// The ruffle of cone angle 3π (a circle-skirt hem): its isometric development winds 1.5

@@ -139,8 +139,8 @@ fn motion_rule_keeps_the_old_iteration_counts() {
 }
 
 /// The shared meshes by default: error_avg at or below the authors' (their README) and at
-/// or below the motion rule's (Octo_cut2, from the Tutte start with the barrier: 923
-/// iterations at 8.2e-2 against the motion rule's 197 at 3.5e-1). Unconstrained, the
+/// or below the motion rule's (Octo_cut2 runs again from the Tutte start with the
+/// barrier, see `flatten_injective`). Unconstrained, the
 /// quality rule ends Octo_cut2 in fewer iterations than the motion rule's 643 (measured:
 /// 391, error_avg 1.07e-2 against 1.35e-2).
 #[test]
