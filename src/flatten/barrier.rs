@@ -1,6 +1,10 @@
-//! A collapse barrier for the local–global step: a per-face term that grows without bound
-//! as a uv triangle collapses, so that the step direction itself turns away from collapse
-//! instead of only being cut short by the line search.
+//! A collapse and outline barrier for the local–global step: a per-face term that grows
+//! without bound as a uv triangle collapses, and one per pair of an outline vertex and an
+//! outline edge that grows as they meet ([`OutlineBarrier`]), so that the step direction
+//! itself turns away from collapse and contact instead of only being cut short by the
+//! flip-free line search (which alone stalls on pieces pressed on both, e.g. Octo_cut2
+//! from its Tutte start). The solver uses it for runs from the Tutte start when the line
+//! search alone stalled.
 //!
 //! The barrier is the clamped log barrier of Incremental Potential Contact (Li et al.
 //! 2020, "Incremental potential contact"), applied to the area ratio d = det B_t of each
@@ -18,7 +22,8 @@
 //! (L, the global step's matrix, is positive definite). With no face below d̂, Y' = Y
 //! and the step is the paper's. The quadratic bound that makes the plain step monotone
 //! does not hold for the barrier term, so a step is kept only when E_c does not increase
-//! (the solver backtracks); the monotone quantity is E_c.
+//! (the solver backtracks); the monotone quantity is E_c, with the outline term added
+//! (whose half-gradient the global step takes as a per-vertex load).
 //!
 //! Shapes: `targets` and the face arrays have one entry per face, uv is `#V by 2`.
 //! Precondition: every face of uv has d > 0 or does not take part (faces with d ≤ 0

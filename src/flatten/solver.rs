@@ -738,6 +738,9 @@ impl Solver {
             .all(|w| w[0].is_finite() && w[1].is_finite());
         if self.options.injective && finite {
             let t = self.safe_step(Candidate::Accelerated);
+            // With the barrier an extrapolation cut short by the step limit is dropped for
+            // the plain step, whose direction the barrier turns away from collapse: kept,
+            // such points advanced by 1e-5 of their length per iteration on Octo_cut2.
             if self.barrier && t < 1.0 {
                 self.yarn.copy_from_slice(&self.saved_yarn);
                 return self.take_plain();
