@@ -234,4 +234,46 @@ mod tests {
         }
         assert!(barrier(1e-300).0 > barrier(1e-3).0);
     }
+
+    /// A notch about to close: outline vertex 3 at (1, 0.1) hangs just above edge 0-1 of
+    /// a loop of unit edges; its load is half the gradient of the energy (central
+    /// differences), and it pushes vertex 3 up, away from the edge.
+    #[test]
+    fn outline_load_is_half_the_energy_gradient() {
+        let positions: Vec<[f64; 3]> = (0..6).map(|i| [i as f64, 0.0, 0.0]).collect();
+        let loops = vec![(0..6).collect::<Vec<u32>>()];
+        let barrier = OutlineBarrier::new(&loops, &positions);
+        assert!((barrier.width - 0.5 * 10.0 / 6.0).abs() < 1e-12);
+        let uv = vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.5, 1.0],
+            [1.0, 0.1],
+            [0.5, 1.5],
+            [-0.5, 1.0],
+        ];
+        assert!(barrier.energy(&uv) > 0.0);
+        let mut load = vec![[0.0; 2]; 6];
+        barrier.load(&uv, &mut load);
+        assert!(
+            load[3][1] < 0.0,
+            "the energy falls as vertex 3 rises: {load:?}"
+        );
+        let h = 1e-7;
+        for v in 0..6 {
+            for k in 0..2 {
+                let mut at = uv.clone();
+                at[v][k] += h;
+                let up = barrier.energy(&at);
+                at[v][k] -= 2.0 * h;
+                let down = barrier.energy(&at);
+                let half = 0.25 * (up - down) / h;
+                assert!(
+                    (half - load[v][k]).abs() <= 1e-5 * (1.0 + half.abs()),
+                    "vertex {v} axis {k}: {half:e} against {:e}",
+                    load[v][k]
+                );
+            }
+        }
+    }
 }
