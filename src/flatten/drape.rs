@@ -1059,6 +1059,70 @@ pub fn warp_direction(
     (l > 0.0 && l.is_finite()).then(|| scale3(sum, 1.0 / l))
 }
 
+/// How far the warp yarn through vertex `v` runs from the grain `d` (a unit tangent at
+/// v), in radians: the larger of the deviations of the line v = v(`v`) of `uv` where it
+/// leaves the vertex with u increasing (from the grain) and with u decreasing (from the
+/// grain's straight continuation, half the vertex's total angle on), as angles on the
+/// surface in the vertex's polar chart (the chart the draped start traces its generators
+/// in). The yarn leaves the vertex inside one face each way; the faces around the vertex
+/// that it does not enter carry the warp of the neighbouring yarns, not of this one.
+/// `None` when the line leaves the vertex neither way (a degenerate uv).
+pub fn yarn_deviation(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    uv: &[[f64; 2]],
+    v: u32,
+    d: [f64; 3],
+) -> Option<f64> {
+    let s = Surface::new(mesh, topology, geometry);
+    let polar = Polar::new(&s, v);
+    let (a0, total) = (polar.angle_of(&s, d), polar.total());
+    let p = mesh.positions();
+    let tris = mesh.triangles();
+    let o = p[v as usize];
+    let w = uv[v as usize];
+    // The deviation of polar angle `a` from `target`, the shorter way round an interior
+    // vertex.
+    let deviation = |a: f64, target: f64| {
+        let x = a - target;
+        if polar.interior {
+            (x + 0.5 * total).rem_euclid(total) - 0.5 * total
+        } else {
+            x
+        }
+        .abs()
+    };
+    // The smallest deviation found each way: (u increasing, u decreasing).
+    let mut best = [f64::INFINITY; 2];
+    for (m, &(f, k)) in polar.fan.iter().enumerate() {
+        let t = tris[f as usize];
+        let (a, b) = (t[(k + 1) % 3] as usize, t[(k + 2) % 3] as usize);
+        let (va, vb) = (uv[a][1] - w[1], uv[b][1] - w[1]);
+        // The line crosses the opposite edge where v changes sign along it.
+        if va == vb || va * vb > 0.0 {
+            continue;
+        }
+        let lambda = va / (va - vb);
+        let du = (1.0 - lambda) * (uv[a][0] - w[0]) + lambda * (uv[b][0] - w[0]);
+        if du == 0.0 || du.is_nan() {
+            continue;
+        }
+        let ea = sub3(p[a], o);
+        let q = add3(ea, scale3(sub3(p[b], p[a]), lambda));
+        let psi = norm3(cross3(ea, q)).atan2(dot3(ea, q));
+        let angle = polar.start[m] + psi;
+        let (way, target) = if du > 0.0 {
+            (0, a0)
+        } else {
+            (1, a0 + 0.5 * total)
+        };
+        best[way] = best[way].min(deviation(angle, target));
+    }
+    let found: Vec<f64> = best.into_iter().filter(|x| x.is_finite()).collect();
+    found.into_iter().reduce(f64::max)
+}
+
 /// The warp generator through the seed, as the draped start traces it, along +u and along
 /// −u for at most `max_nodes` chords of `h` each way: its pieces (face, from, to), one per
 /// face it crosses, in order from the seed.
@@ -1206,6 +1270,35 @@ mod tests {
                     assert!(d < 1e-12, "θ {theta}: vertex {v} off by {d:e}");
                 }
             }
+        }
+    }
+
+    /// The yarn through a vertex: on a flat irregular sheet with uv the positions turned by
+    /// θ, the warp yarn through the centre runs at θ to the x axis, its deviation from a
+    /// grain along x is |θ| (both ways), and along the warp itself 0.
+    #[test]
+    fn yarn_deviation_is_the_angle_of_the_line_of_constant_v() {
+        let (mesh, _) = generate::irregular(16, 16, 0.3, 3, |s, t| [s, t, 0.0]);
+        let topology = Topology::new(&mesh);
+        let geometry = FaceGeometry::new(&mesh);
+        let centre = generate::grid_index(16, 8, 8);
+        for theta in [0.0f64, 0.2, -0.7, 2.5] {
+            // uv = R(−θ) x: the warp (∂/∂u) is the 3-D direction (cos θ, sin θ).
+            let (s, c) = theta.sin_cos();
+            let uv: Vec<[f64; 2]> = mesh
+                .positions()
+                .iter()
+                .map(|p| [c * p[0] + s * p[1], -s * p[0] + c * p[1]])
+                .collect();
+            let along_x =
+                yarn_deviation(&mesh, &topology, &geometry, &uv, centre, [1.0, 0.0, 0.0]).unwrap();
+            assert!(
+                (along_x - theta.abs()).abs() < 1e-12,
+                "θ {theta}: {along_x}"
+            );
+            let along =
+                yarn_deviation(&mesh, &topology, &geometry, &uv, centre, [c, s, 0.0]).unwrap();
+            assert!(along < 1e-12, "θ {theta}: {along}");
         }
     }
 

@@ -14,7 +14,7 @@ use super::lscm::lscm;
 use super::options::{Method, SolverOptions};
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::geometry::{cross3, dot3, norm3, scale3, sub3, uv_signed_area, FaceGeometry};
+use crate::geometry::{cross3, dot3, norm3, uv_signed_area, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
 use crate::metrics::FaceMetrics;
 
@@ -26,9 +26,11 @@ pub struct GrainReport {
     /// The seed vertex: the grain's vertex, else the vertex nearest the area centroid (or
     /// the middle of the grain curve or the seeding line).
     pub vertex: u32,
-    /// Angle in degrees between `direction` and the final warp at `vertex` (the 3-D image
-    /// of ∂/∂u, area-averaged over the faces around it); NaN when the uv is degenerate
-    /// there.
+    /// Angle in degrees between `direction` and the final warp yarn through `vertex` (the
+    /// line of constant v through it): the larger of its deviations from the grain where
+    /// it leaves the vertex with u increasing and, measured from the grain's straight
+    /// continuation, with u decreasing; angles on the surface in the vertex's polar chart
+    /// (see `drape::yarn_deviation`). NaN when the uv is degenerate there.
     pub angle_deg: f64,
 }
 
@@ -156,7 +158,7 @@ pub struct DrapedStart {
 
 /// The draped start (see the module docs). Falls back to LSCM turned so that its warp at
 /// the seed runs along the grain when the net reaches fewer than two vertices or its fill
-/// folds.
+/// folds (the solver then holds the yarn through the seed by the whole grain line).
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -299,7 +301,7 @@ fn keep_consistent(
 }
 
 /// Rotates `uv` about the seed so that its warp there runs along the seed's direction.
-fn turn_to_grain(
+pub fn turn_to_grain(
     mesh: &Mesh,
     topology: &Topology,
     geometry: &FaceGeometry,
@@ -330,19 +332,42 @@ pub fn report(
     seed: &Seed,
     uv: &[[f64; 2]],
 ) -> GrainReport {
-    let nrm = drape::vertex_normal(mesh, topology, seed.vertex);
-    let angle_deg = drape::warp_direction(mesh, topology, geometry, uv, seed.vertex)
-        .map(|w| {
-            // In the tangent plane at the vertex, where the grain was projected: the
-            // faces around it tilt, and their mean warp leaves the plane a little.
-            let w = sub3(w, scale3(nrm, dot3(w, nrm)));
-            let g = seed.direction;
-            norm3(cross3(w, g)).atan2(dot3(w, g)).to_degrees()
-        })
-        .unwrap_or(f64::NAN);
+    let angle_deg =
+        drape::yarn_deviation(mesh, topology, geometry, uv, seed.vertex, seed.direction)
+            .map_or(f64::NAN, f64::to_degrees);
     GrainReport {
         direction: seed.direction,
         vertex: seed.vertex,
         angle_deg,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate;
+
+    /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the net's fill folds:
+    /// the draped start is the turned LSCM fallback (the integration tests check that its
+    /// grain is still kept), while the milder one of amplitude 0.15 keeps the net.
+    #[test]
+    fn a_strongly_curved_egg_crate_falls_back() {
+        for (amplitude, falls_back) in [(0.3, true), (0.15, false)] {
+            let mesh = generate::egg_crate(32, amplitude, 1.0);
+            let topology = Topology::new(&mesh);
+            let geometry = FaceGeometry::new(&mesh);
+            let mut c = Constraints::new();
+            c.set_grain([0.0, 1.0, 0.0], None);
+            let options = SolverOptions::default();
+            let seed = seed_for(&mesh, &topology, &geometry, &c, options.method)
+                .unwrap()
+                .unwrap();
+            let start = draped_uv(&mesh, &topology, &geometry, &c, &seed, &options).unwrap();
+            assert_eq!(
+                start.net_reached.is_none(),
+                falls_back,
+                "amplitude {amplitude}"
+            );
+        }
     }
 }

@@ -22,15 +22,19 @@ use super::drape::{self, Seed};
 use crate::geometry::{dot3, norm3, sub3, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
 
-/// Chords of the generator each way from the grain vertex that carry the penalty: long
-/// enough to give the line a lever arm against rotation, short enough that a strongly
-/// curved piece is not forced to follow one geodesic across its whole width.
-pub const GRAIN_LINE_NODES: usize = 4;
+/// Chords of the generator each way from the grain vertex that carry the penalty. One is
+/// enough to hold the yarn through the grain vertex on the grain and leaves the rest of
+/// the piece to the objective: measured against four (default options, grain along the
+/// principal or natural axis), error_avg on the shared hemisphere 3.7e-4 against 7.1e-4,
+/// cathead 1.8e-2 against 1.9e-2, the generated bodice 4.1e-6 against 4.4e-6, the yarn
+/// through the seed within 0.001° of the grain either way; a longer line holds a strongly
+/// curved piece to one geodesic across its width.
+pub const GRAIN_LINE_NODES: usize = 1;
 
 /// The penalty's stiffness relative to a face's own (see the module docs). Measured on the
-/// hemisphere (grain along its principal axis): 1e2 / 1e3 / 1e4 leave the warp 0.54° /
-/// 0.51° / 0.12° off the grain at the seed (3.1° without), error_avg 6.2e-4 / 6.0e-4 /
-/// 5.7e-4.
+/// hemisphere (grain along its principal axis, a four-chord line, the warp averaged over
+/// the faces around the seed): 1e2 / 1e3 / 1e4 leave the warp 0.54° / 0.51° / 0.12° off
+/// the grain at the seed (3.1° without), error_avg 6.2e-4 / 6.0e-4 / 5.7e-4.
 pub const GRAIN_LINE_WEIGHT: f64 = 1e4;
 
 /// Per face, the 3×3 quadratic form on the v of its corners that the grain line adds.
@@ -45,8 +49,9 @@ pub struct GrainLine {
 impl GrainLine {
     /// The grain line of `seed` on `mesh` (the solver's working mesh) with chord `h`, each
     /// way as far as the faces it enters have every corner `reached` (`#V`) by the net:
-    /// beyond, the start's uv is the fill's, whose warp is not the generator. Empty when no
-    /// chord qualifies.
+    /// beyond, the start's uv is the fill's, whose warp is not the generator (a start that
+    /// is not the net at all passes every vertex as reached). Empty when no chord
+    /// qualifies.
     pub fn new(
         mesh: &Mesh,
         topology: &Topology,

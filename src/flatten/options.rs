@@ -33,7 +33,8 @@ pub enum StopRule {
     /// When the result has settled (the default): the objective fell by at most 2 % over
     /// the last 40 iterations (a windowed relative function-value test), or the objective
     /// per unit area is at rounding level (an exact piece), or the relative uv change is
-    /// below a thousandth of `tolerance` (nothing moves any more). See `flatten::stop`.
+    /// below a thousandth of `tolerance` while the objective fell by at most 0.05 % in the
+    /// last iteration (nothing moves any more). See `flatten::stop`.
     #[default]
     Quality,
     /// The paper's rule: when the relative uv change of one iteration falls below

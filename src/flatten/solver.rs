@@ -12,7 +12,7 @@ use super::anderson::Anderson;
 use super::drape::default_yarn_length;
 use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
-use super::grain::{draped_uv, seed_for, GrainReport};
+use super::grain::{draped_uv, seed_for, turn_to_grain, GrainReport};
 use super::grain_line::GrainLine;
 use super::injective::{faces_max_step, outline_contact, STEP_FRACTION};
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
@@ -21,7 +21,7 @@ use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
-use super::stop::{objective_settled, MOTION_FLOOR};
+use super::stop::{motion_floor_allowed, objective_settled, MOTION_FLOOR};
 use super::tutte::tutte_embedding;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
@@ -270,7 +270,7 @@ impl Solver {
         }
         self.timings.lscm += before + uv.1;
         self.start_from(uv.0?.0);
-        self.make_start_injective()
+        self.make_start_injective().map(|_| ())
     }
 
     /// Starts from the draped net (see `grain`): a compass Chebyshev net walked on the
@@ -315,26 +315,35 @@ impl Solver {
             self.global = Some(global?);
         }
         let start = start?;
-        if with_line {
-            // Only a start the net gave has the line as its warp yarn (a turned LSCM
-            // start does not), and only as far as the net reached.
-            let line = start.net_reached.as_ref().map(|reached| {
-                let h = default_yarn_length(self.work_mesh(), &self.topology);
-                GrainLine::new(
-                    self.work_mesh(),
-                    &self.topology,
-                    &self.geometry,
-                    &seed,
-                    h,
-                    reached,
-                )
-            });
-            self.set_grain_line(line.filter(|l| !l.is_empty()));
-        }
         self.timings.lscm += seconds;
-        let uv = start.uv;
-        self.start_from(uv);
-        self.make_start_injective()
+        self.start_from(start.uv);
+        let replaced = self.make_start_injective()?;
+        if replaced && self.constraints.pins().is_empty() {
+            // The Tutte start, like the LSCM fallback, is turned onto the grain.
+            let mesh = self.normalised.as_ref().unwrap_or(&self.mesh);
+            turn_to_grain(mesh, &self.topology, &self.geometry, &seed, &mut self.uv);
+            self.publish_uv();
+        }
+        if with_line {
+            // A start the net gave has the line as its warp yarn as far as the net
+            // reached; any other start (LSCM or Tutte turned onto the grain) gets the
+            // whole line, which the iterations then make a warp yarn.
+            let reached = match start.net_reached {
+                Some(reached) if !replaced => reached,
+                _ => vec![true; self.mesh.vertex_count()],
+            };
+            let h = default_yarn_length(self.work_mesh(), &self.topology);
+            let line = GrainLine::new(
+                self.work_mesh(),
+                &self.topology,
+                &self.geometry,
+                &seed,
+                h,
+                &reached,
+            );
+            self.set_grain_line((!line.is_empty()).then_some(line));
+        }
+        Ok(())
     }
 
     /// The start `step` and `flatten` make when no uv is set: [`Solver::init_drape`] when
@@ -349,21 +358,21 @@ impl Solver {
     }
 
     /// With `injective` (not for the LSCM method), replaces a folding start by the Tutte
-    /// embedding when no constraint forbids it.
-    fn make_start_injective(&mut self) -> Result<()> {
+    /// embedding when no constraint forbids it; returns whether it did.
+    fn make_start_injective(&mut self) -> Result<bool> {
         if !self.options.injective || self.options.method == Method::Lscm {
-            return Ok(());
+            return Ok(false);
         }
         let c = &self.constraints;
         let constrained = !c.pins().is_empty() || !c.lines(0).is_empty() || !c.lines(1).is_empty();
         if constrained || self.start_is_injective() {
-            return Ok(());
+            return Ok(false);
         }
         let t = Instant::now();
         let uv = tutte_embedding(self.work_mesh(), &self.topology, self.geometry.total_area)?;
         self.timings.lscm += t.elapsed().as_secs_f64();
         self.start_from(uv);
-        Ok(())
+        Ok(true)
     }
 
     /// No face of `uv` is inverted or collapsed and no two outline edges meet (the count
@@ -584,7 +593,7 @@ impl Solver {
             StopRule::Quality => {
                 // In the solver's units, where neither the objectives nor the area underflow.
                 let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t]);
-                change < o.tolerance * MOTION_FLOOR
+                (change < o.tolerance * MOTION_FLOOR && motion_floor_allowed(&self.energies))
                     || energy_stalled
                     || objective_settled(&self.energies, area)
             }

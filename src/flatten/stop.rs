@@ -10,7 +10,9 @@
 //! first stall. Two floors keep it from running on where there is nothing left to gain:
 //! the objective per unit area at rounding level (an exact net or a developable piece),
 //! and the motion rule at a thousandth of the motion tolerance (a piece that no longer
-//! moves at all).
+//! moves at all) while the objective no longer falls faster than the settled rate: near
+//! an exact net the uv moves little per iteration while the objective still falls by a
+//! fixed fraction each time (linear convergence to error 0), which is not settled.
 
 /// Iterations the objective's decrease is measured over.
 pub const QUALITY_WINDOW: usize = 40;
@@ -27,6 +29,17 @@ pub const OBJECTIVE_FLOOR: f64 = 1e-20;
 
 /// The quality rule's motion floor as a fraction of the motion tolerance.
 pub const MOTION_FLOOR: f64 = 1e-3;
+
+/// Whether the motion floor may stop the run: the last iteration lowered the objective
+/// (`history` as for [`objective_settled`]) by at most the settled average rate,
+/// [`QUALITY_DECREASE`] / [`QUALITY_WINDOW`] of its value. A history of one entry has no
+/// decrease to measure and does not hold the floor back.
+pub fn motion_floor_allowed(history: &[f64]) -> bool {
+    match history {
+        [.., before, last] => before - last <= QUALITY_DECREASE / QUALITY_WINDOW as f64 * before,
+        _ => true,
+    }
+}
 
 /// Whether the objective history (`history[0]` the start's objective, one entry per
 /// iteration after it, non-increasing) has settled by the windowed relative-decrease
@@ -110,5 +123,17 @@ mod tests {
         assert!(objective_settled(&[1.0, 1e-21], 1.0));
         assert!(!objective_settled(&[1.0, 1e-21], 1e-3));
         assert!(!objective_settled(&[], 1.0));
+    }
+
+    /// The motion floor is held back while the objective falls faster than 0.05 % per
+    /// iteration (an exact net approached at 25 % per iteration), not at or below it.
+    #[test]
+    fn motion_floor_waits_for_the_objective() {
+        assert!(!motion_floor_allowed(&[1e-10, 0.75e-10]));
+        assert!(!motion_floor_allowed(&[1.0, 1.0 - 6e-4]));
+        assert!(motion_floor_allowed(&[1.0, 1.0 - 4e-4]));
+        assert!(motion_floor_allowed(&[1.0, 1.0]));
+        assert!(motion_floor_allowed(&[1.0]));
+        assert!(motion_floor_allowed(&[]));
     }
 }

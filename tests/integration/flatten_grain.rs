@@ -371,3 +371,285 @@ fn the_grain_line_holds_the_warp_on_a_dome() {
         assert!(e <= 2.0 * e0, "{deg}°: {e:e} against {e0:e}");
     }
 }
+
+/// The cylinder part with the grain along the axis under the default options (the quality
+/// stop rule): the exact development, the warp parallel to the axis on every face. The
+/// quality rule's motion floor used to stop this run after 13 iterations at error_avg
+/// 1.3e-11 while the objective still fell by a quarter per iteration.
+#[test]
+fn cylinder_grain_by_default_is_exact_and_parallel_to_the_axis() {
+    let (mesh, _) = generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0);
+    let s = run(&mesh, &grain([0.0, 1.0, 0.0]), &SolverOptions::default());
+    let e = s.error();
+    let worst = warp_angles_to(&mesh, s.uv(), [0.0, 1.0, 0.0])
+        .into_iter()
+        .fold(0.0, f64::max);
+    println!(
+        "cylinder by default: {} iterations, error_avg {:e}, worst warp angle {worst:e}°",
+        s.iterations(),
+        e.error_avg
+    );
+    assert!(e.error_avg <= 1e-12, "error_avg {:e}", e.error_avg);
+    assert!(
+        worst <= 1e-4,
+        "the warp is {worst}° off the axis on some face"
+    );
+}
+
+/// The largest-variance direction of the vertices (the grain the benchmark gives the
+/// shared meshes).
+fn principal_axis(mesh: &Mesh) -> [f64; 3] {
+    let p = mesh.positions();
+    let n = p.len() as f64;
+    let c: [f64; 3] = std::array::from_fn(|k| p.iter().map(|q| q[k]).sum::<f64>() / n);
+    let m: [[f64; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| p.iter().map(|q| (q[i] - c[i]) * (q[j] - c[j])).sum())
+    });
+    let mut v = [1.0, 0.7, 0.3];
+    for _ in 0..200 {
+        let w: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| m[i][j] * v[j]).sum());
+        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        v = w.map(|x| x / l);
+    }
+    v
+}
+
+/// Flattens with and without `grain` by default and checks the grain's targets: the warp
+/// yarn through the seed within 0.5° of the grain, error_avg at most twice that without a
+/// grain, and no fold or outline crossing where the piece without a grain has none.
+fn check_grain_kept(name: &str, mesh: &Mesh, direction: [f64; 3]) {
+    let o = SolverOptions::default();
+    let s = run(mesh, &grain(direction), &o);
+    let plain = run(mesh, &Constraints::new(), &o);
+    let r = s.grain_report().unwrap();
+    let (e, e0) = (s.error(), plain.error());
+    println!(
+        "{name}: grain {r:?}, error_avg {:e} in {} iterations (flipped {}, overlaps {}); \
+         without grain {:e} in {} (flipped {}, overlaps {})",
+        e.error_avg,
+        s.iterations(),
+        e.flipped,
+        e.overlaps,
+        e0.error_avg,
+        plain.iterations(),
+        e0.flipped,
+        e0.overlaps
+    );
+    assert!(r.angle_deg <= 0.5, "{name}: warp {}° off", r.angle_deg);
+    assert!(
+        e.error_avg <= 2.0 * e0.error_avg,
+        "{name}: {:e} against {:e}",
+        e.error_avg,
+        e0.error_avg
+    );
+    if e0.flipped == 0 && e0.overlaps == 0 {
+        assert_eq!((e.flipped, e.overlaps), (0, 0), "{name}");
+    }
+}
+
+/// Pieces on which the draped start falls back to LSCM turned onto the grain (the net's
+/// fill folds; see the unit test in `grain`): the grain line along the warp generator
+/// still holds the yarn through the seed on the grain. Without it the warp at the seed
+/// drifted off the grain during the iterations.
+#[test]
+fn fallback_starts_keep_the_grain_at_the_seed() {
+    check_grain_kept(
+        "egg crate 0.3",
+        &generate::egg_crate(32, 0.3, 1.0),
+        [0.0, 1.0, 0.0],
+    );
+    check_grain_kept(
+        "egg crate 0.15 × 2",
+        &generate::egg_crate(32, 0.15, 2.0),
+        [0.0, 1.0, 0.0],
+    );
+    for name in ["cathead.obj", "Octo_cut2.obj"] {
+        let Some(mesh) = shared_mesh(name) else {
+            return;
+        };
+        check_grain_kept(name, &mesh, principal_axis(&mesh));
+    }
+}
+
+/// pringles2, whose ring at the seed folds by ±9° (its faces' warps disagree by 3.6°):
+/// the warp yarn through the seed (the line of constant v) follows the grain.
+#[test]
+fn pringles2_yarn_through_the_seed_follows_the_grain() {
+    let Some(mesh) = shared_mesh("pringles2.obj") else {
+        return;
+    };
+    check_grain_kept("pringles2", &mesh, principal_axis(&mesh));
+}
+
+/// A B-spline-like panel (0.5 × 0.5, gently doubly curved) with the grain along its side
+/// edges (y), as a FreeCAD user sets it: the warp runs along the two side edges at every
+/// height and along y on every face, within the piece's total absolute curvature (the sum
+/// of |angle defect| over its interior vertices, 1.2°): on a plane the net is the square
+/// grid and the warp is exactly parallel to the edges, and it is the curvature that turns
+/// the yarns of a Chebyshev net away from the seed's direction (the yarn angles of a net
+/// quadrilateral change by its integral curvature, Hazzidakis's formula). Without a grain
+/// the warp runs at 45° to the edges.
+#[test]
+fn spline_panel_warp_runs_along_its_edges() {
+    let mesh = generate::spline_panel(24, 9);
+    let (curvature, turning) = absolute_curvature_deg(&mesh);
+    let tolerance = [curvature + turning[0], curvature + turning[1]];
+    for with in [true, false] {
+        let c = if with {
+            grain([0.0, 1.0, 0.0])
+        } else {
+            Constraints::new()
+        };
+        let s = run(&mesh, &c, &SolverOptions::default());
+        // Per face touching a side edge (x = 0 or x = 0.5) with an edge on it: the angle
+        // between the warp and that boundary edge, oriented along +y.
+        let mut sides = [Vec::new(), Vec::new()];
+        for (side, y, angle) in warp_angles_to_edges(&mesh, s.uv()).into_iter().flatten() {
+            sides[side].push((y, angle));
+        }
+        // On every face, the angle to y projected onto the face's plane.
+        let worst_face = mesh
+            .triangles()
+            .iter()
+            .map(|&t| warp_angle_in_face(&mesh, s.uv(), t, [0.0, 1.0, 0.0]))
+            .fold(0.0, f64::max);
+        for side in &mut sides {
+            side.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let samples: Vec<Vec<(f64, f64)>> = sides
+            .iter()
+            .map(|side| {
+                let k = side.len();
+                [0, k / 4, k / 2, 3 * k / 4, k - 1]
+                    .map(|i| side[i])
+                    .to_vec()
+            })
+            .collect();
+        let worst_side = sides
+            .clone()
+            .map(|side| side.iter().map(|x| x.1).fold(0.0, f64::max));
+        println!(
+            "spline panel, grain {with}: warp to the side edges at (y, °) x = 0 {:.3?}, \
+             x = 0.5 {:.3?}; worst on the edges {worst_side:.3?}° (tolerance {tolerance:.3?}°), \
+             worst face to y {worst_face:.3}° (tolerance {curvature:.3}°)",
+            samples[0], samples[1]
+        );
+        assert!(sides.iter().all(|s| s.len() >= 24), "side faces found");
+        if with {
+            assert!(s.grain_report().unwrap().angle_deg <= 0.5);
+            for k in 0..2 {
+                assert!(
+                    worst_side[k] <= tolerance[k],
+                    "side {k}: {}°",
+                    worst_side[k]
+                );
+            }
+            assert!(worst_face <= curvature, "{worst_face}° on a face");
+        } else {
+            assert!(worst_side[0] > 10.0, "without a grain: {worst_side:?}°");
+        }
+    }
+}
+
+/// Per face: for a face with an edge on the side x = min (side 0) or x = max (side 1) of
+/// the piece, (side, y of the edge's middle, angle in degrees between the warp and the
+/// edge oriented along +y); `None` for the other faces.
+fn warp_angles_to_edges(mesh: &Mesh, uv: &[[f64; 2]]) -> Vec<Option<(usize, f64, f64)>> {
+    let p = mesh.positions();
+    let xs = p.iter().map(|q| q[0]);
+    let (lo, hi) = (
+        xs.clone().fold(f64::INFINITY, f64::min),
+        xs.fold(f64::NEG_INFINITY, f64::max),
+    );
+    mesh.triangles()
+        .iter()
+        .map(|t| {
+            let (side, a, b) = (0..3).find_map(|k| {
+                let (a, b) = (p[t[k] as usize], p[t[(k + 1) % 3] as usize]);
+                [lo, hi]
+                    .iter()
+                    .position(|&x| a[0] == x && b[0] == x)
+                    .map(|side| (side, a, b))
+            })?;
+            let edge = if b[1] > a[1] { sub(b, a) } else { sub(a, b) };
+            Some((
+                side,
+                0.5 * (a[1] + b[1]),
+                warp_angle_in_face(mesh, uv, *t, edge),
+            ))
+        })
+        .collect()
+}
+
+/// The angle in degrees between the warp of face `t` and `d` projected onto its plane.
+fn warp_angle_in_face(mesh: &Mesh, uv: &[[f64; 2]], t: [u32; 3], d: [f64; 3]) -> f64 {
+    let p = mesh.positions();
+    let [a, b, c] = t.map(|v| p[v as usize]);
+    let (e, f) = (sub(b, a), sub(c, a));
+    let n = [
+        e[1] * f[2] - e[2] * f[1],
+        e[2] * f[0] - e[0] * f[2],
+        e[0] * f[1] - e[1] * f[0],
+    ];
+    let k = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) / (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    let d = [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]];
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let face = Mesh::new(p.to_vec(), vec![t]).expect("one face");
+    warp_angles_to(&face, uv, d.map(|x| x / l))[0]
+}
+
+/// The piece's discrete curvature in degrees: Σ |2π − angle sum| over the interior
+/// vertices, and per side x = min / x = max, Σ |π − angle sum| over the boundary
+/// vertices strictly inside that side (the side's geodesic turning).
+fn absolute_curvature_deg(mesh: &Mesh) -> (f64, [f64; 2]) {
+    let p = mesh.positions();
+    let n = p.len();
+    let mut angle = vec![0.0; n];
+    let mut edges = std::collections::HashMap::new();
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            let (e, f) = (
+                sub(p[b as usize], p[a as usize]),
+                sub(p[c as usize], p[a as usize]),
+            );
+            let cross = [
+                e[1] * f[2] - e[2] * f[1],
+                e[2] * f[0] - e[0] * f[2],
+                e[0] * f[1] - e[1] * f[0],
+            ];
+            let s = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
+            angle[a as usize] += s.atan2(e[0] * f[0] + e[1] * f[1] + e[2] * f[2]);
+            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    let mut boundary = vec![false; n];
+    for ((a, b), count) in edges {
+        if count == 1 {
+            boundary[a as usize] = true;
+            boundary[b as usize] = true;
+        }
+    }
+    let pi = std::f64::consts::PI;
+    let interior: f64 = (0..n)
+        .filter(|&v| !boundary[v])
+        .map(|v| (2.0 * pi - angle[v]).abs())
+        .sum();
+    let (xs, ys) = (p.iter().map(|q| q[0]), p.iter().map(|q| q[1]));
+    let (lo, hi) = (
+        xs.clone().fold(f64::INFINITY, f64::min),
+        xs.fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (bottom, top) = (
+        ys.clone().fold(f64::INFINITY, f64::min),
+        ys.fold(f64::NEG_INFINITY, f64::max),
+    );
+    let side = |x: f64| {
+        (0..n)
+            .filter(|&v| boundary[v] && p[v][0] == x && p[v][1] != bottom && p[v][1] != top)
+            .map(|v| (pi - angle[v]).abs())
+            .sum::<f64>()
+            .to_degrees()
+    };
+    (interior.to_degrees(), [side(lo), side(hi)])
+}
