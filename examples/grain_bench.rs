@@ -81,6 +81,17 @@ fn main() {
         generate::sphere_fishnet(7, 0.1, 1.0).0,
         [1.0, 0.0, 0.0],
     ));
+    // Curved enough that the net's fill folds: the draped start falls back to LSCM.
+    pieces.push((
+        "egg_crate(32, 0.3, 1)".into(),
+        generate::egg_crate(32, 0.3, 1.0),
+        y,
+    ));
+    pieces.push((
+        "egg_crate(32, 0.15, 2)".into(),
+        generate::egg_crate(32, 0.15, 2.0),
+        y,
+    ));
     pieces.push((
         "cylinder_patch(12, 16)".into(),
         generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0).0,

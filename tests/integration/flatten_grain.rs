@@ -481,17 +481,37 @@ fn pringles2_yarn_through_the_seed_follows_the_grain() {
     check_grain_kept("pringles2", &mesh, principal_axis(&mesh));
 }
 
-/// A B-spline-like panel (0.5 × 0.5, gently doubly curved) with the grain along its side
-/// edges (y), as a FreeCAD user sets it: the warp runs along the two side edges at every
-/// height and along y on every face, within the piece's total absolute curvature (the sum
-/// of |angle defect| over its interior vertices, 1.2°): on a plane the net is the square
-/// grid and the warp is exactly parallel to the edges, and it is the curvature that turns
-/// the yarns of a Chebyshev net away from the seed's direction (the yarn angles of a net
-/// quadrilateral change by its integral curvature, Hazzidakis's formula). Without a grain
-/// the warp runs at 45° to the edges.
+/// A B-spline-like panel (0.5 × 0.5, gently doubly curved; also as 300 × 200 mm) with the
+/// grain along its side edges (y), as a FreeCAD user sets it: the warp runs along the two
+/// side edges at every height and along y on every face, within the piece's total absolute
+/// curvature (the sum of |angle defect| over its interior vertices, 1.2° / 1.3°): on a
+/// plane the net is the square grid and the warp is exactly parallel to the edges, and it
+/// is the curvature that turns the yarns of a Chebyshev net away from the seed's direction
+/// (the yarn angles of a net quadrilateral change by its integral curvature, Hazzidakis's
+/// formula); against a side edge, that edge's own geodesic turning (Σ |π − angle sum|
+/// along it) is added, since the edge is not a yarn and turns on the surface by that much.
+/// Without a grain the warp runs at 45° (56° in millimetres) to the edges.
 #[test]
 fn spline_panel_warp_runs_along_its_edges() {
-    let mesh = generate::spline_panel(24, 9);
+    let panel = generate::spline_panel(24, 9);
+    // The same shape as a 300 × 200 mm panel with 40 mm of rise (FreeCAD's units).
+    let millimetres = Mesh::new(
+        panel
+            .positions()
+            .iter()
+            .map(|p| [600.0 * p[0], 400.0 * p[1], 500.0 * p[2]])
+            .collect(),
+        panel.triangles().to_vec(),
+    )
+    .unwrap();
+    for (name, mesh) in [("0.5 × 0.5", panel), ("300 × 200 mm", millimetres)] {
+        check_warp_along_side_edges(name, &mesh);
+    }
+}
+
+/// See [`spline_panel_warp_runs_along_its_edges`].
+fn check_warp_along_side_edges(name: &str, mesh: &Mesh) {
+    let mesh = mesh.clone();
     let (curvature, turning) = absolute_curvature_deg(&mesh);
     let tolerance = [curvature + turning[0], curvature + turning[1]];
     for with in [true, false] {
@@ -529,8 +549,8 @@ fn spline_panel_warp_runs_along_its_edges() {
             .clone()
             .map(|side| side.iter().map(|x| x.1).fold(0.0, f64::max));
         println!(
-            "spline panel, grain {with}: warp to the side edges at (y, °) x = 0 {:.3?}, \
-             x = 0.5 {:.3?}; worst on the edges {worst_side:.3?}° (tolerance {tolerance:.3?}°), \
+            "spline panel {name}, grain {with}: warp to the side edges at (y, °) x = min {:.3?}, \
+             x = max {:.3?}; worst on the edges {worst_side:.3?}° (tolerance {tolerance:.3?}°), \
              worst face to y {worst_face:.3}° (tolerance {curvature:.3}°)",
             samples[0], samples[1]
         );
