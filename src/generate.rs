@@ -981,3 +981,61 @@ pub fn spline_panel(n: usize, seed: u64) -> Mesh {
     })
     .0
 }
+
+/// The panels of a tube around the y axis cut along rulings: a torso 0.6 high (y up),
+/// radius 0.15 at bust and hips narrowing to 0.13 at the waist (y = 0.25), with two bust
+/// bulges of height 0.03 on the front when `bust` (around φ = ±0.4 at y = 0.42, φ measured
+/// from the centre front +z towards +x). Panel k spans φ ∈ [cuts[k], cuts[k + 1]], the last
+/// one up to cuts[0] + 2π, as an `nx × ny` [`grid`] (i around the tube, j up it), normal
+/// outward. So panel k's column i = nx (vertices [`grid_index`]`(nx, nx, j)`) is the same
+/// 3-D curve as panel k + 1's column i = 0: the seams between neighbouring panels. One cut
+/// gives one panel whose columns 0 and nx are sewn to each other.
+pub fn tube_panels(cuts: &[f64], nx: usize, ny: usize, bust: bool) -> Vec<Mesh> {
+    assert!(!cuts.is_empty() && cuts.windows(2).all(|w| w[0] < w[1]));
+    assert!(cuts[cuts.len() - 1] < cuts[0] + 2.0 * PI);
+    let surface = move |phi: f64, y: f64| {
+        let waist = 0.13 + 0.02 * ((y - 0.25) / 0.35).powi(2).min(1.0);
+        let bump = |c: f64| {
+            let d = waist * (phi - c);
+            (-(d * d + (y - 0.42).powi(2)) / 0.004).exp()
+        };
+        let r = waist
+            + if bust {
+                0.03 * (bump(0.4) + bump(-0.4))
+            } else {
+                0.0
+            };
+        [r * phi.sin(), y, r * phi.cos()]
+    };
+    (0..cuts.len())
+        .map(|k| {
+            let from = cuts[k];
+            let to = cuts.get(k + 1).copied().unwrap_or(cuts[0] + 2.0 * PI);
+            grid(nx, ny, |s, t| surface(from + s * (to - from), 0.6 * t))
+        })
+        .collect()
+}
+
+/// The two-piece bodice of [`tube_panels`]: the front (φ ∈ [−π/2, π/2], with the bust
+/// bulges) and the back (φ ∈ [π/2, 3π/2], plain: the bulges have decayed to below 1e-4
+/// there), cut at both side seams. Seams: front column nx with back column 0 (φ = π/2),
+/// back column nx with front column 0 (φ = −π/2).
+pub fn bodice_tube(nx: usize, ny: usize) -> [Mesh; 2] {
+    let mut panels = tube_panels(&[-0.5 * PI, 0.5 * PI], nx, ny, true);
+    let back = panels.pop().expect("two panels");
+    [panels.pop().expect("two panels"), back]
+}
+
+/// A sleeve: a tube around the y axis, 0.55 long, radius 0.09 at the top tapering to 0.06
+/// at the wrist, with an elbow bulge of height 0.02 off the centre (φ = 1, y = 0.3), cut
+/// along the underarm φ = ±π: an `nx × ny` [`grid`] whose columns i = 0 and i = nx are the
+/// same 3-D curve, sewn to each other. Normal outward.
+pub fn sleeve_tube(nx: usize, ny: usize) -> Mesh {
+    grid(nx, ny, |s, t| {
+        let (phi, y) = (PI * (2.0 * s - 1.0), 0.55 * t);
+        let taper = 0.09 - 0.03 * t;
+        let d = taper * (phi - 1.0);
+        let r = taper + 0.02 * (-(d * d + (y - 0.3).powi(2)) / 0.003).exp();
+        [r * phi.sin(), y, r * phi.cos()]
+    })
+}

@@ -22,6 +22,7 @@ pub mod error;
 pub mod export;
 pub mod ffi;
 pub mod flatten;
+pub mod garment;
 pub mod generate;
 pub mod geometry;
 pub mod isolines;
@@ -40,6 +41,7 @@ pub use error::{Error, ErrorKind, Result};
 pub use flatten::{
     flatten, GrainReport, LscmWeighting, Method, Report, Solver, SolverOptions, StopRule,
 };
+pub use garment::{Garment, GarmentOptions, GarmentSolution};
 pub use isolines::{Axis, Isoline, Net};
 pub use mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Mesh, ValidationReport};
 pub use metrics::{ErrorSummary, FaceMetrics};

@@ -19,6 +19,8 @@ mod deform;
 mod export;
 #[path = "weft/flatten.rs"]
 mod flatten;
+#[path = "weft/garment.rs"]
+mod garment;
 #[path = "weft/isolines.rs"]
 mod isolines;
 #[path = "weft/output.rs"]
@@ -60,6 +62,9 @@ enum Command {
     Export(export::ExportArgs),
     /// Deform a flattened OBJ in 3D keeping yarn lengths (handles `vertex x y z`, 0-based)
     Deform(deform::DeformArgs),
+    /// Flatten the pieces of a garment jointly (sewn seams of equal length); writes
+    /// OUTDIR/NAME.obj per piece, OUTDIR/garment.svg and OUTDIR/garment.dxf
+    Garment(garment::GarmentArgs),
 }
 
 /// A failure the binary reports: the exit status and a one-line message.
@@ -155,6 +160,7 @@ fn main() -> ExitCode {
         Command::Isolines(args) => isolines::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Deform(args) => deform::run(&args),
+        Command::Garment(args) => garment::run(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),

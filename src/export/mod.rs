@@ -7,6 +7,7 @@
 //! - [`dxf`]: the pattern piece as DXF R12 (AC1009), with named layers or with the
 //!   AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain line, 8 internal lines, 14 sew line).
 //!
+//! - [`sheet`]: several pieces side by side on one sheet (a garment), SVG and DXF.
 //! - [`atomic`]: how every file is written ([`write_file`]): through a temporary file
 //!   renamed over the path, so a failed write keeps the old file.
 //!
@@ -16,6 +17,7 @@
 pub mod atomic;
 pub mod dxf;
 pub mod obj;
+pub mod sheet;
 pub mod svg;
 
 pub use self::atomic::write_file;

@@ -100,7 +100,7 @@ impl Frame {
 }
 
 /// A number with at most 6 decimals and no trailing zeros (micrometre resolution in mm).
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     let s = format!("{:.6}", x);
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" || s.is_empty() {
@@ -111,7 +111,7 @@ fn num(x: f64) -> String {
 }
 
 /// XML text escaping.
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

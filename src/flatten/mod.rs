@@ -5,7 +5,7 @@
 //! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
 //! - the loop and the step API: [`solver`]; when it stops: [`stop`]
 
-mod anderson;
+pub(crate) mod anderson;
 pub mod chebyshev;
 mod chebyshev_batch;
 pub mod conditioning;
@@ -15,7 +15,7 @@ mod grain;
 mod grain_line;
 pub mod injective;
 pub mod layout;
-mod local_step;
+pub(crate) mod local_step;
 pub mod lscm;
 mod options;
 pub mod pins;

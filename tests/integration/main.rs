@@ -49,6 +49,8 @@ mod flatten_monotone;
 mod flatten_shared_meshes;
 mod flatten_step_api;
 mod flatten_stop_rule;
+mod garment;
+mod garment_cli;
 mod generate_benchmark_meshes;
 mod mesh_readers;
 mod mesh_stl;

@@ -1,0 +1,316 @@
+//! `weft garment`: flattens the pieces of a garment jointly (seams of equal length) and
+//! writes OUTDIR/NAME.obj per piece, OUTDIR/garment.svg and OUTDIR/garment.dxf.
+//!
+//! Everything is read, checked, solved and drawn before OUTDIR is touched: bad input
+//! (exit 2) writes nothing there.
+
+use crate::export::UnitsArg;
+use crate::output::{self, Out};
+use crate::Failure;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use weft::export::sheet::{notch_length, sheet_dxf, sheet_svg, SheetPiece};
+use weft::export::{DxfOptions, SvgOptions, Units};
+use weft::garment::{notches, sheet_layout, Garment, GarmentOptions, GarmentSolution};
+use weft::{Piece, PieceOptions, SolverOptions};
+
+#[derive(Args, Debug)]
+pub struct GarmentArgs {
+    /// The garment file (JSON: pieces with their meshes, seams as vertex paths)
+    pub input: PathBuf,
+    /// Output folder (created if missing): NAME.obj per piece, garment.svg, garment.dxf
+    #[arg(short, long, value_name = "OUTDIR")]
+    pub output: PathBuf,
+    /// Print the report as one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+    /// No summary on stderr
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Drawing unit of the SVG and DXF
+    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
+    pub units: UnitsArg,
+    /// Drawing units per uv (mesh) unit, e.g. 1000 for a mesh in metres drawn in mm
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub scale: f64,
+    /// Notch spacing along the seams in mesh units [default: 10 cm on the drawing, i.e.
+    /// 100 mm / (scale · the unit in mm)]
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub notch_spacing: Option<f64>,
+    /// Seam weight relative to the fabric's (larger: seam lengths closer)
+    #[arg(
+        long,
+        value_name = "W",
+        default_value_t = 1000.0,
+        allow_negative_numbers = true
+    )]
+    pub seam_weight: f64,
+    /// Most joint iterations
+    #[arg(long, value_name = "N", default_value_t = 500)]
+    pub max_iters: u32,
+    /// Least total error instead of balancing the pieces' relative errors
+    #[arg(long)]
+    pub no_balance: bool,
+    /// Write even when an output names an input file (which is then replaced)
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
+    let units: Units = args.units.into();
+    if !(args.scale.is_finite() && args.scale > 0.0) {
+        return Err(Failure::input(format!(
+            "--scale must be positive and finite, got {}",
+            args.scale
+        )));
+    }
+    let spacing = args
+        .notch_spacing
+        .unwrap_or(100.0 / (units.millimetres() * args.scale));
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(Failure::input(format!(
+            "--notch-spacing must be positive and finite, got {spacing}"
+        )));
+    }
+    let options = GarmentOptions {
+        solver: SolverOptions::default(),
+        seam_weight: args.seam_weight,
+        max_iterations: args.max_iters,
+        balance: !args.no_balance,
+        ..GarmentOptions::default()
+    };
+    options.check().map_err(|e| Failure::input(e.message))?;
+    if args.output.exists() && !args.output.is_dir() {
+        return Err(Failure::input(format!(
+            "-o {} is not a folder",
+            args.output.display()
+        )));
+    }
+    let garment = Garment::from_json_file(&args.input).map_err(|e| Failure::input(e.message))?;
+    garment
+        .validate()
+        .map_err(|e| Failure::input(format!("{}: {}", args.input.display(), e.message)))?;
+    let obj_paths: Vec<PathBuf> = garment
+        .pieces
+        .iter()
+        .map(|p| args.output.join(format!("{}.obj", p.name)))
+        .collect();
+    let (svg_path, dxf_path) = (
+        args.output.join("garment.svg"),
+        args.output.join("garment.dxf"),
+    );
+    let mut inputs: Vec<&Path> = vec![&args.input];
+    inputs.extend(garment.pieces.iter().filter_map(|p| p.source.as_deref()));
+    let mut outputs: Vec<Out> = obj_paths
+        .iter()
+        .map(|path| Out { option: "-o", path })
+        .collect();
+    outputs.push(Out {
+        option: "-o",
+        path: &svg_path,
+    });
+    outputs.push(Out {
+        option: "-o",
+        path: &dxf_path,
+    });
+    output::check(&inputs, &outputs, args.json.then_some("--json"), args.force)?;
+    let solution = garment
+        .solve(&options)
+        .map_err(|e| Failure::from_weft(&e))?;
+    let weft_err = |e: weft::Error| Failure::from_weft(&e);
+    // Every text first: a drawing that fails leaves OUTDIR untouched.
+    let mut texts: Vec<(PathBuf, String)> = Vec::new();
+    for ((piece, p), path) in garment.pieces.iter().zip(&solution.pieces).zip(&obj_paths) {
+        let text = weft::export::obj::to_obj_string(&piece.mesh, &p.uv).map_err(weft_err)?;
+        texts.push((path.clone(), text));
+    }
+    let sheet = sheet_pieces(
+        &garment,
+        &solution,
+        spacing,
+        notch_length(units, args.scale),
+    )
+    .map_err(weft_err)?;
+    let title = format!("weft garment {}", args.input.display());
+    let svg_options = SvgOptions {
+        units,
+        scale: args.scale,
+        ..SvgOptions::default()
+    };
+    texts.push((
+        svg_path,
+        sheet_svg(&sheet, &title, &svg_options).map_err(weft_err)?,
+    ));
+    let dxf_options = DxfOptions {
+        units,
+        scale: args.scale,
+        astm: true,
+    };
+    texts.push((dxf_path, sheet_dxf(&sheet, &dxf_options).map_err(weft_err)?));
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| Failure::other(format!("cannot create {}: {e}", args.output.display())))?;
+    for (path, text) in &texts {
+        output::write_text(path, "the garment output", text)?;
+    }
+    if !args.quiet {
+        eprint!("{}", summary(args, &solution));
+    }
+    if args.json {
+        let json = report_json(args, &garment, &solution, &obj_paths);
+        output::print("the JSON report", &format!("{json}\n"))?;
+    }
+    let folds = solution
+        .pieces
+        .iter()
+        .filter(|p| p.error.flipped > 0 || p.error.overlaps > 0)
+        .map(|p| p.name.as_str())
+        .collect::<Vec<_>>();
+    if !folds.is_empty() {
+        eprintln!(
+            "weft: written, but these pieces fold or their outline crosses itself: {}",
+            folds.join(", ")
+        );
+        return Ok(3);
+    }
+    Ok(0)
+}
+
+/// The pieces placed side by side, with their notches (tick `tick` uv units long).
+fn sheet_pieces(
+    garment: &Garment,
+    solution: &GarmentSolution,
+    spacing: f64,
+    tick: f64,
+) -> weft::Result<Vec<SheetPiece>> {
+    let uvs: Vec<&[[f64; 2]]> = solution.pieces.iter().map(|p| p.uv.as_slice()).collect();
+    let shifts = sheet_layout(&uvs);
+    let all = notches(garment, solution, spacing)?;
+    garment
+        .pieces
+        .iter()
+        .zip(&solution.pieces)
+        .zip(&shifts)
+        .enumerate()
+        .map(|(k, ((piece, p), d))| {
+            let moved: Vec<[f64; 2]> = p.uv.iter().map(|w| [w[0] + d[0], w[1] + d[1]]).collect();
+            let options = PieceOptions {
+                name: piece.name.clone(),
+                ..PieceOptions::default()
+            };
+            let notches = all
+                .iter()
+                .filter(|n| n.piece == k)
+                .map(|n| {
+                    let a = [n.at[0] + d[0], n.at[1] + d[1]];
+                    [a, [a[0] + tick * n.inward[0], a[1] + tick * n.inward[1]]]
+                })
+                .collect();
+            Ok(SheetPiece {
+                piece: Piece::new(&piece.mesh, &moved, &options)?,
+                notches,
+            })
+        })
+        .collect()
+}
+
+fn summary(args: &GarmentArgs, s: &GarmentSolution) -> String {
+    let mut out = format!(
+        "weft: {} -> {}/ ({} pieces, {} seams)\n  joint iterations {} (converged {}), \
+         seconds {:.3} separate + {:.3} joint\n",
+        args.input.display(),
+        args.output.display(),
+        s.pieces.len(),
+        s.seams.len(),
+        s.iterations,
+        s.converged,
+        s.seconds_separate,
+        s.seconds_joint
+    );
+    for p in &s.pieces {
+        out += &format!(
+            "  piece {:<12} error_avg {:.4e} (alone {:.4e}), flipped {}, overlaps {}",
+            p.name,
+            p.error.error_avg,
+            p.separate_error.error_avg,
+            p.error.flipped,
+            p.error.overlaps
+        );
+        if let Some(g) = &p.grain {
+            out += &format!(", warp {:.3}° off the grain", g.angle_deg);
+        }
+        if p.shrinkage != [0.0, 0.0] {
+            out += &format!(", shrinkage {}/{} %", p.shrinkage[0], p.shrinkage[1]);
+        }
+        out += "\n";
+    }
+    for r in &s.seams {
+        out += &format!(
+            "  seam  {:<12} 3D {:.6}, uv {:.6} ({}) / {:.6} ({}), difference {:.3e} ({:.4} %)\n",
+            r.name,
+            r.length_3d,
+            r.uv_length_a,
+            r.piece_a,
+            r.uv_length_b,
+            r.piece_b,
+            r.difference,
+            100.0 * r.relative_difference
+        );
+    }
+    out
+}
+
+fn report_json(
+    args: &GarmentArgs,
+    garment: &Garment,
+    s: &GarmentSolution,
+    obj_paths: &[PathBuf],
+) -> serde_json::Value {
+    let pieces: Vec<serde_json::Value> = s
+        .pieces
+        .iter()
+        .zip(&garment.pieces)
+        .zip(obj_paths)
+        .map(|((p, g), path)| {
+            let e = &p.error;
+            serde_json::json!({
+                "name": p.name,
+                "output": path.display().to_string(),
+                "vertices": g.mesh.vertex_count(),
+                "faces": g.mesh.triangle_count(),
+                "iterations": p.separate_report.iterations,
+                "converged": p.separate_report.converged,
+                "error_sum": e.error_sum,
+                "error_avg": e.error_avg,
+                "face_error_min": e.face_min,
+                "face_error_max": e.face_max,
+                "flipped": e.flipped,
+                "first_flipped_face": e.first_flipped,
+                "overlaps": e.overlaps,
+                "first_overlap": e.first_overlap,
+                "max_shear_deg": e.max_shear_deg,
+                "grain": p.grain,
+                "separate_error_avg": p.separate_error.error_avg,
+                "shrinkage": p.shrinkage,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "weft_version": env!("CARGO_PKG_VERSION"),
+        "input": args.input.display().to_string(),
+        "output": args.output.display().to_string(),
+        "iterations": s.iterations,
+        "converged": s.converged,
+        "seconds_separate": s.seconds_separate,
+        "seconds_joint": s.seconds_joint,
+        "objective_initial": s.objective_history.first(),
+        "objective": s.objective_history.last(),
+        "max_seam_mismatch": s.max_seam_mismatch,
+        "pieces": pieces,
+        "seams": s.seams,
+    })
+}

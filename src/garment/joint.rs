@@ -1,0 +1,647 @@
+//! The joint solve: block local–global iterations with seam length targets.
+//!
+//! Every piece first gets its own flattening ([`Solver`], with its grain: the draped
+//! start and the grain line keep the warp where it was asked for). Then all pieces iterate
+//! together on
+//!
+//!   E(uv, Y, t) = Σ_pieces Σ_faces A_f ‖B_f(uv) − Y_f‖² + w Σ_seams Σ_edges |e_i(uv) − t_i|²
+//!
+//! where e_i is the uv vector of seam edge i (on either side), Y_f ranges over the
+//! Chebyshev Jacobians (the fabric) and the seam targets t over the set where each seam's
+//! two sides have equal length, Σ_a |t| = Σ_b |t|. One iteration:
+//!
+//! 1. local step, uv fixed: Y_f the exact projection of each face (as in `Solver`), and per
+//!    seam the exact minimiser of Σ |e_i − t_i|² over its set: t_i = l_i ê_i along the
+//!    current edge directions with lengths minimising Σ (|e_i| − l_i)² subject to
+//!    Σ_a l = Σ_b l, i.e. l_a,i = |e_a,i| − λ, l_b,j = |e_b,j| + λ,
+//!    λ = (S_a − S_b)/(n_a + n_b) (S the side lengths, n the edge counts; one Lagrange
+//!    multiplier). With `match_points` each edge pair k is its own seam:
+//!    l_a,k = l_b,k = (|e_a,k| + |e_b,k|)/2.
+//! 2. global step, (Y, t) fixed: the exact minimiser over uv. The seam term of edge (p, q)
+//!    only adds w to the entries (p, p), (q, q) and −w to (p, q) of the piece's own
+//!    cotangent system — fixed entries — so every piece keeps one prefactored matrix and
+//!    the pieces are solved independently, in parallel, each exactly as on one thread:
+//!    the result is bit-identical for any thread count. A seam between two parts of one
+//!    piece (a sleeve sewn to itself) is just two edge sets in one system.
+//!
+//! Each step minimises E over its block of variables exactly (the face projection never
+//! returns a worse target than the previous one), so E is non-increasing over the
+//! iterations. It is the penalty form: the sides' uv lengths differ by O(1/w) of the forces
+//! the faces exert on the seam. The weight is relative to the cotangent weights (both terms
+//! are squared lengths, so w is scale-free); the default 1000 brings the mismatch of the
+//! test garments to about 1e-5 relative (the target is 1e-3).
+//!
+//! Each piece's translation is fixed by holding its first used vertex where it is (E does
+//! not change under translating one piece, so this costs nothing).
+
+use super::report::{seam_reports, SeamReport};
+use super::shrinkage;
+use super::Garment;
+use crate::constraints::Constraints;
+use crate::error::{Error, Result};
+use crate::flatten::anderson::Anderson;
+use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
+use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
+use crate::geometry::FaceGeometry;
+use crate::linalg::{deterministic_sum, Mat2, SparseCholesky};
+use crate::mesh::Mesh;
+use crate::metrics::ErrorSummary;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Options of [`Garment::solve`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GarmentOptions {
+    /// The per-piece solver settings (the separate flattening, and the method and shear
+    /// limit of the joint local steps).
+    pub solver: SolverOptions,
+    /// Seam weight w relative to the cotangent weights (default 1000; > 0).
+    pub seam_weight: f64,
+    /// Most joint iterations (default 500).
+    pub max_iterations: u32,
+    /// Stop once every seam's relative length difference |S_a − S_b| / max(S_a, S_b) is at
+    /// most this (default 1e-4) and the objective fell by less than 0.1 % over the last
+    /// 20 iterations.
+    pub seam_tolerance: f64,
+    /// Balance the pieces' relative errors (default true): the faces of piece p are
+    /// weighted by c_p = e_max / max(e_p, e_max / MAX_BALANCE) (e_p its separate
+    /// error_avg, e_max the largest), so E sums each piece's error relative to its own
+    /// separate one — but a piece is never held to less than 1/MAX_BALANCE of the worst
+    /// piece's error. Without it (all c_p = 1, the least total error) the seams'
+    /// compromise lands about equally on all pieces, which multiplies the error of a piece
+    /// that is nearly exact on its own many times (the bodice's back: 34×); with weights
+    /// 1/e_p unbounded the distorted pieces take all of it.
+    pub balance: bool,
+}
+
+/// The largest face weight [`GarmentOptions::balance`] gives a piece.
+pub const MAX_BALANCE: f64 = 4.0;
+
+/// The per-piece face weights c_p (see [`GarmentOptions::balance`]).
+fn piece_weights(separate: &[ErrorSummary], balance: bool) -> Vec<f64> {
+    let largest = separate.iter().map(|e| e.error_avg).fold(0.0, f64::max);
+    separate
+        .iter()
+        .map(|e| {
+            if balance && largest > 0.0 && largest.is_finite() {
+                largest / e.error_avg.max(largest / MAX_BALANCE)
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// The objective has settled when it fell by at most `SETTLE_DROP` (relative) over the
+/// last `SETTLE_WINDOW` iterations.
+const SETTLE_WINDOW: usize = 20;
+const SETTLE_DROP: f64 = 1e-3;
+
+impl Default for GarmentOptions {
+    fn default() -> GarmentOptions {
+        GarmentOptions {
+            solver: SolverOptions::default(),
+            seam_weight: 1000.0,
+            max_iterations: 500,
+            seam_tolerance: 1e-4,
+            balance: true,
+        }
+    }
+}
+
+impl GarmentOptions {
+    /// Refuses values out of range.
+    pub fn check(&self) -> Result<()> {
+        self.solver.check()?;
+        if self.solver.method == Method::Lscm {
+            return Err(Error::invalid_argument(
+                "a garment needs an iterating method (chebyshev or arap), not lscm",
+            ));
+        }
+        if !(self.seam_weight.is_finite() && self.seam_weight > 0.0) {
+            return Err(Error::invalid_argument(format!(
+                "the seam weight must be positive and finite, got {}",
+                self.seam_weight
+            )));
+        }
+        if !(self.seam_tolerance.is_finite() && self.seam_tolerance >= 0.0) {
+            return Err(Error::invalid_argument(format!(
+                "the seam tolerance must be a finite number >= 0, got {}",
+                self.seam_tolerance
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One piece of a solved garment.
+#[derive(Debug, Clone)]
+pub struct PieceSolution {
+    pub name: String,
+    /// The cut pattern: `finished_uv` scaled for shrinkage (see [`shrinkage`]).
+    pub uv: Vec<[f64; 2]>,
+    /// The flattening at finished size (what the errors and seam lengths measure).
+    pub finished_uv: Vec<[f64; 2]>,
+    /// The Chebyshev error of `finished_uv`, with its flips and outline overlaps.
+    pub error: ErrorSummary,
+    /// The piece flattened on its own (the joint solve's start): its uv, report and error.
+    pub separate_uv: Vec<[f64; 2]>,
+    pub separate_report: Report,
+    pub separate_error: ErrorSummary,
+    /// Where the warp runs against the piece's grain in `finished_uv` (None without one).
+    pub grain: Option<GrainReport>,
+    /// `[warp_pct, weft_pct]` applied.
+    pub shrinkage: [f64; 2],
+}
+
+/// A solved garment.
+#[derive(Debug, Clone)]
+pub struct GarmentSolution {
+    pub pieces: Vec<PieceSolution>,
+    pub seams: Vec<SeamReport>,
+    /// Joint iterations run.
+    pub iterations: u32,
+    /// Whether the stop rule was met (else `max_iterations` ended the run).
+    pub converged: bool,
+    /// E after each iteration's local step (non-increasing).
+    pub objective_history: Vec<f64>,
+    /// The largest relative seam length difference of the result.
+    pub max_seam_mismatch: f64,
+    /// Seconds of the separate flattenings and of the joint iterations.
+    pub seconds_separate: f64,
+    pub seconds_joint: f64,
+}
+
+/// Flattens `garment` (already validated) jointly.
+pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolution> {
+    options.check()?;
+    let clock = Instant::now();
+    let separate: Vec<Result<(Solver, Report)>> = crate::parallel::install(|| {
+        garment
+            .pieces
+            .par_iter()
+            .map(|piece| {
+                let mut constraints = Constraints::new();
+                if let Some(g) = piece.grain {
+                    constraints.set_grain(g.direction, g.at_vertex);
+                }
+                let mut solver = Solver::new(&piece.mesh, &constraints, &options.solver)?;
+                let report = solver.flatten()?;
+                Ok((solver, report))
+            })
+            .collect()
+    });
+    let mut solvers = Vec::with_capacity(separate.len());
+    for (piece, result) in garment.pieces.iter().zip(separate) {
+        solvers.push(result.map_err(|mut e| {
+            e.message = format!("piece {:?}: {}", piece.name, e.message);
+            e
+        })?);
+    }
+    let separate_error: Vec<ErrorSummary> = solvers.iter().map(|(s, _)| s.error()).collect();
+    let seconds_separate = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let separate_uv: Vec<Vec<[f64; 2]>> = solvers.iter().map(|(s, _)| s.uv().to_vec()).collect();
+    let mut uv = separate_uv.clone();
+    let seams = SeamEdges::new(garment);
+    let w = options.seam_weight;
+    let piece_weight = piece_weights(&separate_error, options.balance);
+    let mut systems: Vec<PieceSystem> = crate::parallel::install(|| {
+        garment
+            .pieces
+            .par_iter()
+            .enumerate()
+            .map(|(k, p)| PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w))
+            .collect::<Result<Vec<_>>>()
+    })?;
+    let joint = Joint {
+        garment,
+        seams: &seams,
+        piece_weight: &piece_weight,
+        seam_weight: w,
+        method: options.solver.method,
+        range: options.solver.yarn_angle_range(),
+    };
+    let (mut energy, mut flipped) = joint.local_step(&uv, &mut systems);
+    let mut history = vec![energy];
+    let dim: usize = uv.iter().map(|u| 2 * u.len()).sum();
+    let mut anderson = (options.solver.anderson_history > 0)
+        .then(|| Anderson::new(options.solver.anderson_history as usize, dim));
+    let (mut flat_uv, mut flat_plain, mut flat_accelerated) =
+        (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+    let mut converged = false;
+    let mut iterations = 0;
+    loop {
+        let k = history.len();
+        let settled =
+            k > SETTLE_WINDOW && history[k - 1 - SETTLE_WINDOW] - energy <= SETTLE_DROP * energy;
+        if seams.max_mismatch(&uv) <= options.seam_tolerance && settled {
+            converged = true;
+            break;
+        }
+        if iterations >= options.max_iterations {
+            break;
+        }
+        let mut plain = uv.clone();
+        joint.global_step(&mut plain, &mut systems)?;
+        let mut accepted = false;
+        if let Some(aa) = &mut anderson {
+            flatten_into(&uv, &mut flat_uv);
+            flatten_into(&plain, &mut flat_plain);
+            aa.extrapolate(&flat_uv, &flat_plain, &mut flat_accelerated);
+            if flat_accelerated.iter().all(|x| x.is_finite()) {
+                let mut candidate = uv.clone();
+                unflatten_from(&flat_accelerated, &mut candidate);
+                let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
+                let (e, f) = joint.local_step(&candidate, &mut systems);
+                if e < energy && f <= flipped {
+                    (uv, energy, flipped, accepted) = (candidate, e, f, true);
+                } else {
+                    for (s, y) in systems.iter_mut().zip(saved) {
+                        s.yarn = y;
+                    }
+                }
+            }
+        }
+        if !accepted {
+            uv = plain;
+            (energy, flipped) = joint.local_step(&uv, &mut systems);
+        }
+        history.push(energy);
+        iterations += 1;
+    }
+    let seconds_joint = clock.elapsed().as_secs_f64();
+    let mut pieces = Vec::with_capacity(garment.pieces.len());
+    let finished = solvers.into_iter().zip(uv).zip(separate_uv);
+    for (k, (((mut solver, report), uv), separate_uv)) in finished.enumerate() {
+        solver.set_uv(&uv)?;
+        let s = garment.shrinkage_of(k);
+        pieces.push(PieceSolution {
+            name: garment.pieces[k].name.clone(),
+            uv: shrinkage::cut_uv(&uv, s),
+            error: solver.error(),
+            separate_uv,
+            separate_report: report,
+            separate_error: separate_error[k].clone(),
+            grain: solver.grain_report(),
+            finished_uv: uv,
+            shrinkage: s,
+        });
+    }
+    let reports = seam_reports(garment, &pieces);
+    let max_seam_mismatch = reports
+        .iter()
+        .map(|r| r.relative_difference)
+        .fold(0.0, f64::max);
+    Ok(GarmentSolution {
+        pieces,
+        seams: reports,
+        iterations,
+        converged,
+        objective_history: history,
+        max_seam_mismatch,
+        seconds_separate,
+        seconds_joint,
+    })
+}
+
+fn flatten_into(uv: &[Vec<[f64; 2]>], out: &mut [f64]) {
+    let mut k = 0;
+    for w in uv.iter().flatten() {
+        out[k] = w[0];
+        out[k + 1] = w[1];
+        k += 2;
+    }
+}
+
+fn unflatten_from(flat: &[f64], uv: &mut [Vec<[f64; 2]>]) {
+    let mut k = 0;
+    for w in uv.iter_mut().flatten() {
+        *w = [flat[k], flat[k + 1]];
+        k += 2;
+    }
+}
+
+/// What every iteration needs besides the state.
+struct Joint<'a> {
+    garment: &'a Garment,
+    seams: &'a SeamEdges,
+    piece_weight: &'a [f64],
+    seam_weight: f64,
+    method: Method,
+    range: (f64, f64),
+}
+
+impl Joint<'_> {
+    /// The local step of seams and faces at `uv`: the objective E and the flipped faces.
+    fn local_step(&self, uv: &[Vec<[f64; 2]>], systems: &mut [PieceSystem]) -> (f64, u32) {
+        let seam_energy = self.seams.local_step(uv, systems);
+        let (method, range) = (self.method, self.range);
+        let faces: Vec<(f64, u32)> = crate::parallel::install(|| {
+            systems
+                .par_iter_mut()
+                .zip(self.garment.pieces.par_iter())
+                .zip(uv.par_iter())
+                .map(|((s, p), uv)| s.local_step(method, p.mesh.triangles(), uv, range))
+                .collect()
+        });
+        let face_energy: f64 = faces
+            .iter()
+            .zip(self.piece_weight)
+            .map(|((e, _), c)| c * e)
+            .sum();
+        let flipped = faces.iter().map(|f| f.1).sum();
+        (face_energy + self.seam_weight * seam_energy, flipped)
+    }
+
+    /// Every piece's global step, into `uv`.
+    fn global_step(&self, uv: &mut [Vec<[f64; 2]>], systems: &mut [PieceSystem]) -> Result<()> {
+        let solved: Vec<Result<()>> = crate::parallel::install(|| {
+            systems
+                .par_iter_mut()
+                .zip(self.garment.pieces.par_iter())
+                .zip(uv.par_iter_mut())
+                .map(|((s, p), uv)| s.global_step(p.mesh.triangles(), uv))
+                .collect()
+        });
+        for (piece, r) in self.garment.pieces.iter().zip(solved) {
+            r.map_err(|mut e| {
+                e.message = format!("piece {:?}: joint global step: {}", piece.name, e.message);
+                e
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// The seams as edge lists: per seam and side, the (piece, slot) of each edge, where the
+/// slot indexes the piece's [`PieceSystem::edges`].
+struct SeamEdges {
+    /// Per piece, its seam edges `[p, q]` in path order.
+    edges: Vec<Vec<[u32; 2]>>,
+    /// Per seam: the piece of each side, the slots of each side's edges, match_points.
+    seams: Vec<([usize; 2], [Vec<usize>; 2], bool)>,
+}
+
+impl SeamEdges {
+    fn new(garment: &Garment) -> SeamEdges {
+        let mut edges = vec![Vec::new(); garment.pieces.len()];
+        let seams = garment
+            .seams
+            .iter()
+            .map(|seam| {
+                let mut slots = [Vec::new(), Vec::new()];
+                for (side, slots) in [&seam.a, &seam.b].into_iter().zip(&mut slots) {
+                    for e in side.vertices.windows(2) {
+                        slots.push(edges[side.piece].len());
+                        edges[side.piece].push([e[0], e[1]]);
+                    }
+                }
+                ([seam.a.piece, seam.b.piece], slots, seam.match_points)
+            })
+            .collect();
+        SeamEdges { edges, seams }
+    }
+
+    fn edges_of(&self, piece: usize) -> &[[u32; 2]] {
+        &self.edges[piece]
+    }
+
+    /// The uv vector of edge `slot` of `piece`.
+    fn vector(&self, uv: &[Vec<[f64; 2]>], piece: usize, slot: usize) -> [f64; 2] {
+        let [p, q] = self.edges[piece][slot];
+        let (a, b) = (uv[piece][p as usize], uv[piece][q as usize]);
+        [b[0] - a[0], b[1] - a[1]]
+    }
+
+    /// The uv lengths of both sides of seam `s`.
+    fn side_lengths(&self, uv: &[Vec<[f64; 2]>], s: usize) -> [f64; 2] {
+        let (pieces, slots, _) = &self.seams[s];
+        std::array::from_fn(|side| {
+            slots[side]
+                .iter()
+                .map(|&e| norm(self.vector(uv, pieces[side], e)))
+                .sum()
+        })
+    }
+
+    /// The largest relative length difference over the seams.
+    fn max_mismatch(&self, uv: &[Vec<[f64; 2]>]) -> f64 {
+        (0..self.seams.len())
+            .map(|s| {
+                let [a, b] = self.side_lengths(uv, s);
+                (a - b).abs() / a.max(b)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The seams' local step: writes every edge's target into its piece's system and
+    /// returns Σ |e − t|² over all seam edges.
+    fn local_step(&self, uv: &[Vec<[f64; 2]>], systems: &mut [PieceSystem]) -> f64 {
+        let mut energy = 0.0;
+        for (s, (pieces, slots, match_points)) in self.seams.iter().enumerate() {
+            // Per side, the new length of each edge.
+            let lengths: [Vec<f64>; 2] = std::array::from_fn(|side| {
+                slots[side]
+                    .iter()
+                    .map(|&e| norm(self.vector(uv, pieces[side], e)))
+                    .collect()
+            });
+            let targets: [Vec<f64>; 2] = if *match_points {
+                let mean: Vec<f64> = lengths[0]
+                    .iter()
+                    .zip(&lengths[1])
+                    .map(|(a, b)| 0.5 * (a + b))
+                    .collect();
+                [mean.clone(), mean]
+            } else {
+                let [sa, sb] = self.side_lengths(uv, s);
+                let lambda = (sa - sb) / (lengths[0].len() + lengths[1].len()) as f64;
+                [
+                    lengths[0].iter().map(|l| l - lambda).collect(),
+                    lengths[1].iter().map(|l| l + lambda).collect(),
+                ]
+            };
+            for side in 0..2 {
+                let piece = pieces[side];
+                for (k, &e) in slots[side].iter().enumerate() {
+                    let v = self.vector(uv, piece, e);
+                    let (len, target) = (lengths[side][k], targets[side][k].max(0.0));
+                    let t = if len > 0.0 {
+                        [v[0] * target / len, v[1] * target / len]
+                    } else {
+                        [0.0, 0.0]
+                    };
+                    systems[piece].edge_target[e] = t;
+                    energy += (v[0] - t[0]).powi(2) + (v[1] - t[1]).powi(2);
+                }
+            }
+        }
+        energy
+    }
+}
+
+fn norm(v: [f64; 2]) -> f64 {
+    v[0].hypot(v[1])
+}
+
+/// One piece's part of the joint solve: its prefactored system and per-face state.
+struct PieceSystem {
+    geometry: FaceGeometry,
+    /// Per vertex its unknown, or `u32::MAX` (the anchor, unused vertices).
+    unknown: Vec<u32>,
+    anchor: u32,
+    /// The anchor's column of the full matrix: (unknown, value).
+    anchor_column: Vec<(u32, f64)>,
+    chol: SparseCholesky,
+    /// The piece's face weight c_p and the seam weight w.
+    faces: f64,
+    weight: f64,
+    edges: Vec<[u32; 2]>,
+    edge_target: Vec<[f64; 2]>,
+    targets: Vec<Mat2>,
+    yarn: Vec<YarnAngle>,
+    distance: Vec<f64>,
+    /// Per vertex right-hand side (u, v), then the column-major system right-hand side.
+    vertex_rhs: Vec<[f64; 2]>,
+    rhs: Vec<f64>,
+}
+
+impl PieceSystem {
+    fn new(mesh: &Mesh, edges: &[[u32; 2]], faces: f64, weight: f64) -> Result<PieceSystem> {
+        let geometry = FaceGeometry::new(mesh);
+        let n = mesh.vertex_count();
+        let mut used = vec![false; n];
+        for t in mesh.triangles() {
+            t.iter().for_each(|&v| used[v as usize] = true);
+        }
+        let anchor = used.iter().position(|&u| u).unwrap_or(0) as u32;
+        let mut unknown = vec![u32::MAX; n];
+        let mut m = 0u32;
+        for v in 0..n {
+            if used[v] && v as u32 != anchor {
+                unknown[v] = m;
+                m += 1;
+            }
+        }
+        let mut upper: Vec<(u32, u32, f64)> = Vec::with_capacity(6 * mesh.triangle_count());
+        let mut anchor_column = Vec::new();
+        let mut add = |a: u32, b: u32, value: f64, upper: &mut Vec<(u32, u32, f64)>| {
+            let (ia, ib) = (unknown[a as usize], unknown[b as usize]);
+            match (ia == u32::MAX, ib == u32::MAX) {
+                (false, false) if ia <= ib => upper.push((ia, ib, value)),
+                (false, true) if b == anchor => anchor_column.push((ia, value)),
+                _ => {}
+            }
+        };
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            let g = &geometry.grad[t];
+            let a = geometry.area[t];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let value = faces * a * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
+                    add(tri[i], tri[j], value, &mut upper);
+                }
+            }
+        }
+        for &[p, q] in edges {
+            for (a, b, value) in [
+                (p, p, weight),
+                (q, q, weight),
+                (p, q, -weight),
+                (q, p, -weight),
+            ] {
+                add(a, b, value, &mut upper);
+            }
+        }
+        let chol = SparseCholesky::factor(m as usize, upper, 2)?;
+        let f = mesh.triangle_count();
+        Ok(PieceSystem {
+            geometry,
+            unknown,
+            anchor,
+            anchor_column,
+            chol,
+            faces,
+            weight,
+            edges: edges.to_vec(),
+            edge_target: vec![[0.0; 2]; edges.len()],
+            targets: vec![[0.0; 4]; f],
+            yarn: vec![[f64::NAN; 2]; f],
+            distance: vec![0.0; f],
+            vertex_rhs: vec![[0.0; 2]; n],
+            rhs: vec![0.0; 2 * m as usize],
+        })
+    }
+
+    /// The faces' local step; returns Σ A_f ‖B_f − Y_f‖² and the flipped faces.
+    fn local_step(
+        &mut self,
+        method: Method,
+        triangles: &[[u32; 3]],
+        uv: &[[f64; 2]],
+        range: (f64, f64),
+    ) -> (f64, u32) {
+        let flipped = local_step(
+            method,
+            &self.geometry,
+            triangles,
+            uv,
+            range,
+            LocalOutputs {
+                targets: &mut self.targets,
+                yarn: &mut self.yarn,
+                distance_sq: &mut self.distance,
+            },
+        );
+        let (area, distance) = (&self.geometry.area, &self.distance);
+        let energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
+        (energy, flipped)
+    }
+
+    /// The exact minimiser of E over this piece's uv for the current targets, into `uv`
+    /// (left unchanged on failure).
+    fn global_step(&mut self, triangles: &[[u32; 3]], uv: &mut [[f64; 2]]) -> Result<()> {
+        self.vertex_rhs.iter_mut().for_each(|b| *b = [0.0; 2]);
+        for (t, tri) in triangles.iter().enumerate() {
+            let a = self.faces * self.geometry.area[t];
+            let (g, y) = (&self.geometry.grad[t], &self.targets[t]);
+            for k in 0..3 {
+                let b = &mut self.vertex_rhs[tri[k] as usize];
+                b[0] += a * (y[0] * g[k][0] + y[1] * g[k][1]);
+                b[1] += a * (y[2] * g[k][0] + y[3] * g[k][1]);
+            }
+        }
+        for (&[p, q], t) in self.edges.iter().zip(&self.edge_target) {
+            for axis in 0..2 {
+                self.vertex_rhs[q as usize][axis] += self.weight * t[axis];
+                self.vertex_rhs[p as usize][axis] -= self.weight * t[axis];
+            }
+        }
+        let m = self.rhs.len() / 2;
+        for (v, &i) in self.unknown.iter().enumerate() {
+            if i != u32::MAX {
+                self.rhs[i as usize] = self.vertex_rhs[v][0];
+                self.rhs[m + i as usize] = self.vertex_rhs[v][1];
+            }
+        }
+        let fixed = uv[self.anchor as usize];
+        for &(i, value) in &self.anchor_column {
+            self.rhs[i as usize] -= value * fixed[0];
+            self.rhs[m + i as usize] -= value * fixed[1];
+        }
+        self.chol.solve_in_place(&mut self.rhs, 2)?;
+        if let Some(k) = self.rhs.iter().position(|x| !x.is_finite()) {
+            return Err(Error::solve_failed(format!(
+                "the solution of unknown {} is not finite",
+                k % m.max(1)
+            )));
+        }
+        for (v, &i) in self.unknown.iter().enumerate() {
+            if i != u32::MAX {
+                uv[v] = [self.rhs[i as usize], self.rhs[m + i as usize]];
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,366 @@
+//! Garments: pieces flattened jointly so that every seam's two sides have one uv length
+//! (the two-piece bodice, a sleeve sewn to itself, a three-piece garment), the shrinkage
+//! compensation, and the refusals of bad garments.
+
+use std::f64::consts::PI;
+use weft::constraints::Grain;
+use weft::garment::{Garment, GarmentOptions, GarmentSolution};
+use weft::{generate, ErrorKind, Mesh};
+
+const NX: usize = 16;
+const NY: usize = 24;
+
+/// Column i of an `NX × NY` grid panel, bottom to top.
+fn column(i: usize) -> Vec<u32> {
+    (0..=NY).map(|j| generate::grid_index(NX, i, j)).collect()
+}
+
+fn grain() -> Option<Grain> {
+    Some(Grain {
+        direction: [0.0, 1.0, 0.0],
+        at_vertex: None,
+    })
+}
+
+/// Panels of a tube in garment order, each sewn at its column NX to the next one's
+/// column 0 (the last to the first).
+fn tube_garment(panels: Vec<Mesh>, names: &[&str]) -> Garment {
+    let mut g = Garment::new();
+    for (mesh, name) in panels.into_iter().zip(names) {
+        g.add_piece(name, mesh, grain());
+    }
+    let k = names.len();
+    for i in 0..k {
+        g.add_seam((i, &column(NX)), ((i + 1) % k, &column(0)), false);
+    }
+    g
+}
+
+fn bodice() -> Garment {
+    let [front, back] = generate::bodice_tube(NX, NY);
+    tube_garment(vec![front, back], &["front", "back"])
+}
+
+fn separate_mismatch(s: &GarmentSolution, g: &Garment) -> f64 {
+    g.seams
+        .iter()
+        .map(|seam| {
+            let len = |side: &weft::garment::SeamSide| {
+                let uv = &s.pieces[side.piece].separate_uv;
+                weft::garment::report::path_length(uv, &side.vertices)
+            };
+            let (a, b) = (len(&seam.a), len(&seam.b));
+            (a - b).abs() / a.max(b)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Seams within 0.1 %, each piece's error_avg at most `max_ratio` times its own separate
+/// flattening's — or, for a piece that is nearly exact on its own, `max_ratio` times a
+/// quarter of the garment's largest separate error (the seams' compromise has to land
+/// somewhere: a piece at 1e-8 alone cannot stay within 3× of it) — the warp within 1° of
+/// the grain, no flips, a non-increasing objective.
+fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64) {
+    println!(
+        "{name}: {} joint iterations (converged {}), separate {:.3}s joint {:.3}s, \
+         separate mismatch {:.4e}, joint {:.4e}",
+        s.iterations,
+        s.converged,
+        s.seconds_separate,
+        s.seconds_joint,
+        separate_mismatch(s, g),
+        s.max_seam_mismatch
+    );
+    let h = &s.objective_history;
+    println!(
+        "  objective {:e} -> {:e} (at 100: {:e})",
+        h[0],
+        h[h.len() - 1],
+        h[h.len().min(100) - 1]
+    );
+    for seam in &s.seams {
+        println!(
+            "  {}: 3D {:.6}, uv {:.6} / {:.6}, rel {:.3e}",
+            seam.name, seam.length_3d, seam.uv_length_a, seam.uv_length_b, seam.relative_difference
+        );
+        assert!(seam.relative_difference <= 1e-3, "{name}: {seam:?}");
+    }
+    for p in &s.pieces {
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        println!(
+            "  {}: error_avg {:.4e} (separate {:.4e}, ratio {:.3}), warp {:.3}° off, flipped {}",
+            p.name,
+            p.error.error_avg,
+            p.separate_error.error_avg,
+            p.error.error_avg / p.separate_error.error_avg,
+            angle,
+            p.error.flipped
+        );
+    }
+    let largest = s
+        .pieces
+        .iter()
+        .map(|p| p.separate_error.error_avg)
+        .fold(0.0, f64::max);
+    for p in &s.pieces {
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        let reference = p.separate_error.error_avg.max(0.25 * largest);
+        let ratio = p.error.error_avg / reference;
+        assert!(ratio <= max_ratio, "{name}: {} error ratio {ratio}", p.name);
+        assert!(angle.abs() <= 1.0, "{name}: {} warp {angle}°", p.name);
+        assert_eq!(p.error.flipped, 0, "{name}: {}", p.name);
+    }
+    assert!(s.converged, "{name}");
+    let h = &s.objective_history;
+    for k in 1..h.len() {
+        assert!(
+            h[k] <= h[k - 1] * (1.0 + 1e-12),
+            "{name}: objective rose at {k}: {h:?}"
+        );
+    }
+}
+
+#[test]
+fn bodice_side_seams_match() {
+    let g = bodice();
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    assert!(
+        separate_mismatch(&s, &g) > 0.01,
+        "the bodice must be a real test"
+    );
+    check_quality("bodice", &g, &s, 3.0);
+}
+
+#[test]
+fn sleeve_sewn_to_itself_matches() {
+    let mut g = Garment::new();
+    g.add_piece("sleeve", generate::sleeve_tube(NX, NY), grain());
+    g.add_seam((0, &column(0)), (0, &column(NX)), false);
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    assert!(
+        separate_mismatch(&s, &g) > 1e-3,
+        "the sleeve must be a real test"
+    );
+    check_quality("sleeve", &g, &s, 5.0);
+}
+
+#[test]
+fn three_piece_garment_matches() {
+    let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
+    let g = tube_garment(panels, &["front", "back_right", "back_left"]);
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    assert_eq!(s.seams.len(), 3);
+    check_quality("three pieces", &g, &s, 5.0);
+}
+
+#[test]
+fn matched_points_give_equal_segments() {
+    let mut g = bodice();
+    g.seams.iter_mut().for_each(|s| s.match_points = true);
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    for seam in &g.seams {
+        let (ua, ub) = (
+            &s.pieces[seam.a.piece].finished_uv,
+            &s.pieces[seam.b.piece].finished_uv,
+        );
+        let mut worst: f64 = 0.0;
+        for k in 1..seam.a.vertices.len() {
+            let la = weft::garment::report::path_length(ua, &seam.a.vertices[..=k]);
+            let lb = weft::garment::report::path_length(ub, &seam.b.vertices[..=k]);
+            worst = worst.max((la - lb).abs() / la.max(lb));
+        }
+        println!(
+            "{}: worst relative arc-length difference at a vertex {worst:.3e}",
+            seam.name
+        );
+        assert!(worst <= 1e-3, "{}: {worst}", seam.name);
+    }
+}
+
+#[test]
+fn shrinkage_scales_the_cut_piece() {
+    let mut g = bodice();
+    g.shrinkage = [3.0, 5.0];
+    g.pieces[1].shrinkage = Some([4.0, 0.0]);
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    let plain = bodice().solve(&GarmentOptions::default()).expect("solve");
+    for (k, expect) in [[3.0, 5.0], [4.0, 0.0]].into_iter().enumerate() {
+        let p = &s.pieces[k];
+        assert_eq!(p.shrinkage, expect);
+        // The finished piece does not depend on the shrinkage.
+        assert_eq!(p.finished_uv, plain.pieces[k].finished_uv);
+        let extent = |uv: &[[f64; 2]], axis: usize| {
+            let (lo, hi) = uv.iter().fold((f64::MAX, f64::MIN), |(lo, hi), w| {
+                (lo.min(w[axis]), hi.max(w[axis]))
+            });
+            hi - lo
+        };
+        for axis in 0..2 {
+            let ratio = extent(&p.uv, axis) / extent(&p.finished_uv, axis);
+            // After shrinking by the percentage, the cut piece has the finished size.
+            let shrunk = ratio * (1.0 - expect[axis] / 100.0);
+            println!(
+                "{}: axis {axis} cut/finished {ratio:.6}, shrunk {shrunk:.15}",
+                p.name
+            );
+            assert!(
+                (shrunk - 1.0).abs() < 1e-12,
+                "{} axis {axis}: {ratio}",
+                p.name
+            );
+        }
+    }
+    // The seam report's cut lengths carry the scaling, the uv lengths do not.
+    let r = &s.seams[0];
+    assert_eq!(r.uv_length_a, plain.seams[0].uv_length_a);
+    assert!(r.cut_length_a > r.uv_length_a * 1.01, "{r:?}");
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| bodice().solve(&GarmentOptions::default()).expect("solve"))
+    };
+    let (one, two) = (run(1), run(2));
+    for (a, b) in one.pieces.iter().zip(&two.pieces) {
+        assert_eq!(a.uv, b.uv, "{}", a.name);
+    }
+    assert_eq!(one.objective_history, two.objective_history);
+}
+
+/// A bodice garment file with `seams` (JSON text of the seams array) and its error.
+fn refused(pieces: &str, seams: &str) -> weft::Error {
+    let text = format!("{{\"pieces\": {pieces}, \"seams\": {seams}}}");
+    let [front, back] = generate::bodice_tube(NX, NY);
+    let g = Garment::from_json_with(&text, |name| match name {
+        "front.obj" => Ok(front.clone()),
+        "back.obj" => Ok(back.clone()),
+        other => Err(weft::Error::io(format!("no mesh {other}"))),
+    });
+    match g.and_then(|g| g.validate().map(|_| g)) {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(e) => e,
+    }
+}
+
+const PIECES: &str = r#"[{"name": "front", "mesh": "front.obj", "grain": [0, 1, 0]},
+                        {"name": "back", "mesh": "back.obj"}]"#;
+
+fn seam(a: &str, av: &[u32], b: &str, bv: &[u32]) -> String {
+    format!(
+        r#"{{"name": "side", "a": {{"piece": "{a}", "vertices": {av:?}}},
+            "b": {{"piece": "{b}", "vertices": {bv:?}}}}}"#
+    )
+}
+
+#[test]
+fn bad_garments_are_refused_naming_seam_piece_and_vertex() {
+    let (c0, cn) = (column(0), column(NX));
+    let n = ((NX + 1) * (NY + 1)) as u32;
+    let cases: Vec<(String, String, Vec<String>, Option<u32>)> = vec![
+        (PIECES.into(), "[{\"a\": ".into(), vec!["line 2 column".into()], None),
+        (
+            PIECES.into(),
+            format!("[{}]", seam("frnt", &cn, "back", &c0)),
+            vec!["seam \"side\" side a names piece \"frnt\"".into(), "front, back".into()],
+            None,
+        ),
+        (
+            PIECES.into(),
+            format!("[{}]", seam("front", &[cn[0], n + 5], "back", &c0[..2])),
+            vec![
+                "seam \"side\" side a (piece \"front\")".into(),
+                format!("vertex {} is out of range: the mesh has {n} vertices", n + 5),
+            ],
+            Some(n + 5),
+        ),
+        (
+            PIECES.into(),
+            format!("[{}]", seam("front", &[0, 2], "back", &c0[..2])),
+            vec![
+                "seam \"side\" side a (piece \"front\") is not an edge path".into(),
+                "vertices 0 and 2 (positions 0 and 1) share no mesh edge".into(),
+            ],
+            Some(0),
+        ),
+        (
+            PIECES.into(),
+            format!("[{}]", seam("front", &column(1), "back", &c0)),
+            vec!["side a (piece \"front\"): the edge 1–18".into(), "inside the piece".into()],
+            Some(1),
+        ),
+        (
+            PIECES.into(),
+            format!("[{}, {}]", seam("front", &cn, "back", &c0), seam("back", &cn, "back", &c0)),
+            vec![
+                "seam \"side\" side b (piece \"back\") claims the edge 0–17".into(),
+                "seam \"side\" side b already claims".into(),
+            ],
+            Some(0),
+        ),
+        (
+            PIECES.into(),
+            format!(
+                "[{}]",
+                seam("front", &cn, "back", &c0).replace("\"name\": \"side\",", "\"name\": \"side\", \"match_points\": true,")
+            )
+            .replace(&format!("{:?}", c0), &format!("{:?}", &c0[..NY])),
+            vec!["seam \"side\" matches points, but side a (piece \"front\") has 25 vertices and side b (piece \"back\") 24".into()],
+            None,
+        ),
+        (
+            PIECES.into(),
+            format!("[{}]", seam("front", &cn, "back", &c0[..NY / 2])),
+            vec!["seam \"side\": side a (piece \"front\"".into(), "more than a factor 1.5 apart".into()],
+            None,
+        ),
+        (
+            r#"[{"name": "a/b", "mesh": "front.obj"}]"#.into(),
+            "[]".into(),
+            vec!["piece 0 is called \"a/b\"".into()],
+            None,
+        ),
+        (
+            r#"[{"name": "front", "mesh": "front.obj"}, {"name": "front", "mesh": "back.obj"}]"#.into(),
+            "[]".into(),
+            vec!["pieces 0 and 1 are both called \"front\"".into()],
+            None,
+        ),
+        (
+            r#"[{"name": "front", "mesh": "front.obj", "shrinkage": [100, 0]}]"#.into(),
+            "[]".into(),
+            vec!["piece \"front\": warp shrinkage 100 % is out of range".into()],
+            None,
+        ),
+        (
+            r#"[{"name": "front", "mesh": "front.obj", "grain_att": 3}]"#.into(),
+            "[]".into(),
+            vec!["unknown field `grain_att`".into()],
+            None,
+        ),
+        (
+            r#"[{"name": "front", "mesh": "nothere.obj"}]"#.into(),
+            "[]".into(),
+            vec!["piece \"front\": mesh nothere.obj: no mesh nothere.obj".into()],
+            None,
+        ),
+    ];
+    for (pieces, seams, expect, vertex) in cases {
+        let e = refused(&pieces, &seams);
+        for text in &expect {
+            assert!(
+                e.message.contains(text.as_str()),
+                "{:?}\n  lacks {text:?}",
+                e.message
+            );
+        }
+        assert_eq!(e.vertex, vertex, "{}", e.message);
+        if !expect[0].starts_with("piece \"front\": mesh") {
+            assert_eq!(e.kind, ErrorKind::InvalidArgument, "{}", e.message);
+        }
+    }
+}
