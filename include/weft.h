@@ -210,6 +210,12 @@ typedef struct weft_cut weft_cut;
 typedef struct weft_deformer weft_deformer;
 
 /**
+ * A garment: pieces (meshes with a name and an optional grain) and seams, and after
+ * `weft_garment_solve` its solution.
+ */
+typedef struct weft_garment weft_garment;
+
+/**
  * An immutable triangle mesh: `vertex_count x 3` double positions and
  * `triangle_count x 3` uint32 corner indices (counter-clockwise corners give the outward
  * normal). Create with `weft_mesh_new` / `weft_mesh_from_obj`, release with `weft_mesh_free`.
@@ -313,6 +319,32 @@ typedef struct weft_deform_report {
    */
   double seconds;
 } weft_deform_report;
+
+/**
+ * One seam of a solved garment (lengths in mesh units).
+ */
+typedef struct weft_seam_report {
+  /**
+   * 3-D lengths of sides a and b.
+   */
+  double length_3d_a;
+  double length_3d_b;
+  /**
+   * uv lengths of the sides at finished size.
+   */
+  double uv_length_a;
+  double uv_length_b;
+  /**
+   * uv_length_a - uv_length_b, and its absolute value over the larger length.
+   */
+  double difference;
+  double relative_difference;
+  /**
+   * Lengths on the cut pattern (shrinkage applied).
+   */
+  double cut_length_a;
+  double cut_length_b;
+} weft_seam_report;
 
 /**
  * Progress callback, called after every iteration with the number of iterations since the
@@ -820,6 +852,89 @@ enum weft_status weft_deformer_face_stretch(const struct weft_deformer *deformer
 enum weft_status weft_deformer_shear_angles(const struct weft_deformer *deformer,
                                             double *out_deg,
                                             size_t triangle_count);
+
+/**
+ * Creates an empty garment. On success `*out` receives a handle to free with
+ * `weft_garment_free`.
+ */
+enum weft_status weft_garment_new(struct weft_garment **out);
+
+/**
+ * Releases a garment. NULL is a no-op.
+ */
+void weft_garment_free(struct weft_garment *garment);
+
+/**
+ * Adds a piece: a copy of `mesh`, called `name` (UTF-8, NUL-terminated; unique, usable as
+ * a file name), with the grain `grain` (3 doubles, or NULL for none) through vertex
+ * `grain_vertex` (negative: the vertex nearest the area centroid). On success
+ * `*index_out` receives the piece's index. Names and grains are checked by
+ * `weft_garment_solve`. Clears a previous solution.
+ */
+enum weft_status weft_garment_add_piece(struct weft_garment *garment,
+                                        const char *name,
+                                        const struct weft_mesh *mesh,
+                                        const double *grain,
+                                        int64_t grain_vertex,
+                                        size_t *index_out);
+
+/**
+ * Sets the shrinkage `[warp_pct, weft_pct]` of piece `piece`, or of the whole garment
+ * (pieces without their own) when `piece` is `SIZE_MAX`. The cut piece is scaled so that it
+ * has its finished size after the fabric shrinks (u by 1 / (1 - warp/100), v by
+ * 1 / (1 - weft/100)). `WEFT_ERR_INVALID_ARGUMENT` for a piece out of range; the values are
+ * checked by `weft_garment_solve` (each in (-100, 100)). Clears a previous solution.
+ */
+enum weft_status weft_garment_set_shrinkage(struct weft_garment *garment,
+                                            size_t piece,
+                                            double warp_pct,
+                                            double weft_pct);
+
+/**
+ * Adds a seam: side a is the vertex path `vertices_a` (`count_a` vertices along boundary
+ * edges of piece `piece_a`, in sewing order), sewn to side b (`vertices_b` of `piece_b`);
+ * `vertices_a[0]` meets `vertices_b[0]`. Both sides may be on one piece. With
+ * `match_points` non-zero the k-th edges of the sides get equal lengths too (equal counts
+ * needed). On success `*index_out` receives the seam's index (its name is "seam K"). The
+ * paths are checked by `weft_garment_solve`. Clears a previous solution.
+ */
+enum weft_status weft_garment_add_seam(struct weft_garment *garment,
+                                       size_t piece_a,
+                                       const uint32_t *vertices_a,
+                                       size_t count_a,
+                                       size_t piece_b,
+                                       const uint32_t *vertices_b,
+                                       size_t count_b,
+                                       int match_points,
+                                       size_t *index_out);
+
+/**
+ * Validates the garment and flattens all pieces jointly with the default options. Bad
+ * garments are `WEFT_ERR_INVALID_ARGUMENT` with a message naming the seam, the piece and
+ * the vertex; a piece's mesh that is not a disk is the solver's status, its message
+ * prefixed with the piece name.
+ */
+enum weft_status weft_garment_solve(struct weft_garment *garment);
+
+/**
+ * Writes the cut uv of piece `piece` (`vertex_count x 2` doubles, u v per vertex; shrinkage
+ * applied) to `uv_out`. `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the
+ * piece's vertex count; `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or for a
+ * piece out of range.
+ */
+enum weft_status weft_garment_get_uv(const struct weft_garment *garment,
+                                     size_t piece,
+                                     double *uv_out,
+                                     size_t vertex_count);
+
+/**
+ * Writes the report of seam `seam` of the solved garment to `*out`.
+ * `WEFT_ERR_INVALID_ARGUMENT` (`*out` untouched) before `weft_garment_solve` or for a seam
+ * out of range.
+ */
+enum weft_status weft_garment_seam_report(const struct weft_garment *garment,
+                                          size_t seam,
+                                          struct weft_seam_report *out);
 
 /**
  * The message of the most recent failed weft call on the calling thread, naming the

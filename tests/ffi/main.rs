@@ -15,6 +15,7 @@ mod cut_ffi;
 mod deform_cli_ffi;
 mod ffi_api;
 mod ffi_header;
+mod garment_ffi;
 mod grain_ffi;
 mod isolines;
 mod stop_rule_ffi;
