@@ -282,7 +282,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
             error: solver.error(),
             separate_uv,
             separate_report: report,
-            separate_error: separate_error[k].clone(),
+            separate_error: separate_error[k],
             grain: solver.grain_report(),
             finished_uv: uv,
             shrinkage: s,
@@ -613,9 +613,9 @@ impl PieceSystem {
             }
         }
         for (&[p, q], t) in self.edges.iter().zip(&self.edge_target) {
-            for axis in 0..2 {
-                self.vertex_rhs[q as usize][axis] += self.weight * t[axis];
-                self.vertex_rhs[p as usize][axis] -= self.weight * t[axis];
+            for (axis, t) in t.iter().enumerate() {
+                self.vertex_rhs[q as usize][axis] += self.weight * t;
+                self.vertex_rhs[p as usize][axis] -= self.weight * t;
             }
         }
         let m = self.rhs.len() / 2;

@@ -195,10 +195,10 @@ fn shrinkage_scales_the_cut_piece() {
             });
             hi - lo
         };
-        for axis in 0..2 {
+        for (axis, pct) in expect.iter().enumerate() {
             let ratio = extent(&p.uv, axis) / extent(&p.finished_uv, axis);
             // After shrinking by the percentage, the cut piece has the finished size.
-            let shrunk = ratio * (1.0 - expect[axis] / 100.0);
+            let shrunk = ratio * (1.0 - pct / 100.0);
             println!(
                 "{}: axis {axis} cut/finished {ratio:.6}, shrunk {shrunk:.15}",
                 p.name
