@@ -364,3 +364,57 @@ fn bad_garments_are_refused_naming_seam_piece_and_vertex() {
         }
     }
 }
+
+/// The benchmark of the notes: 10 pieces of 20k faces (a tube cut into 10 panels, bust
+/// bulges on the front ones), the joint solve against flattening the pieces one by one.
+/// `cargo test --release --test integration -- --ignored --nocapture garment_benchmark`
+#[test]
+#[ignore]
+fn garment_benchmark() {
+    let cuts: Vec<f64> = (0..10).map(|k| -PI + 0.2 * PI * k as f64).collect();
+    let (nx, ny) = (50, 200);
+    let panels = generate::tube_panels(&cuts, nx, ny, true);
+    let mut g = Garment::new();
+    for (k, mesh) in panels.iter().enumerate() {
+        g.add_piece(&format!("p{k}"), mesh.clone(), grain());
+    }
+    let col = |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
+    for k in 0..10 {
+        g.add_seam((k, &col(nx)), ((k + 1) % 10, &col(0)), false);
+    }
+    let mut separate = Vec::new();
+    let mut joint = Vec::new();
+    for _ in 0..3 {
+        let clock = std::time::Instant::now();
+        for p in &g.pieces {
+            let mut c = weft::Constraints::new();
+            c.set_grain([0.0, 1.0, 0.0], None);
+            let mut s = weft::Solver::new(&p.mesh, &c, &weft::SolverOptions::default()).unwrap();
+            s.flatten().unwrap();
+        }
+        separate.push(clock.elapsed().as_secs_f64());
+        let clock = std::time::Instant::now();
+        let s = g.solve(&GarmentOptions::default()).unwrap();
+        joint.push(clock.elapsed().as_secs_f64());
+        println!(
+            "faces {} per piece; one by one {:.3}s; joint {:.3}s ({} iterations, phases {:.3}s + {:.3}s, converged {}, mismatch {:.2e})",
+            g.pieces[0].mesh.triangle_count(),
+            separate[separate.len() - 1],
+            joint[joint.len() - 1],
+            s.iterations,
+            s.seconds_separate,
+            s.seconds_joint,
+            s.converged,
+            s.max_seam_mismatch
+        );
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (a, b) = (median(&mut separate), median(&mut joint));
+    println!(
+        "median one by one {a:.3}s, joint {b:.3}s, ratio {:.2}",
+        b / a
+    );
+}
