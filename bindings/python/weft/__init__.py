@@ -20,6 +20,7 @@ from ._lib import has, library_path, status_name, version
 from .constraints import Constraints
 from .cut import Cut, Seam, cut_along, cut_to_disk
 from .deform import Deformer, DeformReport, deformer_options
+from .garment import Garment, SeamReport
 from .export import Pattern, boundary_loops, grain_line, polygon_area, read_obj_uv, write_obj
 from .isolines import AXIS_BOTH, AXIS_U, AXIS_V, Net, Polyline, isolines, net
 from .mesh import Mesh
@@ -29,8 +30,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AXIS_BOTH", "AXIS_U", "AXIS_V", "Constraints", "Cut", "DeformReport", "Deformer",
-    "ErrorSummary", "FaceMetrics", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
-    "Polyline", "Report", "Seam", "Solver", "Status", "WeftError", "boundary_loops",
+    "ErrorSummary", "FaceMetrics", "Garment", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
+    "Polyline", "Report", "Seam", "SeamReport", "Solver", "Status", "WeftError", "boundary_loops",
     "cut_along", "cut_to_disk", "deformer_options", "flatten", "grain_line", "has",
     "isolines", "library_path", "net", "polygon_area", "read_obj_uv", "solver_options",
     "status_name", "version", "write_obj",

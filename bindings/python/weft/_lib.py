@@ -126,6 +126,21 @@ class DeformReport(Structure):
     ]
 
 
+class SeamReport(Structure):
+    """``struct weft_seam_report``."""
+
+    _fields_ = [
+        ("length_3d_a", c_double),
+        ("length_3d_b", c_double),
+        ("uv_length_a", c_double),
+        ("uv_length_b", c_double),
+        ("difference", c_double),
+        ("relative_difference", c_double),
+        ("cut_length_a", c_double),
+        ("cut_length_b", c_double),
+    ]
+
+
 #: The C structs by their C name (used by the ABI test).
 STRUCTS: Dict[str, type] = {
     "weft_solver_options": SolverOptions,
@@ -135,6 +150,7 @@ STRUCTS: Dict[str, type] = {
     "weft_face_metrics": FaceMetrics,
     "weft_deformer_options": DeformerOptions,
     "weft_deform_report": DeformReport,
+    "weft_seam_report": SeamReport,
 }
 
 #: ``typedef int (*weft_progress_fn)(uint32_t iteration, double objective, void *user_data)``.
@@ -195,6 +211,18 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_solver_face_metrics": (_S, [_P, POINTER(FaceMetrics), c_size_t]),
     "weft_solver_objective_history_length": (c_size_t, [_P]),
     "weft_solver_objective_history": (_S, [_P, _D, c_size_t]),
+    # garment
+    "weft_garment_new": (_S, [_PP]),
+    "weft_garment_free": (None, [_P]),
+    "weft_garment_add_piece": (_S, [_P, c_char_p, _P, _D, c_int64, POINTER(c_size_t)]),
+    "weft_garment_set_shrinkage": (_S, [_P, c_size_t, c_double, c_double]),
+    "weft_garment_add_seam": (
+        _S,
+        [_P, c_size_t, _U32, c_size_t, c_size_t, _U32, c_size_t, c_int, POINTER(c_size_t)],
+    ),
+    "weft_garment_solve": (_S, [_P]),
+    "weft_garment_get_uv": (_S, [_P, c_size_t, _D, c_size_t]),
+    "weft_garment_seam_report": (_S, [_P, c_size_t, POINTER(SeamReport)]),
     # isolines / net
     "weft_isolines_from_uv": (_S, [_P, _D, c_size_t, c_uint32, c_double, c_double, _PP]),
     "weft_isolines_from_solver": (_S, [_P, c_uint32, c_double, c_double, _PP]),
