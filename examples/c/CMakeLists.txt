@@ -7,3 +7,7 @@ foreach(example flatten bench_overhead)
   target_compile_options(${example} PRIVATE -Wall -Wextra -Werror -pedantic)
 endforeach()
 target_link_libraries(bench_overhead PRIVATE m)
+if(MINGW)
+  # clock_gettime comes from winpthreads there.
+  target_link_libraries(bench_overhead PRIVATE pthread)
+endif()
