@@ -54,7 +54,8 @@ def mesh_of(obj: Any, MeshPart: Any = None, deflection: float = 1.0) -> Any:
 
 
 def flatten_arrays(positions: Any, triangles: Any, isoline_spacing: Optional[float] = None,
-                   name: str = "PIECE", **options: Any) -> FlatPiece:
+                   name: str = "PIECE", constraints: Optional["weft.Constraints"] = None,
+                   **options: Any) -> FlatPiece:
     """Flatten a mesh given as arrays; ``isoline_spacing`` None picks ~10 lines across."""
     pos = np.asarray(positions, dtype=np.float64)
     tri = np.asarray(triangles)
@@ -64,7 +65,7 @@ def flatten_arrays(positions: Any, triangles: Any, isoline_spacing: Optional[flo
         remap[used] = np.arange(used.size)
         pos, tri = pos[used], remap[tri]
     mesh = weft.Mesh(pos, tri)
-    solver = weft.Solver(mesh, **options)
+    solver = weft.Solver(mesh, constraints, **options)
     report = solver.flatten()
     uv = solver.uv()
     if isoline_spacing is None:
@@ -74,27 +75,34 @@ def flatten_arrays(positions: Any, triangles: Any, isoline_spacing: Optional[flo
     return FlatPiece(uv, np.asarray(tri), pattern, solver.error(), report)
 
 
+def polygon_wire(pts: Any, closed: bool, App: Any, Part: Any,
+                 offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)) -> Any:
+    """A ``Part.makePolygon`` wire through uv points at z = 0, moved by ``offset``; None for
+    fewer than two distinct points."""
+    ox, oy, oz = offset
+    pts = np.asarray(pts, dtype=np.float64)
+    if len(pts) > 1:  # Part.makePolygon refuses (nearly) repeated points: drop them
+        kept = [pts[0]]
+        for q in pts[1:]:
+            if np.linalg.norm(q - kept[-1]) > 1e-6:
+                kept.append(q)
+        if closed and len(kept) > 1 and np.linalg.norm(kept[-1] - kept[0]) <= 1e-6:
+            kept.pop()
+        pts = np.array(kept)
+    if len(pts) < 2:
+        return None
+    vs = [App.Vector(float(x) + ox, float(y) + oy, oz) for x, y in pts.tolist()]
+    if closed:
+        vs.append(vs[0])
+    return Part.makePolygon(vs)
+
+
 def add_wires(piece: FlatPiece, doc: Any, App: Any, Part: Any, name: str = "Pattern",
               offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)) -> List[Any]:
     """Add the outline, grain line and isolines as ``Part::Feature`` wires in the XY plane."""
-    ox, oy, oz = offset
 
     def wire(pts: np.ndarray, closed: bool) -> Any:
-        pts = np.asarray(pts, dtype=np.float64)
-        if len(pts) > 1:  # Part.makePolygon refuses (nearly) repeated points: drop them
-            kept = [pts[0]]
-            for q in pts[1:]:
-                if np.linalg.norm(q - kept[-1]) > 1e-6:
-                    kept.append(q)
-            if closed and len(kept) > 1 and np.linalg.norm(kept[-1] - kept[0]) <= 1e-6:
-                kept.pop()
-            pts = np.array(kept)
-        if len(pts) < 2:
-            return None
-        vs = [App.Vector(float(x) + ox, float(y) + oy, oz) for x, y in pts.tolist()]
-        if closed:
-            vs.append(vs[0])
-        return Part.makePolygon(vs)
+        return polygon_wire(pts, closed, App, Part, offset)
 
     groups = [("Outline", [wire(o, True) for o in piece.pattern.outlines]),
               ("GrainLine", [wire(piece.pattern.grain, False)]),

@@ -26,6 +26,14 @@
 //! are stitched, so they are sew lines, not internal lines), `7` the grain line (LINE), `8` the internal lines (isolines), and TEXT on
 //! layer `1`: `Piece Name: NAME`, `Quantity: 1`. Model space also has TEXT
 //! `Units: METRIC` (or `ENGLISH` for inches) on layer `1`.
+//!
+//! OpenSCAD ([`DxfFlavor::OpenScad`], [`to_dxf_string_as`]): OpenSCAD 2021.01's `import()`
+//! reads LINE and LWPOLYLINE only (it warns on POLYLINE and TEXT) and joins every segment of
+//! every layer into its 2D geometry, open polylines included, so a sew line or an isoline
+//! would become an edge of the imported shape. This flavour therefore holds the cut line
+//! alone, one closed LWPOLYLINE on `CUT_LINE` (seam-allowance arcs split into points every
+//! 5°), no TEXT: `linear_extrude(1) import("piece.dxf");` gives the piece. The header is the
+//! R12 one above (OpenSCAD, FreeCAD and ezdxf read an LWPOLYLINE in it).
 
 use super::{check_scale, write_text, Units};
 use crate::error::{Error, Result};
@@ -54,6 +62,29 @@ impl Default for DxfOptions {
     }
 }
 
+/// Which DXF dialect is written (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DxfFlavor {
+    /// Named layers, POLYLINE with bulges, TEXT labels (the default).
+    #[default]
+    Plain,
+    /// AAMA/ASTM D6673 layer numbers, the piece as a block.
+    Astm,
+    /// The cut line only, as a closed LWPOLYLINE, for OpenSCAD's `import()`.
+    OpenScad,
+}
+
+impl DxfFlavor {
+    /// The flavour [`to_dxf_string`] writes for `options` (`astm` picks [`DxfFlavor::Astm`]).
+    pub fn of(options: &DxfOptions) -> DxfFlavor {
+        if options.astm {
+            DxfFlavor::Astm
+        } else {
+            DxfFlavor::Plain
+        }
+    }
+}
+
 /// The layer names of the plain convention.
 pub const PLAIN_LAYERS: [&str; 6] = [
     "CUT_LINE",
@@ -63,6 +94,9 @@ pub const PLAIN_LAYERS: [&str; 6] = [
     "ISOLINES_V",
     "LABELS",
 ];
+
+/// The one layer of the OpenSCAD flavour.
+pub const OPENSCAD_LAYERS: [&str; 1] = ["CUT_LINE"];
 
 /// The AAMA/ASTM layers: piece boundary, grain line, internal lines, sew line.
 pub const ASTM_LAYERS: [&str; 4] = ["1", "7", "8", "14"];
@@ -116,6 +150,18 @@ impl Writer {
         self.polyline(layer, &rows, closed);
     }
 
+    /// A closed LWPOLYLINE without bulges.
+    fn lwpolyline_closed(&mut self, layer: &str, points: &[[f64; 2]]) {
+        self.pair(0, "LWPOLYLINE");
+        self.pair(8, layer);
+        self.pair(90, points.len());
+        self.pair(70, 1);
+        for p in points {
+            self.real(10, self.scale * p[0]);
+            self.real(20, self.scale * p[1]);
+        }
+    }
+
     fn line(&mut self, layer: &str, a: [f64; 2], b: [f64; 2]) {
         self.pair(0, "LINE");
         self.pair(8, layer);
@@ -133,8 +179,14 @@ impl Writer {
     }
 }
 
-/// The DXF text of a piece (see the module docs).
+/// The DXF text of a piece (see the module docs): [`to_dxf_string_as`] with the flavour
+/// `options.astm` selects.
 pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
+    to_dxf_string_as(piece, options, DxfFlavor::of(options))
+}
+
+/// The DXF text of a piece in `flavor` (which overrides `options.astm`).
+pub fn to_dxf_string_as(piece: &Piece, options: &DxfOptions, flavor: DxfFlavor) -> Result<String> {
     check_scale(options.scale)?;
     if piece.name.trim().is_empty() {
         return Err(Error::invalid_argument("the piece name is empty"));
@@ -144,16 +196,17 @@ pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
         scale: options.scale,
     };
     header(&mut w, piece, options);
-    let layers: &[&str] = if options.astm {
-        &ASTM_LAYERS
-    } else {
-        &PLAIN_LAYERS
+    let astm = flavor == DxfFlavor::Astm;
+    let layers: &[&str] = match flavor {
+        DxfFlavor::Plain => &PLAIN_LAYERS,
+        DxfFlavor::Astm => &ASTM_LAYERS,
+        DxfFlavor::OpenScad => &OPENSCAD_LAYERS,
     };
     tables(&mut w, layers);
     let block = block_name(&piece.name);
     w.pair(0, "SECTION");
     w.pair(2, "BLOCKS");
-    if options.astm {
+    if astm {
         w.pair(0, "BLOCK");
         w.pair(8, "1");
         w.pair(2, &block);
@@ -167,7 +220,9 @@ pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
     w.pair(0, "ENDSEC");
     w.pair(0, "SECTION");
     w.pair(2, "ENTITIES");
-    if options.astm {
+    if flavor == DxfFlavor::OpenScad {
+        w.lwpolyline_closed("CUT_LINE", &cut_points(piece));
+    } else if astm {
         w.pair(0, "INSERT");
         w.pair(8, "1");
         w.pair(2, &block);
@@ -299,14 +354,19 @@ fn dart_lines(w: &mut Writer, piece: &Piece, layer: &str) {
     }
 }
 
-fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+/// The cut line as plain points: seam-allowance arcs split every 5° (readers that expect
+/// plain vertices), else the outline.
+fn cut_points(piece: &Piece) -> Vec<[f64; 2]> {
     match &piece.seam_allowance {
-        Some(pl) => {
-            let pts = sample_bulge_polyline(pl, 5f64.to_radians());
-            w.polyline2("1", &pts, true);
-            w.polyline2("14", &piece.outline.points, true);
-        }
-        None => w.polyline2("1", &piece.outline.points, true),
+        Some(pl) => sample_bulge_polyline(pl, 5f64.to_radians()),
+        None => piece.outline.points.clone(),
+    }
+}
+
+fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+    w.polyline2("1", &cut_points(piece), true);
+    if piece.seam_allowance.is_some() {
+        w.polyline2("14", &piece.outline.points, true);
     }
     dart_lines(w, piece, "14");
     w.line("7", piece.grain[0], piece.grain[1]);
@@ -328,4 +388,14 @@ fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
 /// Writes [`to_dxf_string`] to `path`.
 pub fn write_dxf(path: impl AsRef<Path>, piece: &Piece, options: &DxfOptions) -> Result<()> {
     write_text(path.as_ref(), &to_dxf_string(piece, options)?)
+}
+
+/// Writes [`to_dxf_string_as`] to `path`.
+pub fn write_dxf_as(
+    path: impl AsRef<Path>,
+    piece: &Piece,
+    options: &DxfOptions,
+    flavor: DxfFlavor,
+) -> Result<()> {
+    write_text(path.as_ref(), &to_dxf_string_as(piece, options, flavor)?)
 }

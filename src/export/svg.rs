@@ -12,7 +12,10 @@
 //! with `data-dart` (its index) and `data-side` (`left` / `right`); empty when there is
 //! neither), `grain_line` (a line along u
 //! with arrow heads), `isolines` (subgroups `isolines_u`, `isolines_v`, one `polyline` each)
-//! and `labels` (piece name, area, scale). The field pictures ([`field_svg`]) draw every face
+//! and `labels` (piece name, area, scale). [`pattern_svg_cad`] is the drawing for CAD import
+//! (OpenSCAD, FreeCAD, Inkscape to CAM): the cut line alone, as a filled path without
+//! stroke, because OpenSCAD's SVG import turns every stroked line into an area of the stroke
+//! width (isolines, grain line and an outline stroke would all become geometry). The field pictures ([`field_svg`]) draw every face
 //! as a `polygon` filled by a colour map (group `faces`), the outline, and a `legend` group
 //! with a colour bar and its numbers (paper Fig. 4c–d).
 
@@ -212,6 +215,32 @@ pub fn pattern_svg(piece: &Piece, options: &SvgOptions) -> Result<String> {
     s += &isoline_group(&frame, piece, options);
     s += &label_group(&frame, piece, options);
     s += "</svg>\n";
+    Ok(s)
+}
+
+/// The SVG of a piece for CAD import (see the module docs): group `cut_line` with the
+/// filled cut line, no stroke, no other lines and no text.
+pub fn pattern_svg_cad(piece: &Piece, options: &SvgOptions) -> Result<String> {
+    check_scale(options.scale)?;
+    let frame = Frame::around(&piece.cut_polygon(), options, 0.0);
+    let mut s = frame.header(
+        options.units,
+        &format!("weft pattern piece {} (cut line)", piece.name),
+    );
+    s += "<g id=\"cut_line\" fill=\"#000000\" stroke=\"none\">\n";
+    match &piece.seam_allowance {
+        Some(pl) => {
+            let _ = writeln!(s, "<path d=\"{}\"/>", bulge_path(&frame, pl));
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "<polygon points=\"{}\"/>",
+                points_attr(&frame, &piece.outline.points)
+            );
+        }
+    }
+    s += "</g>\n</svg>\n";
     Ok(s)
 }
 

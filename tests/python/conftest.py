@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -15,6 +16,23 @@ sys.path.insert(0, str(ROOT / "bindings" / "freecad"))
 os.environ.setdefault("WEFT_LIBRARY", str(ROOT / "target" / "release" / "libweft.so"))
 
 SADDLE = ROOT / "examples" / "data" / "saddle.obj"
+
+#: Set by scripts/test-all.sh: a missing FreeCAD or OpenSCAD fails the test instead of
+#: skipping it, so the test command cannot pass without running the real programs.
+REQUIRE_REAL_PROGRAMS = os.environ.get("WEFT_REQUIRE_REAL_PROGRAMS") == "1"
+
+
+def real_program(*names: str, package: str) -> str:
+    """The path of the first of ``names`` on PATH; else skip, or fail when
+    WEFT_REQUIRE_REAL_PROGRAMS=1."""
+    for name in names:
+        found = shutil.which(name)
+        if found:
+            return found
+    msg = f"{names[0]} not installed (apt-get install -y {package})"
+    if REQUIRE_REAL_PROGRAMS:
+        pytest.fail(msg + "; WEFT_REQUIRE_REAL_PROGRAMS=1 requires it")
+    pytest.skip(msg)
 WEFT_CLI = ROOT / "target" / "release" / "weft"
 
 

@@ -1,7 +1,8 @@
 """Loading libweft and declaring its C ABI (include/weft.h) for ctypes.
 
-The library is looked up, in order: beside this package (``weft/libweft.so``), the path in
-the ``WEFT_LIBRARY`` environment variable, then the system library path. Struct layouts
+The library is looked up, in order: the path in the ``WEFT_LIBRARY`` environment variable
+(an explicit choice wins), beside this package (``weft/libweft.so``, ``weft/lib/``: where a
+wheel or the FreeCAD addon puts it), then the system library path. Struct layouts
 mirror the header exactly; ``tests/python/test_abi.py`` checks sizes and offsets against a
 C compiler.
 """
@@ -271,10 +272,11 @@ def candidate_paths() -> List[str]:
     """The places the library is looked for, in order (the last ones are system names)."""
     name = _lib_file_name()
     here = Path(__file__).resolve().parent
-    out: List[str] = [str(here / name), str(here / "lib" / name)]
+    out: List[str] = []
     env = os.environ.get("WEFT_LIBRARY")
     if env:
         out.append(env)
+    out += [str(here / name), str(here / "lib" / name)]
     found = ctypes.util.find_library("weft")
     if found:
         out.append(found)

@@ -195,6 +195,9 @@ class Pattern:
         self.isolines_u = [np.asarray(o, dtype=np.float64) for o in isolines_u]
         self.isolines_v = [np.asarray(o, dtype=np.float64) for o in isolines_v]
         self.name = name
+        #: Cut lines with a seam allowance (closed loops, ``k x 2``); empty: the outlines
+        #: are the cut lines. With them the outlines are written as sew lines.
+        self.cut_lines: List[np.ndarray] = []
 
     @classmethod
     def from_flattening(cls, triangles: Any, uv: Any, isolines: Iterable[Any] = (), name: str = "PIECE") -> "Pattern":
@@ -218,12 +221,18 @@ class Pattern:
         a = [abs(polygon_area(o)) for o in self.outlines]
         return a[0] - sum(a[1:])
 
-    def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
-        """Write DXF R12 (atomically, :func:`write_file`): closed ``POLYLINE`` outlines on
-        ``CUT_LINE``, the grain ``LINE`` on ``GRAIN_LINE``, isolines as open polylines on
-        ``ISOLINES_U`` / ``ISOLINES_V``."""
+    def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm", flavor: str = "plain") -> None:
+        """Write DXF R12 (atomically, :func:`write_file`).
+
+        ``flavor="plain"``: closed ``POLYLINE`` cut lines on ``CUT_LINE`` (the outlines, or
+        :attr:`cut_lines` with the outlines on ``SEW_LINE``), the grain ``LINE`` on
+        ``GRAIN_LINE``, isolines as open polylines on ``ISOLINES_U`` / ``ISOLINES_V``.
+        ``flavor="openscad"``: the cut lines alone as closed ``LWPOLYLINE`` (OpenSCAD's
+        ``import()`` reads LINE/LWPOLYLINE only and turns every other line into geometry)."""
         if units not in _INSUNITS:
             raise WeftError(Status.INVALID_ARGUMENT, f"units: {units!r} is not one of {', '.join(_INSUNITS)}")
+        if flavor not in ("plain", "openscad"):
+            raise WeftError(Status.INVALID_ARGUMENT, f"flavor: {flavor!r} is not 'plain' or 'openscad'")
         out: List[str] = []
 
         def g(code: int, value: Any) -> None:
@@ -237,11 +246,24 @@ class Pattern:
         g(9, "$INSUNITS"); g(70, _INSUNITS[units])
         g(0, "ENDSEC")
         g(0, "SECTION"); g(2, "TABLES")
-        g(0, "TABLE"); g(2, "LAYER"); g(70, 4)
-        for i, layer in enumerate(("CUT_LINE", "GRAIN_LINE", "ISOLINES_U", "ISOLINES_V")):
-            g(0, "LAYER"); g(2, layer); g(70, 0); g(62, [7, 3, 5, 1][i]); g(6, "CONTINUOUS")
+        cuts = self.cut_lines or self.outlines
+        layers = [("CUT_LINE", 7)]
+        if flavor == "plain":
+            layers += [("SEW_LINE", 4)] if self.cut_lines else []
+            layers += [("GRAIN_LINE", 3), ("ISOLINES_U", 5), ("ISOLINES_V", 1)]
+        g(0, "TABLE"); g(2, "LAYER"); g(70, len(layers))
+        for layer, colour in layers:
+            g(0, "LAYER"); g(2, layer); g(70, 0); g(62, colour); g(6, "CONTINUOUS")
         g(0, "ENDTAB"); g(0, "ENDSEC")
         g(0, "SECTION"); g(2, "ENTITIES")
+        if flavor == "openscad":
+            for o in cuts:
+                g(0, "LWPOLYLINE"); g(8, "CUT_LINE"); g(90, len(o)); g(70, 1)
+                for x, y in o.tolist():
+                    g(10, num(x)); g(20, num(y))
+            g(0, "ENDSEC"); g(0, "EOF")
+            write_file(path, out, encoding="ascii")
+            return
 
         def polyline(layer: str, pts: np.ndarray, closed: bool) -> None:
             g(0, "POLYLINE"); g(8, layer); g(66, 1); g(10, 0.0); g(20, 0.0); g(30, 0.0); g(70, 1 if closed else 0)
@@ -249,8 +271,11 @@ class Pattern:
                 g(0, "VERTEX"); g(8, layer); g(10, num(x)); g(20, num(y)); g(30, 0.0)
             g(0, "SEQEND"); g(8, layer)
 
-        for o in self.outlines:
+        for o in cuts:
             polyline("CUT_LINE", o, True)
+        if self.cut_lines:
+            for o in self.outlines:
+                polyline("SEW_LINE", o, True)
         (x0, y0), (x1, y1) = self.grain.tolist()
         g(0, "LINE"); g(8, "GRAIN_LINE"); g(10, num(x0)); g(20, num(y0)); g(30, 0.0)
         g(11, num(x1)); g(21, num(y1)); g(31, 0.0)

@@ -5,6 +5,7 @@ use crate::output::{self, Out};
 use crate::Failure;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
+use weft::export::dxf::DxfFlavor;
 use weft::export::{self, DxfOptions, FaceField, SvgOptions, Units};
 use weft::{Mesh, Piece, PieceOptions};
 
@@ -28,6 +29,24 @@ impl From<UnitsArg> for Units {
     }
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DxfFlavorArg {
+    /// Named layers (CUT_LINE, SEW_LINE, GRAIN_LINE, ISOLINES_U/V, LABELS), R12 POLYLINE
+    Plain,
+    /// AAMA/ASTM D6673 layer numbers, the piece as a block (same as --astm)
+    Astm,
+    /// The cut line alone as a closed LWPOLYLINE: `import("piece.dxf")` in OpenSCAD
+    Openscad,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SvgFlavorArg {
+    /// Every line (cut, sew, grain, isolines) and the labels
+    Plain,
+    /// The cut line alone, filled without stroke, for CAD import (OpenSCAD, FreeCAD)
+    Cad,
+}
+
 #[derive(Args, Debug)]
 pub struct ExportArgs {
     /// Flattened OBJ (as written by `weft flatten`: v = 3D, vt = uv)
@@ -43,6 +62,12 @@ pub struct ExportArgs {
     /// 14 sew line; the piece as a block) instead of named layers
     #[arg(long)]
     pub astm: bool,
+    /// The DXF dialect [default: plain, or astm with --astm]
+    #[arg(long, value_enum, value_name = "FLAVOR")]
+    pub dxf_flavor: Option<DxfFlavorArg>,
+    /// The SVG drawing: plain (for people and cutters) or cad (the cut line only, for import)
+    #[arg(long, value_enum, value_name = "FLAVOR", default_value_t = SvgFlavorArg::Plain)]
+    pub svg_flavor: SvgFlavorArg,
     /// Seam allowance D in uv units: the cut line is the outline offset outward by D
     /// (round corners), the outline becomes the sew line
     #[arg(long, value_name = "D", allow_negative_numbers = true)]
@@ -101,6 +126,21 @@ pub fn default_pattern(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<String, Failure> 
 }
 
 pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
+    let flavor = match (args.dxf_flavor, args.astm) {
+        (None, false) | (Some(DxfFlavorArg::Plain), false) => DxfFlavor::Plain,
+        (None, true) | (Some(DxfFlavorArg::Astm), _) => DxfFlavor::Astm,
+        (Some(DxfFlavorArg::Openscad), false) => DxfFlavor::OpenScad,
+        (Some(other), true) => {
+            return Err(Failure::input(format!(
+                "--astm contradicts --dxf-flavor {}",
+                if other == DxfFlavorArg::Plain {
+                    "plain"
+                } else {
+                    "openscad"
+                }
+            )))
+        }
+    };
     let svg = match (&args.svg, &args.dxf) {
         (None, None) => Some(PathBuf::from("pattern.svg")),
         (s, _) => s.clone(),
@@ -139,16 +179,20 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
     // no partial set of files.
     let mut texts: Vec<(&Path, &str, String)> = Vec::new();
     if let Some(path) = &svg {
-        let text = export::pattern_svg(&piece, &svg_options).map_err(weft_err)?;
+        let text = match args.svg_flavor {
+            SvgFlavorArg::Plain => export::pattern_svg(&piece, &svg_options),
+            SvgFlavorArg::Cad => export::svg::pattern_svg_cad(&piece, &svg_options),
+        }
+        .map_err(weft_err)?;
         texts.push((path, "the SVG", text));
     }
     if let Some(path) = &args.dxf {
         let dxf_options = DxfOptions {
             units: args.units.into(),
             scale: args.scale,
-            astm: args.astm,
+            astm: flavor == DxfFlavor::Astm,
         };
-        let text = export::to_dxf_string(&piece, &dxf_options).map_err(weft_err)?;
+        let text = export::dxf::to_dxf_string_as(&piece, &dxf_options, flavor).map_err(weft_err)?;
         texts.push((path, "the DXF", text));
     }
     let pictures = [
