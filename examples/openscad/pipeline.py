@@ -1,12 +1,16 @@
 #!/usr/bin/env python3
 """OpenSCAD -> weft -> OpenSCAD: model.scad -> STL -> patch OBJ -> `weft flatten` ->
-`weft export --dxf/--svg` -> pattern.scad that import()s the 2D pattern back.
+`weft export --dxf-flavor openscad / --svg-flavor cad` -> pattern.scad that import()s the
+2D pattern back.
 
+    cargo build --release --bin weft          # once, for target/release/weft
     python3 examples/openscad/pipeline.py [--out DIR] [--weft PATH] [--openscad PATH]
 
-`weft flatten` reads OBJ/OFF only, so the STL is converted here (vertices welded by exact
-coordinates). A closed OpenSCAD solid is not a disk: ``--min-normal-z`` keeps the faces
-whose unit normal has z above it (the curved top of model.scad).
+`weft flatten` reads OBJ, OFF and STL (ASCII or binary), but a closed OpenSCAD solid is not
+a disk: the STL is converted here (vertices welded by exact coordinates) keeping the faces
+whose unit normal has z above ``--min-normal-z`` (the curved top of model.scad). The DXF
+(cut line alone, LWPOLYLINE) and the SVG (cut line alone, filled) import into OpenSCAD as
+they are written.
 """
 
 from __future__ import annotations
@@ -90,58 +94,27 @@ def stl_to_obj(stl: str, obj: str, min_normal_z: Optional[float] = None) -> Tupl
     return len(pos), len(faces)
 
 
-PATTERN_SCAD = """// The flattened pattern of model.scad, imported back from weft's DXF (cut line only;
-// POLYLINEs rewritten as LINEs, which OpenSCAD 2021.01 reads).
-linear_extrude(height = 1) import("{dxf}", layer = "CUT_LINE");
+PATTERN_SCAD = """// The flattened pattern of model.scad, imported back from weft's DXF
+// (`weft export --dxf-flavor openscad`: the cut line as one closed LWPOLYLINE).
+linear_extrude(height = 1) import("{dxf}");
 """
 
-PATTERN_SVG_SCAD = """// The flattened pattern of model.scad, imported back from weft's SVG.
+PATTERN_SVG_SCAD = """// The flattened pattern of model.scad, imported back from weft's SVG
+// (`weft export --svg-flavor cad`: the cut line alone, filled, without stroke).
 linear_extrude(height = 1) import("{svg}");
 """
 
 
-def polylines_to_lines(src: str, dst: str, layer: str = "CUT_LINE") -> int:
-    """Rewrite the closed POLYLINEs of ``layer`` in an R12 DXF as LINE entities.
-
-    OpenSCAD 2021.01's DXF import ignores POLYLINE/VERTEX ("Unsupported DXF Entity"), which
-    is what weft's R12 export writes; it reads LINE. Returns the number of lines written."""
-    with open(src) as f:
-        tok = [t.strip() for t in f.read().splitlines()]
-    pairs = list(zip(tok[0::2], tok[1::2]))
-    loops: List[List[Tuple[float, float]]] = []
-    cur: Optional[List[Tuple[float, float]]] = None
-    ent, lay, x = "", "", 0.0
-    for code, val in pairs:
-        if code == "0":
-            ent, lay = val, ""
-            if val == "POLYLINE":
-                cur = None
-            elif val == "SEQEND" and cur is not None:
-                loops.append(cur)
-                cur = None
-        elif code == "8":
-            lay = val
-            if ent == "POLYLINE" and lay == layer:
-                cur = []
-        elif ent == "VERTEX" and cur is not None and code == "10":
-            x = float(val)
-        elif ent == "VERTEX" and cur is not None and code == "20":
-            cur.append((x, float(val)))
-    out = ["0", "SECTION", "2", "ENTITIES"]
-    n = 0
-    for loop in loops:
-        for (x0, y0), (x1, y1) in zip(loop, loop[1:] + loop[:1]):
-            out += ["0", "LINE", "8", layer, "10", repr(x0), "20", repr(y0), "30", "0.0",
-                    "11", repr(x1), "21", repr(y1), "31", "0.0"]
-            n += 1
-    out += ["0", "ENDSEC", "0", "EOF"]
-    with open(dst, "w") as f:
-        f.write("\n".join(out) + "\n")
-    return n
-
-
 def run(cmd: List[str]) -> None:
     subprocess.run(cmd, check=True)
+
+
+def find_program(path: str, what: str, advice: str) -> Optional[str]:
+    """``path`` if it runs (a file, or a name on PATH); else None after saying what to do."""
+    found = path if os.path.isfile(path) else shutil.which(path)
+    if found is None:
+        print(f"pipeline.py: {what} not found at {path!r}: {advice}", file=sys.stderr)
+    return found
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -153,18 +126,27 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--min-normal-z", type=float, default=0.2)
     ap.add_argument("--isolines", type=float, default=10.0)
     a = ap.parse_args(argv)
+    weft = find_program(a.weft, "the weft CLI", "build it with `cargo build --release --bin weft` "
+                        "in the repository (or pass --weft PATH)")
+    scad = find_program(a.openscad, "openscad", "install OpenSCAD (apt-get install -y openscad) "
+                        "or pass --openscad PATH")
+    if weft is None or scad is None:
+        return 2
+    a.weft, a.openscad = weft, scad
     os.makedirs(a.out, exist_ok=True)
     stl, obj, flat = (os.path.join(a.out, n) for n in ("model.stl", "patch.obj", "patch_flat.obj"))
     dxf, svg = os.path.join(a.out, "pattern.dxf"), os.path.join(a.out, "pattern.svg")
     run([a.openscad, "-o", stl, a.scad])
     stl_to_obj(stl, obj, a.min_normal_z)
     run([a.weft, "flatten", obj, "-o", flat, "-q", "--no-pattern"])
+    # the drawings for people and cutters (every line, labels), and for OpenSCAD
     run([a.weft, "export", flat, "--dxf", dxf, "--svg", svg, "--isolines", str(a.isolines), "-q"])
+    run([a.weft, "export", flat, "--dxf", os.path.join(a.out, "pattern_openscad.dxf"), "--dxf-flavor",
+         "openscad", "--svg", os.path.join(a.out, "pattern_cad.svg"), "--svg-flavor", "cad", "-q"])
     with open(os.path.join(a.out, "pattern.scad"), "w") as f:
-        f.write(PATTERN_SCAD.format(dxf="pattern_lines.dxf"))
-    polylines_to_lines(dxf, os.path.join(a.out, "pattern_lines.dxf"))
+        f.write(PATTERN_SCAD.format(dxf="pattern_openscad.dxf"))
     with open(os.path.join(a.out, "pattern_svg.scad"), "w") as f:
-        f.write(PATTERN_SVG_SCAD.format(svg="pattern.svg"))
+        f.write(PATTERN_SVG_SCAD.format(svg="pattern_cad.svg"))
     run([a.openscad, "-o", os.path.join(a.out, "pattern.stl"), os.path.join(a.out, "pattern.scad")])
     return 0
 

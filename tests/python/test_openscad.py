@@ -1,16 +1,17 @@
-"""examples/openscad: OpenSCAD STL -> weft flatten -> DXF/SVG -> import() back into OpenSCAD."""
+"""examples/openscad: OpenSCAD STL -> weft flatten -> DXF/SVG -> import() back into the real
+OpenSCAD (skipped without it, failed when WEFT_REQUIRE_REAL_PROGRAMS=1)."""
 
 from __future__ import annotations
 
 import importlib.util
-import shutil
 import struct
+import subprocess
 
 import numpy as np
 import pytest
 
 import weft
-from conftest import ROOT, WEFT_CLI
+from conftest import ROOT, WEFT_CLI, real_program
 
 spec = importlib.util.spec_from_file_location("pipeline", ROOT / "examples" / "openscad" / "pipeline.py")
 pipeline = importlib.util.module_from_spec(spec)
@@ -38,23 +39,83 @@ def test_stl_to_obj_welds(tmp_path):
     assert pipeline.stl_to_obj(str(tmp_path / "b.stl"), str(tmp_path / "b.obj")) == (4, 2)
 
 
+def stl_precision(path):
+    """Half a unit in the last digit OpenSCAD 2021.01 writes (6 significant digits, %g) at
+    the largest coordinate of the STL: the rounding of every written coordinate."""
+    tris = np.array(pipeline.read_stl(str(path)), dtype=np.float64)
+    top = float(np.max(np.abs(tris)))
+    return 0.5 * 10.0 ** (np.floor(np.log10(top)) - 5)
+
+
+def area_tolerance(path, loop_uv):
+    # Every corner of the extruded outline moves by at most delta in x and y: the area of a
+    # height-1 prism changes by at most perimeter * delta * sqrt(2) per side, twice that bounds it
+    delta = stl_precision(path)
+    perimeter = float(np.sum(np.linalg.norm(np.roll(loop_uv, -1, axis=0) - loop_uv, axis=1)))
+    return 2.0 * np.sqrt(2.0) * perimeter * delta
+
+
+def test_stl_precision_matches_openscad_output(tmp_path):
+    (tmp_path / "a.stl").write_text("solid s\nfacet normal 0 0 1\nouter loop\nvertex 100.17 -92.2842 0\n"
+                                    "vertex 95.9395 0 1\nvertex 0 0 0\nendloop\nendfacet\nendsolid s\n")
+    assert stl_precision(tmp_path / "a.stl") == pytest.approx(5e-4)
+
+
+def test_pipeline_without_a_build_says_what_to_build(tmp_path, capsys):
+    assert pipeline.main(["--out", str(tmp_path), "--weft", str(tmp_path / "no-weft"),
+                          "--openscad", "openscad"]) == 2
+    err = capsys.readouterr().err
+    assert "cargo build --release --bin weft" in err and "no-weft" in err
+
+
 def test_openscad_round_trip(tmp_path):
-    scad = shutil.which("openscad")
-    if scad is None:
-        print("SKIP: openscad not installed (apt-get install -y openscad)")
-        pytest.skip("openscad not installed (apt-get install -y openscad)")
+    scad = real_program("openscad", package="openscad")
     if not WEFT_CLI.exists():
-        pytest.skip("target/release/weft not built")
+        pytest.fail("target/release/weft not built (scripts/test-python.sh builds it)")
     assert pipeline.main(["--out", str(tmp_path), "--weft", str(WEFT_CLI), "--openscad", scad]) == 0
     patch = weft.Mesh.from_file(tmp_path / "patch.obj")
     patch.validate()
     pos, uv = weft.read_obj_uv(tmp_path / "patch_flat.obj")
     loop = weft.boundary_loops(patch.triangles)[0]
     area = weft.polygon_area(uv[loop])
-    # the imported DXF outline, extruded 1 mm: volume = pattern area
-    assert stl_volume(tmp_path / "pattern.stl") == pytest.approx(area, rel=1e-6)
-    # the SVG imports too
-    import subprocess
+    # the DXF as weft writes it (--dxf-flavor openscad), imported and extruded 1 mm:
+    # volume = pattern area, to OpenSCAD's output precision
+    stl = tmp_path / "pattern.stl"
+    assert stl_volume(stl) == pytest.approx(area, abs=area_tolerance(stl, uv[loop]))
+    # the CAD SVG (--svg-flavor cad) too: no isoline or stroke becomes geometry
+    svg_stl = tmp_path / "svg.stl"
+    proc = subprocess.run([scad, "-o", str(svg_stl), str(tmp_path / "pattern_svg.scad")], check=True,
+                          capture_output=True, text=True)
+    # the SVG's coordinates have 6 decimals: 5e-7 more per coordinate
+    tol = area_tolerance(svg_stl, uv[loop]) * (1 + 5e-7 / stl_precision(svg_stl))
+    assert stl_volume(svg_stl) == pytest.approx(area, abs=tol)
+    # no warning about unsupported entities from either import
+    dxf_log = subprocess.run([scad, "-o", str(tmp_path / "again.stl"), str(tmp_path / "pattern.scad")],
+                             check=True, capture_output=True, text=True).stderr
+    assert "Unsupported" not in dxf_log and "WARNING" not in dxf_log + proc.stderr
 
-    subprocess.run([scad, "-o", str(tmp_path / "svg.stl"), str(tmp_path / "pattern_svg.scad")], check=True)
-    assert stl_volume(tmp_path / "svg.stl") > 0.5 * area
+
+def test_openscad_reads_the_seam_allowance_cut_line(tmp_path):
+    scad = real_program("openscad", package="openscad")
+    if not WEFT_CLI.exists():
+        pytest.fail("target/release/weft not built (scripts/test-python.sh builds it)")
+    # a flat 8 x 6 rectangle in uv: with seam allowance s the cut line (round corners,
+    # sampled every 5 degrees) encloses A + P s + pi s^2 less the chords' segments
+    from conftest import grid
+
+    pos, tri = grid(8, 6)
+    flat = tmp_path / "flat.obj"
+    weft.write_obj(flat, pos * 10.0, tri, pos[:, :2] * 10.0)
+    dxf = tmp_path / "p.dxf"
+    subprocess.run([str(WEFT_CLI), "export", str(flat), "--dxf", str(dxf), "--dxf-flavor", "openscad",
+                    "--seam-allowance", "5", "-q"], check=True)
+    text = dxf.read_text()
+    assert "LWPOLYLINE" in text and "POLYLINE\n" not in text.replace("LWPOLYLINE\n", "") and "TEXT" not in text
+    (tmp_path / "p.scad").write_text('linear_extrude(height = 1) import("p.dxf");\n')
+    stl = tmp_path / "p.stl"
+    subprocess.run([scad, "-o", str(stl), str(tmp_path / "p.scad")], check=True, capture_output=True)
+    s, a, p = 5.0, 80.0 * 60.0, 2 * (80.0 + 60.0)
+    # a circle of radius s drawn as a 72-gon (5 degree steps) through the arc's points
+    circle = 0.5 * 72 * s * s * np.sin(2 * np.pi / 72)
+    expected = a + p * s + circle
+    assert stl_volume(stl) == pytest.approx(expected, abs=2.0 * np.sqrt(2.0) * (p + 2 * np.pi * s) * stl_precision(stl))
