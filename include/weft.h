@@ -855,8 +855,8 @@ enum weft_status weft_mesh_new(const double *positions,
 enum weft_status weft_mesh_from_obj(const char *path, struct weft_mesh **out);
 
 /**
- * Reads an OBJ or OFF file, chosen by the extension (`.off` is OFF, anything else OBJ);
- * otherwise as `weft_mesh_from_obj`.
+ * Reads an OBJ, OFF or STL file, chosen by the extension (`.off` is OFF, `.stl` ASCII or
+ * binary STL, anything else OBJ); otherwise as `weft_mesh_from_obj`.
  */
 enum weft_status weft_mesh_from_file(const char *path, struct weft_mesh **out);
 

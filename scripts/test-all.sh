@@ -15,6 +15,10 @@
 #
 # Extra Debian packages for the C/C++ tests may be listed, one per line (# comments
 # allowed), in tests/c/packages.txt; they are checked and installed the same way.
+# FreeCAD (freecadcmd) and OpenSCAD are required too: the Python step runs the FreeCAD addon
+# and the OpenSCAD import against the real programs, with WEFT_REQUIRE_REAL_PROGRAMS=1 so
+# that a missing one fails instead of skipping (apt-get install -y freecad openscad: about
+# 1.5 minutes, 250 packages, on a Debian 12 machine with a warm mirror).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -60,6 +64,8 @@ required=(gcc g++ make pkg-config)
 if [ -f tests/c/run.sh ] || [ -d cmake ]; then
     required+=(cmake)
 fi
+# the real-program tests of the Python step (tests/python/test_freecad.py, test_openscad.py)
+required+=(freecad openscad)
 if [ -f tests/c/packages.txt ]; then
     while read -r pkg _; do
         case "$pkg" in ''|'#'*) continue ;; esac
@@ -139,9 +145,10 @@ else
 fi
 # C++ against CGAL and OpenMesh (installs libcgal-dev, libopenmesh-dev, libeigen3-dev).
 step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
-# Python bindings (ctypes), the FreeCAD macro core and the OpenSCAD pipeline (pytest; the
-# FreeCAD/OpenSCAD tests run the real programs when installed and skip, saying so, otherwise).
-step "python bindings (FreeCAD, OpenSCAD)" bash scripts/test-python.sh
+# Python bindings (ctypes), `pip install bindings/python` in a fresh venv, the FreeCAD addon
+# in real freecadcmd and the OpenSCAD pipeline in real openscad (pytest; step 1 installed
+# both programs, and WEFT_REQUIRE_REAL_PROGRAMS=1 turns a skip for a missing one into a failure).
+step "python bindings (venv, FreeCAD, OpenSCAD)" env WEFT_REQUIRE_REAL_PROGRAMS=1 bash scripts/test-python.sh
 
 # --- 6. robustness: fuzz smoke + Miri (issue 6) ------------------------------------------
 # >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>

@@ -399,3 +399,112 @@ pub fn write_dxf_as(
 ) -> Result<()> {
     write_text(path.as_ref(), &to_dxf_string_as(piece, options, flavor)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::PieceOptions;
+
+    fn piece(seam: Option<f64>) -> Piece {
+        let (mesh, uv) = crate::generate::plane(8, 6, 80.0, 60.0);
+        let options = PieceOptions {
+            seam_allowance: seam,
+            isoline_spacing: Some(10.0),
+            ..PieceOptions::default()
+        };
+        Piece::new(&mesh, &uv, &options).unwrap()
+    }
+
+    /// The (x, y) rows of the LWPOLYLINEs of a DXF text, with their closed flags.
+    fn lwpolylines(text: &str) -> Vec<(bool, Vec<[f64; 2]>)> {
+        let lines: Vec<&str> = text.lines().map(str::trim).collect();
+        let mut out: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
+        let mut in_lw = false;
+        for pair in lines.chunks(2) {
+            let (code, value) = (pair[0], pair[1]);
+            match code {
+                "0" => {
+                    in_lw = value == "LWPOLYLINE";
+                    if in_lw {
+                        out.push((false, Vec::new()));
+                    }
+                }
+                "70" if in_lw => out.last_mut().unwrap().0 = value == "1",
+                "10" if in_lw => out
+                    .last_mut()
+                    .unwrap()
+                    .1
+                    .push([value.parse().unwrap(), 0.0]),
+                "20" if in_lw => {
+                    let p = out.last_mut().unwrap().1.last_mut().unwrap();
+                    p[1] = value.parse().unwrap();
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn openscad_flavour_is_the_cut_line_alone_as_one_closed_lwpolyline() {
+        let p = piece(None);
+        let text = to_dxf_string_as(&p, &DxfOptions::default(), DxfFlavor::OpenScad).unwrap();
+        let entities = &text[text.find("ENTITIES").unwrap()..];
+        for absent in [
+            "\nPOLYLINE\n",
+            "\nTEXT\n",
+            "\nLINE\n",
+            "ISOLINES",
+            "SEW_LINE",
+        ] {
+            assert!(!entities.contains(absent), "{absent:?} in {entities}");
+        }
+        let polys = lwpolylines(&text);
+        assert_eq!(polys.len(), 1);
+        assert!(polys[0].0);
+        assert_eq!(polys[0].1, p.outline.points);
+        assert!(text.contains("\n 90\n28\n"), "vertex count 2 (8 + 6) = 28");
+    }
+
+    #[test]
+    fn openscad_flavour_samples_the_seam_allowance_arcs() {
+        let p = piece(Some(5.0));
+        let text = to_dxf_string_as(&p, &DxfOptions::default(), DxfFlavor::OpenScad).unwrap();
+        let polys = lwpolylines(&text);
+        assert_eq!(polys.len(), 1);
+        let pts = &polys[0].1;
+        assert_eq!(*pts, cut_points(&p));
+        // every point lies on the cut line: 5 from the rectangle [0, 80] x [0, 60]
+        for q in pts {
+            let dx = (-q[0]).max(q[0] - 80.0).max(0.0);
+            let dy = (-q[1]).max(q[1] - 60.0).max(0.0);
+            assert!(((dx * dx + dy * dy).sqrt() - 5.0).abs() < 1e-9, "{q:?}");
+        }
+        // four quarter circles at 5 degree steps: 18 segments each
+        assert!(pts.len() >= 4 * 18, "{}", pts.len());
+    }
+
+    #[test]
+    fn plain_and_astm_are_the_flavours_of_the_astm_flag() {
+        let p = piece(Some(5.0));
+        for astm in [false, true] {
+            let options = DxfOptions {
+                astm,
+                ..DxfOptions::default()
+            };
+            let flavor = DxfFlavor::of(&options);
+            assert_eq!(
+                flavor,
+                if astm {
+                    DxfFlavor::Astm
+                } else {
+                    DxfFlavor::Plain
+                }
+            );
+            assert_eq!(
+                to_dxf_string(&p, &options).unwrap(),
+                to_dxf_string_as(&p, &options, flavor).unwrap()
+            );
+        }
+    }
+}

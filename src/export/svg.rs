@@ -518,3 +518,36 @@ pub fn write_field_svg(
         &field_svg(mesh, uv, metrics, field, options)?,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::PieceOptions;
+
+    #[test]
+    fn cad_svg_is_the_filled_cut_line_alone() {
+        let (mesh, uv) = crate::generate::plane(8, 6, 80.0, 60.0);
+        let options = PieceOptions {
+            isoline_spacing: Some(10.0),
+            ..PieceOptions::default()
+        };
+        let piece = Piece::new(&mesh, &uv, &options).unwrap();
+        let plain = pattern_svg(&piece, &SvgOptions::default()).unwrap();
+        assert!(plain.contains("isolines_u") && plain.contains("<text"));
+        let cad = pattern_svg_cad(&piece, &SvgOptions::default()).unwrap();
+        for absent in [
+            "isolines",
+            "grain_line",
+            "sew_line",
+            "<text",
+            "polyline",
+            "stroke-width",
+        ] {
+            assert!(!cad.contains(absent), "{absent} in {cad}");
+        }
+        assert_eq!(cad.matches("<polygon ").count(), 1);
+        assert!(cad.contains("<g id=\"cut_line\" fill=\"#000000\" stroke=\"none\">"));
+        let frame = Frame::around(&piece.cut_polygon(), &SvgOptions::default(), 0.0);
+        assert!(cad.contains(&points_attr(&frame, &piece.outline.points)));
+    }
+}

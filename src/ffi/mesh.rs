@@ -99,8 +99,8 @@ pub unsafe extern "C" fn weft_mesh_from_obj(
     })
 }
 
-/// Reads an OBJ or OFF file, chosen by the extension (`.off` is OFF, anything else OBJ);
-/// otherwise as `weft_mesh_from_obj`.
+/// Reads an OBJ, OFF or STL file, chosen by the extension (`.off` is OFF, `.stl` ASCII or
+/// binary STL, anything else OBJ); otherwise as `weft_mesh_from_obj`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_from_file(
     path: *const c_char,

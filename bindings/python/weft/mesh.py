@@ -43,7 +43,8 @@ class Mesh(Handle):
 
     @classmethod
     def from_file(cls, path: PathLike) -> "Mesh":
-        """Read an OBJ or OFF file (by extension: ``.off`` is OFF, anything else OBJ).
+        """Read an OBJ, OFF or STL file (by extension: ``.off`` is OFF, ``.stl`` ASCII or
+        binary STL with vertices welded by exact coordinates, anything else OBJ).
 
         Raises:
             WeftError: ``IO`` when the file cannot be read, ``INVALID_MESH`` when malformed.
