@@ -33,7 +33,9 @@
 //! would become an edge of the imported shape. This flavour therefore holds the cut line
 //! alone, one closed LWPOLYLINE on `CUT_LINE` (seam-allowance arcs split into points every
 //! 5°), no TEXT: `linear_extrude(1) import("piece.dxf");` gives the piece. The header is the
-//! R12 one above (OpenSCAD, FreeCAD and ezdxf read an LWPOLYLINE in it).
+//! one above with `$ACADVER` AC1015 (R2000, the first with LWPOLYLINE, with its subclass
+//! markers): ezdxf drops the layer and the closed flag of an LWPOLYLINE in an R12 file;
+//! OpenSCAD and FreeCAD read either.
 
 use super::{check_scale, write_text, Units};
 use crate::error::{Error, Result};
@@ -153,7 +155,11 @@ impl Writer {
     /// A closed LWPOLYLINE without bulges.
     fn lwpolyline_closed(&mut self, layer: &str, points: &[[f64; 2]]) {
         self.pair(0, "LWPOLYLINE");
+        // The R2000 subclass markers: strict readers (ezdxf) refuse an LWPOLYLINE without
+        // them; OpenSCAD and FreeCAD skip them.
+        self.pair(100, "AcDbEntity");
         self.pair(8, layer);
+        self.pair(100, "AcDbPolyline");
         self.pair(90, points.len());
         self.pair(70, 1);
         for p in points {
@@ -195,7 +201,12 @@ pub fn to_dxf_string_as(piece: &Piece, options: &DxfOptions, flavor: DxfFlavor) 
         text: String::new(),
         scale: options.scale,
     };
-    header(&mut w, piece, options);
+    let version = if flavor == DxfFlavor::OpenScad {
+        "AC1015"
+    } else {
+        "AC1009"
+    };
+    header(&mut w, piece, options, version);
     let astm = flavor == DxfFlavor::Astm;
     let layers: &[&str] = match flavor {
         DxfFlavor::Plain => &PLAIN_LAYERS,
@@ -267,12 +278,12 @@ fn text_height(piece: &Piece, options: &DxfOptions) -> f64 {
     (0.03 * options.scale * (hi[0] - lo[0]).min(hi[1] - lo[1])).max(1e-3)
 }
 
-fn header(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+fn header(w: &mut Writer, piece: &Piece, options: &DxfOptions, version: &str) {
     let (lo, hi) = bounds(&piece.cut_polygon());
     w.pair(0, "SECTION");
     w.pair(2, "HEADER");
     w.pair(9, "$ACADVER");
-    w.pair(1, "AC1009");
+    w.pair(1, version);
     w.pair(9, "$INSUNITS");
     w.pair(70, options.units.insunits());
     w.pair(9, "$MEASUREMENT");

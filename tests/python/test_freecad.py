@@ -217,6 +217,15 @@ import importDXF
 d2 = App.newDocument("dxf")
 importDXF.insert(res["disk"]["dxf"], d2.Name)
 res["dxf_import_length"] = sum(o.Shape.Length for o in d2.Objects if hasattr(o, "Shape"))
+# the task panel's form (Qt offscreen: no display) shows the saved settings and returns edits
+from PySide import QtGui
+app = QtGui.QApplication.instance() or QtGui.QApplication([])
+panel = wf.TaskPanel()
+res["panel_loaded"] = [panel.deflection.value(), panel.iso.value(), panel.grain.text(), panel.dxf.text()]
+panel.seam.setValue(6.5)
+panel.grain.setText("0, 0, 1")
+s = panel.settings()
+res["panel_settings"] = [s.deflection, s.seam_allowance, s.isolines, s.grain]
 json.dump(res, open(os.environ["OUT_JSON"], "w"))
 """
 
@@ -231,7 +240,8 @@ def addon_run(tmp_path_factory):
     subprocess.run(["bash", str(ROOT / "scripts" / "freecad-addon.sh"), str(mod)], check=True,
                    capture_output=True, text=True)
     env = {k: v for k, v in os.environ.items() if k not in ("WEFT_LIBRARY", "PYTHONPATH")}
-    env.update(HOME=str(home), OUT_DIR=str(tmp / "dxf"), OUT_JSON=str(tmp / "addon.json"))
+    env.update(HOME=str(home), OUT_DIR=str(tmp / "dxf"), OUT_JSON=str(tmp / "addon.json"),
+               QT_QPA_PLATFORM="offscreen")
     res = run_freecad(fc, ADDON_SCRIPT, tmp / "addon.json", env=env)
     res["mod"] = str(mod)
     res["user_cfg"] = (home / ".config" / "FreeCAD" / "user.cfg").read_text()
@@ -322,6 +332,9 @@ def test_addon_settings_are_remembered(addon_run):
     cfg = addon_run["user_cfg"]  # FreeCAD saved the parameters on exit
     assert 'Name="WeftFabric"' in cfg and 'Name="Deflection" Value="0.25' in cfg
     assert addon_run["colours_distinct"]
+    dx = os.path.dirname(addon_run["disk"]["dxf"])
+    assert addon_run["panel_loaded"] == [0.25, 7.0, "", dx]
+    assert addon_run["panel_settings"] == [0.25, 6.5, 7.0, "0, 0, 1"]
 
 
 def test_addon_dxf_reads_back_in_freecad(addon_run):

@@ -111,6 +111,14 @@ def test_openscad_reads_the_seam_allowance_cut_line(tmp_path):
                     "--seam-allowance", "5", "-q"], check=True)
     text = dxf.read_text()
     assert "LWPOLYLINE" in text and "POLYLINE\n" not in text.replace("LWPOLYLINE\n", "") and "TEXT" not in text
+    try:  # ezdxf (tests/requirements.txt) reads the flavour too
+        import ezdxf
+    except ImportError:
+        ezdxf = None
+    if ezdxf is not None:
+        msp = ezdxf.readfile(str(dxf)).modelspace()
+        lw = [e for e in msp if e.dxftype() == "LWPOLYLINE"]
+        assert len(lw) == 1 and lw[0].closed and len(msp) == 1 and lw[0].dxf.layer == "CUT_LINE"
     (tmp_path / "p.scad").write_text('linear_extrude(height = 1) import("p.dxf");\n')
     stl = tmp_path / "p.stl"
     subprocess.run([scad, "-o", str(stl), str(tmp_path / "p.scad")], check=True, capture_output=True)
@@ -119,3 +127,20 @@ def test_openscad_reads_the_seam_allowance_cut_line(tmp_path):
     circle = 0.5 * 72 * s * s * np.sin(2 * np.pi / 72)
     expected = a + p * s + circle
     assert stl_volume(stl) == pytest.approx(expected, abs=2.0 * np.sqrt(2.0) * (p + 2 * np.pi * s) * stl_precision(stl))
+
+
+def test_python_pattern_openscad_flavour_imports(tmp_path):
+    scad = real_program("openscad", package="openscad")
+    square = np.array([[0.0, 0.0], [30.0, 0.0], [30.0, 20.0], [0.0, 20.0]])
+    p = weft.Pattern([square], np.array([[5.0, 10.0], [25.0, 10.0]]),
+                     isolines_u=[np.array([[10.0, 0.0], [10.0, 20.0], [12.0, 25.0]])])
+    p.write_dxf(tmp_path / "p.dxf", flavor="openscad")
+    text = (tmp_path / "p.dxf").read_text()
+    assert "LWPOLYLINE" in text and "ISOLINES" not in text and "GRAIN_LINE" not in text
+    (tmp_path / "p.scad").write_text('linear_extrude(height = 1) import("p.dxf");\n')
+    stl = tmp_path / "p.stl"
+    proc = subprocess.run([scad, "-o", str(stl), str(tmp_path / "p.scad")], check=True, capture_output=True, text=True)
+    assert "WARNING" not in proc.stderr
+    assert stl_volume(stl) == pytest.approx(600.0, abs=2.0 * np.sqrt(2.0) * 100.0 * stl_precision(stl))
+    with pytest.raises(weft.WeftError, match="flavor"):
+        p.write_dxf(tmp_path / "q.dxf", flavor="acad")

@@ -227,8 +227,9 @@ class Pattern:
         ``flavor="plain"``: closed ``POLYLINE`` cut lines on ``CUT_LINE`` (the outlines, or
         :attr:`cut_lines` with the outlines on ``SEW_LINE``), the grain ``LINE`` on
         ``GRAIN_LINE``, isolines as open polylines on ``ISOLINES_U`` / ``ISOLINES_V``.
-        ``flavor="openscad"``: the cut lines alone as closed ``LWPOLYLINE`` (OpenSCAD's
-        ``import()`` reads LINE/LWPOLYLINE only and turns every other line into geometry)."""
+        ``flavor="openscad"``: the cut lines alone as closed ``LWPOLYLINE`` in an R2000
+        header (OpenSCAD's ``import()`` reads LINE/LWPOLYLINE only and turns every other line
+        into geometry)."""
         if units not in _INSUNITS:
             raise WeftError(Status.INVALID_ARGUMENT, f"units: {units!r} is not one of {', '.join(_INSUNITS)}")
         if flavor not in ("plain", "openscad"):
@@ -242,7 +243,8 @@ class Pattern:
             return repr(float(x) * scale)
 
         g(0, "SECTION"); g(2, "HEADER")
-        g(9, "$ACADVER"); g(1, "AC1009")
+        # LWPOLYLINE is R2000 (AC1015): ezdxf drops its layer and closed flag in an R12 file
+        g(9, "$ACADVER"); g(1, "AC1015" if flavor == "openscad" else "AC1009")
         g(9, "$INSUNITS"); g(70, _INSUNITS[units])
         g(0, "ENDSEC")
         g(0, "SECTION"); g(2, "TABLES")
@@ -258,7 +260,8 @@ class Pattern:
         g(0, "SECTION"); g(2, "ENTITIES")
         if flavor == "openscad":
             for o in cuts:
-                g(0, "LWPOLYLINE"); g(8, "CUT_LINE"); g(90, len(o)); g(70, 1)
+                g(0, "LWPOLYLINE"); g(100, "AcDbEntity"); g(8, "CUT_LINE"); g(100, "AcDbPolyline")
+                g(90, len(o)); g(70, 1)
                 for x, y in o.tolist():
                     g(10, num(x)); g(20, num(y))
             g(0, "ENDSEC"); g(0, "EOF")
