@@ -144,3 +144,19 @@ def test_python_pattern_openscad_flavour_imports(tmp_path):
     assert stl_volume(stl) == pytest.approx(600.0, abs=2.0 * np.sqrt(2.0) * 100.0 * stl_precision(stl))
     with pytest.raises(weft.WeftError, match="flavor"):
         p.write_dxf(tmp_path / "q.dxf", flavor="acad")
+
+
+def test_cli_dxf_flavor_contradicting_astm_is_bad_input(tmp_path):
+    if not WEFT_CLI.exists():
+        pytest.fail("target/release/weft not built (scripts/test-python.sh builds it)")
+    from conftest import grid
+
+    pos, tri = grid(2, 2)
+    weft.write_obj(tmp_path / "f.obj", pos, tri, pos[:, :2])
+    proc = subprocess.run([str(WEFT_CLI), "export", str(tmp_path / "f.obj"), "--dxf", str(tmp_path / "p.dxf"),
+                           "--astm", "--dxf-flavor", "openscad"], capture_output=True, text=True)
+    assert proc.returncode == 2 and "--astm contradicts --dxf-flavor openscad" in proc.stderr
+    assert not (tmp_path / "p.dxf").exists()
+    ok = subprocess.run([str(WEFT_CLI), "export", str(tmp_path / "f.obj"), "--dxf", str(tmp_path / "a.dxf"),
+                         "--astm", "--dxf-flavor", "astm", "-q"], capture_output=True, text=True)
+    assert ok.returncode == 0 and "Piece Name: PIECE" in (tmp_path / "a.dxf").read_text()
