@@ -26,6 +26,16 @@
 //! are stitched, so they are sew lines, not internal lines), `7` the grain line (LINE), `8` the internal lines (isolines), and TEXT on
 //! layer `1`: `Piece Name: NAME`, `Quantity: 1`. Model space also has TEXT
 //! `Units: METRIC` (or `ENGLISH` for inches) on layer `1`.
+//!
+//! OpenSCAD ([`DxfFlavor::OpenScad`], [`to_dxf_string_as`]): OpenSCAD 2021.01's `import()`
+//! reads LINE and LWPOLYLINE only (it warns on POLYLINE and TEXT) and joins every segment of
+//! every layer into its 2D geometry, open polylines included, so a sew line or an isoline
+//! would become an edge of the imported shape. This flavour therefore holds the cut line
+//! alone, one closed LWPOLYLINE on `CUT_LINE` (seam-allowance arcs split into points every
+//! 5°), no TEXT: `linear_extrude(1) import("piece.dxf");` gives the piece. The header is the
+//! one above with `$ACADVER` AC1015 (R2000, the first with LWPOLYLINE, with its subclass
+//! markers): ezdxf drops the layer and the closed flag of an LWPOLYLINE in an R12 file;
+//! OpenSCAD and FreeCAD read either.
 
 use super::{check_scale, write_text, Units};
 use crate::error::{Error, Result};
@@ -54,6 +64,29 @@ impl Default for DxfOptions {
     }
 }
 
+/// Which DXF dialect is written (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DxfFlavor {
+    /// Named layers, POLYLINE with bulges, TEXT labels (the default).
+    #[default]
+    Plain,
+    /// AAMA/ASTM D6673 layer numbers, the piece as a block.
+    Astm,
+    /// The cut line only, as a closed LWPOLYLINE, for OpenSCAD's `import()`.
+    OpenScad,
+}
+
+impl DxfFlavor {
+    /// The flavour [`to_dxf_string`] writes for `options` (`astm` picks [`DxfFlavor::Astm`]).
+    pub fn of(options: &DxfOptions) -> DxfFlavor {
+        if options.astm {
+            DxfFlavor::Astm
+        } else {
+            DxfFlavor::Plain
+        }
+    }
+}
+
 /// The layer names of the plain convention.
 pub const PLAIN_LAYERS: [&str; 6] = [
     "CUT_LINE",
@@ -63,6 +96,9 @@ pub const PLAIN_LAYERS: [&str; 6] = [
     "ISOLINES_V",
     "LABELS",
 ];
+
+/// The one layer of the OpenSCAD flavour.
+pub const OPENSCAD_LAYERS: [&str; 1] = ["CUT_LINE"];
 
 /// The AAMA/ASTM layers: piece boundary, grain line, internal lines, sew line.
 pub const ASTM_LAYERS: [&str; 4] = ["1", "7", "8", "14"];
@@ -116,6 +152,22 @@ impl Writer {
         self.polyline(layer, &rows, closed);
     }
 
+    /// A closed LWPOLYLINE without bulges.
+    fn lwpolyline_closed(&mut self, layer: &str, points: &[[f64; 2]]) {
+        self.pair(0, "LWPOLYLINE");
+        // The R2000 subclass markers: strict readers (ezdxf) refuse an LWPOLYLINE without
+        // them; OpenSCAD and FreeCAD skip them.
+        self.pair(100, "AcDbEntity");
+        self.pair(8, layer);
+        self.pair(100, "AcDbPolyline");
+        self.pair(90, points.len());
+        self.pair(70, 1);
+        for p in points {
+            self.real(10, self.scale * p[0]);
+            self.real(20, self.scale * p[1]);
+        }
+    }
+
     fn line(&mut self, layer: &str, a: [f64; 2], b: [f64; 2]) {
         self.pair(0, "LINE");
         self.pair(8, layer);
@@ -133,8 +185,14 @@ impl Writer {
     }
 }
 
-/// The DXF text of a piece (see the module docs).
+/// The DXF text of a piece (see the module docs): [`to_dxf_string_as`] with the flavour
+/// `options.astm` selects.
 pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
+    to_dxf_string_as(piece, options, DxfFlavor::of(options))
+}
+
+/// The DXF text of a piece in `flavor` (which overrides `options.astm`).
+pub fn to_dxf_string_as(piece: &Piece, options: &DxfOptions, flavor: DxfFlavor) -> Result<String> {
     check_scale(options.scale)?;
     if piece.name.trim().is_empty() {
         return Err(Error::invalid_argument("the piece name is empty"));
@@ -143,17 +201,23 @@ pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
         text: String::new(),
         scale: options.scale,
     };
-    header(&mut w, piece, options);
-    let layers: &[&str] = if options.astm {
-        &ASTM_LAYERS
+    let version = if flavor == DxfFlavor::OpenScad {
+        "AC1015"
     } else {
-        &PLAIN_LAYERS
+        "AC1009"
+    };
+    header(&mut w, piece, options, version);
+    let astm = flavor == DxfFlavor::Astm;
+    let layers: &[&str] = match flavor {
+        DxfFlavor::Plain => &PLAIN_LAYERS,
+        DxfFlavor::Astm => &ASTM_LAYERS,
+        DxfFlavor::OpenScad => &OPENSCAD_LAYERS,
     };
     tables(&mut w, layers);
     let block = block_name(&piece.name);
     w.pair(0, "SECTION");
     w.pair(2, "BLOCKS");
-    if options.astm {
+    if astm {
         w.pair(0, "BLOCK");
         w.pair(8, "1");
         w.pair(2, &block);
@@ -167,7 +231,9 @@ pub fn to_dxf_string(piece: &Piece, options: &DxfOptions) -> Result<String> {
     w.pair(0, "ENDSEC");
     w.pair(0, "SECTION");
     w.pair(2, "ENTITIES");
-    if options.astm {
+    if flavor == DxfFlavor::OpenScad {
+        w.lwpolyline_closed("CUT_LINE", &cut_points(piece));
+    } else if astm {
         w.pair(0, "INSERT");
         w.pair(8, "1");
         w.pair(2, &block);
@@ -212,12 +278,12 @@ fn text_height(piece: &Piece, options: &DxfOptions) -> f64 {
     (0.03 * options.scale * (hi[0] - lo[0]).min(hi[1] - lo[1])).max(1e-3)
 }
 
-fn header(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+fn header(w: &mut Writer, piece: &Piece, options: &DxfOptions, version: &str) {
     let (lo, hi) = bounds(&piece.cut_polygon());
     w.pair(0, "SECTION");
     w.pair(2, "HEADER");
     w.pair(9, "$ACADVER");
-    w.pair(1, "AC1009");
+    w.pair(1, version);
     w.pair(9, "$INSUNITS");
     w.pair(70, options.units.insunits());
     w.pair(9, "$MEASUREMENT");
@@ -299,14 +365,19 @@ fn dart_lines(w: &mut Writer, piece: &Piece, layer: &str) {
     }
 }
 
-fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+/// The cut line as plain points: seam-allowance arcs split every 5° (readers that expect
+/// plain vertices), else the outline.
+fn cut_points(piece: &Piece) -> Vec<[f64; 2]> {
     match &piece.seam_allowance {
-        Some(pl) => {
-            let pts = sample_bulge_polyline(pl, 5f64.to_radians());
-            w.polyline2("1", &pts, true);
-            w.polyline2("14", &piece.outline.points, true);
-        }
-        None => w.polyline2("1", &piece.outline.points, true),
+        Some(pl) => sample_bulge_polyline(pl, 5f64.to_radians()),
+        None => piece.outline.points.clone(),
+    }
+}
+
+fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
+    w.polyline2("1", &cut_points(piece), true);
+    if piece.seam_allowance.is_some() {
+        w.polyline2("14", &piece.outline.points, true);
     }
     dart_lines(w, piece, "14");
     w.line("7", piece.grain[0], piece.grain[1]);
@@ -328,4 +399,123 @@ fn astm_entities(w: &mut Writer, piece: &Piece, options: &DxfOptions) {
 /// Writes [`to_dxf_string`] to `path`.
 pub fn write_dxf(path: impl AsRef<Path>, piece: &Piece, options: &DxfOptions) -> Result<()> {
     write_text(path.as_ref(), &to_dxf_string(piece, options)?)
+}
+
+/// Writes [`to_dxf_string_as`] to `path`.
+pub fn write_dxf_as(
+    path: impl AsRef<Path>,
+    piece: &Piece,
+    options: &DxfOptions,
+    flavor: DxfFlavor,
+) -> Result<()> {
+    write_text(path.as_ref(), &to_dxf_string_as(piece, options, flavor)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pattern::PieceOptions;
+
+    fn piece(seam: Option<f64>) -> Piece {
+        let (mesh, uv) = crate::generate::plane(8, 6, 80.0, 60.0);
+        let options = PieceOptions {
+            seam_allowance: seam,
+            isoline_spacing: Some(10.0),
+            ..PieceOptions::default()
+        };
+        Piece::new(&mesh, &uv, &options).unwrap()
+    }
+
+    /// The (x, y) rows of the LWPOLYLINEs of a DXF text, with their closed flags.
+    fn lwpolylines(text: &str) -> Vec<(bool, Vec<[f64; 2]>)> {
+        let lines: Vec<&str> = text.lines().map(str::trim).collect();
+        let mut out: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
+        let mut in_lw = false;
+        for pair in lines.chunks(2) {
+            let (code, value) = (pair[0], pair[1]);
+            match code {
+                "0" => {
+                    in_lw = value == "LWPOLYLINE";
+                    if in_lw {
+                        out.push((false, Vec::new()));
+                    }
+                }
+                "70" if in_lw => out.last_mut().unwrap().0 = value == "1",
+                "10" if in_lw => out
+                    .last_mut()
+                    .unwrap()
+                    .1
+                    .push([value.parse().unwrap(), 0.0]),
+                "20" if in_lw => {
+                    let p = out.last_mut().unwrap().1.last_mut().unwrap();
+                    p[1] = value.parse().unwrap();
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn openscad_flavour_is_the_cut_line_alone_as_one_closed_lwpolyline() {
+        let p = piece(None);
+        let text = to_dxf_string_as(&p, &DxfOptions::default(), DxfFlavor::OpenScad).unwrap();
+        let entities = &text[text.find("ENTITIES").unwrap()..];
+        for absent in [
+            "\nPOLYLINE\n",
+            "\nTEXT\n",
+            "\nLINE\n",
+            "ISOLINES",
+            "SEW_LINE",
+        ] {
+            assert!(!entities.contains(absent), "{absent:?} in {entities}");
+        }
+        let polys = lwpolylines(&text);
+        assert_eq!(polys.len(), 1);
+        assert!(polys[0].0);
+        assert_eq!(polys[0].1, p.outline.points);
+        assert!(text.contains("\n 90\n28\n"), "vertex count 2 (8 + 6) = 28");
+    }
+
+    #[test]
+    fn openscad_flavour_samples_the_seam_allowance_arcs() {
+        let p = piece(Some(5.0));
+        let text = to_dxf_string_as(&p, &DxfOptions::default(), DxfFlavor::OpenScad).unwrap();
+        let polys = lwpolylines(&text);
+        assert_eq!(polys.len(), 1);
+        let pts = &polys[0].1;
+        assert_eq!(*pts, cut_points(&p));
+        // every point lies on the cut line: 5 from the rectangle [0, 80] x [0, 60]
+        for q in pts {
+            let dx = (-q[0]).max(q[0] - 80.0).max(0.0);
+            let dy = (-q[1]).max(q[1] - 60.0).max(0.0);
+            assert!(((dx * dx + dy * dy).sqrt() - 5.0).abs() < 1e-9, "{q:?}");
+        }
+        // four quarter circles at 5 degree steps: 18 segments each
+        assert!(pts.len() >= 4 * 18, "{}", pts.len());
+    }
+
+    #[test]
+    fn plain_and_astm_are_the_flavours_of_the_astm_flag() {
+        let p = piece(Some(5.0));
+        for astm in [false, true] {
+            let options = DxfOptions {
+                astm,
+                ..DxfOptions::default()
+            };
+            let flavor = DxfFlavor::of(&options);
+            assert_eq!(
+                flavor,
+                if astm {
+                    DxfFlavor::Astm
+                } else {
+                    DxfFlavor::Plain
+                }
+            );
+            assert_eq!(
+                to_dxf_string(&p, &options).unwrap(),
+                to_dxf_string_as(&p, &options, flavor).unwrap()
+            );
+        }
+    }
 }
