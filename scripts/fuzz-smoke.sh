@@ -17,7 +17,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets=(obj_off_reader validator c_api_sequence stl_reader seams_reader handles_reader
-    isolines_options)
+    isolines_options garment_reader)
 total=${FUZZ_TOTAL_SECONDS:-60}
 seconds=${FUZZ_SECONDS:-$(( total / ${#targets[@]} ))}
 (( seconds >= 1 )) || seconds=1
