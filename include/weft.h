@@ -7,6 +7,9 @@
  *   weft_last_error_message() explains it on the same thread, naming the offending vertex or
  *   face when there is one.
  * - Output parameters come last and are written only on success.
+ * - Units: uv is in the units of the positions (true scale: a piece cut 1:1 from the uv has
+ *   the surface's yarn lengths), u the warp, v the weft. The deformer works in the units of
+ *   its positions (gravity: those units per (time unit)^2, the time unit that of time_step).
  * - Arrays are flat and row-major: positions vertex_count x 3 doubles, triangles
  *   triangle_count x 3 uint32_t, uv vertex_count x 2 doubles, per-face outputs
  *   triangle_count entries. A (buffer, count) output whose count is below what is needed
