@@ -4,14 +4,20 @@
 #
 #   bash scripts/test-all.sh
 #
-# 1. system packages: installs the missing ones with apt-get when run as root (running
+# 1. system packages (C toolchain, CMake, CGAL/OpenMesh/valgrind for the C/C++ tests, FreeCAD
+#    and OpenSCAD): installs the missing ones with apt-get when run as root (running
 #    `apt-get update` once, only if something is missing); otherwise names them and stops;
-# 2. cargo fmt --check;  3. cargo clippy --all-targets -- -D warnings;
-# 4. cargo test --release --no-fail-fast (every test binary runs even after a failure);
-# 5. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, valgrind, install/consumer; without
-#    tests/cpp, which step 6 runs);
-# 6. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations).
-# Prints a summary with the time of every step. Budget: under 15 minutes on 2 cores.
+# 2. the Rust toolchain (and the nightly one for steps 10-11, installed with rustup);
+# 3. cargo fmt --check;  4. cargo clippy --all-targets -- -D warnings;
+# 5. the Python test dependencies (pip, tests/requirements.txt);
+# 6. cargo test --release --no-fail-fast (every test binary runs even after a failure);
+# 7. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, TSan suppressions, valgrind,
+#    install/consumer with --strip and pkg-config; without tests/cpp, which step 8 runs);
+# 8. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations);
+# 9. bash scripts/test-python.sh (the Python package in a fresh venv, the FreeCAD addon in
+#    freecadcmd, the OpenSCAD import);
+# 10. bash scripts/fuzz-smoke.sh (60 s over every fuzz target); 11. bash scripts/miri.sh.
+# Prints a summary with the time of every step. Budget: under 25 minutes on 2 cores.
 #
 # Extra Debian packages for the C/C++ tests may be listed, one per line (# comments
 # allowed), in tests/c/packages.txt; they are checked and installed the same way.
