@@ -60,24 +60,28 @@ pub fn log_barrier(d: f64, h: f64) -> (f64, f64) {
 
 /// Adds the barrier to the local step's targets of `uv` (Y' of the module, in place) and
 /// returns μ Σ A_t b(det B_t), summed in fixed chunks (the same for any thread count).
+/// `face_energy` (one entry per face) is scratch for the terms A_t b(det B_t), so that
+/// each Jacobian is formed once.
 pub fn apply_barrier(
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],
     uv: &[[f64; 2]],
     targets: &mut [Mat2],
+    face_energy: &mut [f64],
 ) -> f64 {
-    let det_of = |t: usize| {
-        let b = geometry.jacobian(t, &triangles[t], uv);
-        (b, b[0] * b[3] - b[1] * b[2])
-    };
+    let area = &geometry.area;
     crate::parallel::install(|| {
         targets
             .par_chunks_mut(CHUNK)
+            .zip(face_energy.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(c, chunk)| {
-                for (k, y) in chunk.iter_mut().enumerate() {
-                    let (b, d) = det_of(c * CHUNK + k);
-                    let (_, slope) = barrier(d);
+            .for_each(|(c, (chunk, energies))| {
+                for (k, (y, energy)) in chunk.iter_mut().zip(energies.iter_mut()).enumerate() {
+                    let t = c * CHUNK + k;
+                    let b = geometry.jacobian(t, &triangles[t], uv);
+                    let d = b[0] * b[3] - b[1] * b[2];
+                    let (value, slope) = barrier(d);
+                    *energy = area[t] * value;
                     if slope != 0.0 {
                         let s = 0.5 * BARRIER_WEIGHT * slope;
                         let cofactor = [b[3], -b[2], -b[1], b[0]];
@@ -88,8 +92,7 @@ pub fn apply_barrier(
                 }
             })
     });
-    let area = &geometry.area;
-    BARRIER_WEIGHT * deterministic_sum(triangles.len(), |t| area[t] * barrier(det_of(t).1).0)
+    BARRIER_WEIGHT * deterministic_sum(triangles.len(), |t| face_energy[t])
 }
 
 /// The outline barrier (Smith & Schaefer 2015, Sec. 5: a barrier on the distance of every
@@ -200,15 +203,25 @@ impl OutlineBarrier {
 
     /// Writes the half-gradient of [`energy`](Self::energy) into `load` (`#V by 2`).
     pub fn load(&self, uv: &[[f64; 2]], load: &mut [[f64; 2]]) {
+        self.energy_and_load(uv, load);
+    }
+
+    /// [`energy`](Self::energy), writing [`load`](Self::load) into `load` from the same
+    /// pass over the pairs.
+    pub fn energy_and_load(&self, uv: &[[f64; 2]], load: &mut [[f64; 2]]) -> f64 {
         load.iter_mut().for_each(|l| *l = [0.0; 2]);
+        let mut e = 0.0;
         self.visit(uv, |p, a, b, s, d, n| {
-            let g = 0.5 * self.weight * log_barrier(d, self.width).1;
+            let (value, slope) = log_barrier(d, self.width);
+            e += value;
+            let g = 0.5 * self.weight * slope;
             for (v, w) in [(p, 1.0), (a, -(1.0 - s)), (b, -s)] {
                 let l = &mut load[v as usize];
                 l[0] += g * w * n[0];
                 l[1] += g * w * n[1];
             }
         });
+        self.weight * e
     }
 }
 

@@ -160,7 +160,10 @@ impl Grid {
         let span = (hi[0] - lo[0]).max(hi[1] - lo[1]);
         // At least as large as the mean box and at most 2^20 cells.
         let limit = span / 1024.0;
-        let mut cell = (extent / boxes.len().max(1) as f64).max(limit);
+        // Long thin outlines leave most cells of a mean-box grid empty, and allocating and
+        // clearing those dominates; at most about two cells per box keeps the grid small.
+        let sparse = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / (2 * boxes.len().max(1)) as f64).sqrt();
+        let mut cell = (extent / boxes.len().max(1) as f64).max(limit).max(sparse);
         if !(cell > 0.0 && cell.is_finite()) {
             cell = 1.0;
         }

@@ -98,6 +98,12 @@ pub struct Solver {
     /// The outline part of the barrier and its load on the global step (with `barrier`).
     outline_barrier: Option<OutlineBarrier>,
     load: Vec<[f64; 2]>,
+    /// The outline load of the uv of the last local step, and that uv: the last local step
+    /// is the accepted point's, so the next global step can reuse its load.
+    trial_load: Vec<[f64; 2]>,
+    trial_load_uv: Vec<[f64; 2]>,
+    /// Scratch for the face barrier's per-face terms.
+    barrier_energy: Vec<f64>,
 }
 
 impl Solver {
@@ -175,6 +181,9 @@ impl Solver {
             barrier_wanted: false,
             outline_barrier: None,
             load: Vec::new(),
+            trial_load: Vec::new(),
+            trial_load_uv: Vec::new(),
+            barrier_energy: Vec::new(),
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -678,7 +687,18 @@ impl Solver {
             self.barrier && self.options.injective,
         ) {
             (Some(outline), true) => {
-                outline.load(&self.uv, &mut self.load);
+                let same = self.trial_load_uv.len() == self.uv.len()
+                    && self
+                        .trial_load_uv
+                        .iter()
+                        .zip(&self.uv)
+                        .all(|(a, b)| a.map(f64::to_bits) == b.map(f64::to_bits));
+                if same && self.trial_load.len() == self.load.len() {
+                    std::mem::swap(&mut self.load, &mut self.trial_load);
+                    self.trial_load_uv.clear();
+                } else {
+                    outline.load(&self.uv, &mut self.load);
+                }
                 Some(&self.load[..])
             }
             _ => None,
@@ -947,9 +967,19 @@ impl Solver {
             e += line.energy(self.mesh.triangles(), uv);
         }
         if self.barrier && self.options.injective {
-            e += apply_barrier(&self.geometry, self.mesh.triangles(), uv, &mut self.targets);
+            self.barrier_energy.resize(self.targets.len(), 0.0);
+            e += apply_barrier(
+                &self.geometry,
+                self.mesh.triangles(),
+                uv,
+                &mut self.targets,
+                &mut self.barrier_energy,
+            );
             if let Some(outline) = &self.outline_barrier {
-                e += outline.energy(uv);
+                self.trial_load.resize(uv.len(), [0.0; 2]);
+                e += outline.energy_and_load(uv, &mut self.trial_load);
+                self.trial_load_uv.clear();
+                self.trial_load_uv.extend_from_slice(uv);
             }
         }
         self.timings.local += start.elapsed().as_secs_f64();
