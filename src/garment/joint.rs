@@ -41,6 +41,7 @@ use crate::constraints::Constraints;
 use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
+use crate::flatten::stop::objective_settled;
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, SparseCholesky};
@@ -60,8 +61,15 @@ pub struct GarmentOptions {
     /// Most joint iterations (default 500).
     pub max_iterations: u32,
     /// Stop once every seam's relative length difference |S_a − S_b| / max(S_a, S_b) is at
-    /// most this (default 1e-4) and the objective fell by less than 0.1 % over the last
-    /// 20 iterations.
+    /// most this (default 1e-4, a tenth of a millimetre per metre of seam and ten times
+    /// below the 0.1 % a seam is allowed) and the joint objective E has settled by the
+    /// library's quality rule, [`objective_settled`]: the windowed relative-decrease test
+    /// of quasi-Newton codes (E fell by at most 2 % over the last 40 iterations, 0.05 %
+    /// per iteration on average) or E per unit of weighted area at rounding level. Both
+    /// are needed: the seams match within the first tens of iterations while the faces
+    /// are still giving up the separate solution's strain, and a settled E with open seams
+    /// is the penalty's equilibrium for a too small seam weight, which more iterations do
+    /// not close.
     pub seam_tolerance: f64,
     /// Balance the pieces' relative errors (default true): the faces of piece p are
     /// weighted by c_p = e_max / max(e_p, e_max / MAX_BALANCE) (e_p its separate
@@ -91,11 +99,6 @@ fn piece_weights(separate: &[ErrorSummary], balance: bool) -> Vec<f64> {
         })
         .collect()
 }
-
-/// The objective has settled when it fell by at most `SETTLE_DROP` (relative) over the
-/// last `SETTLE_WINDOW` iterations.
-const SETTLE_WINDOW: usize = 20;
-const SETTLE_DROP: f64 = 1e-3;
 
 impl Default for GarmentOptions {
     fn default() -> GarmentOptions {
@@ -222,6 +225,12 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         method: options.solver.method,
         range: options.solver.yarn_angle_range(),
     };
+    // The area the objective's rounding floor is measured against: E weighs each face by
+    // its piece's c_p.
+    let weighted_area: f64 = systems
+        .iter()
+        .map(|s| s.faces * s.geometry.total_area)
+        .sum();
     let (mut energy, mut flipped) = joint.local_step(&uv, &mut systems);
     let mut history = vec![energy];
     let dim: usize = uv.iter().map(|u| 2 * u.len()).sum();
@@ -232,10 +241,9 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     let mut converged = false;
     let mut iterations = 0;
     loop {
-        let k = history.len();
-        let settled =
-            k > SETTLE_WINDOW && history[k - 1 - SETTLE_WINDOW] - energy <= SETTLE_DROP * energy;
-        if seams.max_mismatch(&uv) <= options.seam_tolerance && settled {
+        if seams.max_mismatch(&uv) <= options.seam_tolerance
+            && objective_settled(&history, weighted_area)
+        {
             converged = true;
             break;
         }

@@ -4,6 +4,7 @@
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
+use weft::flatten::stop::objective_settled;
 use weft::garment::{Garment, GarmentOptions, GarmentSolution};
 use weft::{generate, ErrorKind, Mesh};
 
@@ -129,6 +130,30 @@ fn bodice_side_seams_match() {
         "the bodice must be a real test"
     );
     check_quality("bodice", &g, &s, 3.0);
+}
+
+/// The joint phase stops at the first iteration where the seams match (within the seam
+/// tolerance) and the objective has settled by the quality rule — not hundreds of
+/// iterations later: one iteration earlier the objective had not settled yet, or the seams
+/// still differed.
+#[test]
+fn joint_phase_stops_once_the_objective_settles() {
+    for g in [bodice(), {
+        let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
+        tube_garment(panels, &["front", "back_right", "back_left"])
+    }] {
+        let s = g.solve(&GarmentOptions::default()).expect("solve");
+        let h = &s.objective_history;
+        // The objective is far above the rounding floor, so the area does not matter.
+        assert!(h[h.len() - 1] > 1e-12, "{}", h[h.len() - 1]);
+        assert!(s.converged && objective_settled(h, 1.0));
+        assert!(
+            !objective_settled(&h[..h.len() - 1], 1.0),
+            "{} iterations: settled before the last one",
+            s.iterations
+        );
+        assert!(s.iterations < 200, "{} iterations", s.iterations);
+    }
 }
 
 #[test]
