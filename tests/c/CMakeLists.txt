@@ -49,6 +49,17 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
+# The garment handle: a two-piece tube solved with matched seams, and its bad input.
+weft_c_program(weft_c_garment SOURCES test_garment.c LIBS Weft::weft_static)
+add_test(NAME c_garment COMMAND weft_c_garment)
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_garment_asan SOURCES test_garment.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_garment_asan_ubsan COMMAND weft_c_garment_asan)
+  set_tests_properties(c_garment_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
 # fork(): a child (and a grandchild) of a process that already used weft computes the same
 # results, bit for bit, instead of hanging (each child is stopped by alarm() if it does).
 weft_c_program(weft_c_fork SOURCES test_fork.c LIBS Weft::weft_static)
