@@ -311,6 +311,78 @@ private:
     Progress progress_;
 };
 
+/** Several pieces flattened together with seams of equal length (weft_garment_*). */
+class Garment {
+public:
+    Garment() {
+        weft_garment *raw = nullptr;
+        detail::check(weft_garment_new(&raw));
+        handle_ = Handle(raw);
+    }
+    Garment(Garment &&) noexcept = default;
+    Garment &operator=(Garment &&) noexcept = default;
+
+    /** Adds a copy of `mesh` called `name` with the grain `grain` (3 doubles; nullptr for
+     *  none) through `grain_vertex` (negative: the vertex nearest the area centroid);
+     *  returns the piece's index. */
+    std::size_t add_piece(const std::string &name, const Mesh &mesh, const double *grain = nullptr,
+                          std::int64_t grain_vertex = -1) {
+        std::size_t index = 0;
+        detail::check(weft_garment_add_piece(handle_.get(), name.c_str(), mesh.get(), grain, grain_vertex, &index));
+        vertex_counts_.push_back(mesh.vertex_count());
+        return index;
+    }
+    /** Sews the vertex path `a` of piece `piece_a` to `b` of `piece_b` (a[0] meets b[0]);
+     *  returns the seam's index. */
+    std::size_t add_seam(std::size_t piece_a, const std::vector<std::uint32_t> &a, std::size_t piece_b,
+                         const std::vector<std::uint32_t> &b, bool match_points = false) {
+        std::size_t index = 0;
+        detail::check(weft_garment_add_seam(handle_.get(), piece_a, a.data(), a.size(), piece_b, b.data(), b.size(),
+                                            match_points ? 1 : 0, &index));
+        seam_count_ = index + 1;
+        return index;
+    }
+    /** Shrinkage [warp_pct, weft_pct] of one piece, or of the whole garment by default. */
+    void set_shrinkage(double warp_pct, double weft_pct, std::size_t piece = SIZE_MAX) {
+        detail::check(weft_garment_set_shrinkage(handle_.get(), piece, warp_pct, weft_pct));
+    }
+    /** Validates and flattens all pieces jointly; throws weft::Error naming the seam, the
+     *  piece and the vertex at fault. */
+    void solve() { detail::check(weft_garment_solve(handle_.get())); }
+    std::size_t piece_count() const noexcept { return vertex_counts_.size(); }
+    std::size_t seam_count() const noexcept { return seam_count_; }
+    /** The cut uv of `piece`, 2 doubles per vertex; throws before solve() or for a piece
+     *  out of range. */
+    std::vector<double> uv(std::size_t piece) const {
+        // A piece out of range gets a one-vertex buffer, so that the library names the piece.
+        std::size_t n = piece < vertex_counts_.size() ? vertex_counts_[piece] : 1;
+        std::vector<double> out(2 * n);
+        detail::check(weft_garment_get_uv(handle_.get(), piece, out.data(), n));
+        out.resize(piece < vertex_counts_.size() ? 2 * n : 0);
+        return out;
+    }
+    /** The report of seam `seam`; throws before solve() or for a seam out of range. */
+    weft_seam_report seam_report(std::size_t seam) const {
+        weft_seam_report out{};
+        detail::check(weft_garment_seam_report(handle_.get(), seam, &out));
+        return out;
+    }
+    /** Every seam's report, in the order the seams were added. */
+    std::vector<weft_seam_report> seam_report() const {
+        std::vector<weft_seam_report> out;
+        for (std::size_t k = 0; k < seam_count_; ++k) out.push_back(seam_report(k));
+        return out;
+    }
+    /** The C handle (owned by this object). */
+    weft_garment *get() const noexcept { return handle_.get(); }
+
+private:
+    using Handle = detail::Handle<weft_garment, weft_garment_free>;
+    Handle handle_;
+    std::vector<std::size_t> vertex_counts_;
+    std::size_t seam_count_ = 0;
+};
+
 } // namespace weft
 
 #endif // WEFT_HPP

@@ -35,6 +35,81 @@ static weft::Mesh cylinder(unsigned nx, unsigned ny) {
     return weft::Mesh(p, t);
 }
 
+// Half a tube over the angles [theta0, theta0 + pi], height 1.5; `bulge` widens its middle.
+static weft::Mesh half_tube(double theta0, bool bulge, unsigned nx, unsigned ny) {
+    const double pi = 3.14159265358979323846;
+    std::vector<double> p;
+    std::vector<std::uint32_t> t;
+    for (unsigned j = 0; j <= ny; ++j)
+        for (unsigned i = 0; i <= nx; ++i) {
+            double s = double(i) / nx, y = double(j) / ny, theta = theta0 + pi * s;
+            double r = 1.0 + (bulge ? 0.2 * std::sin(pi * s) * std::sin(pi * s) * std::sin(pi * y) : 0.0);
+            p.insert(p.end(), {r * std::cos(theta), r * std::sin(theta), 1.5 * y});
+        }
+    for (unsigned j = 0; j < ny; ++j)
+        for (unsigned i = 0; i < nx; ++i) {
+            std::uint32_t a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+            t.insert(t.end(), {a, b, d, a, d, c});
+        }
+    return weft::Mesh(p, t);
+}
+
+// weft::Garment: a front and a back sewn at both sides; the seams match within 0.1 %, the uv
+// is finite, and a seam naming a vertex beyond the mesh throws naming it.
+static void test_garment() {
+    static_assert(!std::is_copy_constructible<weft::Garment>::value, "move-only");
+    const unsigned nx = 12, ny = 16;
+    const double pi = 3.14159265358979323846, grain[3] = {0.0, 0.0, 1.0};
+    auto column = [&](unsigned i) {
+        std::vector<std::uint32_t> out;
+        for (unsigned j = 0; j <= ny; ++j) out.push_back(j * (nx + 1) + i);
+        return out;
+    };
+    weft::Garment g;
+    EXPECT(g.add_piece("front", half_tube(-0.5 * pi, true, nx, ny), grain) == 0);
+    EXPECT(g.add_piece("back", half_tube(0.5 * pi, false, nx, ny), grain) == 1);
+    EXPECT(g.add_seam(0, column(nx), 1, column(0)) == 0);
+    EXPECT(g.add_seam(1, column(nx), 0, column(0)) == 1);
+    try {
+        g.seam_report(0);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT && e.message().find("not solved") != std::string::npos);
+    }
+    g.solve();
+    for (std::size_t k = 0; k < g.piece_count(); ++k) {
+        std::vector<double> uv = g.uv(k);
+        EXPECT(uv.size() == 2 * (nx + 1) * (ny + 1));
+        bool finite = true;
+        for (double x : uv) finite = finite && std::isfinite(x);
+        EXPECT(finite);
+    }
+    std::vector<weft_seam_report> seams = g.seam_report();
+    EXPECT(seams.size() == 2);
+    for (const weft_seam_report &r : seams) {
+        double rel = std::fabs(r.uv_length_a - r.uv_length_b) / std::fmax(r.uv_length_a, r.uv_length_b);
+        std::printf("garment seam: uv %.6f / %.6f, relative difference %.3e\n", r.uv_length_a, r.uv_length_b, rel);
+        EXPECT(rel <= 1e-3 && r.uv_length_a > 1.4 && r.uv_length_a < 1.7);
+    }
+    try {
+        g.uv(2);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT && e.message().find("piece 2") != std::string::npos);
+    }
+    g.add_seam(1, {0, 1000}, 0, {0, 1});
+    try {
+        g.solve();
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT);
+        EXPECT(e.message().find("piece \"back\"") != std::string::npos);
+        EXPECT(e.message().find("vertex 1000 is out of range") != std::string::npos);
+    }
+    weft::Garment moved = std::move(g);
+    EXPECT(moved.piece_count() == 2 && moved.seam_count() == 3);
+}
+
 int main() {
     EXPECT(weft::version() == weft_version());
     weft::Mesh mesh = cylinder(16, 8);
@@ -160,6 +235,7 @@ int main() {
 
     weft::Solver moved = std::move(s3);
     EXPECT(moved.vertex_count() == mesh.vertex_count());
+    test_garment();
     std::printf("weft C++ wrapper tests: %d failures\n", failures);
     return failures == 0 ? 0 : 1;
 }
