@@ -203,6 +203,11 @@ public:
     void set_stop_rule(weft_stop_rule rule) {
         detail::check(weft_solver_set_stop_rule(handle_.get(), rule));
     }
+    /** Switches the injectivity safeguards (on by default; false = the paper's
+     *  unconstrained iterations, which may fold); see weft_solver_set_injective. */
+    void set_injective(bool injective) {
+        detail::check(weft_solver_set_injective(handle_.get(), injective));
+    }
     void init_lscm() { detail::check(weft_solver_init_lscm(handle_.get())); }
     /** Starts from the net draped along the grain; throws without a grain. */
     void init_drape() { detail::check(weft_solver_init_drape(handle_.get())); }

@@ -68,10 +68,15 @@ struct WeftRun {
     double seconds = 0;  // solver construction + flatten
 };
 
+/** weft's method as the paper states it: the unconstrained iterations, compared with CGAL's
+ *  methods, none of which guarantees injectivity either. weft's default adds the injectivity
+ *  safeguards (a different, cuttable optimum on folding pieces such as Octo_cut2; its
+ *  numbers are in BENCHMARKS.md). */
 WeftRun run_weft(const weft::Mesh &mesh, const weft_solver_options &o, const weft::Constraints *c = nullptr) {
     WeftRun r;
     const double t0 = now();
     weft::Solver s(mesh, c, o);
+    s.set_injective(false);
     r.report = s.flatten();
     r.seconds = now() - t0;
     r.uv = s.uv();
