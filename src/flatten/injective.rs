@@ -163,11 +163,15 @@ impl Grid {
         // Long thin outlines leave most cells of a mean-box grid empty, and allocating and
         // clearing those dominates; at most about two cells per box keeps the grid small.
         let sparse = ((hi[0] - lo[0]) * (hi[1] - lo[1]) / (2 * boxes.len().max(1)) as f64).sqrt();
+        // The area overflows for spans near f64::MAX; the other bounds still hold then.
+        let sparse = if sparse.is_finite() { sparse } else { 0.0 };
         let mut cell = (extent / boxes.len().max(1) as f64).max(limit).max(sparse);
         if !(cell > 0.0 && cell.is_finite()) {
             cell = 1.0;
         }
-        let dims = [0, 1].map(|k| (((hi[k] - lo[k]) / cell) as usize + 1).clamp(1, 1024));
+        // Clamped before the cast: a span of inf (or one far above the cell) must give the
+        // 1024-cell limit, not usize::MAX + 1.
+        let dims = [0, 1].map(|k| ((hi[k] - lo[k]) / cell).min(1023.0) as usize + 1);
         let mut grid = Grid {
             lo,
             cell,
