@@ -26,7 +26,10 @@ fuzz_target!(|data: &[u8]| {
         Ok(g) => g,
         Err(e) => {
             assert!(
-                matches!(e.kind, ErrorKind::InvalidArgument | ErrorKind::Io | ErrorKind::InvalidMesh),
+                matches!(
+                    e.kind,
+                    ErrorKind::InvalidArgument | ErrorKind::Io | ErrorKind::InvalidMesh
+                ),
                 "{e:?}"
             );
             assert!(!e.message.is_empty());
@@ -35,7 +38,10 @@ fuzz_target!(|data: &[u8]| {
     };
     if let Err(e) = garment.validate() {
         assert!(
-            matches!(e.kind, ErrorKind::InvalidArgument | ErrorKind::InvalidMesh | ErrorKind::NotDisk),
+            matches!(
+                e.kind,
+                ErrorKind::InvalidArgument | ErrorKind::InvalidMesh | ErrorKind::NotDisk
+            ),
             "{e:?}"
         );
         assert!(!e.message.is_empty());

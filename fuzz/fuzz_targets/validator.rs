@@ -94,12 +94,19 @@ fuzz_target!(|input: Input| {
             assert!(
                 matches!(
                     e.kind,
-                    ErrorKind::InvalidArgument | ErrorKind::InvalidMesh | ErrorKind::NotDisk
+                    ErrorKind::InvalidArgument
+                        | ErrorKind::InvalidMesh
+                        | ErrorKind::NotDisk
+                        | ErrorKind::InvalidConstraints
                 ),
                 "{e:?}"
             );
             assert!(names_elements(&e.message, e.vertex, e.face), "{e:?}");
-            if e.kind != ErrorKind::InvalidArgument {
+            // Bad arguments and conflicting constraints are refused whatever the mesh.
+            if !matches!(
+                e.kind,
+                ErrorKind::InvalidArgument | ErrorKind::InvalidConstraints
+            ) {
                 assert!(
                     !report.is_valid(),
                     "Solver::new refused a mesh validate() accepts: {e:?}"
