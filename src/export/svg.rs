@@ -176,18 +176,7 @@ pub fn pattern_svg(piece: &Piece, options: &SvgOptions) -> Result<String> {
         s,
         "<g id=\"cut_line\" fill=\"none\" stroke=\"#000000\" stroke-width=\"{w}\">"
     );
-    match &piece.seam_allowance {
-        Some(pl) => {
-            let _ = writeln!(s, "<path d=\"{}\"/>", bulge_path(&frame, pl));
-        }
-        None => {
-            let _ = writeln!(
-                s,
-                "<polygon points=\"{}\"/>",
-                points_attr(&frame, &piece.outline.points)
-            );
-        }
-    }
+    s += &cut_shape(&frame, piece);
     s += "</g>\n";
     let _ = writeln!(
         s,
@@ -218,6 +207,18 @@ pub fn pattern_svg(piece: &Piece, options: &SvgOptions) -> Result<String> {
     Ok(s)
 }
 
+/// The cut line's element: the seam-allowance offset (arcs as bulges) when there is one,
+/// else the outline polygon.
+fn cut_shape(frame: &Frame, piece: &Piece) -> String {
+    match &piece.seam_allowance {
+        Some(pl) => format!("<path d=\"{}\"/>\n", bulge_path(frame, pl)),
+        None => format!(
+            "<polygon points=\"{}\"/>\n",
+            points_attr(frame, &piece.outline.points)
+        ),
+    }
+}
+
 /// The SVG of a piece for CAD import (see the module docs): group `cut_line` with the
 /// filled cut line, no stroke, no other lines and no text.
 pub fn pattern_svg_cad(piece: &Piece, options: &SvgOptions) -> Result<String> {
@@ -228,18 +229,7 @@ pub fn pattern_svg_cad(piece: &Piece, options: &SvgOptions) -> Result<String> {
         &format!("weft pattern piece {} (cut line)", piece.name),
     );
     s += "<g id=\"cut_line\" fill=\"#000000\" stroke=\"none\">\n";
-    match &piece.seam_allowance {
-        Some(pl) => {
-            let _ = writeln!(s, "<path d=\"{}\"/>", bulge_path(&frame, pl));
-        }
-        None => {
-            let _ = writeln!(
-                s,
-                "<polygon points=\"{}\"/>",
-                points_attr(&frame, &piece.outline.points)
-            );
-        }
-    }
+    s += &cut_shape(&frame, piece);
     s += "</g>\n</svg>\n";
     Ok(s)
 }
