@@ -6,7 +6,7 @@
 //! cargo run --release --example stop_bench -- [--shared DIR] [--runs N]
 //! ```
 //! The shared meshes (DIR, default `../shared/meshes`, skipped when absent), the generated
-//! catalogue of `weft bench`, the pieces of the grain benchmark (with and without their
+//! catalogue of `weft-bench`, the pieces of the grain benchmark (with and without their
 //! grain) and four torus patches.
 
 use std::f64::consts::PI;

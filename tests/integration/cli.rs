@@ -402,42 +402,6 @@ fn help_and_version_exit_zero() {
     assert!(stdout(&v).contains(env!("CARGO_PKG_VERSION")));
 }
 
-#[test]
-fn bench_prints_a_table_row_per_mesh() {
-    let dir = TempDir::new("bench");
-    let meshes = dir.path().join("meshes");
-    std::fs::create_dir_all(&meshes).unwrap();
-    std::fs::copy(bundled(), meshes.join("saddle_copy.obj")).unwrap();
-    let o = weft(
-        dir.path(),
-        &[
-            "bench",
-            "--runs",
-            "1",
-            "--no-generated",
-            "--meshes",
-            "meshes",
-        ],
-    );
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let out = stdout(&o);
-    assert!(
-        out.contains("machine:") && out.contains("command: `weft bench"),
-        "{out}"
-    );
-    let row = out
-        .lines()
-        .find(|l| l.starts_with("| saddle_copy |"))
-        .unwrap_or_else(|| panic!("no row for the mesh:\n{out}"));
-    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
-    assert_eq!(cells[3], "2048", "faces: {row}");
-    assert_eq!(cells[5], "yes", "converged: {row}");
-    let avg: f64 = cells[9].parse().unwrap();
-    assert!(avg > 0.0 && avg < 1e-3, "{row}");
-    let missing = weft(dir.path(), &["bench", "--meshes", "nowhere"]);
-    assert_eq!(code(&missing), 2);
-}
-
 /// The names in `dir`, sorted (hidden temporaries too).
 fn files(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -1,4 +1,4 @@
-//! The benchmark meshes of `weft bench --series` (`generate::irregular_hemisphere`,
+//! The benchmark meshes of `weft-bench --series` (`generate::irregular_hemisphere`,
 //! `generate::irregular_sheet`): the requested size, disk topology, well-shaped triangles,
 //! the hemisphere on the unit sphere, determinism in the seed.
 

@@ -3,61 +3,21 @@
 
 use crate::output::{self, Out};
 use crate::pipeline::{self, Outcome};
+use crate::solver_args::{MethodArg, StopRuleArg};
 use crate::Failure;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use weft::{Method, SolverOptions, StopRule};
+use weft::{Method, SolverOptions};
 
-// Cutting non-disk meshes open (--auto-cut, --seams); src/bin/weft/cut.rs.
-#[path = "cut.rs"]
+// Cutting non-disk meshes open (--auto-cut, --seams).
 mod cut;
-// Darts where the piece is out of limits (--darts); src/bin/weft/darts.rs.
-#[path = "darts.rs"]
+// Darts where the piece is out of limits (--darts).
 mod darts;
 
 /// The mesh `weft flatten` uses when no INPUT is given, relative to the repository root.
 pub const BUNDLED_MESH: &str = "examples/data/saddle.obj";
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum MethodArg {
-    /// Chebyshev net: yarns keep their length, the weave may shear (the default)
-    Chebyshev,
-    /// As-rigid-as-possible: the isometric baseline
-    Arap,
-    /// Least-squares conformal map only (no iterations)
-    Lscm,
-}
-
-impl From<MethodArg> for Method {
-    fn from(m: MethodArg) -> Method {
-        match m {
-            MethodArg::Chebyshev => Method::Chebyshev,
-            MethodArg::Arap => Method::Arap,
-            MethodArg::Lscm => Method::Lscm,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum StopRuleArg {
-    /// When the result has settled: the objective fell by at most 2 % over the last 40
-    /// iterations, or the piece is exact to rounding, or the uv change is below --tol/1000
-    /// (the default)
-    Quality,
-    /// The paper's rule: when the relative uv change of one iteration is below --tol
-    Motion,
-}
-
-impl From<StopRuleArg> for StopRule {
-    fn from(r: StopRuleArg) -> StopRule {
-        match r {
-            StopRuleArg::Quality => StopRule::Quality,
-            StopRuleArg::Motion => StopRule::Motion,
-        }
-    }
-}
 
 #[derive(Args, Debug)]
 pub struct FlattenArgs {

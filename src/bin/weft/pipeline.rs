@@ -1,4 +1,4 @@
-//! The flattening pipeline shared by `weft flatten` and `weft bench`: read, validate, LSCM
+//! The flattening pipeline shared by `weft flatten` and `weft-bench`: read, validate, LSCM
 //! start, iterate, write; each stage timed.
 
 use crate::Failure;
@@ -43,7 +43,7 @@ pub struct Outcome {
     pub objective_last: Option<f64>,
     pub timings: Timings,
     /// The solver's own cumulative phase times (`Solver::timings`: LSCM, factorisation,
-    /// local and global steps), for `weft flatten --json` and `weft bench --series`.
+    /// local and global steps), for `weft flatten --json` and `weft-bench --series`.
     pub phases: weft::flatten::Timings,
     /// The flattening, `#V by 2`.
     pub uv: Vec<[f64; 2]>,

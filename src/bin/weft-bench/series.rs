@@ -1,9 +1,10 @@
-//! `weft bench --series`: how the time grows with the mesh size.
+//! `weft-bench --series`: how the time grows with the mesh size.
 //!
 //! For every size in --sizes and every generated family (`generate::irregular_hemisphere`,
 //! `generate::irregular_sheet`: well-shaped irregular triangles, shuffled vertex order) the
 //! mesh is written to a temporary OBJ and flattened --runs times by a **child process**,
-//! this very executable running `weft flatten TMP.obj -o TMP_out.obj --json --no-pattern -q`.
+//! the `weft` executable beside this one running
+//! `weft flatten TMP.obj -o TMP_out.obj --json --no-pattern -q`.
 //! A child per run is what users pay (process start, reading, validation, LSCM, iterations,
 //! writing, teardown) and gives each run its own peak memory (VmHWM); the parent times the
 //! child from spawn to exit and reads the per-phase times from its JSON. The table shows
@@ -12,8 +13,11 @@
 //! whole time over n ln n relative to the 10k point of the same family, so that the claim
 //! "no faster than about n log n" can be read off directly (it stays near 1).
 
-use super::{build_profile, command_line, machine, median, shared_cases, utc_date};
-use super::{BenchArgs, Family};
+use crate::args::{solver_options, BenchArgs, Family};
+use crate::catalogue::{
+    build_profile, command_line, in_scratch_dir, machine, median, report_header, shared_cases,
+    utc_date,
+};
 use crate::Failure;
 use clap::ValueEnum;
 use serde::{Deserialize, Serialize};
@@ -114,12 +118,28 @@ struct Growth {
 }
 
 pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
-    let options = super::solver_options(args)?;
-    let exe = std::env::current_exe()
-        .map_err(|e| Failure::other(format!("cannot locate the weft executable: {e}")))?;
-    super::in_scratch_dir("weft-bench-series", |scratch| {
+    let options = solver_options(args)?;
+    let exe = weft_beside_me()?;
+    in_scratch_dir("weft-bench-series", |scratch| {
         series_in(args, &options, &exe, scratch)
     })
+}
+
+/// The `weft` executable in the folder of this one: `cargo build --release --features bench`
+/// builds both there, from the same sources.
+fn weft_beside_me() -> Result<PathBuf, Failure> {
+    let me = std::env::current_exe()
+        .map_err(|e| Failure::other(format!("cannot locate the weft-bench executable: {e}")))?;
+    let exe = me.with_file_name(format!("weft{}", std::env::consts::EXE_SUFFIX));
+    if exe.is_file() {
+        Ok(exe)
+    } else {
+        Err(Failure::other(format!(
+            "the series runs {} in child processes, and there is no such file: build it with \
+             `cargo build --release --features bench`",
+            exe.display()
+        )))
+    }
 }
 
 fn series_in(
@@ -294,7 +314,7 @@ fn measure(case: &Case, args: &BenchArgs, exe: &Path, out: &Path, tty: bool) -> 
     for r in 0..args.runs {
         if tty {
             eprint!(
-                "\rweft bench --series: {} run {}/{}   ",
+                "\rweft-bench --series: {} run {}/{}   ",
                 case.name,
                 r + 1,
                 args.runs
@@ -506,8 +526,8 @@ fn count(x: f64) -> String {
 }
 
 fn render(args: &BenchArgs, options: &SolverOptions, rows: &[Row], growth: &[Growth]) -> String {
-    let mut s = super::report_header(
-        "weft bench --series",
+    let mut s = report_header(
+        "weft-bench --series",
         args,
         options,
         ", one child process `weft flatten --json` per run",

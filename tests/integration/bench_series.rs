@@ -1,12 +1,12 @@
-//! `weft bench --series` as users run it: the built binary, two small sizes, one run each.
-//! The table must have its columns and sane numbers (sizes within 10%, iterations, a finite
-//! small error, peak memory on Linux), the plot must be well-formed SVG with drawn lines,
-//! and `weft flatten --json` must carry the per-phase fields the series reads.
+//! `weft-bench --series` as it is run: the built binary, two small sizes, one run each. The
+//! table must have its columns and sane numbers (sizes within 10%, iterations, a finite
+//! small error, peak memory on Linux) and the plot must be well-formed SVG with drawn lines.
+//! (That `weft flatten --json` carries the per-phase fields the series reads is
+//! `cli_flatten_json.rs`.)
 
-use crate::cli_common::*;
+use crate::cli_common::weft_bench;
 use crate::temp_dir::TempDir;
 use serde_json::Value;
-use std::path::Path;
 
 /// The cells of the markdown table row whose first cell is `mesh`.
 fn row<'a>(table: &'a str, mesh: &str) -> Vec<&'a str> {
@@ -41,10 +41,9 @@ fn series_reports_every_phase_and_plots() {
     let dir = TempDir::new("series");
     let svg = dir.path().join("OUT.svg");
     let json = dir.path().join("rows.json");
-    let o = weft(
+    let o = weft_bench(
         dir.path(),
         &[
-            "bench",
             "--series",
             "--sizes",
             "3000,6000",
@@ -133,50 +132,5 @@ fn series_reports_every_phase_and_plots() {
         assert_eq!(runs.len(), 1);
         assert!(runs[0]["wall_seconds"].as_f64().unwrap() > 0.0);
         assert!(runs[0]["child"]["seconds_factor"].is_number(), "{r}");
-    }
-}
-
-#[test]
-fn flatten_json_has_the_phase_fields() {
-    let dir = TempDir::new("json");
-    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/data/saddle.obj");
-    let o = weft(
-        dir.path(),
-        &[
-            "flatten",
-            input.to_str().unwrap(),
-            "-o",
-            "out.obj",
-            "--json",
-            "--no-pattern",
-            "-q",
-        ],
-    );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
-    let num = |k: &str| {
-        v[k].as_f64()
-            .unwrap_or_else(|| panic!("{k} is not a number: {v}"))
-    };
-    for k in [
-        "seconds_validate",
-        "seconds_factor",
-        "seconds_local",
-        "seconds_global",
-    ] {
-        assert!(num(k) >= 0.0, "{k}");
-    }
-    // The local and global steps happen inside the iterations; the factorisation runs
-    // beside LSCM on the first start (or on the first iteration), all inside the whole run.
-    assert!(num("seconds_local") + num("seconds_global") <= num("seconds_iterations") + 1e-6);
-    assert!(num("seconds_factor") <= num("seconds_lscm") + num("seconds_iterations") + 1e-6);
-    assert!(num("seconds_iterations") <= num("seconds"));
-    assert!(num("seconds_validate") <= num("seconds_setup") + 1e-6);
-    let steps = num("local_steps");
-    assert!(steps >= num("iterations"), "local_steps {steps}");
-    if cfg!(target_os = "linux") {
-        assert!(num("peak_memory_bytes") > 1e6, "{v}");
-    } else {
-        assert!(v["peak_memory_bytes"].is_null());
     }
 }

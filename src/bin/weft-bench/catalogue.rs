@@ -1,108 +1,20 @@
-//! `weft bench`: per mesh, the median over N runs of the whole pipeline (read, validate,
+//! `weft-bench` (the catalogue): per mesh, the median over N runs of the whole pipeline (read, validate,
 //! LSCM, iterate, write to a temporary file) and of the flattening alone (the iterations,
 //! LSCM excluded, as the paper times it), with the iterations, error_avg and flipped faces.
 //! Meshes: every `*.obj` in ../shared/meshes (or --meshes DIR) plus generated ones
 //! (`weft::generate`), each written to a temporary OBJ first so that every mesh goes
 //! through the same pipeline. A markdown report goes to stdout.
 //!
-//! `--series` runs the scaling series instead (bench_series.rs): sizes from 3k to 1M faces,
-//! one child `weft flatten --json` process per run, per-phase medians and growth exponents.
+//! `--series` runs the scaling series instead (series.rs): sizes from 3k to 1M faces, one
+//! child `weft flatten --json` process per run, per-phase medians and growth exponents.
 
+use crate::args::{solver_options, BenchArgs, DEFAULT_MESHES};
 use crate::pipeline::{self, Outcome};
 use crate::Failure;
-use clap::{Args, ValueEnum};
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use weft::{generate, Mesh, Method, SolverOptions};
-
-// The scaling series (--series): child processes, medians, growth fits, the plot.
-#[path = "bench_series.rs"]
-mod series;
-
-/// The meshes directory used when --meshes is not given, relative to the current directory.
-pub const DEFAULT_MESHES: &str = "../shared/meshes";
-
-#[derive(Args, Debug)]
-pub struct BenchArgs {
-    /// Runs per mesh; the table shows medians
-    #[arg(long, value_name = "N", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
-    pub runs: u32,
-    /// Directory of *.obj meshes [default: ../shared/meshes when it exists]
-    #[arg(long, value_name = "DIR")]
-    pub meshes: Option<PathBuf>,
-    /// Energy to minimise
-    #[arg(long, value_enum, default_value_t = crate::flatten::MethodArg::Chebyshev)]
-    pub method: crate::flatten::MethodArg,
-    /// Most iterations per run
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 1000,
-        allow_negative_numbers = true
-    )]
-    pub max_iters: u32,
-    /// When to stop iterating (see `weft flatten --help`)
-    #[arg(long, value_enum, default_value_t = crate::flatten::StopRuleArg::Quality)]
-    pub stop_rule: crate::flatten::StopRuleArg,
-    /// The motion tolerance: with --stop-rule motion, stop when the relative uv change is
-    /// below T; with the quality rule, T/1000 is its motion floor
-    #[arg(
-        long,
-        value_name = "T",
-        default_value_t = 1e-4,
-        allow_negative_numbers = true
-    )]
-    pub tol: f64,
-    /// Anderson acceleration history (0 = plain local–global iterations)
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
-    pub anderson: u32,
-    /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
-    /// fewer iterations on hard meshes, the objective still non-increasing, but there the
-    /// final error depends on rounding (how the input is written); --tol 3e-4 is the
-    /// rendering-independent way to stop sooner
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
-    pub lbfgs: u32,
-    /// Leave out the generated meshes
-    #[arg(long)]
-    pub no_generated: bool,
-    /// Scaling series instead of the catalogue: generated meshes of --sizes faces, each
-    /// flattened --runs times by a child `weft flatten --json` process; per-phase medians,
-    /// peak memory, fitted growth exponents. With --meshes DIR, that folder's meshes are
-    /// added as single points
-    #[arg(long)]
-    pub series: bool,
-    /// --series: target face counts, comma-separated
-    #[arg(
-        long,
-        value_name = "N,N,..",
-        value_delimiter = ',',
-        default_value = "3000,10000,30000,100000,300000,1000000",
-        value_parser = clap::value_parser!(u64).range(1..),
-        requires = "series"
-    )]
-    pub sizes: Vec<u64>,
-    /// --series: which generated meshes (`all` = hemisphere and sheet)
-    #[arg(long, value_enum, default_value_t = Family::All, requires = "series")]
-    pub family: Family,
-    /// --series: write a log–log SVG plot of seconds against faces
-    #[arg(long, value_name = "FILE.svg", requires = "series")]
-    pub plot: Option<PathBuf>,
-    /// --series: save every run's raw numbers (the child's JSON) and the medians as JSON
-    #[arg(long, value_name = "FILE", requires = "series")]
-    pub json_out: Option<PathBuf>,
-}
-
-/// The generated families of `weft bench --series`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Family {
-    /// `generate::irregular_hemisphere`: the unit hemisphere, rings, jittered, shuffled
-    Hemisphere,
-    /// `generate::irregular_sheet`: a jittered grid on a gentle saddle, shuffled
-    Sheet,
-    /// Both
-    All,
-}
 
 /// The authors' code on ../shared/meshes (BENCHMARKS.md): iterations, seconds (flattening
 /// only), error_avg, flipped.
@@ -132,26 +44,8 @@ struct Measured {
 }
 
 pub fn run(args: &BenchArgs) -> Result<u8, Failure> {
-    if args.series {
-        return series::run(args);
-    }
     let options = solver_options(args)?;
     in_scratch_dir("weft-bench", |scratch| bench_in(args, &options, scratch))
-}
-
-/// The solver options the bench flags select, checked.
-pub fn solver_options(args: &BenchArgs) -> Result<SolverOptions, Failure> {
-    let options = SolverOptions {
-        method: args.method.into(),
-        max_iterations: args.max_iters,
-        stop_rule: args.stop_rule.into(),
-        tolerance: args.tol,
-        anderson_history: args.anderson,
-        lbfgs_history: args.lbfgs,
-        ..SolverOptions::default()
-    };
-    options.check().map_err(|e| Failure::from_weft(&e))?;
-    Ok(options)
 }
 
 /// Runs `work` in a fresh temporary folder `PREFIX-PID`, removed afterwards.
@@ -190,7 +84,7 @@ fn bench_in(args: &BenchArgs, options: &SolverOptions, scratch: &Path) -> Result
         let mut failure = None;
         for r in 0..args.runs {
             if tty {
-                eprint!("\rweft bench: {} run {}/{}   ", case.name, r + 1, args.runs);
+                eprint!("\rweft-bench: {} run {}/{}   ", case.name, r + 1, args.runs);
             }
             match pipeline::run(&case.path, &out_path, options, &mut |_, _| {
                 ControlFlow::Continue(())
@@ -236,7 +130,7 @@ fn bench_in(args: &BenchArgs, options: &SolverOptions, scratch: &Path) -> Result
     }
 }
 
-fn shared_cases(dir: Option<&Path>) -> Result<(Option<PathBuf>, Vec<Case>), Failure> {
+pub fn shared_cases(dir: Option<&Path>) -> Result<(Option<PathBuf>, Vec<Case>), Failure> {
     let dir = match dir {
         Some(d) if d.is_dir() => d.to_path_buf(),
         Some(d) => {
@@ -329,7 +223,7 @@ fn generated_cases(scratch: &Path) -> Result<Vec<Case>, Failure> {
     Ok(cases)
 }
 
-fn median(xs: &mut [f64]) -> f64 {
+pub fn median(xs: &mut [f64]) -> f64 {
     xs.sort_by(|a, b| a.total_cmp(b));
     let n = xs.len();
     if n % 2 == 1 {
@@ -340,7 +234,7 @@ fn median(xs: &mut [f64]) -> f64 {
 }
 
 /// The report's opening lines (build, machine, command, date, solver settings), shared by
-/// `weft bench` and `weft bench --series`; `how` describes what each median is over.
+/// the catalogue and the series; `how` describes what each median is over.
 pub fn report_header(title: &str, args: &BenchArgs, options: &SolverOptions, how: &str) -> String {
     let mut s = format!(
         "## {title}
@@ -369,7 +263,7 @@ pub fn report_header(title: &str, args: &BenchArgs, options: &SolverOptions, how
 }
 
 fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &[Row]) -> String {
-    let mut s = report_header("weft bench", args, options, "");
+    let mut s = report_header("weft-bench", args, options, "");
     match dir {
         Some(d) => s += &format!("- meshes from {}\n", d.display()),
         None => s += &format!("- {DEFAULT_MESHES} not found: generated meshes only\n"),
@@ -422,7 +316,7 @@ fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &
     s
 }
 
-fn build_profile() -> &'static str {
+pub fn build_profile() -> &'static str {
     if cfg!(debug_assertions) {
         "debug"
     } else {
@@ -430,7 +324,7 @@ fn build_profile() -> &'static str {
     }
 }
 
-fn machine() -> String {
+pub fn machine() -> String {
     let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
     let model = cpuinfo
         .lines()
@@ -452,7 +346,7 @@ fn machine() -> String {
     )
 }
 
-fn command_line() -> String {
+pub fn command_line() -> String {
     let mut args: Vec<String> = std::env::args().collect();
     if let Some(first) = args.first_mut() {
         if let Some(name) = Path::new(first.as_str()).file_name() {
@@ -463,7 +357,7 @@ fn command_line() -> String {
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, from the system clock.
-fn utc_date() -> String {
+pub fn utc_date() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_secs() as i64)
