@@ -30,10 +30,15 @@ pub mod export;
 pub mod ffi;
 pub mod flatten;
 pub mod garment;
+// Test meshes (saddles, hemispheres, cut cylinders, ...) for the tests, examples, benches and
+// fuzz targets: they panic on bad parameters by design, so they are no API for programs.
+#[cfg(feature = "test-meshes")]
 pub mod generate;
+#[cfg(all(test, not(feature = "test-meshes")))]
+pub(crate) mod generate;
 pub mod geometry;
 pub mod isolines;
-pub mod linalg;
+pub(crate) mod linalg;
 pub mod mesh;
 pub mod metrics;
 pub mod outline;

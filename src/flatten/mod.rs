@@ -1,29 +1,58 @@
 //! Flattening: LSCM start, ARAP baseline and the Chebyshev local–global solver.
 //!
-//! - local step: [`chebyshev`] (exact projection onto Chebyshev Jacobians), applied to
+//! - local step: `chebyshev` (exact projection onto Chebyshev Jacobians), applied to
 //!   all faces by `local_step` (batched, SIMD fast path in `chebyshev_batch`)
-//! - global step: [`global`] (prefactored Poisson solves, constraints eliminated by [`layout`])
-//! - the loop and the step API: [`solver`]; when it stops: [`stop`]
+//! - global step: `global` (prefactored Poisson solves, constraints eliminated by `layout`)
+//! - the loop and the step API: `solver` ([`Solver`]); when it stops: `stop`
+//!
+//! Public here: [`flatten`], [`Solver`] and its options and reports. The steps themselves
+//! are crate-private; the feature `bench-internals` makes `chebyshev`, `global`, `injective`,
+//! `layout`, `lscm`, `pins`, `stop` and `tutte` public for the benches and tests that time or
+//! check one step alone (no semver promise).
 
 pub(crate) mod anderson;
-pub mod barrier;
+pub(crate) mod barrier;
+#[cfg(feature = "bench-internals")]
 pub mod chebyshev;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod chebyshev;
 mod chebyshev_batch;
-pub mod conditioning;
-pub mod drape;
+pub(crate) mod conditioning;
+pub(crate) mod drape;
+#[cfg(feature = "bench-internals")]
 pub mod global;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod global;
 mod grain;
 mod grain_line;
+#[cfg(feature = "bench-internals")]
 pub mod injective;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod injective;
+#[cfg(feature = "bench-internals")]
 pub mod layout;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod layout;
 pub(crate) mod local_step;
+#[cfg(feature = "bench-internals")]
 pub mod lscm;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod lscm;
 mod options;
+#[cfg(feature = "bench-internals")]
 pub mod pins;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod pins;
 mod quasi_newton;
 mod solver;
+#[cfg(feature = "bench-internals")]
 pub mod stop;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod stop;
+#[cfg(feature = "bench-internals")]
 pub mod tutte;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod tutte;
 
 pub use grain::GrainReport;
 pub use lscm::LscmWeighting;
