@@ -8,9 +8,12 @@
 #    and OpenSCAD): installs the missing ones with apt-get when run as root (running
 #    `apt-get update` once, only if something is missing); otherwise names them and stops;
 # 2. the Rust toolchain (and the nightly one for steps 10-11, installed with rustup);
-# 3. cargo fmt --check;  4. cargo clippy --all-targets -- -D warnings;
+# 3. cargo fmt --check;  4. cargo clippy --all-targets --features bench -- -D warnings (every
+#    target, weft-bench too), then cargo clippy -- -D warnings (the library and `weft` as
+#    shipped, without the test-only features that make internals public);
 # 5. the Python test dependencies (pip, tests/requirements.txt);
-# 6. cargo test --release --no-fail-fast (every test binary runs even after a failure);
+# 6. cargo test --release --no-fail-fast --features bench (every test binary runs even after
+#    a failure; the feature adds weft-bench and its tests);
 # 7. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, TSan suppressions, valgrind,
 #    install/consumer with --strip and pkg-config; without tests/cpp, which step 8 runs);
 # 8. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations);
@@ -64,7 +67,7 @@ step() {
     current=""
 }
 
-# --- 1. system packages -----------------------------------------------------------------
+# --- 1.-2. system packages, Rust toolchain ---------------------------------------------
 # The Rust build needs a C toolchain (linker, the `cc` crate); the C tests need CMake too.
 required=(gcc g++ make pkg-config)
 if [ -f tests/c/run.sh ] || [ -d cmake ]; then
@@ -133,14 +136,15 @@ check_rust() {
 step "system packages" check_packages
 step "rust toolchain" check_rust
 
-# --- 2.-4. Rust -----------------------------------------------------------------------------
+# --- 3.-6. Rust: format, clippy, Python test deps, the Rust tests ---------------------------
 step "format" cargo fmt --check
-step "clippy" cargo clippy --all-targets -- -D warnings
+step "clippy" cargo clippy --all-targets --features bench -- -D warnings
+step "clippy (library and weft as shipped)" cargo clippy -- -D warnings
 # ezdxf reads our DXF back in tests/integration/export.rs (a reader not written here).
 step "python test deps" python3 -m pip install --quiet -r tests/requirements.txt
-step "rust tests" cargo test --release --no-fail-fast
+step "rust tests" cargo test --release --no-fail-fast --features bench
 
-# --- 5. C / C++ ---------------------------------------------------------------------------
+# --- 7.-9. C, C++, Python -------------------------------------------------------------------
 if [ -f tests/c/run.sh ]; then
     # WEFT_C_WITH_CPP=OFF: the weft CMake project would build and run tests/cpp as well,
     # which the next step does (standalone, against the same library); twice only doubled
@@ -156,7 +160,7 @@ step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
 # both programs, and WEFT_REQUIRE_REAL_PROGRAMS=1 turns a skip for a missing one into a failure).
 step "python bindings (venv, FreeCAD, OpenSCAD)" env WEFT_REQUIRE_REAL_PROGRAMS=1 bash scripts/test-python.sh
 
-# --- 6. robustness: fuzz smoke + Miri (issue 6) ------------------------------------------
+# --- 10.-11. robustness: fuzz smoke + Miri (issue 6) --------------------------------------
 # >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>
 # Both need the nightly toolchain (+ cargo-fuzz, + miri); each installs what it can and
 # prints "SKIPPED ..." naming what is missing instead of failing when it cannot (offline).

@@ -3,7 +3,7 @@
 //! on small meshes: never a panic; a parse error is `InvalidArgument` naming a line that
 //! exists; a cut either fails with `InvalidArgument` (a bad seam) or `NotDisk` (pieces),
 //! with a message naming the vertex it carries, or returns a cut that keeps every promise
-//! of `CutMesh` (tests/cut_common's `assert_consistent`).
+//! of `CutMesh` (tests/support/cut_common.rs's `assert_consistent`).
 //!
 //! The first byte picks the mesh (an open tube 6 around × 3 rings: vertex j·6 + i; the
 //! tube with caps, centres 24 and 25; a torus 6 × 4: vertex j·6 + i; a 4 × 4 grid: vertex
@@ -12,7 +12,7 @@
 
 #[path = "common.rs"]
 mod common;
-#[path = "../../tests/cut_common/mod.rs"]
+#[path = "../../tests/support/cut_common.rs"]
 mod cut_common;
 
 use common::names_elements;

@@ -17,7 +17,7 @@ static const char *tmpdir = "/tmp";
 
 #include "check.h"
 
-/* A 3 x 3-cell grid (16 vertices, 18 faces), as in tests/robustness_common. */
+/* A 3 x 3-cell grid (16 vertices, 18 faces), as in tests/support/robustness_common.rs. */
 static test_mesh grid3(void) { return make_grid(3, 3, 0); }
 
 static weft_mesh *mesh_of(const test_mesh *m) {

@@ -7,8 +7,11 @@
 //! `cargo test --release --test ffi -- ffi_api::`; the ignored timings with
 //! `-- --ignored --nocapture NAME`.
 
-#[path = "../cut_common/mod.rs"]
-mod cut_common;
+#[path = "../support/mod.rs"]
+mod support;
+// Every helper under its usual name (`crate::common::X`), whether or not a file here uses it.
+#[allow(unused_imports)]
+use support::{cli_common, common, cut_common, robustness_common, temp_dir};
 
 mod conditioning_ffi;
 mod cut_ffi;

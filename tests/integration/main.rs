@@ -1,7 +1,6 @@
 //! weft's Rust integration tests of the Rust API and the `weft` command, as one test binary:
-//! each file of this folder is a module (one subject each); the helpers they share stay in
-//! `tests/common`, `tests/cli_common`, `tests/cut_common`, `tests/robustness_common` and
-//! `tests/temp_dir` (also used by `tests/ffi`). One binary instead of one per file because
+//! each file of this folder is a module (one subject each); the helpers they share are in
+//! `tests/support/` (also used by `tests/ffi`). One binary instead of one per file because
 //! every test binary links weft, faer and the rest, which was much of the build time of
 //! `cargo test --release`.
 //!
@@ -19,20 +18,18 @@
 //! failed. `tests/robustness_miri.rs` is a binary of its own because `scripts/miri.sh` runs
 //! exactly it under Miri.
 
-#[path = "../cli_common/mod.rs"]
-mod cli_common;
-#[path = "../common/mod.rs"]
-mod common;
-#[path = "../cut_common/mod.rs"]
-mod cut_common;
-#[path = "../robustness_common/mod.rs"]
-mod robustness_common;
-#[path = "../temp_dir/mod.rs"]
-mod temp_dir;
+#[path = "../support/mod.rs"]
+mod support;
+use support::{cli_common, common, cut_common, robustness_common, temp_dir};
 
+// The benchmark binary's tests, with the feature that builds it (`weft-bench`).
+#[cfg(feature = "bench")]
+mod bench_catalogue;
+#[cfg(feature = "bench")]
+mod bench_series;
 mod cli;
 mod cli_bad_inputs;
-mod cli_bench_series;
+mod cli_flatten_json;
 mod cut_cli;
 mod cut_topology;
 mod deform_bench;

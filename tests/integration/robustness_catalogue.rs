@@ -1,4 +1,4 @@
-//! Issue 6, Rust API: every bad input of the catalogue (tests/robustness_common) is refused
+//! Issue 6, Rust API: every bad input of the catalogue (tests/support/robustness_common.rs) is refused
 //! with its specific `ErrorKind` and a message naming the element at fault; unreferenced
 //! vertices are ignored; contradictory constraints, bad options and bad warm starts are
 //! refused; extreme but valid inputs never come back as NaN.
@@ -569,7 +569,7 @@ fn huge_warm_start_value_does_not_panic() {
 /// references in `scan_face` (src/mesh/io.rs) before handing the text to tobj.
 #[test]
 fn out_of_range_normal_index_is_refused_without_panic() {
-    let fuzz = include_bytes!("../robustness_common/tobj_normal_index_overflow.obj");
+    let fuzz = include_bytes!("../support/tobj_normal_index_overflow.obj");
     let crafted = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\n\
                    f 1//6148914691236517207 2//1 3//1\n";
     for text in [

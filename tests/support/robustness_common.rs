@@ -5,7 +5,7 @@
 //! (the vertex, face, edge or line at fault).
 #![allow(dead_code)]
 
-pub use crate::temp_dir::TempDir;
+pub use super::temp_dir::TempDir;
 use weft::ErrorKind;
 
 /// One bad input.

@@ -1,5 +1,5 @@
 //! Running the built `weft` binary as users do, in a folder of the test's choosing (the
-//! `cli*` tests; their scratch folders come from `tests/temp_dir`).
+//! `cli*` tests; their scratch folders come from `temp_dir`).
 #![allow(dead_code)]
 
 use std::path::Path;
@@ -16,6 +16,17 @@ pub fn weft(dir: &Path, args: &[&str]) -> Output {
         .env("RUST_BACKTRACE", "1")
         .output()
         .expect("the weft binary runs")
+}
+
+/// Runs `weft-bench ARGS` in `dir` (only with the feature `bench`, which builds it).
+#[cfg(feature = "bench")]
+pub fn weft_bench(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_weft-bench"))
+        .args(args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("the weft-bench binary runs")
 }
 
 /// `weft flatten INPUT -o OUTPUT -q` in `dir`.
