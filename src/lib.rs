@@ -38,6 +38,9 @@ pub mod generate;
 pub(crate) mod generate;
 pub mod geometry;
 pub mod isolines;
+// Crate-private: the solver's algebra is no API. Its mod.rs re-exports `adjacency_of_upper`,
+// which nothing in the crate uses any more.
+#[allow(unused_imports)]
 pub(crate) mod linalg;
 pub mod mesh;
 pub mod metrics;

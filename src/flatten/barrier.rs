@@ -194,14 +194,15 @@ impl OutlineBarrier {
         }
     }
 
-    /// κ Σ b_ε(d) over the pairs closer than ε.
+    /// κ Σ b_ε(d) over the pairs closer than ε (the solver uses [`Self::energy_and_load`]).
+    #[cfg(test)]
     pub fn energy(&self, uv: &[[f64; 2]]) -> f64 {
         let mut e = 0.0;
         self.visit(uv, |_, _, _, _, d, _| e += log_barrier(d, self.width).0);
         self.weight * e
     }
 
-    /// Writes the half-gradient of [`energy`](Self::energy) into `load` (`#V by 2`).
+    /// Writes the half-gradient of the energy (κ Σ b_ε(d)) into `load` (`#V by 2`).
     pub fn load(&self, uv: &[[f64; 2]], load: &mut [[f64; 2]]) {
         self.energy_and_load(uv, load);
     }

@@ -812,16 +812,6 @@ impl Net {
         self.order.push(key);
     }
 
-    /// Number of nodes.
-    pub fn len(&self) -> usize {
-        self.order.len()
-    }
-
-    /// No nodes (never: the seed is one).
-    pub fn is_empty(&self) -> bool {
-        self.order.is_empty()
-    }
-
     /// uv of every vertex that lies in a net cell (`None` elsewhere and for unreferenced
     /// vertices): h (i + s, j + t) with (s, t) the bilinear coordinates of its nearest point
     /// on the nearest cell within a quarter of h.

@@ -14,7 +14,7 @@ use crate::Failure;
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use weft::{generate, Mesh, Method, SolverOptions};
+use weft::{generate, Constraints, Mesh, Method, SolverOptions};
 
 /// The authors' code on ../shared/meshes (BENCHMARKS.md): iterations, seconds (flattening
 /// only), error_avg, flipped.
@@ -25,10 +25,10 @@ const AUTHORS: [(&str, u32, f64, f64, u32); 4] = [
     ("bob", 374, 1.16, 1.01e-1, 0),
 ];
 
-struct Case {
-    name: String,
-    source: &'static str,
-    path: PathBuf,
+pub struct Case {
+    pub name: String,
+    pub source: &'static str,
+    pub path: PathBuf,
 }
 
 struct Row {
@@ -86,9 +86,7 @@ fn bench_in(args: &BenchArgs, options: &SolverOptions, scratch: &Path) -> Result
             if tty {
                 eprint!("\rweft-bench: {} run {}/{}   ", case.name, r + 1, args.runs);
             }
-            match pipeline::run(&case.path, &out_path, options, &mut |_, _| {
-                ControlFlow::Continue(())
-            }) {
+            match run_once(&case.path, &out_path, options) {
                 Ok(o) => {
                     whole.push(o.timings.total);
                     flat.push(o.timings.iterate);
@@ -128,6 +126,18 @@ fn bench_in(args: &BenchArgs, options: &SolverOptions, scratch: &Path) -> Result
     } else {
         Err(Failure::other(format!("failed on: {}", failed.join(", "))))
     }
+}
+
+/// One run of `weft flatten`'s pipeline on `input`, writing the OBJ to `output`.
+fn run_once(input: &Path, output: &Path, options: &SolverOptions) -> Result<Outcome, Failure> {
+    let mut progress = |_: u32, _: f64| ControlFlow::Continue(());
+    pipeline::run_with(
+        input,
+        &Constraints::new(),
+        options,
+        &mut progress,
+        |mesh, uv| weft::export::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e)),
+    )
 }
 
 pub fn shared_cases(dir: Option<&Path>) -> Result<(Option<PathBuf>, Vec<Case>), Failure> {

@@ -58,21 +58,9 @@ pub fn load(input: &Path) -> Result<Mesh, Failure> {
     })
 }
 
-/// Runs the whole pipeline on `input`, writing `output`; `progress(iteration, objective)`
-/// is called after every iteration.
-pub fn run(
-    input: &Path,
-    output: &Path,
-    options: &SolverOptions,
-    progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
-) -> Result<Outcome, Failure> {
-    run_with(input, &Constraints::new(), options, progress, |mesh, uv| {
-        weft::export::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e))
-    })
-}
-
-/// [`run`] with `constraints` and the outputs written by `write(mesh, uv)` (timed as the
-/// write stage).
+/// Runs the whole pipeline on `input` with `constraints`, the outputs written by
+/// `write(mesh, uv)` (timed as the write stage); `progress(iteration, objective)` is called
+/// after every iteration.
 pub fn run_with(
     input: &Path,
     constraints: &Constraints,
