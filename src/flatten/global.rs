@@ -19,18 +19,18 @@ use super::conditioning::{
     check_condition, condition_lower_bound, factor_failure, largest_diagonal,
 };
 use super::grain_line::GrainLine;
-use super::layout::{apply_coupling, vertex_corners, AxisLayout, Slot, Unknowns};
+use super::layout::{vertex_corners, AxisLayout, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
-use crate::linalg::{Mat2, SparseCholesky, CHUNK, RENUMBER_FROM};
+use crate::linalg::{FixedSolve, Mat2, Slot, CHUNK, RENUMBER_FROM};
 use rayon::prelude::*;
 use std::time::Instant;
 
 /// One factorisation and the axes it serves.
 struct Block {
-    chol: SparseCholesky,
+    /// The axes' shared slots eliminated, the free block factored.
+    solve: FixedSolve,
     axes: Vec<usize>,
-    coupling: Vec<(u32, u8, u32, f64)>,
     /// Column-major right-hand sides, then solutions (`free_count` rows, one column per
     /// axis); in elimination order when `permuted`, else by slot.
     rhs: Vec<f64>,
@@ -142,41 +142,27 @@ impl GlobalStep {
                 _ if axes[0] == 0 => "global step's u system",
                 _ => "global step's v system",
             };
-            let (mut chol, _) = SparseCholesky::factor_csc(&matrix, order.as_deref(), axes.len())
-                .map_err(|e| factor_failure(e, system, geometry))?;
+            // One layout: every coupling's fixed position is on this block's axis.
+            let coupling = coupling.into_iter().map(|(r, _, f, w)| (r, f, w)).collect();
+            let mut solve =
+                FixedSolve::from_reduced(&matrix, coupling, order.as_deref(), axes.len())
+                    .map_err(|e| factor_failure(e, system, geometry))?;
             let largest = largest_diagonal(&matrix);
             drop(matrix);
-            let kappa = condition_lower_bound(&mut chol, largest);
+            let kappa = condition_lower_bound(solve.factor_mut(), largest);
             check_condition(kappa, system, geometry)?;
             let permuted = blocks.is_empty() && single_vertex;
-            let mut coupling = coupling;
             if permuted {
-                let identity: Vec<u32>;
-                let order = match chol.elimination_order() {
-                    Some(o) => o,
-                    None => {
-                        identity = (0..unknowns.len() as u32).collect();
-                        &identity
-                    }
-                };
-                let mut inverse = vec![0u32; order.len()];
-                for (k, &u) in order.iter().enumerate() {
-                    inverse[u as usize] = k as u32;
-                }
-                // The couplings then address rows in elimination order too.
-                coupling
-                    .iter_mut()
-                    .for_each(|c| c.0 = inverse[c.0 as usize]);
-                gather_order = order
+                gather_order = solve
+                    .rows_in_elimination_order()
                     .iter()
                     .map(|&u| unknowns.vertices(u as usize)[0])
                     .collect();
             }
             let rhs = vec![0.0; layout.free_count * axes.len()];
             blocks.push(Block {
-                chol,
+                solve,
                 axes,
-                coupling,
                 rhs,
                 permuted,
             });
@@ -392,14 +378,10 @@ impl GlobalStep {
                     }
                 }
             }
-            for (col, &axis) in block.axes.iter().enumerate() {
-                let l = &self.layouts[axis];
-                apply_coupling(
-                    &mut block.rhs[col * m..(col + 1) * m],
-                    &block.coupling,
-                    [l, l],
-                );
-            }
+            let (layouts, axes) = (&self.layouts, &block.axes);
+            block.solve.apply_fixed(&mut block.rhs, axes.len(), |f, col| {
+                layouts[axes[col]].fixed_values[f as usize]
+            });
         }
         if let (Some(r), Some(request)) = (&residual_gather, gradient.as_mut()) {
             // The few positions past the fused passes: pins, the translation anchor (its
@@ -428,12 +410,7 @@ impl GlobalStep {
         self.timings.rhs += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
         for block in &mut self.blocks {
-            let ncols = block.axes.len();
-            if block.permuted {
-                block.chol.solve_permuted_in_place(&mut block.rhs, ncols)?;
-            } else {
-                block.chol.solve_in_place(&mut block.rhs, ncols)?;
-            }
+            block.solve.solve_in_place(&mut block.rhs, block.axes.len())?;
         }
         self.timings.solve += clock.elapsed().as_secs_f64();
         let clock = Instant::now();

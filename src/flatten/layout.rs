@@ -1,7 +1,7 @@
 //! Elimination of constraints by substitution.
 //!
-//! Per axis (0 = u, 1 = v) every vertex gets a [`Slot`]: a free unknown, a fixed value, or
-//! unused (a vertex no face references). Vertices on one yarn line share a slot, pinned
+//! Per axis (0 = u, 1 = v) every vertex gets a [`Slot`] (`linalg::fixed_solve`'s): a free
+//! unknown, a fixed value, or unused (a vertex no face references). Vertices on one yarn line share a slot, pinned
 //! vertices take a fixed slot, so the reduced systems stay symmetric positive definite and
 //! u and v may end up with different matrices. [`Unknowns::assemble`] builds the reduced
 //! upper triangle of a symmetric quadratic form over (axis, vertex) positions, plus the
@@ -9,19 +9,8 @@
 
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
-use crate::linalg::{Scalar, UpperCsc};
+use crate::linalg::{Scalar, Slot, UpperCsc};
 use rayon::prelude::*;
-
-/// Where one coordinate of one vertex comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Slot {
-    /// Unknown number `i` of this axis.
-    Free(u32),
-    /// Fixed value number `i` of this axis.
-    Fixed(u32),
-    /// Not referenced by any face.
-    Unused,
-}
 
 /// The slots of one axis and the values of its fixed slots.
 #[derive(Debug, Clone, PartialEq)]
@@ -296,17 +285,6 @@ fn line_classes(n: usize, lines: &[Vec<u32>], axis: usize) -> Result<Vec<u32>> {
         }
     }
     Ok((0..n as u32).map(|v| find(&mut parent, v)).collect())
-}
-
-/// Applies the couplings to a right-hand side.
-pub fn apply_coupling(
-    rhs: &mut [f64],
-    coupling: &[(u32, u8, u32, f64)],
-    layouts: [&AxisLayout; 2],
-) {
-    for &(row, axis, slot, w) in coupling {
-        rhs[row as usize] -= w * layouts[axis as usize].fixed_values[slot as usize];
-    }
 }
 
 /// The free unknowns of one or two axes, numbered axis after axis: unknown

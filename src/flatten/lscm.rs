@@ -20,13 +20,13 @@
 
 use super::conditioning::condition_lower_bound;
 use super::conditioning::{check_condition, factor_failure, largest_diagonal, Entry};
-use super::layout::{check_no_collapse, AxisLayout, Slot, Unknowns};
+use super::layout::{check_no_collapse, AxisLayout, Unknowns};
 use super::pins::{far_boundary_pair, farthest_boundary_vertex};
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::geometry::{uv_signed_area, FaceGeometry};
 use crate::linalg::{
-    fill_reducing_order, FactorTimings, Scalar, SparseCholesky, UpperCsc, RENUMBER_FROM,
+    fill_reducing_order, FactorTimings, Scalar, Slot, SparseCholesky, UpperCsc, RENUMBER_FROM,
 };
 use crate::mesh::{Mesh, Topology};
 use faer::c64;

@@ -1,13 +1,15 @@
-//! Linear algebra: the sparse Cholesky wrapper, 2x2 matrix helpers and deterministic
-//! parallel reductions.
+//! Linear algebra: the sparse Cholesky wrapper, the fixed-value solve built on it
+//! ([`FixedSolve`]), 2x2 matrix helpers and deterministic parallel reductions.
 
 mod cholesky;
+pub mod fixed_solve;
 pub mod small;
 
 pub use cholesky::{
     adjacency_of_upper, breadth_first_order, fill_reducing_order, FactorTimings, Scalar,
     SparseCholesky, UpperCsc, RENUMBER_FROM,
 };
+pub use fixed_solve::{FixedSolve, Slot};
 pub use small::Mat2;
 
 use crate::parallel::install;
