@@ -32,6 +32,7 @@ pub mod flatten;
 pub mod garment;
 pub mod generate;
 pub mod geometry;
+pub mod io;
 pub mod isolines;
 pub mod linalg;
 pub mod mesh;

@@ -32,8 +32,10 @@ pub mod dynamics;
 pub mod global;
 pub mod handles;
 pub mod local;
-pub mod obj;
 pub mod options;
+// The per-corner uv OBJ reader and writer live in `crate::io::obj`; this path stays for
+// callers written against it.
+pub use crate::io::obj;
 
 pub use colliders::Collider;
 pub use deformer::Deformer;

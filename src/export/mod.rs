@@ -1,27 +1,26 @@
-//! Writing flattenings to files that cutting and CAD software read.
+//! Drawings of flattenings for cutting and CAD software (the OBJ files are `crate::io`'s).
 //!
-//! - [`obj`]: Wavefront OBJ with the 3D positions as `v`, the flattening as `vt` and
-//!   `f a/a b/b c/c` faces, so one file carries both the surface and its pattern piece.
 //! - [`svg`]: the pattern piece (cut line, sew line, grain line, isolines, labels) as SVG at
 //!   true scale, and pictures of per-face fields (shear angle, Chebyshev error) with a legend.
 //! - [`dxf`]: the pattern piece as DXF R12 (AC1009), with named layers or with the
 //!   AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain line, 8 internal lines, 14 sew line).
 //!
 //! - [`sheet`]: several pieces side by side on one sheet (a garment), SVG and DXF.
-//! - [`atomic`]: how every file is written ([`write_file`]): through a temporary file
-//!   renamed over the path, so a failed write keeps the old file.
+//! - every file is written through [`write_file`] (`crate::io::atomic`): a temporary
+//!   file renamed over the path, so a failed write keeps the old file.
 //!
 //! Scale: drawing coordinates are `scale · uv` in the drawing [`Units`] (default 1 mm per
 //! uv unit: a mesh modelled in millimetres draws at true size with the defaults).
 
-pub mod atomic;
 pub mod dxf;
-pub mod obj;
 pub mod sheet;
 pub mod svg;
 
-pub use self::atomic::write_file;
+// The OBJ writers and atomic writing live in `crate::io`; these paths stay for callers
+// written against them.
 pub use self::dxf::{to_dxf_string, write_dxf, DxfOptions};
+pub use crate::io::atomic::{self, write_file};
+pub use crate::io::obj;
 pub use obj::{write_obj, write_obj_to_writer};
 pub use svg::{field_svg, pattern_svg, write_field_svg, write_pattern_svg, FaceField, SvgOptions};
 

@@ -379,9 +379,11 @@ impl GlobalStep {
                 }
             }
             let (layouts, axes) = (&self.layouts, &block.axes);
-            block.solve.apply_fixed(&mut block.rhs, axes.len(), |f, col| {
-                layouts[axes[col]].fixed_values[f as usize]
-            });
+            block
+                .solve
+                .apply_fixed(&mut block.rhs, axes.len(), |f, col| {
+                    layouts[axes[col]].fixed_values[f as usize]
+                });
         }
         if let (Some(r), Some(request)) = (&residual_gather, gradient.as_mut()) {
             // The few positions past the fused passes: pins, the translation anchor (its
@@ -410,7 +412,9 @@ impl GlobalStep {
         self.timings.rhs += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
         for block in &mut self.blocks {
-            block.solve.solve_in_place(&mut block.rhs, block.axes.len())?;
+            block
+                .solve
+                .solve_in_place(&mut block.rhs, block.axes.len())?;
         }
         self.timings.solve += clock.elapsed().as_secs_f64();
         let clock = Instant::now();

@@ -187,7 +187,14 @@ mod tests {
                 .sum()
         };
         let y = [[2.0, -1.0], [5.0, 3.0]]; // per fixed index, per column
-        let b = [[0.0; 2], [1.0, 0.5], [-2.0, 0.25], [0.5, 1.0], [0.0; 2], [0.0; 2]];
+        let b = [
+            [0.0; 2],
+            [1.0, 0.5],
+            [-2.0, 0.25],
+            [0.5, 1.0],
+            [0.0; 2],
+            [0.0; 2],
+        ];
         let mut solve = FixedSolve::new(&slots, &upper, 2).unwrap();
         assert_eq!(solve.free_count(), 3);
         let m = 3;

@@ -5,18 +5,16 @@
 //! coordinates); everything topological (degenerate, duplicate, non-manifold, orientation,
 //! disk-ness, components) is reported by [`validate`] and enforced by the solvers.
 
-mod chunk_pipe;
 mod cut;
 pub(crate) mod heap;
-mod io;
 mod topology;
 mod validate;
 
 pub use cut::{
     cut_along, cut_to_disk, cut_to_disk_along, parse_seams, CutMesh, Seam, SeamEdge, SeamOrigin,
 };
-pub(crate) use io::read_obj_file;
-pub use io::{
+// The readers live in `crate::io`; these paths stay for callers written against them.
+pub use crate::io::{
     read_obj, read_obj_split_by_uv, read_obj_split_by_uv_str, read_obj_str, read_obj_with_uv,
     read_obj_with_uv_str, read_off, read_off_str, read_stl, read_stl_bytes,
 };
@@ -74,17 +72,7 @@ impl Mesh {
     /// Reads an OBJ, OFF or STL file, chosen by extension (`.obj`, `.off`, `.stl`; anything
     /// else is tried as OBJ).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Mesh> {
-        let path = path.as_ref();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
-        match ext.as_str() {
-            "off" => read_off(path),
-            "stl" => read_stl(path),
-            _ => read_obj(path),
-        }
+        crate::io::read_mesh(path.as_ref())
     }
 
     /// Vertex positions, `#V by 3`.

@@ -255,8 +255,8 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn every_path_writer_replaces_the_file_instead_of_rewriting_it() {
-        use crate::deform::obj::{write_obj_corner_uv, CornerUv};
         use crate::export::{self, DxfOptions, FaceField, SvgOptions};
+        use crate::io::obj::{write_obj_corner_uv, CornerUv};
         use std::os::unix::fs::MetadataExt;
         let (mesh, uv) = crate::generate::plane(3, 2, 3.0, 2.0);
         let piece = crate::Piece::new(&mesh, &uv, &Default::default()).unwrap();
@@ -273,7 +273,7 @@ mod tests {
             ("write_obj", Box::new(|p| export::write_obj(p, &mesh, &uv))),
             (
                 "write_obj_cut",
-                Box::new(|p| crate::seams::write_obj_cut(p, &cut, &uv)),
+                Box::new(|p| crate::io::obj::write_obj_cut(p, &cut, &uv)),
             ),
             (
                 "write_pattern_svg",

@@ -117,8 +117,8 @@ pub fn read_corner_uv_str(text: &str, mesh: &Mesh) -> Result<CornerUv> {
 
 /// Reads a mesh and its per-corner uv from an OBJ file.
 pub fn read_obj_corner_uv(path: &Path) -> Result<(Mesh, CornerUv)> {
-    crate::mesh::read_obj_file(path, |text| {
-        let mesh = crate::mesh::read_obj_str(text)?;
+    super::read::read_obj_file(path, |text| {
+        let mesh = super::read::read_obj_str(text)?;
         let uv = read_corner_uv_str(text, &mesh)?;
         Ok((mesh, uv))
     })
@@ -126,14 +126,14 @@ pub fn read_obj_corner_uv(path: &Path) -> Result<(Mesh, CornerUv)> {
 
 /// Writes `positions` (`#V by 3`) with the triangles of `mesh` and the per-corner uv `uv`
 /// as OBJ (`v`, `vt`, `f v/vt`, 1-based) to `path`, atomically
-/// ([`crate::export::write_file`]: a failed write keeps the old file).
+/// ([`crate::io::write_file`]: a failed write keeps the old file).
 pub fn write_obj_corner_uv(
     path: &Path,
     mesh: &Mesh,
     positions: &[[f64; 3]],
     uv: &CornerUv,
 ) -> Result<()> {
-    crate::export::write_file(path, |mut w| write_lines(&mut w, mesh, positions, uv))
+    crate::io::write_file(path, |mut w| write_lines(&mut w, mesh, positions, uv))
 }
 
 /// [`write_obj_corner_uv`] to any writer (a `Vec<u8>`, stdout). A failed write is `Io`.

@@ -1,4 +1,4 @@
-//! Wavefront OBJ output of a flattening.
+//! The OBJ writer of a flattening with a uv per vertex.
 //!
 //! The file holds, in this order: a header comment (weft and its version, the units and the
 //! yarn convention), one `v x y z` line per vertex (the 3D positions unchanged, in input
@@ -24,11 +24,11 @@ use std::io::Write;
 use std::path::Path;
 
 /// Writes `mesh` with per-vertex `uv` (`#V by 2`) to the OBJ file `path`, atomically
-/// ([`super::write_file`]: a failed write keeps the old file). See the module docs for the
+/// ([`crate::io::write_file`]: a failed write keeps the old file). See the module docs for the
 /// layout.
 pub fn write_obj(path: impl AsRef<Path>, mesh: &Mesh, uv: &[[f64; 2]]) -> Result<()> {
     check_uv(mesh, uv)?;
-    super::write_file(path, |mut w| write_lines(&mut w, mesh, uv))
+    crate::io::write_file(path, |mut w| write_lines(&mut w, mesh, uv))
 }
 
 /// Writes the OBJ text of `mesh` and `uv` to any writer (a `Vec<u8>`, a socket, stdout).
@@ -91,7 +91,7 @@ fn write_lines<W: Write>(w: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> std::io::Re
 
 /// The `v` lines of `positions` then the `vt` lines of `uv`. Shared with the cut-mesh
 /// writer.
-pub(crate) fn write_v_vt<W: Write>(
+pub(super) fn write_v_vt<W: Write>(
     w: &mut W,
     positions: &[[f64; 3]],
     uv: &[[f64; 2]],
@@ -124,7 +124,7 @@ const TASKS_PER_BATCH: usize = 32;
 /// writer's time (1M faces: 2.5M shortest round-trip floats), so blocks of lines are
 /// formatted in parallel into their own buffers, then written one after the other: the
 /// bytes are the same for any thread count.
-pub(crate) fn write_formatted<W: Write, T: Sync>(
+pub(super) fn write_formatted<W: Write, T: Sync>(
     w: &mut W,
     items: &[T],
     format: impl Fn(&mut String, &T) + Sync,
