@@ -37,6 +37,7 @@ pub mod generate;
 #[cfg(all(test, not(feature = "test-meshes")))]
 pub(crate) mod generate;
 pub mod geometry;
+pub mod io;
 pub mod isolines;
 // Crate-private: the solver's algebra is no API. Its mod.rs re-exports `adjacency_of_upper`,
 // which nothing in the crate uses any more.
