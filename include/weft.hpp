@@ -388,6 +388,126 @@ private:
     std::size_t seam_count_ = 0;
 };
 
+// ---- pattern export ----
+
+/** The options of the pattern writers (weft_export_options; the name is kept as a string). */
+struct ExportOptions {
+    weft_export_options c = weft_export_options_default();
+    std::string name = "PIECE";
+    /** The C struct with `name` pointing into this object (valid while it lives). */
+    weft_export_options get() const {
+        weft_export_options o = c;
+        o.name = name.c_str();
+        return o;
+    }
+};
+
+namespace detail {
+/** The text a weft_export_*_to_buffer call writes, through the size query. */
+template <typename Call>
+std::string export_text(Call call) {
+    std::size_t needed = 0;
+    check(call(nullptr, 0, &needed));
+    std::string text(needed, '\0');
+    check(call(&text[0], needed, &needed));
+    text.resize(needed - 1); // without the NUL
+    return text;
+}
+
+/** An outline / seam-allowance array through the size query. */
+template <typename T, typename Call>
+std::vector<T> export_rows(std::size_t width, Call call) {
+    std::size_t needed = 0;
+    check(call(nullptr, 0, &needed));
+    std::vector<T> out(width * needed);
+    check(call(out.empty() ? nullptr : out.data(), needed, &needed));
+    return out;
+}
+} // namespace detail
+
+/** The pattern of a solver's current uv, or of a mesh and a uv array (2 doubles per
+ *  vertex): SVG, DXF and OBJ as strings or files (written atomically), the outline, the
+ *  seam allowance and the boundary report. Throws weft::Error. The solver or mesh is not
+ *  copied: it must outlive the Pattern. */
+class Pattern {
+public:
+    explicit Pattern(const Solver &solver) : solver_(solver.get()) {}
+    Pattern(const Mesh &mesh, std::vector<double> uv) : mesh_(mesh.get()), uv_(std::move(uv)) {
+        if (uv_.size() % 2 != 0) {
+            throw Error(WEFT_ERR_INVALID_ARGUMENT, "uv must hold 2 values per vertex");
+        }
+    }
+
+    std::string svg(const ExportOptions &options = ExportOptions()) const {
+        weft_export_options o = options.get();
+        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_export_svg_to_buffer(solver_, &o, b, c, n)
+                           : weft_export_svg_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c, n);
+        });
+    }
+    std::string dxf(const ExportOptions &options = ExportOptions()) const {
+        weft_export_options o = options.get();
+        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_export_dxf_to_buffer(solver_, &o, b, c, n)
+                           : weft_export_dxf_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c, n);
+        });
+    }
+    std::string obj() const {
+        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_export_obj_to_buffer(solver_, b, c, n)
+                           : weft_export_obj_uv_to_buffer(mesh_, uv_.data(), rows(), b, c, n);
+        });
+    }
+    void write_svg(const std::string &path, const ExportOptions &options = ExportOptions()) const {
+        weft_export_options o = options.get();
+        detail::check(solver_ ? weft_export_svg(solver_, &o, path.c_str())
+                              : weft_export_svg_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
+    }
+    void write_dxf(const std::string &path, const ExportOptions &options = ExportOptions()) const {
+        weft_export_options o = options.get();
+        detail::check(solver_ ? weft_export_dxf(solver_, &o, path.c_str())
+                              : weft_export_dxf_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
+    }
+    void write_obj(const std::string &path) const {
+        detail::check(solver_ ? weft_export_obj(solver_, path.c_str())
+                              : weft_export_obj_uv(mesh_, uv_.data(), rows(), path.c_str()));
+    }
+    /** The boundary loop's vertices, counter-clockwise in uv. */
+    std::vector<std::uint32_t> outline_vertices() const {
+        return detail::export_rows<std::uint32_t>(1, [&](std::uint32_t *v, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_outline(solver_, v, nullptr, c, n)
+                           : weft_outline_uv(mesh_, uv_.data(), rows(), v, nullptr, c, n);
+        });
+    }
+    /** The boundary loop's uv points, 2 doubles per point. */
+    std::vector<double> outline_uv() const {
+        return detail::export_rows<double>(2, [&](double *p, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_outline(solver_, nullptr, p, c, n)
+                           : weft_outline_uv(mesh_, uv_.data(), rows(), nullptr, p, c, n);
+        });
+    }
+    /** The seam-allowance offset, rows (x, y, bulge); max_angle_deg > 0 splits the arcs. */
+    std::vector<double> seam_allowance(double distance, double max_angle_deg = 0.0) const {
+        return detail::export_rows<double>(3, [&](double *p, std::size_t c, std::size_t *n) {
+            return solver_ ? weft_seam_allowance(solver_, distance, max_angle_deg, p, c, n)
+                           : weft_seam_allowance_uv(mesh_, uv_.data(), rows(), distance, max_angle_deg, p, c, n);
+        });
+    }
+    /** The boundary stretch from `from` to `to` along the outline (3D and uv lengths). */
+    weft_boundary_segment_report boundary_segment(std::uint32_t from, std::uint32_t to) const {
+        weft_boundary_segment_report out{};
+        detail::check(solver_ ? weft_boundary_segment(solver_, from, to, &out)
+                              : weft_boundary_segment_uv(mesh_, uv_.data(), rows(), from, to, &out));
+        return out;
+    }
+
+private:
+    std::size_t rows() const noexcept { return uv_.size() / 2; }
+    const weft_solver *solver_ = nullptr;
+    const weft_mesh *mesh_ = nullptr;
+    std::vector<double> uv_;
+};
+
 } // namespace weft
 
 #endif // WEFT_HPP

@@ -336,3 +336,107 @@ impl Piece {
         }
     }
 }
+
+/// The lengths of one stretch of a piece's boundary (see [`boundary_segment`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BoundarySegment {
+    /// The length on the surface: the sum of the 3D lengths of its edges.
+    pub length_3d: f64,
+    /// The length in the pattern: the sum of the uv lengths of its edges.
+    pub length_uv: f64,
+    /// The number of boundary edges it spans.
+    pub edges: usize,
+}
+
+/// The boundary path of the piece from vertex `from` to vertex `to`, following the outline
+/// in its order ([`outline`]: counter-clockwise in uv), with its 3D and uv lengths, so a
+/// CAD tool can check that two sides to be sewn have the same length on the surface and in
+/// the pattern. `from == to` is the whole loop (the perimeter). Each length is the sum of
+/// its edge lengths, edge by edge along the path (so lengths of adjacent stretches add up).
+///
+/// Errors: those of [`outline`]; `InvalidArgument` naming the vertex when `from` or `to`
+/// is out of range or not on the boundary.
+pub fn boundary_segment(
+    mesh: &Mesh,
+    uv: &[[f64; 2]],
+    from: u32,
+    to: u32,
+) -> Result<BoundarySegment> {
+    let outline = outline(mesh, uv)?;
+    let position = |v: u32| {
+        if v as usize >= mesh.vertex_count() {
+            return Err(Error::invalid_argument(format!(
+                "vertex {v} is out of range (the mesh has {} vertices)",
+                mesh.vertex_count()
+            ))
+            .at_vertex(v));
+        }
+        outline
+            .vertices
+            .iter()
+            .position(|&w| w == v)
+            .ok_or_else(|| {
+                Error::invalid_argument(format!("vertex {v} is not on the boundary of the piece"))
+                    .at_vertex(v)
+            })
+    };
+    let (start, end) = (position(from)?, position(to)?);
+    let n = outline.vertices.len();
+    let edges = match (end + n - start) % n {
+        0 => n,
+        k => k,
+    };
+    let p = mesh.positions();
+    let mut segment = BoundarySegment {
+        edges,
+        ..BoundarySegment::default()
+    };
+    for k in 0..edges {
+        let (i, j) = ((start + k) % n, (start + k + 1) % n);
+        let (a, b) = (outline.vertices[i] as usize, outline.vertices[j] as usize);
+        let d = [p[b][0] - p[a][0], p[b][1] - p[a][1], p[b][2] - p[a][2]];
+        segment.length_3d += (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let (q, r) = (outline.points[i], outline.points[j]);
+        segment.length_uv += (r[0] - q[0]).hypot(r[1] - q[1]);
+    }
+    Ok(segment)
+}
+
+#[cfg(test)]
+mod boundary_segment_tests {
+    use super::*;
+    use crate::generate::{cylinder_patch, grid_index};
+
+    #[test]
+    fn a_cylinder_arc_has_its_chord_sum_on_the_surface_and_twice_it_in_a_doubled_uv() {
+        let (nx, ny, r, sweep) = (12, 4, 2.0, 1.5);
+        let (mesh, uv) = cylinder_patch(nx, ny, r, sweep, 3.0);
+        let chords = nx as f64 * 2.0 * r * (0.5 * sweep / nx as f64).sin();
+        let (a, b) = (grid_index(nx, 0, 0), grid_index(nx, nx, 0));
+        let s = boundary_segment(&mesh, &uv, a, b).unwrap();
+        assert_eq!(s.edges, nx);
+        assert!((s.length_3d - chords).abs() < 1e-12 * chords, "{s:?}");
+        assert!((s.length_uv - chords).abs() < 1e-12 * chords, "{s:?}");
+        let doubled: Vec<[f64; 2]> = uv.iter().map(|p| [2.0 * p[0], 2.0 * p[1]]).collect();
+        let d = boundary_segment(&mesh, &doubled, a, b).unwrap();
+        assert!((d.length_uv - 2.0 * chords).abs() < 1e-12 * chords, "{d:?}");
+        // The rest of the loop and the whole loop: the perimeter 2 (chords + height).
+        let rest = boundary_segment(&mesh, &uv, b, a).unwrap();
+        let whole = boundary_segment(&mesh, &uv, a, a).unwrap();
+        assert_eq!(rest.edges + s.edges, whole.edges);
+        assert!((whole.length_3d - 2.0 * (chords + 3.0)).abs() < 1e-12 * whole.length_3d);
+        assert!((rest.length_3d + s.length_3d - whole.length_3d).abs() < 1e-12 * whole.length_3d);
+    }
+
+    #[test]
+    fn an_interior_or_unknown_vertex_is_named() {
+        let (mesh, uv) = cylinder_patch(4, 4, 1.0, 1.0, 1.0);
+        let inner = grid_index(4, 2, 2);
+        let e = boundary_segment(&mesh, &uv, 0, inner).unwrap_err();
+        assert_eq!((e.kind, e.vertex), (ErrorKind::InvalidArgument, Some(inner)));
+        assert!(e.message.contains(&format!("vertex {inner} is not on the boundary")));
+        let e = boundary_segment(&mesh, &uv, 99, 0).unwrap_err();
+        assert_eq!(e.vertex, Some(99));
+        assert!(e.message.contains("out of range"), "{}", e.message);
+    }
+}

@@ -71,7 +71,7 @@ def flatten_arrays(positions: Any, triangles: Any, isoline_spacing: Optional[flo
     if isoline_spacing is None:
         isoline_spacing = float(np.max(np.ptp(uv, axis=0))) / 10.0 or 1.0
     lines = solver.isolines(isoline_spacing)
-    pattern = weft.Pattern.from_flattening(tri, uv, lines, name=name)
+    pattern = weft.Pattern.from_flattening(tri, uv, lines, name=name, positions=pos)
     return FlatPiece(uv, np.asarray(tri), pattern, solver.error(), report)
 
 

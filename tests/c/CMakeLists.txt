@@ -60,6 +60,18 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
+# Pattern output from C: SVG and DXF (plain, ASTM, OpenSCAD) and OBJ to files and buffers,
+# the outline, the seam allowance and the boundary report.
+weft_c_program(weft_c_export SOURCES test_export.c LIBS Weft::weft_static)
+add_test(NAME c_export COMMAND weft_c_export "${CMAKE_CURRENT_BINARY_DIR}")
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_export_asan SOURCES test_export.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_export_asan_ubsan COMMAND weft_c_export_asan "${CMAKE_CURRENT_BINARY_DIR}")
+  set_tests_properties(c_export_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
 # fork(): a child (and a grandchild) of a process that already used weft computes the same
 # results, bit for bit, instead of hanging (each child is stopped by alarm() if it does).
 weft_c_program(weft_c_fork SOURCES test_fork.c LIBS Weft::weft_static)

@@ -110,6 +110,8 @@ static void test_garment() {
     EXPECT(moved.piece_count() == 2 && moved.seam_count() == 3);
 }
 
+static void test_pattern_export();
+
 int main() {
     EXPECT(weft::version() == weft_version());
     weft::Mesh mesh = cylinder(16, 8);
@@ -236,6 +238,65 @@ int main() {
     weft::Solver moved = std::move(s3);
     EXPECT(moved.vertex_count() == mesh.vertex_count());
     test_garment();
+    test_pattern_export();
     std::printf("weft C++ wrapper tests: %d failures\n", failures);
     return failures == 0 ? 0 : 1;
+}
+
+// weft::Pattern: the SVG, DXF and OBJ strings equal the files, over a solver and over a uv
+// array; the outline, the seam allowance and the boundary report of the unrolled cylinder.
+static void test_pattern_export() {
+    weft::Mesh mesh = cylinder(16, 8);
+    weft::Solver solver(mesh);
+    solver.flatten();
+    weft::Pattern from_solver(solver);
+    weft::Pattern from_uv(mesh, solver.uv());
+    weft::ExportOptions o;
+    o.name = "Back";
+    o.c.astm = true;
+    o.c.seam_allowance = 0.05;
+    o.c.isoline_spacing = 0.25;
+    std::string dxf = from_solver.dxf(o);
+    EXPECT(dxf == from_uv.dxf(o));
+    EXPECT(dxf.find("Piece Name: Back") != std::string::npos && dxf.find("\n  8\n14\n") != std::string::npos);
+    EXPECT(dxf.back() == '\n' && dxf.find('\0') == std::string::npos);
+    std::string svg = from_uv.svg();
+    EXPECT(svg == from_solver.svg() && svg.find("<g id=\"cut_line\"") != std::string::npos);
+    EXPECT(from_solver.obj() == from_uv.obj());
+    const std::string path = "weft_hpp_export_test.dxf";
+    from_uv.write_dxf(path, o);
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    std::string file;
+    if (f) {
+        char chunk[4096];
+        std::size_t got;
+        while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) file.append(chunk, got);
+        std::fclose(f);
+    }
+    std::remove(path.c_str());
+    EXPECT(file == dxf);
+
+    std::vector<std::uint32_t> loop = from_solver.outline_vertices();
+    std::vector<double> pts = from_solver.outline_uv();
+    EXPECT(loop.size() == 48 && pts.size() == 96 && loop[0] == from_uv.outline_vertices()[0]);
+    std::vector<double> cut = from_solver.seam_allowance(0.05, 5.0);
+    EXPECT(cut.size() % 3 == 0 && cut.size() / 3 > 48);
+    weft_boundary_segment_report seg = from_solver.boundary_segment(0, 16);
+    double chords = 32.0 * std::sin(1.0 / 16.0);
+    EXPECT(seg.edge_count == 16 && std::fabs(seg.length_3d - chords) < 1e-12);
+    EXPECT(std::fabs(seg.length_uv - chords) < 1e-4 * chords);
+    try {
+        (void)from_solver.boundary_segment(0, 17 * 4 + 5);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT && e.message().find("vertex 73") != std::string::npos);
+    }
+    try {
+        weft::ExportOptions bad;
+        bad.c.units = 9;
+        (void)from_uv.svg(bad);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.message().find("options.units") != std::string::npos);
+    }
 }

@@ -13,6 +13,7 @@ mod cut_common;
 mod conditioning_ffi;
 mod cut_ffi;
 mod deform_cli_ffi;
+mod export_ffi;
 mod ffi_api;
 mod ffi_header;
 mod garment_ffi;

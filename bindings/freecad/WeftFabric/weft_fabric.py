@@ -359,6 +359,7 @@ def flatten(doc: Any, obj: Any, subelement: Union[None, str, Sequence[str]] = No
         if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
             pts = pts[:-1]
         pattern.cut_lines = [pts]
+        pattern.seam_allowance = sa  # the DXF draws weft's own offset as its cut line
         lo, hi = np.minimum(lo, pts.min(axis=0)), np.maximum(hi, pts.max(axis=0))
 
     key = _source_key(obj, names)

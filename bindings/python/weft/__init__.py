@@ -21,7 +21,10 @@ from .constraints import Constraints
 from .cut import Cut, Seam, cut_along, cut_to_disk
 from .deform import Deformer, DeformReport, deformer_options
 from .garment import Garment, SeamReport
-from .export import Pattern, boundary_loops, grain_line, polygon_area, read_obj_uv, write_obj
+from .export import (
+    Pattern, boundary_loops, boundary_segment, grain_line, outline, polygon_area, read_obj_uv, seam_allowance,
+    write_obj,
+)
 from .isolines import AXIS_BOTH, AXIS_U, AXIS_V, Net, Polyline, isolines, net
 from .mesh import Mesh
 from .solver import ErrorSummary, FaceMetrics, GrainReport, Report, Solver, flatten, solver_options
@@ -31,8 +34,8 @@ __version__ = "0.1.0"
 __all__ = [
     "AXIS_BOTH", "AXIS_U", "AXIS_V", "Constraints", "Cut", "DeformReport", "Deformer",
     "ErrorSummary", "FaceMetrics", "Garment", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
-    "Polyline", "Report", "Seam", "SeamReport", "Solver", "Status", "WeftError", "boundary_loops",
+    "Polyline", "Report", "Seam", "SeamReport", "Solver", "Status", "WeftError", "boundary_loops", "boundary_segment",
     "cut_along", "cut_to_disk", "deformer_options", "flatten", "grain_line", "has",
-    "isolines", "library_path", "net", "polygon_area", "read_obj_uv", "set_threads",
+    "isolines", "library_path", "net", "outline", "polygon_area", "read_obj_uv", "seam_allowance", "set_threads",
     "solver_options", "status_name", "threads", "version", "write_obj",
 ]

@@ -142,6 +142,33 @@ class SeamReport(Structure):
     ]
 
 
+class ExportOptions(Structure):
+    """``struct weft_export_options``."""
+
+    _fields_ = [
+        ("units", c_uint32),
+        ("scale", c_double),
+        ("astm", c_bool),
+        ("dxf_flavor", c_uint32),
+        ("svg_flavor", c_uint32),
+        ("seam_allowance", c_double),
+        ("isoline_spacing", c_double),
+        ("isoline_offset_u", c_double),
+        ("isoline_offset_v", c_double),
+        ("name", c_char_p),
+    ]
+
+
+class BoundarySegmentReport(Structure):
+    """``struct weft_boundary_segment_report``."""
+
+    _fields_ = [
+        ("length_3d", c_double),
+        ("length_uv", c_double),
+        ("edge_count", c_size_t),
+    ]
+
+
 #: The C structs by their C name (used by the ABI test).
 STRUCTS: Dict[str, type] = {
     "weft_solver_options": SolverOptions,
@@ -152,6 +179,8 @@ STRUCTS: Dict[str, type] = {
     "weft_deformer_options": DeformerOptions,
     "weft_deform_report": DeformReport,
     "weft_seam_report": SeamReport,
+    "weft_export_options": ExportOptions,
+    "weft_boundary_segment_report": BoundarySegmentReport,
 }
 
 #: ``typedef int (*weft_progress_fn)(uint32_t iteration, double objective, void *user_data)``.
@@ -260,6 +289,35 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_cut_get_seams": (_S, [_P, POINTER(c_size_t), POINTER(c_bool), c_size_t]),
     "weft_cut_seam_report": (_S, [_P, _D, c_size_t, _D, c_size_t]),
     "weft_cut_write_obj": (_S, [_P, _D, c_size_t, c_char_p]),
+    # pattern export
+    "weft_export_options_default": (ExportOptions, []),
+    "weft_export_svg": (_S, [_P, POINTER(ExportOptions), c_char_p]),
+    "weft_export_svg_uv": (_S, [_P, _D, c_size_t, POINTER(ExportOptions), c_char_p]),
+    "weft_export_svg_to_buffer": (_S, [_P, POINTER(ExportOptions), c_char_p, c_size_t, POINTER(c_size_t)]),
+    "weft_export_svg_uv_to_buffer": (
+        _S,
+        [_P, _D, c_size_t, POINTER(ExportOptions), c_char_p, c_size_t, POINTER(c_size_t)],
+    ),
+    "weft_export_dxf": (_S, [_P, POINTER(ExportOptions), c_char_p]),
+    "weft_export_dxf_uv": (_S, [_P, _D, c_size_t, POINTER(ExportOptions), c_char_p]),
+    "weft_export_dxf_to_buffer": (_S, [_P, POINTER(ExportOptions), c_char_p, c_size_t, POINTER(c_size_t)]),
+    "weft_export_dxf_uv_to_buffer": (
+        _S,
+        [_P, _D, c_size_t, POINTER(ExportOptions), c_char_p, c_size_t, POINTER(c_size_t)],
+    ),
+    "weft_export_obj": (_S, [_P, c_char_p]),
+    "weft_export_obj_uv": (_S, [_P, _D, c_size_t, c_char_p]),
+    "weft_export_obj_to_buffer": (_S, [_P, c_char_p, c_size_t, POINTER(c_size_t)]),
+    "weft_export_obj_uv_to_buffer": (_S, [_P, _D, c_size_t, c_char_p, c_size_t, POINTER(c_size_t)]),
+    "weft_outline": (_S, [_P, _U32, _D, c_size_t, POINTER(c_size_t)]),
+    "weft_outline_uv": (_S, [_P, _D, c_size_t, _U32, _D, c_size_t, POINTER(c_size_t)]),
+    "weft_seam_allowance": (_S, [_P, c_double, c_double, _D, c_size_t, POINTER(c_size_t)]),
+    "weft_seam_allowance_uv": (_S, [_P, _D, c_size_t, c_double, c_double, _D, c_size_t, POINTER(c_size_t)]),
+    "weft_boundary_segment": (_S, [_P, c_uint32, c_uint32, POINTER(BoundarySegmentReport)]),
+    "weft_boundary_segment_uv": (
+        _S,
+        [_P, _D, c_size_t, c_uint32, c_uint32, POINTER(BoundarySegmentReport)],
+    ),
     # deformation
     "weft_deformer_options_default": (DeformerOptions, []),
     "weft_deformer_new": (_S, [_P, _D, c_size_t, POINTER(DeformerOptions), _PP]),

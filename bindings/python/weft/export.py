@@ -1,8 +1,12 @@
-"""Pattern output in pure Python: flattened OBJ, outline, grain line, DXF R12 and SVG.
+"""Pattern output: flattened OBJ, SVG and DXF written by the library (the writers of
+``weft export``, through ``weft_export_*``), the outline, the seam allowance and the
+boundary report.
 
-The layer names follow ``weft export``: ``CUT_LINE``, ``GRAIN_LINE``, ``ISOLINES_U``,
-``ISOLINES_V`` (DXF) and groups ``cut_line``, ``grain_line``, ``isolines`` (SVG).
-Coordinates are ``scale`` x uv (default 1 drawing unit per uv unit).
+The drawings are those of ``weft export`` byte for byte: cut line (the seam-allowance
+offset, or the outline), sew line, grain line, isolines and labels; DXF with named layers
+(``CUT_LINE``, ``SEW_LINE``, ``GRAIN_LINE``, ``ISOLINES_U``, ``ISOLINES_V``, ``LABELS``), the
+AAMA/ASTM D6673 layers (1, 7, 8, 14) or the OpenSCAD cut line. Coordinates are ``scale`` x
+uv (default 1 drawing unit per uv unit). Files are written by :func:`write_file`.
 """
 
 from __future__ import annotations
@@ -11,14 +15,19 @@ import os
 import secrets
 import stat
 from collections import defaultdict
-from typing import Any, Dict, Iterable, List, Sequence, Tuple
+from ctypes import byref, c_double, c_size_t, c_uint32, create_string_buffer
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from . import _lib
 from ._errors import Status, WeftError
 from ._util import PathLike, as_f64, as_u32
+from .mesh import Mesh
 
-_INSUNITS = {"mm": 4, "cm": 5, "in": 1, "m": 6}
+_UNITS = {"mm": 0, "cm": 1, "in": 2}
+_DXF_FLAVORS = {"plain": 0, "astm": 1, "openscad": 2}
+_SVG_FLAVORS = {"plain": 0, "cad": 1}
 
 
 def write_file(path: PathLike, chunks: Iterable[str], encoding: str = "utf-8") -> None:
@@ -79,20 +88,74 @@ def write_file(path: PathLike, chunks: Iterable[str], encoding: str = "utf-8") -
             pass
 
 
+def _mesh(positions: Any, triangles: Any) -> Mesh:
+    return Mesh(positions, triangles)
+
+
+def _text(fname: str, *args: Any) -> str:
+    """The text a ``weft_export_*_to_buffer`` call writes, through its size query."""
+    needed = c_size_t(0)
+    _lib.call(fname, *args, None, 0, byref(needed))
+    buf = create_string_buffer(needed.value)
+    _lib.call(fname, *args, buf, needed.value, byref(needed))
+    return buf.raw[: needed.value - 1].decode("utf-8")
+
+
+def _choice(value: str, table: Dict[str, int], what: str) -> int:
+    if value not in table:
+        raise WeftError(Status.INVALID_ARGUMENT, f"{what}: {value!r} is not one of {', '.join(map(repr, table))}")
+    return table[value]
+
+
 def write_obj(path: PathLike, positions: Any, triangles: Any, uv: Any) -> None:
     """Write ``v`` = positions, ``vt`` = uv (one per vertex), ``f a/a b/b c/c`` (shortest
-    round-trip floats), atomically (:func:`write_file`)."""
-    p = as_f64(positions, 3, "positions")
-    t = as_u32(triangles, 3, "triangles")
+    round-trip floats) as ``weft flatten -o`` does (``weft_export_obj_uv``), atomically
+    (:func:`write_file`)."""
     w = as_f64(uv, 2, "uv")
+    mesh = _mesh(positions, triangles)
+    text = _text("weft_export_obj_uv_to_buffer", mesh._handle, _lib.ptr(w, c_double), w.shape[0])
+    write_file(path, [text], encoding="ascii")
 
-    def lines() -> Iterable[str]:
-        yield "# written by the weft Python bindings; v = 3D positions, vt = flattening\n"
-        yield from (f"v {x!r} {y!r} {z!r}\n" for x, y, z in p.tolist())
-        yield from (f"vt {u!r} {v!r}\n" for u, v in w.tolist())
-        yield from (f"f {a}/{a} {b}/{b} {c}/{c}\n" for a, b, c in (t.astype(np.int64) + 1).tolist())
 
-    write_file(path, lines(), encoding="ascii")
+def outline(mesh: Any, uv: Any) -> Tuple[np.ndarray, np.ndarray]:
+    """The boundary loop of the flattening ``uv`` (n x 2) of ``mesh`` (a :class:`weft.Mesh`),
+    counter-clockwise in uv: its vertex indices (k, uint32) and uv points (k x 2)
+    (``weft_outline_uv``). Raises ``NOT_DISK`` without exactly one boundary loop."""
+    w = as_f64(uv, 2, "uv")
+    needed = c_size_t(0)
+    _lib.call("weft_outline_uv", mesh._handle, _lib.ptr(w, c_double), w.shape[0], None, None, 0, byref(needed))
+    k = needed.value
+    vertices = np.empty(k, dtype=np.uint32)
+    points = np.empty((k, 2), dtype=np.float64)
+    _lib.call("weft_outline_uv", mesh._handle, _lib.ptr(w, c_double), w.shape[0],
+              _lib.ptr(vertices, c_uint32), _lib.ptr(points, c_double), k, byref(needed))
+    return vertices, points
+
+
+def seam_allowance(mesh: Any, uv: Any, distance: float, max_angle_deg: float = 0.0) -> np.ndarray:
+    """The outline of the flattening offset outward by ``distance`` with round corners
+    (``weft_seam_allowance_uv``): rows (x, y, bulge), counter-clockwise, closed (a bulge b != 0
+    is a circular arc to the next row with b = tan(sweep / 4)). ``max_angle_deg`` > 0 splits
+    the arcs into points at most that angle apart (all bulges 0)."""
+    w = as_f64(uv, 2, "uv")
+    args = (mesh._handle, _lib.ptr(w, c_double), w.shape[0], float(distance), float(max_angle_deg))
+    needed = c_size_t(0)
+    _lib.call("weft_seam_allowance_uv", *args, None, 0, byref(needed))
+    out = np.empty((needed.value, 3), dtype=np.float64)
+    _lib.call("weft_seam_allowance_uv", *args, _lib.ptr(out, c_double), needed.value, byref(needed))
+    return out
+
+
+def boundary_segment(mesh: Any, uv: Any, from_vertex: int, to_vertex: int) -> Dict[str, Any]:
+    """The boundary stretch of the flattening from ``from_vertex`` to ``to_vertex`` along the
+    outline (counter-clockwise in uv; equal vertices: the whole loop), as
+    ``{"length_3d", "length_uv", "edge_count"}`` (``weft_boundary_segment_uv``): for checking
+    seam lengths. Raises ``INVALID_ARGUMENT`` naming a vertex that is not on the boundary."""
+    w = as_f64(uv, 2, "uv")
+    r = _lib.BoundarySegmentReport()
+    _lib.call("weft_boundary_segment_uv", mesh._handle, _lib.ptr(w, c_double), w.shape[0],
+              int(from_vertex), int(to_vertex), byref(r))
+    return {"length_3d": r.length_3d, "length_uv": r.length_uv, "edge_count": int(r.edge_count)}
 
 
 def read_obj_uv(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
@@ -182,9 +245,17 @@ def grain_line(outline: Any) -> np.ndarray:
 
 
 class Pattern:
-    """A pattern piece in uv: outline loops, grain line and isolines (all ``k x 2``).
+    """A pattern piece in uv: outline loops, grain line and isolines (all ``k x 2``), and the
+    flattening it was made from, which the library draws.
 
-    Build it with :meth:`from_flattening`; write it with :meth:`write_dxf` / :meth:`write_svg`.
+    Build it with :meth:`from_flattening`; write it with :meth:`write_dxf` / :meth:`write_svg`
+    (or get the text from :meth:`dxf` / :meth:`svg`). The attributes ``seam_allowance``,
+    ``isoline_spacing`` and ``isoline_offset`` are the defaults of the writers.
+
+    A Pattern built directly from ``outlines`` (no flattening) is drawn from its first
+    outline (triangulated as a fan, a topological disk): the cut line, the seam allowance
+    and the library's grain line; the ``isolines_u`` / ``isolines_v`` arrays given then are
+    kept as attributes but not drawn (isolines are drawn from a spacing, on a flattening).
     """
 
     def __init__(self, outlines: Sequence[np.ndarray], grain: np.ndarray,
@@ -195,25 +266,120 @@ class Pattern:
         self.isolines_u = [np.asarray(o, dtype=np.float64) for o in isolines_u]
         self.isolines_v = [np.asarray(o, dtype=np.float64) for o in isolines_v]
         self.name = name
-        #: Cut lines with a seam allowance (closed loops, ``k x 2``); empty: the outlines
-        #: are the cut lines. With them the outlines are written as sew lines.
+        #: Cut lines computed elsewhere (closed loops, ``k x 2``), kept for the caller; the
+        #: writers draw the library's seam allowance (:attr:`seam_allowance`).
         self.cut_lines: List[np.ndarray] = []
+        #: Seam allowance D in uv units the writers draw (None: none).
+        self.seam_allowance: Optional[float] = None
+        #: Isoline spacing the writers draw (None: none) and the u / v level offsets.
+        self.isoline_spacing: Optional[float] = None
+        self.isoline_offset: Tuple[float, float] = (0.0, 0.0)
+        self._positions: Optional[np.ndarray] = None
+        self._triangles: Optional[np.ndarray] = None
+        self._uv: Optional[np.ndarray] = None
 
     @classmethod
-    def from_flattening(cls, triangles: Any, uv: Any, isolines: Iterable[Any] = (), name: str = "PIECE") -> "Pattern":
+    def from_flattening(cls, triangles: Any, uv: Any, isolines: Iterable[Any] = (), name: str = "PIECE",
+                        positions: Any = None, seam_allowance: Optional[float] = None,
+                        isoline_spacing: Optional[float] = None) -> "Pattern":
         """The piece of a flattening: the boundary loops of ``triangles`` in ``uv``, the grain
         line of the longest loop, and ``isolines`` (:class:`weft.Polyline` objects; a closed
-        one gets its first point repeated)."""
+        one gets its first point repeated). The writers draw the isolines at their spacing
+        (``isoline_spacing`` overrides it) and ``seam_allowance``. ``positions`` (n x 3, the
+        3D surface) is needed for :meth:`boundary_segment` and :meth:`obj`."""
         w = as_f64(uv, 2, "uv")
-        outlines = [w[loop] for loop in boundary_loops(triangles)]
+        t = as_u32(triangles, 3, "triangles")
+        outlines = [w[loop] for loop in boundary_loops(t)]
         if not outlines:
             raise WeftError(Status.NOT_DISK, "the mesh has no boundary: nothing to outline")
         iu: List[np.ndarray] = []
         iv: List[np.ndarray] = []
+        spacing, offsets = None, [0.0, 0.0]
         for line in isolines:
             pts = line.uv if not line.closed else np.vstack([line.uv, line.uv[:1]])
             (iu if line.axis == "u" else iv).append(pts)
-        return cls(outlines, grain_line(outlines[0]), iu, iv, name)
+            if getattr(line, "spacing", 0.0) > 0.0:
+                spacing = float(line.spacing)
+                offsets[0 if line.axis == "u" else 1] = float(line.offset)
+        pattern = cls(outlines, grain_line(outlines[0]), iu, iv, name)
+        pattern.seam_allowance = seam_allowance
+        pattern.isoline_spacing = isoline_spacing if isoline_spacing is not None else spacing
+        pattern.isoline_offset = (offsets[0], offsets[1])
+        pattern._triangles = t
+        pattern._uv = w
+        if positions is not None:
+            pattern._positions = as_f64(positions, 3, "positions")
+        return pattern
+
+    def _source(self) -> Tuple[Any, np.ndarray]:
+        """The library mesh and the uv the writers draw."""
+        if self._uv is None:
+            loop = self.outlines[0]
+            k = len(loop)
+            tri = np.array([[0, i, i + 1] for i in range(1, k - 1)], dtype=np.uint32).reshape(-1, 3)
+            uv = np.ascontiguousarray(loop, dtype=np.float64)
+            if polygon_area(uv) < 0:
+                tri = tri[:, ::-1].copy()
+            pos = np.column_stack([uv, np.zeros(k)])
+            return _mesh(pos, tri), uv
+        pos = self._positions
+        if pos is None:
+            pos = np.column_stack([self._uv, np.zeros(len(self._uv))])
+        return _mesh(pos, self._triangles), self._uv
+
+    def _options(self, scale: float, units: str, dxf_flavor: str, svg_flavor: str, astm: bool,
+                 seam_allowance: Optional[float], isolines: Optional[float], name: Optional[str]) -> Any:
+        o = _lib.fn("weft_export_options_default")()
+        o.units = _choice(units, _UNITS, "units")
+        o.dxf_flavor = _choice(dxf_flavor, _DXF_FLAVORS, "flavor")
+        o.svg_flavor = _choice(svg_flavor, _SVG_FLAVORS, "flavor")
+        o.scale = float(scale)
+        o.astm = bool(astm)
+        sa = self.seam_allowance if seam_allowance is None else seam_allowance
+        h = self.isoline_spacing if isolines is None else isolines
+        o.seam_allowance = float(sa or 0.0)
+        o.isoline_spacing = float(h or 0.0)
+        o.isoline_offset_u, o.isoline_offset_v = (float(x) for x in self.isoline_offset)
+        o.name = (self.name if name is None else name).encode("utf-8")
+        return o
+
+    def dxf(self, scale: float = 1.0, units: str = "mm", flavor: str = "plain", astm: bool = False,
+            seam_allowance: Optional[float] = None, isolines: Optional[float] = None,
+            name: Optional[str] = None) -> str:
+        """The DXF text ``weft export --dxf`` writes for this piece (``weft_export_dxf_uv``):
+        ``flavor`` "plain" (named layers, R12), "astm" (AAMA/ASTM D6673 layers 1, 7, 8, 14,
+        the piece as a block; as ``astm=True``) or "openscad" (the cut line alone, R2000
+        LWPOLYLINE); ``units`` "mm", "cm" or "in"; ``seam_allowance`` D and ``isolines``
+        spacing in uv units (None: the attributes; 0: none); ``name`` the piece name."""
+        mesh, uv = self._source()
+        o = self._options(scale, units, flavor, "plain", astm, seam_allowance, isolines, name)
+        return _text("weft_export_dxf_uv_to_buffer", mesh._handle, _lib.ptr(uv, c_double), uv.shape[0], byref(o))
+
+    def svg(self, scale: float = 1.0, units: str = "mm", flavor: str = "plain",
+            seam_allowance: Optional[float] = None, isolines: Optional[float] = None,
+            name: Optional[str] = None) -> str:
+        """The SVG text ``weft export --svg`` writes (``weft_export_svg_uv``): ``flavor``
+        "plain" (cut, sew and grain lines, isolines, labels) or "cad" (the cut line alone,
+        filled); other arguments as :meth:`dxf`."""
+        mesh, uv = self._source()
+        o = self._options(scale, units, "plain", flavor, False, seam_allowance, isolines, name)
+        return _text("weft_export_svg_uv_to_buffer", mesh._handle, _lib.ptr(uv, c_double), uv.shape[0], byref(o))
+
+    def obj(self) -> str:
+        """The OBJ text of the flattening (``weft_export_obj_uv``); needs ``positions``."""
+        if self._positions is None:
+            raise WeftError(Status.INVALID_ARGUMENT, "the pattern has no 3D positions: pass positions= "
+                            "to Pattern.from_flattening")
+        mesh, uv = self._source()
+        return _text("weft_export_obj_uv_to_buffer", mesh._handle, _lib.ptr(uv, c_double), uv.shape[0])
+
+    def boundary_segment(self, from_vertex: int, to_vertex: int) -> Dict[str, Any]:
+        """:func:`boundary_segment` of the flattening; needs ``positions``."""
+        if self._positions is None:
+            raise WeftError(Status.INVALID_ARGUMENT, "the pattern has no 3D positions: pass positions= "
+                            "to Pattern.from_flattening")
+        mesh, uv = self._source()
+        return boundary_segment(mesh, uv, from_vertex, to_vertex)
 
     @property
     def area(self) -> float:
@@ -221,99 +387,14 @@ class Pattern:
         a = [abs(polygon_area(o)) for o in self.outlines]
         return a[0] - sum(a[1:])
 
-    def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm", flavor: str = "plain") -> None:
-        """Write DXF R12 (atomically, :func:`write_file`).
+    def write_dxf(self, path: PathLike, scale: float = 1.0, units: str = "mm", flavor: str = "plain",
+                  astm: bool = False, seam_allowance: Optional[float] = None, isolines: Optional[float] = None,
+                  name: Optional[str] = None) -> None:
+        """Write :meth:`dxf` to ``path`` (atomically, :func:`write_file`)."""
+        write_file(path, [self.dxf(scale, units, flavor, astm, seam_allowance, isolines, name)])
 
-        ``flavor="plain"``: closed ``POLYLINE`` cut lines on ``CUT_LINE`` (the outlines, or
-        :attr:`cut_lines` with the outlines on ``SEW_LINE``), the grain ``LINE`` on
-        ``GRAIN_LINE``, isolines as open polylines on ``ISOLINES_U`` / ``ISOLINES_V``.
-        ``flavor="openscad"``: the cut lines alone as closed ``LWPOLYLINE`` in an R2000
-        header (OpenSCAD's ``import()`` reads LINE/LWPOLYLINE only and turns every other line
-        into geometry)."""
-        if units not in _INSUNITS:
-            raise WeftError(Status.INVALID_ARGUMENT, f"units: {units!r} is not one of {', '.join(_INSUNITS)}")
-        if flavor not in ("plain", "openscad"):
-            raise WeftError(Status.INVALID_ARGUMENT, f"flavor: {flavor!r} is not 'plain' or 'openscad'")
-        out: List[str] = []
-
-        def g(code: int, value: Any) -> None:
-            out.append(f"{code}\n{value}\n")
-
-        def num(x: float) -> str:
-            return repr(float(x) * scale)
-
-        g(0, "SECTION"); g(2, "HEADER")
-        # LWPOLYLINE is R2000 (AC1015): ezdxf drops its layer and closed flag in an R12 file
-        g(9, "$ACADVER"); g(1, "AC1015" if flavor == "openscad" else "AC1009")
-        g(9, "$INSUNITS"); g(70, _INSUNITS[units])
-        g(0, "ENDSEC")
-        g(0, "SECTION"); g(2, "TABLES")
-        cuts = self.cut_lines or self.outlines
-        layers = [("CUT_LINE", 7)]
-        if flavor == "plain":
-            layers += [("SEW_LINE", 4)] if self.cut_lines else []
-            layers += [("GRAIN_LINE", 3), ("ISOLINES_U", 5), ("ISOLINES_V", 1)]
-        g(0, "TABLE"); g(2, "LAYER"); g(70, len(layers))
-        for layer, colour in layers:
-            g(0, "LAYER"); g(2, layer); g(70, 0); g(62, colour); g(6, "CONTINUOUS")
-        g(0, "ENDTAB"); g(0, "ENDSEC")
-        g(0, "SECTION"); g(2, "ENTITIES")
-        if flavor == "openscad":
-            for o in cuts:
-                g(0, "LWPOLYLINE"); g(100, "AcDbEntity"); g(8, "CUT_LINE"); g(100, "AcDbPolyline")
-                g(90, len(o)); g(70, 1)
-                for x, y in o.tolist():
-                    g(10, num(x)); g(20, num(y))
-            g(0, "ENDSEC"); g(0, "EOF")
-            write_file(path, out, encoding="ascii")
-            return
-
-        def polyline(layer: str, pts: np.ndarray, closed: bool) -> None:
-            g(0, "POLYLINE"); g(8, layer); g(66, 1); g(10, 0.0); g(20, 0.0); g(30, 0.0); g(70, 1 if closed else 0)
-            for x, y in pts.tolist():
-                g(0, "VERTEX"); g(8, layer); g(10, num(x)); g(20, num(y)); g(30, 0.0)
-            g(0, "SEQEND"); g(8, layer)
-
-        for o in cuts:
-            polyline("CUT_LINE", o, True)
-        if self.cut_lines:
-            for o in self.outlines:
-                polyline("SEW_LINE", o, True)
-        (x0, y0), (x1, y1) = self.grain.tolist()
-        g(0, "LINE"); g(8, "GRAIN_LINE"); g(10, num(x0)); g(20, num(y0)); g(30, 0.0)
-        g(11, num(x1)); g(21, num(y1)); g(31, 0.0)
-        for layer, lines in (("ISOLINES_U", self.isolines_u), ("ISOLINES_V", self.isolines_v)):
-            for pts in lines:
-                if len(pts) >= 2:
-                    polyline(layer, pts, False)
-        g(0, "ENDSEC"); g(0, "EOF")
-        write_file(path, out, encoding="ascii")
-
-    def write_svg(self, path: PathLike, scale: float = 1.0, units: str = "mm") -> None:
-        """Write SVG at true scale (atomically, :func:`write_file`; y up in uv becomes y down
-        in SVG): groups ``cut_line`` (filled outline, even-odd for holes), ``grain_line``,
-        ``isolines``."""
-        allpts = np.vstack(self.outlines) * scale
-        lo, hi = allpts.min(axis=0), allpts.max(axis=0)
-        pad = 0.02 * float(max(hi - lo)) + 1e-9
-        lo, hi = lo - pad, hi + pad
-        w, h = hi - lo
-
-        def pt(p: np.ndarray) -> str:
-            return " ".join(f"{(x * scale - lo[0])!r},{(hi[1] - y * scale)!r}" for x, y in p.tolist())
-
-        parts = [
-            '<?xml version="1.0" encoding="UTF-8"?>\n',
-            f'<svg xmlns="http://www.w3.org/2000/svg" width="{w!r}{units}" height="{h!r}{units}" '
-            f'viewBox="0 0 {w!r} {h!r}">\n',
-            '<g id="cut_line">',
-            '<path fill="#f0e6d2" fill-rule="evenodd" stroke="black" stroke-width="0.3" d="',
-            " ".join(f"M {pt(o)} Z" for o in self.outlines),
-            '"/></g>\n<g id="grain_line">',
-            f'<polyline fill="none" stroke="green" stroke-width="0.3" points="{pt(self.grain)}"/>',
-            '</g>\n<g id="isolines">',
-        ]
-        for pts in self.isolines_u + self.isolines_v:
-            parts.append(f'<polyline fill="none" stroke="blue" stroke-width="0.1" points="{pt(pts)}"/>')
-        parts.append(f'</g>\n<g id="labels"><title>{self.name}</title></g>\n</svg>\n')
-        write_file(path, parts)
+    def write_svg(self, path: PathLike, scale: float = 1.0, units: str = "mm", flavor: str = "plain",
+                  seam_allowance: Optional[float] = None, isolines: Optional[float] = None,
+                  name: Optional[str] = None) -> None:
+        """Write :meth:`svg` to ``path`` (atomically, :func:`write_file`)."""
+        write_file(path, [self.svg(scale, units, flavor, seam_allowance, isolines, name)])

@@ -32,6 +32,9 @@ class Polyline:
 
     ``axis`` is "u" (constant u, follows the weft yarns) or "v" (constant v, follows the
     warp); ``closed`` lines connect their last point to the first (not repeated).
+    ``spacing`` and ``offset`` are those the lines were computed with (levels
+    k*spacing + offset; 0 when unknown): :meth:`weft.Pattern.from_flattening` draws the
+    same isolines from them.
     """
 
     axis: str
@@ -39,6 +42,8 @@ class Polyline:
     closed: bool
     uv: np.ndarray
     points: np.ndarray
+    spacing: float = 0.0
+    offset: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -51,7 +56,7 @@ class Net:
     edges: np.ndarray
 
 
-def _polylines_from_handle(h: c_void_p) -> List[Polyline]:
+def _polylines_from_handle(h: c_void_p, spacing: float = 0.0, offset: float = 0.0) -> List[Polyline]:
     try:
         count = int(_lib.fn("weft_polylines_count")(h))
         out: List[Polyline] = []
@@ -64,7 +69,7 @@ def _polylines_from_handle(h: c_void_p) -> List[Polyline]:
             axis = "u" if int(_lib.fn("weft_polylines_axis")(h, i)) == AXIS_U else "v"
             out.append(
                 Polyline(axis, float(_lib.fn("weft_polylines_level")(h, i)),
-                         bool(_lib.fn("weft_polylines_is_closed")(h, i)), uv, p3)
+                         bool(_lib.fn("weft_polylines_is_closed")(h, i)), uv, p3, float(spacing), float(offset))
             )
         return out
     finally:
@@ -94,7 +99,7 @@ def isolines(mesh: Any, uv: Any, spacing: float, offset: float = 0.0, axis: Unio
     out = _lib.new_handle()
     _lib.call("weft_isolines_from_uv", mesh._handle, _lib.ptr(a, c_double), a.shape[0],
               _axis_code(axis), float(spacing), float(offset), out)
-    return _polylines_from_handle(out)
+    return _polylines_from_handle(out, spacing, offset)
 
 
 def net(mesh: Any, uv: Any, spacing: float, offset_u: float = 0.0, offset_v: float = 0.0) -> Net:

@@ -373,7 +373,7 @@ class Solver(Handle):
         _lib.call(
             "weft_isolines_from_solver", self._handle, _axis_code(axis), float(spacing), float(offset), out
         )
-        return _polylines_from_handle(out)
+        return _polylines_from_handle(out, spacing, offset)
 
     def net(self, spacing: float, offset_u: float = 0.0, offset_v: float = 0.0) -> Net:
         """The Chebyshev net of the current uv at ``spacing``."""

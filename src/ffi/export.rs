@@ -1,0 +1,504 @@
+//! Pattern output from C: the SVG, DXF and OBJ writers of `weft export` / `weft flatten`
+//! (`crate::export`), over a solver's current uv or over a mesh and a uv array, written to a
+//! file (atomically, `crate::export::write_file`) or into a caller's buffer. The outline,
+//! the seam-allowance offset and the boundary report are in `src/ffi/outline.rs`.
+//!
+//! Buffers follow the size-query protocol: `buffer` NULL with `capacity` 0 asks for the
+//! size only (`WEFT_OK`, `*needed` set); otherwise the text and a terminating NUL are
+//! written when `capacity` holds them, else `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives
+//! the size) and nothing is written.
+
+use super::boundary::{check_capacity, ffi_call, ffi_value, output, reference, uv_rows, Failure};
+use super::mesh::weft_mesh;
+use super::solver::weft_solver;
+use super::status::weft_status;
+use crate::export::dxf::{to_dxf_string_as, DxfFlavor, DxfOptions};
+use crate::export::svg::{pattern_svg, pattern_svg_cad, SvgOptions};
+use crate::export::Units;
+use crate::mesh::Mesh;
+use crate::pattern::{Piece, PieceOptions};
+use std::ffi::{c_char, CStr};
+use std::io::Write as _;
+use std::path::PathBuf;
+
+/// `weft_export_options.units`: millimetres (the default).
+pub const WEFT_UNITS_MM: u32 = 0;
+/// `weft_export_options.units`: centimetres.
+pub const WEFT_UNITS_CM: u32 = 1;
+/// `weft_export_options.units`: inches.
+pub const WEFT_UNITS_IN: u32 = 2;
+
+/// `weft_export_options.dxf_flavor`: named layers (CUT_LINE, SEW_LINE, GRAIN_LINE,
+/// ISOLINES_U, ISOLINES_V, LABELS), R12 POLYLINE with bulges (the default).
+pub const WEFT_DXF_FLAVOR_PLAIN: u32 = 0;
+/// `weft_export_options.dxf_flavor`: the AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain
+/// line, 8 internal lines, 14 sew line), the piece as a block (as `astm` true).
+pub const WEFT_DXF_FLAVOR_ASTM: u32 = 1;
+/// `weft_export_options.dxf_flavor`: the cut line alone as a closed LWPOLYLINE, for
+/// OpenSCAD's `import()`.
+pub const WEFT_DXF_FLAVOR_OPENSCAD: u32 = 2;
+
+/// `weft_export_options.svg_flavor`: every line (cut, sew, grain, isolines) and the labels
+/// (the default).
+pub const WEFT_SVG_FLAVOR_PLAIN: u32 = 0;
+/// `weft_export_options.svg_flavor`: the cut line alone, filled without stroke, for CAD
+/// import (OpenSCAD, FreeCAD).
+pub const WEFT_SVG_FLAVOR_CAD: u32 = 1;
+
+/// What a pattern drawing holds and how it is scaled: the options of `weft export`. Always
+/// start from `weft_export_options_default()` and change fields, so that fields added in
+/// later versions get their defaults.
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy)]
+pub struct weft_export_options {
+    /// The drawing unit, `WEFT_UNITS_MM` (default), `WEFT_UNITS_CM` or `WEFT_UNITS_IN`: the
+    /// SVG width/height suffix and the DXF `$INSUNITS`.
+    pub units: u32,
+    /// Drawing units per uv unit (default 1; e.g. 1000 for a mesh in metres drawn in mm);
+    /// positive and finite.
+    pub scale: f64,
+    /// DXF layers by the AAMA/ASTM D6673 convention (the `--astm` of the CLI; default
+    /// false); contradicts `dxf_flavor` `WEFT_DXF_FLAVOR_OPENSCAD`.
+    pub astm: bool,
+    /// The DXF dialect: `WEFT_DXF_FLAVOR_PLAIN` (default), `_ASTM` or `_OPENSCAD`.
+    pub dxf_flavor: u32,
+    /// The SVG drawing: `WEFT_SVG_FLAVOR_PLAIN` (default) or `WEFT_SVG_FLAVOR_CAD`.
+    pub svg_flavor: u32,
+    /// Seam allowance D in uv units (default 0 = none): the cut line is the outline offset
+    /// outward by D with round corners, the outline becomes the sew line. Otherwise
+    /// positive and finite.
+    pub seam_allowance: f64,
+    /// Spacing h of the u- and v-isolines drawn as internal lines, in uv units (default 0 =
+    /// none). Otherwise positive and finite.
+    pub isoline_spacing: f64,
+    /// Level offsets of the u- and v-isolines: levels k h + offset (default 0).
+    pub isoline_offset_u: f64,
+    pub isoline_offset_v: f64,
+    /// The piece name (UTF-8, NUL-terminated; labels, the DXF block and `Piece Name:`
+    /// text); NULL (the default) is "PIECE". Read during the call only.
+    pub name: *const c_char,
+}
+
+/// The default export options: millimetres, scale 1, plain DXF and SVG, no seam allowance,
+/// no isolines, piece name "PIECE" (those of `weft export`).
+#[no_mangle]
+pub extern "C" fn weft_export_options_default() -> weft_export_options {
+    ffi_value(defaults(), defaults)
+}
+
+fn defaults() -> weft_export_options {
+    weft_export_options {
+        units: WEFT_UNITS_MM,
+        scale: 1.0,
+        astm: false,
+        dxf_flavor: WEFT_DXF_FLAVOR_PLAIN,
+        svg_flavor: WEFT_SVG_FLAVOR_PLAIN,
+        seam_allowance: 0.0,
+        isoline_spacing: 0.0,
+        isoline_offset_u: 0.0,
+        isoline_offset_v: 0.0,
+        name: std::ptr::null(),
+    }
+}
+
+/// The options of a C call, checked and converted.
+struct Options {
+    piece: PieceOptions,
+    units: Units,
+    scale: f64,
+    dxf: DxfFlavor,
+    svg_cad: bool,
+}
+
+fn options_from(options: *const weft_export_options) -> Result<Options, Failure> {
+    // SAFETY: NULL or a valid struct, by the header's contract.
+    let o = unsafe { options.as_ref() }.copied().unwrap_or_else(defaults);
+    let units = match o.units {
+        WEFT_UNITS_MM => Units::Mm,
+        WEFT_UNITS_CM => Units::Cm,
+        WEFT_UNITS_IN => Units::In,
+        u => {
+            return Err(Failure::invalid(format!(
+                "options.units {u} is not WEFT_UNITS_MM, WEFT_UNITS_CM or WEFT_UNITS_IN"
+            )))
+        }
+    };
+    // As the CLI's --astm and --dxf-flavor: astm selects the ASTM flavour and contradicts
+    // the OpenSCAD one.
+    let dxf = match (o.dxf_flavor, o.astm) {
+        (WEFT_DXF_FLAVOR_PLAIN, false) => DxfFlavor::Plain,
+        (WEFT_DXF_FLAVOR_PLAIN | WEFT_DXF_FLAVOR_ASTM, _) => DxfFlavor::Astm,
+        (WEFT_DXF_FLAVOR_OPENSCAD, false) => DxfFlavor::OpenScad,
+        (WEFT_DXF_FLAVOR_OPENSCAD, true) => {
+            return Err(Failure::invalid(
+                "options.astm contradicts options.dxf_flavor WEFT_DXF_FLAVOR_OPENSCAD",
+            ))
+        }
+        (f, _) => {
+            return Err(Failure::invalid(format!(
+                "options.dxf_flavor {f} is not WEFT_DXF_FLAVOR_PLAIN, WEFT_DXF_FLAVOR_ASTM or \
+                 WEFT_DXF_FLAVOR_OPENSCAD"
+            )))
+        }
+    };
+    let svg_cad = match o.svg_flavor {
+        WEFT_SVG_FLAVOR_PLAIN => false,
+        WEFT_SVG_FLAVOR_CAD => true,
+        f => {
+            return Err(Failure::invalid(format!(
+                "options.svg_flavor {f} is not WEFT_SVG_FLAVOR_PLAIN or WEFT_SVG_FLAVOR_CAD"
+            )))
+        }
+    };
+    let name = if o.name.is_null() {
+        "PIECE".to_string()
+    } else {
+        // SAFETY: non-null; the caller passes a NUL-terminated string.
+        unsafe { CStr::from_ptr(o.name) }
+            .to_str()
+            .map_err(|_| Failure::invalid("options.name is not valid UTF-8"))?
+            .to_string()
+    };
+    // 0 means "none" for both; any other value goes to the library, which refuses what is
+    // not positive and finite with its own message.
+    let some = |x: f64| (x != 0.0).then_some(x);
+    Ok(Options {
+        piece: PieceOptions {
+            name,
+            seam_allowance: some(o.seam_allowance),
+            isoline_spacing: some(o.isoline_spacing),
+            isoline_offset: [o.isoline_offset_u, o.isoline_offset_v],
+        },
+        units,
+        scale: o.scale,
+        dxf,
+        svg_cad,
+    })
+}
+
+/// The SVG text, as `weft export --svg` writes it.
+fn svg_text(mesh: &Mesh, uv: &[[f64; 2]], o: &Options) -> Result<String, Failure> {
+    let piece = Piece::new(mesh, uv, &o.piece)?;
+    let svg = SvgOptions {
+        units: o.units,
+        scale: o.scale,
+        ..SvgOptions::default()
+    };
+    Ok(if o.svg_cad {
+        pattern_svg_cad(&piece, &svg)?
+    } else {
+        pattern_svg(&piece, &svg)?
+    })
+}
+
+/// The DXF text, as `weft export --dxf` writes it.
+fn dxf_text(mesh: &Mesh, uv: &[[f64; 2]], o: &Options) -> Result<String, Failure> {
+    let piece = Piece::new(mesh, uv, &o.piece)?;
+    let dxf = DxfOptions {
+        units: o.units,
+        scale: o.scale,
+        astm: o.dxf == DxfFlavor::Astm,
+    };
+    Ok(to_dxf_string_as(&piece, &dxf, o.dxf)?)
+}
+
+/// The OBJ text, as `weft flatten -o` writes it.
+fn obj_text(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<String, Failure> {
+    Ok(crate::export::obj::to_obj_string(mesh, uv)?)
+}
+
+/// The mesh and current uv of a solver (`WEFT_ERR_INVALID_ARGUMENT` before it has a uv).
+pub(crate) fn solver_piece<'a>(
+    solver: *const weft_solver,
+) -> Result<(&'a Mesh, &'a [[f64; 2]]), Failure> {
+    let s = &unsafe { reference(solver, "solver") }?.inner;
+    if !s.has_uv() {
+        return Err(Failure::invalid(
+            "the solver has no uv yet: call weft_solver_init_lscm, weft_solver_set_uv, \
+             weft_solver_step or weft_solver_flatten first",
+        ));
+    }
+    Ok((s.mesh(), s.uv()))
+}
+
+/// A mesh handle and a `vertex_count x 2` uv array.
+pub(crate) fn mesh_piece<'a>(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+) -> Result<(&'a Mesh, Vec<[f64; 2]>), Failure> {
+    let mesh = &unsafe { reference(mesh, "mesh") }?.inner;
+    let uv = unsafe { uv_rows(uv, vertex_count) }?;
+    Ok((mesh, uv))
+}
+
+fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {
+    unsafe { reference(path, "path") }?;
+    // SAFETY: non-null; the caller passes a NUL-terminated string.
+    let bytes = unsafe { CStr::from_ptr(path) }.to_bytes();
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        Ok(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
+    }
+    #[cfg(not(unix))]
+    {
+        std::str::from_utf8(bytes)
+            .map(PathBuf::from)
+            .map_err(|_| Failure::invalid("path is not valid UTF-8"))
+    }
+}
+
+/// Writes `text` to `path` atomically (a failure keeps an existing file as it was).
+fn to_file(path: PathBuf, text: &str) -> Result<(), Failure> {
+    Ok(crate::export::write_file(&path, |w| {
+        w.write_all(text.as_bytes())
+    })?)
+}
+
+/// The output side of a `_to_buffer` call, checked before any work.
+struct Buffer {
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+}
+
+impl Buffer {
+    fn new(buffer: *mut c_char, capacity: usize, needed: *mut usize) -> Result<Buffer, Failure> {
+        let needed = output(needed, "needed")?;
+        if buffer.is_null() && capacity != 0 {
+            return Err(Failure::null("buffer"));
+        }
+        Ok(Buffer {
+            buffer,
+            capacity,
+            needed,
+        })
+    }
+
+    /// Writes `text` and its NUL (or, for the size query, only the size).
+    fn fill(self, text: &str) -> Result<(), Failure> {
+        let size = text.len() + 1;
+        if !self.buffer.is_null() {
+            check_capacity(self.capacity, size, "buffer", "bytes")?;
+            // SAFETY: the caller's buffer holds `capacity >= size` bytes and does not
+            // overlap the text, which this call owns.
+            unsafe {
+                std::ptr::copy_nonoverlapping(text.as_ptr(), self.buffer.cast::<u8>(), text.len());
+                self.buffer.add(text.len()).write(0);
+            }
+        }
+        // SAFETY: `needed` checked non-null and aligned.
+        unsafe { self.needed.write(size) };
+        Ok(())
+    }
+}
+
+/// Writes the pattern of the solver's current uv as SVG to `path` (NUL-terminated), as
+/// `weft export --svg` does with the same options (`options` NULL: the defaults): the cut
+/// line (the seam-allowance offset, or the outline), the sew line, the grain line, the
+/// isolines and the labels, at true scale (`scale` drawing units per uv unit). The file is
+/// replaced atomically: a failed write (`WEFT_ERR_IO`, naming the path) leaves an existing
+/// file as it was. `WEFT_ERR_INVALID_ARGUMENT` for bad options, before the solver has a uv,
+/// for a seam allowance or isoline spacing that is not positive and finite; `WEFT_ERR_NOT_DISK`
+/// for a piece without exactly one boundary loop.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        to_file(path, &svg_text(mesh, uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_svg` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
+/// must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
+/// the vertex) of `mesh`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_uv(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        to_file(path, &svg_text(mesh, &uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
+/// terminating NUL; `*needed` receives their size (the text's length + 1). `buffer` NULL
+/// with `capacity` 0 is the size query: only `*needed` is written. A `capacity` below the
+/// size is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives the size; nothing is written).
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_to_buffer(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        out.fill(&svg_text(mesh, uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_svg_to_buffer` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_uv_to_buffer(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        out.fill(&svg_text(mesh, &uv, &options_from(options)?)?)
+    })
+}
+
+/// Writes the pattern of the solver's current uv as ASCII DXF to `path`, as
+/// `weft export --dxf` does with the same options: `dxf_flavor` / `astm` choose named
+/// layers (R12), the AAMA/ASTM D6673 layers 1, 7, 8, 14 with the piece as a block named
+/// after it (R12), or the cut line alone for OpenSCAD (R2000 LWPOLYLINE); `$INSUNITS` states
+/// `units`. Errors as `weft_export_svg`, and `WEFT_ERR_INVALID_ARGUMENT` for an empty piece
+/// name and for `astm` with `WEFT_DXF_FLAVOR_OPENSCAD`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        to_file(path, &dxf_text(mesh, uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_dxf` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_uv(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        to_file(path, &dxf_text(mesh, &uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_dxf`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_to_buffer(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        out.fill(&dxf_text(mesh, uv, &options_from(options)?)?)
+    })
+}
+
+/// As `weft_export_dxf_to_buffer` for the flattening `uv` of `mesh`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_uv_to_buffer(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        out.fill(&dxf_text(mesh, &uv, &options_from(options)?)?)
+    })
+}
+
+/// Writes the solver's mesh and current uv as Wavefront OBJ to `path`, as `weft flatten -o`
+/// does: `v` = the 3D positions, `vt` = the uv (one per vertex, same order), `f a/a b/b c/c`,
+/// numbers as the shortest text that reads back to the same double. Atomic as
+/// `weft_export_svg`; `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj(
+    solver: *const weft_solver,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        to_file(path, &obj_text(mesh, uv)?)
+    })
+}
+
+/// As `weft_export_obj` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_uv(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    path: *const c_char,
+) -> weft_status {
+    ffi_call(|| {
+        let path = path_from(path)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        to_file(path, &obj_text(mesh, &uv)?)
+    })
+}
+
+/// As `weft_export_obj`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_to_buffer(
+    solver: *const weft_solver,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = solver_piece(solver)?;
+        out.fill(&obj_text(mesh, uv)?)
+    })
+}
+
+/// As `weft_export_obj_to_buffer` for the flattening `uv` of `mesh`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_uv_to_buffer(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    buffer: *mut c_char,
+    capacity: usize,
+    needed: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        let out = Buffer::new(buffer, capacity, needed)?;
+        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+        out.fill(&obj_text(mesh, &uv)?)
+    })
+}
