@@ -433,8 +433,13 @@ mod boundary_segment_tests {
         let (mesh, uv) = cylinder_patch(4, 4, 1.0, 1.0, 1.0);
         let inner = grid_index(4, 2, 2);
         let e = boundary_segment(&mesh, &uv, 0, inner).unwrap_err();
-        assert_eq!((e.kind, e.vertex), (ErrorKind::InvalidArgument, Some(inner)));
-        assert!(e.message.contains(&format!("vertex {inner} is not on the boundary")));
+        assert_eq!(
+            (e.kind, e.vertex),
+            (ErrorKind::InvalidArgument, Some(inner))
+        );
+        assert!(e
+            .message
+            .contains(&format!("vertex {inner} is not on the boundary")));
         let e = boundary_segment(&mesh, &uv, 99, 0).unwrap_err();
         assert_eq!(e.vertex, Some(99));
         assert!(e.message.contains("out of range"), "{}", e.message);

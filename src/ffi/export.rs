@@ -18,7 +18,6 @@ use crate::export::Units;
 use crate::mesh::Mesh;
 use crate::pattern::{Piece, PieceOptions};
 use std::ffi::{c_char, CStr};
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// `weft_export_options.units`: millimetres (the default).
@@ -113,7 +112,9 @@ struct Options {
 
 fn options_from(options: *const weft_export_options) -> Result<Options, Failure> {
     // SAFETY: NULL or a valid struct, by the header's contract.
-    let o = unsafe { options.as_ref() }.copied().unwrap_or_else(defaults);
+    let o = unsafe { options.as_ref() }
+        .copied()
+        .unwrap_or_else(defaults);
     let units = match o.units {
         WEFT_UNITS_MM => Units::Mm,
         WEFT_UNITS_CM => Units::Cm,

@@ -78,7 +78,14 @@ fn outline_out(
             }?;
         }
         if !uv_out.is_null() {
-            unsafe { write_array(uv_out, 2 * n, "uv_out", outline.points.iter().flatten().copied()) }?;
+            unsafe {
+                write_array(
+                    uv_out,
+                    2 * n,
+                    "uv_out",
+                    outline.points.iter().flatten().copied(),
+                )
+            }?;
         }
     }
     // SAFETY: `needed` checked non-null and aligned by `wanted`.

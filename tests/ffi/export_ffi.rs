@@ -73,7 +73,12 @@ fn solver_uv(solver: *const weft_solver) -> Vec<f64> {
 /// A text read back through the size query and a buffer of exactly the size.
 fn buffered(call: impl Fn(*mut c_char, usize, *mut usize) -> weft_status) -> String {
     let mut needed = 0usize;
-    assert_eq!(call(null_mut(), 0, &mut needed), weft_status::WEFT_OK, "{}", last_error());
+    assert_eq!(
+        call(null_mut(), 0, &mut needed),
+        weft_status::WEFT_OK,
+        "{}",
+        last_error()
+    );
     let mut buf = vec![0x55u8; needed];
     let mut again = 0usize;
     assert_eq!(
@@ -260,7 +265,10 @@ fn obj_from_c_is_the_file_weft_flatten_writes() {
         .filter(|l| !l.starts_with("vt"))
         .map(|l| {
             if let Some(rest) = l.strip_prefix("f ") {
-                let ids: Vec<&str> = rest.split(' ').map(|c| c.split('/').next().unwrap()).collect();
+                let ids: Vec<&str> = rest
+                    .split(' ')
+                    .map(|c| c.split('/').next().unwrap())
+                    .collect();
                 format!("f {}\n", ids.join(" "))
             } else {
                 format!("{l}\n")
@@ -297,7 +305,10 @@ fn obj_from_c_is_the_file_weft_flatten_writes() {
             weft_status::WEFT_OK
         );
     }
-    assert!(std::fs::read_to_string(&a).unwrap() == cli_text, "solver OBJ");
+    assert!(
+        std::fs::read_to_string(&a).unwrap() == cli_text,
+        "solver OBJ"
+    );
     assert!(std::fs::read_to_string(&b).unwrap() == cli_text, "uv OBJ");
     let from_buffer = buffered(|p, c, nd| unsafe { weft_export_obj_to_buffer(solver, p, c, nd) });
     let from_uv = buffered(|p, c, nd| unsafe {
@@ -336,7 +347,11 @@ fn buffers_follow_the_size_query_protocol() {
             &mut again,
         );
         assert_eq!(s, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
-        assert!(last_error().contains(&needed.to_string()), "{}", last_error());
+        assert!(
+            last_error().contains(&needed.to_string()),
+            "{}",
+            last_error()
+        );
         assert!(buf.iter().all(|&b| b == 0x55) && again == 7);
         // A capacity without a buffer, no `needed`: NULL arguments.
         let s = weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 10, &mut again);
@@ -369,8 +384,14 @@ fn bad_options_and_inputs_get_specific_statuses() {
     let empty = CString::new("  ").unwrap();
     let checks: Vec<(weft_export_options, &str)> = vec![
         (weft_export_options { units: 7, ..d }, "options.units 7"),
-        (weft_export_options { dxf_flavor: 9, ..d }, "options.dxf_flavor 9"),
-        (weft_export_options { svg_flavor: 4, ..d }, "options.svg_flavor 4"),
+        (
+            weft_export_options { dxf_flavor: 9, ..d },
+            "options.dxf_flavor 9",
+        ),
+        (
+            weft_export_options { svg_flavor: 4, ..d },
+            "options.svg_flavor 4",
+        ),
         (
             weft_export_options {
                 astm: true,
@@ -419,10 +440,12 @@ fn bad_options_and_inputs_get_specific_statuses() {
     }
     // A non-finite uv names its vertex; a short uv array is refused.
     uv[2 * 5 + 1] = f64::INFINITY;
-    let s = unsafe { weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, &d, null_mut(), 0, &mut needed) };
+    let s =
+        unsafe { weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, &d, null_mut(), 0, &mut needed) };
     assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
     assert!(last_error().contains("vertex 5"), "{}", last_error());
-    let s = unsafe { weft_export_obj_uv_to_buffer(m, uv.as_ptr(), n - 1, null_mut(), 0, &mut needed) };
+    let s =
+        unsafe { weft_export_obj_uv_to_buffer(m, uv.as_ptr(), n - 1, null_mut(), 0, &mut needed) };
     assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
     // A solver without a uv yet; an unwritable path (the old file stays).
     let mut solver = null_mut();
@@ -459,7 +482,9 @@ fn bad_options_and_inputs_get_specific_statuses() {
     .unwrap();
     let c = c_mesh(&closed);
     let zeros = [0.0f64; 8];
-    let s = unsafe { weft_export_dxf_uv_to_buffer(c, zeros.as_ptr(), 4, &d, null_mut(), 0, &mut needed) };
+    let s = unsafe {
+        weft_export_dxf_uv_to_buffer(c, zeros.as_ptr(), 4, &d, null_mut(), 0, &mut needed)
+    };
     assert_eq!(s, weft_status::WEFT_ERR_NOT_DISK);
     unsafe { weft_mesh_free(c) };
 }
@@ -493,12 +518,28 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
         );
         let expected = weft::pattern::outline(&mesh, &uv).unwrap();
         assert_eq!(vertices, expected.vertices);
-        assert_eq!(points, expected.points.iter().flatten().copied().collect::<Vec<_>>());
+        assert_eq!(
+            points,
+            expected
+                .points
+                .iter()
+                .flatten()
+                .copied()
+                .collect::<Vec<_>>()
+        );
         // Counter-clockwise: positive area 80 x 60.
         let pts: Vec<[f64; 2]> = points.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
         assert!((weft::pattern::signed_area(&pts) - 4800.0).abs() < 1e-9);
         // Vertices only, too small a capacity.
-        let s = weft_outline_uv(m, flat.as_ptr(), n, vertices.as_mut_ptr(), null_mut(), 3, &mut needed);
+        let s = weft_outline_uv(
+            m,
+            flat.as_ptr(),
+            n,
+            vertices.as_mut_ptr(),
+            null_mut(),
+            3,
+            &mut needed,
+        );
         assert_eq!(s, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
 
         // The seam allowance: 4 straight sides and 4 quarter circles of radius 5 as bulges,
@@ -510,7 +551,16 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
         );
         let mut rows = vec![0.0f64; 3 * needed];
         assert_eq!(
-            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 0.0, rows.as_mut_ptr(), needed, &mut needed),
+            weft_seam_allowance_uv(
+                m,
+                flat.as_ptr(),
+                n,
+                d,
+                0.0,
+                rows.as_mut_ptr(),
+                needed,
+                &mut needed
+            ),
             weft_status::WEFT_OK
         );
         let pl: Vec<[f64; 3]> = rows.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect();
@@ -526,7 +576,16 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
         );
         let mut sampled = vec![0.0f64; 3 * count];
         assert_eq!(
-            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 3.0, sampled.as_mut_ptr(), count, &mut count),
+            weft_seam_allowance_uv(
+                m,
+                flat.as_ptr(),
+                n,
+                d,
+                3.0,
+                sampled.as_mut_ptr(),
+                count,
+                &mut count
+            ),
             weft_status::WEFT_OK
         );
         assert!(count >= 4 * 30, "{count}");
@@ -567,15 +626,23 @@ fn boundary_report_gives_the_chord_lengths_of_a_cylinder_arc() {
             weft_status::WEFT_OK
         );
         assert_eq!(report.edge_count, nx);
-        assert!((report.length_3d - chords).abs() < 1e-12 * chords, "{report:?}");
-        assert!((report.length_uv - chords).abs() < 1e-12 * chords, "{report:?}");
+        assert!(
+            (report.length_3d - chords).abs() < 1e-12 * chords,
+            "{report:?}"
+        );
+        assert!(
+            (report.length_uv - chords).abs() < 1e-12 * chords,
+            "{report:?}"
+        );
         // The side b -> c is straight, of the height.
         assert_eq!(
             weft_boundary_segment_uv(m, flat.as_ptr(), n, b, c, &mut report),
             weft_status::WEFT_OK
         );
         assert_eq!(report.edge_count, ny);
-        assert!((report.length_3d - height).abs() < 1e-12 && (report.length_uv - height).abs() < 1e-12);
+        assert!(
+            (report.length_3d - height).abs() < 1e-12 && (report.length_uv - height).abs() < 1e-12
+        );
 
         // The flattening of the solver: developable, so uv lengths equal the 3D lengths to
         // the solver's accuracy (error_avg is a squared stretch, its root bounds the
@@ -589,7 +656,10 @@ fn boundary_report_gives_the_chord_lengths_of_a_cylinder_arc() {
         );
         assert!((report.length_3d - chords).abs() < 1e-12 * chords);
         let tolerance = (err.face_max.sqrt() + 1e-9) * chords;
-        assert!((report.length_uv - chords).abs() <= tolerance, "{report:?} {err:?}");
+        assert!(
+            (report.length_uv - chords).abs() <= tolerance,
+            "{report:?} {err:?}"
+        );
         // An interior vertex is named; so is one out of range.
         let inner = grid_index(nx, 3, 2);
         let s = weft_boundary_segment(solver, a, inner, &mut report);
