@@ -16,6 +16,7 @@ use support::{cli_common, common, cut_common, robustness_common, temp_dir};
 mod conditioning_ffi;
 mod cut_ffi;
 mod deform_cli_ffi;
+mod export_ffi;
 mod ffi_api;
 mod ffi_header;
 mod garment_ffi;
