@@ -314,53 +314,158 @@ pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a 
     Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
 }
 
-/// Writes `len` values from `values` to the output buffer at `ptr` through raw pointer
-/// writes (the buffer may be uninitialised, so no reference to it is ever formed).
-///
-/// # Safety
-/// `ptr` is NULL or points to `len` writable `T`s not accessed elsewhere meanwhile.
-pub unsafe fn write_array<T: Copy>(
-    ptr: *mut T,
-    len: usize,
-    what: &str,
-    values: impl IntoIterator<Item = T>,
-) -> Result<(), Failure> {
-    check_array(ptr, len, what)?;
-    for (i, value) in values.into_iter().take(len).enumerate() {
-        // SAFETY: i < len; non-null, aligned, in bounds by the caller's contract.
-        unsafe { ptr.add(i).write(value) };
-    }
-    Ok(())
+/// The rows a getter writes: the buffer argument's name, what one row is (for messages), how
+/// many values of the element type make one row, and the exported function that returns the
+/// number of rows needed (the `_count` function of the getter protocol).
+pub struct Rows {
+    pub buffer: &'static str,
+    pub unit: &'static str,
+    pub width: usize,
+    pub count: &'static str,
 }
 
-/// `WEFT_ERR_BUFFER_TOO_SMALL` unless `capacity >= needed`; the message says what is needed.
-pub fn check_capacity(
+impl Rows {
+    /// Rows of `width` values written to the argument `buffer`, `unit` for messages
+    /// ("vertices"), counted by the exported function `count`.
+    pub const fn new(
+        buffer: &'static str,
+        width: usize,
+        unit: &'static str,
+        count: &'static str,
+    ) -> Rows {
+        Rows {
+            buffer,
+            unit,
+            width,
+            count,
+        }
+    }
+}
+
+/// The getter protocol (docs/c-api.md, "Getters"), checked before anything is written:
+/// `capacity` counts rows; `(NULL, 0)` is a size query that succeeds without writing; NULL
+/// with a non-zero capacity is `WEFT_ERR_NULL_ARGUMENT` unless nothing is needed; a capacity below `needed` is
+/// `WEFT_ERR_BUFFER_TOO_SMALL` (the message names the needed count and the `_count` function
+/// that returns it) and leaves the buffer untouched. `Ok(None)` for the size query, otherwise
+/// the number of values to write (`needed` rows).
+pub fn check_capacity<T>(
+    out: *mut T,
     capacity: usize,
     needed: usize,
-    what: &str,
-    unit: &str,
-) -> Result<(), Failure> {
+    rows: &Rows,
+) -> Result<Option<usize>, Failure> {
+    // NULL with a count of 0 (nothing to write) stays accepted whatever the capacity, as
+    // `weft_solver_objective_history` always accepted it for an empty history.
+    if out.is_null() && (capacity == 0 || needed == 0) {
+        return Ok(None);
+    }
+    if out.is_null() {
+        return Err(Failure::null(rows.buffer));
+    }
+    if !out.is_aligned() {
+        return Err(Failure::invalid(format!(
+            "argument `{}` is misaligned",
+            rows.buffer
+        )));
+    }
     if capacity < needed {
         return Err(Failure::new(
             weft_status::WEFT_ERR_BUFFER_TOO_SMALL,
-            format!("buffer `{what}` holds {capacity} {unit}, {needed} are needed"),
+            format!(
+                "buffer `{}` holds {capacity} {}, {needed} are needed ({} returns the count)",
+                rows.buffer, rows.unit, rows.count
+            ),
         ));
+    }
+    let len = needed
+        .checked_mul(rows.width)
+        .filter(|&n| n.saturating_mul(std::mem::size_of::<T>()) <= isize::MAX as usize)
+        .ok_or_else(|| Failure::invalid(format!("buffer `{}` would be too large", rows.buffer)))?;
+    Ok(Some(len))
+}
+
+/// The part of [`check_capacity`] that needs no count: NULL with a non-zero capacity is
+/// `WEFT_ERR_NULL_ARGUMENT`. For getters whose count is never 0 and that check the handle's
+/// state first, so that a NULL buffer is reported as such whatever the state.
+pub fn check_buffer<T>(out: *mut T, capacity: usize, buffer: &str) -> Result<(), Failure> {
+    if out.is_null() && capacity > 0 {
+        return Err(Failure::null(buffer));
     }
     Ok(())
 }
 
-/// `vertex_count` rows of u v read from a flat `vertex_count x 2` C array (NULL and overflow
-/// refused, naming the argument).
+/// One getter's whole protocol: checks `out` and `capacity` against `needed` rows with
+/// [`check_capacity`], then writes the values `values()` yields (`needed x rows.width`
+/// of them; it is not called for a size query or a refused buffer) through raw pointer
+/// writes: the buffer may be uninitialised, so no reference to it is ever formed, and the
+/// part past `needed` rows is never touched.
+///
+/// # Safety
+/// `out` is NULL or points to `capacity x rows.width` writable `T`s not accessed elsewhere
+/// meanwhile.
+pub unsafe fn write_array<T: Copy, I: IntoIterator<Item = T>>(
+    out: *mut T,
+    capacity: usize,
+    needed: usize,
+    rows: &Rows,
+    values: impl FnOnce() -> I,
+) -> Result<(), Failure> {
+    let Some(len) = check_capacity(out, capacity, needed, rows)? else {
+        return Ok(());
+    };
+    let mut written = 0;
+    for (i, value) in values().into_iter().take(len).enumerate() {
+        // SAFETY: i < len <= capacity x width; non-null and aligned checked above.
+        unsafe { out.add(i).write(value) };
+        written = i + 1;
+    }
+    debug_assert_eq!(written, len, "a getter yielded fewer values than it needs");
+    Ok(())
+}
+
+/// `vertex_count` rows of u v read from a flat `vertex_count x 2` C array. The count is
+/// checked against `expected` (the mesh's vertex count) before the array is read: a wrong
+/// count would read past the caller's buffer. NULL and overflow are refused, naming the
+/// argument.
 ///
 /// # Safety
 /// `uv` is NULL or points to `2 * vertex_count` readable doubles.
-pub unsafe fn uv_rows(uv: *const f64, vertex_count: usize) -> Result<Vec<[f64; 2]>, Failure> {
-    let len = vertex_count
-        .checked_mul(2)
-        .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
+pub unsafe fn uv_rows(
+    uv: *const f64,
+    vertex_count: usize,
+    expected: usize,
+    of: &str,
+) -> Result<Vec<[f64; 2]>, Failure> {
+    unsafe { rows_in::<2>(uv, vertex_count, (expected, of, "vertices"), "uv") }
+}
+
+/// `count` rows of `N` values read from the flat C array `ptr` (argument `what`), after
+/// checking `count` against `expected = (rows, owner, unit)` (e.g. `(12, "the mesh",
+/// "vertices")`) so that nothing is read past the caller's buffer when the count is wrong.
+///
+/// # Safety
+/// `ptr` is NULL or points to `N * count` readable doubles.
+pub unsafe fn rows_in<const N: usize>(
+    ptr: *const f64,
+    count: usize,
+    expected: (usize, &str, &str),
+    what: &str,
+) -> Result<Vec<[f64; N]>, Failure> {
+    let (rows, owner, unit) = expected;
+    if count != rows {
+        return Err(Failure::invalid(format!(
+            "{what} has {count} rows, {owner} has {rows} {unit}"
+        )));
+    }
+    let len = count
+        .checked_mul(N)
+        .ok_or_else(|| Failure::invalid(format!("the row count of `{what}` is too large")))?;
     // SAFETY: `slice` checks for NULL; the caller promises `len` readable doubles.
-    let uv = unsafe { slice(uv, len, "uv") }?;
-    Ok(uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect())
+    let flat = unsafe { slice(ptr, len, what) }?;
+    Ok(flat
+        .chunks_exact(N)
+        .map(|r| std::array::from_fn(|k| r[k]))
+        .collect())
 }
 
 #[cfg(test)]
@@ -406,8 +511,20 @@ mod tests {
     fn null_and_short_buffers_are_failures() {
         let r = unsafe { slice::<f64>(std::ptr::null(), 0, "uv") };
         assert_eq!(r.unwrap_err().status, weft_status::WEFT_ERR_NULL_ARGUMENT);
-        let e = check_capacity(3, 5, "uv_out", "vertices").unwrap_err();
+        let rows = Rows::new("uv_out", 2, "vertices", "weft_solver_vertex_count");
+        let mut buf = [7.0f64; 6];
+        let e = unsafe { write_array(buf.as_mut_ptr(), 2, 3, &rows, || [1.0; 6]) }.unwrap_err();
         assert_eq!(e.status, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
-        assert!(e.message.contains('5'));
+        assert!(e.message.contains('3') && e.message.contains("weft_solver_vertex_count"));
+        assert_eq!(buf, [7.0; 6], "a refused buffer is untouched");
+        let query = unsafe { write_array(std::ptr::null_mut(), 0, 3, &rows, || [1.0; 6]) };
+        assert_eq!(query, Ok(()), "(NULL, 0) is a size query");
+        let null = unsafe { write_array(std::ptr::null_mut(), 1, 3, &rows, || [1.0; 6]) };
+        assert_eq!(null.unwrap_err().status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        let mut long = [7.0f64; 8];
+        unsafe { write_array(long.as_mut_ptr(), 4, 3, &rows, || [1.0; 6]) }.unwrap();
+        assert_eq!(long, [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 7.0, 7.0]);
+        let wrong = unsafe { uv_rows(std::ptr::null(), 4, 3, "the mesh") }.unwrap_err();
+        assert_eq!(wrong.status, weft_status::WEFT_ERR_INVALID_ARGUMENT, "count before NULL");
     }
 }

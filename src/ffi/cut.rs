@@ -4,7 +4,7 @@
 
 use super::boundary::{
     check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, slice, uv_rows,
-    write_array, Failure,
+    write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -130,21 +130,19 @@ pub unsafe extern "C" fn weft_cut_original_vertex_count(cut: *const weft_cut) ->
     unsafe { query(cut, "cut", 0, |c| c.inner.original_vertex_count()) }
 }
 
-/// Copies the vertex map into `map_out` (`vertex_capacity` uint32: per cut vertex, its
-/// original vertex); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity` is below
-/// `weft_cut_vertex_count`.
+/// Copies the vertex map into `map_out` (`capacity` uint32: per cut vertex, its original
+/// vertex). Count: `weft_cut_vertex_count`. The getter protocol of the header's preamble:
+/// (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_get_vertex_map(
     cut: *const weft_cut,
     map_out: *mut u32,
-    vertex_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let cut = unsafe { reference(cut, "cut") }?;
-        let map = cut.inner.vertex_map();
-        output(map_out, "map_out")?;
-        check_capacity(vertex_capacity, map.len(), "map_out", "vertices")?;
-        unsafe { write_array(map_out, map.len(), "map_out", map.iter().copied()) }
+        let map = unsafe { reference(cut, "cut") }?.inner.vertex_map();
+        let rows = Rows::new("map_out", 1, "vertices", "weft_cut_vertex_count");
+        unsafe { write_array(map_out, capacity, map.len(), &rows, || map.iter().copied()) }
     })
 }
 
@@ -154,33 +152,33 @@ pub unsafe extern "C" fn weft_cut_seam_pair_count(cut: *const weft_cut) -> usize
     unsafe { query(cut, "cut", 0, |c| c.inner.seam_edges().len()) }
 }
 
-/// Copies the seam pairs into `pairs_out` (`pair_capacity x 6` uint32 per pair: the
-/// original edge a b in the seam's direction, the left side's cut vertices of a and b, the
-/// right side's cut vertices of a and b). The left side is the face whose edge runs a -> b,
-/// the right side the face running b -> a. Pairs are listed seam by seam, in path order.
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `pair_capacity` is below `weft_cut_seam_pair_count`.
+/// Copies the seam pairs into `pairs_out` (`capacity x 6` uint32 per pair: the original
+/// edge a b in the seam's direction, the left side's cut vertices of a and b, the right
+/// side's cut vertices of a and b). The left side is the face whose edge runs a -> b, the
+/// right side the face running b -> a. Pairs are listed seam by seam, in path order.
+/// Count: `weft_cut_seam_pair_count`. Otherwise as `weft_cut_get_vertex_map`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_get_seam_pairs(
     cut: *const weft_cut,
     pairs_out: *mut u32,
-    pair_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let cut = unsafe { reference(cut, "cut") }?;
-        let pairs = cut.inner.seam_edges();
-        output(pairs_out, "pairs_out")?;
-        check_capacity(pair_capacity, pairs.len(), "pairs_out", "pairs")?;
-        let values = pairs.iter().flat_map(|e| {
-            [
-                e.original[0],
-                e.original[1],
-                e.left[0],
-                e.left[1],
-                e.right[0],
-                e.right[1],
-            ]
-        });
-        unsafe { write_array(pairs_out, 6 * pairs.len(), "pairs_out", values) }
+        let pairs = unsafe { reference(cut, "cut") }?.inner.seam_edges();
+        let rows = Rows::new("pairs_out", 6, "pairs", "weft_cut_seam_pair_count");
+        let values = || {
+            pairs.iter().flat_map(|e| {
+                [
+                    e.original[0],
+                    e.original[1],
+                    e.left[0],
+                    e.left[1],
+                    e.right[0],
+                    e.right[1],
+                ]
+            })
+        };
+        unsafe { write_array(pairs_out, capacity, pairs.len(), &rows, values) }
     })
 }
 
@@ -190,61 +188,72 @@ pub unsafe extern "C" fn weft_cut_seam_count(cut: *const weft_cut) -> usize {
     unsafe { query(cut, "cut", 0, |c| c.inner.seams().len()) }
 }
 
-/// Copies, per seam, its range of seam pairs into `ranges_out` (`seam_capacity x 2` size_t:
+/// Copies, per seam, its range of seam pairs into `ranges_out` (`capacity x 2` size_t:
 /// first pair index, pair count) and whether it is a user seam into `is_user_out`
-/// (`seam_capacity` bools; may be NULL). `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is
-/// below `weft_cut_seam_count`.
+/// (`capacity` bools; may be NULL). Count: `weft_cut_seam_count`. Otherwise as
+/// `weft_cut_get_vertex_map` (both buffers are checked before either is written).
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_get_seams(
     cut: *const weft_cut,
     ranges_out: *mut usize,
     is_user_out: *mut bool,
-    seam_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let cut = unsafe { reference(cut, "cut") }?;
-        let seams = cut.inner.seams();
-        output(ranges_out, "ranges_out")?;
+        let seams = unsafe { reference(cut, "cut") }?.inner.seams();
+        let n = seams.len();
+        let ranges = Rows::new("ranges_out", 2, "seams", "weft_cut_seam_count");
+        let user = Rows::new("is_user_out", 1, "seams", "weft_cut_seam_count");
+        check_capacity(ranges_out, capacity, n, &ranges)?;
         if !is_user_out.is_null() {
-            output(is_user_out, "is_user_out")?;
+            check_capacity(is_user_out, capacity, n, &user)?;
         }
-        check_capacity(seam_capacity, seams.len(), "ranges_out", "seams")?;
-        let ranges = seams.iter().flat_map(|s| [s.edges.start, s.edges.len()]);
-        unsafe { write_array(ranges_out, 2 * seams.len(), "ranges_out", ranges) }?;
-        if !is_user_out.is_null() {
-            let user = seams
-                .iter()
-                .map(|s| s.origin == crate::mesh::SeamOrigin::User);
-            unsafe { write_array(is_user_out, seams.len(), "is_user_out", user) }?;
+        unsafe {
+            write_array(ranges_out, capacity, n, &ranges, || {
+                seams.iter().flat_map(|s| [s.edges.start, s.edges.len()])
+            })
+        }?;
+        if is_user_out.is_null() {
+            return Ok(());
         }
-        Ok(())
+        unsafe {
+            write_array(is_user_out, capacity, n, &user, || {
+                seams
+                    .iter()
+                    .map(|s| s.origin == crate::mesh::SeamOrigin::User)
+            })
+        }
     })
 }
 
 /// The seam report of a flattening `uv` of the cut mesh (`vertex_count x 2` doubles;
-/// `vertex_count` must equal `weft_cut_vertex_count`): per seam 4 doubles in `report_out`
-/// (`seam_capacity x 4`): the 3D length, the uv length of the left side, of the right side,
-/// and left minus right. Sewn seams match when the difference is 0.
-/// `WEFT_ERR_INVALID_ARGUMENT` for a wrong vertex count or a non-finite uv (naming the
-/// vertex), `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is below `weft_cut_seam_count`.
+/// `vertex_count` must equal `weft_cut_vertex_count`, checked before `uv` is read): per
+/// seam 4 doubles in `report_out` (`capacity x 4`): the 3D length, the uv length of the
+/// left side, of the right side, and left minus right. Sewn seams match when the
+/// difference is 0. Count: `weft_cut_seam_count`. `WEFT_ERR_INVALID_ARGUMENT` for a wrong
+/// vertex count or a non-finite uv (naming the vertex, also for a size query); otherwise
+/// as `weft_cut_get_vertex_map`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_seam_report(
     cut: *const weft_cut,
     uv: *const f64,
     vertex_count: usize,
     report_out: *mut f64,
-    seam_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
         let cut = unsafe { reference(cut, "cut") }?;
-        output(report_out, "report_out")?;
-        let uv = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = cut.inner.mesh().vertex_count();
+        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the cut mesh") }?;
         let report = crate::seams::seam_report(&cut.inner, &uv)?;
-        check_capacity(seam_capacity, report.len(), "report_out", "seams")?;
-        let values = report
-            .iter()
-            .flat_map(|s| [s.length_3d, s.left_uv, s.right_uv, s.difference]);
-        unsafe { write_array(report_out, 4 * report.len(), "report_out", values) }
+        let rows = Rows::new("report_out", 4, "seams", "weft_cut_seam_count");
+        unsafe {
+            write_array(report_out, capacity, report.len(), &rows, || {
+                report
+                    .iter()
+                    .flat_map(|s| [s.length_3d, s.left_uv, s.right_uv, s.difference])
+            })
+        }
     })
 }
 
@@ -274,7 +283,8 @@ pub unsafe extern "C" fn weft_cut_write_obj(
         let path = std::str::from_utf8(bytes)
             .map(std::path::PathBuf::from)
             .map_err(|_| Failure::invalid("path is not valid UTF-8"))?;
-        let uv = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = cut.inner.mesh().vertex_count();
+        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the cut mesh") }?;
         crate::seams::write_obj_cut(&path, &cut.inner, &uv)?;
         Ok(())
     })

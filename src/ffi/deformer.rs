@@ -2,8 +2,8 @@
 //! positions and per-face stretch / shear).
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
-    slice, uv_rows, write_array, Failure,
+    ffi_call, ffi_value, free_handle, output, query, reference, reference_mut, rows_in, slice,
+    uv_rows, write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -135,7 +135,8 @@ pub unsafe extern "C" fn weft_deformer_new(
 ) -> weft_status {
     new_deformer(out, options, |o| {
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let rows = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = mesh.inner.vertex_count();
+        let rows = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
         Ok(Deformer::new(&mesh.inner, &rows, o)?)
     })
 }
@@ -154,12 +155,10 @@ pub unsafe extern "C" fn weft_deformer_new_corner_uv(
 ) -> weft_status {
     new_deformer(out, options, |o| {
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let len = triangle_count
-            .checked_mul(6)
-            .ok_or_else(|| Failure::invalid("triangle_count is too large"))?;
-        let uv = unsafe { slice(corner_uv, len, "corner_uv") }?;
+        let expected = (mesh.inner.triangle_count(), "the mesh", "triangles");
+        let uv = unsafe { rows_in::<6>(corner_uv, triangle_count, expected, "corner_uv") }?;
         let rows: Vec<[[f64; 2]; 3]> = uv
-            .chunks_exact(6)
+            .iter()
             .map(|r| [[r[0], r[1]], [r[2], r[3]], [r[4], r[5]]])
             .collect();
         Ok(Deformer::with_corner_uv(&mesh.inner, &rows, o)?)
@@ -381,27 +380,19 @@ pub unsafe extern "C" fn weft_deformer_triangle_count(deformer: *const weft_defo
     unsafe { query(deformer, "deformer", 0, |d| d.inner.mesh().triangle_count()) }
 }
 
-/// Copies the current positions into `positions_out` (`vertex_count x 3` doubles);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+/// Copies the current positions into `positions_out` (`capacity x 3` doubles).
+/// Count: `weft_deformer_vertex_count`. The getter protocol of the header's preamble:
+/// (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_get_positions(
     deformer: *const weft_deformer,
     positions_out: *mut f64,
-    vertex_count: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference(deformer, "deformer") }?;
-        let x = d.inner.positions();
-        output(positions_out, "positions_out")?;
-        check_capacity(vertex_count, x.len(), "positions_out", "vertices")?;
-        unsafe {
-            write_array(
-                positions_out,
-                3 * x.len(),
-                "positions_out",
-                x.iter().flatten().copied(),
-            )
-        }
+        let x = unsafe { reference(deformer, "deformer") }?.inner.positions();
+        let rows = Rows::new("positions_out", 3, "vertices", "weft_deformer_vertex_count");
+        unsafe { write_array(positions_out, capacity, x.len(), &rows, || x.iter().flatten().copied()) }
     })
 }
 
@@ -415,50 +406,47 @@ pub unsafe extern "C" fn weft_deformer_set_positions(
 ) -> weft_status {
     ffi_call(|| {
         let d = unsafe { reference_mut(deformer, "deformer") }?;
-        let len = vertex_count
-            .checked_mul(3)
-            .ok_or_else(|| Failure::invalid("vertex_count is too large"))?;
-        let p = unsafe { slice(positions, len, "positions") }?;
-        let rows: Vec<[f64; 3]> = p.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect();
+        let expected = (d.inner.mesh().vertex_count(), "the mesh", "vertices");
+        let rows = unsafe { rows_in::<3>(positions, vertex_count, expected, "positions") }?;
         d.inner.set_positions(&rows)?;
         Ok(())
     })
 }
 
-/// Writes the yarn stretch of every face of the current positions: `triangle_count x 2`
-/// doubles (length on the surface of a unit step along u, then along v; 1 = no stretch);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+/// Writes the yarn stretch of every face of the current positions: `capacity x 2` doubles
+/// (length on the surface of a unit step along u, then along v; 1 = no stretch).
+/// Count: `weft_deformer_triangle_count`. Otherwise as `weft_deformer_get_positions`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_face_stretch(
     deformer: *const weft_deformer,
     out: *mut f64,
-    triangle_count: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
         let d = unsafe { reference(deformer, "deformer") }?;
-        output(out, "out")?;
         let n = d.inner.mesh().triangle_count();
-        check_capacity(triangle_count, n, "out", "triangles")?;
-        let s = d.inner.face_stretch();
-        unsafe { write_array(out, 2 * n, "out", s.iter().flatten().copied()) }
+        let rows = Rows::new("out", 2, "triangles", "weft_deformer_triangle_count");
+        unsafe {
+            write_array(out, capacity, n, &rows, || {
+                d.inner.face_stretch().into_iter().flatten()
+            })
+        }
     })
 }
 
 /// Writes the shear angle |90 deg - yarn angle| of every face of the current positions in
-/// degrees (`triangle_count` doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is
-/// below the mesh's.
+/// degrees (`capacity` doubles). Count: `weft_deformer_triangle_count`. Otherwise as
+/// `weft_deformer_get_positions`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_shear_angles(
     deformer: *const weft_deformer,
     out_deg: *mut f64,
-    triangle_count: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
         let d = unsafe { reference(deformer, "deformer") }?;
-        output(out_deg, "out_deg")?;
         let n = d.inner.mesh().triangle_count();
-        check_capacity(triangle_count, n, "out_deg", "triangles")?;
-        let s = d.inner.shear_angles_deg();
-        unsafe { write_array(out_deg, n, "out_deg", s.iter().copied()) }
+        let rows = Rows::new("out_deg", 1, "triangles", "weft_deformer_triangle_count");
+        unsafe { write_array(out_deg, capacity, n, &rows, || d.inner.shear_angles_deg()) }
     })
 }

@@ -1,8 +1,8 @@
 //! `weft_garment`: pieces and seams flattened jointly (seams of equal uv length).
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, reference_mut, slice, write_array,
-    Failure,
+    check_buffer, ffi_call, ffi_value, output, query, reference, reference_mut, slice, write_array, Failure,
+    Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -198,20 +198,47 @@ fn solution(g: &weft_garment) -> Result<&GarmentSolution, Failure> {
         .ok_or_else(|| Failure::invalid("the garment is not solved: call weft_garment_solve"))
 }
 
-/// Writes the cut uv of piece `piece` (`vertex_count x 2` doubles, u v per vertex; shrinkage
-/// applied) to `uv_out`. `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the
-/// piece's vertex count; `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or for a
-/// piece out of range.
+/// The number of pieces added; 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_garment_piece_count(garment: *const weft_garment) -> usize {
+    unsafe { query(garment, "garment", 0, |g| g.inner.pieces.len()) }
+}
+
+/// The number of seams added; 0 for NULL.
+#[no_mangle]
+pub unsafe extern "C" fn weft_garment_seam_count(garment: *const weft_garment) -> usize {
+    unsafe { query(garment, "garment", 0, |g| g.inner.seams.len()) }
+}
+
+/// The vertex count of piece `piece` (the rows `weft_garment_get_uv` writes); 0 for NULL
+/// or a piece out of range.
+#[no_mangle]
+pub unsafe extern "C" fn weft_garment_piece_vertex_count(
+    garment: *const weft_garment,
+    piece: usize,
+) -> usize {
+    unsafe {
+        query(garment, "garment", 0, |g| {
+            g.inner.pieces.get(piece).map_or(0, |p| p.mesh.vertex_count())
+        })
+    }
+}
+
+/// Writes the cut uv of piece `piece` (`capacity x 2` doubles, u v per vertex; shrinkage
+/// applied) to `uv_out`. Count: `weft_garment_piece_vertex_count`. The getter protocol of
+/// the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+/// untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or
+/// for a piece out of range.
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_get_uv(
     garment: *const weft_garment,
     piece: usize,
     uv_out: *mut f64,
-    vertex_count: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
         let g = unsafe { reference(garment, "garment") }?;
-        output(uv_out, "uv_out")?;
+        check_buffer(uv_out, capacity, "uv_out")?;
         let s = solution(g)?;
         let p = s.pieces.get(piece).ok_or_else(|| {
             Failure::invalid(format!(
@@ -219,15 +246,8 @@ pub unsafe extern "C" fn weft_garment_get_uv(
                 s.pieces.len()
             ))
         })?;
-        check_capacity(vertex_count, p.uv.len(), "uv_out", "vertices")?;
-        unsafe {
-            write_array(
-                uv_out,
-                2 * p.uv.len(),
-                "uv_out",
-                p.uv.iter().flatten().copied(),
-            )
-        }
+        let rows = Rows::new("uv_out", 2, "vertices", "weft_garment_piece_vertex_count");
+        unsafe { write_array(uv_out, capacity, p.uv.len(), &rows, || p.uv.iter().flatten().copied()) }
     })
 }
 

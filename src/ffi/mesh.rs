@@ -1,8 +1,7 @@
 //! `weft_mesh`: construction from flat arrays and files, queries, validation.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, slice, write_array,
-    Failure,
+    ffi_call, ffi_value, free_handle, output, query, reference, slice, write_array, Failure, Rows,
 };
 use super::status::weft_status;
 use crate::mesh::{MAX_TRIANGLES, MAX_VERTICES};
@@ -18,7 +17,7 @@ pub struct weft_mesh {
     pub(crate) inner: Mesh,
 }
 
-fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
+pub(super) fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
     let handle = Box::into_raw(Box::new(weft_mesh { inner: mesh }));
     // SAFETY: `out` was checked non-null and aligned by `output` before any work.
     unsafe { out.write(handle) };
@@ -54,7 +53,7 @@ pub unsafe extern "C" fn weft_mesh_new(
 
 /// The number of values in `count` rows of 3, refused when `count` is above `limit` before
 /// the arrays are touched (past the limit they would be read and copied only to be refused).
-fn values(count: usize, limit: usize, what: &str, unit: &str) -> Result<usize, Failure> {
+pub(super) fn values(count: usize, limit: usize, what: &str, unit: &str) -> Result<usize, Failure> {
     match count.checked_mul(3) {
         Some(n) if count <= limit => Ok(n),
         _ => Err(Failure::invalid(format!(
@@ -148,38 +147,41 @@ pub unsafe extern "C" fn weft_mesh_validate(mesh: *const weft_mesh) -> weft_stat
     })
 }
 
-/// Copies the positions into `positions_out`, which holds `vertex_capacity x 3` doubles;
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity < weft_mesh_vertex_count(mesh)`.
+/// Copies the positions into `positions_out` (`capacity x 3` doubles, x y z per vertex).
+/// Count: `weft_mesh_vertex_count`. The getter protocol of the header's preamble: (NULL, 0)
+/// is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_get_positions(
     mesh: *const weft_mesh,
     positions_out: *mut f64,
-    vertex_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let mesh = unsafe { reference(mesh, "mesh") }?;
-        let n = mesh.inner.vertex_count();
-        output(positions_out, "positions_out")?;
-        check_capacity(vertex_capacity, n, "positions_out", "vertices")?;
-        let values = mesh.inner.positions().iter().flatten().copied();
-        unsafe { write_array(positions_out, 3 * n, "positions_out", values) }
+        let m = &unsafe { reference(mesh, "mesh") }?.inner;
+        let rows = Rows::new("positions_out", 3, "vertices", "weft_mesh_vertex_count");
+        unsafe {
+            write_array(positions_out, capacity, m.vertex_count(), &rows, || {
+                m.positions().iter().flatten().copied()
+            })
+        }
     })
 }
 
-/// Copies the triangles into `triangles_out`, which holds `triangle_capacity x 3` indices;
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_capacity < weft_mesh_triangle_count(mesh)`.
+/// Copies the triangles into `triangles_out` (`capacity x 3` vertex indices).
+/// Count: `weft_mesh_triangle_count`. Otherwise as `weft_mesh_get_positions`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_get_triangles(
     mesh: *const weft_mesh,
     triangles_out: *mut u32,
-    triangle_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let mesh = unsafe { reference(mesh, "mesh") }?;
-        let n = mesh.inner.triangle_count();
-        output(triangles_out, "triangles_out")?;
-        check_capacity(triangle_capacity, n, "triangles_out", "triangles")?;
-        let values = mesh.inner.triangles().iter().flatten().copied();
-        unsafe { write_array(triangles_out, 3 * n, "triangles_out", values) }
+        let m = &unsafe { reference(mesh, "mesh") }?.inner;
+        let rows = Rows::new("triangles_out", 3, "triangles", "weft_mesh_triangle_count");
+        unsafe {
+            write_array(triangles_out, capacity, m.triangle_count(), &rows, || {
+                m.triangles().iter().flatten().copied()
+            })
+        }
     })
 }

@@ -2,8 +2,8 @@
 //! isoline crossings): construction from (mesh, uv) or from a solver, queries, `_free`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, uv_rows,
-    write_array, Failure,
+    ffi_call, ffi_value, free_handle, output, query, reference, uv_rows, write_array, Failure,
+    Rows,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -91,7 +91,8 @@ pub unsafe extern "C" fn weft_isolines_from_uv(
     ffi_call(|| {
         let out = output(out, "out")?;
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let uv = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = mesh.inner.vertex_count();
+        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
         lines_out(compute_lines(&mesh.inner, &uv, axis, spacing, offset)?, out);
         Ok(())
     })
@@ -134,13 +135,23 @@ pub unsafe extern "C" fn weft_polylines_count(polylines: *const weft_polylines) 
     unsafe { query(polylines, "polylines", 0, |p| p.lines.len()) }
 }
 
-/// The number of points of polyline `index`; 0 for NULL or an index out of range.
+/// The number of points of polyline `index` (the rows `weft_polylines_points_uv` and
+/// `weft_polylines_points_3d` write); 0 for NULL or an index out of range.
+#[no_mangle]
+pub unsafe extern "C" fn weft_polylines_point_count(
+    polylines: *const weft_polylines,
+    index: usize,
+) -> usize {
+    ffi_value(0, || line_at(polylines, index).map_or(0, |l| l.len()))
+}
+
+/// The same as `weft_polylines_point_count` (the name of 0.1.0, kept for the ABI).
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_length(
     polylines: *const weft_polylines,
     index: usize,
 ) -> usize {
-    ffi_value(0, || line_at(polylines, index).map_or(0, |l| l.len()))
+    unsafe { weft_polylines_point_count(polylines, index) }
 }
 
 /// Whether polyline `index` is closed (a loop); false for NULL or an index out of range.
@@ -195,43 +206,36 @@ fn copy_points<const N: usize>(
                 p.lines.len()
             ))
         })?;
-        output(out, "points_out")?;
         let points = pick(line);
-        check_capacity(capacity, points.len(), "points_out", "points")?;
-        unsafe {
-            write_array(
-                out,
-                N * points.len(),
-                "points_out",
-                points.iter().flatten().copied(),
-            )
-        }
+        let rows = Rows::new("points_out", N, "points", "weft_polylines_point_count");
+        unsafe { write_array(out, capacity, points.len(), &rows, || points.iter().flatten().copied()) }
     })
 }
 
-/// Copies the uv points of polyline `index` into `points_out` (`point_capacity x 2`
-/// doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `point_capacity` is below
-/// `weft_polylines_length`, `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
+/// Copies the uv points of polyline `index` into `points_out` (`capacity x 2` doubles).
+/// Count: `weft_polylines_point_count`. The getter protocol of the header's preamble:
+/// (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the
+/// count. `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_points_uv(
     polylines: *const weft_polylines,
     index: usize,
     points_out: *mut f64,
-    point_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    copy_points(polylines, index, points_out, point_capacity, |l| &l.uv)
+    copy_points(polylines, index, points_out, capacity, |l| &l.uv)
 }
 
-/// Copies the 3D points of polyline `index` into `points_out` (`point_capacity x 3`
-/// doubles); otherwise as `weft_polylines_points_uv`.
+/// Copies the 3D points of polyline `index` into `points_out` (`capacity x 3` doubles).
+/// Count: `weft_polylines_point_count`. Otherwise as `weft_polylines_points_uv`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_points_3d(
     polylines: *const weft_polylines,
     index: usize,
     points_out: *mut f64,
-    point_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    copy_points(polylines, index, points_out, point_capacity, |l| &l.xyz)
+    copy_points(polylines, index, points_out, capacity, |l| &l.xyz)
 }
 
 fn net_out(
@@ -266,7 +270,8 @@ pub unsafe extern "C" fn weft_net_from_uv(
     ffi_call(|| {
         let out = output(out, "out")?;
         let mesh = unsafe { reference(mesh, "mesh") }?;
-        let uv = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = mesh.inner.vertex_count();
+        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
         net_out(&mesh.inner, &uv, spacing, [offset_u, offset_v], out)
     })
 }
@@ -315,58 +320,61 @@ fn net_array<T: Copy, const N: usize>(
     net: *const weft_net,
     out: *mut T,
     capacity: usize,
-    unit: &str,
+    (unit, count): (&'static str, &'static str),
     pick: impl Fn(&Net) -> &[[T; N]],
 ) -> weft_status {
     ffi_call(|| {
         let n = unsafe { reference(net, "net") }?;
-        output(out, "out")?;
-        let rows = pick(&n.net);
-        check_capacity(capacity, rows.len(), "out", unit)?;
-        unsafe { write_array(out, N * rows.len(), "out", rows.iter().flatten().copied()) }
+        let values = pick(&n.net);
+        let rows = Rows::new("out", N, unit, count);
+        unsafe { write_array(out, capacity, values.len(), &rows, || values.iter().flatten().copied()) }
     })
 }
 
-/// Copies the 3D node positions into `out` (`node_capacity x 3` doubles);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `node_capacity < weft_net_node_count(net)`.
+const NODES: (&str, &str) = ("nodes", "weft_net_node_count");
+
+/// Copies the 3D node positions into `out` (`capacity x 3` doubles).
+/// Count: `weft_net_node_count`. The getter protocol of the header's preamble: (NULL, 0) is
+/// a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_nodes_3d(
     net: *const weft_net,
     out: *mut f64,
-    node_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    net_array(net, out, node_capacity, "nodes", |n| &n.xyz)
+    net_array(net, out, capacity, NODES, |n| &n.xyz)
 }
 
-/// Copies the uv node positions into `out` (`node_capacity x 2` doubles); otherwise as
-/// `weft_net_nodes_3d`.
+/// Copies the uv node positions into `out` (`capacity x 2` doubles).
+/// Count: `weft_net_node_count`. Otherwise as `weft_net_nodes_3d`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_nodes_uv(
     net: *const weft_net,
     out: *mut f64,
-    node_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    net_array(net, out, node_capacity, "nodes", |n| &n.uv)
+    net_array(net, out, capacity, NODES, |n| &n.uv)
 }
 
-/// Copies the node labels (i, j) into `out` (`node_capacity x 2` int64): node (i, j) lies
-/// where u = i h + offset_u and v = j h + offset_v; otherwise as `weft_net_nodes_3d`.
+/// Copies the node labels (i, j) into `out` (`capacity x 2` int64): node (i, j) lies where
+/// u = i h + offset_u and v = j h + offset_v. Count: `weft_net_node_count`. Otherwise as
+/// `weft_net_nodes_3d`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_node_labels(
     net: *const weft_net,
     out: *mut i64,
-    node_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    net_array(net, out, node_capacity, "nodes", |n| &n.ij)
+    net_array(net, out, capacity, NODES, |n| &n.ij)
 }
 
-/// Copies the edges into `out` (`edge_capacity x 2` node indices);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `edge_capacity < weft_net_edge_count(net)`.
+/// Copies the edges into `out` (`capacity x 2` node indices). Count: `weft_net_edge_count`.
+/// Otherwise as `weft_net_nodes_3d`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_edges(
     net: *const weft_net,
     out: *mut u32,
-    edge_capacity: usize,
+    capacity: usize,
 ) -> weft_status {
-    net_array(net, out, edge_capacity, "edges", |n| &n.edges)
+    net_array(net, out, capacity, ("edges", "weft_net_edge_count"), |n| &n.edges)
 }

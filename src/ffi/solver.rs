@@ -1,8 +1,8 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
-    uv_rows, write_array, BusyGuard, Failure,
+    check_buffer, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut, uv_rows,
+    write_array, BusyGuard, Failure, Rows,
 };
 use super::constraints::weft_constraints;
 use super::mesh::weft_mesh;
@@ -383,7 +383,8 @@ pub unsafe extern "C" fn weft_solver_set_uv(
 ) -> weft_status {
     ffi_call(|| {
         let s = unsafe { reference_mut(solver, "solver") }?;
-        let rows = unsafe { uv_rows(uv, vertex_count) }?;
+        let expected = s.inner.mesh().vertex_count();
+        let rows = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
         s.inner.set_uv(&rows)?;
         Ok(())
     })
@@ -475,29 +476,30 @@ pub unsafe extern "C" fn weft_solver_iterations(solver: *const weft_solver) -> u
     unsafe { query(solver, "solver", 0, |s| s.inner.iterations()) }
 }
 
-/// Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
-/// at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
-/// `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e. before the first
-/// `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or `weft_solver_flatten`
-/// (the message says so).
+/// Copies the current uv into `uv_out` (`capacity x 2` doubles, u v per vertex;
+/// unreferenced vertices at (0, 0)). Count: `weft_solver_vertex_count`. The getter protocol
+/// of the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+/// untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e.
+/// before the first `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or
+/// `weft_solver_flatten` (the message says so).
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_get_uv(
     solver: *const weft_solver,
     uv_out: *mut f64,
-    vertex_count: usize,
+    capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
         let s = unsafe { reference(solver, "solver") }?;
-        let uv = s.inner.uv();
-        output(uv_out, "uv_out")?;
+        check_buffer(uv_out, capacity, "uv_out")?;
         if !s.inner.has_uv() {
             return Err(Failure::invalid(
                 "the solver has no uv yet: call weft_solver_init_lscm, weft_solver_set_uv, \
                  weft_solver_step or weft_solver_flatten first",
             ));
         }
-        check_capacity(vertex_count, uv.len(), "uv_out", "vertices")?;
-        unsafe { write_array(uv_out, 2 * uv.len(), "uv_out", uv.iter().flatten().copied()) }
+        let uv = s.inner.uv();
+        let rows = Rows::new("uv_out", 2, "vertices", "weft_solver_vertex_count");
+        unsafe { write_array(uv_out, capacity, uv.len(), &rows, || uv.iter().flatten().copied()) }
     })
 }
 
@@ -586,57 +588,59 @@ pub unsafe extern "C" fn weft_solver_overlaps(
     })
 }
 
-/// Fills `out[0 .. weft_solver_triangle_count)` with `f(metrics of face t)`.
+/// Fills `out[0 .. weft_solver_triangle_count)` with `f(metrics of face t)` (the getter
+/// protocol; the metrics are computed only when there is a buffer to fill).
 fn per_face<T: Copy>(
     solver: *const weft_solver,
     out: *mut T,
     capacity: usize,
-    what: &str,
+    buffer: &'static str,
     f: impl Fn(&crate::FaceMetrics) -> T,
 ) -> weft_status {
     ffi_call(|| {
         let s = unsafe { reference(solver, "solver") }?;
-        output(out, what)?;
         let n = s.inner.mesh().triangle_count();
-        check_capacity(capacity, n, what, "triangles")?;
-        let metrics = s.inner.face_metrics();
-        unsafe { write_array(out, n, what, metrics.iter().map(f)) }
+        let rows = Rows::new(buffer, 1, "triangles", "weft_solver_triangle_count");
+        unsafe {
+            write_array(out, capacity, n, &rows, || {
+                s.inner.face_metrics().iter().map(&f).collect::<Vec<_>>()
+            })
+        }
     })
 }
 
-/// Writes the Chebyshev error D^2 of every face (`triangle_count` doubles, infinite for a
-/// collapsed face); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+/// Writes the Chebyshev error D^2 of every face (`capacity` doubles, infinite for a
+/// collapsed face). Count: `weft_solver_triangle_count`. Otherwise as `weft_solver_get_uv`'s
+/// protocol.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_face_errors(
     solver: *const weft_solver,
     out: *mut f64,
-    triangle_count: usize,
+    capacity: usize,
 ) -> weft_status {
-    per_face(solver, out, triangle_count, "out", |m| m.error)
+    per_face(solver, out, capacity, "out", |m| m.error)
 }
 
-/// Writes the shear angle |90 deg - yarn angle| of every face in degrees (`triangle_count`
-/// doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+/// Writes the shear angle |90 deg - yarn angle| of every face in degrees (`capacity`
+/// doubles). Count: `weft_solver_triangle_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_shear_angles(
     solver: *const weft_solver,
     out_deg: *mut f64,
-    triangle_count: usize,
+    capacity: usize,
 ) -> weft_status {
-    per_face(solver, out_deg, triangle_count, "out_deg", |m| {
-        m.shear_deg()
-    })
+    per_face(solver, out_deg, capacity, "out_deg", |m| m.shear_deg())
 }
 
-/// Writes the fabric measures of every face (`triangle_count` entries);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+/// Writes the fabric measures of every face (`capacity` entries).
+/// Count: `weft_solver_triangle_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_face_metrics(
     solver: *const weft_solver,
     out: *mut weft_face_metrics,
-    triangle_count: usize,
+    capacity: usize,
 ) -> weft_status {
-    per_face(solver, out, triangle_count, "out", |m| weft_face_metrics {
+    per_face(solver, out, capacity, "out", |m| weft_face_metrics {
         error: m.error,
         stretch_u: m.stretch_u,
         stretch_v: m.stretch_v,
@@ -649,14 +653,20 @@ pub unsafe extern "C" fn weft_solver_face_metrics(
 /// The number of entries `weft_solver_objective_history` writes: the objective of the start
 /// uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
 #[no_mangle]
-pub unsafe extern "C" fn weft_solver_objective_history_length(solver: *const weft_solver) -> usize {
+pub unsafe extern "C" fn weft_solver_objective_history_count(solver: *const weft_solver) -> usize {
     unsafe { query(solver, "solver", 0, |s| s.inner.objective_history().len()) }
 }
 
-/// Writes the local-global objective history since the last start
-/// (`weft_solver_objective_history_length(solver)` doubles, non-increasing);
-/// `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when the
-/// history is empty.
+/// The same as `weft_solver_objective_history_count` (the name of 0.1.0, kept for the ABI).
+#[no_mangle]
+pub unsafe extern "C" fn weft_solver_objective_history_length(solver: *const weft_solver) -> usize {
+    unsafe { weft_solver_objective_history_count(solver) }
+}
+
+/// Writes the local-global objective history since the last start (`capacity` doubles,
+/// non-increasing). Count: `weft_solver_objective_history_count`. The getter protocol of the
+/// header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+/// untouched) below the count.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_objective_history(
     solver: *const weft_solver,
@@ -666,11 +676,7 @@ pub unsafe extern "C" fn weft_solver_objective_history(
     ffi_call(|| {
         let s = unsafe { reference(solver, "solver") }?;
         let history = s.inner.objective_history();
-        if history.is_empty() {
-            return Ok(());
-        }
-        output(out, "out")?;
-        check_capacity(capacity, history.len(), "out", "entries")?;
-        unsafe { write_array(out, history.len(), "out", history.iter().copied()) }
+        let rows = Rows::new("out", 1, "entries", "weft_solver_objective_history_count");
+        unsafe { write_array(out, capacity, history.len(), &rows, || history.iter().copied()) }
     })
 }
