@@ -27,6 +27,9 @@ pub enum ErrorKind {
     /// precision (e.g. a strip or sliver faces far thinner than they are long): a result
     /// would be rounding noise, so none is returned.
     IllConditioned,
+    /// A large buffer (a mesh copy, the solver's per-vertex or per-face state, the sparse
+    /// system, its factor or a workspace) could not be allocated.
+    OutOfMemory,
 }
 
 /// A failure with a human-readable message. `vertex` / `face` name the offending element

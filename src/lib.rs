@@ -27,6 +27,7 @@ pub mod darts;
 pub mod deform;
 pub mod error;
 pub mod export;
+pub mod fallible;
 pub mod ffi;
 pub mod flatten;
 pub mod garment;

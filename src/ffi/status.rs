@@ -46,6 +46,14 @@ pub enum weft_status {
     /// progress callback used the solver it reports on, or freed it); nothing was done. For
     /// a live preview call `weft_solver_step` in a loop and read the solver between calls.
     WEFT_ERR_BUSY = 12,
+    /// A large allocation (a mesh copy, the solver's per-vertex or per-face state, the
+    /// sparse system, its factor or a workspace) failed; the message says what and how many
+    /// bytes. Nothing was created; the handles passed in are unchanged and usable. Small
+    /// allocations inside the Rust standard library, rayon and faer (bookkeeping, the
+    /// messages themselves) cannot report failure and still abort the process when they
+    /// fail: to make that unlikely, a stage whose peak is known (solver construction, the
+    /// numeric factorisation) first checks that its peak can be allocated.
+    WEFT_ERR_OUT_OF_MEMORY = 13,
 }
 
 /// Generates, from one list of the variants, the table of all statuses, their names (the C
@@ -96,6 +104,7 @@ status_table!(
     WEFT_ERR_INVALID_CONSTRAINTS,
     WEFT_ERR_ILL_CONDITIONED,
     WEFT_ERR_BUSY,
+    WEFT_ERR_OUT_OF_MEMORY,
 );
 
 impl From<ErrorKind> for weft_status {
@@ -111,6 +120,7 @@ impl From<ErrorKind> for weft_status {
             ErrorKind::Cancelled => weft_status::WEFT_ERR_CANCELLED,
             ErrorKind::InvalidConstraints => weft_status::WEFT_ERR_INVALID_CONSTRAINTS,
             ErrorKind::IllConditioned => weft_status::WEFT_ERR_ILL_CONDITIONED,
+            ErrorKind::OutOfMemory => weft_status::WEFT_ERR_OUT_OF_MEMORY,
         }
     }
 }
@@ -167,6 +177,7 @@ mod tests {
             Cancelled,
             InvalidConstraints,
             IllConditioned,
+            OutOfMemory,
         ];
         let codes: HashSet<weft_status> = kinds.iter().map(|&k| k.into()).collect();
         assert_eq!(codes.len(), kinds.len());

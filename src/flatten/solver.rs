@@ -26,6 +26,7 @@ use super::stop::{motion_floor_allowed, objective_settled, MOTION_FLOOR};
 use super::tutte::tutte_embedding;
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
+use crate::fallible::{ensure_available, try_vec};
 use crate::geometry::{uv_signed_area, FaceGeometry};
 use crate::linalg::{deterministic_sum, join_if, Mat2, CHUNK, PARALLEL_SETUP_FROM_FACES};
 use crate::mesh::{validate_with, Mesh, Topology};
@@ -106,10 +107,25 @@ pub struct Solver {
     barrier_energy: Vec<f64>,
 }
 
+const PER_VERTEX: &str = "the solver's per-vertex state";
+const PER_FACE: &str = "the solver's per-face state";
+
+/// A lower bound of the memory `Solver::new` needs at its peak (topology, face geometry,
+/// the LSCM start, the assembled systems and their factors): 512 bytes per face and 256 per
+/// vertex, under the peaks measured for whole flattenings (BENCHMARKS.md, "peak MB").
+/// Checked before construction starts, so that a mesh that cannot fit fails with
+/// `OutOfMemory` before the stages' small, infallible allocations are reached.
+fn construction_peak(mesh: &Mesh) -> usize {
+    mesh.triangle_count()
+        .saturating_mul(512)
+        .saturating_add(mesh.vertex_count().saturating_mul(256))
+}
+
 impl Solver {
     /// Checks the mesh (it must be a valid disk), the constraints and the options.
     pub fn new(mesh: &Mesh, constraints: &Constraints, options: &SolverOptions) -> Result<Solver> {
         options.check()?;
+        ensure_available(construction_peak(mesh), "building the solver")?;
         let scale = normalising_scale(mesh);
         let normalised = (scale != 1.0).then(|| scaled_mesh(mesh, 1.0 / scale));
         let work = normalised.as_ref().unwrap_or(mesh);
@@ -150,12 +166,12 @@ impl Solver {
             seed,
             grain_line: None,
             global: None,
-            uv: vec![[0.0; 2]; n],
+            uv: try_vec(n, [0.0; 2], PER_VERTEX)?,
             has_uv: false,
-            previous_uv: vec![[0.0; 2]; n],
-            yarn: vec![[f64::NAN; 2]; f],
-            targets: vec![[0.0; 4]; f],
-            distance: vec![0.0; f],
+            previous_uv: try_vec(n, [0.0; 2], PER_VERTEX)?,
+            yarn: try_vec(f, [f64::NAN; 2], PER_FACE)?,
+            targets: try_vec(f, [0.0; 4], PER_FACE)?,
+            distance: try_vec(f, 0.0, PER_FACE)?,
             energy: f64::NAN,
             flipped: 0,
             anderson: (options.anderson_history > 0)
@@ -165,9 +181,9 @@ impl Solver {
             face_residual: vec![[0.0; 4]; if options.lbfgs_history > 0 { f } else { 0 }],
             gradient: vec![[0.0; 2]; if options.lbfgs_history > 0 { n } else { 0 }],
             residual: vec![[0.0; 2]; if options.lbfgs_history > 0 { n } else { 0 }],
-            plain: vec![[0.0; 2]; n],
-            accelerated: vec![[0.0; 2]; n],
-            saved_yarn: vec![[f64::NAN; 2]; f],
+            plain: try_vec(n, [0.0; 2], PER_VERTEX)?,
+            accelerated: try_vec(n, [0.0; 2], PER_VERTEX)?,
+            saved_yarn: try_vec(f, [f64::NAN; 2], PER_FACE)?,
             timings: Timings {
                 validate,
                 ..Timings::default()

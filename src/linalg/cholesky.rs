@@ -15,6 +15,7 @@
 //! `solves_by_column`).
 
 use crate::error::{Error, Result};
+use crate::fallible::{ensure_available, out_of_memory, try_vec};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::PermRef;
@@ -26,7 +27,7 @@ use faer::sparse::linalg::cholesky::{
     SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SymbolicSupernodalParams;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{c64, Conj, MatMut, Par, Side};
 use rayon::prelude::*;
@@ -214,8 +215,9 @@ pub fn fill_reducing_order<'a>(
     let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
     let mut fwd = vec![0u32; n];
     let mut inv = vec![0u32; n];
-    let mut mem = MemBuffer::try_new(amd::order_scratch::<u32>(n, row_idx.len()))
-        .map_err(|_| Error::solve_failed("out of memory for the fill-reducing ordering"))?;
+    let amd_req = amd::order_scratch::<u32>(n, row_idx.len());
+    let mut mem = MemBuffer::try_new(amd_req)
+        .map_err(|_| out_of_memory("the fill-reducing ordering", amd_req.size_bytes()))?;
     amd::order(
         &mut fwd,
         &mut inv,
@@ -380,14 +382,34 @@ impl<T: Scalar> SparseCholesky<T> {
             None => (SymmetricOrdering::Amd, Default::default()),
         };
         let symbolic = factorize_symbolic_cholesky(pattern, Side::Upper, ordering, params)
-            .map_err(|e| Error::solve_failed(format!("symbolic factorisation failed: {e:?}")))?;
+            .map_err(|e| match e {
+                FaerError::OutOfMemory => {
+                    out_of_memory("the symbolic factorisation", n.saturating_mul(64))
+                }
+                e => Error::solve_failed(format!("symbolic factorisation failed: {e:?}")),
+            })?;
         drop(inverse);
         timings.symbolic = clock.elapsed().as_secs_f64() - timings.order;
-        let mut values = vec![T::zero_value(); symbolic.len_val()];
-        let a = SparseColMatRef::new(pattern, &matrix.values);
+        // The symbolic analysis knows the factor's size: the numeric factorisation's peak
+        // (factor, its workspace, the solve workspaces) is checked before any of it is
+        // allocated, so a factor that cannot fit fails here with nothing half-built.
         let factor_req = symbolic.factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default());
-        let mut factor_mem = MemBuffer::try_new(factor_req)
-            .map_err(|_| Error::solve_failed("out of memory for the factorisation workspace"))?;
+        let per_column = max_rhs > 1 && solves_by_column(&symbolic);
+        let solve_cols = if per_column { 1 } else { max_rhs };
+        let solve_req = symbolic.solve_in_place_scratch::<T>(solve_cols, Par::Seq);
+        let column_req = symbolic.solve_in_place_scratch::<T>(1, Par::Seq);
+        let peak = symbolic
+            .len_val()
+            .saturating_mul(std::mem::size_of::<T>())
+            .saturating_add(factor_req.size_bytes())
+            .saturating_add(solve_req.size_bytes())
+            .saturating_add(column_req.size_bytes().saturating_mul(max_rhs));
+        ensure_available(peak, "the sparse Cholesky factor and its workspaces")?;
+        let mut values = try_vec(symbolic.len_val(), T::zero_value(), "the sparse Cholesky factor")?;
+        let a = SparseColMatRef::new(pattern, &matrix.values);
+        let mut factor_mem = MemBuffer::try_new(factor_req).map_err(|_| {
+            out_of_memory("the factorisation workspace", factor_req.size_bytes())
+        })?;
         symbolic
             .factorize_numeric_llt::<T>(
                 &mut values,
@@ -407,16 +429,12 @@ impl<T: Scalar> SparseCholesky<T> {
         drop(factor_mem);
         // Factors solved by column need the multi-column workspace for one column only,
         // plus one one-column workspace per column.
-        let per_column = max_rhs > 1 && solves_by_column(&symbolic);
-        let solve_cols = if per_column { 1 } else { max_rhs };
-        let solve_req = symbolic.solve_in_place_scratch::<T>(solve_cols, Par::Seq);
         let workspace = MemBuffer::try_new(solve_req)
-            .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
-        let column_req = symbolic.solve_in_place_scratch::<T>(1, Par::Seq);
+            .map_err(|_| out_of_memory("the solve workspace", solve_req.size_bytes()))?;
         let column_workspaces = (0..if per_column { max_rhs } else { 0 })
             .map(|_| MemBuffer::try_new(column_req))
             .collect::<std::result::Result<Vec<_>, _>>()
-            .map_err(|_| Error::solve_failed("out of memory for the solve workspace"))?;
+            .map_err(|_| out_of_memory("the solve workspace", column_req.size_bytes()))?;
         timings.numeric = clock.elapsed().as_secs_f64() - timings.order - timings.symbolic;
         Ok((
             SparseCholesky {

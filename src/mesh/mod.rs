@@ -60,14 +60,18 @@ impl Mesh {
                 triangles.len()
             )));
         }
-        let p = positions
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
-        let t = triangles
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
+        // The copies are the size of the caller's arrays: allocated fallibly (an out-of-memory
+        // error, not an abort).
+        let p = crate::fallible::try_collect(
+            positions.len() / 3,
+            positions.chunks_exact(3).map(|c| [c[0], c[1], c[2]]),
+            "the copy of the mesh positions",
+        )?;
+        let t = crate::fallible::try_collect(
+            triangles.len() / 3,
+            triangles.chunks_exact(3).map(|c| [c[0], c[1], c[2]]),
+            "the copy of the mesh triangles",
+        )?;
         Mesh::new(p, t)
     }
 

@@ -49,6 +49,36 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
+# The getter protocol walked for every getter (NULL/0, short, exact, long buffers) and the
+# checks of input counts before reads (plain, ASan+UBSan, valgrind below).
+weft_c_program(weft_c_getters SOURCES test_getters.c LIBS Weft::weft_static)
+add_test(NAME c_getters COMMAND weft_c_getters)
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_getters_asan SOURCES test_getters.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_getters_asan_ubsan COMMAND weft_c_getters_asan)
+  set_tests_properties(c_getters_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
+# weft_mesh_new_ex: float / uint16 / strided host buffers, bit-identical to weft_mesh_new.
+weft_c_program(weft_c_mesh_desc SOURCES test_mesh_desc.c LIBS Weft::weft_static)
+add_test(NAME c_mesh_desc COMMAND weft_c_mesh_desc)
+if(WEFT_TEST_SANITIZERS)
+  weft_c_program(weft_c_mesh_desc_asan SOURCES test_mesh_desc.c LIBS Weft::weft_static
+                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_test(NAME c_mesh_desc_asan_ubsan COMMAND weft_c_mesh_desc_asan)
+  set_tests_properties(c_mesh_desc_asan_ubsan PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
+# Out of memory under RLIMIT_AS is WEFT_ERR_OUT_OF_MEMORY in a child that then exits
+# normally (plain only: the sanitizers reserve address space of their own).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  weft_c_program(weft_c_oom SOURCES test_oom.c LIBS Weft::weft_static)
+  add_test(NAME c_out_of_memory COMMAND weft_c_oom)
+endif()
+
 # The garment handle: a two-piece tube solved with matched seams, and its bad input.
 weft_c_program(weft_c_garment SOURCES test_garment.c LIBS Weft::weft_static)
 add_test(NAME c_garment COMMAND weft_c_garment)
@@ -94,6 +124,10 @@ if(WEFT_VALGRIND)
            COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
                    "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
                    --quiet $<TARGET_FILE:weft_c_bad_inputs> "${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME c_getters_valgrind
+           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
+                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
+                   --quiet $<TARGET_FILE:weft_c_getters>)
 else()
   message(WARNING "valgrind not found: the c_api_valgrind test is not added")
 endif()

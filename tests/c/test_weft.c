@@ -64,8 +64,8 @@ static void test_version_and_status_names(void) {
     const char *names[] = {"WEFT_OK", "WEFT_ERR_NULL_ARGUMENT", "WEFT_ERR_INVALID_ARGUMENT", "WEFT_ERR_INVALID_MESH",
                            "WEFT_ERR_NOT_DISK", "WEFT_ERR_BUFFER_TOO_SMALL", "WEFT_ERR_SOLVE_FAILED", "WEFT_ERR_IO",
                            "WEFT_ERR_CANCELLED", "WEFT_ERR_PANIC", "WEFT_ERR_INVALID_CONSTRAINTS",
-                           "WEFT_ERR_ILL_CONDITIONED", "WEFT_ERR_BUSY"};
-    for (int s = 0; s <= (int)WEFT_ERR_BUSY; ++s) {
+                           "WEFT_ERR_ILL_CONDITIONED", "WEFT_ERR_BUSY", "WEFT_ERR_OUT_OF_MEMORY"};
+    for (int s = 0; s <= (int)WEFT_ERR_OUT_OF_MEMORY; ++s) {
         CHECK(strcmp(weft_status_name((weft_status)s), names[s]) == 0, "status %d named %s", s, weft_status_name((weft_status)s));
     }
     CHECK(WEFT_OK == 0 && WEFT_ERR_PANIC == 9, "status values");

@@ -16,6 +16,8 @@ mod deform_cli_ffi;
 mod ffi_api;
 mod ffi_header;
 mod garment_ffi;
+mod getters_walk;
 mod grain_ffi;
 mod isolines;
+mod mesh_desc_ffi;
 mod stop_rule_ffi;

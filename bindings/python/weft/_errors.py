@@ -21,6 +21,7 @@ class Status(enum.IntEnum):
     INVALID_CONSTRAINTS = 10
     ILL_CONDITIONED = 11
     BUSY = 12
+    OUT_OF_MEMORY = 13
 
 
 class WeftError(Exception):
