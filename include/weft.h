@@ -12,16 +12,31 @@
  *   its positions (gravity: those units per (time unit)^2, the time unit that of time_step).
  * - Arrays are flat and row-major: positions vertex_count x 3 doubles, triangles
  *   triangle_count x 3 uint32_t, uv vertex_count x 2 doubles, per-face outputs
- *   triangle_count entries. A (buffer, count) output whose count is below what is needed
- *   fails with WEFT_ERR_BUFFER_TOO_SMALL; the message says how much is needed.
+ *   triangle_count entries. An input array's count is checked before the array is read.
+ * - Getters (every function with a `capacity` parameter) follow one protocol: `capacity`
+ *   counts rows of the documented width (not values, not bytes); the number of rows needed
+ *   is returned by the `_count` function the getter's documentation names ("Count: ...");
+ *   (NULL, 0) is a size query that runs every other check and returns WEFT_OK without
+ *   writing; a capacity below the count is WEFT_ERR_BUFFER_TOO_SMALL and leaves the buffer
+ *   untouched (the message gives the count); an exact or longer buffer gets exactly count
+ *   rows, the rest untouched. NULL with a non-zero capacity is WEFT_ERR_NULL_ARGUMENT
+ *   unless the count is 0.
  * - Every pointer argument is either NULL or valid for the documented length. A NULL where
  *   a value is required is WEFT_ERR_NULL_ARGUMENT, never a crash; arguments documented as
  *   nullable may be NULL.
  * - Handles (weft_mesh, weft_constraints, weft_solver) are opaque, created by *_new (or
  *   *_from_*) and released by *_free; *_free(NULL) is a no-op. Solvers copy the mesh and
  *   constraints they are built from, which may be freed right after weft_solver_new.
- * - No function aborts, throws or unwinds: an internal error is caught and reported as
+ * - No function throws or unwinds: an internal error is caught and reported as
  *   WEFT_ERR_PANIC. The library never prints.
+ * - Out of memory: the large allocations (mesh copies, the solver's per-vertex and
+ *   per-face state, the sparse factor and its workspaces) are fallible and fail with
+ *   WEFT_ERR_OUT_OF_MEMORY, naming what and how many bytes; solver construction and the
+ *   numeric factorisation first check that their expected peak can be allocated. Small
+ *   allocations inside the Rust standard library, rayon and faer cannot report failure
+ *   (Rust aborts the process when one fails, and stable Rust offers no hook to change
+ *   that), so a process at the very edge of its memory can still abort; the checks make
+ *   a large request, which fails first, the usual case.
  *
  * Thread safety
  * - A function taking a const handle only reads it: several threads may call such
@@ -147,6 +162,16 @@ typedef enum weft_status {
    * a live preview call `weft_solver_step` in a loop and read the solver between calls.
    */
   WEFT_ERR_BUSY = 12,
+  /**
+   * A large allocation (a mesh copy, the solver's per-vertex or per-face state, the
+   * sparse system, its factor or a workspace) failed; the message says what and how many
+   * bytes. Nothing was created; the handles passed in are unchanged and usable. Small
+   * allocations inside the Rust standard library, rayon and faer (bookkeeping, the
+   * messages themselves) cannot report failure and still abort the process when they
+   * fail: to make that unlikely, a stage whose peak is known (solver construction, the
+   * numeric factorisation) first checks that its peak can be allocated.
+   */
+  WEFT_ERR_OUT_OF_MEMORY = 13,
 } weft_status;
 
 /**
@@ -197,6 +222,34 @@ typedef enum weft_stop_rule {
    */
   WEFT_STOP_RULE_MOTION = 1,
 } weft_stop_rule;
+
+/**
+ * The element type of `weft_mesh_desc::positions`.
+ */
+typedef enum weft_scalar_type {
+  /**
+   * `double` (the default, as `weft_mesh_new`).
+   */
+  WEFT_SCALAR_TYPE_F64 = 0,
+  /**
+   * `float`; converted exactly to double.
+   */
+  WEFT_SCALAR_TYPE_F32 = 1,
+} weft_scalar_type;
+
+/**
+ * The element type of `weft_mesh_desc::indices`.
+ */
+typedef enum weft_index_type {
+  /**
+   * `uint32_t` (the default, as `weft_mesh_new`).
+   */
+  WEFT_INDEX_TYPE_U32 = 0,
+  /**
+   * `uint16_t`.
+   */
+  WEFT_INDEX_TYPE_U16 = 1,
+} weft_index_type;
 
 /**
  * A set of constraints for a flattening: pinned uv positions and yarn lines (vertices
@@ -356,6 +409,50 @@ typedef struct weft_seam_report {
   double cut_length_a;
   double cut_length_b;
 } weft_seam_report;
+
+/**
+ * The buffers of a mesh as the host holds them (the model is xatlas' `MeshDecl`). A
+ * zero-initialised desc with the two pointers and counts set describes the packed double /
+ * uint32 arrays of `weft_mesh_new`.
+ */
+typedef struct weft_mesh_desc {
+  /**
+   * Vertex v's x y z are the three consecutive `position_type` values at byte offset
+   * `v * position_stride`.
+   */
+  const void *positions;
+  /**
+   * `WEFT_SCALAR_TYPE_F64` (0) or `WEFT_SCALAR_TYPE_F32`.
+   */
+  weft_scalar_type position_type;
+  /**
+   * Bytes from one vertex to the next; 0 = packed (3 x the element size). At least 3 x
+   * the element size and a multiple of the element's alignment.
+   */
+  size_t position_stride;
+  /**
+   * The number of vertices (at most 4294967295).
+   */
+  size_t vertex_count;
+  /**
+   * Triangle t's three corner indices are the consecutive `index_type` values at byte
+   * offset `t * index_stride`.
+   */
+  const void *indices;
+  /**
+   * `WEFT_INDEX_TYPE_U32` (0) or `WEFT_INDEX_TYPE_U16`.
+   */
+  weft_index_type index_type;
+  /**
+   * Bytes from one triangle to the next; 0 = packed (3 x the index size). At least 3 x
+   * the index size and a multiple of its alignment.
+   */
+  size_t index_stride;
+  /**
+   * The number of triangles (at most 1431655765).
+   */
+  size_t triangle_count;
+} weft_mesh_desc;
 
 /**
  * Progress callback, called after every iteration with the number of iterations since the
@@ -670,13 +767,13 @@ size_t weft_cut_vertex_count(const struct weft_cut *cut);
 size_t weft_cut_original_vertex_count(const struct weft_cut *cut);
 
 /**
- * Copies the vertex map into `map_out` (`vertex_capacity` uint32: per cut vertex, its
- * original vertex); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity` is below
- * `weft_cut_vertex_count`.
+ * Copies the vertex map into `map_out` (`capacity` uint32: per cut vertex, its original
+ * vertex). Count: `weft_cut_vertex_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_cut_get_vertex_map(const struct weft_cut *cut,
                                          uint32_t *map_out,
-                                         size_t vertex_capacity);
+                                         size_t capacity);
 
 /**
  * The number of seam pairs (cut edges); 0 for NULL or an uncut mesh.
@@ -684,15 +781,15 @@ enum weft_status weft_cut_get_vertex_map(const struct weft_cut *cut,
 size_t weft_cut_seam_pair_count(const struct weft_cut *cut);
 
 /**
- * Copies the seam pairs into `pairs_out` (`pair_capacity x 6` uint32 per pair: the
- * original edge a b in the seam's direction, the left side's cut vertices of a and b, the
- * right side's cut vertices of a and b). The left side is the face whose edge runs a -> b,
- * the right side the face running b -> a. Pairs are listed seam by seam, in path order.
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `pair_capacity` is below `weft_cut_seam_pair_count`.
+ * Copies the seam pairs into `pairs_out` (`capacity x 6` uint32 per pair: the original
+ * edge a b in the seam's direction, the left side's cut vertices of a and b, the right
+ * side's cut vertices of a and b). The left side is the face whose edge runs a -> b, the
+ * right side the face running b -> a. Pairs are listed seam by seam, in path order.
+ * Count: `weft_cut_seam_pair_count`. Otherwise as `weft_cut_get_vertex_map`.
  */
 enum weft_status weft_cut_get_seam_pairs(const struct weft_cut *cut,
                                          uint32_t *pairs_out,
-                                         size_t pair_capacity);
+                                         size_t capacity);
 
 /**
  * The number of seams (user seams first, then automatic ones); 0 for NULL.
@@ -700,29 +797,30 @@ enum weft_status weft_cut_get_seam_pairs(const struct weft_cut *cut,
 size_t weft_cut_seam_count(const struct weft_cut *cut);
 
 /**
- * Copies, per seam, its range of seam pairs into `ranges_out` (`seam_capacity x 2` size_t:
+ * Copies, per seam, its range of seam pairs into `ranges_out` (`capacity x 2` size_t:
  * first pair index, pair count) and whether it is a user seam into `is_user_out`
- * (`seam_capacity` bools; may be NULL). `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is
- * below `weft_cut_seam_count`.
+ * (`capacity` bools; may be NULL). Count: `weft_cut_seam_count`. Otherwise as
+ * `weft_cut_get_vertex_map` (both buffers are checked before either is written).
  */
 enum weft_status weft_cut_get_seams(const struct weft_cut *cut,
                                     size_t *ranges_out,
                                     bool *is_user_out,
-                                    size_t seam_capacity);
+                                    size_t capacity);
 
 /**
  * The seam report of a flattening `uv` of the cut mesh (`vertex_count x 2` doubles;
- * `vertex_count` must equal `weft_cut_vertex_count`): per seam 4 doubles in `report_out`
- * (`seam_capacity x 4`): the 3D length, the uv length of the left side, of the right side,
- * and left minus right. Sewn seams match when the difference is 0.
- * `WEFT_ERR_INVALID_ARGUMENT` for a wrong vertex count or a non-finite uv (naming the
- * vertex), `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is below `weft_cut_seam_count`.
+ * `vertex_count` must equal `weft_cut_vertex_count`, checked before `uv` is read): per
+ * seam 4 doubles in `report_out` (`capacity x 4`): the 3D length, the uv length of the
+ * left side, of the right side, and left minus right. Sewn seams match when the
+ * difference is 0. Count: `weft_cut_seam_count`. `WEFT_ERR_INVALID_ARGUMENT` for a wrong
+ * vertex count or a non-finite uv (naming the vertex, also for a size query); otherwise
+ * as `weft_cut_get_vertex_map`.
  */
 enum weft_status weft_cut_seam_report(const struct weft_cut *cut,
                                       const double *uv,
                                       size_t vertex_count,
                                       double *report_out,
-                                      size_t seam_capacity);
+                                      size_t capacity);
 
 /**
  * Writes the original mesh with the flattening `uv` of the cut mesh (`vertex_count x 2`
@@ -851,12 +949,13 @@ size_t weft_deformer_vertex_count(const struct weft_deformer *deformer);
 size_t weft_deformer_triangle_count(const struct weft_deformer *deformer);
 
 /**
- * Copies the current positions into `positions_out` (`vertex_count x 3` doubles);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+ * Copies the current positions into `positions_out` (`capacity x 3` doubles).
+ * Count: `weft_deformer_vertex_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_deformer_get_positions(const struct weft_deformer *deformer,
                                              double *positions_out,
-                                             size_t vertex_count);
+                                             size_t capacity);
 
 /**
  * Replaces the current positions (`vertex_count x 3` finite doubles, `vertex_count` equal
@@ -867,22 +966,22 @@ enum weft_status weft_deformer_set_positions(struct weft_deformer *deformer,
                                              size_t vertex_count);
 
 /**
- * Writes the yarn stretch of every face of the current positions: `triangle_count x 2`
- * doubles (length on the surface of a unit step along u, then along v; 1 = no stretch);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the yarn stretch of every face of the current positions: `capacity x 2` doubles
+ * (length on the surface of a unit step along u, then along v; 1 = no stretch).
+ * Count: `weft_deformer_triangle_count`. Otherwise as `weft_deformer_get_positions`.
  */
 enum weft_status weft_deformer_face_stretch(const struct weft_deformer *deformer,
                                             double *out,
-                                            size_t triangle_count);
+                                            size_t capacity);
 
 /**
  * Writes the shear angle |90 deg - yarn angle| of every face of the current positions in
- * degrees (`triangle_count` doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is
- * below the mesh's.
+ * degrees (`capacity` doubles). Count: `weft_deformer_triangle_count`. Otherwise as
+ * `weft_deformer_get_positions`.
  */
 enum weft_status weft_deformer_shear_angles(const struct weft_deformer *deformer,
                                             double *out_deg,
-                                            size_t triangle_count);
+                                            size_t capacity);
 
 /**
  * Creates an empty garment. On success `*out` receives a handle to free with
@@ -948,15 +1047,32 @@ enum weft_status weft_garment_add_seam(struct weft_garment *garment,
 enum weft_status weft_garment_solve(struct weft_garment *garment);
 
 /**
- * Writes the cut uv of piece `piece` (`vertex_count x 2` doubles, u v per vertex; shrinkage
- * applied) to `uv_out`. `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the
- * piece's vertex count; `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or for a
- * piece out of range.
+ * The number of pieces added; 0 for NULL.
+ */
+size_t weft_garment_piece_count(const struct weft_garment *garment);
+
+/**
+ * The number of seams added; 0 for NULL.
+ */
+size_t weft_garment_seam_count(const struct weft_garment *garment);
+
+/**
+ * The vertex count of piece `piece` (the rows `weft_garment_get_uv` writes); 0 for NULL
+ * or a piece out of range.
+ */
+size_t weft_garment_piece_vertex_count(const struct weft_garment *garment, size_t piece);
+
+/**
+ * Writes the cut uv of piece `piece` (`capacity x 2` doubles, u v per vertex; shrinkage
+ * applied) to `uv_out`. Count: `weft_garment_piece_vertex_count`. The getter protocol of
+ * the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or
+ * for a piece out of range.
  */
 enum weft_status weft_garment_get_uv(const struct weft_garment *garment,
                                      size_t piece,
                                      double *uv_out,
-                                     size_t vertex_count);
+                                     size_t capacity);
 
 /**
  * Writes the report of seam `seam` of the solved garment to `*out`.
@@ -1030,20 +1146,35 @@ size_t weft_mesh_triangle_count(const struct weft_mesh *mesh);
 enum weft_status weft_mesh_validate(const struct weft_mesh *mesh);
 
 /**
- * Copies the positions into `positions_out`, which holds `vertex_capacity x 3` doubles;
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity < weft_mesh_vertex_count(mesh)`.
+ * Copies the positions into `positions_out` (`capacity x 3` doubles, x y z per vertex).
+ * Count: `weft_mesh_vertex_count`. The getter protocol of the header's preamble: (NULL, 0)
+ * is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_mesh_get_positions(const struct weft_mesh *mesh,
                                          double *positions_out,
-                                         size_t vertex_capacity);
+                                         size_t capacity);
 
 /**
- * Copies the triangles into `triangles_out`, which holds `triangle_capacity x 3` indices;
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_capacity < weft_mesh_triangle_count(mesh)`.
+ * Copies the triangles into `triangles_out` (`capacity x 3` vertex indices).
+ * Count: `weft_mesh_triangle_count`. Otherwise as `weft_mesh_get_positions`.
  */
 enum weft_status weft_mesh_get_triangles(const struct weft_mesh *mesh,
                                          uint32_t *triangles_out,
-                                         size_t triangle_capacity);
+                                         size_t capacity);
+
+/**
+ * Builds a mesh from the buffers `desc` describes (copied and converted exactly: floats to
+ * double, 16-bit indices to 32-bit), with the same result as `weft_mesh_new` on the same
+ * values in its packed layout, bit for bit. Refused with `WEFT_ERR_INVALID_ARGUMENT`
+ * before anything is read: an unknown `position_type` or `index_type`, a stride below one
+ * row or not a multiple of the element's alignment, a misaligned pointer, an extent past
+ * the address space, counts above the limits of `weft_mesh_new` (each message names the
+ * desc field); `WEFT_ERR_NULL_ARGUMENT` for a NULL `desc`, `out`, or buffer with a non-zero
+ * count. Then as `weft_mesh_new`: `WEFT_ERR_INVALID_MESH` for an empty mesh, an index out of
+ * range (naming the face) or a non-finite or huge coordinate (naming the vertex). On success
+ * `*out` receives a new handle to free with `weft_mesh_free`.
+ */
+enum weft_status weft_mesh_new_ex(const struct weft_mesh_desc *desc, struct weft_mesh **out);
 
 /**
  * Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
@@ -1086,7 +1217,13 @@ void weft_polylines_free(struct weft_polylines *polylines);
 size_t weft_polylines_count(const struct weft_polylines *polylines);
 
 /**
- * The number of points of polyline `index`; 0 for NULL or an index out of range.
+ * The number of points of polyline `index` (the rows `weft_polylines_points_uv` and
+ * `weft_polylines_points_3d` write); 0 for NULL or an index out of range.
+ */
+size_t weft_polylines_point_count(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * The same as `weft_polylines_point_count` (the name of 0.1.0, kept for the ABI).
  */
 size_t weft_polylines_length(const struct weft_polylines *polylines, size_t index);
 
@@ -1107,23 +1244,24 @@ uint32_t weft_polylines_axis(const struct weft_polylines *polylines, size_t inde
 double weft_polylines_level(const struct weft_polylines *polylines, size_t index);
 
 /**
- * Copies the uv points of polyline `index` into `points_out` (`point_capacity x 2`
- * doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `point_capacity` is below
- * `weft_polylines_length`, `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
+ * Copies the uv points of polyline `index` into `points_out` (`capacity x 2` doubles).
+ * Count: `weft_polylines_point_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the
+ * count. `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
  */
 enum weft_status weft_polylines_points_uv(const struct weft_polylines *polylines,
                                           size_t index,
                                           double *points_out,
-                                          size_t point_capacity);
+                                          size_t capacity);
 
 /**
- * Copies the 3D points of polyline `index` into `points_out` (`point_capacity x 3`
- * doubles); otherwise as `weft_polylines_points_uv`.
+ * Copies the 3D points of polyline `index` into `points_out` (`capacity x 3` doubles).
+ * Count: `weft_polylines_point_count`. Otherwise as `weft_polylines_points_uv`.
  */
 enum weft_status weft_polylines_points_3d(const struct weft_polylines *polylines,
                                           size_t index,
                                           double *points_out,
-                                          size_t point_capacity);
+                                          size_t capacity);
 
 /**
  * Computes the Chebyshev net of the flattening `uv` (`vertex_count x 2` doubles) of `mesh`
@@ -1165,30 +1303,30 @@ size_t weft_net_node_count(const struct weft_net *net);
 size_t weft_net_edge_count(const struct weft_net *net);
 
 /**
- * Copies the 3D node positions into `out` (`node_capacity x 3` doubles);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `node_capacity < weft_net_node_count(net)`.
+ * Copies the 3D node positions into `out` (`capacity x 3` doubles).
+ * Count: `weft_net_node_count`. The getter protocol of the header's preamble: (NULL, 0) is
+ * a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
-enum weft_status weft_net_nodes_3d(const struct weft_net *net, double *out, size_t node_capacity);
+enum weft_status weft_net_nodes_3d(const struct weft_net *net, double *out, size_t capacity);
 
 /**
- * Copies the uv node positions into `out` (`node_capacity x 2` doubles); otherwise as
+ * Copies the uv node positions into `out` (`capacity x 2` doubles).
+ * Count: `weft_net_node_count`. Otherwise as `weft_net_nodes_3d`.
+ */
+enum weft_status weft_net_nodes_uv(const struct weft_net *net, double *out, size_t capacity);
+
+/**
+ * Copies the node labels (i, j) into `out` (`capacity x 2` int64): node (i, j) lies where
+ * u = i h + offset_u and v = j h + offset_v. Count: `weft_net_node_count`. Otherwise as
  * `weft_net_nodes_3d`.
  */
-enum weft_status weft_net_nodes_uv(const struct weft_net *net, double *out, size_t node_capacity);
+enum weft_status weft_net_node_labels(const struct weft_net *net, int64_t *out, size_t capacity);
 
 /**
- * Copies the node labels (i, j) into `out` (`node_capacity x 2` int64): node (i, j) lies
- * where u = i h + offset_u and v = j h + offset_v; otherwise as `weft_net_nodes_3d`.
+ * Copies the edges into `out` (`capacity x 2` node indices). Count: `weft_net_edge_count`.
+ * Otherwise as `weft_net_nodes_3d`.
  */
-enum weft_status weft_net_node_labels(const struct weft_net *net,
-                                      int64_t *out,
-                                      size_t node_capacity);
-
-/**
- * Copies the edges into `out` (`edge_capacity x 2` node indices);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `edge_capacity < weft_net_edge_count(net)`.
- */
-enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t edge_capacity);
+enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t capacity);
 
 /**
  * The default options: Chebyshev, 1000 iterations, motion tolerance 1e-4,
@@ -1294,15 +1432,16 @@ size_t weft_solver_triangle_count(const struct weft_solver *solver);
 uint32_t weft_solver_iterations(const struct weft_solver *solver);
 
 /**
- * Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
- * at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
- * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e. before the first
- * `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or `weft_solver_flatten`
- * (the message says so).
+ * Copies the current uv into `uv_out` (`capacity x 2` doubles, u v per vertex;
+ * unreferenced vertices at (0, 0)). Count: `weft_solver_vertex_count`. The getter protocol
+ * of the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e.
+ * before the first `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or
+ * `weft_solver_flatten` (the message says so).
  */
 enum weft_status weft_solver_get_uv(const struct weft_solver *solver,
                                     double *uv_out,
-                                    size_t vertex_count);
+                                    size_t capacity);
 
 /**
  * Writes to `*out` where the warp of the current uv runs against the grain.
@@ -1327,40 +1466,46 @@ enum weft_status weft_solver_error(const struct weft_solver *solver,
 enum weft_status weft_solver_overlaps(const struct weft_solver *solver, uint32_t *out_count);
 
 /**
- * Writes the Chebyshev error D^2 of every face (`triangle_count` doubles, infinite for a
- * collapsed face); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the Chebyshev error D^2 of every face (`capacity` doubles, infinite for a
+ * collapsed face). Count: `weft_solver_triangle_count`. Otherwise as `weft_solver_get_uv`'s
+ * protocol.
  */
 enum weft_status weft_solver_face_errors(const struct weft_solver *solver,
                                          double *out,
-                                         size_t triangle_count);
+                                         size_t capacity);
 
 /**
- * Writes the shear angle |90 deg - yarn angle| of every face in degrees (`triangle_count`
- * doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the shear angle |90 deg - yarn angle| of every face in degrees (`capacity`
+ * doubles). Count: `weft_solver_triangle_count`.
  */
 enum weft_status weft_solver_shear_angles(const struct weft_solver *solver,
                                           double *out_deg,
-                                          size_t triangle_count);
+                                          size_t capacity);
 
 /**
- * Writes the fabric measures of every face (`triangle_count` entries);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the fabric measures of every face (`capacity` entries).
+ * Count: `weft_solver_triangle_count`.
  */
 enum weft_status weft_solver_face_metrics(const struct weft_solver *solver,
                                           struct weft_face_metrics *out,
-                                          size_t triangle_count);
+                                          size_t capacity);
 
 /**
  * The number of entries `weft_solver_objective_history` writes: the objective of the start
  * uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
  */
+size_t weft_solver_objective_history_count(const struct weft_solver *solver);
+
+/**
+ * The same as `weft_solver_objective_history_count` (the name of 0.1.0, kept for the ABI).
+ */
 size_t weft_solver_objective_history_length(const struct weft_solver *solver);
 
 /**
- * Writes the local-global objective history since the last start
- * (`weft_solver_objective_history_length(solver)` doubles, non-increasing);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when the
- * history is empty.
+ * Writes the local-global objective history since the last start (`capacity` doubles,
+ * non-increasing). Count: `weft_solver_objective_history_count`. The getter protocol of the
+ * header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count.
  */
 enum weft_status weft_solver_objective_history(const struct weft_solver *solver,
                                                double *out,

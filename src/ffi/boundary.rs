@@ -520,11 +520,18 @@ mod tests {
         let query = unsafe { write_array(std::ptr::null_mut(), 0, 3, &rows, || [1.0; 6]) };
         assert_eq!(query, Ok(()), "(NULL, 0) is a size query");
         let null = unsafe { write_array(std::ptr::null_mut(), 1, 3, &rows, || [1.0; 6]) };
-        assert_eq!(null.unwrap_err().status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        assert_eq!(
+            null.unwrap_err().status,
+            weft_status::WEFT_ERR_NULL_ARGUMENT
+        );
         let mut long = [7.0f64; 8];
         unsafe { write_array(long.as_mut_ptr(), 4, 3, &rows, || [1.0; 6]) }.unwrap();
         assert_eq!(long, [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 7.0, 7.0]);
         let wrong = unsafe { uv_rows(std::ptr::null(), 4, 3, "the mesh") }.unwrap_err();
-        assert_eq!(wrong.status, weft_status::WEFT_ERR_INVALID_ARGUMENT, "count before NULL");
+        assert_eq!(
+            wrong.status,
+            weft_status::WEFT_ERR_INVALID_ARGUMENT,
+            "count before NULL"
+        );
     }
 }

@@ -390,9 +390,15 @@ pub unsafe extern "C" fn weft_deformer_get_positions(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let x = unsafe { reference(deformer, "deformer") }?.inner.positions();
+        let x = unsafe { reference(deformer, "deformer") }?
+            .inner
+            .positions();
         let rows = Rows::new("positions_out", 3, "vertices", "weft_deformer_vertex_count");
-        unsafe { write_array(positions_out, capacity, x.len(), &rows, || x.iter().flatten().copied()) }
+        unsafe {
+            write_array(positions_out, capacity, x.len(), &rows, || {
+                x.iter().flatten().copied()
+            })
+        }
     })
 }
 

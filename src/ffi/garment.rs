@@ -1,8 +1,8 @@
 //! `weft_garment`: pieces and seams flattened jointly (seams of equal uv length).
 
 use super::boundary::{
-    check_buffer, ffi_call, ffi_value, output, query, reference, reference_mut, slice, write_array, Failure,
-    Rows,
+    check_buffer, ffi_call, ffi_value, output, query, reference, reference_mut, slice, write_array,
+    Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -219,7 +219,10 @@ pub unsafe extern "C" fn weft_garment_piece_vertex_count(
 ) -> usize {
     unsafe {
         query(garment, "garment", 0, |g| {
-            g.inner.pieces.get(piece).map_or(0, |p| p.mesh.vertex_count())
+            g.inner
+                .pieces
+                .get(piece)
+                .map_or(0, |p| p.mesh.vertex_count())
         })
     }
 }
@@ -247,7 +250,11 @@ pub unsafe extern "C" fn weft_garment_get_uv(
             ))
         })?;
         let rows = Rows::new("uv_out", 2, "vertices", "weft_garment_piece_vertex_count");
-        unsafe { write_array(uv_out, capacity, p.uv.len(), &rows, || p.uv.iter().flatten().copied()) }
+        unsafe {
+            write_array(uv_out, capacity, p.uv.len(), &rows, || {
+                p.uv.iter().flatten().copied()
+            })
+        }
     })
 }
 

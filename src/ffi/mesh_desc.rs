@@ -80,13 +80,13 @@ struct Element {
 /// The byte stride of a strided array, checked: `stride` 0 means packed; otherwise at
 /// least one row of three elements and a multiple of the element's alignment; the pointer
 /// aligned; the whole extent `(count - 1) * stride + row` within `isize::MAX`. Every
-/// failure names the desc field.
+/// failure names the desc field (`field` the stride's prefix, `array` the pointer).
 fn checked_stride(
     ptr: *const c_void,
     stride: usize,
     count: usize,
     element: &Element,
-    field: &str,
+    (field, array): (&str, &str),
 ) -> Result<usize, Failure> {
     let row = 3 * element.size;
     let stride = if stride == 0 { row } else { stride };
@@ -103,11 +103,11 @@ fn checked_stride(
         )));
     }
     if count > 0 && ptr.is_null() {
-        return Err(Failure::null(&format!("desc.{field}s")));
+        return Err(Failure::null(&format!("desc.{array}")));
     }
     if (ptr as usize) % element.size != 0 {
         return Err(Failure::invalid(format!(
-            "desc.{field}s is not aligned to {} bytes (the alignment of {})",
+            "desc.{array} is not aligned to {} bytes (the alignment of {})",
             element.size, element.name
         )));
     }
@@ -116,7 +116,7 @@ fn checked_stride(
         .map_or(Some(0), |last| last.checked_mul(stride)?.checked_add(row));
     if extent.map_or(true, |bytes| bytes > isize::MAX as usize) {
         return Err(Failure::invalid(format!(
-            "desc.{field}s: {count} rows at a stride of {stride} bytes exceed the address space"
+            "desc.{array}: {count} rows at a stride of {stride} bytes exceed the address space"
         )));
     }
     Ok(stride)
@@ -127,7 +127,12 @@ fn checked_stride(
 /// # Safety
 /// `base` is aligned for `T`, `stride` a multiple of its alignment, and the row lies in the
 /// caller's buffer (checked by [`checked_stride`] against the caller's count).
-unsafe fn row<T: Copy, U>(base: *const c_void, stride: usize, i: usize, f: impl Fn(T) -> U) -> [U; 3] {
+unsafe fn row<T: Copy, U>(
+    base: *const c_void,
+    stride: usize,
+    i: usize,
+    f: impl Fn(T) -> U,
+) -> [U; 3] {
     // SAFETY: in bounds and aligned by the caller's contract and `checked_stride`.
     let p = unsafe { base.cast::<u8>().add(i * stride).cast::<T>() };
     std::array::from_fn(|k| f(unsafe { p.add(k).read() }))
@@ -151,8 +156,18 @@ pub unsafe extern "C" fn weft_mesh_new_ex(
     ffi_call(|| {
         let out = output(out, "out")?;
         let d = *unsafe { reference(desc, "desc") }?;
-        values(d.vertex_count, MAX_VERTICES, "desc.vertex_count", "vertices")?;
-        values(d.triangle_count, MAX_TRIANGLES, "desc.triangle_count", "triangles")?;
+        values(
+            d.vertex_count,
+            MAX_VERTICES,
+            "desc.vertex_count",
+            "vertices",
+        )?;
+        values(
+            d.triangle_count,
+            MAX_TRIANGLES,
+            "desc.triangle_count",
+            "triangles",
+        )?;
         let scalar = match d.position_type.0 {
             t if t == weft_scalar_type::F64 as u32 => weft_scalar_type::F64,
             t if t == weft_scalar_type::F32 as u32 => weft_scalar_type::F32,
@@ -173,16 +188,35 @@ pub unsafe extern "C" fn weft_mesh_new_ex(
         };
         let (nv, nt) = (d.vertex_count, d.triangle_count);
         let position = match scalar {
-            weft_scalar_type::F64 => Element { size: 8, name: "double" },
-            weft_scalar_type::F32 => Element { size: 4, name: "float" },
+            weft_scalar_type::F64 => Element {
+                size: 8,
+                name: "double",
+            },
+            weft_scalar_type::F32 => Element {
+                size: 4,
+                name: "float",
+            },
         };
         let corner = match index {
-            weft_index_type::U32 => Element { size: 4, name: "uint32_t" },
-            weft_index_type::U16 => Element { size: 2, name: "uint16_t" },
+            weft_index_type::U32 => Element {
+                size: 4,
+                name: "uint32_t",
+            },
+            weft_index_type::U16 => Element {
+                size: 2,
+                name: "uint16_t",
+            },
         };
-        let ps = checked_stride(d.positions, d.position_stride, nv, &position, "position")?;
-        let is = checked_stride(d.indices, d.index_stride, nt, &corner, "index")?;
-        let mut positions = crate::fallible::try_with_capacity(nv, "the copy of the mesh positions")?;
+        let ps = checked_stride(
+            d.positions,
+            d.position_stride,
+            nv,
+            &position,
+            ("position", "positions"),
+        )?;
+        let is = checked_stride(d.indices, d.index_stride, nt, &corner, ("index", "indices"))?;
+        let mut positions =
+            crate::fallible::try_with_capacity(nv, "the copy of the mesh positions")?;
         for v in 0..nv {
             // SAFETY: v < vertex_count; layout checked by `checked_stride`.
             positions.push(match scalar {
@@ -190,7 +224,8 @@ pub unsafe extern "C" fn weft_mesh_new_ex(
                 weft_scalar_type::F32 => unsafe { row::<f32, f64>(d.positions, ps, v, f64::from) },
             });
         }
-        let mut triangles = crate::fallible::try_with_capacity(nt, "the copy of the mesh triangles")?;
+        let mut triangles =
+            crate::fallible::try_with_capacity(nt, "the copy of the mesh triangles")?;
         for t in 0..nt {
             // SAFETY: t < triangle_count; layout checked by `checked_stride`.
             triangles.push(match index {

@@ -2,8 +2,7 @@
 //! isoline crossings): construction from (mesh, uv) or from a solver, queries, `_free`.
 
 use super::boundary::{
-    ffi_call, ffi_value, free_handle, output, query, reference, uv_rows, write_array, Failure,
-    Rows,
+    ffi_call, ffi_value, free_handle, output, query, reference, uv_rows, write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -208,7 +207,11 @@ fn copy_points<const N: usize>(
         })?;
         let points = pick(line);
         let rows = Rows::new("points_out", N, "points", "weft_polylines_point_count");
-        unsafe { write_array(out, capacity, points.len(), &rows, || points.iter().flatten().copied()) }
+        unsafe {
+            write_array(out, capacity, points.len(), &rows, || {
+                points.iter().flatten().copied()
+            })
+        }
     })
 }
 
@@ -327,7 +330,11 @@ fn net_array<T: Copy, const N: usize>(
         let n = unsafe { reference(net, "net") }?;
         let values = pick(&n.net);
         let rows = Rows::new("out", N, unit, count);
-        unsafe { write_array(out, capacity, values.len(), &rows, || values.iter().flatten().copied()) }
+        unsafe {
+            write_array(out, capacity, values.len(), &rows, || {
+                values.iter().flatten().copied()
+            })
+        }
     })
 }
 
@@ -376,5 +383,7 @@ pub unsafe extern "C" fn weft_net_edges(
     out: *mut u32,
     capacity: usize,
 ) -> weft_status {
-    net_array(net, out, capacity, ("edges", "weft_net_edge_count"), |n| &n.edges)
+    net_array(net, out, capacity, ("edges", "weft_net_edge_count"), |n| {
+        &n.edges
+    })
 }

@@ -1,8 +1,8 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_buffer, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut, uv_rows,
-    write_array, BusyGuard, Failure, Rows,
+    check_buffer, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
+    uv_rows, write_array, BusyGuard, Failure, Rows,
 };
 use super::constraints::weft_constraints;
 use super::mesh::weft_mesh;
@@ -499,7 +499,11 @@ pub unsafe extern "C" fn weft_solver_get_uv(
         }
         let uv = s.inner.uv();
         let rows = Rows::new("uv_out", 2, "vertices", "weft_solver_vertex_count");
-        unsafe { write_array(uv_out, capacity, uv.len(), &rows, || uv.iter().flatten().copied()) }
+        unsafe {
+            write_array(uv_out, capacity, uv.len(), &rows, || {
+                uv.iter().flatten().copied()
+            })
+        }
     })
 }
 
@@ -677,6 +681,10 @@ pub unsafe extern "C" fn weft_solver_objective_history(
         let s = unsafe { reference(solver, "solver") }?;
         let history = s.inner.objective_history();
         let rows = Rows::new("out", 1, "entries", "weft_solver_objective_history_count");
-        unsafe { write_array(out, capacity, history.len(), &rows, || history.iter().copied()) }
+        unsafe {
+            write_array(out, capacity, history.len(), &rows, || {
+                history.iter().copied()
+            })
+        }
     })
 }

@@ -405,11 +405,14 @@ impl<T: Scalar> SparseCholesky<T> {
             .saturating_add(solve_req.size_bytes())
             .saturating_add(column_req.size_bytes().saturating_mul(max_rhs));
         ensure_available(peak, "the sparse Cholesky factor and its workspaces")?;
-        let mut values = try_vec(symbolic.len_val(), T::zero_value(), "the sparse Cholesky factor")?;
+        let mut values = try_vec(
+            symbolic.len_val(),
+            T::zero_value(),
+            "the sparse Cholesky factor",
+        )?;
         let a = SparseColMatRef::new(pattern, &matrix.values);
-        let mut factor_mem = MemBuffer::try_new(factor_req).map_err(|_| {
-            out_of_memory("the factorisation workspace", factor_req.size_bytes())
-        })?;
+        let mut factor_mem = MemBuffer::try_new(factor_req)
+            .map_err(|_| out_of_memory("the factorisation workspace", factor_req.size_bytes()))?;
         symbolic
             .factorize_numeric_llt::<T>(
                 &mut values,

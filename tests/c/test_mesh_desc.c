@@ -156,6 +156,9 @@ static void test_bad_descs(void) {
     d.positions = (const char *)p + 2;
     EXPECT(weft_mesh_new_ex(&d, &m), WEFT_ERR_INVALID_ARGUMENT, "desc.positions", "aligned");
     d = good;
+    d.indices = (const char *)t + 1;
+    EXPECT(weft_mesh_new_ex(&d, &m), WEFT_ERR_INVALID_ARGUMENT, "desc.indices is not aligned", "uint16_t");
+    d = good;
     d.position_type = (weft_scalar_type)7;
     EXPECT(weft_mesh_new_ex(&d, &m), WEFT_ERR_INVALID_ARGUMENT, "desc.position_type 7", NULL);
     d = good;

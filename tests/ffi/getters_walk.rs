@@ -104,9 +104,12 @@ fn every_getter_follows_the_protocol_and_is_walked_by_the_c_test() {
                 "{}: its documentation names no `_count` function (\"Count: weft_..._count.\")",
                 d.name
             )),
-            Some(c) if !c.ends_with("_count") || !names.contains(&c.as_str()) => problems.push(
-                format!("{}: its count function `{c}` is not a `_count` function of the header", d.name),
-            ),
+            Some(c) if !c.ends_with("_count") || !names.contains(&c.as_str()) => {
+                problems.push(format!(
+                    "{}: its count function `{c}` is not a `_count` function of the header",
+                    d.name
+                ))
+            }
             Some(_) => {}
         }
         if !walk.contains(&format!("{}(", d.name)) {
@@ -144,7 +147,10 @@ fn the_parser_reads_a_declaration_its_doc_and_its_count() {
     assert_eq!(d.len(), 1);
     assert_eq!(d[0].name, "weft_net_edges");
     assert_eq!(
-        d[0].params.iter().map(|p| param_name(p)).collect::<Vec<_>>(),
+        d[0].params
+            .iter()
+            .map(|p| param_name(p))
+            .collect::<Vec<_>>(),
         ["net", "out", "capacity"]
     );
     assert_eq!(

@@ -96,8 +96,14 @@ fn float_strided_u16_input_is_weft_mesh_new_bit_for_bit() {
         );
         let n = vertices.len();
         let (mut pa, mut pb) = (vec![0.0; 3 * n], vec![1.0; 3 * n]);
-        assert_eq!(weft_mesh_get_positions(ex, pa.as_mut_ptr(), n), weft_status::WEFT_OK);
-        assert_eq!(weft_mesh_get_positions(plain, pb.as_mut_ptr(), n), weft_status::WEFT_OK);
+        assert_eq!(
+            weft_mesh_get_positions(ex, pa.as_mut_ptr(), n),
+            weft_status::WEFT_OK
+        );
+        assert_eq!(
+            weft_mesh_get_positions(plain, pb.as_mut_ptr(), n),
+            weft_status::WEFT_OK
+        );
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&pa), bits(&pb), "the positions differ");
         let (mut ta, mut tb) = (vec![0u32; 3 * faces.len()], vec![1u32; 3 * faces.len()]);

@@ -173,6 +173,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_status_name": (c_char_p, [c_int]),
     # mesh
     "weft_mesh_new": (_S, [_D, c_size_t, _U32, c_size_t, _PP]),
+    "weft_mesh_new_ex": (_S, [_P, _PP]),  # const weft_mesh_desc *
     "weft_mesh_from_obj": (_S, [c_char_p, _PP]),
     "weft_mesh_from_file": (_S, [c_char_p, _PP]),
     "weft_mesh_free": (None, [_P]),
@@ -213,6 +214,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_solver_shear_angles": (_S, [_P, _D, c_size_t]),
     "weft_solver_face_metrics": (_S, [_P, POINTER(FaceMetrics), c_size_t]),
     "weft_solver_objective_history_length": (c_size_t, [_P]),
+    "weft_solver_objective_history_count": (c_size_t, [_P]),
     "weft_solver_objective_history": (_S, [_P, _D, c_size_t]),
     # garment
     "weft_garment_new": (_S, [_PP]),
@@ -225,6 +227,9 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     ),
     "weft_garment_solve": (_S, [_P]),
     "weft_garment_get_uv": (_S, [_P, c_size_t, _D, c_size_t]),
+    "weft_garment_piece_count": (c_size_t, [_P]),
+    "weft_garment_seam_count": (c_size_t, [_P]),
+    "weft_garment_piece_vertex_count": (c_size_t, [_P, c_size_t]),
     "weft_garment_seam_report": (_S, [_P, c_size_t, POINTER(SeamReport)]),
     # isolines / net
     "weft_isolines_from_uv": (_S, [_P, _D, c_size_t, c_uint32, c_double, c_double, _PP]),
@@ -232,6 +237,7 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
     "weft_polylines_free": (None, [_P]),
     "weft_polylines_count": (c_size_t, [_P]),
     "weft_polylines_length": (c_size_t, [_P, c_size_t]),
+    "weft_polylines_point_count": (c_size_t, [_P, c_size_t]),
     "weft_polylines_is_closed": (c_bool, [_P, c_size_t]),
     "weft_polylines_axis": (c_uint32, [_P, c_size_t]),
     "weft_polylines_level": (c_double, [_P, c_size_t]),
