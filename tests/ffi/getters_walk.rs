@@ -57,7 +57,7 @@ fn declarations(header: &str) -> Vec<Declaration> {
 /// The name of a C parameter declaration such as `const double *uv`.
 fn param_name(param: &str) -> &str {
     param
-        .rsplit(|c: char| c == ' ' || c == '*')
+        .rsplit([' ', '*'])
         .next()
         .unwrap_or(param)
 }
