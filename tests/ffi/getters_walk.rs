@@ -56,10 +56,7 @@ fn declarations(header: &str) -> Vec<Declaration> {
 
 /// The name of a C parameter declaration such as `const double *uv`.
 fn param_name(param: &str) -> &str {
-    param
-        .rsplit([' ', '*'])
-        .next()
-        .unwrap_or(param)
+    param.rsplit([' ', '*']).next().unwrap_or(param)
 }
 
 /// The function named after "Count:" in a getter's documentation.
