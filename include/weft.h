@@ -12,16 +12,31 @@
  *   its positions (gravity: those units per (time unit)^2, the time unit that of time_step).
  * - Arrays are flat and row-major: positions vertex_count x 3 doubles, triangles
  *   triangle_count x 3 uint32_t, uv vertex_count x 2 doubles, per-face outputs
- *   triangle_count entries. A (buffer, count) output whose count is below what is needed
- *   fails with WEFT_ERR_BUFFER_TOO_SMALL; the message says how much is needed.
+ *   triangle_count entries. An input array's count is checked before the array is read.
+ * - Getters (every function with a `capacity` parameter) follow one protocol: `capacity`
+ *   counts rows of the documented width (not values, not bytes); the number of rows needed
+ *   is returned by the `_count` function the getter's documentation names ("Count: ...");
+ *   (NULL, 0) is a size query that runs every other check and returns WEFT_OK without
+ *   writing; a capacity below the count is WEFT_ERR_BUFFER_TOO_SMALL and leaves the buffer
+ *   untouched (the message gives the count); an exact or longer buffer gets exactly count
+ *   rows, the rest untouched. NULL with a non-zero capacity is WEFT_ERR_NULL_ARGUMENT
+ *   unless the count is 0.
  * - Every pointer argument is either NULL or valid for the documented length. A NULL where
  *   a value is required is WEFT_ERR_NULL_ARGUMENT, never a crash; arguments documented as
  *   nullable may be NULL.
  * - Handles (weft_mesh, weft_constraints, weft_solver) are opaque, created by *_new (or
  *   *_from_*) and released by *_free; *_free(NULL) is a no-op. Solvers copy the mesh and
  *   constraints they are built from, which may be freed right after weft_solver_new.
- * - No function aborts, throws or unwinds: an internal error is caught and reported as
+ * - No function throws or unwinds: an internal error is caught and reported as
  *   WEFT_ERR_PANIC. The library never prints.
+ * - Out of memory: the large allocations (mesh copies, the solver's per-vertex and
+ *   per-face state, the sparse factor and its workspaces) are fallible and fail with
+ *   WEFT_ERR_OUT_OF_MEMORY, naming what and how many bytes; solver construction and the
+ *   numeric factorisation first check that their expected peak can be allocated. Small
+ *   allocations inside the Rust standard library, rayon and faer cannot report failure
+ *   (Rust aborts the process when one fails, and stable Rust offers no hook to change
+ *   that), so a process at the very edge of its memory can still abort; the checks make
+ *   a large request, which fails first, the usual case.
  *
  * Thread safety
  * - A function taking a const handle only reads it: several threads may call such
@@ -65,51 +80,6 @@
 /** Patch version of this header. */
 #define WEFT_VERSION_PATCH 0
 
-
-/**
- * `weft_export_options.units`: millimetres (the default).
- */
-#define WEFT_UNITS_MM 0
-
-/**
- * `weft_export_options.units`: centimetres.
- */
-#define WEFT_UNITS_CM 1
-
-/**
- * `weft_export_options.units`: inches.
- */
-#define WEFT_UNITS_IN 2
-
-/**
- * `weft_export_options.dxf_flavor`: named layers (CUT_LINE, SEW_LINE, GRAIN_LINE,
- * ISOLINES_U, ISOLINES_V, LABELS), R12 POLYLINE with bulges (the default).
- */
-#define WEFT_DXF_FLAVOR_PLAIN 0
-
-/**
- * `weft_export_options.dxf_flavor`: the AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain
- * line, 8 internal lines, 14 sew line), the piece as a block (as `astm` true).
- */
-#define WEFT_DXF_FLAVOR_ASTM 1
-
-/**
- * `weft_export_options.dxf_flavor`: the cut line alone as a closed LWPOLYLINE, for
- * OpenSCAD's `import()`.
- */
-#define WEFT_DXF_FLAVOR_OPENSCAD 2
-
-/**
- * `weft_export_options.svg_flavor`: every line (cut, sew, grain, isolines) and the labels
- * (the default).
- */
-#define WEFT_SVG_FLAVOR_PLAIN 0
-
-/**
- * `weft_export_options.svg_flavor`: the cut line alone, filled without stroke, for CAD
- * import (OpenSCAD, FreeCAD).
- */
-#define WEFT_SVG_FLAVOR_CAD 1
 
 /**
  * `axis` value of the isoline functions: lines of constant u (they follow weft yarns).
@@ -192,6 +162,16 @@ typedef enum weft_status {
    * a live preview call `weft_solver_step` in a loop and read the solver between calls.
    */
   WEFT_ERR_BUSY = 12,
+  /**
+   * A large allocation (a mesh copy, the solver's per-vertex or per-face state, the
+   * sparse system, its factor or a workspace) failed; the message says what and how many
+   * bytes. Nothing was created; the handles passed in are unchanged and usable. Small
+   * allocations inside the Rust standard library, rayon and faer (bookkeeping, the
+   * messages themselves) cannot report failure and still abort the process when they
+   * fail: to make that unlikely, a stage whose peak is known (solver construction, the
+   * numeric factorisation) first checks that its peak can be allocated.
+   */
+  WEFT_ERR_OUT_OF_MEMORY = 13,
 } weft_status;
 
 /**
@@ -242,6 +222,34 @@ typedef enum weft_stop_rule {
    */
   WEFT_STOP_RULE_MOTION = 1,
 } weft_stop_rule;
+
+/**
+ * The element type of `weft_mesh_desc::positions`.
+ */
+typedef enum weft_scalar_type {
+  /**
+   * `double` (the default, as `weft_mesh_new`).
+   */
+  WEFT_SCALAR_TYPE_F64 = 0,
+  /**
+   * `float`; converted exactly to double.
+   */
+  WEFT_SCALAR_TYPE_F32 = 1,
+} weft_scalar_type;
+
+/**
+ * The element type of `weft_mesh_desc::indices`.
+ */
+typedef enum weft_index_type {
+  /**
+   * `uint32_t` (the default, as `weft_mesh_new`).
+   */
+  WEFT_INDEX_TYPE_U32 = 0,
+  /**
+   * `uint16_t`.
+   */
+  WEFT_INDEX_TYPE_U16 = 1,
+} weft_index_type;
 
 /**
  * A set of constraints for a flattening: pinned uv positions and yarn lines (vertices
@@ -377,58 +385,6 @@ typedef struct weft_deform_report {
 } weft_deform_report;
 
 /**
- * What a pattern drawing holds and how it is scaled: the options of `weft export`. Always
- * start from `weft_export_options_default()` and change fields, so that fields added in
- * later versions get their defaults.
- */
-typedef struct weft_export_options {
-  /**
-   * The drawing unit, `WEFT_UNITS_MM` (default), `WEFT_UNITS_CM` or `WEFT_UNITS_IN`: the
-   * SVG width/height suffix and the DXF `$INSUNITS`.
-   */
-  uint32_t units;
-  /**
-   * Drawing units per uv unit (default 1; e.g. 1000 for a mesh in metres drawn in mm);
-   * positive and finite.
-   */
-  double scale;
-  /**
-   * DXF layers by the AAMA/ASTM D6673 convention (the `--astm` of the CLI; default
-   * false); contradicts `dxf_flavor` `WEFT_DXF_FLAVOR_OPENSCAD`.
-   */
-  bool astm;
-  /**
-   * The DXF dialect: `WEFT_DXF_FLAVOR_PLAIN` (default), `_ASTM` or `_OPENSCAD`.
-   */
-  uint32_t dxf_flavor;
-  /**
-   * The SVG drawing: `WEFT_SVG_FLAVOR_PLAIN` (default) or `WEFT_SVG_FLAVOR_CAD`.
-   */
-  uint32_t svg_flavor;
-  /**
-   * Seam allowance D in uv units (default 0 = none): the cut line is the outline offset
-   * outward by D with round corners, the outline becomes the sew line. Otherwise
-   * positive and finite.
-   */
-  double seam_allowance;
-  /**
-   * Spacing h of the u- and v-isolines drawn as internal lines, in uv units (default 0 =
-   * none). Otherwise positive and finite.
-   */
-  double isoline_spacing;
-  /**
-   * Level offsets of the u- and v-isolines: levels k h + offset (default 0).
-   */
-  double isoline_offset_u;
-  double isoline_offset_v;
-  /**
-   * The piece name (UTF-8, NUL-terminated; labels, the DXF block and `Piece Name:`
-   * text); NULL (the default) is "PIECE". Read during the call only.
-   */
-  const char *name;
-} weft_export_options;
-
-/**
  * One seam of a solved garment (lengths in mesh units).
  */
 typedef struct weft_seam_report {
@@ -455,22 +411,48 @@ typedef struct weft_seam_report {
 } weft_seam_report;
 
 /**
- * A stretch of a piece's boundary (see `weft_boundary_segment`); lengths in mesh units.
+ * The buffers of a mesh as the host holds them (the model is xatlas' `MeshDecl`). A
+ * zero-initialised desc with the two pointers and counts set describes the packed double /
+ * uint32 arrays of `weft_mesh_new`.
  */
-typedef struct weft_boundary_segment_report {
+typedef struct weft_mesh_desc {
   /**
-   * The length on the surface: the sum of the 3D lengths of its edges.
+   * Vertex v's x y z are the three consecutive `position_type` values at byte offset
+   * `v * position_stride`.
    */
-  double length_3d;
+  const void *positions;
   /**
-   * The length in the pattern: the sum of the uv lengths of its edges.
+   * `WEFT_SCALAR_TYPE_F64` (0) or `WEFT_SCALAR_TYPE_F32`.
    */
-  double length_uv;
+  weft_scalar_type position_type;
   /**
-   * The number of boundary edges it spans.
+   * Bytes from one vertex to the next; 0 = packed (3 x the element size). At least 3 x
+   * the element size and a multiple of the element's alignment.
    */
-  size_t edge_count;
-} weft_boundary_segment_report;
+  size_t position_stride;
+  /**
+   * The number of vertices (at most 4294967295).
+   */
+  size_t vertex_count;
+  /**
+   * Triangle t's three corner indices are the consecutive `index_type` values at byte
+   * offset `t * index_stride`.
+   */
+  const void *indices;
+  /**
+   * `WEFT_INDEX_TYPE_U32` (0) or `WEFT_INDEX_TYPE_U16`.
+   */
+  weft_index_type index_type;
+  /**
+   * Bytes from one triangle to the next; 0 = packed (3 x the index size). At least 3 x
+   * the index size and a multiple of its alignment.
+   */
+  size_t index_stride;
+  /**
+   * The number of triangles (at most 1431655765).
+   */
+  size_t triangle_count;
+} weft_mesh_desc;
 
 /**
  * Progress callback, called after every iteration with the number of iterations since the
@@ -785,13 +767,13 @@ size_t weft_cut_vertex_count(const struct weft_cut *cut);
 size_t weft_cut_original_vertex_count(const struct weft_cut *cut);
 
 /**
- * Copies the vertex map into `map_out` (`vertex_capacity` uint32: per cut vertex, its
- * original vertex); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity` is below
- * `weft_cut_vertex_count`.
+ * Copies the vertex map into `map_out` (`capacity` uint32: per cut vertex, its original
+ * vertex). Count: `weft_cut_vertex_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_cut_get_vertex_map(const struct weft_cut *cut,
                                          uint32_t *map_out,
-                                         size_t vertex_capacity);
+                                         size_t capacity);
 
 /**
  * The number of seam pairs (cut edges); 0 for NULL or an uncut mesh.
@@ -799,15 +781,15 @@ enum weft_status weft_cut_get_vertex_map(const struct weft_cut *cut,
 size_t weft_cut_seam_pair_count(const struct weft_cut *cut);
 
 /**
- * Copies the seam pairs into `pairs_out` (`pair_capacity x 6` uint32 per pair: the
- * original edge a b in the seam's direction, the left side's cut vertices of a and b, the
- * right side's cut vertices of a and b). The left side is the face whose edge runs a -> b,
- * the right side the face running b -> a. Pairs are listed seam by seam, in path order.
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `pair_capacity` is below `weft_cut_seam_pair_count`.
+ * Copies the seam pairs into `pairs_out` (`capacity x 6` uint32 per pair: the original
+ * edge a b in the seam's direction, the left side's cut vertices of a and b, the right
+ * side's cut vertices of a and b). The left side is the face whose edge runs a -> b, the
+ * right side the face running b -> a. Pairs are listed seam by seam, in path order.
+ * Count: `weft_cut_seam_pair_count`. Otherwise as `weft_cut_get_vertex_map`.
  */
 enum weft_status weft_cut_get_seam_pairs(const struct weft_cut *cut,
                                          uint32_t *pairs_out,
-                                         size_t pair_capacity);
+                                         size_t capacity);
 
 /**
  * The number of seams (user seams first, then automatic ones); 0 for NULL.
@@ -815,29 +797,30 @@ enum weft_status weft_cut_get_seam_pairs(const struct weft_cut *cut,
 size_t weft_cut_seam_count(const struct weft_cut *cut);
 
 /**
- * Copies, per seam, its range of seam pairs into `ranges_out` (`seam_capacity x 2` size_t:
+ * Copies, per seam, its range of seam pairs into `ranges_out` (`capacity x 2` size_t:
  * first pair index, pair count) and whether it is a user seam into `is_user_out`
- * (`seam_capacity` bools; may be NULL). `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is
- * below `weft_cut_seam_count`.
+ * (`capacity` bools; may be NULL). Count: `weft_cut_seam_count`. Otherwise as
+ * `weft_cut_get_vertex_map` (both buffers are checked before either is written).
  */
 enum weft_status weft_cut_get_seams(const struct weft_cut *cut,
                                     size_t *ranges_out,
                                     bool *is_user_out,
-                                    size_t seam_capacity);
+                                    size_t capacity);
 
 /**
  * The seam report of a flattening `uv` of the cut mesh (`vertex_count x 2` doubles;
- * `vertex_count` must equal `weft_cut_vertex_count`): per seam 4 doubles in `report_out`
- * (`seam_capacity x 4`): the 3D length, the uv length of the left side, of the right side,
- * and left minus right. Sewn seams match when the difference is 0.
- * `WEFT_ERR_INVALID_ARGUMENT` for a wrong vertex count or a non-finite uv (naming the
- * vertex), `WEFT_ERR_BUFFER_TOO_SMALL` when `seam_capacity` is below `weft_cut_seam_count`.
+ * `vertex_count` must equal `weft_cut_vertex_count`, checked before `uv` is read): per
+ * seam 4 doubles in `report_out` (`capacity x 4`): the 3D length, the uv length of the
+ * left side, of the right side, and left minus right. Sewn seams match when the
+ * difference is 0. Count: `weft_cut_seam_count`. `WEFT_ERR_INVALID_ARGUMENT` for a wrong
+ * vertex count or a non-finite uv (naming the vertex, also for a size query); otherwise
+ * as `weft_cut_get_vertex_map`.
  */
 enum weft_status weft_cut_seam_report(const struct weft_cut *cut,
                                       const double *uv,
                                       size_t vertex_count,
                                       double *report_out,
-                                      size_t seam_capacity);
+                                      size_t capacity);
 
 /**
  * Writes the original mesh with the flattening `uv` of the cut mesh (`vertex_count x 2`
@@ -966,12 +949,13 @@ size_t weft_deformer_vertex_count(const struct weft_deformer *deformer);
 size_t weft_deformer_triangle_count(const struct weft_deformer *deformer);
 
 /**
- * Copies the current positions into `positions_out` (`vertex_count x 3` doubles);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
+ * Copies the current positions into `positions_out` (`capacity x 3` doubles).
+ * Count: `weft_deformer_vertex_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_deformer_get_positions(const struct weft_deformer *deformer,
                                              double *positions_out,
-                                             size_t vertex_count);
+                                             size_t capacity);
 
 /**
  * Replaces the current positions (`vertex_count x 3` finite doubles, `vertex_count` equal
@@ -982,151 +966,22 @@ enum weft_status weft_deformer_set_positions(struct weft_deformer *deformer,
                                              size_t vertex_count);
 
 /**
- * Writes the yarn stretch of every face of the current positions: `triangle_count x 2`
- * doubles (length on the surface of a unit step along u, then along v; 1 = no stretch);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the yarn stretch of every face of the current positions: `capacity x 2` doubles
+ * (length on the surface of a unit step along u, then along v; 1 = no stretch).
+ * Count: `weft_deformer_triangle_count`. Otherwise as `weft_deformer_get_positions`.
  */
 enum weft_status weft_deformer_face_stretch(const struct weft_deformer *deformer,
                                             double *out,
-                                            size_t triangle_count);
+                                            size_t capacity);
 
 /**
  * Writes the shear angle |90 deg - yarn angle| of every face of the current positions in
- * degrees (`triangle_count` doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is
- * below the mesh's.
+ * degrees (`capacity` doubles). Count: `weft_deformer_triangle_count`. Otherwise as
+ * `weft_deformer_get_positions`.
  */
 enum weft_status weft_deformer_shear_angles(const struct weft_deformer *deformer,
                                             double *out_deg,
-                                            size_t triangle_count);
-
-/**
- * The default export options: millimetres, scale 1, plain DXF and SVG, no seam allowance,
- * no isolines, piece name "PIECE" (those of `weft export`).
- */
-struct weft_export_options weft_export_options_default(void);
-
-/**
- * Writes the pattern of the solver's current uv as SVG to `path` (NUL-terminated), as
- * `weft export --svg` does with the same options (`options` NULL: the defaults): the cut
- * line (the seam-allowance offset, or the outline), the sew line, the grain line, the
- * isolines and the labels, at true scale (`scale` drawing units per uv unit). The file is
- * replaced atomically: a failed write (`WEFT_ERR_IO`, naming the path) leaves an existing
- * file as it was. `WEFT_ERR_INVALID_ARGUMENT` for bad options, before the solver has a uv,
- * for a seam allowance or isoline spacing that is not positive and finite; `WEFT_ERR_NOT_DISK`
- * for a piece without exactly one boundary loop.
- */
-enum weft_status weft_export_svg(const struct weft_solver *solver,
-                                 const struct weft_export_options *options,
-                                 const char *path);
-
-/**
- * As `weft_export_svg` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
- * must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
- * the vertex) of `mesh`.
- */
-enum weft_status weft_export_svg_uv(const struct weft_mesh *mesh,
-                                    const double *uv,
-                                    size_t vertex_count,
-                                    const struct weft_export_options *options,
-                                    const char *path);
-
-/**
- * As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
- * terminating NUL; `*needed` receives their size (the text's length + 1). `buffer` NULL
- * with `capacity` 0 is the size query: only `*needed` is written. A `capacity` below the
- * size is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives the size; nothing is written).
- */
-enum weft_status weft_export_svg_to_buffer(const struct weft_solver *solver,
-                                           const struct weft_export_options *options,
-                                           char *buffer,
-                                           size_t capacity,
-                                           size_t *needed);
-
-/**
- * As `weft_export_svg_to_buffer` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
- */
-enum weft_status weft_export_svg_uv_to_buffer(const struct weft_mesh *mesh,
-                                              const double *uv,
-                                              size_t vertex_count,
-                                              const struct weft_export_options *options,
-                                              char *buffer,
-                                              size_t capacity,
-                                              size_t *needed);
-
-/**
- * Writes the pattern of the solver's current uv as ASCII DXF to `path`, as
- * `weft export --dxf` does with the same options: `dxf_flavor` / `astm` choose named
- * layers (R12), the AAMA/ASTM D6673 layers 1, 7, 8, 14 with the piece as a block named
- * after it (R12), or the cut line alone for OpenSCAD (R2000 LWPOLYLINE); `$INSUNITS` states
- * `units`. Errors as `weft_export_svg`, and `WEFT_ERR_INVALID_ARGUMENT` for an empty piece
- * name and for `astm` with `WEFT_DXF_FLAVOR_OPENSCAD`.
- */
-enum weft_status weft_export_dxf(const struct weft_solver *solver,
-                                 const struct weft_export_options *options,
-                                 const char *path);
-
-/**
- * As `weft_export_dxf` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
- */
-enum weft_status weft_export_dxf_uv(const struct weft_mesh *mesh,
-                                    const double *uv,
-                                    size_t vertex_count,
-                                    const struct weft_export_options *options,
-                                    const char *path);
-
-/**
- * As `weft_export_dxf`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
- */
-enum weft_status weft_export_dxf_to_buffer(const struct weft_solver *solver,
-                                           const struct weft_export_options *options,
-                                           char *buffer,
-                                           size_t capacity,
-                                           size_t *needed);
-
-/**
- * As `weft_export_dxf_to_buffer` for the flattening `uv` of `mesh`.
- */
-enum weft_status weft_export_dxf_uv_to_buffer(const struct weft_mesh *mesh,
-                                              const double *uv,
-                                              size_t vertex_count,
-                                              const struct weft_export_options *options,
-                                              char *buffer,
-                                              size_t capacity,
-                                              size_t *needed);
-
-/**
- * Writes the solver's mesh and current uv as Wavefront OBJ to `path`, as `weft flatten -o`
- * does: `v` = the 3D positions, `vt` = the uv (one per vertex, same order), `f a/a b/b c/c`,
- * numbers as the shortest text that reads back to the same double. Atomic as
- * `weft_export_svg`; `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
- */
-enum weft_status weft_export_obj(const struct weft_solver *solver, const char *path);
-
-/**
- * As `weft_export_obj` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
- */
-enum weft_status weft_export_obj_uv(const struct weft_mesh *mesh,
-                                    const double *uv,
-                                    size_t vertex_count,
-                                    const char *path);
-
-/**
- * As `weft_export_obj`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
- */
-enum weft_status weft_export_obj_to_buffer(const struct weft_solver *solver,
-                                           char *buffer,
-                                           size_t capacity,
-                                           size_t *needed);
-
-/**
- * As `weft_export_obj_to_buffer` for the flattening `uv` of `mesh`.
- */
-enum weft_status weft_export_obj_uv_to_buffer(const struct weft_mesh *mesh,
-                                              const double *uv,
-                                              size_t vertex_count,
-                                              char *buffer,
-                                              size_t capacity,
-                                              size_t *needed);
+                                            size_t capacity);
 
 /**
  * Creates an empty garment. On success `*out` receives a handle to free with
@@ -1192,15 +1047,32 @@ enum weft_status weft_garment_add_seam(struct weft_garment *garment,
 enum weft_status weft_garment_solve(struct weft_garment *garment);
 
 /**
- * Writes the cut uv of piece `piece` (`vertex_count x 2` doubles, u v per vertex; shrinkage
- * applied) to `uv_out`. `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the
- * piece's vertex count; `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or for a
- * piece out of range.
+ * The number of pieces added; 0 for NULL.
+ */
+size_t weft_garment_piece_count(const struct weft_garment *garment);
+
+/**
+ * The number of seams added; 0 for NULL.
+ */
+size_t weft_garment_seam_count(const struct weft_garment *garment);
+
+/**
+ * The vertex count of piece `piece` (the rows `weft_garment_get_uv` writes); 0 for NULL
+ * or a piece out of range.
+ */
+size_t weft_garment_piece_vertex_count(const struct weft_garment *garment, size_t piece);
+
+/**
+ * Writes the cut uv of piece `piece` (`capacity x 2` doubles, u v per vertex; shrinkage
+ * applied) to `uv_out`. Count: `weft_garment_piece_vertex_count`. The getter protocol of
+ * the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before `weft_garment_solve` or
+ * for a piece out of range.
  */
 enum weft_status weft_garment_get_uv(const struct weft_garment *garment,
                                      size_t piece,
                                      double *uv_out,
-                                     size_t vertex_count);
+                                     size_t capacity);
 
 /**
  * Writes the report of seam `seam` of the solved garment to `*out`.
@@ -1274,106 +1146,35 @@ size_t weft_mesh_triangle_count(const struct weft_mesh *mesh);
 enum weft_status weft_mesh_validate(const struct weft_mesh *mesh);
 
 /**
- * Copies the positions into `positions_out`, which holds `vertex_capacity x 3` doubles;
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_capacity < weft_mesh_vertex_count(mesh)`.
+ * Copies the positions into `positions_out` (`capacity x 3` doubles, x y z per vertex).
+ * Count: `weft_mesh_vertex_count`. The getter protocol of the header's preamble: (NULL, 0)
+ * is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
 enum weft_status weft_mesh_get_positions(const struct weft_mesh *mesh,
                                          double *positions_out,
-                                         size_t vertex_capacity);
+                                         size_t capacity);
 
 /**
- * Copies the triangles into `triangles_out`, which holds `triangle_capacity x 3` indices;
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_capacity < weft_mesh_triangle_count(mesh)`.
+ * Copies the triangles into `triangles_out` (`capacity x 3` vertex indices).
+ * Count: `weft_mesh_triangle_count`. Otherwise as `weft_mesh_get_positions`.
  */
 enum weft_status weft_mesh_get_triangles(const struct weft_mesh *mesh,
                                          uint32_t *triangles_out,
-                                         size_t triangle_capacity);
+                                         size_t capacity);
 
 /**
- * The outline of the piece of the solver's current uv: its boundary loop, counter-clockwise
- * in uv (the last point connects to the first and is not repeated), as mesh vertex indices
- * (`vertices_out`, `capacity` uint32) and uv points (`uv_out`, `capacity x 2` doubles);
- * `*needed` receives the number of points. Either array may be NULL (not wanted); both
- * NULL with `capacity` 0 is the size query. `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is
- * below the count; `WEFT_ERR_NOT_DISK` for a mesh without exactly one boundary loop;
- * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+ * Builds a mesh from the buffers `desc` describes (copied and converted exactly: floats to
+ * double, 16-bit indices to 32-bit), with the same result as `weft_mesh_new` on the same
+ * values in its packed layout, bit for bit. Refused with `WEFT_ERR_INVALID_ARGUMENT`
+ * before anything is read: an unknown `position_type` or `index_type`, a stride below one
+ * row or not a multiple of the element's alignment, a misaligned pointer, an extent past
+ * the address space, counts above the limits of `weft_mesh_new` (each message names the
+ * desc field); `WEFT_ERR_NULL_ARGUMENT` for a NULL `desc`, `out`, or buffer with a non-zero
+ * count. Then as `weft_mesh_new`: `WEFT_ERR_INVALID_MESH` for an empty mesh, an index out of
+ * range (naming the face) or a non-finite or huge coordinate (naming the vertex). On success
+ * `*out` receives a new handle to free with `weft_mesh_free`.
  */
-enum weft_status weft_outline(const struct weft_solver *solver,
-                              uint32_t *vertices_out,
-                              double *uv_out,
-                              size_t capacity,
-                              size_t *needed);
-
-/**
- * As `weft_outline` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
- * must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
- * the vertex) of `mesh`.
- */
-enum weft_status weft_outline_uv(const struct weft_mesh *mesh,
-                                 const double *uv,
-                                 size_t vertex_count,
-                                 uint32_t *vertices_out,
-                                 double *uv_out,
-                                 size_t capacity,
-                                 size_t *needed);
-
-/**
- * The seam-allowance offset of the piece of the solver's current uv: the outline offset
- * outward by `distance` (uv units, positive and finite) with round corners, every point at
- * distance exactly `distance` from the outline: the cut line `weft_export_svg` and
- * `weft_export_dxf` draw. A closed counter-clockwise polyline of rows (x, y, bulge) in
- * `out` (`capacity x 3` doubles; the last row connects to the first): the segment from
- * row i to row i + 1 is straight for bulge 0, else a circular arc with bulge = tan(sweep / 4)
- * (the DXF convention). `max_angle_deg` 0 keeps the arcs as bulges; a positive value splits
- * every arc into points no more than that angle apart (all bulges 0), for readers without
- * arcs (`weft_export_dxf` uses 5 for the ASTM flavour). `*needed` receives the row count;
- * `out` NULL with `capacity` 0 is the size query. Errors as `weft_outline`, and
- * `WEFT_ERR_INVALID_ARGUMENT` for a `distance` that is not positive and finite or a
- * negative or non-finite `max_angle_deg`.
- */
-enum weft_status weft_seam_allowance(const struct weft_solver *solver,
-                                     double distance,
-                                     double max_angle_deg,
-                                     double *out,
-                                     size_t capacity,
-                                     size_t *needed);
-
-/**
- * As `weft_seam_allowance` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
- */
-enum weft_status weft_seam_allowance_uv(const struct weft_mesh *mesh,
-                                        const double *uv,
-                                        size_t vertex_count,
-                                        double distance,
-                                        double max_angle_deg,
-                                        double *out,
-                                        size_t capacity,
-                                        size_t *needed);
-
-/**
- * The boundary report of an uncut piece: the stretch of its boundary from vertex
- * `from_vertex` to vertex `to_vertex`, following the outline (counter-clockwise in uv, the
- * order of `weft_outline`), with its length on the surface (3D) and in the pattern (uv)
- * and the number of edges, so a CAD tool can check the lengths of sides to be sewn.
- * `from_vertex == to_vertex` is the whole loop. Each length is the sum of its edge lengths,
- * so the lengths of adjacent stretches add up. `WEFT_ERR_INVALID_ARGUMENT` naming the
- * vertex when either is out of range or not on the boundary; otherwise errors as
- * `weft_outline`. On success `*out` receives the report.
- */
-enum weft_status weft_boundary_segment(const struct weft_solver *solver,
-                                       uint32_t from_vertex,
-                                       uint32_t to_vertex,
-                                       struct weft_boundary_segment_report *out);
-
-/**
- * As `weft_boundary_segment` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
- */
-enum weft_status weft_boundary_segment_uv(const struct weft_mesh *mesh,
-                                          const double *uv,
-                                          size_t vertex_count,
-                                          uint32_t from_vertex,
-                                          uint32_t to_vertex,
-                                          struct weft_boundary_segment_report *out);
+enum weft_status weft_mesh_new_ex(const struct weft_mesh_desc *desc, struct weft_mesh **out);
 
 /**
  * Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
@@ -1416,7 +1217,13 @@ void weft_polylines_free(struct weft_polylines *polylines);
 size_t weft_polylines_count(const struct weft_polylines *polylines);
 
 /**
- * The number of points of polyline `index`; 0 for NULL or an index out of range.
+ * The number of points of polyline `index` (the rows `weft_polylines_points_uv` and
+ * `weft_polylines_points_3d` write); 0 for NULL or an index out of range.
+ */
+size_t weft_polylines_point_count(const struct weft_polylines *polylines, size_t index);
+
+/**
+ * The same as `weft_polylines_point_count` (the name of 0.1.0, kept for the ABI).
  */
 size_t weft_polylines_length(const struct weft_polylines *polylines, size_t index);
 
@@ -1437,23 +1244,24 @@ uint32_t weft_polylines_axis(const struct weft_polylines *polylines, size_t inde
 double weft_polylines_level(const struct weft_polylines *polylines, size_t index);
 
 /**
- * Copies the uv points of polyline `index` into `points_out` (`point_capacity x 2`
- * doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `point_capacity` is below
- * `weft_polylines_length`, `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
+ * Copies the uv points of polyline `index` into `points_out` (`capacity x 2` doubles).
+ * Count: `weft_polylines_point_count`. The getter protocol of the header's preamble:
+ * (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the
+ * count. `WEFT_ERR_INVALID_ARGUMENT` for an index out of range.
  */
 enum weft_status weft_polylines_points_uv(const struct weft_polylines *polylines,
                                           size_t index,
                                           double *points_out,
-                                          size_t point_capacity);
+                                          size_t capacity);
 
 /**
- * Copies the 3D points of polyline `index` into `points_out` (`point_capacity x 3`
- * doubles); otherwise as `weft_polylines_points_uv`.
+ * Copies the 3D points of polyline `index` into `points_out` (`capacity x 3` doubles).
+ * Count: `weft_polylines_point_count`. Otherwise as `weft_polylines_points_uv`.
  */
 enum weft_status weft_polylines_points_3d(const struct weft_polylines *polylines,
                                           size_t index,
                                           double *points_out,
-                                          size_t point_capacity);
+                                          size_t capacity);
 
 /**
  * Computes the Chebyshev net of the flattening `uv` (`vertex_count x 2` doubles) of `mesh`
@@ -1495,30 +1303,30 @@ size_t weft_net_node_count(const struct weft_net *net);
 size_t weft_net_edge_count(const struct weft_net *net);
 
 /**
- * Copies the 3D node positions into `out` (`node_capacity x 3` doubles);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `node_capacity < weft_net_node_count(net)`.
+ * Copies the 3D node positions into `out` (`capacity x 3` doubles).
+ * Count: `weft_net_node_count`. The getter protocol of the header's preamble: (NULL, 0) is
+ * a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer untouched) below the count.
  */
-enum weft_status weft_net_nodes_3d(const struct weft_net *net, double *out, size_t node_capacity);
+enum weft_status weft_net_nodes_3d(const struct weft_net *net, double *out, size_t capacity);
 
 /**
- * Copies the uv node positions into `out` (`node_capacity x 2` doubles); otherwise as
+ * Copies the uv node positions into `out` (`capacity x 2` doubles).
+ * Count: `weft_net_node_count`. Otherwise as `weft_net_nodes_3d`.
+ */
+enum weft_status weft_net_nodes_uv(const struct weft_net *net, double *out, size_t capacity);
+
+/**
+ * Copies the node labels (i, j) into `out` (`capacity x 2` int64): node (i, j) lies where
+ * u = i h + offset_u and v = j h + offset_v. Count: `weft_net_node_count`. Otherwise as
  * `weft_net_nodes_3d`.
  */
-enum weft_status weft_net_nodes_uv(const struct weft_net *net, double *out, size_t node_capacity);
+enum weft_status weft_net_node_labels(const struct weft_net *net, int64_t *out, size_t capacity);
 
 /**
- * Copies the node labels (i, j) into `out` (`node_capacity x 2` int64): node (i, j) lies
- * where u = i h + offset_u and v = j h + offset_v; otherwise as `weft_net_nodes_3d`.
+ * Copies the edges into `out` (`capacity x 2` node indices). Count: `weft_net_edge_count`.
+ * Otherwise as `weft_net_nodes_3d`.
  */
-enum weft_status weft_net_node_labels(const struct weft_net *net,
-                                      int64_t *out,
-                                      size_t node_capacity);
-
-/**
- * Copies the edges into `out` (`edge_capacity x 2` node indices);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `edge_capacity < weft_net_edge_count(net)`.
- */
-enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t edge_capacity);
+enum weft_status weft_net_edges(const struct weft_net *net, uint32_t *out, size_t capacity);
 
 /**
  * The default options: Chebyshev, 1000 iterations, motion tolerance 1e-4,
@@ -1624,15 +1432,16 @@ size_t weft_solver_triangle_count(const struct weft_solver *solver);
 uint32_t weft_solver_iterations(const struct weft_solver *solver);
 
 /**
- * Copies the current uv into `uv_out` (`vertex_count x 2` doubles; unreferenced vertices
- * at (0, 0)); `WEFT_ERR_BUFFER_TOO_SMALL` when `vertex_count` is below the mesh's.
- * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e. before the first
- * `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or `weft_solver_flatten`
- * (the message says so).
+ * Copies the current uv into `uv_out` (`capacity x 2` doubles, u v per vertex;
+ * unreferenced vertices at (0, 0)). Count: `weft_solver_vertex_count`. The getter protocol
+ * of the header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count. `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv, i.e.
+ * before the first `weft_solver_init_lscm`, `weft_solver_set_uv`, `weft_solver_step` or
+ * `weft_solver_flatten` (the message says so).
  */
 enum weft_status weft_solver_get_uv(const struct weft_solver *solver,
                                     double *uv_out,
-                                    size_t vertex_count);
+                                    size_t capacity);
 
 /**
  * Writes to `*out` where the warp of the current uv runs against the grain.
@@ -1657,40 +1466,46 @@ enum weft_status weft_solver_error(const struct weft_solver *solver,
 enum weft_status weft_solver_overlaps(const struct weft_solver *solver, uint32_t *out_count);
 
 /**
- * Writes the Chebyshev error D^2 of every face (`triangle_count` doubles, infinite for a
- * collapsed face); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the Chebyshev error D^2 of every face (`capacity` doubles, infinite for a
+ * collapsed face). Count: `weft_solver_triangle_count`. Otherwise as `weft_solver_get_uv`'s
+ * protocol.
  */
 enum weft_status weft_solver_face_errors(const struct weft_solver *solver,
                                          double *out,
-                                         size_t triangle_count);
+                                         size_t capacity);
 
 /**
- * Writes the shear angle |90 deg - yarn angle| of every face in degrees (`triangle_count`
- * doubles); `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the shear angle |90 deg - yarn angle| of every face in degrees (`capacity`
+ * doubles). Count: `weft_solver_triangle_count`.
  */
 enum weft_status weft_solver_shear_angles(const struct weft_solver *solver,
                                           double *out_deg,
-                                          size_t triangle_count);
+                                          size_t capacity);
 
 /**
- * Writes the fabric measures of every face (`triangle_count` entries);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `triangle_count` is below the mesh's.
+ * Writes the fabric measures of every face (`capacity` entries).
+ * Count: `weft_solver_triangle_count`.
  */
 enum weft_status weft_solver_face_metrics(const struct weft_solver *solver,
                                           struct weft_face_metrics *out,
-                                          size_t triangle_count);
+                                          size_t capacity);
 
 /**
  * The number of entries `weft_solver_objective_history` writes: the objective of the start
  * uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
  */
+size_t weft_solver_objective_history_count(const struct weft_solver *solver);
+
+/**
+ * The same as `weft_solver_objective_history_count` (the name of 0.1.0, kept for the ABI).
+ */
 size_t weft_solver_objective_history_length(const struct weft_solver *solver);
 
 /**
- * Writes the local-global objective history since the last start
- * (`weft_solver_objective_history_length(solver)` doubles, non-increasing);
- * `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is smaller. `out` may be NULL when the
- * history is empty.
+ * Writes the local-global objective history since the last start (`capacity` doubles,
+ * non-increasing). Count: `weft_solver_objective_history_count`. The getter protocol of the
+ * header's preamble: (NULL, 0) is a size query, `WEFT_ERR_BUFFER_TOO_SMALL` (buffer
+ * untouched) below the count.
  */
 enum weft_status weft_solver_objective_history(const struct weft_solver *solver,
                                                double *out,
