@@ -13,7 +13,8 @@ function(weft_c_program name)
                                            CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 endfunction()
 
-# The header compiles alone and twice-included as C99 and C++17 (a build failure otherwise).
+# The header compiles alone and twice-included as C99 and C++17 (a build failure otherwise);
+# weft.hpp in more standards and modes below.
 add_library(weft_header_check OBJECT header_c99.c header_cxx17.cpp)
 target_include_directories(weft_header_check PRIVATE "${WEFT_ROOT}/include")
 target_compile_options(weft_header_check PRIVATE ${WEFT_WARNINGS})
@@ -28,6 +29,61 @@ add_test(NAME c_api_shared COMMAND weft_c_tests_shared)
 
 weft_c_program(weft_hpp_tests SOURCES test_hpp.cpp LIBS Weft::weft_static)
 add_test(NAME cpp_wrapper COMMAND weft_hpp_tests)
+
+# weft.hpp alone compiles as C++14, 17 and 20, and without exceptions (-fno-exceptions, or
+# WEFT_HPP_NO_EXCEPTIONS with them), with the warnings of WEFT_WARNINGS as errors.
+foreach(_variant cxx14 cxx20 cxx17_noexcept cxx17_result)
+  add_library(weft_header_${_variant} OBJECT header_cxx17.cpp)
+  target_include_directories(weft_header_${_variant} PRIVATE "${WEFT_ROOT}/include")
+  target_compile_options(weft_header_${_variant} PRIVATE ${WEFT_WARNINGS})
+  string(REGEX MATCH "[0-9]+" _std "${_variant}")
+  set_target_properties(weft_header_${_variant} PROPERTIES CXX_STANDARD ${_std} CXX_STANDARD_REQUIRED ON
+                                                           CXX_EXTENSIONS OFF)
+endforeach()
+target_compile_options(weft_header_cxx17_noexcept PRIVATE -fno-exceptions)
+target_compile_definitions(weft_header_cxx17_result PRIVATE WEFT_HPP_NO_EXCEPTIONS)
+# The same with clang, whichever compiler builds the rest (run.sh installs clang).
+find_program(WEFT_CLANGXX NAMES clang++)
+if(WEFT_CLANGXX)
+  foreach(_std 14 17 20)
+    foreach(_mode exceptions noexcept result)
+      set(_flags "")
+      if(_mode STREQUAL "noexcept")
+        set(_flags -fno-exceptions)
+      elseif(_mode STREQUAL "result")
+        set(_flags -DWEFT_HPP_NO_EXCEPTIONS)
+      endif()
+      add_test(NAME cpp_header_clang_cxx${_std}_${_mode}
+               COMMAND "${WEFT_CLANGXX}" -std=c++${_std} ${WEFT_WARNINGS} ${_flags} -fsyntax-only
+                       -I "${WEFT_ROOT}/include" "${CMAKE_CURRENT_SOURCE_DIR}/header_cxx17.cpp")
+    endforeach()
+  endforeach()
+else()
+  message(WARNING "clang++ not found: weft.hpp is compiled with ${CMAKE_CXX_COMPILER_ID} only")
+endif()
+
+# Every capability through weft.hpp alone, with exceptions (as C++20, std::span arguments
+# included) and with -fno-exceptions (as C++14, through weft::result), under ASan + UBSan.
+# The argument is a folder for the OBJ file of the cut test.
+set(_hpp_all_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+set(_hpp_all_sanitize "")
+if(WEFT_TEST_SANITIZERS)
+  set(_hpp_all_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+endif()
+weft_c_program(weft_hpp_all SOURCES test_hpp_all.cpp LIBS Weft::weft_static FLAGS ${_hpp_all_sanitize})
+set_target_properties(weft_hpp_all PROPERTIES CXX_STANDARD 20)
+add_test(NAME cpp_wrapper_all COMMAND weft_hpp_all "${CMAKE_CURRENT_BINARY_DIR}")
+weft_c_program(weft_hpp_all_noexcept SOURCES test_hpp_all.cpp LIBS Weft::weft_static
+               FLAGS -fno-exceptions ${_hpp_all_sanitize})
+set_target_properties(weft_hpp_all_noexcept PROPERTIES CXX_STANDARD 14)
+add_test(NAME cpp_wrapper_all_noexcept COMMAND weft_hpp_all_noexcept "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(cpp_wrapper_all cpp_wrapper_all_noexcept PROPERTIES ENVIRONMENT "${_hpp_all_env}")
+
+# A weft_* function of weft.h that weft.hpp does not use fails this, unless hpp_unwrapped.txt
+# lists it with its reason.
+add_test(NAME cpp_wrapper_coverage
+         COMMAND "${CMAKE_COMMAND}" "-DHEADER=${WEFT_ROOT}/include/weft.h" "-DHPP=${WEFT_ROOT}/include/weft.hpp"
+                 "-DALLOW=${CMAKE_CURRENT_SOURCE_DIR}/hpp_unwrapped.txt" -P "${CMAKE_CURRENT_SOURCE_DIR}/hpp_coverage.cmake")
 
 option(WEFT_TEST_SANITIZERS "Build and run the C tests under AddressSanitizer + UBSan" ON)
 if(WEFT_TEST_SANITIZERS)

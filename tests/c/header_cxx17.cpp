@@ -1,4 +1,5 @@
-// weft.h (twice) and weft.hpp (twice) compile as C++17 with -Wall -Wextra -Werror -pedantic.
+// weft.h (twice) and weft.hpp (twice) compile alone with -Wall -Wextra -Werror -pedantic (built as
+// C++14, 17 and 20, with and without exceptions, by tests/c/CMakeLists.txt).
 #include "weft.h"
 #include "weft.h"
 #include "weft.hpp"
