@@ -274,7 +274,7 @@ private:
 
 namespace detail {
 /** WEFT_OK, or the status with the calling thread's weft_last_error_message(). */
-inline result<void> check(weft_status status) {
+inline result<void> outcome(weft_status status) {
     if (status == WEFT_OK) return result<void>();
     return result<void>(status, weft_last_error_message());
 }
@@ -343,6 +343,10 @@ result<void> chained(T &, result<void> &&r) {
 }
 #endif
 
+/** A call's status in the error mode of the build: throws weft::Error with exceptions,
+ *  returns the weft::result<void> without. */
+inline ret<void> check(weft_status status) { return finish(outcome(status)); }
+
 /** Move-only owner of a C handle released by Free. */
 template <typename T, void (*Free)(T *)>
 class Handle {
@@ -371,7 +375,7 @@ private:
  *  only for lack of memory fails; throws weft::Error with exceptions. */
 inline void constructed(weft_status status) {
 #if WEFT_HPP_EXCEPTIONS
-    finish(check(status));
+    finish(outcome(status));
 #else
     if (status != WEFT_OK) std::abort();
 #endif
@@ -391,7 +395,7 @@ inline std::string last_error_message() { return weft_last_error_message(); }
 /** Sets the number of threads weft computes with in this process (0 = automatic, 1 = the
  *  calling thread only, no pool); see weft_set_threads. Fails above 4096. */
 inline detail::ret<void> set_threads(std::size_t threads) {
-    return detail::finish(detail::check(weft_set_threads(threads)));
+    return detail::finish(detail::outcome(weft_set_threads(threads)));
 }
 
 /** The number of threads the next call computes with (never 0). */
@@ -430,7 +434,7 @@ public:
     std::size_t vertex_count() const noexcept { return weft_mesh_vertex_count(handle_.get()); }
     std::size_t triangle_count() const noexcept { return weft_mesh_triangle_count(handle_.get()); }
     /** The first problem that prevents flattening (not a disk, degenerate, ...). */
-    detail::ret<void> validate() const { return detail::finish(detail::check(weft_mesh_validate(handle_.get()))); }
+    detail::ret<void> validate() const { return detail::finish(detail::outcome(weft_mesh_validate(handle_.get()))); }
     /** Positions, 3 doubles per vertex. */
     detail::ret<std::vector<double>> positions() const {
         return detail::finish(detail::collect<double>(vertex_count(), 3, [&](double *out, std::size_t n) {
@@ -440,7 +444,7 @@ public:
     /** Writes the positions into `out` (3 doubles per vertex, at least vertex_count() rows). */
     detail::ret<void> positions(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_mesh_get_positions(handle_.get(), detail::ptr(out, one), out.size() / 3)));
+        return detail::finish(detail::outcome(weft_mesh_get_positions(handle_.get(), detail::ptr(out, one), out.size() / 3)));
     }
     /** Triangles, 3 indices per face. */
     detail::ret<std::vector<std::uint32_t>> triangles() const {
@@ -451,7 +455,7 @@ public:
     /** Writes the triangles into `out` (3 indices per face, at least triangle_count() rows). */
     detail::ret<void> triangles(span<std::uint32_t> out) const {
         std::uint32_t one = 0;
-        return detail::finish(detail::check(weft_mesh_get_triangles(handle_.get(), detail::ptr(out, one), out.size() / 3)));
+        return detail::finish(detail::outcome(weft_mesh_get_triangles(handle_.get(), detail::ptr(out, one), out.size() / 3)));
     }
     /** The C handle (owned by this object). */
     const weft_mesh *get() const noexcept { return handle_.get(); }
@@ -491,34 +495,34 @@ public:
     }
     /** Pins vertex at (u, v). */
     detail::chain<Constraints> pin_uv(std::uint32_t vertex, double u, double v) {
-        return detail::chained(*this, detail::check(weft_constraints_pin_uv(handle_.get(), vertex, u, v)));
+        return detail::chained(*this, detail::outcome(weft_constraints_pin_uv(handle_.get(), vertex, u, v)));
     }
     /** The vertices share one u coordinate. */
     detail::chain<Constraints> same_u(span<const std::uint32_t> vertices) {
         std::uint32_t one = 0;
         return detail::chained(
-            *this, detail::check(weft_constraints_same_u(handle_.get(), detail::ptr(vertices, one), vertices.size())));
+            *this, detail::outcome(weft_constraints_same_u(handle_.get(), detail::ptr(vertices, one), vertices.size())));
     }
     /** The vertices share one v coordinate. */
     detail::chain<Constraints> same_v(span<const std::uint32_t> vertices) {
         std::uint32_t one = 0;
         return detail::chained(
-            *this, detail::check(weft_constraints_same_v(handle_.get(), detail::ptr(vertices, one), vertices.size())));
+            *this, detail::outcome(weft_constraints_same_v(handle_.get(), detail::ptr(vertices, one), vertices.size())));
     }
     /** The warp through `vertex` (-1: the vertex nearest the area centroid) runs along
      *  (x, y, z) projected onto the surface, u increasing along it. */
     detail::chain<Constraints> set_grain(double x, double y, double z, std::int64_t vertex = -1) {
-        return detail::chained(*this, detail::check(weft_constraints_set_grain(handle_.get(), x, y, z, vertex)));
+        return detail::chained(*this, detail::outcome(weft_constraints_set_grain(handle_.get(), x, y, z, vertex)));
     }
     /** The vertices (an edge path) are one warp yarn. */
     detail::chain<Constraints> set_grain_curve(span<const std::uint32_t> vertices) {
         std::uint32_t one = 0;
-        return detail::chained(*this, detail::check(weft_constraints_set_grain_curve(
+        return detail::chained(*this, detail::outcome(weft_constraints_set_grain_curve(
                                           handle_.get(), detail::ptr(vertices, one), vertices.size())));
     }
     /** Removes the grain and the grain curve. */
     detail::chain<Constraints> clear_grain() {
-        return detail::chained(*this, detail::check(weft_constraints_clear_grain(handle_.get())));
+        return detail::chained(*this, detail::outcome(weft_constraints_clear_grain(handle_.get())));
     }
     /** The C handle (owned by this object). */
     const weft_constraints *get() const noexcept { return handle_.get(); }
@@ -562,24 +566,24 @@ public:
     /** The stop rule of the following step() / flatten() calls (default
      *  WEFT_STOP_RULE_QUALITY; WEFT_STOP_RULE_MOTION is the paper's rule). */
     detail::ret<void> set_stop_rule(weft_stop_rule rule) {
-        return detail::finish(detail::check(weft_solver_set_stop_rule(handle_.get(), rule)));
+        return detail::finish(detail::outcome(weft_solver_set_stop_rule(handle_.get(), rule)));
     }
     /** Switches the injectivity safeguards (on by default; false = the paper's
      *  unconstrained iterations, which may fold); see weft_solver_set_injective. */
     detail::ret<void> set_injective(bool injective) {
-        return detail::finish(detail::check(weft_solver_set_injective(handle_.get(), injective)));
+        return detail::finish(detail::outcome(weft_solver_set_injective(handle_.get(), injective)));
     }
     /** Starts (again) from the LSCM flattening. */
-    detail::ret<void> init_lscm() { return detail::finish(detail::check(weft_solver_init_lscm(handle_.get()))); }
+    detail::ret<void> init_lscm() { return detail::finish(detail::outcome(weft_solver_init_lscm(handle_.get()))); }
     /** Starts from the net draped along the grain; fails without a grain. */
-    detail::ret<void> init_drape() { return detail::finish(detail::check(weft_solver_init_drape(handle_.get()))); }
+    detail::ret<void> init_drape() { return detail::finish(detail::outcome(weft_solver_init_drape(handle_.get()))); }
     /** Warm start: 2 doubles per vertex. */
     detail::ret<void> set_uv(span<const double> uv) {
         if (uv.size() % 2 != 0) {
             return detail::finish(detail::refuse<void>("uv must hold 2 values per vertex"));
         }
         double one = 0.0;
-        return detail::finish(detail::check(weft_solver_set_uv(handle_.get(), detail::ptr(uv, one), uv.size() / 2)));
+        return detail::finish(detail::outcome(weft_solver_set_uv(handle_.get(), detail::ptr(uv, one), uv.size() / 2)));
     }
     /** Up to `iterations` iterations; fails with WEFT_ERR_CANCELLED when the callback
      *  returned false, and rethrows an exception the callback threw. */
@@ -602,7 +606,7 @@ public:
     /** Writes the current uv into `out` (2 doubles per vertex, at least vertex_count() rows). */
     detail::ret<void> uv(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_solver_get_uv(handle_.get(), detail::ptr(out, one), out.size() / 2)));
+        return detail::finish(detail::outcome(weft_solver_get_uv(handle_.get(), detail::ptr(out, one), out.size() / 2)));
     }
     /** The Chebyshev error summary of the current uv. */
     detail::ret<weft_error_summary> error() const {
@@ -631,7 +635,7 @@ public:
     }
     detail::ret<void> face_errors(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_solver_face_errors(handle_.get(), detail::ptr(out, one), out.size())));
+        return detail::finish(detail::outcome(weft_solver_face_errors(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The shear angle |90 deg - yarn angle| of every face, degrees. */
     detail::ret<std::vector<double>> shear_angles() const {
@@ -641,7 +645,7 @@ public:
     }
     detail::ret<void> shear_angles(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_solver_shear_angles(handle_.get(), detail::ptr(out, one), out.size())));
+        return detail::finish(detail::outcome(weft_solver_shear_angles(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The fabric measures of every face. */
     detail::ret<std::vector<weft_face_metrics>> face_metrics() const {
@@ -652,7 +656,7 @@ public:
     }
     detail::ret<void> face_metrics(span<weft_face_metrics> out) const {
         weft_face_metrics one{};
-        return detail::finish(detail::check(weft_solver_face_metrics(handle_.get(), detail::ptr(out, one), out.size())));
+        return detail::finish(detail::outcome(weft_solver_face_metrics(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The number of entries objective_history() holds. */
     std::size_t objective_history_length() const noexcept {
@@ -667,7 +671,7 @@ public:
     detail::ret<void> objective_history(span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_solver_objective_history(handle_.get(), detail::ptr(out, one), out.size())));
+            detail::outcome(weft_solver_objective_history(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The C handle (owned by this object). */
     weft_solver *get() const noexcept { return handle_.get(); }
@@ -709,7 +713,7 @@ private:
         Trampoline trampoline;
         trampoline.progress = &progress_;
         if (progress_) {
-            result<void> set = detail::check(weft_solver_set_progress(handle_.get(), &Trampoline::call, &trampoline));
+            result<void> set = detail::outcome(weft_solver_set_progress(handle_.get(), &Trampoline::call, &trampoline));
             if (!set) return result<weft_report>(set.status(), set.message());
         }
         weft_report report{};
@@ -791,7 +795,7 @@ public:
     }
     detail::ret<void> vertex_map(span<std::uint32_t> out) const {
         std::uint32_t one = 0;
-        return detail::finish(detail::check(weft_cut_get_vertex_map(handle_.get(), detail::ptr(out, one), out.size())));
+        return detail::finish(detail::outcome(weft_cut_get_vertex_map(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The number of seam pairs (cut edges). */
     std::size_t seam_pair_count() const noexcept { return weft_cut_seam_pair_count(handle_.get()); }
@@ -813,7 +817,7 @@ public:
     detail::ret<void> seam_pairs(span<std::uint32_t> out) const {
         std::uint32_t one = 0;
         return detail::finish(
-            detail::check(weft_cut_get_seam_pairs(handle_.get(), detail::ptr(out, one), out.size() / 6)));
+            detail::outcome(weft_cut_get_seam_pairs(handle_.get(), detail::ptr(out, one), out.size() / 6)));
     }
     /** The number of seams (user seams first, then automatic ones). */
     std::size_t seam_count() const noexcept { return weft_cut_seam_count(handle_.get()); }
@@ -859,7 +863,7 @@ public:
         }
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_cut_write_obj(handle_.get(), detail::ptr(uv, one), uv.size() / 2, path.c_str())));
+            detail::outcome(weft_cut_write_obj(handle_.get(), detail::ptr(uv, one), uv.size() / 2, path.c_str())));
     }
     /** The C handle (owned by this object). */
     const weft_cut *get() const noexcept { return handle_.get(); }
@@ -909,19 +913,19 @@ public:
     }
     /** Replaces the options. */
     detail::ret<void> set_options(const weft_deformer_options &options) {
-        return detail::finish(detail::check(weft_deformer_set_options(handle_.get(), &options)));
+        return detail::finish(detail::outcome(weft_deformer_set_options(handle_.get(), &options)));
     }
     /** Replaces the handles: vertices[i] is pinned to targets[3i .. 3i+3]. */
     detail::ret<void> set_handles(span<const std::uint32_t> vertices, span<const double> targets) {
         if (targets.size() != 3 * vertices.size()) {
             return detail::finish(detail::refuse<void>("targets must hold 3 values per handle vertex"));
         }
-        return detail::finish(detail::check(
+        return detail::finish(detail::outcome(
             weft_deformer_set_handles(handle_.get(), vertices.data(), targets.data(), vertices.size())));
     }
     /** Removes all handles. */
     detail::ret<void> clear_handles() {
-        return detail::finish(detail::check(weft_deformer_set_handles(handle_.get(), nullptr, nullptr, 0)));
+        return detail::finish(detail::outcome(weft_deformer_set_handles(handle_.get(), nullptr, nullptr, 0)));
     }
     /** Moves the targets of existing handles (no refactorisation). */
     detail::ret<void> move_handles(span<const std::uint32_t> vertices, span<const double> targets) {
@@ -930,7 +934,7 @@ public:
         }
         std::uint32_t v = 0;
         double t = 0.0;
-        return detail::finish(detail::check(weft_deformer_move_handles(
+        return detail::finish(detail::outcome(weft_deformer_move_handles(
             handle_.get(), detail::ptr(vertices, v), detail::ptr(targets, t), vertices.size())));
     }
     /** Adds a plane collider: the half-space behind the plane through `point` (3 doubles)
@@ -939,22 +943,22 @@ public:
         if (point.size() != 3 || normal.size() != 3) {
             return detail::finish(detail::refuse<void>("point and normal must hold 3 values each"));
         }
-        return detail::finish(detail::check(weft_deformer_add_plane(handle_.get(), point.data(), normal.data())));
+        return detail::finish(detail::outcome(weft_deformer_add_plane(handle_.get(), point.data(), normal.data())));
     }
     /** Adds a sphere collider around `center` (3 doubles). */
     detail::ret<void> add_sphere(span<const double> center, double radius) {
         if (center.size() != 3) {
             return detail::finish(detail::refuse<void>("center must hold 3 values"));
         }
-        return detail::finish(detail::check(weft_deformer_add_sphere(handle_.get(), center.data(), radius)));
+        return detail::finish(detail::outcome(weft_deformer_add_sphere(handle_.get(), center.data(), radius)));
     }
     /** Adds the inside of a closed mesh (copied) as a collider. */
     detail::ret<void> add_mesh_collider(const Mesh &mesh) {
-        return detail::finish(detail::check(weft_deformer_add_mesh_collider(handle_.get(), mesh.get())));
+        return detail::finish(detail::outcome(weft_deformer_add_mesh_collider(handle_.get(), mesh.get())));
     }
     /** Removes all colliders. */
     detail::ret<void> clear_colliders() {
-        return detail::finish(detail::check(weft_deformer_clear_colliders(handle_.get())));
+        return detail::finish(detail::outcome(weft_deformer_clear_colliders(handle_.get())));
     }
     /** Up to `iterations` iterations (one time step each with dynamics). */
     detail::ret<weft_deform_report> step(std::uint32_t iterations) {
@@ -979,7 +983,7 @@ public:
     detail::ret<void> positions(span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_deformer_get_positions(handle_.get(), detail::ptr(out, one), out.size() / 3)));
+            detail::outcome(weft_deformer_get_positions(handle_.get(), detail::ptr(out, one), out.size() / 3)));
     }
     /** Replaces the current positions (3 doubles per vertex) and zeroes the velocities. */
     detail::ret<void> set_positions(span<const double> positions) {
@@ -987,7 +991,7 @@ public:
             return detail::finish(detail::refuse<void>("positions must hold 3 values per vertex"));
         }
         double one = 0.0;
-        return detail::finish(detail::check(
+        return detail::finish(detail::outcome(
             weft_deformer_set_positions(handle_.get(), detail::ptr(positions, one), positions.size() / 3)));
     }
     /** The yarn stretch of every face: 2 doubles (along u, along v; 1 = none). */
@@ -999,7 +1003,7 @@ public:
     detail::ret<void> face_stretch(span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_deformer_face_stretch(handle_.get(), detail::ptr(out, one), out.size() / 2)));
+            detail::outcome(weft_deformer_face_stretch(handle_.get(), detail::ptr(out, one), out.size() / 2)));
     }
     /** The shear angle |90 deg - yarn angle| of every face of the current positions. */
     detail::ret<std::vector<double>> shear_angles() const {
@@ -1010,7 +1014,7 @@ public:
     detail::ret<void> shear_angles(span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_deformer_shear_angles(handle_.get(), detail::ptr(out, one), out.size())));
+            detail::outcome(weft_deformer_shear_angles(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The C handle (owned by this object). */
     weft_deformer *get() const noexcept { return handle_.get(); }
@@ -1073,7 +1077,7 @@ public:
     detail::ret<void> points_uv(std::size_t index, span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_polylines_points_uv(handle_.get(), index, detail::ptr(out, one), out.size() / 2)));
+            detail::outcome(weft_polylines_points_uv(handle_.get(), index, detail::ptr(out, one), out.size() / 2)));
     }
     /** The 3D points of polyline `index`, 3 doubles each; fails for an index out of range. */
     detail::ret<std::vector<double>> points_3d(std::size_t index) const {
@@ -1084,7 +1088,7 @@ public:
     detail::ret<void> points_3d(std::size_t index, span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_polylines_points_3d(handle_.get(), index, detail::ptr(out, one), out.size() / 3)));
+            detail::outcome(weft_polylines_points_3d(handle_.get(), index, detail::ptr(out, one), out.size() / 3)));
     }
     /** The C handle (owned by this object). */
     const weft_polylines *get() const noexcept { return handle_.get(); }
@@ -1128,7 +1132,7 @@ public:
     }
     detail::ret<void> nodes_3d(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_net_nodes_3d(handle_.get(), detail::ptr(out, one), out.size() / 3)));
+        return detail::finish(detail::outcome(weft_net_nodes_3d(handle_.get(), detail::ptr(out, one), out.size() / 3)));
     }
     /** Node positions in uv, 2 doubles each. */
     detail::ret<std::vector<double>> nodes_uv() const {
@@ -1138,7 +1142,7 @@ public:
     }
     detail::ret<void> nodes_uv(span<double> out) const {
         double one = 0.0;
-        return detail::finish(detail::check(weft_net_nodes_uv(handle_.get(), detail::ptr(out, one), out.size() / 2)));
+        return detail::finish(detail::outcome(weft_net_nodes_uv(handle_.get(), detail::ptr(out, one), out.size() / 2)));
     }
     /** Node labels (i, j), 2 int64 each. */
     detail::ret<std::vector<std::int64_t>> node_labels() const {
@@ -1149,7 +1153,7 @@ public:
     detail::ret<void> node_labels(span<std::int64_t> out) const {
         std::int64_t one = 0;
         return detail::finish(
-            detail::check(weft_net_node_labels(handle_.get(), detail::ptr(out, one), out.size() / 2)));
+            detail::outcome(weft_net_node_labels(handle_.get(), detail::ptr(out, one), out.size() / 2)));
     }
     /** Edges, 2 node indices each. */
     detail::ret<std::vector<std::uint32_t>> edges() const {
@@ -1159,7 +1163,7 @@ public:
     }
     detail::ret<void> edges(span<std::uint32_t> out) const {
         std::uint32_t one = 0;
-        return detail::finish(detail::check(weft_net_edges(handle_.get(), detail::ptr(out, one), out.size() / 2)));
+        return detail::finish(detail::outcome(weft_net_edges(handle_.get(), detail::ptr(out, one), out.size() / 2)));
     }
     /** The C handle (owned by this object). */
     const weft_net *get() const noexcept { return handle_.get(); }
@@ -1217,11 +1221,11 @@ public:
     }
     /** Shrinkage [warp_pct, weft_pct] of one piece, or of the whole garment by default. */
     detail::ret<void> set_shrinkage(double warp_pct, double weft_pct, std::size_t piece = SIZE_MAX) {
-        return detail::finish(detail::check(weft_garment_set_shrinkage(handle_.get(), piece, warp_pct, weft_pct)));
+        return detail::finish(detail::outcome(weft_garment_set_shrinkage(handle_.get(), piece, warp_pct, weft_pct)));
     }
     /** Validates and flattens all pieces jointly; a failure names the seam, the piece and
      *  the vertex at fault. */
-    detail::ret<void> solve() { return detail::finish(detail::check(weft_garment_solve(handle_.get()))); }
+    detail::ret<void> solve() { return detail::finish(detail::outcome(weft_garment_solve(handle_.get()))); }
     std::size_t piece_count() const noexcept { return vertex_counts_.size(); }
     std::size_t seam_count() const noexcept { return seam_count_; }
     /** The cut uv of `piece`, 2 doubles per vertex; fails before solve() or for a piece
@@ -1240,7 +1244,7 @@ public:
     detail::ret<void> uv(std::size_t piece, span<double> out) const {
         double one = 0.0;
         return detail::finish(
-            detail::check(weft_garment_get_uv(handle_.get(), piece, detail::ptr(out, one), out.size() / 2)));
+            detail::outcome(weft_garment_get_uv(handle_.get(), piece, detail::ptr(out, one), out.size() / 2)));
     }
     /** The report of seam `seam`; fails before solve() or for a seam out of range. */
     detail::ret<weft_seam_report> seam_report(std::size_t seam) const {

@@ -163,6 +163,8 @@ static double max_abs_diff(const std::vector<double> &a, const std::vector<doubl
     return m;
 }
 
+static std::uint32_t second_of_two(weft::span<const std::uint32_t> s) { return s.size() == 2 ? s[1] : 0; }
+
 // Spans: every kind of contiguous argument reaches the C call with its pointer and count.
 static void test_spans() {
     const Arrays g = grid(2, 1, 0);  // 6 vertices, 4 triangles
@@ -191,8 +193,8 @@ static void test_spans() {
     Failure f = FAILURE(a.positions(small));
     EXPECT(f.status == WEFT_ERR_BUFFER_TOO_SMALL && f.has("needed"));
     // A braced list of two values is a 2-element span, never {null pointer, 2}.
-    weft::span<const std::uint32_t> two = {0, 1000};
-    EXPECT(two.size() == 2 && two[1] == 1000);
+    // (As an argument only: a braced list's array ends with the full expression.)
+    EXPECT(second_of_two({0, 1000}) == 1000);
     static_assert(!std::is_constructible<weft::span<double>, std::vector<double> &&>::value,
                   "a writable span of a temporary is refused");
     static_assert(!std::is_constructible<weft::span<const std::uint32_t>, std::vector<int> &>::value,
@@ -267,7 +269,8 @@ static void test_solver() {
     weft_grain_report gr = OK(s.grain());
     EXPECT(gr.vertex == 4 + 3 * 17 && gr.angle_deg <= 0.5 && std::fabs(gr.direction[2] - 1.0) < 1e-9);
     weft_error_summary err = OK(s.error());
-    EXPECT(err.flipped == 0 && err.error_avg <= 1e-12 && err.max_shear_deg < 1e-3);
+    // (Shear is free for a Chebyshev net: only the yarn lengths are pinned down.)
+    EXPECT(err.flipped == 0 && err.error_avg <= 1e-12 && err.max_shear_deg < 1.0);
     EXPECT(OK(s.overlaps()) == 0);
     std::vector<double> uv = OK(s.uv());
     EXPECT(uv.size() == 2 * nv);
@@ -292,7 +295,9 @@ static void test_solver() {
     std::vector<double> history = OK(s.objective_history());
     EXPECT(history.size() == s.objective_history_length() && history.size() == s.iterations() + 1u);
     bool monotone = true;
-    for (std::size_t k = 1; k < history.size(); ++k) monotone = monotone && history[k] <= history[k - 1];
+    // Non-increasing up to the rounding of the start's objective (near 0 it jitters by 1e-17).
+    for (std::size_t k = 1; k < history.size(); ++k)
+        monotone = monotone && history[k] <= history[k - 1] + 1e-12 * history[0];
     EXPECT(monotone);
     std::vector<double> history_into(history.size());
     OK(s.objective_history(history_into));
@@ -444,8 +449,9 @@ static void test_isolines_and_net() {
     }
     std::printf("isolines: %zu u-lines (|length - %.6f| <= %.2e), %zu v-lines (|length - 1.5| <= %.2e)\n", nu, chords,
                 worst_u, nv, worst_v);
-    // The u range is 1.5 long and the v range 16 chords long: 6 (or 5) and 8 levels fall in.
-    EXPECT(nu >= 5 && nu <= 6 && nv == 8);
+    // The u range is 1.5 = 6 h long, the v range 16 chords = 7.99 h: 6 u-levels fall in (5 or
+    // 7 with a level within rounding of an end) and 7 or 8 v-levels.
+    EXPECT(nu >= 5 && nu <= 7 && nv >= 7 && nv <= 8);
     EXPECT(worst_u < 1e-6 && worst_v < 1e-6 && worst_level < 1e-12);
     // The same lines from the uv, into caller buffers; out of range is named.
     weft::Isolines again = OK(weft::Isolines::from_uv(mesh, uv, WEFT_AXIS_U, h, 0.1));
@@ -752,9 +758,13 @@ static void test_garment() {
     OK(g.solve());
     std::vector<weft_seam_report> all = OK(g.seam_report());
     EXPECT(all.size() == 2 && g.seam_count() == 2 && g.piece_count() == 2);
+    // Shrinkage scales u by 1 / 0.9 and keeps v: a side at angle t to the warp gets longer
+    // by sqrt(cos^2 t / 0.81 + sin^2 t), between 1 and 1 / 0.9, and at least 1.1 when the
+    // side runs within 18.9 degrees of the warp, as these vertical sides do.
     for (const weft_seam_report &r : all) {
         EXPECT(r.relative_difference <= 1e-3 && r.uv_length_a > 1.4 && r.uv_length_a < 1.7);
-        EXPECT(std::fabs(r.cut_length_a * 0.9 - r.uv_length_a) <= 1e-9 * r.uv_length_a);
+        for (double ratio : {r.cut_length_a / r.uv_length_a, r.cut_length_b / r.uv_length_b})
+            EXPECT(ratio >= 1.1 && ratio <= 1.0 / 0.9 + 1e-12);
     }
     EXPECT(OK(g.seam_report(1)).uv_length_b == all[1].uv_length_b);
     std::vector<double> uv = OK(g.uv(0)), into(uv.size());
@@ -773,8 +783,9 @@ static void test_garment() {
     EXPECT(moved.piece_count() == 2 && moved.seam_count() == 3);
     weft::Garment plain;
     EXPECT(OK(plain.add_piece("solo", fm)) == 0 && plain.piece_count() == 1);
-    std::printf("garment: seams %.6f / %.6f (cut %.6f with 10%% warp shrinkage)\n", all[0].uv_length_a,
-                all[0].uv_length_b, all[0].cut_length_a);
+    std::printf("garment: seams %.6f / %.6f, cut with 10%% warp shrinkage %.6f / %.6f (ratios %.5f / %.5f)\n",
+                all[0].uv_length_a, all[0].uv_length_b, all[0].cut_length_a, all[0].cut_length_b,
+                all[0].cut_length_a / all[0].uv_length_a, all[0].cut_length_b / all[0].uv_length_b);
 }
 
 int main(int argc, char **argv) {
