@@ -2,7 +2,8 @@
 # The C side of weft's tests, from a clean clone:
 #   configure cmake/ (build dir $WEFT_C_BUILD_DIR, default <repo>/build-c), build the library
 #   through cargo (release; reuses $CARGO_TARGET_DIR or <repo>/target), the C/C++ tests and
-#   examples, then ctest: C API (static and shared), C++ wrapper, ASan+UBSan, valgrind,
+#   examples, then ctest: C API (static and shared), C++ wrapper (gcc and clang, with and
+#   without exceptions), ASan+UBSan, valgrind,
 #   the example, install + consumer (CMake and pkg-config); and tests/cpp (OpenMesh + CGAL),
 #   which the weft CMake project adds too, unless WEFT_C_WITH_CPP=OFF (scripts/test-all.sh
 #   sets it: its next step, tests/cpp/run.sh, builds and runs those tests standalone).
@@ -21,6 +22,7 @@ need pkg-config pkg-config
 need valgrind valgrind
 need cc gcc
 need c++ g++
+need clang++ clang   # weft.hpp is compiled with clang too (cpp_header_clang_* tests)
 if ((${#missing[@]})); then
   if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
     echo "run.sh: installing ${missing[*]}"
