@@ -8,7 +8,9 @@
 //! written when `capacity` holds them, else `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives
 //! the size) and nothing is written.
 
-use super::boundary::{check_capacity, ffi_call, ffi_value, output, reference, uv_rows, Failure};
+use super::boundary::{
+    check_capacity, ffi_call, ffi_value, output, reference, uv_rows, Failure, Rows,
+};
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
 use super::status::weft_status;
@@ -230,7 +232,7 @@ pub(crate) fn mesh_piece<'a>(
     vertex_count: usize,
 ) -> Result<(&'a Mesh, Vec<[f64; 2]>), Failure> {
     let mesh = &unsafe { reference(mesh, "mesh") }?.inner;
-    let uv = unsafe { uv_rows(uv, vertex_count) }?;
+    let uv = unsafe { uv_rows(uv, vertex_count, mesh.vertex_count(), "the mesh") }?;
     Ok((mesh, uv))
 }
 
@@ -282,7 +284,8 @@ impl Buffer {
     fn fill(self, text: &str) -> Result<(), Failure> {
         let size = text.len() + 1;
         if !self.buffer.is_null() {
-            check_capacity(self.capacity, size, "buffer", "bytes")?;
+            let rows = Rows::new("buffer", 1, "bytes", "the size query");
+            check_capacity(self.buffer, self.capacity, size, &rows)?;
             // SAFETY: the caller's buffer holds `capacity >= size` bytes and does not
             // overlap the text, which this call owns.
             unsafe {

@@ -6,7 +6,7 @@
 //! with `capacity` 0 asks for the count only (`*needed`); a capacity below it is
 //! `WEFT_ERR_BUFFER_TOO_SMALL` and nothing is written.
 
-use super::boundary::{check_capacity, ffi_call, output, write_array, Failure};
+use super::boundary::{check_capacity, ffi_call, output, write_array, Failure, Rows};
 use super::export::{mesh_piece, solver_piece};
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -66,25 +66,26 @@ fn outline_out(
     let outline = pattern::outline(mesh, uv)?;
     let n = outline.vertices.len();
     if fill {
-        check_capacity(capacity, n, "vertices_out / uv_out", "points")?;
+        let vertex_rows = Rows::new("vertices_out", 1, "points", "the size query");
+        let uv_rows = Rows::new("uv_out", 2, "points", "the size query");
+        if !vertices_out.is_null() {
+            check_capacity(vertices_out, capacity, n, &vertex_rows)?;
+        }
+        if !uv_out.is_null() {
+            check_capacity(uv_out, capacity, n, &uv_rows)?;
+        }
         if !vertices_out.is_null() {
             unsafe {
-                write_array(
-                    vertices_out,
-                    n,
-                    "vertices_out",
-                    outline.vertices.iter().copied(),
-                )
+                write_array(vertices_out, capacity, n, &vertex_rows, || {
+                    outline.vertices.iter().copied()
+                })
             }?;
         }
         if !uv_out.is_null() {
             unsafe {
-                write_array(
-                    uv_out,
-                    2 * n,
-                    "uv_out",
-                    outline.points.iter().flatten().copied(),
-                )
+                write_array(uv_out, capacity, n, &uv_rows, || {
+                    outline.points.iter().flatten().copied()
+                })
             }?;
         }
     }
@@ -157,8 +158,12 @@ fn seam_out(
             .collect();
     }
     if fill {
-        check_capacity(capacity, rows.len(), "out", "rows")?;
-        unsafe { write_array(out, 3 * rows.len(), "out", rows.iter().flatten().copied()) }?;
+        let spec = Rows::new("out", 3, "rows", "the size query");
+        unsafe {
+            write_array(out, capacity, rows.len(), &spec, || {
+                rows.iter().flatten().copied()
+            })
+        }?;
     }
     // SAFETY: `needed` checked non-null and aligned by `wanted`.
     unsafe { needed.write(rows.len()) };
