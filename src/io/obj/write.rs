@@ -91,7 +91,7 @@ fn write_lines<W: Write>(w: &mut W, mesh: &Mesh, uv: &[[f64; 2]]) -> std::io::Re
 
 /// The `v` lines of `positions` then the `vt` lines of `uv`. Shared with the cut-mesh
 /// writer.
-pub(super) fn write_v_vt<W: Write>(
+pub(crate) fn write_v_vt<W: Write>(
     w: &mut W,
     positions: &[[f64; 3]],
     uv: &[[f64; 2]],
@@ -124,7 +124,7 @@ const TASKS_PER_BATCH: usize = 32;
 /// writer's time (1M faces: 2.5M shortest round-trip floats), so blocks of lines are
 /// formatted in parallel into their own buffers, then written one after the other: the
 /// bytes are the same for any thread count.
-pub(super) fn write_formatted<W: Write, T: Sync>(
+pub(crate) fn write_formatted<W: Write, T: Sync>(
     w: &mut W,
     items: &[T],
     format: impl Fn(&mut String, &T) + Sync,
