@@ -8,13 +8,15 @@
 //! Public here: [`flatten`], [`Solver`] and its options and reports. The steps themselves
 //! are crate-private; the feature `bench-internals` makes `chebyshev`, `global`, `injective`,
 //! `layout`, `lscm`, `pins`, `stop` and `tutte` public for the benches and tests that time or
-//! check one step alone (no semver promise).
+//! check one step alone (no semver promise). Without the feature, the parts of `chebyshev`,
+//! `global`, `layout` and `pins` that only those call are unused, and allowed to be.
 
 pub(crate) mod anderson;
 pub(crate) mod barrier;
 #[cfg(feature = "bench-internals")]
 pub mod chebyshev;
 #[cfg(not(feature = "bench-internals"))]
+#[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod chebyshev;
 mod chebyshev_batch;
 pub(crate) mod conditioning;
@@ -22,6 +24,7 @@ pub(crate) mod drape;
 #[cfg(feature = "bench-internals")]
 pub mod global;
 #[cfg(not(feature = "bench-internals"))]
+#[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod global;
 mod grain;
 mod grain_line;
@@ -32,6 +35,7 @@ pub(crate) mod injective;
 #[cfg(feature = "bench-internals")]
 pub mod layout;
 #[cfg(not(feature = "bench-internals"))]
+#[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod layout;
 pub(crate) mod local_step;
 #[cfg(feature = "bench-internals")]
@@ -42,6 +46,7 @@ mod options;
 #[cfg(feature = "bench-internals")]
 pub mod pins;
 #[cfg(not(feature = "bench-internals"))]
+#[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod pins;
 mod quasi_newton;
 mod solver;
