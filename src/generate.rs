@@ -982,6 +982,42 @@ pub fn spline_panel(n: usize, seed: u64) -> Mesh {
     .0
 }
 
+/// A sail lofted between two curves, as FreeCAD's Loft of two B-splines makes it (ruled):
+/// the foot, a cubic B-spline (one Bézier span) across x ∈ [0, 0.5] at y = 0 with a
+/// camber depth of 0.049 in z, deepest 0.44 of the chord aft, and the head, the same at
+/// y = 0.5 with a depth of 0.021 above its chord, whose aft end is raised 0.03 (twist);
+/// every point is
+/// `foot(s) + t (head(s) − foot(s))`, on an [`irregular`] `n × n` grid (jitter 0.3). The
+/// rulings s = 0 (the luff, along y) and s = 1 (the leech) are straight and keep x = 0 and
+/// x = 0.5 exactly. The camber changes along the rulings, so the surface is doubly curved
+/// (a non-developable ruled surface: Gaussian curvature < 0). Normal +z. The natural
+/// grain is y, along the luff.
+pub fn lofted_sail(n: usize, seed: u64) -> Mesh {
+    let bezier = |c: [[f64; 3]; 4], s: f64| -> [f64; 3] {
+        let r = 1.0 - s;
+        let b = [r * r * r, 3.0 * r * r * s, 3.0 * r * s * s, s * s * s];
+        std::array::from_fn(|k| (0..4).map(|i| b[i] * c[i][k]).sum())
+    };
+    let (w, h) = (0.5, 0.5);
+    let foot = [
+        [0.0, 0.0, 0.0],
+        [w / 3.0, 0.0, 0.08],
+        [2.0 * w / 3.0, 0.0, 0.05],
+        [w, 0.0, 0.0],
+    ];
+    let head = [
+        [0.0, h, 0.0],
+        [w / 3.0, h, 0.04],
+        [2.0 * w / 3.0, h, 0.045],
+        [w, h, 0.03],
+    ];
+    irregular(n, n, 0.3, seed, |s, t| {
+        let (a, b) = (bezier(foot, s), bezier(head, s));
+        std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+    })
+    .0
+}
+
 /// The panels of a tube around the y axis cut along rulings: a torso 0.6 high (y up),
 /// radius 0.15 at bust and hips narrowing to 0.13 at the waist (y = 0.25), with two bust
 /// bulges of height 0.03 on the front when `bust` (around φ = ±0.4 at y = 0.42, φ measured

@@ -156,8 +156,11 @@ pub struct weft_grain_report {
     /// The seed vertex: the grain's, else the one nearest the area centroid (or the middle
     /// of the grain curve or of the seeding yarn line).
     pub vertex: u32,
-    /// Angle in degrees between `direction` and the final warp (the 3D image of du) at
-    /// `vertex`; NaN when the uv is degenerate there.
+    /// Angle in degrees on the surface between the grain and the warp yarn through
+    /// `vertex`, the line of constant v of the final uv: where it leaves `vertex` with u
+    /// increasing (against the grain) and where it leaves with u decreasing (against the
+    /// grain's straight continuation, half the vertex's total angle on), the larger of the
+    /// two, measured in the vertex's polar chart; NaN when the uv is degenerate there.
     pub angle_deg: f64,
 }
 

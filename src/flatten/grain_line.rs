@@ -101,6 +101,11 @@ impl GrainLine {
         self.faces.is_empty()
     }
 
+    /// The faces carrying a term, ascending, each with its form on the v of its corners.
+    pub fn terms(&self) -> impl Iterator<Item = (usize, &[[f64; 3]; 3])> {
+        self.faces.iter().map(|&f| f as usize).zip(&self.forms)
+    }
+
     /// The entry between corners `i` and `j` of face `t` (0 off the line).
     pub fn entry(&self, t: usize, i: usize, j: usize) -> f64 {
         match self.faces.binary_search(&(t as u32)) {

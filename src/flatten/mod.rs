@@ -13,7 +13,7 @@ pub mod conditioning;
 pub mod drape;
 pub mod global;
 mod grain;
-mod grain_line;
+pub(crate) mod grain_line;
 pub mod injective;
 pub mod layout;
 pub(crate) mod local_step;

@@ -992,6 +992,12 @@ impl Solver {
         self.timings
     }
 
+    /// The grain line the iterations hold (a draped start with a grain direction), in
+    /// the working mesh's face indices; its forms do not depend on the mesh's scale.
+    pub(crate) fn grain_line(&self) -> Option<&GrainLine> {
+        self.grain_line.as_ref()
+    }
+
     /// The current uv, `#V by 2` (unreferenced vertices at (0, 0)); all zeros until a start
     /// (see [`Solver::has_uv`]).
     pub fn uv(&self) -> &[[f64; 2]] {

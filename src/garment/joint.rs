@@ -40,6 +40,7 @@ use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
+use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
 use crate::flatten::stop::objective_settled;
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
@@ -214,7 +215,10 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
             .pieces
             .par_iter()
             .enumerate()
-            .map(|(k, p)| PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w))
+            .map(|(k, p)| {
+                let line = solvers[k].0.grain_line();
+                PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w, line)
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     let joint = Joint {
@@ -494,6 +498,11 @@ fn norm(v: [f64; 2]) -> f64 {
 }
 
 /// One piece's part of the joint solve: its prefactored system and per-face state.
+///
+/// A piece flattened with a grain direction keeps its separate solve's grain line (see
+/// `flatten::grain_line`): the same penalty on ∂v/∂s along the warp generator through the
+/// grain vertex, weighted like the piece's faces by c_p, so the seams cannot turn the warp
+/// off the grain there. It only enters the v system, which then has its own factorisation.
 struct PieceSystem {
     geometry: FaceGeometry,
     /// Per vertex its unknown, or `u32::MAX` (the anchor, unused vertices).
@@ -502,6 +511,9 @@ struct PieceSystem {
     /// The anchor's column of the full matrix: (unknown, value).
     anchor_column: Vec<(u32, f64)>,
     chol: SparseCholesky,
+    /// With a grain line: the v system (`chol` then solves u alone), its anchor column and
+    /// the line.
+    v_system: Option<(SparseCholesky, Vec<(u32, f64)>, GrainLine)>,
     /// The piece's face weight c_p and the seam weight w.
     faces: f64,
     weight: f64,
@@ -516,7 +528,13 @@ struct PieceSystem {
 }
 
 impl PieceSystem {
-    fn new(mesh: &Mesh, edges: &[[u32; 2]], faces: f64, weight: f64) -> Result<PieceSystem> {
+    fn new(
+        mesh: &Mesh,
+        edges: &[[u32; 2]],
+        faces: f64,
+        weight: f64,
+        line: Option<&GrainLine>,
+    ) -> Result<PieceSystem> {
         let geometry = FaceGeometry::new(mesh);
         let n = mesh.vertex_count();
         let mut used = vec![false; n];
@@ -534,11 +552,12 @@ impl PieceSystem {
         }
         let mut upper: Vec<(u32, u32, f64)> = Vec::with_capacity(6 * mesh.triangle_count());
         let mut anchor_column = Vec::new();
-        let mut add = |a: u32, b: u32, value: f64, upper: &mut Vec<(u32, u32, f64)>| {
+        type Column = Vec<(u32, f64)>;
+        let add = |a: u32, b: u32, value: f64, (upper, column): (&mut Vec<_>, &mut Column)| {
             let (ia, ib) = (unknown[a as usize], unknown[b as usize]);
             match (ia == u32::MAX, ib == u32::MAX) {
                 (false, false) if ia <= ib => upper.push((ia, ib, value)),
-                (false, true) if b == anchor => anchor_column.push((ia, value)),
+                (false, true) if b == anchor => column.push((ia, value)),
                 _ => {}
             }
         };
@@ -548,7 +567,7 @@ impl PieceSystem {
             for i in 0..3 {
                 for j in 0..3 {
                     let value = faces * a * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                    add(tri[i], tri[j], value, &mut upper);
+                    add(tri[i], tri[j], value, (&mut upper, &mut anchor_column));
                 }
             }
         }
@@ -559,10 +578,29 @@ impl PieceSystem {
                 (p, q, -weight),
                 (q, p, -weight),
             ] {
-                add(a, b, value, &mut upper);
+                add(a, b, value, (&mut upper, &mut anchor_column));
             }
         }
-        let chol = SparseCholesky::factor(m as usize, upper, 2)?;
+        let line = line.filter(|l| !l.is_empty());
+        let v_system = match line {
+            Some(line) => {
+                let mut upper_v = upper.clone();
+                let mut anchor_v = anchor_column.clone();
+                for (t, form) in line.terms() {
+                    let tri = mesh.triangles()[t];
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            let value = faces * form[i][j];
+                            add(tri[i], tri[j], value, (&mut upper_v, &mut anchor_v));
+                        }
+                    }
+                }
+                let chol_v = SparseCholesky::factor(m as usize, upper_v, 1)?;
+                Some((chol_v, anchor_v, line.clone()))
+            }
+            None => None,
+        };
+        let chol = SparseCholesky::factor(m as usize, upper, if line.is_some() { 1 } else { 2 })?;
         let f = mesh.triangle_count();
         Ok(PieceSystem {
             geometry,
@@ -570,6 +608,7 @@ impl PieceSystem {
             anchor,
             anchor_column,
             chol,
+            v_system,
             faces,
             weight,
             edges: edges.to_vec(),
@@ -582,7 +621,8 @@ impl PieceSystem {
         })
     }
 
-    /// The faces' local step; returns Σ A_f ‖B_f − Y_f‖² and the flipped faces.
+    /// The faces' local step; returns Σ A_f ‖B_f − Y_f‖² (plus the grain line's penalty,
+    /// which the local step does not change) and the flipped faces.
     fn local_step(
         &mut self,
         method: Method,
@@ -603,7 +643,10 @@ impl PieceSystem {
             },
         );
         let (area, distance) = (&self.geometry.area, &self.distance);
-        let energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
+        let mut energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
+        if let Some((_, _, line)) = &self.v_system {
+            energy += line.energy(triangles, uv);
+        }
         (energy, flipped)
     }
 
@@ -636,9 +679,22 @@ impl PieceSystem {
         let fixed = uv[self.anchor as usize];
         for &(i, value) in &self.anchor_column {
             self.rhs[i as usize] -= value * fixed[0];
+        }
+        let v_column = match &self.v_system {
+            Some((_, column, _)) => column,
+            None => &self.anchor_column,
+        };
+        for &(i, value) in v_column {
             self.rhs[m + i as usize] -= value * fixed[1];
         }
-        self.chol.solve_in_place(&mut self.rhs, 2)?;
+        match &mut self.v_system {
+            Some((chol_v, _, _)) => {
+                let (u, v) = self.rhs.split_at_mut(m);
+                self.chol.solve_in_place(u, 1)?;
+                chol_v.solve_in_place(v, 1)?;
+            }
+            None => self.chol.solve_in_place(&mut self.rhs, 2)?,
+        }
         if let Some(k) = self.rhs.iter().position(|x| !x.is_finite()) {
             return Err(Error::solve_failed(format!(
                 "the solution of unknown {} is not finite",

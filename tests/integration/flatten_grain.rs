@@ -533,7 +533,32 @@ fn spline_panel_warp_runs_along_its_edges() {
         panel.triangles().to_vec(),
     )
     .unwrap();
-    for (name, mesh) in [("0.5 × 0.5", panel), ("300 × 200 mm", millimetres)] {
+    for (name, mesh) in [
+        ("spline panel 0.5 × 0.5", panel),
+        ("spline panel 300 × 200 mm", millimetres),
+    ] {
+        check_warp_along_side_edges(name, &mesh);
+    }
+}
+
+/// A sail lofted between two cubic B-splines (FreeCAD's ruled Loft: foot and head with
+/// different camber and a twisted head; 0.5 × 0.5, also as a 3 × 4 m sail in millimetres)
+/// with the grain along its luff (y): the warp runs along the luff and the leech, the
+/// straight rulings bounding it, within the same curvature tolerance as the spline panel
+/// (see [`spline_panel_warp_runs_along_its_edges`]): the sail's total absolute curvature,
+/// plus, against a side, that side's discrete geodesic turning.
+#[test]
+fn lofted_sail_warp_runs_along_its_luff_and_leech() {
+    let sail = generate::lofted_sail(24, 5);
+    let millimetres = Mesh::new(
+        sail.positions()
+            .iter()
+            .map(|p| [6000.0 * p[0], 8000.0 * p[1], 6000.0 * p[2]])
+            .collect(),
+        sail.triangles().to_vec(),
+    )
+    .unwrap();
+    for (name, mesh) in [("sail 0.5 × 0.5", sail), ("sail 3 × 4 m in mm", millimetres)] {
         check_warp_along_side_edges(name, &mesh);
     }
 }
@@ -578,7 +603,7 @@ fn check_warp_along_side_edges(name: &str, mesh: &Mesh) {
             .clone()
             .map(|side| side.iter().map(|x| x.1).fold(0.0, f64::max));
         println!(
-            "spline panel {name}, grain {with}: warp to the side edges at (y, °) x = min {:.3?}, \
+            "{name}, grain {with}: warp to the side edges at (y, °) x = min {:.3?}, \
              x = max {:.3?}; worst on the edges {worst_side:.3?}° (tolerance {tolerance:.3?}°), \
              worst face to y {worst_face:.3}° (tolerance {curvature:.3}°)",
             samples[0], samples[1]

@@ -46,7 +46,8 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = crate::flatten::StopRuleArg::Quality)]
     pub stop_rule: crate::flatten::StopRuleArg,
     /// The motion tolerance: with --stop-rule motion, stop when the relative uv change is
-    /// below T; with the quality rule, T/1000 is its motion floor
+    /// below T; with the quality rule, T/1000 is its motion floor, applied once the objective
+    /// falls by at most 0.05 % per iteration
     #[arg(
         long,
         value_name = "T",

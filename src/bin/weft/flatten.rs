@@ -42,9 +42,11 @@ impl From<MethodArg> for Method {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum StopRuleArg {
-    /// When the result has settled: the objective fell by at most 2 % over the last 40
-    /// iterations, or the piece is exact to rounding, or the uv change is below --tol/1000
-    /// (the default)
+    /// When the result has settled (the default): the objective fell by at most 2 % over
+    /// the last 40 iterations, or the objective per unit area is at rounding level
+    /// (≤ 1e-20: an exact net or a developable piece), or the relative uv change is below
+    /// --tol/1000 while the last iteration lowered the objective by at most the settled
+    /// rate of 0.05 %
     Quality,
     /// The paper's rule: when the relative uv change of one iteration is below --tol
     Motion,
@@ -100,7 +102,8 @@ pub struct FlattenArgs {
     pub stop_rule: StopRuleArg,
     /// The motion tolerance: with --stop-rule motion, stop when the relative uv change of
     /// one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T; with the quality rule, T/1000 is
-    /// its motion floor (0 = no motion test; with motion, 0 runs every iteration)
+    /// its motion floor, applied once the objective falls by at most 0.05 % per iteration
+    /// (0 = no motion test; with motion, 0 runs every iteration)
     #[arg(
         long,
         value_name = "T",
