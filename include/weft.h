@@ -459,8 +459,11 @@ typedef struct weft_grain_report {
    */
   uint32_t vertex;
   /**
-   * Angle in degrees between `direction` and the final warp (the 3D image of du) at
-   * `vertex`; NaN when the uv is degenerate there.
+   * Angle in degrees on the surface between the grain and the warp yarn through
+   * `vertex`, the line of constant v of the final uv: where it leaves `vertex` with u
+   * increasing (against the grain) and where it leaves with u decreasing (against the
+   * grain's straight continuation, half the vertex's total angle on), the larger of the
+   * two, measured in the vertex's polar chart; NaN when the uv is degenerate there.
    */
   double angle_deg;
 } weft_grain_report;

@@ -73,27 +73,31 @@ pub struct GarmentOptions {
     /// not close.
     pub seam_tolerance: f64,
     /// Balance the pieces' relative errors (default true): the faces of piece p are
-    /// weighted by c_p = e_max / max(e_p, e_max / MAX_BALANCE) (e_p its separate
+    /// weighted by c_p = e_max / max(e_p, e_max / max_balance) (e_p its separate
     /// error_avg, e_max the largest), so E sums each piece's error relative to its own
-    /// separate one — but a piece is never held to less than 1/MAX_BALANCE of the worst
+    /// separate one — but a piece is never held to less than 1/max_balance of the worst
     /// piece's error. Without it (all c_p = 1, the least total error) the seams'
     /// compromise lands about equally on all pieces, which multiplies the error of a piece
     /// that is nearly exact on its own many times (the bodice's back: 34×); with weights
     /// 1/e_p unbounded the distorted pieces take all of it.
     pub balance: bool,
+    /// The largest face weight the balance gives a piece, the bound on c_p above (default
+    /// [`MAX_BALANCE`]; a finite number ≥ 1): how much more a nearly exact piece resists
+    /// the seams' compromise than the worst piece.
+    pub max_balance: f64,
 }
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
 
 /// The per-piece face weights c_p (see [`GarmentOptions::balance`]).
-fn piece_weights(separate: &[ErrorSummary], balance: bool) -> Vec<f64> {
+fn piece_weights(separate: &[ErrorSummary], balance: bool, max_balance: f64) -> Vec<f64> {
     let largest = separate.iter().map(|e| e.error_avg).fold(0.0, f64::max);
     separate
         .iter()
         .map(|e| {
             if balance && largest > 0.0 && largest.is_finite() {
-                largest / e.error_avg.max(largest / MAX_BALANCE)
+                largest / e.error_avg.max(largest / max_balance)
             } else {
                 1.0
             }
@@ -109,6 +113,7 @@ impl Default for GarmentOptions {
             max_iterations: 500,
             seam_tolerance: 1e-4,
             balance: true,
+            max_balance: MAX_BALANCE,
         }
     }
 }
@@ -126,6 +131,12 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "the seam weight must be positive and finite, got {}",
                 self.seam_weight
+            )));
+        }
+        if !(self.max_balance.is_finite() && self.max_balance >= 1.0) {
+            return Err(Error::invalid_argument(format!(
+                "the largest balance weight must be a finite number >= 1, got {}",
+                self.max_balance
             )));
         }
         if !(self.seam_tolerance.is_finite() && self.seam_tolerance >= 0.0) {
@@ -209,7 +220,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     let mut uv = separate_uv.clone();
     let seams = SeamEdges::new(garment);
     let w = options.seam_weight;
-    let piece_weight = piece_weights(&separate_error, options.balance);
+    let piece_weight = piece_weights(&separate_error, options.balance, options.max_balance);
     let mut systems: Vec<PieceSystem> = crate::parallel::install(|| {
         garment
             .pieces

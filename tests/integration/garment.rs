@@ -170,9 +170,9 @@ fn sleeve_sewn_to_itself_matches() {
         separate_mismatch(&s, &g) > 1e-3,
         "the sleeve must be a real test"
     );
-    // The joint iterations hold no grain line of their own: the seam that closes the tube
-    // turns the warp at the seed by 1.25° (the yarn through the seed, at its worst side).
-    check_quality("sleeve", &g, &s, 5.0, 1.5);
+    // The joint iterations hold each piece's grain line, so the seam that closes the tube
+    // cannot turn the warp at the seed off the grain: the 1°.
+    check_quality("sleeve", &g, &s, 5.0, 1.0);
 }
 
 #[test]
