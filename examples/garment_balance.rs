@@ -5,7 +5,7 @@
 //! warp at each piece's grain vertex.
 //!
 //! ```text
-//! cargo run --release --example garment_balance
+//! cargo run --release --example garment_balance [-- MAX_BALANCE...]
 //! ```
 
 use weft::constraints::Grain;
@@ -32,7 +32,15 @@ fn main() {
     g.add_seam((1, &column(NX)), (0, &column(0)), false);
     println!("| max_balance | iterations | seam mismatch | front ratio | back ratio | front warp ° | back warp ° |");
     println!("|---|---|---|---|---|---|---|");
-    for max_balance in [1.0, 4.0, 8.0, 16.0, 32.0, 100.0, 1e3, 1e4, 1e6] {
+    // The bounds to try: the arguments, else a default sweep.
+    let mut bounds: Vec<f64> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("max_balance values"))
+        .collect();
+    if bounds.is_empty() {
+        bounds = vec![1.0, 4.0, 8.0, 16.0, 32.0, 100.0, 1e3, 1e4, 1e6];
+    }
+    for max_balance in bounds {
         let options = GarmentOptions {
             max_balance,
             ..GarmentOptions::default()

@@ -558,7 +558,10 @@ fn lofted_sail_warp_runs_along_its_luff_and_leech() {
         sail.triangles().to_vec(),
     )
     .unwrap();
-    for (name, mesh) in [("sail 0.5 × 0.5", sail), ("sail 3 × 4 m in mm", millimetres)] {
+    for (name, mesh) in [
+        ("sail 0.5 × 0.5", sail),
+        ("sail 3 × 4 m in mm", millimetres),
+    ] {
         check_warp_along_side_edges(name, &mesh);
     }
 }
