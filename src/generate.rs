@@ -1013,7 +1013,9 @@ pub fn lofted_sail(n: usize, seed: u64) -> Mesh {
     ];
     irregular(n, n, 0.3, seed, |s, t| {
         let (a, b) = (bezier(foot, s), bezier(head, s));
-        std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+        // y from t itself: the Bernstein weights sum to 1 only up to rounding, and the head
+        // must lie exactly at y = h.
+        [a[0] + t * (b[0] - a[0]), h * t, a[2] + t * (b[2] - a[2])]
     })
     .0
 }

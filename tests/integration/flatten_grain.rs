@@ -548,9 +548,7 @@ fn spline_panel_warp_runs_along_its_edges() {
 /// (see [`spline_panel_warp_runs_along_its_edges`]): the sail's total absolute curvature,
 /// plus, against a side, that side's discrete geodesic turning. Measured: warp to the luff
 /// and leech ≤ 0.68° / 0.95°, on every face ≤ 0.68° against 1.32° (in mm: 0.53° against
-/// 0.99°); without a grain 46° / 38°. The side tolerance `absolute_curvature_deg` gives
-/// for this mesh reads 91° (on the regular grid of the same sail the sides' turning is
-/// 0.05°; not yet explained), so here the per-face bound is the one that binds.
+/// 0.99°); without a grain 46° / 38°.
 #[test]
 fn lofted_sail_warp_runs_along_its_luff_and_leech() {
     let sail = generate::lofted_sail(24, 5);
