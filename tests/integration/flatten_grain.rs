@@ -547,7 +547,8 @@ fn spline_panel_warp_runs_along_its_edges() {
 /// straight rulings bounding it, within the same curvature tolerance as the spline panel
 /// (see [`spline_panel_warp_runs_along_its_edges`]): the sail's total absolute curvature,
 /// plus, against a side, that side's discrete geodesic turning. Measured: warp to the luff
-/// and leech ≤ 0.68° / 0.95°, on every face ≤ 0.68° against 1.32° (in mm: 0.53° against
+/// and leech ≤ 0.68° / 0.95° against 1.38° (in mm 0.54° / 0.68° against 1.03°), on every
+/// face ≤ 0.68° against 1.32° (in mm: 0.54° against
 /// 0.99°); without a grain 46° / 38°.
 #[test]
 fn lofted_sail_warp_runs_along_its_luff_and_leech() {
