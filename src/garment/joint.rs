@@ -508,6 +508,13 @@ fn norm(v: [f64; 2]) -> f64 {
     v[0].hypot(v[1])
 }
 
+/// The v system of a piece with a grain line: its factor, its anchor column and the line.
+struct VSystem {
+    chol: SparseCholesky,
+    anchor_column: Vec<(u32, f64)>,
+    line: GrainLine,
+}
+
 /// One piece's part of the joint solve: its prefactored system and per-face state.
 ///
 /// A piece flattened with a grain direction keeps its separate solve's grain line (see
@@ -524,7 +531,7 @@ struct PieceSystem {
     chol: SparseCholesky,
     /// With a grain line: the v system (`chol` then solves u alone), its anchor column and
     /// the line.
-    v_system: Option<(SparseCholesky, Vec<(u32, f64)>, GrainLine)>,
+    v_system: Option<VSystem>,
     /// The piece's face weight c_p and the seam weight w.
     faces: f64,
     weight: f64,
@@ -607,7 +614,11 @@ impl PieceSystem {
                     }
                 }
                 let chol_v = SparseCholesky::factor(m as usize, upper_v, 1)?;
-                Some((chol_v, anchor_v, line.clone()))
+                Some(VSystem {
+                    chol: chol_v,
+                    anchor_column: anchor_v,
+                    line: line.clone(),
+                })
             }
             None => None,
         };
@@ -655,8 +666,8 @@ impl PieceSystem {
         );
         let (area, distance) = (&self.geometry.area, &self.distance);
         let mut energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
-        if let Some((_, _, line)) = &self.v_system {
-            energy += line.energy(triangles, uv);
+        if let Some(v) = &self.v_system {
+            energy += v.line.energy(triangles, uv);
         }
         (energy, flipped)
     }
@@ -692,17 +703,17 @@ impl PieceSystem {
             self.rhs[i as usize] -= value * fixed[0];
         }
         let v_column = match &self.v_system {
-            Some((_, column, _)) => column,
+            Some(v) => &v.anchor_column,
             None => &self.anchor_column,
         };
         for &(i, value) in v_column {
             self.rhs[m + i as usize] -= value * fixed[1];
         }
         match &mut self.v_system {
-            Some((chol_v, _, _)) => {
+            Some(system) => {
                 let (u, v) = self.rhs.split_at_mut(m);
                 self.chol.solve_in_place(u, 1)?;
-                chol_v.solve_in_place(v, 1)?;
+                system.chol.solve_in_place(v, 1)?;
             }
             None => self.chol.solve_in_place(&mut self.rhs, 2)?,
         }
