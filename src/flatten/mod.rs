@@ -27,7 +27,7 @@ pub mod global;
 #[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod global;
 mod grain;
-mod grain_line;
+pub(crate) mod grain_line;
 #[cfg(feature = "bench-internals")]
 pub mod injective;
 #[cfg(not(feature = "bench-internals"))]

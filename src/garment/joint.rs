@@ -40,6 +40,7 @@ use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
+use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
 use crate::flatten::stop::objective_settled;
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
@@ -72,27 +73,31 @@ pub struct GarmentOptions {
     /// not close.
     pub seam_tolerance: f64,
     /// Balance the pieces' relative errors (default true): the faces of piece p are
-    /// weighted by c_p = e_max / max(e_p, e_max / MAX_BALANCE) (e_p its separate
+    /// weighted by c_p = e_max / max(e_p, e_max / max_balance) (e_p its separate
     /// error_avg, e_max the largest), so E sums each piece's error relative to its own
-    /// separate one — but a piece is never held to less than 1/MAX_BALANCE of the worst
+    /// separate one — but a piece is never held to less than 1/max_balance of the worst
     /// piece's error. Without it (all c_p = 1, the least total error) the seams'
     /// compromise lands about equally on all pieces, which multiplies the error of a piece
     /// that is nearly exact on its own many times (the bodice's back: 34×); with weights
     /// 1/e_p unbounded the distorted pieces take all of it.
     pub balance: bool,
+    /// The largest face weight the balance gives a piece, the bound on c_p above (default
+    /// [`MAX_BALANCE`]; a finite number ≥ 1): how much more a nearly exact piece resists
+    /// the seams' compromise than the worst piece.
+    pub max_balance: f64,
 }
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
 
 /// The per-piece face weights c_p (see [`GarmentOptions::balance`]).
-fn piece_weights(separate: &[ErrorSummary], balance: bool) -> Vec<f64> {
+fn piece_weights(separate: &[ErrorSummary], balance: bool, max_balance: f64) -> Vec<f64> {
     let largest = separate.iter().map(|e| e.error_avg).fold(0.0, f64::max);
     separate
         .iter()
         .map(|e| {
             if balance && largest > 0.0 && largest.is_finite() {
-                largest / e.error_avg.max(largest / MAX_BALANCE)
+                largest / e.error_avg.max(largest / max_balance)
             } else {
                 1.0
             }
@@ -108,6 +113,7 @@ impl Default for GarmentOptions {
             max_iterations: 500,
             seam_tolerance: 1e-4,
             balance: true,
+            max_balance: MAX_BALANCE,
         }
     }
 }
@@ -125,6 +131,12 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "the seam weight must be positive and finite, got {}",
                 self.seam_weight
+            )));
+        }
+        if !(self.max_balance.is_finite() && self.max_balance >= 1.0) {
+            return Err(Error::invalid_argument(format!(
+                "the largest balance weight must be a finite number >= 1, got {}",
+                self.max_balance
             )));
         }
         if !(self.seam_tolerance.is_finite() && self.seam_tolerance >= 0.0) {
@@ -208,13 +220,16 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     let mut uv = separate_uv.clone();
     let seams = SeamEdges::new(garment);
     let w = options.seam_weight;
-    let piece_weight = piece_weights(&separate_error, options.balance);
+    let piece_weight = piece_weights(&separate_error, options.balance, options.max_balance);
     let mut systems: Vec<PieceSystem> = crate::parallel::install(|| {
         garment
             .pieces
             .par_iter()
             .enumerate()
-            .map(|(k, p)| PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w))
+            .map(|(k, p)| {
+                let line = solvers[k].0.grain_line();
+                PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w, line)
+            })
             .collect::<Result<Vec<_>>>()
     })?;
     let joint = Joint {
@@ -493,7 +508,19 @@ fn norm(v: [f64; 2]) -> f64 {
     v[0].hypot(v[1])
 }
 
+/// The v system of a piece with a grain line: its factor, its anchor column and the line.
+struct VSystem {
+    chol: SparseCholesky,
+    anchor_column: Vec<(u32, f64)>,
+    line: GrainLine,
+}
+
 /// One piece's part of the joint solve: its prefactored system and per-face state.
+///
+/// A piece flattened with a grain direction keeps its separate solve's grain line (see
+/// `flatten::grain_line`): the same penalty on ∂v/∂s along the warp generator through the
+/// grain vertex, weighted like the piece's faces by c_p, so the seams cannot turn the warp
+/// off the grain there. It only enters the v system, which then has its own factorisation.
 struct PieceSystem {
     geometry: FaceGeometry,
     /// Per vertex its unknown, or `u32::MAX` (the anchor, unused vertices).
@@ -502,6 +529,9 @@ struct PieceSystem {
     /// The anchor's column of the full matrix: (unknown, value).
     anchor_column: Vec<(u32, f64)>,
     chol: SparseCholesky,
+    /// With a grain line: the v system (`chol` then solves u alone), its anchor column and
+    /// the line.
+    v_system: Option<VSystem>,
     /// The piece's face weight c_p and the seam weight w.
     faces: f64,
     weight: f64,
@@ -516,7 +546,13 @@ struct PieceSystem {
 }
 
 impl PieceSystem {
-    fn new(mesh: &Mesh, edges: &[[u32; 2]], faces: f64, weight: f64) -> Result<PieceSystem> {
+    fn new(
+        mesh: &Mesh,
+        edges: &[[u32; 2]],
+        faces: f64,
+        weight: f64,
+        line: Option<&GrainLine>,
+    ) -> Result<PieceSystem> {
         let geometry = FaceGeometry::new(mesh);
         let n = mesh.vertex_count();
         let mut used = vec![false; n];
@@ -534,11 +570,12 @@ impl PieceSystem {
         }
         let mut upper: Vec<(u32, u32, f64)> = Vec::with_capacity(6 * mesh.triangle_count());
         let mut anchor_column = Vec::new();
-        let mut add = |a: u32, b: u32, value: f64, upper: &mut Vec<(u32, u32, f64)>| {
+        type Column = Vec<(u32, f64)>;
+        let add = |a: u32, b: u32, value: f64, (upper, column): (&mut Vec<_>, &mut Column)| {
             let (ia, ib) = (unknown[a as usize], unknown[b as usize]);
             match (ia == u32::MAX, ib == u32::MAX) {
                 (false, false) if ia <= ib => upper.push((ia, ib, value)),
-                (false, true) if b == anchor => anchor_column.push((ia, value)),
+                (false, true) if b == anchor => column.push((ia, value)),
                 _ => {}
             }
         };
@@ -548,7 +585,7 @@ impl PieceSystem {
             for i in 0..3 {
                 for j in 0..3 {
                     let value = faces * a * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                    add(tri[i], tri[j], value, &mut upper);
+                    add(tri[i], tri[j], value, (&mut upper, &mut anchor_column));
                 }
             }
         }
@@ -559,10 +596,33 @@ impl PieceSystem {
                 (p, q, -weight),
                 (q, p, -weight),
             ] {
-                add(a, b, value, &mut upper);
+                add(a, b, value, (&mut upper, &mut anchor_column));
             }
         }
-        let chol = SparseCholesky::factor(m as usize, upper, 2)?;
+        let line = line.filter(|l| !l.is_empty());
+        let v_system = match line {
+            Some(line) => {
+                let mut upper_v = upper.clone();
+                let mut anchor_v = anchor_column.clone();
+                for (t, form) in line.terms() {
+                    let tri = mesh.triangles()[t];
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            let value = faces * form[i][j];
+                            add(tri[i], tri[j], value, (&mut upper_v, &mut anchor_v));
+                        }
+                    }
+                }
+                let chol_v = SparseCholesky::factor(m as usize, upper_v, 1)?;
+                Some(VSystem {
+                    chol: chol_v,
+                    anchor_column: anchor_v,
+                    line: line.clone(),
+                })
+            }
+            None => None,
+        };
+        let chol = SparseCholesky::factor(m as usize, upper, if line.is_some() { 1 } else { 2 })?;
         let f = mesh.triangle_count();
         Ok(PieceSystem {
             geometry,
@@ -570,6 +630,7 @@ impl PieceSystem {
             anchor,
             anchor_column,
             chol,
+            v_system,
             faces,
             weight,
             edges: edges.to_vec(),
@@ -582,7 +643,8 @@ impl PieceSystem {
         })
     }
 
-    /// The faces' local step; returns Σ A_f ‖B_f − Y_f‖² and the flipped faces.
+    /// The faces' local step; returns Σ A_f ‖B_f − Y_f‖² (plus the grain line's penalty,
+    /// which the local step does not change) and the flipped faces.
     fn local_step(
         &mut self,
         method: Method,
@@ -603,7 +665,10 @@ impl PieceSystem {
             },
         );
         let (area, distance) = (&self.geometry.area, &self.distance);
-        let energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
+        let mut energy = deterministic_sum(distance.len(), |t| area[t] * distance[t]);
+        if let Some(v) = &self.v_system {
+            energy += v.line.energy(triangles, uv);
+        }
         (energy, flipped)
     }
 
@@ -636,9 +701,22 @@ impl PieceSystem {
         let fixed = uv[self.anchor as usize];
         for &(i, value) in &self.anchor_column {
             self.rhs[i as usize] -= value * fixed[0];
+        }
+        let v_column = match &self.v_system {
+            Some(v) => &v.anchor_column,
+            None => &self.anchor_column,
+        };
+        for &(i, value) in v_column {
             self.rhs[m + i as usize] -= value * fixed[1];
         }
-        self.chol.solve_in_place(&mut self.rhs, 2)?;
+        match &mut self.v_system {
+            Some(system) => {
+                let (u, v) = self.rhs.split_at_mut(m);
+                self.chol.solve_in_place(u, 1)?;
+                system.chol.solve_in_place(v, 1)?;
+            }
+            None => self.chol.solve_in_place(&mut self.rhs, 2)?,
+        }
         if let Some(k) = self.rhs.iter().position(|x| !x.is_finite()) {
             return Err(Error::solve_failed(format!(
                 "the solution of unknown {} is not finite",
