@@ -31,7 +31,7 @@
 //!
 //! Outputs ([`DartedPiece`]): the cut mesh ([`CutMesh`]: the original vertices plus one copy
 //! per dart side, written back with per-corner vt by [`to_obj_string`], the format of
-//! [`crate::seams::write_obj_cut`] plus comments naming the vt of each dart side), its
+//! [`crate::io::obj::write_obj_cut`] plus comments naming the vt of each dart side), its
 //! uv, and per dart its vertex path in original indices (point first), its 3-D length and
 //! the uv lengths of its two sides: sewn back together they must match, and do to within
 //! the stretch the error allows (a side of length L changes by at most about L √D²).
@@ -196,12 +196,12 @@ fn side_vertices(cut: &CutMesh, i: usize) -> [Vec<u32>; 2] {
 /// The start of the comment line naming one side of a dart in [`to_obj_string`].
 const DART_COMMENT: &str = "# dart ";
 
-/// The OBJ text of a darted piece: [`crate::seams::to_obj_cut_string`] (per-corner vt) with,
+/// The OBJ text of a darted piece: [`crate::io::obj::to_obj_cut_string`] (per-corner vt) with,
 /// after the header comments, one comment per dart side, `# dart I left vt A B C ...` and
 /// `# dart I right vt ...` (1-based vt indices from the point to the opening), so that
 /// readers of the flattened OBJ ([`read_dart_sides`], `weft export`) can draw the darts.
 pub fn to_obj_string(piece: &DartedPiece) -> Result<String> {
-    let text = crate::seams::to_obj_cut_string(&piece.cut, &piece.uv)?;
+    let text = crate::io::obj::to_obj_cut_string(&piece.cut, &piece.uv)?;
     let header_end = text
         .lines()
         .take_while(|l| l.starts_with('#'))

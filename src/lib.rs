@@ -60,8 +60,9 @@ pub use flatten::{
     flatten, GrainReport, LscmWeighting, Method, Report, Solver, SolverOptions, StopRule,
 };
 pub use garment::{Garment, GarmentOptions, GarmentSolution};
+pub use io::obj::write_obj_cut;
 pub use isolines::{Axis, Isoline, Net};
 pub use mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh, Mesh, ValidationReport};
 pub use metrics::{ErrorSummary, FaceMetrics};
 pub use pattern::{Piece, PieceOptions};
-pub use seams::{seam_report, write_obj_cut, SeamLength};
+pub use seams::{seam_report, SeamLength};

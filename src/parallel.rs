@@ -383,8 +383,8 @@ mod tests {
         assert!(!isolines::isolines(piece, &uv, Axis::U, 0.1, 0.0)
             .expect("isolines")
             .is_empty());
-        let obj = crate::export::obj::to_obj_string(piece, &uv).expect("an OBJ");
-        assert_eq!(crate::mesh::read_obj_str(&obj).expect("reads back"), *piece);
+        let obj = crate::io::obj::to_obj_string(piece, &uv).expect("an OBJ");
+        assert_eq!(crate::io::read_obj_str(&obj).expect("reads back"), *piece);
         let long: Vec<f64> = (0..100_000).map(f64::from).collect();
         assert!(crate::linalg::deterministic_dot(&long, &long) > 0.0);
         let deform = DeformerOptions {

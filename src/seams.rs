@@ -67,5 +67,3 @@ pub fn seam_report(cut: &CutMesh, uv: &[[f64; 2]]) -> Result<Vec<SeamLength>> {
         })
         .collect())
 }
-
-pub use crate::io::obj::{to_obj_cut_string, write_obj_cut, write_obj_cut_to_writer};

@@ -18,7 +18,7 @@ const SQUARE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.2\nv 5 5 5\nf 1 2 4\nf 
 
 #[test]
 fn obj_and_off_parsing_and_validation_of_small_meshes() {
-    let m = weft::mesh::read_obj_str(SQUARE).unwrap();
+    let m = weft::io::read_obj_str(SQUARE).unwrap();
     assert_eq!((m.vertex_count(), m.triangle_count()), (5, 2));
     let r = m.validate();
     assert!(r.is_valid(), "{r}");
@@ -28,7 +28,7 @@ fn obj_and_off_parsing_and_validation_of_small_meshes() {
         (1, 1, 1)
     );
     let off =
-        weft::mesh::read_off_str("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n").unwrap();
+        weft::io::read_off_str("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n").unwrap();
     assert_eq!(off.triangle_count(), 2);
     for bad in [
         "",
@@ -38,12 +38,12 @@ fn obj_and_off_parsing_and_validation_of_small_meshes() {
         "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
     ] {
         assert_eq!(
-            weft::mesh::read_obj_str(bad).unwrap_err().kind,
+            weft::io::read_obj_str(bad).unwrap_err().kind,
             ErrorKind::InvalidMesh,
             "{bad:?}"
         );
     }
-    assert!(weft::mesh::read_off_str("OFF\n3 1\n0 0 0\n").is_err());
+    assert!(weft::io::read_off_str("OFF\n3 1\n0 0 0\n").is_err());
 }
 
 #[test]

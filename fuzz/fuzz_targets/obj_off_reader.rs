@@ -13,7 +13,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    match weft::mesh::read_obj_with_uv_str(&text) {
+    match weft::io::read_obj_with_uv_str(&text) {
         Ok((m, uv)) => {
             check_mesh(&m);
             if let Some(uv) = uv {
@@ -22,7 +22,7 @@ fuzz_target!(|data: &[u8]| {
         }
         Err(e) => check_error(&e),
     }
-    match weft::mesh::read_off_str(&text) {
+    match weft::io::read_off_str(&text) {
         Ok(m) => check_mesh(&m),
         Err(e) => check_error(&e),
     }

@@ -1,4 +1,4 @@
-//! The STL reader (`weft::mesh::read_stl_bytes`, what `weft flatten x.stl` and
+//! The STL reader (`weft::io::read_stl_bytes`, what `weft flatten x.stl` and
 //! `Mesh::from_file` read through) on arbitrary bytes: never a panic; an error is
 //! `InvalidMesh` with a message; a success satisfies `Mesh::new`'s guarantees and can be
 //! validated.
@@ -69,7 +69,7 @@ fn ascii(facets: &[[[f32; 3]; 3]]) -> String {
 
 /// The reader's answer on `bytes`; with `expected` facets, it must be exactly those.
 fn check(bytes: &[u8], expected: Option<&[[[f32; 3]; 3]]>) {
-    match weft::mesh::read_stl_bytes(bytes) {
+    match weft::io::read_stl_bytes(bytes) {
         Ok(m) => {
             check_read_mesh(&m);
             if let Some(facets) = expected {

@@ -33,9 +33,6 @@ pub mod global;
 pub mod handles;
 pub mod local;
 pub mod options;
-// The per-corner uv OBJ reader and writer live in `crate::io::obj`; this path stays for
-// callers written against it.
-pub use crate::io::obj;
 
 pub use colliders::Collider;
 pub use deformer::Deformer;

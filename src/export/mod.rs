@@ -6,7 +6,7 @@
 //!   AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain line, 8 internal lines, 14 sew line).
 //!
 //! - [`sheet`]: several pieces side by side on one sheet (a garment), SVG and DXF.
-//! - every file is written through [`write_file`] (`crate::io::atomic`): a temporary
+//! - every file is written through [`crate::io::write_file`]: a temporary
 //!   file renamed over the path, so a failed write keeps the old file.
 //!
 //! Scale: drawing coordinates are `scale · uv` in the drawing [`Units`] (default 1 mm per
@@ -16,12 +16,7 @@ pub mod dxf;
 pub mod sheet;
 pub mod svg;
 
-// The OBJ writers and atomic writing live in `crate::io`; these paths stay for callers
-// written against them.
 pub use self::dxf::{to_dxf_string, write_dxf, DxfOptions};
-pub use crate::io::atomic::{self, write_file};
-pub use crate::io::obj;
-pub use obj::{write_obj, write_obj_to_writer};
 pub use svg::{field_svg, pattern_svg, write_field_svg, write_pattern_svg, FaceField, SvgOptions};
 
 use crate::error::{Error, Result};
@@ -80,9 +75,9 @@ impl Units {
     }
 }
 
-/// Writes `text` to `path` ([`write_file`]); a failure is `Io` naming the path.
+/// Writes `text` to `path` ([`crate::io::write_file`]); a failure is `Io` naming the path.
 pub(crate) fn write_text(path: &Path, text: &str) -> Result<()> {
-    write_file(path, |w| w.write_all(text.as_bytes()))
+    crate::io::write_file(path, |w| w.write_all(text.as_bytes()))
 }
 
 /// A finite positive scale, or `InvalidArgument`.

@@ -285,7 +285,7 @@ pub unsafe extern "C" fn weft_cut_write_obj(
             .map_err(|_| Failure::invalid("path is not valid UTF-8"))?;
         let expected = cut.inner.mesh().vertex_count();
         let uv = unsafe { uv_rows(uv, vertex_count, expected, "the cut mesh") }?;
-        crate::seams::write_obj_cut(&path, &cut.inner, &uv)?;
+        crate::io::obj::write_obj_cut(&path, &cut.inner, &uv)?;
         Ok(())
     })
 }

@@ -1,6 +1,6 @@
 //! Pattern output from C: the SVG, DXF and OBJ writers of `weft export` / `weft flatten`
 //! (`crate::export`), over a solver's current uv or over a mesh and a uv array, written to a
-//! file (atomically, `crate::export::write_file`) or into a caller's buffer. The outline,
+//! file (atomically, `crate::io::write_file`) or into a caller's buffer. The outline,
 //! the seam-allowance offset and the boundary report are in `src/ffi/outline.rs`.
 //!
 //! Buffers follow the size-query protocol: `buffer` NULL with `capacity` 0 asks for the
@@ -208,7 +208,7 @@ fn dxf_text(mesh: &Mesh, uv: &[[f64; 2]], o: &Options) -> Result<String, Failure
 
 /// The OBJ text, as `weft flatten -o` writes it.
 fn obj_text(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<String, Failure> {
-    Ok(crate::export::obj::to_obj_string(mesh, uv)?)
+    Ok(crate::io::obj::to_obj_string(mesh, uv)?)
 }
 
 /// The mesh and current uv of a solver (`WEFT_ERR_INVALID_ARGUMENT` before it has a uv).
@@ -255,7 +255,7 @@ fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {
 
 /// Writes `text` to `path` atomically (a failure keeps an existing file as it was).
 fn to_file(path: PathBuf, text: &str) -> Result<(), Failure> {
-    Ok(crate::export::write_file(&path, |w| {
+    Ok(crate::io::write_file(&path, |w| {
         w.write_all(text.as_bytes())
     })?)
 }

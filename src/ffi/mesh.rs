@@ -94,7 +94,7 @@ pub unsafe extern "C" fn weft_mesh_from_obj(
     ffi_call(|| {
         let out = output(out, "out")?;
         let path = path_from(path)?;
-        mesh_out(crate::mesh::read_obj(&path)?, out);
+        mesh_out(crate::io::read_obj(&path)?, out);
         Ok(())
     })
 }

@@ -270,7 +270,10 @@ mod tests {
         let svg = SvgOptions::default();
         type Writer<'a> = Box<dyn Fn(&Path) -> Result<()> + 'a>;
         let writers: Vec<(&str, Writer)> = vec![
-            ("write_obj", Box::new(|p| export::write_obj(p, &mesh, &uv))),
+            (
+                "write_obj",
+                Box::new(|p| crate::io::write_obj(p, &mesh, &uv)),
+            ),
             (
                 "write_obj_cut",
                 Box::new(|p| crate::io::obj::write_obj_cut(p, &cut, &uv)),

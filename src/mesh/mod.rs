@@ -13,13 +13,6 @@ mod validate;
 pub use cut::{
     cut_along, cut_to_disk, cut_to_disk_along, parse_seams, CutMesh, Seam, SeamEdge, SeamOrigin,
 };
-// The readers live in `crate::io`; these paths stay for callers written against them.
-#[allow(unused_imports)]
-pub(crate) use crate::io::obj::read::read_obj_file;
-pub use crate::io::{
-    read_obj, read_obj_split_by_uv, read_obj_split_by_uv_str, read_obj_str, read_obj_with_uv,
-    read_obj_with_uv_str, read_off, read_off_str, read_stl, read_stl_bytes,
-};
 pub use topology::Topology;
 pub use validate::{validate, validate_with, Problem, ProblemKind, ValidationReport};
 

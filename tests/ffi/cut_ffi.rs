@@ -150,7 +150,7 @@ fn tube_cut_and_flattened_through_the_c_api() {
         unsafe { weft_cut_write_obj(cut, uv.as_ptr(), nv, c_path.as_ptr()) },
         weft_status::WEFT_OK
     );
-    let back = weft::mesh::read_obj(&path).unwrap();
+    let back = weft::io::read_obj(&path).unwrap();
     assert_eq!(back.triangles(), tube.triangles());
     std::fs::remove_dir_all(dir).unwrap();
 

@@ -15,7 +15,7 @@ fn weft_deform_moves_the_handles_and_keeps_the_uv() {
     let n = 10;
     let (mesh, uv) = generate::plane(n, n, 1.0, 1.0);
     let input = tmp("flat.obj");
-    weft::export::write_obj(&input, &mesh, &uv).unwrap();
+    weft::io::write_obj(&input, &mesh, &uv).unwrap();
     let handles = tmp("handles.txt");
     let (a, b, c) = (
         grid_index(n, 0, 0),
@@ -38,7 +38,7 @@ fn weft_deform_moves_the_handles_and_keeps_the_uv() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert!(stderr.contains("iterations"), "{stderr}");
-    let (deformed, uv_out) = weft::mesh::read_obj_with_uv(&out).unwrap();
+    let (deformed, uv_out) = weft::io::read_obj_with_uv(&out).unwrap();
     assert_eq!(uv_out.unwrap(), uv);
     assert_eq!(deformed.triangles(), mesh.triangles());
     let p = deformed.positions();

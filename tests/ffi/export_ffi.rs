@@ -166,7 +166,7 @@ fn svg_and_dxf_from_c_are_the_bytes_the_cli_writes() {
     let uv = solver_uv(solver);
     let rows: Vec<[f64; 2]> = uv.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
     let input = tmp("saddle_flat.obj");
-    weft::export::write_obj(&input, &mesh, &rows).unwrap();
+    weft::io::write_obj(&input, &mesh, &rows).unwrap();
     let name = CString::new("Front panel").unwrap();
     let n = mesh.vertex_count();
     for (k, case) in cases(&name).iter().enumerate() {
@@ -259,7 +259,7 @@ fn obj_from_c_is_the_file_weft_flatten_writes() {
     let input = tmp("saddle.obj");
     let zeros = vec![[0.0, 0.0]; mesh.vertex_count()];
     // An OBJ with v and f only (the vt lines are dropped).
-    let text = weft::export::obj::to_obj_string(&mesh, &zeros).unwrap();
+    let text = weft::io::obj::to_obj_string(&mesh, &zeros).unwrap();
     let plain: String = text
         .lines()
         .filter(|l| !l.starts_with("vt"))

@@ -714,7 +714,7 @@ fn cli_isolines_writes_obj_polylines_and_the_net() {
     std::fs::create_dir_all(&dir).unwrap();
     let (mesh, uv) = generate::plane(4, 4, 1.0, 1.0);
     let flat = dir.join("flat.obj");
-    weft::export::write_obj(&flat, &mesh, &uv).unwrap();
+    weft::io::write_obj(&flat, &mesh, &uv).unwrap();
     let exe = env!("CARGO_BIN_EXE_weft");
     let out = dir.join("iso.obj");
     let run = |args: &[&str]| {
@@ -794,7 +794,7 @@ fn cli_isolines_with_huge_offsets_finish_with_the_lines_of_offset_zero() {
     std::fs::create_dir_all(&dir).unwrap();
     let (mesh, uv) = generate::plane(10, 10, 1.0, 1.0);
     let flat = dir.join("flat.obj");
-    weft::export::write_obj(&flat, &mesh, &uv).unwrap();
+    weft::io::write_obj(&flat, &mesh, &uv).unwrap();
     let out = dir.join("iso.obj");
     let (flat, out_s) = (flat.to_str().unwrap(), out.to_str().unwrap());
     let count = |offset: &str, net: bool| {

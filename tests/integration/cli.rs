@@ -87,7 +87,7 @@ fn flatten_without_input_writes_the_bundled_piece() {
     let out_path = dir.path().join("flattened.obj");
     let text = std::fs::read_to_string(&out_path).expect("flattened.obj in the current folder");
     // v lines: the input positions, bit for bit, in input order.
-    let (out, uv) = weft::mesh::read_obj_with_uv(&out_path).unwrap();
+    let (out, uv) = weft::io::read_obj_with_uv(&out_path).unwrap();
     assert_eq!(out.vertex_count(), input.vertex_count());
     for (k, (a, b)) in out.positions().iter().zip(input.positions()).enumerate() {
         for c in 0..3 {
@@ -154,7 +154,7 @@ fn json_report_has_every_field_and_matches_the_written_file() {
     let shear = num(&v, "max_shear_deg");
     assert!((0.0..90.0).contains(&shear));
     // The numbers describe the file that was written.
-    let (_, uv) = weft::mesh::read_obj_with_uv(&dir.path().join("piece.obj")).unwrap();
+    let (_, uv) = weft::io::read_obj_with_uv(&dir.path().join("piece.obj")).unwrap();
     let e = library_error(&mesh, &uv.unwrap());
     assert!(
         (e.error_avg - avg).abs() <= 1e-12 * avg,
@@ -523,7 +523,7 @@ fn svg_is_drawn_from_the_solvers_uv() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert_eq!(files(d), ["piece.obj", "piece.svg"]);
     // The SVG is exactly the pattern of the OBJ's v and vt.
-    let (mesh, uv) = weft::mesh::read_obj_with_uv(&d.join("piece.obj")).unwrap();
+    let (mesh, uv) = weft::io::read_obj_with_uv(&d.join("piece.obj")).unwrap();
     let piece = weft::Piece::new(&mesh, &uv.unwrap(), &Default::default()).unwrap();
     let expected = weft::export::pattern_svg(&piece, &Default::default()).unwrap();
     let svg = std::fs::read_to_string(d.join("piece.svg")).unwrap();
@@ -634,7 +634,7 @@ fn output_equal_to_an_input_is_refused_unless_forced() {
     assert_eq!(std::fs::read(d.join("in.obj")).unwrap(), original);
     let o = weft(d, &["flatten", "in.obj", "-o", "in.obj", "-q", "--force"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let (_, uv) = weft::mesh::read_obj_with_uv(&d.join("in.obj")).unwrap();
+    let (_, uv) = weft::io::read_obj_with_uv(&d.join("in.obj")).unwrap();
     assert!(uv.is_some(), "--force replaced the input by the flattening");
     // The other commands, and two outputs on one file.
     std::fs::write(d.join("h.txt"), "0 0 0 0\n").unwrap();

@@ -88,11 +88,11 @@ fn tube_fails_uncut_and_flattens_developably_with_auto_cut() {
         text.lines().filter(|l| l.starts_with("vt ")).count(),
         n * (m + 1) + m + 1
     );
-    let back = weft::mesh::read_obj_str(&text).unwrap();
+    let back = weft::io::read_obj_str(&text).unwrap();
     assert_eq!(back.triangles(), tube(n, m, 1.0, h).triangles());
     // --svg draws the cut piece from the solver's uv, the same as `weft export` of the OBJ;
     // without --svg no SVG appears.
-    let (cut_mesh, cut_uv) = weft::mesh::read_obj_split_by_uv(&d.join("flattened.obj")).unwrap();
+    let (cut_mesh, cut_uv) = weft::io::read_obj_split_by_uv(&d.join("flattened.obj")).unwrap();
     let piece = weft::Piece::new(&cut_mesh, &cut_uv, &Default::default()).unwrap();
     let expected = weft::export::pattern_svg(&piece, &Default::default()).unwrap();
     assert_eq!(

@@ -264,7 +264,7 @@ fn obj_write_back_has_original_v_and_per_corner_vt() {
     let uv: Vec<[f64; 2]> = (0..cut.mesh().vertex_count())
         .map(|v| [v as f64 * 0.5, 1.0 / (v as f64 + 3.0)])
         .collect();
-    let text = weft::seams::to_obj_cut_string(&cut, &uv).unwrap();
+    let text = weft::io::obj::to_obj_cut_string(&cut, &uv).unwrap();
     let vs = text.lines().filter(|l| l.starts_with("v ")).count();
     let vts: Vec<&str> = text.lines().filter(|l| l.starts_with("vt ")).collect();
     let fs: Vec<&str> = text.lines().filter(|l| l.starts_with("f ")).collect();
@@ -290,7 +290,7 @@ fn obj_write_back_has_original_v_and_per_corner_vt() {
         assert_eq!(xs, w.to_vec());
     }
     // The geometry reads back as the original mesh.
-    let back = weft::mesh::read_obj_str(&text).unwrap();
+    let back = weft::io::read_obj_str(&text).unwrap();
     assert_eq!(back.positions(), mesh.positions());
     assert_eq!(back.triangles(), mesh.triangles());
 }

@@ -1,7 +1,7 @@
 //! Chebyshev deformation (paper Sec. 5.3): properties with known answers, measured.
 
-use weft::deform::obj::read_obj_corner_uv;
 use weft::generate::{self, grid_index};
+use weft::io::obj::read_obj_corner_uv;
 use weft::{Collider, Deformer, DeformerOptions, Mesh, Solver, SolverOptions};
 
 fn max_displacement(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
@@ -289,7 +289,7 @@ fn a_cylinder_cut_open_only_in_uv_deforms_on_its_original_vertices() {
         return;
     }
     let (mesh, corner_uv) = read_obj_corner_uv(&path).unwrap();
-    assert!(weft::mesh::read_obj_with_uv(&path).unwrap().1.is_none());
+    assert!(weft::io::read_obj_with_uv(&path).unwrap().1.is_none());
     // Seam vertices: corners of one vertex name different vt.
     let mut first_vt = vec![u32::MAX; mesh.vertex_count()];
     let mut seam = vec![false; mesh.vertex_count()];

@@ -527,7 +527,7 @@ fn weft_cli(dir: &Path, args: &[&str]) -> std::process::Output {
 fn cli_export_and_flatten_write_pattern_files() {
     let dir = scratch("cli");
     let mesh = generate::saddle(8, 2.0, 0.8);
-    weft::export::write_obj(
+    weft::io::write_obj(
         dir.join("in.obj"),
         &mesh,
         &vec![[0.0, 0.0]; mesh.vertex_count()],
@@ -632,7 +632,7 @@ fn a_large_obj_is_written_in_order_and_reads_back_bit_for_bit_for_any_thread_cou
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| export::obj::to_obj_string(&mesh, &uv))
+        pool.install(|| weft::io::obj::to_obj_string(&mesh, &uv))
             .unwrap()
     };
     let one = text(1);
@@ -640,7 +640,7 @@ fn a_large_obj_is_written_in_order_and_reads_back_bit_for_bit_for_any_thread_cou
         one == text(2) && one == text(8),
         "the bytes depend on the thread count"
     );
-    let (back, back_uv) = weft::mesh::read_obj_with_uv_str(&one).unwrap();
+    let (back, back_uv) = weft::io::read_obj_with_uv_str(&one).unwrap();
     assert!(back == mesh, "positions or faces changed");
     let back_uv = back_uv.expect("every corner names its vertex's vt");
     assert!(back_uv

@@ -140,7 +140,7 @@ fn thin_strips_are_refused_as_ill_conditioned() {
 fn thin_strip_exits_2_from_the_cli() {
     let dir = TempDir::new("thin_strip");
     let mesh = strip(100, 1.0, 1e-7);
-    weft::export::write_obj(dir.path().join("strip.obj"), &mesh, &[[0.0; 2]; 202]).unwrap();
+    weft::io::write_obj(dir.path().join("strip.obj"), &mesh, &[[0.0; 2]; 202]).unwrap();
     let o = weft(
         dir.path(),
         &["flatten", "strip.obj", "-o", "out.obj", "--no-pattern"],
@@ -252,7 +252,7 @@ fn a_folding_piece_folds_only_with_overlap_allowed() {
     assert!(default.injective_abandoned, "{default:?}");
     assert_eq!(default.flipped, report.flipped, "{default:?}");
     let uv = vec![[0.0; 2]; mesh.vertex_count()];
-    weft::export::write_obj(dir.path().join("sphere.obj"), &mesh, &uv).unwrap();
+    weft::io::write_obj(dir.path().join("sphere.obj"), &mesh, &uv).unwrap();
     let args = [
         "flatten",
         "sphere.obj",

@@ -10,7 +10,7 @@ use weft::generate;
 fn cylinder_dir(tag: &str) -> TempDir {
     let d = TempDir::new(tag);
     let (mesh, uv) = generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0);
-    weft::export::write_obj(d.path().join("cyl.obj"), &mesh, &uv).unwrap();
+    weft::io::write_obj(d.path().join("cyl.obj"), &mesh, &uv).unwrap();
     d
 }
 

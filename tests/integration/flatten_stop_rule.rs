@@ -217,7 +217,7 @@ fn cli_stop_rule_flag() {
     let mesh = torus_patch();
     let input = dir.path().join("torus.obj");
     let flat = vec![[0.0; 2]; mesh.vertex_count()];
-    weft::export::obj::write_obj(&input, &mesh, &flat).unwrap();
+    weft::io::obj::write_obj(&input, &mesh, &flat).unwrap();
     let json = |extra: &[&str]| {
         let mut args = vec!["flatten", "torus.obj", "--json", "-q", "--allow-overlap"];
         args.extend_from_slice(extra);

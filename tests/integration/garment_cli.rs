@@ -99,7 +99,7 @@ fn garment_writes_pieces_sheet_and_report() {
     }
     let out = dir.path().join("out");
     for name in ["front", "back"] {
-        let (mesh, uv) = weft::mesh::read_obj_with_uv(&out.join(format!("{name}.obj"))).unwrap();
+        let (mesh, uv) = weft::io::read_obj_with_uv(&out.join(format!("{name}.obj"))).unwrap();
         let uv = uv.expect("vt per vertex");
         assert_eq!(mesh.vertex_count(), (NX + 1) * (NY + 1));
         assert!(uv.iter().all(|w| w[0].is_finite() && w[1].is_finite()));

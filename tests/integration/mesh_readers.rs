@@ -152,13 +152,10 @@ fn a_bom_before_the_first_vertex_changes_nothing_in_obj() {
         let bom = dir.write(&format!("{name}-bom.obj"), with_bom(text));
         assert_same_piece(&dir, &plain, &bom, vertices, t.len());
         assert_eq!(Mesh::from_file(&bom).unwrap().positions()[0], p[0]);
-        let (mesh, uv) = weft::mesh::read_obj_with_uv(&bom).unwrap();
+        let (mesh, uv) = weft::io::read_obj_with_uv(&bom).unwrap();
         assert_eq!((mesh.vertex_count(), uv), (vertices, None));
         let s = String::from_utf8(with_bom(text)).unwrap();
-        assert_eq!(
-            weft::mesh::read_obj_str(&s).unwrap().vertex_count(),
-            vertices
-        );
+        assert_eq!(weft::io::read_obj_str(&s).unwrap().vertex_count(), vertices);
     }
 }
 
@@ -172,10 +169,7 @@ fn a_bom_is_accepted_in_off_and_ascii_stl() {
         let bom = dir.write("piece-bom.off", with_bom(&text));
         assert_same_piece(&dir, &plain, &bom, p.len(), t.len());
         let s = String::from_utf8(with_bom(&text)).unwrap();
-        assert_eq!(
-            weft::mesh::read_off_str(&s).unwrap().vertex_count(),
-            p.len()
-        );
+        assert_eq!(weft::io::read_off_str(&s).unwrap().vertex_count(), p.len());
     }
     let stl = ascii_stl(&p, &t, b"piece");
     let plain = dir.write("piece.stl", &stl);
@@ -197,7 +191,7 @@ fn a_binary_stl_count_below_its_facets_reads_every_facet() {
         assert_same_piece(&dir, &plain, &path, 9, 8);
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(
-            weft::mesh::read_stl_bytes(&bytes).unwrap().triangle_count(),
+            weft::io::read_stl_bytes(&bytes).unwrap().triangle_count(),
             8
         );
     }
@@ -325,7 +319,7 @@ fn stl_zero_and_minus_zero_are_one_vertex() {
     let flat = |input: &Path| {
         let (code, err, _) = flatten(&dir, input);
         assert_eq!(code, Some(0), "{err}");
-        let (_, uv) = weft::mesh::read_obj_with_uv(&input.with_extension("flat.obj")).unwrap();
+        let (_, uv) = weft::io::read_obj_with_uv(&input.with_extension("flat.obj")).unwrap();
         bits(&uv.unwrap())
     };
     assert_eq!(flat(&plain), flat(&signed));
@@ -440,7 +434,7 @@ fn an_obj_vertex_with_w_zero_is_refused_naming_the_line() {
 fn every_obj_reader_names_the_path() {
     let dir = TempDir::new("readers");
     let path = dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1\n");
-    let e = weft::mesh::read_obj_split_by_uv(&path).unwrap_err();
+    let e = weft::io::read_obj_split_by_uv(&path).unwrap_err();
     assert!(e.message.contains(path.to_str().unwrap()), "{}", e.message);
     assert!(e.message.contains("line 3"), "{}", e.message);
 }
@@ -459,8 +453,8 @@ fn the_corner_uv_reader_accepts_a_bom() {
     }
     let plain = dir.write("plain.obj", &text);
     let bom = dir.write("bom.obj", with_bom(&text));
-    let (ma, ua) = weft::deform::obj::read_obj_corner_uv(&plain).unwrap();
-    let (mb, ub) = weft::deform::obj::read_obj_corner_uv(&bom).unwrap();
+    let (ma, ua) = weft::io::obj::read_obj_corner_uv(&plain).unwrap();
+    let (mb, ub) = weft::io::obj::read_obj_corner_uv(&bom).unwrap();
     assert_eq!(ma, mb);
     assert_eq!(ua.texcoords, ub.texcoords);
     assert_eq!(ua.corners, ub.corners);

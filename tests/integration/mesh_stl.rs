@@ -53,7 +53,7 @@ fn binary_and_ascii_stl_weld_vertices_and_flatten_like_the_obj() {
         ("binary", binary_stl(&mesh)),
         ("ascii", ascii_stl(&mesh).into_bytes()),
     ] {
-        let read = weft::mesh::read_stl_bytes(&bytes).unwrap();
+        let read = weft::io::read_stl_bytes(&bytes).unwrap();
         assert_eq!(
             read.vertex_count(),
             mesh.vertex_count(),
@@ -86,7 +86,7 @@ fn binary_and_ascii_stl_weld_vertices_and_flatten_like_the_obj() {
 
 #[test]
 fn a_broken_stl_is_invalid_mesh_and_a_missing_one_io() {
-    let e = weft::mesh::read_stl_bytes(b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 1 2\n")
+    let e = weft::io::read_stl_bytes(b"solid x\nfacet normal 0 0 0\nouter loop\nvertex 1 2\n")
         .unwrap_err();
     assert_eq!(e.kind, weft::ErrorKind::InvalidMesh);
     let e = Mesh::from_file("/nonexistent/piece.stl").unwrap_err();

@@ -2,6 +2,7 @@
 
 use std::f64::consts::TAU;
 use std::path::PathBuf;
+use weft::io::*;
 use weft::mesh::*;
 use weft::{ErrorKind, Mesh};
 

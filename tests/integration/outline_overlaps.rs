@@ -58,7 +58,7 @@ fn wound_cone() -> Mesh {
 
 /// The uv of a flattened OBJ.
 fn read_uv(path: &std::path::Path) -> (Mesh, Vec<[f64; 2]>) {
-    let (mesh, uv) = weft::mesh::read_obj_with_uv(path).unwrap();
+    let (mesh, uv) = weft::io::read_obj_with_uv(path).unwrap();
     (mesh, uv.expect("one vt per vertex"))
 }
 
@@ -122,7 +122,7 @@ fn the_library_reports_the_crossings_of_the_wound_cone() {
 fn a_crossing_outline_exits_3_and_names_the_first_pair() {
     let dir = TempDir::new("wound_cone_exit");
     let mesh = wound_cone();
-    weft::export::write_obj(
+    weft::io::write_obj(
         dir.path().join("cone.obj"),
         &mesh,
         &vec![[0.0; 2]; mesh.vertex_count()],
@@ -161,7 +161,7 @@ fn a_crossing_outline_exits_3_and_names_the_first_pair() {
 fn allow_overlap_exits_0_and_reports_the_crossings() {
     let dir = TempDir::new("wound_cone_allow");
     let mesh = wound_cone();
-    weft::export::write_obj(
+    weft::io::write_obj(
         dir.path().join("cone.obj"),
         &mesh,
         &vec![[0.0; 2]; mesh.vertex_count()],
@@ -198,7 +198,7 @@ fn allow_overlap_exits_0_and_reports_the_crossings() {
 fn a_clean_piece_reports_no_overlap() {
     let dir = TempDir::new("saddle_clean");
     let mesh = weft::generate::saddle(12, 2.0, 0.3);
-    weft::export::write_obj(
+    weft::io::write_obj(
         dir.path().join("s.obj"),
         &mesh,
         &vec![[0.0; 2]; mesh.vertex_count()],
@@ -226,7 +226,7 @@ fn check_reports_the_overlaps_of_a_flattened_obj() {
     let mut solver = Solver::new(&mesh, &Constraints::new(), &unconstrained).unwrap();
     solver.init_lscm().unwrap();
     let uv = solver.uv().to_vec();
-    weft::export::write_obj(dir.path().join("flat.obj"), &mesh, &uv).unwrap();
+    weft::io::write_obj(dir.path().join("flat.obj"), &mesh, &uv).unwrap();
     let reference = brute_force(&mesh, &uv);
     let o = weft(dir.path(), &["check", "flat.obj"]);
     assert_eq!(code(&o), 0, "{}", text(&o.stderr));
@@ -240,7 +240,7 @@ fn check_reports_the_overlaps_of_a_flattened_obj() {
     assert!(out.contains(&line), "{out}");
     // Folded: every face of a mirrored layout flips, and the first is face 0.
     let mirrored: Vec<[f64; 2]> = uv.iter().map(|w| [-w[0], w[1]]).collect();
-    weft::export::write_obj(dir.path().join("mirrored.obj"), &mesh, &mirrored).unwrap();
+    weft::io::write_obj(dir.path().join("mirrored.obj"), &mesh, &mirrored).unwrap();
     let out = text(&weft(dir.path(), &["check", "mirrored.obj"]).stdout);
     let faces = mesh.triangle_count();
     assert!(

@@ -576,7 +576,7 @@ fn out_of_range_normal_index_is_refused_without_panic() {
         String::from_utf8_lossy(fuzz).into_owned(),
         crafted.to_string(),
     ] {
-        let r = std::panic::catch_unwind(|| weft::mesh::read_obj_str(&text));
+        let r = std::panic::catch_unwind(|| weft::io::read_obj_str(&text));
         match r {
             Err(_) => panic!("read_obj_str panicked on {text:?}"),
             Ok(r) => assert_refused(r, ErrorKind::InvalidMesh, &["line", "normal"]),

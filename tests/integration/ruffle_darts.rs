@@ -115,7 +115,7 @@ fn ruffle_below_two_pi_flattens_exactly_by_default() {
 
 /// Writes `mesh` as an OBJ (positions only matter: `weft flatten` ignores the vt).
 fn write_mesh(path: &std::path::Path, mesh: &Mesh) {
-    weft::export::write_obj(path, mesh, &vec![[0.0; 2]; mesh.vertex_count()]).unwrap();
+    weft::io::write_obj(path, mesh, &vec![[0.0; 2]; mesh.vertex_count()]).unwrap();
 }
 
 fn json(out: &std::process::Output) -> serde_json::Value {
@@ -130,7 +130,7 @@ fn check_darted(
     report: &serde_json::Value,
     obj: &str,
 ) -> (f64, usize, usize) {
-    let (mesh, uv) = weft::mesh::read_obj_split_by_uv(&dir.join(obj)).unwrap();
+    let (mesh, uv) = weft::io::read_obj_split_by_uv(&dir.join(obj)).unwrap();
     let e = error_of(&mesh, &uv);
     let error_avg = report["error_avg"].as_f64().unwrap();
     assert!((e.error_avg - error_avg).abs() <= 1e-9 * error_avg.max(1e-300) + 1e-30);

@@ -136,7 +136,7 @@ fn run_once(input: &Path, output: &Path, options: &SolverOptions) -> Result<Outc
         &Constraints::new(),
         options,
         &mut progress,
-        |mesh, uv| weft::export::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e)),
+        |mesh, uv| weft::io::write_obj(output, mesh, uv).map_err(|e| Failure::from_weft(&e)),
     )
 }
 
@@ -223,7 +223,7 @@ fn generated_cases(scratch: &Path) -> Result<Vec<Case>, Failure> {
     for (k, (name, mesh)) in generated_meshes().into_iter().enumerate() {
         let path = scratch.join(format!("generated-{k}.obj"));
         let zero_uv = vec![[0.0; 2]; mesh.vertex_count()];
-        weft::export::write_obj(&path, &mesh, &zero_uv).map_err(|e| Failure::from_weft(&e))?;
+        weft::io::write_obj(&path, &mesh, &zero_uv).map_err(|e| Failure::from_weft(&e))?;
         cases.push(Case {
             name: name.to_string(),
             source: "generated",

@@ -261,7 +261,7 @@ fn generate_mesh(family: &str, target: u64) -> Mesh {
 /// Writes `v` and `f` lines only: an input to be flattened has no uv, and zero `vt` lines
 /// (what `export::write_obj` would add) would inflate the child's read time by a third.
 fn write_plain_obj(path: &Path, mesh: &Mesh) -> Result<(), Failure> {
-    weft::export::write_file(path, |w| {
+    weft::io::write_file(path, |w| {
         for p in mesh.positions() {
             writeln!(w, "v {} {} {}", p[0], p[1], p[2])?;
         }

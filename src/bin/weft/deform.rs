@@ -6,7 +6,7 @@ use crate::output::{self, Out};
 use crate::Failure;
 use clap::Args;
 use std::path::{Path, PathBuf};
-use weft::deform::obj::{read_obj_corner_uv, write_obj_corner_uv, write_obj_corner_uv_to_writer};
+use weft::io::obj::{read_obj_corner_uv, write_obj_corner_uv, write_obj_corner_uv_to_writer};
 use weft::{Deformer, DeformerOptions};
 
 #[derive(Args, Debug)]

@@ -105,12 +105,12 @@ pub struct ExportArgs {
 
 /// Reads a flattened OBJ: its mesh and its per-vertex uv (bad input, exit 2, without vt).
 pub fn load_flat(path: &Path) -> Result<(Mesh, Vec<[f64; 2]>), Failure> {
-    let (mesh, uv) = weft::mesh::read_obj_with_uv(path).map_err(|e| Failure::input(e.message))?;
+    let (mesh, uv) = weft::io::read_obj_with_uv(path).map_err(|e| Failure::input(e.message))?;
     if let Some(uv) = uv {
         return Ok((mesh, uv));
     }
     // A piece cut open along seams has several vt per v: read it back as the cut disk.
-    weft::mesh::read_obj_split_by_uv(path).map_err(|_| {
+    weft::io::read_obj_split_by_uv(path).map_err(|_| {
         Failure::input(format!(
             "{} has no vt at every face corner: pass a flattened OBJ written by `weft flatten`",
             path.display()

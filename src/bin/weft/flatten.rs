@@ -295,7 +295,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             write_outputs(
                 &args.output,
                 svg.map(|p| (p, pattern)),
-                |p| weft::export::write_file(p, |w| w.write_all(text.as_bytes())),
+                |p| weft::io::write_file(p, |w| w.write_all(text.as_bytes())),
                 |w| {
                     w.write_all(text.as_bytes())
                         .map_err(|e| weft::Error::io(format!("cannot write OBJ output: {e}")))
@@ -321,8 +321,8 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             write_outputs(
                 &args.output,
                 svg.map(|p| (p, &pattern as &dyn Fn() -> Result<String, Failure>)),
-                |p| weft::seams::write_obj_cut(p, cut, uv),
-                |mut w| weft::seams::write_obj_cut_to_writer(&mut w, cut, uv),
+                |p| weft::io::obj::write_obj_cut(p, cut, uv),
+                |mut w| weft::io::obj::write_obj_cut_to_writer(&mut w, cut, uv),
             )
         };
         cut::run(
@@ -344,8 +344,8 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
             write_outputs(
                 &args.output,
                 svg.map(|p| (p, &pattern as &dyn Fn() -> Result<String, Failure>)),
-                |p| weft::export::write_obj(p, mesh, uv),
-                |mut w| weft::export::write_obj_to_writer(&mut w, mesh, uv),
+                |p| weft::io::write_obj(p, mesh, uv),
+                |mut w| weft::io::write_obj_to_writer(&mut w, mesh, uv),
             )
         };
         pipeline::run_with(&input, &constraints, &options, &mut on_progress, write)

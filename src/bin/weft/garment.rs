@@ -126,7 +126,7 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
     // Every text first: a drawing that fails leaves OUTDIR untouched.
     let mut texts: Vec<(PathBuf, String)> = Vec::new();
     for ((piece, p), path) in garment.pieces.iter().zip(&solution.pieces).zip(&obj_paths) {
-        let text = weft::export::obj::to_obj_string(&piece.mesh, &p.uv).map_err(weft_err)?;
+        let text = weft::io::obj::to_obj_string(&piece.mesh, &p.uv).map_err(weft_err)?;
         texts.push((path.clone(), text));
     }
     let sheet = sheet_pieces(

@@ -1,7 +1,7 @@
 //! Where the commands write, and the checks made before anything is read or written.
 //!
 //! - A file path goes to the library's writers, which write atomically
-//!   ([`weft::export::write_file`]: a failed write keeps the old file) and write devices and
+//!   ([`weft::io::write_file`]: a failed write keeps the old file) and write devices and
 //!   pipes (`/dev/null`, a FIFO) in place.
 //! - `-`, or a path that is this process's own stdout (`/dev/stdout`, `/dev/fd/1`), is
 //!   written through the stdout handle.
@@ -104,7 +104,7 @@ pub fn write_text(path: &Path, what: &str, text: &str) -> Result<(), Failure> {
     emit(
         path,
         what,
-        |p| weft::export::write_file(p, |w| w.write_all(text.as_bytes())),
+        |p| weft::io::write_file(p, |w| w.write_all(text.as_bytes())),
         |w| {
             w.write_all(text.as_bytes())
                 .map_err(|e| weft::Error::io(e.to_string()))

@@ -1,6 +1,6 @@
 //! Per-corner uv from Wavefront OBJ (`f v/vt ...`), for meshes cut open only in uv.
 //!
-//! [`crate::mesh::read_obj_with_uv`] returns a per-vertex uv only when every corner of a
+//! [`crate::io::read_obj_with_uv`] returns a per-vertex uv only when every corner of a
 //! vertex names the same `vt`; a closed cylinder whose uv is a cut-open strip has seam
 //! vertices with two `vt`. [`read_corner_uv_str`] reads the `vt` list and the `vt` index of
 //! every face corner, fan-triangulating polygons the way the mesh reader does, and checks
@@ -52,7 +52,7 @@ fn index(token: &str, count: usize, line: usize, what: &str) -> Result<u32> {
     Ok(resolved as u32)
 }
 
-/// Reads the per-corner uv of OBJ text whose mesh (read by [`crate::mesh::read_obj_str`])
+/// Reads the per-corner uv of OBJ text whose mesh (read by [`crate::io::read_obj_str`])
 /// is `mesh`.
 pub fn read_corner_uv_str(text: &str, mesh: &Mesh) -> Result<CornerUv> {
     let mut texcoords = Vec::new();

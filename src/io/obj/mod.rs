@@ -25,6 +25,6 @@ pub use read::{
     read_obj_with_uv_str,
 };
 pub use write::{to_obj_string, write_obj, write_obj_to_writer};
-// For `crate::export::obj::…` callers of the shared line writers.
+// For `crate::io::obj::…` callers of the shared line writers.
 #[allow(unused_imports)]
 pub(crate) use write::{write_formatted, write_v_vt};

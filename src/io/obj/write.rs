@@ -9,7 +9,7 @@
 //! Numbers are written with the shortest decimal text that reads back to the same `f64`
 //! (Rust's `{}` formatting, or `{:e}` for magnitudes below 1e-5 or from 1e16 on, which
 //! would otherwise need very long digit strings); reading the file back with
-//! [`crate::mesh::read_obj_with_uv`] therefore gives bit-identical positions and uv.
+//! [`crate::io::read_obj_with_uv`] therefore gives bit-identical positions and uv.
 //!
 //! Conventions: uv is in the units of the 3D positions (true scale: a pattern piece cut at
 //! 1:1 from the uv has the yarn lengths of the surface); u is the warp (grain) direction and
@@ -164,7 +164,7 @@ fn push_f64(out: &mut String, x: f64) {
 mod tests {
     use super::*;
     use crate::error::ErrorKind;
-    use crate::mesh::read_obj_with_uv;
+    use crate::io::read_obj_with_uv;
 
     fn unique_dir(tag: &str) -> std::path::PathBuf {
         use std::sync::atomic::{AtomicU32, Ordering};
@@ -263,7 +263,7 @@ mod tests {
         assert_eq!(vs, ["v 0 0 0", "v 9 9 9", "v 1 0 0", "v 0 1 0.5"]);
         assert_eq!(text.lines().filter(|l| l.starts_with("vt ")).count(), 4);
         assert!(text.contains("\nf 1/1 3/3 4/4\n"));
-        let (back, back_uv) = crate::mesh::read_obj_with_uv_str(&text).unwrap();
+        let (back, back_uv) = crate::io::read_obj_with_uv_str(&text).unwrap();
         assert_eq!(back.positions(), &p[..]);
         let back_uv = back_uv.unwrap();
         assert_eq!(back_uv[3], [0.0, 1.25]);

@@ -11,7 +11,7 @@
 //! it to a disk; `--auto-cut` alone cuts automatically.
 //!
 //! Output OBJ: the original `v` lines, one `vt` per cut vertex, `f a/ta b/tb c/tc`
-//! ([`weft::seams::write_obj_cut`]); the `--svg` pattern is drawn from the cut mesh. The summary
+//! ([`weft::io::obj::write_obj_cut`]); the `--svg` pattern is drawn from the cut mesh. The summary
 //! and the JSON `cut` field list per seam the 3D length and both sides' uv lengths.
 
 use crate::pipeline::{self, Outcome};
@@ -45,7 +45,7 @@ pub fn parse_seams(text: &str) -> Result<(Vec<Vec<u32>>, Vec<usize>), String> {
 }
 
 /// Reads `input`, cuts it, flattens the cut mesh and has `write(cut, uv)` write the
-/// outputs (the OBJ on the original mesh: [`weft::seams::write_obj_cut`]). The cut keeps
+/// outputs (the OBJ on the original mesh: [`weft::io::obj::write_obj_cut`]). The cut keeps
 /// every original vertex index, so `constraints` name vertices of the mesh as given (a
 /// grain curve must then not cross a seam: its edges must survive the cut).
 pub fn run(

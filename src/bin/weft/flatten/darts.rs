@@ -2,7 +2,7 @@
 //! outline into the worst region and flatten again ([`weft::darts`]).
 //!
 //! Output OBJ: the `--seams` format (the original `v`, one `vt` per cut vertex, `f
-//! a/ta b/tb c/tc`: [`weft::seams::write_obj_cut`]); the `--svg` pattern draws the darts as
+//! a/ta b/tb c/tc`: [`weft::io::obj::write_obj_cut`]); the `--svg` pattern draws the darts as
 //! sew lines. The summary lists the darts; the JSON adds `darts` (per dart `path`,
 //! `length_3d`, `uv_lengths` [left, right], `reason`) and `dart_limits`.
 
