@@ -87,18 +87,42 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
 /// fixed chunks (a minimum is exact in any order, so the result is the same for any
 /// thread count).
 pub fn faces_max_step(triangles: &[[u32; 3]], from: &[[f64; 2]], to: &[[f64; 2]]) -> f64 {
+    faces_max_step_and_width(triangles, from, to).0
+}
+
+/// [`faces_max_step`] and, from the same pass, the squared smallest width (least
+/// altitude, 2·area / longest edge) of the uv triangles at `from`, 0 when one of them is
+/// not positive: the separation of the step certificate (see `step_bound`).
+pub(crate) fn faces_max_step_and_width(
+    triangles: &[[u32; 3]],
+    from: &[[f64; 2]],
+    to: &[[f64; 2]],
+) -> (f64, f64) {
+    let min2 = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.min(b.1));
     crate::parallel::install(|| {
         triangles
             .par_chunks(CHUNK)
             .map(|chunk| {
-                chunk.iter().fold(f64::INFINITY, |m, t| {
+                chunk.iter().fold((f64::INFINITY, f64::INFINITY), |m, t| {
                     let p = t.map(|v| from[v as usize]);
                     let d = t.map(|v| sub(to[v as usize], from[v as usize]));
-                    m.min(face_max_step(p, d))
+                    min2(m, (face_max_step(p, d), width_sq(p)))
                 })
             })
-            .reduce(|| f64::INFINITY, f64::min)
+            .reduce(|| (f64::INFINITY, f64::INFINITY), min2)
     })
+}
+
+/// The squared width (2·area / longest edge) of the triangle `p`; 0 when its signed area
+/// is not positive (or NaN).
+fn width_sq(p: [[f64; 2]; 3]) -> f64 {
+    let (e1, e2, e3) = (sub(p[1], p[0]), sub(p[2], p[0]), sub(p[2], p[1]));
+    let c = cross(e1, e2);
+    if !(c > 0.0) {
+        return 0.0;
+    }
+    let len_sq = |e: [f64; 2]| e[0] * e[0] + e[1] * e[1];
+    c * c / len_sq(e1).max(len_sq(e2)).max(len_sq(e3))
 }
 
 /// The first t in [0, horizon] at which the point p + t·dp lies on the segment from
@@ -241,9 +265,45 @@ fn overlap(a: &Box2, b: &Box2) -> bool {
 /// Deterministic: the earliest contact over all pairs, found through a grid over the
 /// swept boxes of the edges.
 pub fn outline_contact(outline: &[u32], uv: &[[f64; 2]], to: &[[f64; 2]], horizon: f64) -> f64 {
+    contact_and_clearance(outline, uv, to, horizon, false).0
+}
+
+/// [`outline_contact`] and, from the same pass, the squared smallest distance at `uv`
+/// between a vertex of the outline and an edge it is not an end of, capped at the squared
+/// mean outline edge length: the separation of the step certificate (see `step_bound`).
+/// The contact is the same, bit for bit: the pairs searched for the clearance only add
+/// pairs whose swept boxes do not meet.
+pub(crate) fn outline_contact_and_clearance(
+    outline: &[u32],
+    uv: &[[f64; 2]],
+    to: &[[f64; 2]],
+    horizon: f64,
+) -> (f64, f64) {
+    contact_and_clearance(outline, uv, to, horizon, true)
+}
+
+fn point_segment_distance_sq(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (q, e) = (sub(p, a), sub(b, a));
+    let ee = e[0] * e[0] + e[1] * e[1];
+    let s = if ee > 0.0 {
+        ((q[0] * e[0] + q[1] * e[1]) / ee).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let r = [q[0] - s * e[0], q[1] - s * e[1]];
+    r[0] * r[0] + r[1] * r[1]
+}
+
+fn contact_and_clearance(
+    outline: &[u32],
+    uv: &[[f64; 2]],
+    to: &[[f64; 2]],
+    horizon: f64,
+    clearance: bool,
+) -> (f64, f64) {
     let n = outline.len();
     if n < 3 {
-        return f64::INFINITY;
+        return (f64::INFINITY, 0.0);
     }
     let at = |v: u32, t: f64| {
         let (p, q) = (uv[v as usize], to[v as usize]);
@@ -264,23 +324,52 @@ pub fn outline_contact(outline: &[u32], uv: &[[f64; 2]], to: &[[f64; 2]], horizo
             )
         })
         .collect();
+    // The clearance is searched within one mean edge length: a vertex is never farther
+    // than its own edges' length from the edge after next, so the cap rarely binds.
+    let radius = match clearance {
+        true => {
+            (0..n)
+                .map(|i| {
+                    let d = sub(uv[outline[(i + 1) % n] as usize], uv[outline[i] as usize]);
+                    (d[0] * d[0] + d[1] * d[1]).sqrt()
+                })
+                .sum::<f64>()
+                / n as f64
+        }
+        false => 0.0,
+    };
+    let mut clear_sq = radius * radius;
     let grid = Grid::new(&edge_boxes);
     let mut first = f64::INFINITY;
     let mut seen: Vec<u32> = Vec::new();
     for i in 0..n {
         let v = outline[i];
         let vbox = swept_box(&[uv[v as usize], at(v, horizon)], 0.0);
+        let query = match clearance {
+            true => swept_box(&[uv[v as usize], at(v, horizon)], radius),
+            false => vbox,
+        };
         seen.clear();
-        grid.for_cells(&vbox, |c| seen.extend_from_slice(grid.cell_items(c)));
+        grid.for_cells(&query, |c| seen.extend_from_slice(grid.cell_items(c)));
         seen.sort_unstable();
         seen.dedup();
         for &e in &seen {
             let e = e as usize;
             // The two edges v is an end of.
-            if e == i || (e + 1) % n == i || !overlap(&vbox, &edge_boxes[e]) {
+            if e == i || (e + 1) % n == i {
                 continue;
             }
             let (a, b) = (outline[e], outline[(e + 1) % n]);
+            if clearance {
+                let d = point_segment_distance_sq(uv[v as usize], uv[a as usize], uv[b as usize]);
+                // A NaN, once met, is kept: it certifies nothing.
+                if !clear_sq.is_nan() && !(d >= clear_sq) {
+                    clear_sq = d;
+                }
+            }
+            if !overlap(&vbox, &edge_boxes[e]) {
+                continue;
+            }
             let t = vertex_edge_contact(
                 uv[v as usize],
                 motion(v),
@@ -293,5 +382,5 @@ pub fn outline_contact(outline: &[u32], uv: &[[f64; 2]], to: &[[f64; 2]], horizo
             first = first.min(t);
         }
     }
-    first
+    (first, clear_sq)
 }

@@ -22,6 +22,7 @@ mod options;
 pub mod pins;
 mod quasi_newton;
 mod solver;
+mod step_bound;
 pub mod stop;
 pub mod tutte;
 

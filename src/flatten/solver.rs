@@ -15,13 +15,14 @@ use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
 use super::grain::{draped_uv, seed_for, turn_to_grain, GrainReport};
 use super::grain_line::GrainLine;
-use super::injective::{faces_max_step, outline_contact, STEP_FRACTION};
+use super::injective::{faces_max_step_and_width, outline_contact_and_clearance, STEP_FRACTION};
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
+use super::step_bound::StepBound;
 use super::stop::{motion_floor_allowed, objective_settled, MOTION_FLOOR};
 use super::tutte::tutte_embedding;
 use crate::constraints::Constraints;
@@ -104,6 +105,8 @@ pub struct Solver {
     trial_load_uv: Vec<[f64; 2]>,
     /// Scratch for the face barrier's per-face terms.
     barrier_energy: Vec<f64>,
+    /// Where the line search's exact tests can be skipped (see `step_bound`).
+    step_bound: StepBound,
 }
 
 impl Solver {
@@ -184,6 +187,7 @@ impl Solver {
             trial_load: Vec::new(),
             trial_load_uv: Vec::new(),
             barrier_energy: Vec::new(),
+            step_bound: StepBound::default(),
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -840,20 +844,34 @@ impl Solver {
     /// The step t = min(1, 0.8·t_max) from uv towards the candidate, t_max the first
     /// time a face that is positive in uv collapses or a vertex of the outline touches an
     /// edge of it (see `injective`).
-    fn safe_step(&self, which: Candidate) -> f64 {
+    ///
+    /// Each exact test is skipped when the certificate of `step_bound` proves it finds
+    /// nothing on [0, 1 / STEP_FRACTION]: the step is then the same, bit for bit.
+    fn safe_step(&mut self, which: Candidate) -> f64 {
         let to = match which {
             Candidate::Plain => &self.plain,
             Candidate::Accelerated => &self.accelerated,
             Candidate::Current => return 1.0,
         };
-        let faces = faces_max_step(self.mesh.triangles(), &self.uv, to);
-        let horizon = faces.min(1.0 / STEP_FRACTION);
-        let contact = self
-            .topology
-            .boundary_loops
-            .iter()
-            .map(|outline| outline_contact(outline, &self.uv, to, horizon))
-            .fold(f64::INFINITY, f64::min);
+        let (uv, bound) = (&self.uv, &mut self.step_bound);
+        let reach = 1.0 / STEP_FRACTION;
+        let faces = if bound.faces_certified(uv, to, reach) {
+            f64::INFINITY
+        } else {
+            let (t, width_sq) = faces_max_step_and_width(self.mesh.triangles(), uv, to);
+            bound.set_faces(uv, width_sq);
+            t
+        };
+        let horizon = faces.min(reach);
+        let mut contact = f64::INFINITY;
+        for (k, outline) in self.topology.boundary_loops.iter().enumerate() {
+            if bound.outline_certified(k, outline, uv, to, reach) {
+                continue;
+            }
+            let (t, clearance_sq) = outline_contact_and_clearance(outline, uv, to, horizon);
+            bound.set_outline(k, outline, uv, clearance_sq);
+            contact = contact.min(t);
+        }
         (STEP_FRACTION * faces.min(contact)).min(1.0)
     }
 

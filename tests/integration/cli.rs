@@ -434,6 +434,9 @@ fn bench_prints_a_table_row_per_mesh() {
     assert_eq!(cells[5], "yes", "converged: {row}");
     let avg: f64 = cells[9].parse().unwrap();
     assert!(avg > 0.0 && avg < 1e-3, "{row}");
+    // The saddle does not fold: no outline crossing by default.
+    assert!(out.contains("| flipped | crossings |"), "{out}");
+    assert_eq!(cells[12], "0", "crossings: {row}");
     let missing = weft(dir.path(), &["bench", "--meshes", "nowhere"]);
     assert_eq!(code(&missing), 2);
 }

@@ -376,8 +376,8 @@ fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &
     }
     s += "- whole = read + validate + LSCM + iterate + write OBJ (in process); flattening = the \
           iterations alone (LSCM excluded, as the authors time it)\n\n";
-    s += "| mesh | source | faces | iterations | converged | whole s | flattening s | LSCM s | error_avg | LSCM error_avg | flipped | authors: iterations / s / error_avg / flipped |\n";
-    s += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    s += "| mesh | source | faces | iterations | converged | whole s | flattening s | LSCM s | error_avg | LSCM error_avg | flipped | crossings | authors: iterations / s / error_avg / flipped |\n";
+    s += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for row in rows {
         let authors = AUTHORS
             .iter()
@@ -393,7 +393,7 @@ fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &
                     o.report.iterations.to_string()
                 };
                 s += &format!(
-                    "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3e} | {:.3e} | {} | {} |\n",
+                    "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3e} | {:.3e} | {} | {} | {} |\n",
                     row.case.name,
                     row.case.source,
                     o.faces,
@@ -405,12 +405,13 @@ fn render(args: &BenchArgs, options: &SolverOptions, dir: Option<&Path>, rows: &
                     o.error.error_avg,
                     o.lscm_error.error_avg,
                     o.error.flipped,
+                    o.error.overlaps,
                     authors
                 );
             }
             Err(message) => {
                 s += &format!(
-                    "| {} | {} | — | — | — | — | — | — | failed: {} | — | — | {} |\n",
+                    "| {} | {} | — | — | — | — | — | — | failed: {} | — | — | — | {} |\n",
                     row.case.name,
                     row.case.source,
                     message.replace('|', "\\|"),
