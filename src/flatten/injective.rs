@@ -118,7 +118,7 @@ pub(crate) fn faces_max_step_and_width(
 fn width_sq(p: [[f64; 2]; 3]) -> f64 {
     let (e1, e2, e3) = (sub(p[1], p[0]), sub(p[2], p[0]), sub(p[2], p[1]));
     let c = cross(e1, e2);
-    if !(c > 0.0) {
+    if c.is_nan() || c <= 0.0 {
         return 0.0;
     }
     let len_sq = |e: [f64; 2]| e[0] * e[0] + e[1] * e[1];
@@ -363,7 +363,7 @@ fn contact_and_clearance(
             if clearance {
                 let d = point_segment_distance_sq(uv[v as usize], uv[a as usize], uv[b as usize]);
                 // A NaN, once met, is kept: it certifies nothing.
-                if !clear_sq.is_nan() && !(d >= clear_sq) {
+                if !clear_sq.is_nan() && (d.is_nan() || d < clear_sq) {
                     clear_sq = d;
                 }
             }

@@ -92,7 +92,10 @@ impl StepBound {
     /// Does the certificate prove that no face of `uv` collapses on uv + s·(to − uv),
     /// s ∈ [0, horizon]?
     pub(crate) fn faces_certified(&self, uv: &[[f64; 2]], to: &[[f64; 2]], horizon: f64) -> bool {
-        if self.face_reference.len() != uv.len() || !(self.face_width_sq > 0.0) {
+        if self.face_reference.len() != uv.len()
+            || self.face_width_sq.is_nan()
+            || self.face_width_sq <= 0.0
+        {
             return false;
         }
         let reference = &self.face_reference;
@@ -120,7 +123,7 @@ impl StepBound {
         let Some((reference, clearance_sq)) = self.loops.get(k) else {
             return false;
         };
-        if reference.len() != outline.len() || !(*clearance_sq > 0.0) {
+        if reference.len() != outline.len() || clearance_sq.is_nan() || *clearance_sq <= 0.0 {
             return false;
         }
         let at = |i: usize| (outline[i] as usize, reference[i]);
