@@ -50,6 +50,7 @@ pub mod pins;
 pub(crate) mod pins;
 mod quasi_newton;
 mod solver;
+mod step_bound;
 #[cfg(feature = "bench-internals")]
 pub mod stop;
 #[cfg(not(feature = "bench-internals"))]
