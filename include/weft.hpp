@@ -1298,105 +1298,144 @@ struct ExportOptions {
 };
 
 namespace detail {
-/** The text a weft_export_*_to_buffer call writes, through the size query. */
-template <typename Call>
-std::string export_text(Call call) {
-    std::size_t needed = 0;
-    check(call(nullptr, 0, &needed));
-    std::string text(needed, '\0');
-    check(call(&text[0], needed, &needed));
-    text.resize(needed - 1); // without the NUL
-    return text;
+/** The text a weft_export_*_to_buffer call writes (`fill(buffer, capacity)`), sized by its
+ *  _count function (`count(&bytes)`, the NUL included); the writer runs for each. */
+template <typename Count, typename Fill>
+result<std::string> export_text(Count count, Fill fill) {
+    std::size_t bytes = 0;
+    weft_status status = count(&bytes);
+    if (status != WEFT_OK) return result<std::string>(status, weft_last_error_message());
+    std::string text(bytes, '\0');
+    status = fill(&text[0], bytes);
+    if (status != WEFT_OK) return result<std::string>(status, weft_last_error_message());
+    text.resize(bytes - 1); // without the NUL
+    return result<std::string>(std::move(text));
 }
 
-/** An outline / seam-allowance array through the size query. */
-template <typename T, typename Call>
-std::vector<T> export_rows(std::size_t width, Call call) {
-    std::size_t needed = 0;
-    check(call(nullptr, 0, &needed));
-    std::vector<T> out(width * needed);
-    check(call(out.empty() ? nullptr : out.data(), needed, &needed));
-    return out;
+/** An outline / seam-allowance array of `width` values per row, sized by its _count
+ *  function. */
+template <typename T, typename Count, typename Fill>
+result<std::vector<T>> export_rows(std::size_t width, Count count, Fill fill) {
+    std::size_t rows = 0;
+    weft_status status = count(&rows);
+    if (status != WEFT_OK) return result<std::vector<T>>(status, weft_last_error_message());
+    return collect<T>(rows, width, fill);
 }
 } // namespace detail
 
 /** The pattern of a solver's current uv, or of a mesh and a uv array (2 doubles per
  *  vertex): SVG, DXF and OBJ as strings or files (written atomically), the outline, the
- *  seam allowance and the boundary report. Throws weft::Error. The solver or mesh is not
- *  copied: it must outlive the Pattern. */
+ *  seam allowance and the boundary report. Every fallible call throws weft::Error, or
+ *  returns a weft::result without exceptions. The solver or mesh is not copied: it must
+ *  outlive the Pattern. */
 class Pattern {
 public:
     explicit Pattern(const Solver &solver) : solver_(solver.get()) {}
-    Pattern(const Mesh &mesh, std::vector<double> uv) : mesh_(mesh.get()), uv_(std::move(uv)) {
-        if (uv_.size() % 2 != 0) {
-            throw Error(WEFT_ERR_INVALID_ARGUMENT, "uv must hold 2 values per vertex");
-        }
+#if WEFT_HPP_EXCEPTIONS
+    Pattern(const Mesh &mesh, std::vector<double> uv) : Pattern(make(mesh, std::move(uv)).value()) {}
+#endif
+    /** As the constructor from a mesh and a uv array, for either error mode. */
+    static detail::ret<Pattern> create(const Mesh &mesh, std::vector<double> uv) {
+        return detail::finish(make(mesh, std::move(uv)));
     }
 
-    std::string svg(const ExportOptions &options = ExportOptions()) const {
+    detail::ret<std::string> svg(const ExportOptions &options = ExportOptions()) const {
         weft_export_options o = options.get();
-        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_export_svg_to_buffer(solver_, &o, b, c, n)
-                           : weft_export_svg_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c, n);
-        });
+        return detail::finish(detail::export_text(
+            [&](std::size_t *n) {
+                return solver_ ? weft_export_svg_count(solver_, &o, n)
+                               : weft_export_svg_uv_count(mesh_, uv_.data(), rows(), &o, n);
+            },
+            [&](char *b, std::size_t c) {
+                return solver_ ? weft_export_svg_to_buffer(solver_, &o, b, c)
+                               : weft_export_svg_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c);
+            }));
     }
-    std::string dxf(const ExportOptions &options = ExportOptions()) const {
+    detail::ret<std::string> dxf(const ExportOptions &options = ExportOptions()) const {
         weft_export_options o = options.get();
-        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_export_dxf_to_buffer(solver_, &o, b, c, n)
-                           : weft_export_dxf_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c, n);
-        });
+        return detail::finish(detail::export_text(
+            [&](std::size_t *n) {
+                return solver_ ? weft_export_dxf_count(solver_, &o, n)
+                               : weft_export_dxf_uv_count(mesh_, uv_.data(), rows(), &o, n);
+            },
+            [&](char *b, std::size_t c) {
+                return solver_ ? weft_export_dxf_to_buffer(solver_, &o, b, c)
+                               : weft_export_dxf_uv_to_buffer(mesh_, uv_.data(), rows(), &o, b, c);
+            }));
     }
-    std::string obj() const {
-        return detail::export_text([&](char *b, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_export_obj_to_buffer(solver_, b, c, n)
-                           : weft_export_obj_uv_to_buffer(mesh_, uv_.data(), rows(), b, c, n);
-        });
+    detail::ret<std::string> obj() const {
+        return detail::finish(detail::export_text(
+            [&](std::size_t *n) {
+                return solver_ ? weft_export_obj_count(solver_, n)
+                               : weft_export_obj_uv_count(mesh_, uv_.data(), rows(), n);
+            },
+            [&](char *b, std::size_t c) {
+                return solver_ ? weft_export_obj_to_buffer(solver_, b, c)
+                               : weft_export_obj_uv_to_buffer(mesh_, uv_.data(), rows(), b, c);
+            }));
     }
-    void write_svg(const std::string &path, const ExportOptions &options = ExportOptions()) const {
+    detail::ret<void> write_svg(const std::string &path, const ExportOptions &options = ExportOptions()) const {
         weft_export_options o = options.get();
-        detail::check(solver_ ? weft_export_svg(solver_, &o, path.c_str())
-                              : weft_export_svg_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
+        return detail::check(solver_ ? weft_export_svg(solver_, &o, path.c_str())
+                                     : weft_export_svg_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
     }
-    void write_dxf(const std::string &path, const ExportOptions &options = ExportOptions()) const {
+    detail::ret<void> write_dxf(const std::string &path, const ExportOptions &options = ExportOptions()) const {
         weft_export_options o = options.get();
-        detail::check(solver_ ? weft_export_dxf(solver_, &o, path.c_str())
-                              : weft_export_dxf_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
+        return detail::check(solver_ ? weft_export_dxf(solver_, &o, path.c_str())
+                                     : weft_export_dxf_uv(mesh_, uv_.data(), rows(), &o, path.c_str()));
     }
-    void write_obj(const std::string &path) const {
-        detail::check(solver_ ? weft_export_obj(solver_, path.c_str())
-                              : weft_export_obj_uv(mesh_, uv_.data(), rows(), path.c_str()));
+    detail::ret<void> write_obj(const std::string &path) const {
+        return detail::check(solver_ ? weft_export_obj(solver_, path.c_str())
+                                     : weft_export_obj_uv(mesh_, uv_.data(), rows(), path.c_str()));
     }
     /** The boundary loop's vertices, counter-clockwise in uv. */
-    std::vector<std::uint32_t> outline_vertices() const {
-        return detail::export_rows<std::uint32_t>(1, [&](std::uint32_t *v, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_outline(solver_, v, nullptr, c, n)
-                           : weft_outline_uv(mesh_, uv_.data(), rows(), v, nullptr, c, n);
-        });
+    detail::ret<std::vector<std::uint32_t>> outline_vertices() const {
+        return detail::finish(detail::export_rows<std::uint32_t>(
+            1, [&](std::size_t *n) { return outline_count(n); },
+            [&](std::uint32_t *v, std::size_t c) {
+                return solver_ ? weft_outline(solver_, v, nullptr, c)
+                               : weft_outline_uv(mesh_, uv_.data(), rows(), v, nullptr, c);
+            }));
     }
     /** The boundary loop's uv points, 2 doubles per point. */
-    std::vector<double> outline_uv() const {
-        return detail::export_rows<double>(2, [&](double *p, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_outline(solver_, nullptr, p, c, n)
-                           : weft_outline_uv(mesh_, uv_.data(), rows(), nullptr, p, c, n);
-        });
+    detail::ret<std::vector<double>> outline_uv() const {
+        return detail::finish(detail::export_rows<double>(
+            2, [&](std::size_t *n) { return outline_count(n); },
+            [&](double *p, std::size_t c) {
+                return solver_ ? weft_outline(solver_, nullptr, p, c)
+                               : weft_outline_uv(mesh_, uv_.data(), rows(), nullptr, p, c);
+            }));
     }
     /** The seam-allowance offset, rows (x, y, bulge); max_angle_deg > 0 splits the arcs. */
-    std::vector<double> seam_allowance(double distance, double max_angle_deg = 0.0) const {
-        return detail::export_rows<double>(3, [&](double *p, std::size_t c, std::size_t *n) {
-            return solver_ ? weft_seam_allowance(solver_, distance, max_angle_deg, p, c, n)
-                           : weft_seam_allowance_uv(mesh_, uv_.data(), rows(), distance, max_angle_deg, p, c, n);
-        });
+    detail::ret<std::vector<double>> seam_allowance(double distance, double max_angle_deg = 0.0) const {
+        return detail::finish(detail::export_rows<double>(
+            3,
+            [&](std::size_t *n) {
+                return solver_ ? weft_seam_allowance_count(solver_, distance, max_angle_deg, n)
+                               : weft_seam_allowance_uv_count(mesh_, uv_.data(), rows(), distance, max_angle_deg, n);
+            },
+            [&](double *p, std::size_t c) {
+                return solver_ ? weft_seam_allowance(solver_, distance, max_angle_deg, p, c)
+                               : weft_seam_allowance_uv(mesh_, uv_.data(), rows(), distance, max_angle_deg, p, c);
+            }));
     }
     /** The boundary stretch from `from` to `to` along the outline (3D and uv lengths). */
-    weft_boundary_segment_report boundary_segment(std::uint32_t from, std::uint32_t to) const {
+    detail::ret<weft_boundary_segment_report> boundary_segment(std::uint32_t from, std::uint32_t to) const {
         weft_boundary_segment_report out{};
-        detail::check(solver_ ? weft_boundary_segment(solver_, from, to, &out)
-                              : weft_boundary_segment_uv(mesh_, uv_.data(), rows(), from, to, &out));
-        return out;
+        weft_status status = solver_ ? weft_boundary_segment(solver_, from, to, &out)
+                                     : weft_boundary_segment_uv(mesh_, uv_.data(), rows(), from, to, &out);
+        return detail::finish(detail::then<weft_boundary_segment_report>(status, [&] { return out; }));
     }
 
 private:
+    Pattern(const weft_mesh *mesh, std::vector<double> uv) : mesh_(mesh), uv_(std::move(uv)) {}
+    static result<Pattern> make(const Mesh &mesh, std::vector<double> uv) {
+        if (uv.size() % 2 != 0) return detail::refuse<Pattern>("uv must hold 2 values per vertex");
+        return result<Pattern>(Pattern(mesh.get(), std::move(uv)));
+    }
+    weft_status outline_count(std::size_t *n) const {
+        return solver_ ? weft_outline_count(solver_, n) : weft_outline_uv_count(mesh_, uv_.data(), rows(), n);
+    }
     std::size_t rows() const noexcept { return uv_.size() / 2; }
     const weft_solver *solver_ = nullptr;
     const weft_mesh *mesh_ = nullptr;

@@ -3,13 +3,15 @@
 //! file (atomically, `crate::export::write_file`) or into a caller's buffer. The outline,
 //! the seam-allowance offset and the boundary report are in `src/ffi/outline.rs`.
 //!
-//! Buffers follow the size-query protocol: `buffer` NULL with `capacity` 0 asks for the
-//! size only (`WEFT_OK`, `*needed` set); otherwise the text and a terminating NUL are
-//! written when `capacity` holds them, else `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives
-//! the size) and nothing is written.
+//! The `_to_buffer` functions are getters of the one protocol (docs/c-api.md, "Getters"):
+//! `capacity` counts bytes (a row is one byte), the size is the `_count` function beside
+//! each (the text's length + 1 for the NUL), `(NULL, 0)` is a size query, a short buffer is
+//! `WEFT_ERR_BUFFER_TOO_SMALL` and untouched. The counts are computed: a `_count` call runs
+//! the writer and measures its text, so a query followed by a fill runs it twice. The
+//! writers are deterministic (same input, same bytes), so the two runs agree.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, output, reference, uv_rows, Failure, Rows,
+    ffi_call, ffi_value, output, reference, uv_rows, write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -260,43 +262,33 @@ fn to_file(path: PathBuf, text: &str) -> Result<(), Failure> {
     })?)
 }
 
-/// The output side of a `_to_buffer` call, checked before any work.
-struct Buffer {
+/// Writes `text` and its terminating NUL into the caller's `buffer` of `capacity` bytes by
+/// the getter protocol, the size counted by the exported function `count`.
+fn fill(
     buffer: *mut c_char,
     capacity: usize,
-    needed: *mut usize,
-}
-
-impl Buffer {
-    fn new(buffer: *mut c_char, capacity: usize, needed: *mut usize) -> Result<Buffer, Failure> {
-        let needed = output(needed, "needed")?;
-        if buffer.is_null() && capacity != 0 {
-            return Err(Failure::null("buffer"));
-        }
-        Ok(Buffer {
-            buffer,
-            capacity,
-            needed,
+    text: &str,
+    count: &'static str,
+) -> Result<(), Failure> {
+    let rows = Rows::new("buffer", 1, "bytes", count);
+    // SAFETY: `buffer` is NULL or holds `capacity` writable bytes, by the header's contract.
+    unsafe {
+        write_array(buffer, capacity, text.len() + 1, &rows, || {
+            text.bytes().chain(std::iter::once(0)).map(|b| b as c_char)
         })
     }
+}
 
-    /// Writes `text` and its NUL (or, for the size query, only the size).
-    fn fill(self, text: &str) -> Result<(), Failure> {
-        let size = text.len() + 1;
-        if !self.buffer.is_null() {
-            let rows = Rows::new("buffer", 1, "bytes", "the size query");
-            check_capacity(self.buffer, self.capacity, size, &rows)?;
-            // SAFETY: the caller's buffer holds `capacity >= size` bytes and does not
-            // overlap the text, which this call owns.
-            unsafe {
-                std::ptr::copy_nonoverlapping(text.as_ptr(), self.buffer.cast::<u8>(), text.len());
-                self.buffer.add(text.len()).write(0);
-            }
-        }
-        // SAFETY: `needed` checked non-null and aligned.
-        unsafe { self.needed.write(size) };
-        Ok(())
-    }
+/// Writes a count to the caller's `count` (checked before any work by [`output`]).
+pub(crate) fn put_count(
+    count: *mut usize,
+    value: impl FnOnce() -> Result<usize, Failure>,
+) -> Result<(), Failure> {
+    let count = output(count, "count")?;
+    let n = value()?;
+    // SAFETY: `count` checked non-null and aligned.
+    unsafe { count.write(n) };
+    Ok(())
 }
 
 /// Writes the pattern of the solver's current uv as SVG to `path` (NUL-terminated), as
@@ -338,26 +330,9 @@ pub unsafe extern "C" fn weft_export_svg_uv(
     })
 }
 
-/// As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
-/// terminating NUL; `*needed` receives their size (the text's length + 1). `buffer` NULL
-/// with `capacity` 0 is the size query: only `*needed` is written. A `capacity` below the
-/// size is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives the size; nothing is written).
-#[no_mangle]
-pub unsafe extern "C" fn weft_export_svg_to_buffer(
-    solver: *const weft_solver,
-    options: *const weft_export_options,
-    buffer: *mut c_char,
-    capacity: usize,
-    needed: *mut usize,
-) -> weft_status {
-    ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        out.fill(&svg_text(mesh, uv, &options_from(options)?)?)
-    })
-}
-
-/// As `weft_export_svg_to_buffer` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
+/// As `weft_export_svg_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
+/// `mesh` (as `weft_export_svg_uv`).
+/// Count: `weft_export_svg_uv_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_export_svg_uv_to_buffer(
     mesh: *const weft_mesh,
@@ -366,12 +341,33 @@ pub unsafe extern "C" fn weft_export_svg_uv_to_buffer(
     options: *const weft_export_options,
     buffer: *mut c_char,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        out.fill(&svg_text(mesh, &uv, &options_from(options)?)?)
+        fill(
+            buffer,
+            capacity,
+            &svg_text(mesh, &uv, &options_from(options)?)?,
+            "weft_export_svg_uv_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_svg_uv_to_buffer` writes (as `weft_export_svg_count` for the
+/// flattening `uv` of `mesh`), into `*count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_uv_count(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+            Ok(svg_text(mesh, &uv, &options_from(options)?)?.len() + 1)
+        })
     })
 }
 
@@ -410,23 +406,9 @@ pub unsafe extern "C" fn weft_export_dxf_uv(
     })
 }
 
-/// As `weft_export_dxf`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
-#[no_mangle]
-pub unsafe extern "C" fn weft_export_dxf_to_buffer(
-    solver: *const weft_solver,
-    options: *const weft_export_options,
-    buffer: *mut c_char,
-    capacity: usize,
-    needed: *mut usize,
-) -> weft_status {
-    ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        out.fill(&dxf_text(mesh, uv, &options_from(options)?)?)
-    })
-}
-
-/// As `weft_export_dxf_to_buffer` for the flattening `uv` of `mesh`.
+/// As `weft_export_dxf_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
+/// `mesh` (as `weft_export_svg_uv`).
+/// Count: `weft_export_dxf_uv_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_export_dxf_uv_to_buffer(
     mesh: *const weft_mesh,
@@ -435,12 +417,33 @@ pub unsafe extern "C" fn weft_export_dxf_uv_to_buffer(
     options: *const weft_export_options,
     buffer: *mut c_char,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        out.fill(&dxf_text(mesh, &uv, &options_from(options)?)?)
+        fill(
+            buffer,
+            capacity,
+            &dxf_text(mesh, &uv, &options_from(options)?)?,
+            "weft_export_dxf_uv_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_dxf_uv_to_buffer` writes (as `weft_export_dxf_count` for the
+/// flattening `uv` of `mesh`), into `*count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_uv_count(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    options: *const weft_export_options,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+            Ok(dxf_text(mesh, &uv, &options_from(options)?)?.len() + 1)
+        })
     })
 }
 
@@ -475,22 +478,9 @@ pub unsafe extern "C" fn weft_export_obj_uv(
     })
 }
 
-/// As `weft_export_obj`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
-#[no_mangle]
-pub unsafe extern "C" fn weft_export_obj_to_buffer(
-    solver: *const weft_solver,
-    buffer: *mut c_char,
-    capacity: usize,
-    needed: *mut usize,
-) -> weft_status {
-    ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        out.fill(&obj_text(mesh, uv)?)
-    })
-}
-
-/// As `weft_export_obj_to_buffer` for the flattening `uv` of `mesh`.
+/// As `weft_export_obj_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
+/// `mesh` (as `weft_export_svg_uv`).
+/// Count: `weft_export_obj_uv_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_export_obj_uv_to_buffer(
     mesh: *const weft_mesh,
@@ -498,11 +488,31 @@ pub unsafe extern "C" fn weft_export_obj_uv_to_buffer(
     vertex_count: usize,
     buffer: *mut c_char,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
-        let out = Buffer::new(buffer, capacity, needed)?;
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        out.fill(&obj_text(mesh, &uv)?)
+        fill(
+            buffer,
+            capacity,
+            &obj_text(mesh, &uv)?,
+            "weft_export_obj_uv_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_obj_uv_to_buffer` writes (as `weft_export_obj_count` for the
+/// flattening `uv` of `mesh`), into `*count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_uv_count(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+            Ok(obj_text(mesh, &uv)?.len() + 1)
+        })
     })
 }

@@ -2,12 +2,13 @@
 //! (lengths of a boundary stretch on the surface and in the pattern), over a solver's
 //! current uv or a mesh and a uv array (`crate::pattern`).
 //!
-//! Arrays follow the size-query protocol of `src/ffi/export.rs`: all output arrays NULL
-//! with `capacity` 0 asks for the count only (`*needed`); a capacity below it is
-//! `WEFT_ERR_BUFFER_TOO_SMALL` and nothing is written.
+//! The outline and seam-allowance functions are getters of the one protocol (docs/c-api.md,
+//! "Getters"); their `_count` functions compute the outline (and the offset), so a query
+//! followed by a fill computes it twice, with the same result (the computation is
+//! deterministic).
 
 use super::boundary::{check_capacity, ffi_call, output, write_array, Failure, Rows};
-use super::export::{mesh_piece, solver_piece};
+use super::export::{mesh_piece, put_count, solver_piece};
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
 use super::status::weft_status;
@@ -27,97 +28,101 @@ pub struct weft_boundary_segment_report {
     pub edge_count: usize,
 }
 
-/// Checks `needed` and that every wanted array is there: all NULL with capacity 0 is the
-/// size query (returns false), all NULL with a capacity is `WEFT_ERR_NULL_ARGUMENT`.
-fn wanted(arrays: &[(bool, &str)], capacity: usize, needed: *mut usize) -> Result<bool, Failure> {
-    output(needed, "needed")?;
-    if arrays.iter().all(|(null, _)| *null) {
-        if capacity != 0 {
-            return Err(Failure::null(arrays[0].1));
-        }
-        return Ok(false);
-    }
-    Ok(true)
-}
-
+/// Writes the outline's vertex indices and uv points (either array may be NULL, not
+/// wanted; both NULL is the size query, or `WEFT_ERR_NULL_ARGUMENT` with a capacity) by the
+/// getter protocol with one `capacity` for both; both are checked before either is written.
 fn outline_out(
     mesh: &Mesh,
     uv: &[[f64; 2]],
     vertices_out: *mut u32,
     uv_out: *mut f64,
     capacity: usize,
-    needed: *mut usize,
+    count: &'static str,
 ) -> Result<(), Failure> {
-    // Misaligned arrays are refused before anything is written.
-    if !vertices_out.is_null() {
-        output(vertices_out, "vertices_out")?;
-    }
-    if !uv_out.is_null() {
-        output(uv_out, "uv_out")?;
-    }
-    let fill = wanted(
-        &[
-            (vertices_out.is_null(), "vertices_out"),
-            (uv_out.is_null(), "uv_out"),
-        ],
-        capacity,
-        needed,
-    )?;
     let outline = pattern::outline(mesh, uv)?;
     let n = outline.vertices.len();
-    if fill {
-        let vertex_rows = Rows::new("vertices_out", 1, "points", "the size query");
-        let uv_rows = Rows::new("uv_out", 2, "points", "the size query");
-        if !vertices_out.is_null() {
-            check_capacity(vertices_out, capacity, n, &vertex_rows)?;
-        }
-        if !uv_out.is_null() {
-            check_capacity(uv_out, capacity, n, &uv_rows)?;
-        }
-        if !vertices_out.is_null() {
-            unsafe {
-                write_array(vertices_out, capacity, n, &vertex_rows, || {
-                    outline.vertices.iter().copied()
-                })
-            }?;
-        }
-        if !uv_out.is_null() {
-            unsafe {
-                write_array(uv_out, capacity, n, &uv_rows, || {
-                    outline.points.iter().flatten().copied()
-                })
-            }?;
-        }
+    let vertex_rows = Rows::new("vertices_out", 1, "points", count);
+    let uv_rows = Rows::new("uv_out", 2, "points", count);
+    if vertices_out.is_null() && uv_out.is_null() {
+        check_capacity(vertices_out, capacity, n, &vertex_rows)?;
+        return Ok(());
     }
-    // SAFETY: `needed` checked non-null and aligned by `wanted`.
-    unsafe { needed.write(n) };
+    if !vertices_out.is_null() {
+        check_capacity(vertices_out, capacity, n, &vertex_rows)?;
+    }
+    if !uv_out.is_null() {
+        check_capacity(uv_out, capacity, n, &uv_rows)?;
+    }
+    if !vertices_out.is_null() {
+        // SAFETY: `vertices_out` holds `capacity` uint32 by the header's contract.
+        unsafe {
+            write_array(vertices_out, capacity, n, &vertex_rows, || {
+                outline.vertices.iter().copied()
+            })
+        }?;
+    }
+    if !uv_out.is_null() {
+        // SAFETY: `uv_out` holds `capacity x 2` doubles by the header's contract.
+        unsafe {
+            write_array(uv_out, capacity, n, &uv_rows, || {
+                outline.points.iter().flatten().copied()
+            })
+        }?;
+    }
     Ok(())
+}
+
+fn outline_count(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<usize, Failure> {
+    Ok(pattern::outline(mesh, uv)?.vertices.len())
 }
 
 /// The outline of the piece of the solver's current uv: its boundary loop, counter-clockwise
 /// in uv (the last point connects to the first and is not repeated), as mesh vertex indices
-/// (`vertices_out`, `capacity` uint32) and uv points (`uv_out`, `capacity x 2` doubles);
-/// `*needed` receives the number of points. Either array may be NULL (not wanted); both
-/// NULL with `capacity` 0 is the size query. `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is
-/// below the count; `WEFT_ERR_NOT_DISK` for a mesh without exactly one boundary loop;
-/// `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+/// (`vertices_out`, `capacity` uint32) and uv points (`uv_out`, `capacity x 2` doubles),
+/// `weft_outline_count` points. Either array may be NULL (not wanted); both NULL with
+/// `capacity` 0 is the size query. One `capacity` for both: `WEFT_ERR_BUFFER_TOO_SMALL`
+/// when it is below the count (neither array is written); `WEFT_ERR_NOT_DISK` for a mesh
+/// without exactly one boundary loop; `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+/// Count: `weft_outline_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_outline(
     solver: *const weft_solver,
     vertices_out: *mut u32,
     uv_out: *mut f64,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
         let (mesh, uv) = solver_piece(solver)?;
-        outline_out(mesh, uv, vertices_out, uv_out, capacity, needed)
+        outline_out(
+            mesh,
+            uv,
+            vertices_out,
+            uv_out,
+            capacity,
+            "weft_outline_count",
+        )
+    })
+}
+
+/// The number of points of `weft_outline` into `*count` (computed: the outline is found;
+/// errors as `weft_outline`, `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_outline_count(
+    solver: *const weft_solver,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = solver_piece(solver)?;
+            outline_count(mesh, uv)
+        })
     })
 }
 
 /// As `weft_outline` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
 /// must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
 /// the vertex) of `mesh`.
+/// Count: `weft_outline_uv_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_outline_uv(
     mesh: *const weft_mesh,
@@ -126,24 +131,43 @@ pub unsafe extern "C" fn weft_outline_uv(
     vertices_out: *mut u32,
     uv_out: *mut f64,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        outline_out(mesh, &uv, vertices_out, uv_out, capacity, needed)
+        outline_out(
+            mesh,
+            &uv,
+            vertices_out,
+            uv_out,
+            capacity,
+            "weft_outline_uv_count",
+        )
     })
 }
 
-fn seam_out(
+/// The number of points of `weft_outline_uv` into `*count` (as `weft_outline_count`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_outline_uv_count(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+            outline_count(mesh, &uv)
+        })
+    })
+}
+
+/// The rows (x, y, bulge) of the seam-allowance offset.
+fn seam_rows(
     mesh: &Mesh,
     uv: &[[f64; 2]],
     distance: f64,
     max_angle_deg: f64,
-    out: *mut f64,
-    capacity: usize,
-    needed: *mut usize,
-) -> Result<(), Failure> {
-    let fill = wanted(&[(out.is_null(), "out")], capacity, needed)?;
+) -> Result<Vec<[f64; 3]>, Failure> {
     if !(max_angle_deg.is_finite() && max_angle_deg >= 0.0) {
         return Err(Failure::invalid(format!(
             "max_angle_deg must be 0 (arcs as bulges) or a positive angle, got {max_angle_deg}"
@@ -157,17 +181,22 @@ fn seam_out(
             .map(|p| [p[0], p[1], 0.0])
             .collect();
     }
-    if fill {
-        let spec = Rows::new("out", 3, "rows", "the size query");
-        unsafe {
-            write_array(out, capacity, rows.len(), &spec, || {
-                rows.iter().flatten().copied()
-            })
-        }?;
+    Ok(rows)
+}
+
+fn seam_out(
+    rows: &[[f64; 3]],
+    out: *mut f64,
+    capacity: usize,
+    count: &'static str,
+) -> Result<(), Failure> {
+    let spec = Rows::new("out", 3, "rows", count);
+    // SAFETY: `out` holds `capacity x 3` doubles by the header's contract.
+    unsafe {
+        write_array(out, capacity, rows.len(), &spec, || {
+            rows.iter().flatten().copied()
+        })
     }
-    // SAFETY: `needed` checked non-null and aligned by `wanted`.
-    unsafe { needed.write(rows.len()) };
-    Ok(())
 }
 
 /// The seam-allowance offset of the piece of the solver's current uv: the outline offset
@@ -178,10 +207,11 @@ fn seam_out(
 /// row i to row i + 1 is straight for bulge 0, else a circular arc with bulge = tan(sweep / 4)
 /// (the DXF convention). `max_angle_deg` 0 keeps the arcs as bulges; a positive value splits
 /// every arc into points no more than that angle apart (all bulges 0), for readers without
-/// arcs (`weft_export_dxf` uses 5 for the ASTM flavour). `*needed` receives the row count;
-/// `out` NULL with `capacity` 0 is the size query. Errors as `weft_outline`, and
-/// `WEFT_ERR_INVALID_ARGUMENT` for a `distance` that is not positive and finite or a
-/// negative or non-finite `max_angle_deg`.
+/// arcs (`weft_export_dxf` uses 5 for the ASTM flavour). `weft_seam_allowance_count` rows
+/// (same `distance` and `max_angle_deg`); `out` NULL with `capacity` 0 is the size query.
+/// Errors as `weft_outline`, and `WEFT_ERR_INVALID_ARGUMENT` for a `distance` that is not
+/// positive and finite or a negative or non-finite `max_angle_deg`.
+/// Count: `weft_seam_allowance_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_seam_allowance(
     solver: *const weft_solver,
@@ -189,15 +219,34 @@ pub unsafe extern "C" fn weft_seam_allowance(
     max_angle_deg: f64,
     out: *mut f64,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
         let (mesh, uv) = solver_piece(solver)?;
-        seam_out(mesh, uv, distance, max_angle_deg, out, capacity, needed)
+        let rows = seam_rows(mesh, uv, distance, max_angle_deg)?;
+        seam_out(&rows, out, capacity, "weft_seam_allowance_count")
+    })
+}
+
+/// The number of rows of `weft_seam_allowance` with the same `distance` and
+/// `max_angle_deg` into `*count` (computed: the offset is built; errors as
+/// `weft_seam_allowance`, `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_seam_allowance_count(
+    solver: *const weft_solver,
+    distance: f64,
+    max_angle_deg: f64,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = solver_piece(solver)?;
+            Ok(seam_rows(mesh, uv, distance, max_angle_deg)?.len())
+        })
     })
 }
 
 /// As `weft_seam_allowance` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
+/// Count: `weft_seam_allowance_uv_count`.
 #[no_mangle]
 pub unsafe extern "C" fn weft_seam_allowance_uv(
     mesh: *const weft_mesh,
@@ -207,11 +256,30 @@ pub unsafe extern "C" fn weft_seam_allowance_uv(
     max_angle_deg: f64,
     out: *mut f64,
     capacity: usize,
-    needed: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        seam_out(mesh, &uv, distance, max_angle_deg, out, capacity, needed)
+        let rows = seam_rows(mesh, &uv, distance, max_angle_deg)?;
+        seam_out(&rows, out, capacity, "weft_seam_allowance_uv_count")
+    })
+}
+
+/// The number of rows of `weft_seam_allowance_uv` into `*count` (as
+/// `weft_seam_allowance_count`).
+#[no_mangle]
+pub unsafe extern "C" fn weft_seam_allowance_uv_count(
+    mesh: *const weft_mesh,
+    uv: *const f64,
+    vertex_count: usize,
+    distance: f64,
+    max_angle_deg: f64,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+            Ok(seam_rows(mesh, &uv, distance, max_angle_deg)?.len())
+        })
     })
 }
 

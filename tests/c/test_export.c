@@ -1,7 +1,7 @@
 /* Pattern output from C: a generated cylinder patch is flattened and written as SVG and DXF
  * (plain and ASTM, with a seam allowance and isolines) to files and to buffers; the file and
  * the buffer hold the same bytes, the DXF has the ASTM layers and the piece name, the SVG
- * the cut and sew lines; the size query, short buffers and bad options get their statuses;
+ * the cut and sew lines; the _count functions, the size query, short buffers and bad options get their statuses;
  * the outline, the seam allowance and the boundary report against the geometry. Run plain
  * and under ASan+UBSan; the output folder is argv[1] (default "."). */
 #include "weft.h"
@@ -30,18 +30,17 @@ static char *read_file(const char *path, size_t *size) {
     return text;
 }
 
-/* The DXF (dxf != 0) or SVG text of the solver's piece through the size query; NULL on
- * failure. */
+/* The DXF (dxf != 0) or SVG text of the solver's piece through its _count function (the
+ * size query of the buffer function succeeds too); NULL on failure. */
 static char *to_buffer(const weft_solver *solver, const weft_export_options *o, int dxf, size_t *needed) {
-    weft_status s = dxf ? weft_export_dxf_to_buffer(solver, o, NULL, 0, needed)
-                        : weft_export_svg_to_buffer(solver, o, NULL, 0, needed);
-    CHECK(s == WEFT_OK, "size query: %s", weft_status_name(s));
+    weft_status s = dxf ? weft_export_dxf_count(solver, o, needed) : weft_export_svg_count(solver, o, needed);
+    CHECK(s == WEFT_OK, "count: %s", weft_status_name(s));
     if (s != WEFT_OK) return NULL;
+    s = dxf ? weft_export_dxf_to_buffer(solver, o, NULL, 0) : weft_export_svg_to_buffer(solver, o, NULL, 0);
+    CHECK(s == WEFT_OK, "size query: %s", weft_status_name(s));
     char *buf = malloc(*needed);
-    size_t again = 0;
-    s = dxf ? weft_export_dxf_to_buffer(solver, o, buf, *needed, &again)
-            : weft_export_svg_to_buffer(solver, o, buf, *needed, &again);
-    CHECK(s == WEFT_OK && again == *needed, "fill: %s, %zu vs %zu", weft_status_name(s), again, *needed);
+    s = dxf ? weft_export_dxf_to_buffer(solver, o, buf, *needed) : weft_export_svg_to_buffer(solver, o, buf, *needed);
+    CHECK(s == WEFT_OK, "fill: %s", weft_status_name(s));
     CHECK(buf[*needed - 1] == '\0' && strlen(buf) == *needed - 1, "NUL-terminated");
     return buf;
 }
@@ -98,10 +97,9 @@ int main(int argc, char **argv) {
         /* One byte short: refused, the buffer untouched. */
         char *small = malloc(needed);
         memset(small, 'x', needed);
-        size_t untouched = 12345;
-        EXPECT(weft_export_svg_to_buffer(solver, &o, small, needed - 1, &untouched), WEFT_ERR_BUFFER_TOO_SMALL,
-               "bytes", NULL);
-        CHECK(small[0] == 'x' && small[needed - 1] == 'x' && untouched == 12345, "short buffer untouched");
+        EXPECT(weft_export_svg_to_buffer(solver, &o, small, needed - 1), WEFT_ERR_BUFFER_TOO_SMALL, "bytes",
+               "weft_export_svg_count");
+        CHECK(small[0] == 'x' && small[needed - 1] == 'x', "short buffer untouched");
         free(small);
         free(svg);
     }
@@ -140,14 +138,13 @@ int main(int argc, char **argv) {
     /* Bad options name the field. */
     weft_export_options bad = weft_export_options_default();
     bad.units = 9;
-    EXPECT(weft_export_svg_to_buffer(solver, &bad, NULL, 0, &needed), WEFT_ERR_INVALID_ARGUMENT, "options.units",
-           NULL);
+    EXPECT(weft_export_svg_to_buffer(solver, &bad, NULL, 0), WEFT_ERR_INVALID_ARGUMENT, "options.units", NULL);
+    EXPECT(weft_export_svg_count(solver, &bad, &needed), WEFT_ERR_INVALID_ARGUMENT, "options.units", NULL);
     bad = weft_export_options_default();
     bad.seam_allowance = -1.0;
-    EXPECT(weft_export_dxf_to_buffer(solver, &bad, NULL, 0, &needed), WEFT_ERR_INVALID_ARGUMENT,
-           "seam allowance", NULL);
-    EXPECT(weft_export_svg_to_buffer(solver, NULL, NULL, 5, &needed), WEFT_ERR_NULL_ARGUMENT, "buffer", NULL);
-    EXPECT(weft_export_svg_to_buffer(solver, NULL, NULL, 0, NULL), WEFT_ERR_NULL_ARGUMENT, "needed", NULL);
+    EXPECT(weft_export_dxf_to_buffer(solver, &bad, NULL, 0), WEFT_ERR_INVALID_ARGUMENT, "seam allowance", NULL);
+    EXPECT(weft_export_svg_to_buffer(solver, NULL, NULL, 5), WEFT_ERR_NULL_ARGUMENT, "buffer", NULL);
+    EXPECT(weft_export_svg_count(solver, NULL, NULL), WEFT_ERR_NULL_ARGUMENT, "count", NULL);
     EXPECT(weft_export_svg(NULL, NULL, svg_path), WEFT_ERR_NULL_ARGUMENT, "solver", NULL);
 
     /* OBJ from the solver and from its uv: the same bytes. */
@@ -156,9 +153,9 @@ int main(int argc, char **argv) {
     CHECK(weft_solver_get_uv(solver, uv, nv) == WEFT_OK, "uv");
     CHECK(weft_export_obj(solver, obj_path) == WEFT_OK, "obj to file");
     size_t obj_size = 0;
-    CHECK(weft_export_obj_uv_to_buffer(mesh, uv, nv, NULL, 0, &obj_size) == WEFT_OK, "obj size");
+    CHECK(weft_export_obj_uv_count(mesh, uv, nv, &obj_size) == WEFT_OK, "obj size");
     char *obj = malloc(obj_size);
-    CHECK(weft_export_obj_uv_to_buffer(mesh, uv, nv, obj, obj_size, &obj_size) == WEFT_OK, "obj buffer");
+    CHECK(weft_export_obj_uv_to_buffer(mesh, uv, nv, obj, obj_size) == WEFT_OK, "obj buffer");
     same_as_file(obj_path, obj);
     CHECK(strncmp(obj, "# written by weft", 17) == 0 && strstr(obj, "\nvt ") && strstr(obj, "\nf 1/1 "), "OBJ");
     free(obj);
@@ -166,10 +163,10 @@ int main(int argc, char **argv) {
     /* The outline: 2 (16 + 8) points, counter-clockwise, its area that of the unrolled
      * cylinder patch: 16 chords of 2 sin(1/16) times the height 1.5. */
     size_t count = 0;
-    CHECK(weft_outline(solver, NULL, NULL, 0, &count) == WEFT_OK && count == 48, "outline count %zu", count);
+    CHECK(weft_outline_count(solver, &count) == WEFT_OK && count == 48, "outline count %zu", count);
     uint32_t *vertices = malloc(count * sizeof(uint32_t));
     double *points = malloc(2 * count * sizeof(double));
-    CHECK(weft_outline(solver, vertices, points, count, &count) == WEFT_OK, "outline");
+    CHECK(weft_outline(solver, vertices, points, count) == WEFT_OK, "outline");
     double area = 0.0;
     for (size_t i = 0; i < count; ++i) {
         size_t j = (i + 1) % count;
@@ -177,13 +174,13 @@ int main(int argc, char **argv) {
         CHECK(points[2 * i] == uv[2 * vertices[i]] && points[2 * i + 1] == uv[2 * vertices[i] + 1], "point %zu", i);
     }
     CHECK(fabs(area - 1.5 * 32.0 * sin(1.0 / 16.0)) < 1e-5, "outline area %.15g", area);
-    EXPECT(weft_outline(solver, vertices, NULL, count - 1, &count), WEFT_ERR_BUFFER_TOO_SMALL, NULL, NULL);
+    EXPECT(weft_outline(solver, vertices, NULL, count - 1), WEFT_ERR_BUFFER_TOO_SMALL, "weft_outline_count", NULL);
 
     /* The seam allowance, arcs split every 5 degrees: every point 0.05 outside the outline. */
     size_t rows = 0;
-    CHECK(weft_seam_allowance(solver, 0.05, 5.0, NULL, 0, &rows) == WEFT_OK && rows > 48, "rows %zu", rows);
+    CHECK(weft_seam_allowance_count(solver, 0.05, 5.0, &rows) == WEFT_OK && rows > 48, "rows %zu", rows);
     double *cut = malloc(3 * rows * sizeof(double));
-    CHECK(weft_seam_allowance(solver, 0.05, 5.0, cut, rows, &rows) == WEFT_OK, "seam allowance");
+    CHECK(weft_seam_allowance(solver, 0.05, 5.0, cut, rows) == WEFT_OK, "seam allowance");
     double worst = 0.0;
     for (size_t r = 0; r < rows; ++r) {
         double best = INFINITY;

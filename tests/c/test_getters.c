@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "meshes.h"
@@ -171,6 +172,35 @@ static weft_status g_garment_uv(const void *x, void *b, size_t c) {
     const indexed *i = (const indexed *)x;
     return weft_garment_get_uv((const weft_garment *)i->handle, i->index, (double *)b, c);
 }
+
+/* The pattern output (src/ffi/export.rs, src/ffi/outline.rs): the text buffers count bytes
+ * (the NUL included), the outline points, the seam allowance rows (x, y, bulge). */
+typedef struct piece_args {
+    const weft_solver *solver;
+    const weft_mesh *mesh;
+    const double *uv;
+    size_t vertex_count;
+    const weft_export_options *options;
+} piece_args;
+#define PIECE_GETTER(fn, expr)                                   \
+    static weft_status fn(const void *x, void *b, size_t c) {    \
+        const piece_args *a = (const piece_args *)x;             \
+        return expr;                                             \
+    }
+PIECE_GETTER(g_svg, weft_export_svg_to_buffer(a->solver, a->options, (char *)b, c))
+PIECE_GETTER(g_svg_uv, weft_export_svg_uv_to_buffer(a->mesh, a->uv, a->vertex_count, a->options, (char *)b, c))
+PIECE_GETTER(g_dxf, weft_export_dxf_to_buffer(a->solver, a->options, (char *)b, c))
+PIECE_GETTER(g_dxf_uv, weft_export_dxf_uv_to_buffer(a->mesh, a->uv, a->vertex_count, a->options, (char *)b, c))
+PIECE_GETTER(g_obj, weft_export_obj_to_buffer(a->solver, (char *)b, c))
+PIECE_GETTER(g_obj_uv, weft_export_obj_uv_to_buffer(a->mesh, a->uv, a->vertex_count, (char *)b, c))
+/* weft_outline has two arrays and one capacity: each alone (the other NULL). */
+PIECE_GETTER(g_outline_vertices, weft_outline(a->solver, (uint32_t *)b, NULL, c))
+PIECE_GETTER(g_outline_points, weft_outline(a->solver, NULL, (double *)b, c))
+PIECE_GETTER(g_outline_uv_vertices, weft_outline_uv(a->mesh, a->uv, a->vertex_count, (uint32_t *)b, NULL, c))
+PIECE_GETTER(g_outline_uv_points, weft_outline_uv(a->mesh, a->uv, a->vertex_count, NULL, (double *)b, c))
+PIECE_GETTER(g_seam, weft_seam_allowance(a->solver, 0.05, 0.0, (double *)b, c))
+PIECE_GETTER(g_seam_sampled, weft_seam_allowance(a->solver, 0.05, 10.0, (double *)b, c))
+PIECE_GETTER(g_seam_uv, weft_seam_allowance_uv(a->mesh, a->uv, a->vertex_count, 0.05, 0.0, (double *)b, c))
 
 /* ---- fixtures ---- */
 
@@ -436,11 +466,107 @@ static void test_checks_before_reads(void) {
     free_grid(&g);
 }
 
+/* The size in bytes of the file at `path` + 1 (the NUL of the buffer's text). */
+static size_t file_size_plus_nul(const char *path) {
+    FILE *f = fopen(path, "rb");
+    CHECK(f != NULL, "cannot read %s", path);
+    if (!f) return 0;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fclose(f);
+    remove(path);
+    return (size_t)n + 1;
+}
+
+/* A count written by a weft_*_count function that returns a status. */
+static size_t counted(weft_status s, size_t n, const char *what) {
+    CHECK(s == WEFT_OK, "%s: %s", what, weft_status_name(s));
+    return n;
+}
+
+/* The pattern-output getters: the texts' sizes against the files weft_export_* write (the
+ * same bytes, so the file's size + 1), the outline's against the grid's boundary
+ * (2 (nx + ny) points), the seam allowance's solver and uv forms against each other. */
+static void test_pattern_output(void) {
+    enum { NX = 6, NY = 4 };
+    test_mesh g = make_grid(NX, NY, 1);
+    weft_mesh *mesh = mesh_of(&g);
+    double *uv = NULL;
+    weft_solver *s = flattened(mesh, &uv);
+    size_t nv = g.vertex_count, n = 0;
+    weft_export_options o = weft_export_options_default();
+    o.seam_allowance = 0.05;
+    o.isoline_spacing = 0.2;
+    piece_args a = {s, mesh, uv, nv, &o};
+    char path[64];
+    snprintf(path, sizeof path, "getters_walk_%ld.txt", (long)getpid());
+
+    CHECK(weft_export_svg(s, &o, path) == WEFT_OK, "svg file");
+    size_t bytes = file_size_plus_nul(path);
+    WALK(g_svg, &a, 1, counted(weft_export_svg_count(s, &o, &n), n, "svg count"), bytes, weft_export_svg_count);
+    WALK(g_svg_uv, &a, 1, counted(weft_export_svg_uv_count(mesh, uv, nv, &o, &n), n, "svg uv count"), bytes,
+         weft_export_svg_uv_count);
+    CHECK(weft_export_dxf(s, &o, path) == WEFT_OK, "dxf file");
+    bytes = file_size_plus_nul(path);
+    WALK(g_dxf, &a, 1, counted(weft_export_dxf_count(s, &o, &n), n, "dxf count"), bytes, weft_export_dxf_count);
+    WALK(g_dxf_uv, &a, 1, counted(weft_export_dxf_uv_count(mesh, uv, nv, &o, &n), n, "dxf uv count"), bytes,
+         weft_export_dxf_uv_count);
+    CHECK(weft_export_obj(s, path) == WEFT_OK, "obj file");
+    bytes = file_size_plus_nul(path);
+    WALK(g_obj, &a, 1, counted(weft_export_obj_count(s, &n), n, "obj count"), bytes, weft_export_obj_count);
+    WALK(g_obj_uv, &a, 1, counted(weft_export_obj_uv_count(mesh, uv, nv, &n), n, "obj uv count"), bytes,
+         weft_export_obj_uv_count);
+
+    size_t points = 2 * (NX + NY);
+    WALK(g_outline_vertices, &a, sizeof(uint32_t), counted(weft_outline_count(s, &n), n, "outline count"), points,
+         weft_outline_count);
+    WALK(g_outline_points, &a, 2 * sizeof(double), counted(weft_outline_count(s, &n), n, "outline count"), points,
+         weft_outline_count);
+    WALK(g_outline_uv_vertices, &a, sizeof(uint32_t),
+         counted(weft_outline_uv_count(mesh, uv, nv, &n), n, "outline uv count"), points, weft_outline_uv_count);
+    WALK(g_outline_uv_points, &a, 2 * sizeof(double),
+         counted(weft_outline_uv_count(mesh, uv, nv, &n), n, "outline uv count"), points, weft_outline_uv_count);
+    /* Both arrays with one capacity: one short capacity refuses both, untouched. */
+    uint32_t vertices[2 * (NX + NY)];
+    double pts[4 * (NX + NY)];
+    memset(vertices, SENTINEL, sizeof vertices);
+    memset(pts, SENTINEL, sizeof pts);
+    EXPECT(weft_outline(s, vertices, pts, points - 1), WEFT_ERR_BUFFER_TOO_SMALL, "weft_outline_count", NULL);
+    CHECK(untouched((unsigned char *)vertices, sizeof vertices) && untouched((unsigned char *)pts, sizeof pts),
+          "outline: a short capacity writes neither array");
+    CHECK(weft_outline(s, vertices, pts, points) == WEFT_OK, "outline, both arrays");
+
+    /* Bulges: at least one arc per outline corner; sampled every 10 degrees: more rows. */
+    size_t rows = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 0.0, &n), n, "seam uv count");
+    CHECK(rows >= points, "%zu seam rows for %zu outline points", rows, points);
+    WALK(g_seam, &a, 3 * sizeof(double), counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), n, "seam count"), rows,
+         weft_seam_allowance_count);
+    WALK(g_seam_uv, &a, 3 * sizeof(double), rows, counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), n, "seam"),
+         weft_seam_allowance_uv_count);
+    size_t sampled = counted(weft_seam_allowance_count(s, 0.05, 10.0, &n), n, "sampled count");
+    CHECK(sampled > rows, "sampled %zu rows, %zu with bulges", sampled, rows);
+    size_t sampled_uv = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 10.0, &n), n, "sampled uv count");
+    WALK(g_seam_sampled, &a, 3 * sizeof(double), sampled, sampled_uv, weft_seam_allowance_count);
+
+    /* The counts run the other checks: a NULL count, a bad option, a wrong uv row count. */
+    EXPECT(weft_export_svg_count(s, &o, NULL), WEFT_ERR_NULL_ARGUMENT, "count", NULL);
+    EXPECT(weft_outline_uv_count(mesh, uv, nv + 1, &n), WEFT_ERR_INVALID_ARGUMENT, "rows", NULL);
+    EXPECT(weft_seam_allowance_count(s, -1.0, 0.0, &n), WEFT_ERR_INVALID_ARGUMENT, NULL, NULL);
+    weft_export_options bad = weft_export_options_default();
+    bad.units = 9;
+    EXPECT(weft_export_dxf_uv_count(mesh, uv, nv, &bad, &n), WEFT_ERR_INVALID_ARGUMENT, "options.units", NULL);
+    weft_solver_free(s);
+    free(uv);
+    weft_mesh_free(mesh);
+    free_grid(&g);
+}
+
 int main(void) {
     test_mesh_and_solver();
     test_cut();
     test_garment();
     test_checks_before_reads();
+    test_pattern_output();
     printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }

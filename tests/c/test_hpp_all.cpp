@@ -1,6 +1,7 @@
 // Every capability of the C API used through weft.hpp alone (no weft_* call here): meshes,
 // constraints with a grain, the solver and its callback, threads, the deformer with
-// handles and colliders, cuts, isolines, nets, the garment and the error paths. Built twice
+// handles and colliders, cuts, isolines, nets, the garment, the pattern export and the
+// error paths. Built twice
 // (tests/c/CMakeLists.txt): with exceptions, and with -fno-exceptions, where every
 // fallible call returns a weft::result that OK() unwraps and failure_of() reads.
 // Argument: a writable directory for the OBJ file of the cut test (default ".").
@@ -788,6 +789,8 @@ static void test_garment() {
                 all[0].cut_length_a / all[0].uv_length_a, all[0].cut_length_b / all[0].uv_length_b);
 }
 
+static void test_pattern_export(const std::string &dir);
+
 int main(int argc, char **argv) {
     const std::string dir = argc > 1 ? argv[1] : ".";
     char version[32];
@@ -801,7 +804,66 @@ int main(int argc, char **argv) {
     test_deformer();
     test_cut(dir);
     test_garment();
+    test_pattern_export(dir);
     std::printf("weft.hpp, every capability (%s): %d failures\n",
                 WEFT_HPP_EXCEPTIONS ? "exceptions" : "no exceptions, weft::result", failures);
     return failures == 0 ? 0 : 1;
+}
+
+// weft::Pattern in either error mode: the texts from a solver and from its uv agree and are
+// the files' bytes; the outline of a 6 x 4 grid has 2 (6 + 4) points; the seam allowance
+// lies outside; the errors (odd uv, a closed mesh's outline, a bad option, an unwritable
+// path) come back as weft::Error or weft::result.
+static void test_pattern_export(const std::string &dir) {
+    const Arrays a = grid(6, 4, 1);
+    weft::Mesh mesh = OK(weft::Mesh::create(a.p, a.t));
+    weft::Solver s = OK(weft::Solver::create(mesh));
+    OK(s.flatten());
+    weft::Pattern from_solver(s);
+    weft::Pattern from_uv = OK(weft::Pattern::create(mesh, OK(s.uv())));
+    weft::ExportOptions o;
+    o.name = "Sleeve";
+    o.c.seam_allowance = 0.05;
+    const std::string svg = OK(from_solver.svg(o)), dxf = OK(from_uv.dxf(o)), obj = OK(from_solver.obj());
+    EXPECT(svg == OK(from_uv.svg(o)) && dxf == OK(from_solver.dxf(o)) && obj == OK(from_uv.obj()));
+    EXPECT(svg.find("<g id=\"cut_line\"") != std::string::npos && dxf.find("SEW_LINE") != std::string::npos);
+    EXPECT(svg.find('\0') == std::string::npos && obj.find("\nvt ") != std::string::npos);
+    const std::string path = dir + "/weft_hpp_all_pattern.svg";
+    OK(from_uv.write_svg(path, o));
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    std::string file;
+    if (f) {
+        char buf[4096];
+        for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) file.append(buf, n);
+        std::fclose(f);
+    }
+    std::remove(path.c_str());
+    EXPECT(file == svg);
+    std::vector<std::uint32_t> vertices = OK(from_solver.outline_vertices());
+    std::vector<double> points = OK(from_uv.outline_uv());
+    EXPECT(vertices.size() == 20 && points.size() == 40);
+    std::vector<double> cut = OK(from_solver.seam_allowance(0.05, 10.0));
+    EXPECT(cut.size() % 3 == 0 && cut.size() / 3 > vertices.size());
+    weft_boundary_segment_report whole = OK(from_uv.boundary_segment(0, 0));
+    EXPECT(whole.edge_count == 20);
+
+    Failure fail = FAILURE(weft::Pattern::create(mesh, {0.0, 1.0, 2.0}));
+    EXPECT(fail.status == WEFT_ERR_INVALID_ARGUMENT && fail.has("2 values per vertex"));
+    weft::ExportOptions bad;
+    bad.c.units = 9;
+    fail = FAILURE(from_solver.dxf(bad));
+    EXPECT(fail.status == WEFT_ERR_INVALID_ARGUMENT && fail.has("options.units"));
+    fail = FAILURE(from_solver.seam_allowance(-1.0));
+    EXPECT(fail.status == WEFT_ERR_INVALID_ARGUMENT);
+    fail = FAILURE(from_solver.write_obj(dir + "/no-such-folder/p.obj"));
+    EXPECT(fail.status == WEFT_ERR_IO && fail.has("no-such-folder"));
+    fail = FAILURE(from_solver.boundary_segment(0, 1000));
+    EXPECT(fail.status == WEFT_ERR_INVALID_ARGUMENT);
+    const Arrays t = tube(12, 3);
+    weft::Mesh closed = OK(weft::Mesh::create(t.p, t.t));
+    weft::Pattern tube_pattern = OK(weft::Pattern::create(closed, std::vector<double>(2 * closed.vertex_count())));
+    fail = FAILURE(tube_pattern.outline_uv());
+    EXPECT(fail.status == WEFT_ERR_NOT_DISK);
+    std::printf("pattern: svg %zu bytes, dxf %zu bytes, outline %zu points, seam allowance %zu rows\n", svg.size(),
+                dxf.size(), vertices.size(), cut.size() / 3);
 }

@@ -1,6 +1,7 @@
 //! Pattern output through the C ABI (src/ffi/export.rs, src/ffi/outline.rs): the SVG, DXF
 //! and OBJ bytes equal what the CLI writes for the same piece and options, from a file and
-//! from a buffer, over a solver and over a uv array; the size-query protocol; the outline,
+//! from a buffer, over a solver and over a uv array; the getter protocol with the `_count`
+//! functions; the outline,
 //! the seam allowance and the boundary report against analytic values.
 
 use std::ffi::{c_char, CString};
@@ -70,22 +71,22 @@ fn solver_uv(solver: *const weft_solver) -> Vec<f64> {
     uv
 }
 
-/// A text read back through the size query and a buffer of exactly the size.
-fn buffered(call: impl Fn(*mut c_char, usize, *mut usize) -> weft_status) -> String {
+/// A text read back through its `_count` function, the size query and a buffer of exactly
+/// the count.
+fn buffered(
+    count: impl Fn(*mut usize) -> weft_status,
+    call: impl Fn(*mut c_char, usize) -> weft_status,
+) -> String {
     let mut needed = 0usize;
+    assert_eq!(count(&mut needed), weft_status::WEFT_OK, "{}", last_error());
     assert_eq!(
-        call(null_mut(), 0, &mut needed),
+        call(null_mut(), 0),
         weft_status::WEFT_OK,
         "{}",
         last_error()
     );
     let mut buf = vec![0x55u8; needed];
-    let mut again = 0usize;
-    assert_eq!(
-        call(buf.as_mut_ptr().cast(), needed, &mut again),
-        weft_status::WEFT_OK
-    );
-    assert_eq!(again, needed);
+    assert_eq!(call(buf.as_mut_ptr().cast(), needed), weft_status::WEFT_OK);
     assert_eq!(buf[needed - 1], 0, "NUL-terminated");
     buf.pop();
     String::from_utf8(buf).unwrap()
@@ -228,14 +229,22 @@ fn svg_and_dxf_from_c_are_the_bytes_the_cli_writes() {
             );
         }
         // Into buffers.
-        let svg_b = buffered(|b, c, nd| unsafe { weft_export_svg_to_buffer(solver, o, b, c, nd) });
-        let dxf_b = buffered(|b, c, nd| unsafe { weft_export_dxf_to_buffer(solver, o, b, c, nd) });
-        let svg_u = buffered(|b, c, nd| unsafe {
-            weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, o, b, c, nd)
-        });
-        let dxf_u = buffered(|b, c, nd| unsafe {
-            weft_export_dxf_uv_to_buffer(m, uv.as_ptr(), n, o, b, c, nd)
-        });
+        let svg_b = buffered(
+            |nd| unsafe { weft_export_svg_count(solver, o, nd) },
+            |b, c| unsafe { weft_export_svg_to_buffer(solver, o, b, c) },
+        );
+        let dxf_b = buffered(
+            |nd| unsafe { weft_export_dxf_count(solver, o, nd) },
+            |b, c| unsafe { weft_export_dxf_to_buffer(solver, o, b, c) },
+        );
+        let svg_u = buffered(
+            |nd| unsafe { weft_export_svg_uv_count(m, uv.as_ptr(), n, o, nd) },
+            |b, c| unsafe { weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, o, b, c) },
+        );
+        let dxf_u = buffered(
+            |nd| unsafe { weft_export_dxf_uv_count(m, uv.as_ptr(), n, o, nd) },
+            |b, c| unsafe { weft_export_dxf_uv_to_buffer(m, uv.as_ptr(), n, o, b, c) },
+        );
         assert!(svg_b == cli_svg && svg_u == cli_svg, "case {k}: SVG buffer");
         assert!(dxf_b == cli_dxf && dxf_u == cli_dxf, "case {k}: DXF buffer");
     }
@@ -310,10 +319,15 @@ fn obj_from_c_is_the_file_weft_flatten_writes() {
         "solver OBJ"
     );
     assert!(std::fs::read_to_string(&b).unwrap() == cli_text, "uv OBJ");
-    let from_buffer = buffered(|p, c, nd| unsafe { weft_export_obj_to_buffer(solver, p, c, nd) });
-    let from_uv = buffered(|p, c, nd| unsafe {
-        weft_export_obj_uv_to_buffer(m, uv.as_ptr(), mesh.vertex_count(), p, c, nd)
-    });
+    let nv = mesh.vertex_count();
+    let from_buffer = buffered(
+        |nd| unsafe { weft_export_obj_count(solver, nd) },
+        |p, c| unsafe { weft_export_obj_to_buffer(solver, p, c) },
+    );
+    let from_uv = buffered(
+        |nd| unsafe { weft_export_obj_uv_count(m, uv.as_ptr(), nv, nd) },
+        |p, c| unsafe { weft_export_obj_uv_to_buffer(m, uv.as_ptr(), nv, p, c) },
+    );
     assert!(from_buffer == cli_text && from_uv == cli_text);
     unsafe {
         weft_solver_free(solver);
@@ -330,13 +344,18 @@ fn buffers_follow_the_size_query_protocol() {
     let mut needed = 0usize;
     unsafe {
         assert_eq!(
-            weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 0, &mut needed),
+            weft_export_svg_uv_count(m, uv.as_ptr(), n, null(), &mut needed),
             weft_status::WEFT_OK
         );
         assert!(needed > 100);
-        // One byte short: refused, the message gives the size, the buffer is untouched.
-        let mut buf = vec![0x55u8; needed];
-        let mut again = 7usize;
+        assert_eq!(
+            weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 0),
+            weft_status::WEFT_OK,
+            "(NULL, 0) is the size query"
+        );
+        // One byte short: refused, the message gives the size and the count function, the
+        // buffer is untouched.
+        let mut buf = vec![0x55u8; needed + 4];
         let s = weft_export_svg_uv_to_buffer(
             m,
             uv.as_ptr(),
@@ -344,22 +363,34 @@ fn buffers_follow_the_size_query_protocol() {
             null(),
             buf.as_mut_ptr().cast(),
             needed - 1,
-            &mut again,
         );
         assert_eq!(s, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
+        let msg = last_error();
         assert!(
-            last_error().contains(&needed.to_string()),
-            "{}",
-            last_error()
+            msg.contains(&format!("{needed} are needed"))
+                && msg.contains("weft_export_svg_uv_count"),
+            "{msg}"
         );
-        assert!(buf.iter().all(|&b| b == 0x55) && again == 7);
-        // A capacity without a buffer, no `needed`: NULL arguments.
-        let s = weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 10, &mut again);
+        assert!(buf.iter().all(|&b| b == 0x55));
+        // A longer buffer: the text and its NUL, the rest untouched.
+        let s = weft_export_svg_uv_to_buffer(
+            m,
+            uv.as_ptr(),
+            n,
+            null(),
+            buf.as_mut_ptr().cast(),
+            needed + 4,
+        );
+        assert_eq!(s, weft_status::WEFT_OK);
+        assert_eq!(buf[needed - 1], 0);
+        assert!(buf[needed..].iter().all(|&b| b == 0x55));
+        // A capacity without a buffer, no `count`: NULL arguments.
+        let s = weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 10);
         assert_eq!(s, weft_status::WEFT_ERR_NULL_ARGUMENT);
         assert!(last_error().contains("buffer"));
-        let s = weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, null(), null_mut(), 0, null_mut());
+        let s = weft_export_svg_uv_count(m, uv.as_ptr(), n, null(), null_mut());
         assert_eq!(s, weft_status::WEFT_ERR_NULL_ARGUMENT);
-        assert!(last_error().contains("needed"));
+        assert!(last_error().contains("count"));
         // The size of the text is what the Rust writer makes, plus the NUL.
         let piece = weft::Piece::new(
             &mesh,
@@ -432,20 +463,19 @@ fn bad_options_and_inputs_get_specific_statuses() {
     ];
     let mut needed = 0usize;
     for (o, needle) in &checks {
-        let s = unsafe {
-            weft_export_dxf_uv_to_buffer(m, uv.as_ptr(), n, o, null_mut(), 0, &mut needed)
-        };
+        let s = unsafe { weft_export_dxf_uv_to_buffer(m, uv.as_ptr(), n, o, null_mut(), 0) };
+        assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT, "{needle}");
+        assert!(last_error().contains(needle), "{needle}: {}", last_error());
+        let s = unsafe { weft_export_dxf_uv_count(m, uv.as_ptr(), n, o, &mut needed) };
         assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT, "{needle}");
         assert!(last_error().contains(needle), "{needle}: {}", last_error());
     }
     // A non-finite uv names its vertex; a short uv array is refused.
     uv[2 * 5 + 1] = f64::INFINITY;
-    let s =
-        unsafe { weft_export_svg_uv_to_buffer(m, uv.as_ptr(), n, &d, null_mut(), 0, &mut needed) };
+    let s = unsafe { weft_export_svg_uv_count(m, uv.as_ptr(), n, &d, &mut needed) };
     assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
     assert!(last_error().contains("vertex 5"), "{}", last_error());
-    let s =
-        unsafe { weft_export_obj_uv_to_buffer(m, uv.as_ptr(), n - 1, null_mut(), 0, &mut needed) };
+    let s = unsafe { weft_export_obj_uv_to_buffer(m, uv.as_ptr(), n - 1, null_mut(), 0) };
     assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
     // A solver without a uv yet; an unwritable path (the old file stays).
     let mut solver = null_mut();
@@ -454,7 +484,7 @@ fn bad_options_and_inputs_get_specific_statuses() {
             weft_solver_new(m, null(), null(), &mut solver),
             weft_status::WEFT_OK
         );
-        let s = weft_export_svg_to_buffer(solver, &d, null_mut(), 0, &mut needed);
+        let s = weft_export_svg_to_buffer(solver, &d, null_mut(), 0);
         assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
         assert!(last_error().contains("no uv yet"));
         weft_solver_flatten(solver, null_mut());
@@ -482,9 +512,7 @@ fn bad_options_and_inputs_get_specific_statuses() {
     .unwrap();
     let c = c_mesh(&closed);
     let zeros = [0.0f64; 8];
-    let s = unsafe {
-        weft_export_dxf_uv_to_buffer(c, zeros.as_ptr(), 4, &d, null_mut(), 0, &mut needed)
-    };
+    let s = unsafe { weft_export_dxf_uv_count(c, zeros.as_ptr(), 4, &d, &mut needed) };
     assert_eq!(s, weft_status::WEFT_ERR_NOT_DISK);
     unsafe { weft_mesh_free(c) };
 }
@@ -498,7 +526,7 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
     let mut needed = 0usize;
     unsafe {
         assert_eq!(
-            weft_outline_uv(m, flat.as_ptr(), n, null_mut(), null_mut(), 0, &mut needed),
+            weft_outline_uv_count(m, flat.as_ptr(), n, &mut needed),
             weft_status::WEFT_OK
         );
         assert_eq!(needed, 2 * (8 + 6));
@@ -512,7 +540,6 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
                 vertices.as_mut_ptr(),
                 points.as_mut_ptr(),
                 needed,
-                &mut needed
             ),
             weft_status::WEFT_OK
         );
@@ -531,36 +558,24 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
         let pts: Vec<[f64; 2]> = points.chunks_exact(2).map(|r| [r[0], r[1]]).collect();
         assert!((weft::pattern::signed_area(&pts) - 4800.0).abs() < 1e-9);
         // Vertices only, too small a capacity.
-        let s = weft_outline_uv(
-            m,
-            flat.as_ptr(),
-            n,
-            vertices.as_mut_ptr(),
-            null_mut(),
-            3,
-            &mut needed,
-        );
+        let s = weft_outline_uv(m, flat.as_ptr(), n, vertices.as_mut_ptr(), null_mut(), 3);
         assert_eq!(s, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
+        assert!(
+            last_error().contains("weft_outline_uv_count"),
+            "{}",
+            last_error()
+        );
 
         // The seam allowance: 4 straight sides and 4 quarter circles of radius 5 as bulges,
         // the cut line's area 80 x 60 + 2 (80 + 60) 5 + 25 pi.
         let d = 5.0;
         assert_eq!(
-            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 0.0, null_mut(), 0, &mut needed),
+            weft_seam_allowance_uv_count(m, flat.as_ptr(), n, d, 0.0, &mut needed),
             weft_status::WEFT_OK
         );
         let mut rows = vec![0.0f64; 3 * needed];
         assert_eq!(
-            weft_seam_allowance_uv(
-                m,
-                flat.as_ptr(),
-                n,
-                d,
-                0.0,
-                rows.as_mut_ptr(),
-                needed,
-                &mut needed
-            ),
+            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 0.0, rows.as_mut_ptr(), needed,),
             weft_status::WEFT_OK
         );
         let pl: Vec<[f64; 3]> = rows.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect();
@@ -571,21 +586,12 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
         // Sampled at 3 degrees: every point 5 from the rectangle, bulges 0.
         let mut count = 0usize;
         assert_eq!(
-            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 3.0, null_mut(), 0, &mut count),
+            weft_seam_allowance_uv_count(m, flat.as_ptr(), n, d, 3.0, &mut count),
             weft_status::WEFT_OK
         );
         let mut sampled = vec![0.0f64; 3 * count];
         assert_eq!(
-            weft_seam_allowance_uv(
-                m,
-                flat.as_ptr(),
-                n,
-                d,
-                3.0,
-                sampled.as_mut_ptr(),
-                count,
-                &mut count
-            ),
+            weft_seam_allowance_uv(m, flat.as_ptr(), n, d, 3.0, sampled.as_mut_ptr(), count,),
             weft_status::WEFT_OK
         );
         assert!(count >= 4 * 30, "{count}");
@@ -594,10 +600,10 @@ fn outline_and_seam_allowance_match_the_library_and_the_geometry() {
             let dy = (-r[1]).max(r[1] - 60.0).max(0.0);
             assert!((dx.hypot(dy) - d).abs() < 1e-9 && r[2] == 0.0, "{r:?}");
         }
-        let s = weft_seam_allowance_uv(m, flat.as_ptr(), n, -1.0, 0.0, null_mut(), 0, &mut count);
+        let s = weft_seam_allowance_uv_count(m, flat.as_ptr(), n, -1.0, 0.0, &mut count);
         assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
         assert!(last_error().contains("seam allowance"));
-        let s = weft_seam_allowance_uv(m, flat.as_ptr(), n, d, -3.0, null_mut(), 0, &mut count);
+        let s = weft_seam_allowance_uv(m, flat.as_ptr(), n, d, -3.0, null_mut(), 0);
         assert_eq!(s, weft_status::WEFT_ERR_INVALID_ARGUMENT);
         assert!(last_error().contains("max_angle_deg"));
         weft_mesh_free(m);

@@ -93,11 +93,13 @@ def _mesh(positions: Any, triangles: Any) -> Mesh:
 
 
 def _text(fname: str, *args: Any) -> str:
-    """The text a ``weft_export_*_to_buffer`` call writes, through its size query."""
+    """The text a ``weft_export_*_to_buffer`` call writes, sized by its ``_count`` function
+    (the same name with ``_count`` for ``_to_buffer``; it runs the writer, which is
+    deterministic, so the fill writes exactly that many bytes)."""
     needed = c_size_t(0)
-    _lib.call(fname, *args, None, 0, byref(needed))
+    _lib.call(fname.replace("_to_buffer", "_count"), *args, byref(needed))
     buf = create_string_buffer(needed.value)
-    _lib.call(fname, *args, buf, needed.value, byref(needed))
+    _lib.call(fname, *args, buf, needed.value)
     return buf.raw[: needed.value - 1].decode("utf-8")
 
 
@@ -123,12 +125,12 @@ def outline(mesh: Any, uv: Any) -> Tuple[np.ndarray, np.ndarray]:
     (``weft_outline_uv``). Raises ``NOT_DISK`` without exactly one boundary loop."""
     w = as_f64(uv, 2, "uv")
     needed = c_size_t(0)
-    _lib.call("weft_outline_uv", mesh._handle, _lib.ptr(w, c_double), w.shape[0], None, None, 0, byref(needed))
+    _lib.call("weft_outline_uv_count", mesh._handle, _lib.ptr(w, c_double), w.shape[0], byref(needed))
     k = needed.value
     vertices = np.empty(k, dtype=np.uint32)
     points = np.empty((k, 2), dtype=np.float64)
     _lib.call("weft_outline_uv", mesh._handle, _lib.ptr(w, c_double), w.shape[0],
-              _lib.ptr(vertices, c_uint32), _lib.ptr(points, c_double), k, byref(needed))
+              _lib.ptr(vertices, c_uint32), _lib.ptr(points, c_double), k)
     return vertices, points
 
 
@@ -140,9 +142,9 @@ def seam_allowance(mesh: Any, uv: Any, distance: float, max_angle_deg: float = 0
     w = as_f64(uv, 2, "uv")
     args = (mesh._handle, _lib.ptr(w, c_double), w.shape[0], float(distance), float(max_angle_deg))
     needed = c_size_t(0)
-    _lib.call("weft_seam_allowance_uv", *args, None, 0, byref(needed))
+    _lib.call("weft_seam_allowance_uv_count", *args, byref(needed))
     out = np.empty((needed.value, 3), dtype=np.float64)
-    _lib.call("weft_seam_allowance_uv", *args, _lib.ptr(out, c_double), needed.value, byref(needed))
+    _lib.call("weft_seam_allowance_uv", *args, _lib.ptr(out, c_double), needed.value)
     return out
 
 
