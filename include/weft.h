@@ -1130,6 +1130,29 @@ enum weft_status weft_export_svg_uv(const struct weft_mesh *mesh,
                                     const char *path);
 
 /**
+ * As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
+ * terminating NUL, `weft_export_svg_count` bytes (the text's length + 1). A getter of the
+ * one protocol: `buffer` NULL with `capacity` 0 is the size query (`WEFT_OK`, nothing
+ * written); a `capacity` below the count is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives
+ * the count; nothing is written); a longer buffer is written up to the NUL only.
+ * Count: `weft_export_svg_count`.
+ */
+enum weft_status weft_export_svg_to_buffer(const struct weft_solver *solver,
+                                           const struct weft_export_options *options,
+                                           char *buffer,
+                                           size_t capacity);
+
+/**
+ * The size in bytes that `weft_export_svg_to_buffer` writes: the length of the text of `weft_export_svg`
+ * (the same options) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+ * it is deterministic, so a following `weft_export_svg_to_buffer` writes exactly this many bytes).
+ * Errors as `weft_export_svg`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+ */
+enum weft_status weft_export_svg_count(const struct weft_solver *solver,
+                                       const struct weft_export_options *options,
+                                       size_t *count);
+
+/**
  * As `weft_export_svg_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
  * `mesh` (as `weft_export_svg_uv`).
  * Count: `weft_export_svg_uv_count`.
@@ -1173,6 +1196,26 @@ enum weft_status weft_export_dxf_uv(const struct weft_mesh *mesh,
                                     const char *path);
 
 /**
+ * As `weft_export_dxf`, into `buffer` (`capacity` bytes): the text and its NUL, by the
+ * protocol of `weft_export_svg_to_buffer`.
+ * Count: `weft_export_dxf_count`.
+ */
+enum weft_status weft_export_dxf_to_buffer(const struct weft_solver *solver,
+                                           const struct weft_export_options *options,
+                                           char *buffer,
+                                           size_t capacity);
+
+/**
+ * The size in bytes that `weft_export_dxf_to_buffer` writes: the length of the text of `weft_export_dxf`
+ * (the same options) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+ * it is deterministic, so a following `weft_export_dxf_to_buffer` writes exactly this many bytes).
+ * Errors as `weft_export_dxf`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+ */
+enum weft_status weft_export_dxf_count(const struct weft_solver *solver,
+                                       const struct weft_export_options *options,
+                                       size_t *count);
+
+/**
  * As `weft_export_dxf_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
  * `mesh` (as `weft_export_svg_uv`).
  * Count: `weft_export_dxf_uv_count`.
@@ -1209,6 +1252,24 @@ enum weft_status weft_export_obj_uv(const struct weft_mesh *mesh,
                                     const double *uv,
                                     size_t vertex_count,
                                     const char *path);
+
+/**
+ * As `weft_export_obj`, into `buffer` (`capacity` bytes): the text and its NUL, by the
+ * protocol of `weft_export_svg_to_buffer`.
+ * Count: `weft_export_obj_count`.
+ */
+enum weft_status weft_export_obj_to_buffer(const struct weft_solver *solver,
+                                           char *buffer,
+                                           size_t capacity);
+
+/**
+ * The size in bytes that `weft_export_obj_to_buffer` writes: the length of the text of `weft_export_obj`
+ * (the same solver) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+ * it is deterministic, so a following `weft_export_obj_to_buffer` writes exactly this many bytes).
+ * Errors as `weft_export_obj`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+ */
+enum weft_status weft_export_obj_count(const struct weft_solver *solver,
+                                       size_t *count);
 
 /**
  * As `weft_export_obj_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of

@@ -330,6 +330,48 @@ pub unsafe extern "C" fn weft_export_svg_uv(
     })
 }
 
+/// As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
+/// terminating NUL, `weft_export_svg_count` bytes (the text's length + 1). A getter of the
+/// one protocol: `buffer` NULL with `capacity` 0 is the size query (`WEFT_OK`, nothing
+/// written); a `capacity` below the count is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives
+/// the count; nothing is written); a longer buffer is written up to the NUL only.
+/// Count: `weft_export_svg_count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_to_buffer(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let (mesh, uv) = solver_piece(solver)?;
+        fill(
+            buffer,
+            capacity,
+            &svg_text(mesh, uv, &options_from(options)?)?,
+            "weft_export_svg_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_svg_to_buffer` writes: the length of the text of `weft_export_svg`
+/// (the same options) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+/// it is deterministic, so a following `weft_export_svg_to_buffer` writes exactly this many bytes).
+/// Errors as `weft_export_svg`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_svg_count(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = solver_piece(solver)?;
+            Ok(svg_text(mesh, uv, &options_from(options)?)?.len() + 1)
+        })
+    })
+}
+
 /// As `weft_export_svg_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
 /// `mesh` (as `weft_export_svg_uv`).
 /// Count: `weft_export_svg_uv_count`.
@@ -406,6 +448,45 @@ pub unsafe extern "C" fn weft_export_dxf_uv(
     })
 }
 
+/// As `weft_export_dxf`, into `buffer` (`capacity` bytes): the text and its NUL, by the
+/// protocol of `weft_export_svg_to_buffer`.
+/// Count: `weft_export_dxf_count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_to_buffer(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    buffer: *mut c_char,
+    capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let (mesh, uv) = solver_piece(solver)?;
+        fill(
+            buffer,
+            capacity,
+            &dxf_text(mesh, uv, &options_from(options)?)?,
+            "weft_export_dxf_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_dxf_to_buffer` writes: the length of the text of `weft_export_dxf`
+/// (the same options) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+/// it is deterministic, so a following `weft_export_dxf_to_buffer` writes exactly this many bytes).
+/// Errors as `weft_export_dxf`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_dxf_count(
+    solver: *const weft_solver,
+    options: *const weft_export_options,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = solver_piece(solver)?;
+            Ok(dxf_text(mesh, uv, &options_from(options)?)?.len() + 1)
+        })
+    })
+}
+
 /// As `weft_export_dxf_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
 /// `mesh` (as `weft_export_svg_uv`).
 /// Count: `weft_export_dxf_uv_count`.
@@ -475,6 +556,43 @@ pub unsafe extern "C" fn weft_export_obj_uv(
         let path = path_from(path)?;
         let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
         to_file(path, &obj_text(mesh, &uv)?)
+    })
+}
+
+/// As `weft_export_obj`, into `buffer` (`capacity` bytes): the text and its NUL, by the
+/// protocol of `weft_export_svg_to_buffer`.
+/// Count: `weft_export_obj_count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_to_buffer(
+    solver: *const weft_solver,
+    buffer: *mut c_char,
+    capacity: usize,
+) -> weft_status {
+    ffi_call(|| {
+        let (mesh, uv) = solver_piece(solver)?;
+        fill(
+            buffer,
+            capacity,
+            &obj_text(mesh, uv)?,
+            "weft_export_obj_count",
+        )
+    })
+}
+
+/// The size in bytes that `weft_export_obj_to_buffer` writes: the length of the text of `weft_export_obj`
+/// (the same solver) + 1 for the NUL, into `*count`. The text is computed (the writer runs;
+/// it is deterministic, so a following `weft_export_obj_to_buffer` writes exactly this many bytes).
+/// Errors as `weft_export_obj`; `WEFT_ERR_NULL_ARGUMENT` for a NULL `count`.
+#[no_mangle]
+pub unsafe extern "C" fn weft_export_obj_count(
+    solver: *const weft_solver,
+    count: *mut usize,
+) -> weft_status {
+    ffi_call(|| {
+        put_count(count, || {
+            let (mesh, uv) = solver_piece(solver)?;
+            Ok(obj_text(mesh, uv)?.len() + 1)
+        })
     })
 }
 
