@@ -478,10 +478,11 @@ static size_t file_size_plus_nul(const char *path) {
     return (size_t)n + 1;
 }
 
-/* A count written by a weft_*_count function that returns a status. */
-static size_t counted(weft_status s, size_t n, const char *what) {
+/* A count written to *n by a weft_*_count function that returned `s` (read here, after the
+ * call: argument evaluation order is unspecified). */
+static size_t counted(weft_status s, const size_t *n, const char *what) {
     CHECK(s == WEFT_OK, "%s: %s", what, weft_status_name(s));
-    return n;
+    return *n;
 }
 
 /* The pattern-output getters: the texts' sizes against the files weft_export_* write (the
@@ -503,29 +504,29 @@ static void test_pattern_output(void) {
 
     CHECK(weft_export_svg(s, &o, path) == WEFT_OK, "svg file");
     size_t bytes = file_size_plus_nul(path);
-    WALK(g_svg, &a, 1, counted(weft_export_svg_count(s, &o, &n), n, "svg count"), bytes, weft_export_svg_count);
-    WALK(g_svg_uv, &a, 1, counted(weft_export_svg_uv_count(mesh, uv, nv, &o, &n), n, "svg uv count"), bytes,
+    WALK(g_svg, &a, 1, counted(weft_export_svg_count(s, &o, &n), &n, "svg count"), bytes, weft_export_svg_count);
+    WALK(g_svg_uv, &a, 1, counted(weft_export_svg_uv_count(mesh, uv, nv, &o, &n), &n, "svg uv count"), bytes,
          weft_export_svg_uv_count);
     CHECK(weft_export_dxf(s, &o, path) == WEFT_OK, "dxf file");
     bytes = file_size_plus_nul(path);
-    WALK(g_dxf, &a, 1, counted(weft_export_dxf_count(s, &o, &n), n, "dxf count"), bytes, weft_export_dxf_count);
-    WALK(g_dxf_uv, &a, 1, counted(weft_export_dxf_uv_count(mesh, uv, nv, &o, &n), n, "dxf uv count"), bytes,
+    WALK(g_dxf, &a, 1, counted(weft_export_dxf_count(s, &o, &n), &n, "dxf count"), bytes, weft_export_dxf_count);
+    WALK(g_dxf_uv, &a, 1, counted(weft_export_dxf_uv_count(mesh, uv, nv, &o, &n), &n, "dxf uv count"), bytes,
          weft_export_dxf_uv_count);
     CHECK(weft_export_obj(s, path) == WEFT_OK, "obj file");
     bytes = file_size_plus_nul(path);
-    WALK(g_obj, &a, 1, counted(weft_export_obj_count(s, &n), n, "obj count"), bytes, weft_export_obj_count);
-    WALK(g_obj_uv, &a, 1, counted(weft_export_obj_uv_count(mesh, uv, nv, &n), n, "obj uv count"), bytes,
+    WALK(g_obj, &a, 1, counted(weft_export_obj_count(s, &n), &n, "obj count"), bytes, weft_export_obj_count);
+    WALK(g_obj_uv, &a, 1, counted(weft_export_obj_uv_count(mesh, uv, nv, &n), &n, "obj uv count"), bytes,
          weft_export_obj_uv_count);
 
     size_t points = 2 * (NX + NY);
-    WALK(g_outline_vertices, &a, sizeof(uint32_t), counted(weft_outline_count(s, &n), n, "outline count"), points,
+    WALK(g_outline_vertices, &a, sizeof(uint32_t), counted(weft_outline_count(s, &n), &n, "outline count"), points,
          weft_outline_count);
-    WALK(g_outline_points, &a, 2 * sizeof(double), counted(weft_outline_count(s, &n), n, "outline count"), points,
+    WALK(g_outline_points, &a, 2 * sizeof(double), counted(weft_outline_count(s, &n), &n, "outline count"), points,
          weft_outline_count);
     WALK(g_outline_uv_vertices, &a, sizeof(uint32_t),
-         counted(weft_outline_uv_count(mesh, uv, nv, &n), n, "outline uv count"), points, weft_outline_uv_count);
+         counted(weft_outline_uv_count(mesh, uv, nv, &n), &n, "outline uv count"), points, weft_outline_uv_count);
     WALK(g_outline_uv_points, &a, 2 * sizeof(double),
-         counted(weft_outline_uv_count(mesh, uv, nv, &n), n, "outline uv count"), points, weft_outline_uv_count);
+         counted(weft_outline_uv_count(mesh, uv, nv, &n), &n, "outline uv count"), points, weft_outline_uv_count);
     /* Both arrays with one capacity: one short capacity refuses both, untouched. */
     uint32_t vertices[2 * (NX + NY)];
     double pts[4 * (NX + NY)];
@@ -537,15 +538,15 @@ static void test_pattern_output(void) {
     CHECK(weft_outline(s, vertices, pts, points) == WEFT_OK, "outline, both arrays");
 
     /* Bulges: at least one arc per outline corner; sampled every 10 degrees: more rows. */
-    size_t rows = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 0.0, &n), n, "seam uv count");
+    size_t rows = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 0.0, &n), &n, "seam uv count");
     CHECK(rows >= points, "%zu seam rows for %zu outline points", rows, points);
-    WALK(g_seam, &a, 3 * sizeof(double), counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), n, "seam count"), rows,
+    WALK(g_seam, &a, 3 * sizeof(double), counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), &n, "seam count"), rows,
          weft_seam_allowance_count);
-    WALK(g_seam_uv, &a, 3 * sizeof(double), rows, counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), n, "seam"),
+    WALK(g_seam_uv, &a, 3 * sizeof(double), rows, counted(weft_seam_allowance_count(s, 0.05, 0.0, &n), &n, "seam"),
          weft_seam_allowance_uv_count);
-    size_t sampled = counted(weft_seam_allowance_count(s, 0.05, 10.0, &n), n, "sampled count");
+    size_t sampled = counted(weft_seam_allowance_count(s, 0.05, 10.0, &n), &n, "sampled count");
     CHECK(sampled > rows, "sampled %zu rows, %zu with bulges", sampled, rows);
-    size_t sampled_uv = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 10.0, &n), n, "sampled uv count");
+    size_t sampled_uv = counted(weft_seam_allowance_uv_count(mesh, uv, nv, 0.05, 10.0, &n), &n, "sampled uv count");
     WALK(g_seam_sampled, &a, 3 * sizeof(double), sampled, sampled_uv, weft_seam_allowance_count);
 
     /* The counts run the other checks: a NULL count, a bad option, a wrong uv row count. */
