@@ -12,7 +12,8 @@
  *
  * Errors, two modes:
  * - With exceptions (the default): every failing call throws weft::Error, which carries
- *   the ::weft_status and the message of weft_last_error_message().
+ *   the ::weft_status and the message of weft_last_error_message(); for
+ *   WEFT_ERR_OUT_OF_MEMORY it is a weft::OutOfMemory (derived from weft::Error).
  * - Without (compiled with -fno-exceptions, or with WEFT_HPP_NO_EXCEPTIONS defined before
  *   the include): every fallible call returns a weft::result<T> (expected-style:
  *   has_value(), value(), status(), message()) instead of T, and weft::result<void>
@@ -82,6 +83,25 @@ private:
     weft_status status_;
     std::string message_;
 };
+
+/** A weft::Error for WEFT_ERR_OUT_OF_MEMORY: a large allocation of the library failed (the
+ *  message says what and how many bytes); nothing was created and the objects passed in
+ *  are unchanged. Catch it before weft::Error to retry with less (a coarser mesh), or as
+ *  weft::Error with the rest. */
+class OutOfMemory : public Error {
+public:
+    explicit OutOfMemory(const std::string &message) : Error(WEFT_ERR_OUT_OF_MEMORY, message) {}
+};
+
+#if WEFT_HPP_HAS_EXCEPTIONS
+namespace detail {
+/** Throws the weft::Error of `status` (weft::OutOfMemory for WEFT_ERR_OUT_OF_MEMORY). */
+[[noreturn]] inline void raise(weft_status status, const std::string &message) {
+    if (status == WEFT_ERR_OUT_OF_MEMORY) throw OutOfMemory(message);
+    throw Error(status, message);
+}
+} // namespace detail
+#endif
 
 /**
  * A non-owning view of `size()` contiguous `T` (std::span for C++14): the array
@@ -228,7 +248,7 @@ private:
     void ensure() const {
         if (!has_) {
 #if WEFT_HPP_HAS_EXCEPTIONS
-            throw Error(status_, message_);
+            detail::raise(status_, message_);
 #else
             std::abort();
 #endif
@@ -260,7 +280,7 @@ public:
     void value() const {
         if (!has_value()) {
 #if WEFT_HPP_HAS_EXCEPTIONS
-            throw Error(status_, message_);
+            detail::raise(status_, message_);
 #else
             std::abort();
 #endif
@@ -407,6 +427,88 @@ inline weft_solver_options solver_options_default() { return weft_solver_options
 /** The default deformer options (weft_deformer_options_default). */
 inline weft_deformer_options deformer_options_default() { return weft_deformer_options_default(); }
 
+/**
+ * A mesh's buffers as the host holds them (weft_mesh_desc, after xatlas' MeshDecl), for
+ * Mesh(const MeshDesc &) / Mesh::create(const MeshDesc &): positions float or double,
+ * corner indices uint16_t or uint32_t, each row of 3 at a byte stride (0 = packed), so the
+ * position field of an interleaved vertex buffer and a 16-bit index buffer go in as they
+ * are (the library converts exactly: float to double, 16 to 32 bits, bit for bit the mesh
+ * of the same values packed). The span given is the buffer from the first row's first
+ * value on (for an interleaved buffer: from the position field of vertex 0 to the end);
+ * the row count is what fits in it, or `count` when given, which the span must cover
+ * (checked before the call). Only pointers are kept: the buffers must outlive the call
+ * that builds the mesh, not the mesh (which copies them).
+ */
+class MeshDesc {
+public:
+    /** Every row that fits in `values`, by default. */
+    static constexpr std::size_t all = static_cast<std::size_t>(-1);
+
+    MeshDesc() = default;
+    /** Packed double positions and uint32_t indices, as Mesh(positions, triangles). */
+    MeshDesc(span<const double> packed_positions, span<const std::uint32_t> packed_triangles) {
+        positions(packed_positions);
+        indices(packed_triangles);
+    }
+    /** Vertex v's x y z: the 3 doubles at byte offset v * stride of `values`. */
+    MeshDesc &positions(span<const double> values, std::size_t stride = 0, std::size_t count = all) {
+        return set_positions(values.data(), values.size(), sizeof(double), WEFT_SCALAR_TYPE_F64, stride, count);
+    }
+    /** Vertex v's x y z: the 3 floats at byte offset v * stride of `values`. */
+    MeshDesc &positions(span<const float> values, std::size_t stride = 0, std::size_t count = all) {
+        return set_positions(values.data(), values.size(), sizeof(float), WEFT_SCALAR_TYPE_F32, stride, count);
+    }
+    /** Triangle t's corners: the 3 uint32_t at byte offset t * stride of `values`. */
+    MeshDesc &indices(span<const std::uint32_t> values, std::size_t stride = 0, std::size_t count = all) {
+        return set_indices(values.data(), values.size(), sizeof(std::uint32_t), WEFT_INDEX_TYPE_U32, stride, count);
+    }
+    /** Triangle t's corners: the 3 uint16_t at byte offset t * stride of `values`. */
+    MeshDesc &indices(span<const std::uint16_t> values, std::size_t stride = 0, std::size_t count = all) {
+        return set_indices(values.data(), values.size(), sizeof(std::uint16_t), WEFT_INDEX_TYPE_U16, stride, count);
+    }
+    std::size_t vertex_count() const noexcept { return desc_.vertex_count; }
+    std::size_t triangle_count() const noexcept { return desc_.triangle_count; }
+    /** The C struct (pointing into the host's buffers). */
+    const weft_mesh_desc &get() const noexcept { return desc_; }
+    /** Empty when the spans cover the counts; otherwise what create() is refused with. */
+    const std::string &problem() const noexcept { return problem_; }
+
+private:
+    // The rows of `size` elements from `data` at `stride` bytes: all that fit, or `count`
+    // when the span covers it (otherwise `problem_` says so). A stride below one row is
+    // left to the library, which names the field.
+    std::size_t rows(std::size_t size, std::size_t element, std::size_t stride, std::size_t count, const char *what) {
+        const std::size_t row = 3 * element, step = stride == 0 ? row : stride;
+        const std::size_t bytes = size * element;
+        const std::size_t fit = bytes < row ? 0 : (step < row ? 1 : (bytes - row) / step + 1);
+        if (count == all) return fit;
+        if (count > fit && step >= row && problem_.empty()) {
+            problem_ = std::string(what) + ": " + std::to_string(count) + " rows at a stride of " +
+                       std::to_string(step) + " bytes need more than the " + std::to_string(size) +
+                       " values given";
+        }
+        return count;
+    }
+    MeshDesc &set_positions(const void *data, std::size_t size, std::size_t element, weft_scalar_type type,
+                            std::size_t stride, std::size_t count) {
+        desc_.positions = data;
+        desc_.position_type = type;
+        desc_.position_stride = stride;
+        desc_.vertex_count = rows(size, element, stride, count, "positions");
+        return *this;
+    }
+    MeshDesc &set_indices(const void *data, std::size_t size, std::size_t element, weft_index_type type,
+                          std::size_t stride, std::size_t count) {
+        desc_.indices = data;
+        desc_.index_type = type;
+        desc_.index_stride = stride;
+        desc_.triangle_count = rows(size, element, stride, count, "indices");
+        return *this;
+    }
+    weft_mesh_desc desc_{};
+    std::string problem_;
+};
+
 /** An immutable triangle mesh. */
 class Mesh {
 public:
@@ -414,11 +516,16 @@ public:
     /** From flat arrays: positions 3 doubles per vertex, triangles 3 indices per face. */
     Mesh(span<const double> positions, span<const std::uint32_t> triangles)
         : Mesh(make(positions, triangles).value()) {}
+    /** From a host's buffers (float or double positions, 16- or 32-bit indices, strides;
+     *  weft_mesh_new_ex). */
+    explicit Mesh(const MeshDesc &desc) : Mesh(make(desc).value()) {}
 #endif
     /** As the constructor, for either error mode. */
     static detail::ret<Mesh> create(span<const double> positions, span<const std::uint32_t> triangles) {
         return detail::finish(make(positions, triangles));
     }
+    /** As the constructor from a MeshDesc, for either error mode. */
+    static detail::ret<Mesh> create(const MeshDesc &desc) { return detail::finish(make(desc)); }
     /** Reads an OBJ, OFF or STL file, chosen by the extension (weft_mesh_from_file). */
     static detail::ret<Mesh> from_file(const std::string &path) {
         weft_mesh *raw = nullptr;
@@ -473,6 +580,12 @@ private:
         weft_mesh *raw = nullptr;
         weft_status status = weft_mesh_new(detail::ptr(positions, p), positions.size() / 3, detail::ptr(triangles, t),
                                            triangles.size() / 3, &raw);
+        return detail::then<Mesh>(status, [&] { return Mesh(raw); });
+    }
+    static result<Mesh> make(const MeshDesc &desc) {
+        if (!desc.problem().empty()) return result<Mesh>(WEFT_ERR_INVALID_ARGUMENT, desc.problem());
+        weft_mesh *raw = nullptr;
+        weft_status status = weft_mesh_new_ex(&desc.get(), &raw);
         return detail::then<Mesh>(status, [&] { return Mesh(raw); });
     }
     Handle handle_;
@@ -659,12 +772,14 @@ public:
         return detail::finish(detail::outcome(weft_solver_face_metrics(handle_.get(), detail::ptr(out, one), out.size())));
     }
     /** The number of entries objective_history() holds. */
-    std::size_t objective_history_length() const noexcept {
-        return weft_solver_objective_history_length(handle_.get());
+    std::size_t objective_history_count() const noexcept {
+        return weft_solver_objective_history_count(handle_.get());
     }
+    /** The same as objective_history_count() (the name of 0.1.0). */
+    std::size_t objective_history_length() const noexcept { return objective_history_count(); }
     /** The objective of the start uv, then one per iteration since the last start. */
     detail::ret<std::vector<double>> objective_history() const {
-        return detail::finish(detail::collect<double>(objective_history_length(), 1, [&](double *out, std::size_t n) {
+        return detail::finish(detail::collect<double>(objective_history_count(), 1, [&](double *out, std::size_t n) {
             return weft_solver_objective_history(handle_.get(), out, n);
         }));
     }
@@ -1061,7 +1176,11 @@ public:
     /** The number of polylines. */
     std::size_t count() const noexcept { return weft_polylines_count(handle_.get()); }
     /** The number of points of polyline `index` (0 out of range). */
-    std::size_t length(std::size_t index) const noexcept { return weft_polylines_length(handle_.get(), index); }
+    std::size_t point_count(std::size_t index) const noexcept {
+        return weft_polylines_point_count(handle_.get(), index);
+    }
+    /** The same as point_count() (the name of 0.1.0). */
+    std::size_t length(std::size_t index) const noexcept { return point_count(index); }
     /** Whether polyline `index` is a loop (its last point connects to its first). */
     bool is_closed(std::size_t index) const noexcept { return weft_polylines_is_closed(handle_.get(), index); }
     /** WEFT_AXIS_U or WEFT_AXIS_V (WEFT_AXIS_BOTH out of range). */
@@ -1070,7 +1189,7 @@ public:
     double level(std::size_t index) const noexcept { return weft_polylines_level(handle_.get(), index); }
     /** The uv points of polyline `index`, 2 doubles each; fails for an index out of range. */
     detail::ret<std::vector<double>> points_uv(std::size_t index) const {
-        return detail::finish(detail::collect<double>(length(index), 2, [&](double *out, std::size_t n) {
+        return detail::finish(detail::collect<double>(point_count(index), 2, [&](double *out, std::size_t n) {
             return weft_polylines_points_uv(handle_.get(), index, out, n);
         }));
     }
@@ -1081,7 +1200,7 @@ public:
     }
     /** The 3D points of polyline `index`, 3 doubles each; fails for an index out of range. */
     detail::ret<std::vector<double>> points_3d(std::size_t index) const {
-        return detail::finish(detail::collect<double>(length(index), 3, [&](double *out, std::size_t n) {
+        return detail::finish(detail::collect<double>(point_count(index), 3, [&](double *out, std::size_t n) {
             return weft_polylines_points_3d(handle_.get(), index, out, n);
         }));
     }
@@ -1216,7 +1335,6 @@ public:
         std::uint32_t one_a = 0, one_b = 0;
         weft_status status = weft_garment_add_seam(handle_.get(), piece_a, detail::ptr(a, one_a), a.size(), piece_b,
                                                    detail::ptr(b, one_b), b.size(), match_points ? 1 : 0, &index);
-        if (status == WEFT_OK) seam_count_ = index + 1;
         return detail::finish(detail::then<std::size_t>(status, [&] { return index; }));
     }
     /** Shrinkage [warp_pct, weft_pct] of one piece, or of the whole garment by default. */
@@ -1226,19 +1344,19 @@ public:
     /** Validates and flattens all pieces jointly; a failure names the seam, the piece and
      *  the vertex at fault. */
     detail::ret<void> solve() { return detail::finish(detail::outcome(weft_garment_solve(handle_.get()))); }
-    std::size_t piece_count() const noexcept { return vertex_counts_.size(); }
-    std::size_t seam_count() const noexcept { return seam_count_; }
+    std::size_t piece_count() const noexcept { return weft_garment_piece_count(handle_.get()); }
+    std::size_t seam_count() const noexcept { return weft_garment_seam_count(handle_.get()); }
+    /** The vertex count of `piece` (the rows uv(piece) holds; 0 out of range). */
+    std::size_t piece_vertex_count(std::size_t piece) const noexcept {
+        return weft_garment_piece_vertex_count(handle_.get(), piece);
+    }
     /** The cut uv of `piece`, 2 doubles per vertex; fails before solve() or for a piece
      *  out of range. */
     detail::ret<std::vector<double>> uv(std::size_t piece) const {
-        // A piece out of range gets a one-vertex buffer, so that the library names the piece.
-        const bool known = piece < vertex_counts_.size();
-        result<std::vector<double>> out =
-            detail::collect<double>(known ? vertex_counts_[piece] : 1, 2, [&](double *p, std::size_t n) {
-                return weft_garment_get_uv(handle_.get(), piece, p, n);
-            });
-        if (out && !known) out->clear();
-        return detail::finish(std::move(out));
+        // A piece out of range counts 0 rows; the library then names the piece.
+        return detail::finish(detail::collect<double>(piece_vertex_count(piece), 2, [&](double *p, std::size_t n) {
+            return weft_garment_get_uv(handle_.get(), piece, p, n);
+        }));
     }
     /** Writes the cut uv of `piece` into `out` (2 doubles per vertex). */
     detail::ret<void> uv(std::size_t piece, span<double> out) const {
@@ -1255,7 +1373,8 @@ public:
     /** Every seam's report, in the order the seams were added. */
     detail::ret<std::vector<weft_seam_report>> seam_report() const {
         std::vector<weft_seam_report> out;
-        for (std::size_t k = 0; k < seam_count_; ++k) {
+        const std::size_t n = seam_count();
+        for (std::size_t k = 0; k < n; ++k) {
             weft_seam_report r{};
             weft_status status = weft_garment_seam_report(handle_.get(), k, &r);
             if (status != WEFT_OK) {
@@ -1275,12 +1394,9 @@ private:
                                    std::int64_t grain_vertex) {
         std::size_t index = 0;
         weft_status status = weft_garment_add_piece(handle_.get(), name.c_str(), mesh.get(), grain, grain_vertex, &index);
-        if (status == WEFT_OK) vertex_counts_.push_back(mesh.vertex_count());
         return detail::then<std::size_t>(status, [&] { return index; });
     }
     Handle handle_;
-    std::vector<std::size_t> vertex_counts_;
-    std::size_t seam_count_ = 0;
 };
 
 // ---- pattern export ----

@@ -246,6 +246,127 @@ static void test_mesh() {
 #endif
 }
 
+// A host's interleaved float vertex buffer (normal, position, uv per vertex) and a 16-bit
+// index buffer with a material id per face go in through weft::MeshDesc without conversion:
+// the library converts float to double and 16 to 32 bits exactly, so the mesh, and every
+// flattening of it, is bit for bit that of the packed double / uint32 arrays of the same
+// values. Also the _count getters' C++ names, and weft::OutOfMemory.
+struct HostVertex {
+    float normal[3];
+    float position[3];
+    float uv[2];
+};
+struct HostFace {
+    std::uint16_t corner[3];
+    std::uint16_t material;
+};
+static void test_mesh_desc() {
+    const Arrays g = grid(12, 6, 1);
+    const std::size_t nv = g.p.size() / 3, nt = g.t.size() / 3;
+    std::vector<HostVertex> vertices(nv);
+    std::vector<double> as_double(3 * nv);  // the float values, exactly, as doubles
+    for (std::size_t v = 0; v < nv; ++v) {
+        for (int k = 0; k < 3; ++k) {
+            vertices[v].normal[k] = 9.0f;
+            vertices[v].position[k] = static_cast<float>(g.p[3 * v + k]);
+            as_double[3 * v + k] = vertices[v].position[k];
+        }
+        vertices[v].uv[0] = vertices[v].uv[1] = -1.0f;
+    }
+    std::vector<HostFace> faces(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        for (int k = 0; k < 3; ++k) faces[t].corner[k] = static_cast<std::uint16_t>(g.t[3 * t + k]);
+        faces[t].material = 7;
+    }
+    // The buffers as a host hands them over: from vertex 0's position to the end.
+    const weft::span<const float> position_field(vertices[0].position, nv * sizeof(HostVertex) / sizeof(float) - 3);
+    const weft::span<const std::uint16_t> corners(faces[0].corner, nt * sizeof(HostFace) / sizeof(std::uint16_t));
+    weft::MeshDesc desc;
+    desc.positions(position_field, sizeof(HostVertex)).indices(corners, sizeof(HostFace));
+    EXPECT(desc.vertex_count() == nv && desc.triangle_count() == nt && desc.problem().empty());
+    weft::Mesh host = OK(weft::Mesh::create(desc));
+    weft::Mesh packed = OK(weft::Mesh::create(as_double, g.t));
+    EXPECT(host.vertex_count() == nv && host.triangle_count() == nt);
+    EXPECT(OK(host.positions()) == as_double && OK(host.triangles()) == g.t);
+    // Packed double / uint32 through a desc, explicit counts: the same mesh.
+    weft::Mesh same = OK(weft::Mesh::create(weft::MeshDesc(as_double, g.t)));
+    EXPECT(OK(same.positions()) == as_double && OK(same.triangles()) == g.t);
+    weft::Mesh counted =
+        OK(weft::Mesh::create(weft::MeshDesc().positions(as_double, 0, nv).indices(g.t, 3 * sizeof(std::uint32_t), nt)));
+    EXPECT(counted.vertex_count() == nv && counted.triangle_count() == nt);
+#if WEFT_HPP_EXCEPTIONS
+    weft::Mesh constructed(desc);
+    EXPECT(constructed.vertex_count() == nv);
+#endif
+
+    // Same bits in, same bits out: the flattenings are identical, not merely close.
+    weft::Solver a = OK(weft::Solver::create(host)), b = OK(weft::Solver::create(packed));
+    const weft_report ra = OK(a.flatten()), rb = OK(b.flatten());
+    EXPECT(ra.converged && ra.iterations == rb.iterations && ra.error_avg == rb.error_avg);
+    const std::vector<double> uva = OK(a.uv()), uvb = OK(b.uv());
+    EXPECT(uva.size() == 2 * nv && std::memcmp(uva.data(), uvb.data(), uva.size() * sizeof(double)) == 0);
+    EXPECT(ra.error_avg < 1e-6);  // the cylinder patch is developable, even from floats
+
+    // The _count getters size the vectors; the 0.1.0 names are the same numbers.
+    const std::vector<double> history = OK(a.objective_history());
+    EXPECT(history.size() == a.objective_history_count() && a.objective_history_count() == a.objective_history_length());
+    EXPECT(history.size() == a.iterations() + 1u);
+    weft::Isolines lines = OK(weft::Isolines::from_solver(a, WEFT_AXIS_U, 0.25));
+    EXPECT(lines.count() > 0);
+    for (std::size_t k = 0; k < lines.count(); ++k) {
+        EXPECT(lines.point_count(k) >= 2 && lines.point_count(k) == lines.length(k));
+        EXPECT(OK(lines.points_uv(k)).size() == 2 * lines.point_count(k));
+    }
+    EXPECT(lines.point_count(lines.count()) == 0);
+
+    // Refusals: a span that does not cover the count (before the C call), a stride that is
+    // no multiple of the float's alignment and one below a row (the library names the field).
+    Failure f = FAILURE(weft::Mesh::create(weft::MeshDesc().positions(position_field, sizeof(HostVertex), nv + 1)
+                                               .indices(corners, sizeof(HostFace))));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("positions") && f.has(std::to_string(nv + 1).c_str()));
+    f = FAILURE(weft::Mesh::create(weft::MeshDesc().positions(as_double).indices(corners, sizeof(HostFace), nt + 1)));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("indices"));
+    f = FAILURE(weft::Mesh::create(weft::MeshDesc().positions(position_field, 14).indices(corners, sizeof(HostFace))));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("desc.position_stride 14"));
+    f = FAILURE(weft::Mesh::create(weft::MeshDesc().positions(as_double).indices(corners, 4)));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("desc.index_stride 4"));
+    faces[3].corner[1] = static_cast<std::uint16_t>(nv);  // one past the last vertex
+    f = FAILURE(weft::Mesh::create(desc));
+    EXPECT(f.status == WEFT_ERR_INVALID_MESH && f.has("face 3"));
+    f = FAILURE(weft::Mesh::create(weft::MeshDesc()));
+    EXPECT(f.status == WEFT_ERR_INVALID_MESH);  // empty
+
+    // Out of memory has its status name, and its own exception type under weft::Error.
+    EXPECT(std::string(weft::status_name(WEFT_ERR_OUT_OF_MEMORY)) == "WEFT_ERR_OUT_OF_MEMORY");
+    weft::result<void> oom(WEFT_ERR_OUT_OF_MEMORY, "the copy of the mesh positions (24 bytes)");
+    EXPECT(!oom && oom.status() == WEFT_ERR_OUT_OF_MEMORY);
+#if WEFT_HPP_EXCEPTIONS
+    bool typed = false, base = false;
+    try {
+        oom.value();
+    } catch (const weft::OutOfMemory &e) {
+        typed = e.status() == WEFT_ERR_OUT_OF_MEMORY && e.message() == "the copy of the mesh positions (24 bytes)" &&
+                std::strstr(e.what(), "WEFT_ERR_OUT_OF_MEMORY: the copy") != nullptr;
+    }
+    try {
+        (void)weft::result<int>(WEFT_ERR_OUT_OF_MEMORY, "x").value();
+    } catch (const weft::Error &e) {
+        base = e.status() == WEFT_ERR_OUT_OF_MEMORY && dynamic_cast<const weft::OutOfMemory *>(&e) != nullptr;
+    }
+    EXPECT(typed && base);
+    bool other = false;
+    try {
+        (void)weft::result<int>(WEFT_ERR_IO, "x").value();
+    } catch (const weft::Error &e) {
+        other = dynamic_cast<const weft::OutOfMemory *>(&e) == nullptr;
+    }
+    EXPECT(other);
+#endif
+    std::printf("mesh desc: %zu interleaved float vertices (stride %zu), %zu uint16 faces (stride %zu): uv bit-identical "
+                "to double/uint32 after %u iterations\n",
+                nv, sizeof(HostVertex), nt, sizeof(HostFace), ra.iterations);
+}
+
 // Flattening with pins, yarn lines, a grain and a grain curve; every solver getter; the
 // callback cancels and the solver resumes; one thread gives the bits of two.
 static void test_solver() {
@@ -796,6 +917,7 @@ int main(int argc, char **argv) {
     EXPECT(std::string(weft::status_name(WEFT_ERR_NOT_DISK)) == "WEFT_ERR_NOT_DISK");
     test_spans();
     test_mesh();
+    test_mesh_desc();
     test_solver();
     test_isolines_and_net();
     test_deformer();
