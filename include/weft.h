@@ -82,6 +82,51 @@
 
 
 /**
+ * `weft_export_options.units`: millimetres (the default).
+ */
+#define WEFT_UNITS_MM 0
+
+/**
+ * `weft_export_options.units`: centimetres.
+ */
+#define WEFT_UNITS_CM 1
+
+/**
+ * `weft_export_options.units`: inches.
+ */
+#define WEFT_UNITS_IN 2
+
+/**
+ * `weft_export_options.dxf_flavor`: named layers (CUT_LINE, SEW_LINE, GRAIN_LINE,
+ * ISOLINES_U, ISOLINES_V, LABELS), R12 POLYLINE with bulges (the default).
+ */
+#define WEFT_DXF_FLAVOR_PLAIN 0
+
+/**
+ * `weft_export_options.dxf_flavor`: the AAMA/ASTM D6673 layer numbers (1 boundary, 7 grain
+ * line, 8 internal lines, 14 sew line), the piece as a block (as `astm` true).
+ */
+#define WEFT_DXF_FLAVOR_ASTM 1
+
+/**
+ * `weft_export_options.dxf_flavor`: the cut line alone as a closed LWPOLYLINE, for
+ * OpenSCAD's `import()`.
+ */
+#define WEFT_DXF_FLAVOR_OPENSCAD 2
+
+/**
+ * `weft_export_options.svg_flavor`: every line (cut, sew, grain, isolines) and the labels
+ * (the default).
+ */
+#define WEFT_SVG_FLAVOR_PLAIN 0
+
+/**
+ * `weft_export_options.svg_flavor`: the cut line alone, filled without stroke, for CAD
+ * import (OpenSCAD, FreeCAD).
+ */
+#define WEFT_SVG_FLAVOR_CAD 1
+
+/**
  * `axis` value of the isoline functions: lines of constant u (they follow weft yarns).
  */
 #define WEFT_AXIS_U 0
@@ -385,6 +430,58 @@ typedef struct weft_deform_report {
 } weft_deform_report;
 
 /**
+ * What a pattern drawing holds and how it is scaled: the options of `weft export`. Always
+ * start from `weft_export_options_default()` and change fields, so that fields added in
+ * later versions get their defaults.
+ */
+typedef struct weft_export_options {
+  /**
+   * The drawing unit, `WEFT_UNITS_MM` (default), `WEFT_UNITS_CM` or `WEFT_UNITS_IN`: the
+   * SVG width/height suffix and the DXF `$INSUNITS`.
+   */
+  uint32_t units;
+  /**
+   * Drawing units per uv unit (default 1; e.g. 1000 for a mesh in metres drawn in mm);
+   * positive and finite.
+   */
+  double scale;
+  /**
+   * DXF layers by the AAMA/ASTM D6673 convention (the `--astm` of the CLI; default
+   * false); contradicts `dxf_flavor` `WEFT_DXF_FLAVOR_OPENSCAD`.
+   */
+  bool astm;
+  /**
+   * The DXF dialect: `WEFT_DXF_FLAVOR_PLAIN` (default), `_ASTM` or `_OPENSCAD`.
+   */
+  uint32_t dxf_flavor;
+  /**
+   * The SVG drawing: `WEFT_SVG_FLAVOR_PLAIN` (default) or `WEFT_SVG_FLAVOR_CAD`.
+   */
+  uint32_t svg_flavor;
+  /**
+   * Seam allowance D in uv units (default 0 = none): the cut line is the outline offset
+   * outward by D with round corners, the outline becomes the sew line. Otherwise
+   * positive and finite.
+   */
+  double seam_allowance;
+  /**
+   * Spacing h of the u- and v-isolines drawn as internal lines, in uv units (default 0 =
+   * none). Otherwise positive and finite.
+   */
+  double isoline_spacing;
+  /**
+   * Level offsets of the u- and v-isolines: levels k h + offset (default 0).
+   */
+  double isoline_offset_u;
+  double isoline_offset_v;
+  /**
+   * The piece name (UTF-8, NUL-terminated; labels, the DXF block and `Piece Name:`
+   * text); NULL (the default) is "PIECE". Read during the call only.
+   */
+  const char *name;
+} weft_export_options;
+
+/**
  * One seam of a solved garment (lengths in mesh units).
  */
 typedef struct weft_seam_report {
@@ -453,6 +550,24 @@ typedef struct weft_mesh_desc {
    */
   size_t triangle_count;
 } weft_mesh_desc;
+
+/**
+ * A stretch of a piece's boundary (see `weft_boundary_segment`); lengths in mesh units.
+ */
+typedef struct weft_boundary_segment_report {
+  /**
+   * The length on the surface: the sum of the 3D lengths of its edges.
+   */
+  double length_3d;
+  /**
+   * The length in the pattern: the sum of the uv lengths of its edges.
+   */
+  double length_uv;
+  /**
+   * The number of boundary edges it spans.
+   */
+  size_t edge_count;
+} weft_boundary_segment_report;
 
 /**
  * Progress callback, called after every iteration with the number of iterations since the
@@ -984,6 +1099,135 @@ enum weft_status weft_deformer_shear_angles(const struct weft_deformer *deformer
                                             size_t capacity);
 
 /**
+ * The default export options: millimetres, scale 1, plain DXF and SVG, no seam allowance,
+ * no isolines, piece name "PIECE" (those of `weft export`).
+ */
+struct weft_export_options weft_export_options_default(void);
+
+/**
+ * Writes the pattern of the solver's current uv as SVG to `path` (NUL-terminated), as
+ * `weft export --svg` does with the same options (`options` NULL: the defaults): the cut
+ * line (the seam-allowance offset, or the outline), the sew line, the grain line, the
+ * isolines and the labels, at true scale (`scale` drawing units per uv unit). The file is
+ * replaced atomically: a failed write (`WEFT_ERR_IO`, naming the path) leaves an existing
+ * file as it was. `WEFT_ERR_INVALID_ARGUMENT` for bad options, before the solver has a uv,
+ * for a seam allowance or isoline spacing that is not positive and finite; `WEFT_ERR_NOT_DISK`
+ * for a piece without exactly one boundary loop.
+ */
+enum weft_status weft_export_svg(const struct weft_solver *solver,
+                                 const struct weft_export_options *options,
+                                 const char *path);
+
+/**
+ * As `weft_export_svg` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
+ * must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
+ * the vertex) of `mesh`.
+ */
+enum weft_status weft_export_svg_uv(const struct weft_mesh *mesh,
+                                    const double *uv,
+                                    size_t vertex_count,
+                                    const struct weft_export_options *options,
+                                    const char *path);
+
+/**
+ * As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
+ * terminating NUL; `*needed` receives their size (the text's length + 1). `buffer` NULL
+ * with `capacity` 0 is the size query: only `*needed` is written. A `capacity` below the
+ * size is `WEFT_ERR_BUFFER_TOO_SMALL` (the message gives the size; nothing is written).
+ */
+enum weft_status weft_export_svg_to_buffer(const struct weft_solver *solver,
+                                           const struct weft_export_options *options,
+                                           char *buffer,
+                                           size_t capacity,
+                                           size_t *needed);
+
+/**
+ * As `weft_export_svg_to_buffer` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
+ */
+enum weft_status weft_export_svg_uv_to_buffer(const struct weft_mesh *mesh,
+                                              const double *uv,
+                                              size_t vertex_count,
+                                              const struct weft_export_options *options,
+                                              char *buffer,
+                                              size_t capacity,
+                                              size_t *needed);
+
+/**
+ * Writes the pattern of the solver's current uv as ASCII DXF to `path`, as
+ * `weft export --dxf` does with the same options: `dxf_flavor` / `astm` choose named
+ * layers (R12), the AAMA/ASTM D6673 layers 1, 7, 8, 14 with the piece as a block named
+ * after it (R12), or the cut line alone for OpenSCAD (R2000 LWPOLYLINE); `$INSUNITS` states
+ * `units`. Errors as `weft_export_svg`, and `WEFT_ERR_INVALID_ARGUMENT` for an empty piece
+ * name and for `astm` with `WEFT_DXF_FLAVOR_OPENSCAD`.
+ */
+enum weft_status weft_export_dxf(const struct weft_solver *solver,
+                                 const struct weft_export_options *options,
+                                 const char *path);
+
+/**
+ * As `weft_export_dxf` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
+ */
+enum weft_status weft_export_dxf_uv(const struct weft_mesh *mesh,
+                                    const double *uv,
+                                    size_t vertex_count,
+                                    const struct weft_export_options *options,
+                                    const char *path);
+
+/**
+ * As `weft_export_dxf`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
+ */
+enum weft_status weft_export_dxf_to_buffer(const struct weft_solver *solver,
+                                           const struct weft_export_options *options,
+                                           char *buffer,
+                                           size_t capacity,
+                                           size_t *needed);
+
+/**
+ * As `weft_export_dxf_to_buffer` for the flattening `uv` of `mesh`.
+ */
+enum weft_status weft_export_dxf_uv_to_buffer(const struct weft_mesh *mesh,
+                                              const double *uv,
+                                              size_t vertex_count,
+                                              const struct weft_export_options *options,
+                                              char *buffer,
+                                              size_t capacity,
+                                              size_t *needed);
+
+/**
+ * Writes the solver's mesh and current uv as Wavefront OBJ to `path`, as `weft flatten -o`
+ * does: `v` = the 3D positions, `vt` = the uv (one per vertex, same order), `f a/a b/b c/c`,
+ * numbers as the shortest text that reads back to the same double. Atomic as
+ * `weft_export_svg`; `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+ */
+enum weft_status weft_export_obj(const struct weft_solver *solver, const char *path);
+
+/**
+ * As `weft_export_obj` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
+ */
+enum weft_status weft_export_obj_uv(const struct weft_mesh *mesh,
+                                    const double *uv,
+                                    size_t vertex_count,
+                                    const char *path);
+
+/**
+ * As `weft_export_obj`, into `buffer` (the protocol of `weft_export_svg_to_buffer`).
+ */
+enum weft_status weft_export_obj_to_buffer(const struct weft_solver *solver,
+                                           char *buffer,
+                                           size_t capacity,
+                                           size_t *needed);
+
+/**
+ * As `weft_export_obj_to_buffer` for the flattening `uv` of `mesh`.
+ */
+enum weft_status weft_export_obj_uv_to_buffer(const struct weft_mesh *mesh,
+                                              const double *uv,
+                                              size_t vertex_count,
+                                              char *buffer,
+                                              size_t capacity,
+                                              size_t *needed);
+
+/**
  * Creates an empty garment. On success `*out` receives a handle to free with
  * `weft_garment_free`.
  */
@@ -1175,6 +1419,92 @@ enum weft_status weft_mesh_get_triangles(const struct weft_mesh *mesh,
  * `*out` receives a new handle to free with `weft_mesh_free`.
  */
 enum weft_status weft_mesh_new_ex(const struct weft_mesh_desc *desc, struct weft_mesh **out);
+
+/**
+ * The outline of the piece of the solver's current uv: its boundary loop, counter-clockwise
+ * in uv (the last point connects to the first and is not repeated), as mesh vertex indices
+ * (`vertices_out`, `capacity` uint32) and uv points (`uv_out`, `capacity x 2` doubles);
+ * `*needed` receives the number of points. Either array may be NULL (not wanted); both
+ * NULL with `capacity` 0 is the size query. `WEFT_ERR_BUFFER_TOO_SMALL` when `capacity` is
+ * below the count; `WEFT_ERR_NOT_DISK` for a mesh without exactly one boundary loop;
+ * `WEFT_ERR_INVALID_ARGUMENT` before the solver has a uv.
+ */
+enum weft_status weft_outline(const struct weft_solver *solver,
+                              uint32_t *vertices_out,
+                              double *uv_out,
+                              size_t capacity,
+                              size_t *needed);
+
+/**
+ * As `weft_outline` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
+ * must equal the mesh's and every value be finite, else `WEFT_ERR_INVALID_ARGUMENT` naming
+ * the vertex) of `mesh`.
+ */
+enum weft_status weft_outline_uv(const struct weft_mesh *mesh,
+                                 const double *uv,
+                                 size_t vertex_count,
+                                 uint32_t *vertices_out,
+                                 double *uv_out,
+                                 size_t capacity,
+                                 size_t *needed);
+
+/**
+ * The seam-allowance offset of the piece of the solver's current uv: the outline offset
+ * outward by `distance` (uv units, positive and finite) with round corners, every point at
+ * distance exactly `distance` from the outline: the cut line `weft_export_svg` and
+ * `weft_export_dxf` draw. A closed counter-clockwise polyline of rows (x, y, bulge) in
+ * `out` (`capacity x 3` doubles; the last row connects to the first): the segment from
+ * row i to row i + 1 is straight for bulge 0, else a circular arc with bulge = tan(sweep / 4)
+ * (the DXF convention). `max_angle_deg` 0 keeps the arcs as bulges; a positive value splits
+ * every arc into points no more than that angle apart (all bulges 0), for readers without
+ * arcs (`weft_export_dxf` uses 5 for the ASTM flavour). `*needed` receives the row count;
+ * `out` NULL with `capacity` 0 is the size query. Errors as `weft_outline`, and
+ * `WEFT_ERR_INVALID_ARGUMENT` for a `distance` that is not positive and finite or a
+ * negative or non-finite `max_angle_deg`.
+ */
+enum weft_status weft_seam_allowance(const struct weft_solver *solver,
+                                     double distance,
+                                     double max_angle_deg,
+                                     double *out,
+                                     size_t capacity,
+                                     size_t *needed);
+
+/**
+ * As `weft_seam_allowance` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
+ */
+enum weft_status weft_seam_allowance_uv(const struct weft_mesh *mesh,
+                                        const double *uv,
+                                        size_t vertex_count,
+                                        double distance,
+                                        double max_angle_deg,
+                                        double *out,
+                                        size_t capacity,
+                                        size_t *needed);
+
+/**
+ * The boundary report of an uncut piece: the stretch of its boundary from vertex
+ * `from_vertex` to vertex `to_vertex`, following the outline (counter-clockwise in uv, the
+ * order of `weft_outline`), with its length on the surface (3D) and in the pattern (uv)
+ * and the number of edges, so a CAD tool can check the lengths of sides to be sewn.
+ * `from_vertex == to_vertex` is the whole loop. Each length is the sum of its edge lengths,
+ * so the lengths of adjacent stretches add up. `WEFT_ERR_INVALID_ARGUMENT` naming the
+ * vertex when either is out of range or not on the boundary; otherwise errors as
+ * `weft_outline`. On success `*out` receives the report.
+ */
+enum weft_status weft_boundary_segment(const struct weft_solver *solver,
+                                       uint32_t from_vertex,
+                                       uint32_t to_vertex,
+                                       struct weft_boundary_segment_report *out);
+
+/**
+ * As `weft_boundary_segment` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
+ */
+enum weft_status weft_boundary_segment_uv(const struct weft_mesh *mesh,
+                                          const double *uv,
+                                          size_t vertex_count,
+                                          uint32_t from_vertex,
+                                          uint32_t to_vertex,
+                                          struct weft_boundary_segment_report *out);
 
 /**
  * Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
