@@ -261,7 +261,8 @@ struct HostFace {
     std::uint16_t material;
 };
 static void test_mesh_desc() {
-    const Arrays g = grid(12, 6, 1);
+    // Doubly curved (not developable), so that the flattening takes many iterations.
+    const Arrays g = half_tube(0.0, true, 12, 6);
     const std::size_t nv = g.p.size() / 3, nt = g.t.size() / 3;
     std::vector<HostVertex> vertices(nv);
     std::vector<double> as_double(3 * nv);  // the float values, exactly, as doubles
@@ -302,10 +303,10 @@ static void test_mesh_desc() {
     // Same bits in, same bits out: the flattenings are identical, not merely close.
     weft::Solver a = OK(weft::Solver::create(host)), b = OK(weft::Solver::create(packed));
     const weft_report ra = OK(a.flatten()), rb = OK(b.flatten());
-    EXPECT(ra.converged && ra.iterations == rb.iterations && ra.error_avg == rb.error_avg);
+    EXPECT(ra.iterations == rb.iterations && ra.iterations >= 10 && ra.error_avg == rb.error_avg);
     const std::vector<double> uva = OK(a.uv()), uvb = OK(b.uv());
     EXPECT(uva.size() == 2 * nv && std::memcmp(uva.data(), uvb.data(), uva.size() * sizeof(double)) == 0);
-    EXPECT(ra.error_avg < 1e-6);  // the cylinder patch is developable, even from floats
+    EXPECT(ra.error_avg > 1e-6 && OK(a.error()).flipped == 0);  // a bulge cannot flatten exactly
 
     // The _count getters size the vectors; the 0.1.0 names are the same numbers.
     const std::vector<double> history = OK(a.objective_history());
@@ -825,7 +826,8 @@ static void test_cut(const std::string &dir) {
     Failure f = FAILURE(cut.seam_report({0.0, 0.0}));
     EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT);
 
-    const std::string path = dir + "/weft_hpp_all_cut.obj";
+    // One file per build of this test: ctest runs both builds at the same time.
+    const std::string path = dir + (WEFT_HPP_EXCEPTIONS ? "/weft_hpp_all_cut.obj" : "/weft_hpp_all_cut_result.obj");
     OK(cut.write_obj(uv, path));
     weft::Mesh back = OK(weft::Mesh::from_obj(path));
     weft::Mesh back2 = OK(weft::Mesh::from_file(path));
