@@ -31,6 +31,7 @@ pub(crate) mod grain_line;
 #[cfg(feature = "bench-internals")]
 pub mod injective;
 #[cfg(not(feature = "bench-internals"))]
+#[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod injective;
 #[cfg(feature = "bench-internals")]
 pub mod layout;
