@@ -160,8 +160,8 @@ step "C++ tests (CGAL, OpenMesh)" bash tests/cpp/run.sh
 # both programs, and WEFT_REQUIRE_REAL_PROGRAMS=1 turns a skip for a missing one into a failure).
 step "python bindings (venv, FreeCAD, OpenSCAD)" env WEFT_REQUIRE_REAL_PROGRAMS=1 bash scripts/test-python.sh
 
-# --- 10.-11. robustness: fuzz smoke + Miri (issue 6) --------------------------------------
-# >>> robustness block (owned by issue 6; scripts/fuzz-smoke.sh, scripts/miri.sh) >>>
+# --- 10.-11. robustness: fuzz smoke + Miri -----------------------------------------------
+# >>> robustness block (scripts/fuzz-smoke.sh, scripts/miri.sh) >>>
 # Both need the nightly toolchain (+ cargo-fuzz, + miri); each installs what it can and
 # prints "SKIPPED ..." naming what is missing instead of failing when it cannot (offline).
 step "fuzz smoke (60 s of fuzzing after the instrumented build)" bash scripts/fuzz-smoke.sh

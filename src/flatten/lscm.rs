@@ -16,7 +16,7 @@
 //! fill-reducing ordering of the vertex graph run side by side; the system is assembled
 //! directly in that elimination order (gathered per column from the corners of its vertex,
 //! each entry summing its faces in ascending order), with no triplets to sort. Smaller
-//! ones are assembled by slot and ordered by faer's AMD, bit-identical to earlier versions.
+//! ones are assembled by slot and ordered by faer's AMD.
 
 use super::conditioning::condition_lower_bound;
 use super::conditioning::{check_condition, factor_failure, largest_diagonal, Entry};

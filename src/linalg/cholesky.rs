@@ -516,9 +516,8 @@ pub const COLUMNS_IN_PARALLEL_FROM: usize = RENUMBER_FROM;
 /// A simplicial factor with this many entries solves its columns side by side whatever
 /// its size: there a one-column solve has exactly the arithmetic of its column in a
 /// multi-column one (results bit-identical), and the rayon worker, kept busy, is awake for
-/// the next local step. Measured: Octo_cut2 (15k unknowns, 190k entries) global + local
-/// step 1.8 -> 1.4 ms per iteration, whole process 1.33 -> 1.09 s (medians of 7
-/// alternations); below ~150k entries (bob: 68k) the hand-off cost more than it saved.
+/// the next local step. Below this size the hand-off to the worker costs more than it saves
+/// (measured in docs/notes/2026-12-17-overlapping-the-pipeline.md).
 pub const SIMPLICIAL_COLUMNS_IN_PARALLEL_FROM_ENTRIES: usize = 150_000;
 
 /// Whether solves with several right-hand sides run one column per task: large systems,

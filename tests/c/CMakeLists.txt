@@ -94,7 +94,7 @@ if(WEFT_TEST_SANITIZERS)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
-# Issue 6: the bad-input catalogue through the C API (plain, ASan+UBSan, valgrind below).
+# The bad-input catalogue through the C API (plain, ASan+UBSan, valgrind below).
 weft_c_program(weft_c_bad_inputs SOURCES test_bad_inputs.c LIBS Weft::weft_static)
 add_test(NAME c_bad_inputs COMMAND weft_c_bad_inputs "${CMAKE_CURRENT_BINARY_DIR}")
 if(WEFT_TEST_SANITIZERS)
