@@ -13,6 +13,40 @@ function(weft_c_program name)
                                            CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 endfunction()
 
+option(WEFT_TEST_SANITIZERS "Build and run the C tests under AddressSanitizer + UBSan" ON)
+set(WEFT_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+set(WEFT_SANITIZE_ENV "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+find_program(WEFT_VALGRIND valgrind)
+if(NOT WEFT_VALGRIND)
+  message(WARNING "valgrind not found: the *_valgrind tests are not added")
+endif()
+
+# weft_c_test(<test> <program> SOURCE <file> [ARGS <arg>...] [SANITIZED] [VALGRIND]
+#             [VALGRIND_ARGS <arg>...])
+# The test <test> runs <program> (built from SOURCE against the static library) with ARGS.
+# SANITIZED adds <test>_asan_ubsan, the same built as <program>_asan under ASan + UBSan
+# (when WEFT_TEST_SANITIZERS is ON); VALGRIND adds <test>_valgrind, the plain program under
+# memcheck with VALGRIND_ARGS (default ARGS), leaks counted as errors.
+function(weft_c_test test program)
+  cmake_parse_arguments(arg "SANITIZED;VALGRIND" "SOURCE" "ARGS;VALGRIND_ARGS" ${ARGN})
+  weft_c_program(${program} SOURCES ${arg_SOURCE} LIBS Weft::weft_static)
+  add_test(NAME ${test} COMMAND ${program} ${arg_ARGS})
+  if(arg_SANITIZED AND WEFT_TEST_SANITIZERS)
+    weft_c_program(${program}_asan SOURCES ${arg_SOURCE} LIBS Weft::weft_static FLAGS ${WEFT_SANITIZE_FLAGS})
+    add_test(NAME ${test}_asan_ubsan COMMAND ${program}_asan ${arg_ARGS})
+    set_tests_properties(${test}_asan_ubsan PROPERTIES ENVIRONMENT "${WEFT_SANITIZE_ENV}")
+  endif()
+  if(arg_VALGRIND AND WEFT_VALGRIND)
+    if(NOT DEFINED arg_VALGRIND_ARGS)
+      set(arg_VALGRIND_ARGS ${arg_ARGS})
+    endif()
+    add_test(NAME ${test}_valgrind
+             COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
+                     "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
+                     --quiet $<TARGET_FILE:${program}> ${arg_VALGRIND_ARGS})
+  endif()
+endfunction()
+
 # The header compiles alone and twice-included as C99 and C++17 (a build failure otherwise);
 # weft.hpp in more standards and modes below.
 add_library(weft_header_check OBJECT header_c99.c header_cxx17.cpp)
@@ -21,8 +55,8 @@ target_compile_options(weft_header_check PRIVATE ${WEFT_WARNINGS})
 set_target_properties(weft_header_check PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                                                    CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 
-weft_c_program(weft_c_tests SOURCES test_weft.c LIBS Weft::weft_static)
-add_test(NAME c_api COMMAND weft_c_tests)
+# The whole C API (the valgrind run with --quick: the smaller meshes only).
+weft_c_test(c_api weft_c_tests SOURCE test_weft.c SANITIZED VALGRIND VALGRIND_ARGS --quick)
 # The same tests against the shared library of the build tree.
 weft_c_program(weft_c_tests_shared SOURCES test_weft.c LIBS Weft::weft)
 add_test(NAME c_api_shared COMMAND weft_c_tests_shared)
@@ -65,10 +99,9 @@ endif()
 # Every capability through weft.hpp alone, with exceptions (as C++20, std::span arguments
 # included) and with -fno-exceptions (as C++14, through weft::result), under ASan + UBSan.
 # The argument is a folder for the OBJ file of the cut test.
-set(_hpp_all_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 set(_hpp_all_sanitize "")
 if(WEFT_TEST_SANITIZERS)
-  set(_hpp_all_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  set(_hpp_all_sanitize ${WEFT_SANITIZE_FLAGS})
 endif()
 weft_c_program(weft_hpp_all SOURCES test_hpp_all.cpp LIBS Weft::weft_static FLAGS ${_hpp_all_sanitize})
 set_target_properties(weft_hpp_all PROPERTIES CXX_STANDARD 20)
@@ -77,7 +110,7 @@ weft_c_program(weft_hpp_all_noexcept SOURCES test_hpp_all.cpp LIBS Weft::weft_st
                FLAGS -fno-exceptions ${_hpp_all_sanitize})
 set_target_properties(weft_hpp_all_noexcept PROPERTIES CXX_STANDARD 14)
 add_test(NAME cpp_wrapper_all_noexcept COMMAND weft_hpp_all_noexcept "${CMAKE_CURRENT_BINARY_DIR}")
-set_tests_properties(cpp_wrapper_all cpp_wrapper_all_noexcept PROPERTIES ENVIRONMENT "${_hpp_all_env}")
+set_tests_properties(cpp_wrapper_all cpp_wrapper_all_noexcept PROPERTIES ENVIRONMENT "${WEFT_SANITIZE_ENV}")
 
 # A weft_* function of weft.h that weft.hpp does not use fails this, unless hpp_unwrapped.txt
 # lists it with its reason.
@@ -85,94 +118,37 @@ add_test(NAME cpp_wrapper_coverage
          COMMAND "${CMAKE_COMMAND}" "-DHEADER=${WEFT_ROOT}/include/weft.h" "-DHPP=${WEFT_ROOT}/include/weft.hpp"
                  "-DALLOW=${CMAKE_CURRENT_SOURCE_DIR}/hpp_unwrapped.txt" -P "${CMAKE_CURRENT_SOURCE_DIR}/hpp_coverage.cmake")
 
-option(WEFT_TEST_SANITIZERS "Build and run the C tests under AddressSanitizer + UBSan" ON)
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_tests_asan SOURCES test_weft.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_api_asan_ubsan COMMAND weft_c_tests_asan)
-  set_tests_properties(c_api_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
 
-# The bad-input catalogue through the C API (plain, ASan+UBSan, valgrind below).
-weft_c_program(weft_c_bad_inputs SOURCES test_bad_inputs.c LIBS Weft::weft_static)
-add_test(NAME c_bad_inputs COMMAND weft_c_bad_inputs "${CMAKE_CURRENT_BINARY_DIR}")
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_bad_inputs_asan SOURCES test_bad_inputs.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_bad_inputs_asan_ubsan COMMAND weft_c_bad_inputs_asan "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(c_bad_inputs_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+# The bad-input catalogue through the C API.
+weft_c_test(c_bad_inputs weft_c_bad_inputs SOURCE test_bad_inputs.c ARGS "${CMAKE_CURRENT_BINARY_DIR}"
+            SANITIZED VALGRIND)
 
 # The getter protocol walked for every getter (NULL/0, short, exact, long buffers) and the
-# checks of input counts before reads (plain, ASan+UBSan, valgrind below).
-weft_c_program(weft_c_getters SOURCES test_getters.c LIBS Weft::weft_static)
-add_test(NAME c_getters COMMAND weft_c_getters)
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_getters_asan SOURCES test_getters.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_getters_asan_ubsan COMMAND weft_c_getters_asan)
-  set_tests_properties(c_getters_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+# checks of input counts before reads.
+weft_c_test(c_getters weft_c_getters SOURCE test_getters.c SANITIZED VALGRIND)
 
 # weft_mesh_new_ex: float / uint16 / strided host buffers, bit-identical to weft_mesh_new.
-weft_c_program(weft_c_mesh_desc SOURCES test_mesh_desc.c LIBS Weft::weft_static)
-add_test(NAME c_mesh_desc COMMAND weft_c_mesh_desc)
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_mesh_desc_asan SOURCES test_mesh_desc.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_mesh_desc_asan_ubsan COMMAND weft_c_mesh_desc_asan)
-  set_tests_properties(c_mesh_desc_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+weft_c_test(c_mesh_desc weft_c_mesh_desc SOURCE test_mesh_desc.c SANITIZED)
 
 # Out of memory under RLIMIT_AS is WEFT_ERR_OUT_OF_MEMORY in a child that then exits
 # normally (plain only: the sanitizers reserve address space of their own).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  weft_c_program(weft_c_oom SOURCES test_oom.c LIBS Weft::weft_static)
-  add_test(NAME c_out_of_memory COMMAND weft_c_oom)
+  weft_c_test(c_out_of_memory weft_c_oom SOURCE test_oom.c)
 endif()
 
 # The garment handle: a two-piece tube solved with matched seams, and its bad input.
-weft_c_program(weft_c_garment SOURCES test_garment.c LIBS Weft::weft_static)
-add_test(NAME c_garment COMMAND weft_c_garment)
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_garment_asan SOURCES test_garment.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_garment_asan_ubsan COMMAND weft_c_garment_asan)
-  set_tests_properties(c_garment_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+weft_c_test(c_garment weft_c_garment SOURCE test_garment.c SANITIZED)
 
 # Pattern output from C: SVG and DXF (plain, ASTM, OpenSCAD) and OBJ to files and buffers,
 # the outline, the seam allowance and the boundary report.
-weft_c_program(weft_c_export SOURCES test_export.c LIBS Weft::weft_static)
-add_test(NAME c_export COMMAND weft_c_export "${CMAKE_CURRENT_BINARY_DIR}")
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_export_asan SOURCES test_export.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_export_asan_ubsan COMMAND weft_c_export_asan "${CMAKE_CURRENT_BINARY_DIR}")
-  set_tests_properties(c_export_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+weft_c_test(c_export weft_c_export SOURCE test_export.c ARGS "${CMAKE_CURRENT_BINARY_DIR}" SANITIZED)
 
 # fork(): a child (and a grandchild) of a process that already used weft computes the same
 # results, bit for bit, instead of hanging (each child is stopped by alarm() if it does).
-weft_c_program(weft_c_fork SOURCES test_fork.c LIBS Weft::weft_static)
-add_test(NAME c_fork COMMAND weft_c_fork)
-if(WEFT_TEST_SANITIZERS)
-  weft_c_program(weft_c_fork_asan SOURCES test_fork.c LIBS Weft::weft_static
-                 FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_test(NAME c_fork_asan_ubsan COMMAND weft_c_fork_asan)
-  set_tests_properties(c_fork_asan_ubsan PROPERTIES
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()
+weft_c_test(c_fork weft_c_fork SOURCE test_fork.c SANITIZED)
 
 # weft_set_threads: 1 = no thread besides the caller's, n = n workers, the same bits for all.
-weft_c_program(weft_c_threads SOURCES test_threads.c LIBS Weft::weft_static)
-add_test(NAME c_threads COMMAND weft_c_threads)
+weft_c_test(c_threads weft_c_threads SOURCE test_threads.c)
 if(WEFT_TEST_SANITIZERS)
   # The suppressions weft installs for ThreadSanitizer users must silence every report that
   # comes from the uninstrumented library.
@@ -180,24 +156,6 @@ if(WEFT_TEST_SANITIZERS)
   add_test(NAME c_threads_tsan COMMAND weft_c_threads_tsan)
   set_tests_properties(c_threads_tsan PROPERTIES
     ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
-endif()
-
-find_program(WEFT_VALGRIND valgrind)
-if(WEFT_VALGRIND)
-  add_test(NAME c_api_valgrind
-           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
-                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
-                   --quiet $<TARGET_FILE:weft_c_tests> --quick)
-  add_test(NAME c_bad_inputs_valgrind
-           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
-                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
-                   --quiet $<TARGET_FILE:weft_c_bad_inputs> "${CMAKE_CURRENT_BINARY_DIR}")
-  add_test(NAME c_getters_valgrind
-           COMMAND "${WEFT_VALGRIND}" --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,possible
-                   "--suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp"
-                   --quiet $<TARGET_FILE:weft_c_getters>)
-else()
-  message(WARNING "valgrind not found: the c_api_valgrind test is not added")
 endif()
 
 if(WEFT_BUILD_EXAMPLES)

@@ -1,7 +1,7 @@
 //! The flags of `weft-bench`: the solver options of the runs, the meshes, and the scaling
 //! series (`--series`) with its sizes, families and outputs.
 
-use crate::solver_args::{MethodArg, StopRuleArg};
+use crate::solver_args::IterationArgs;
 use crate::Failure;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
@@ -18,39 +18,8 @@ pub struct BenchArgs {
     /// Directory of *.obj meshes [default: ../shared/meshes when it exists]
     #[arg(long, value_name = "DIR")]
     pub meshes: Option<PathBuf>,
-    /// Energy to minimise
-    #[arg(long, value_enum, default_value_t = MethodArg::Chebyshev)]
-    pub method: MethodArg,
-    /// Most iterations per run
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 1000,
-        allow_negative_numbers = true
-    )]
-    pub max_iters: u32,
-    /// When to stop iterating (see `weft flatten --help`)
-    #[arg(long, value_enum, default_value_t = StopRuleArg::Quality)]
-    pub stop_rule: StopRuleArg,
-    /// The motion tolerance: with --stop-rule motion, stop when the relative uv change is
-    /// below T; with the quality rule, T/1000 is its motion floor, applied once the objective
-    /// falls by at most 0.05 % per iteration
-    #[arg(
-        long,
-        value_name = "T",
-        default_value_t = 1e-4,
-        allow_negative_numbers = true
-    )]
-    pub tol: f64,
-    /// Anderson acceleration history (0 = plain local–global iterations)
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
-    pub anderson: u32,
-    /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
-    /// fewer iterations on hard meshes, the objective still non-increasing, but there the
-    /// final error depends on rounding (how the input is written); --tol 3e-4 is the
-    /// rendering-independent way to stop sooner
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
-    pub lbfgs: u32,
+    #[command(flatten)]
+    pub iteration: IterationArgs,
     /// Leave out the generated meshes
     #[arg(long)]
     pub no_generated: bool,
@@ -94,15 +63,7 @@ pub enum Family {
 
 /// The solver options the bench flags select, checked.
 pub fn solver_options(args: &BenchArgs) -> Result<SolverOptions, Failure> {
-    let options = SolverOptions {
-        method: args.method.into(),
-        max_iterations: args.max_iters,
-        stop_rule: args.stop_rule.into(),
-        tolerance: args.tol,
-        anderson_history: args.anderson,
-        lbfgs_history: args.lbfgs,
-        ..SolverOptions::default()
-    };
+    let options = args.iteration.apply(SolverOptions::default());
     options.check().map_err(|e| Failure::from_weft(&e))?;
     Ok(options)
 }

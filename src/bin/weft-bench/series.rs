@@ -276,6 +276,7 @@ fn write_plain_obj(path: &Path, mesh: &Mesh) -> Result<(), Failure> {
 /// The child's arguments: the mesh, the scratch output, and the solver options of `args`.
 fn child_args(case: &Case, args: &BenchArgs, out: &Path) -> Vec<String> {
     let method = args
+        .iteration
         .method
         .to_possible_value()
         .map(|v| v.get_name().to_string())
@@ -293,15 +294,15 @@ fn child_args(case: &Case, args: &BenchArgs, out: &Path) -> Vec<String> {
         "--method".into(),
         method,
         "--max-iters".into(),
-        args.max_iters.to_string(),
+        args.iteration.max_iters.to_string(),
         "--stop-rule".into(),
-        weft::StopRule::from(args.stop_rule).name().into(),
+        weft::StopRule::from(args.iteration.stop_rule).name().into(),
         "--tol".into(),
-        args.tol.to_string(),
+        args.iteration.tol.to_string(),
         "--anderson".into(),
-        args.anderson.to_string(),
+        args.iteration.anderson.to_string(),
         "--lbfgs".into(),
-        args.lbfgs.to_string(),
+        args.iteration.lbfgs.to_string(),
     ]
 }
 

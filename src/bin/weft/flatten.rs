@@ -3,7 +3,7 @@
 
 use crate::output::{self, Out};
 use crate::pipeline::{self, Outcome};
-use crate::solver_args::{MethodArg, StopRuleArg};
+use crate::solver_args::{IterationArgs, MethodArg};
 use crate::Failure;
 use clap::Args;
 use std::io::{IsTerminal, Write};
@@ -35,9 +35,8 @@ pub struct FlattenArgs {
     /// Write even when -o names the input file (which is then replaced)
     #[arg(long)]
     pub force: bool,
-    /// Energy to minimise
-    #[arg(long, value_enum, default_value_t = MethodArg::Chebyshev)]
-    pub method: MethodArg,
+    #[command(flatten)]
+    pub iteration: IterationArgs,
     /// Smallest allowed yarn angle α0 in degrees (0..=90): yarn angles stay in
     /// [α0, 180° − α0], i.e. shear at most 90° − α0; 0 = no limit
     #[arg(
@@ -47,28 +46,6 @@ pub struct FlattenArgs {
         allow_negative_numbers = true
     )]
     pub shear_limit: f64,
-    /// Most iterations
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 1000,
-        allow_negative_numbers = true
-    )]
-    pub max_iters: u32,
-    /// When to stop iterating
-    #[arg(long, value_enum, default_value_t = StopRuleArg::Quality)]
-    pub stop_rule: StopRuleArg,
-    /// The motion tolerance: with --stop-rule motion, stop when the relative uv change of
-    /// one iteration, ‖ΔUV‖ / ‖UV − centroid‖, is below T; with the quality rule, T/1000 is
-    /// its motion floor, applied once the objective falls by at most 0.05 % per iteration
-    /// (0 = no motion test; with motion, 0 runs every iteration)
-    #[arg(
-        long,
-        value_name = "T",
-        default_value_t = 1e-4,
-        allow_negative_numbers = true
-    )]
-    pub tol: f64,
     /// Also stop when the objective's relative decrease in one iteration is below E (0 = off)
     #[arg(
         long,
@@ -77,15 +54,6 @@ pub struct FlattenArgs {
         allow_negative_numbers = true
     )]
     pub energy_tol: f64,
-    /// Anderson acceleration history (0 = plain local–global iterations; 0..=50)
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().anderson_history, allow_negative_numbers = true)]
-    pub anderson: u32,
-    /// L-BFGS history (0 = off, the default; 1..=50 replaces Anderson acceleration): many
-    /// fewer iterations on hard meshes, the objective still non-increasing, but there the
-    /// final error depends on rounding (how the input is written); --tol 3e-4 is the
-    /// rendering-independent way to stop sooner
-    #[arg(long, value_name = "N", default_value_t = SolverOptions::default().lbfgs_history, allow_negative_numbers = true)]
-    pub lbfgs: u32,
     /// Print one JSON object with the results on stdout
     #[arg(long)]
     pub json: bool,
@@ -216,7 +184,7 @@ fn grain_constraints(args: &FlattenArgs) -> Result<weft::Constraints, Failure> {
         }
         (None, None) => {}
     }
-    if args.method == MethodArg::Lscm && (c.grain().is_some() || c.grain_curve().is_some()) {
+    if args.iteration.method == MethodArg::Lscm && (c.grain().is_some() || c.grain_curve().is_some()) {
         return Err(Failure::input(
             "--grain and --grain-curve need --method chebyshev or arap (lscm has no draped start)",
         ));
@@ -246,18 +214,12 @@ pub fn bundled_mesh() -> Result<PathBuf, Failure> {
 }
 
 pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
-    let options = SolverOptions {
-        method: args.method.into(),
-        max_iterations: args.max_iters,
-        stop_rule: args.stop_rule.into(),
-        tolerance: args.tol,
+    let options = args.iteration.apply(SolverOptions {
         energy_tolerance: args.energy_tol,
         shear_limit_deg: args.shear_limit,
-        anderson_history: args.anderson,
-        lbfgs_history: args.lbfgs,
         injective: !args.allow_overlap,
         ..SolverOptions::default()
-    };
+    });
     options.check().map_err(|e| Failure::from_weft(&e))?;
     let input = match &args.input {
         Some(p) => p.clone(),
@@ -276,7 +238,7 @@ pub fn run(args: &FlattenArgs) -> Result<u8, Failure> {
         path,
     }));
     output::check(&inputs, &outputs, args.json.then_some("--json"), args.force)?;
-    let mut progress = Progress::new(args.max_iters, options.method != Method::Lscm);
+    let mut progress = Progress::new(args.iteration.max_iters, options.method != Method::Lscm);
     let mut on_progress = |k, objective| {
         progress.update(k, objective);
         ControlFlow::Continue(())
