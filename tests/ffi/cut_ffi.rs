@@ -3,40 +3,17 @@
 //! user seams, bad seams naming the pair, NULL / short-buffer paths, the OBJ write-back.
 
 use crate::cut_common::*;
+use crate::ffi_common::{c_mesh, last_error};
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
 use weft::Mesh;
 
-fn last_error() -> String {
-    unsafe { CStr::from_ptr(weft_last_error_message()) }
-        .to_str()
-        .unwrap()
-        .to_owned()
-}
-
-fn handle(mesh: &Mesh) -> *mut weft_mesh {
-    let p: Vec<f64> = mesh.positions().iter().flatten().copied().collect();
-    let t: Vec<u32> = mesh.triangles().iter().flatten().copied().collect();
-    let mut out = null_mut();
-    let s = unsafe {
-        weft_mesh_new(
-            p.as_ptr(),
-            mesh.vertex_count(),
-            t.as_ptr(),
-            mesh.triangle_count(),
-            &mut out,
-        )
-    };
-    assert_eq!(s, weft_status::WEFT_OK);
-    out
-}
-
 #[test]
 fn tube_cut_and_flattened_through_the_c_api() {
     let (n, m, h) = (20, 6, 1.5);
     let tube = tube(n, m, 1.0, h);
-    let mesh = handle(&tube);
+    let mesh = c_mesh(&tube);
     assert_eq!(
         unsafe { weft_mesh_validate(mesh) },
         weft_status::WEFT_ERR_NOT_DISK
@@ -166,7 +143,7 @@ fn tube_cut_and_flattened_through_the_c_api() {
 fn user_seams_through_the_c_api() {
     let (n, m) = (10, 4);
     let tube = tube(n, m, 1.0, 1.0);
-    let mesh = handle(&tube);
+    let mesh = c_mesh(&tube);
     // Two seams: a straight generator at i = 0 (m edges) and a 2-edge slit away from the
     // boundary (rings 1 to 3 at i = 5).
     let generator: Vec<u32> = (0..=m).map(|j| (j * n) as u32).collect();

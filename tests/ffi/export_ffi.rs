@@ -4,6 +4,7 @@
 //! functions; the outline,
 //! the seam allowance and the boundary report against analytic values.
 
+use crate::ffi_common::{c_mesh, last_error};
 use std::ffi::{c_char, CString};
 use std::path::PathBuf;
 use std::process::Command;
@@ -20,29 +21,6 @@ fn tmp(name: &str) -> PathBuf {
 
 fn c_path(p: &std::path::Path) -> CString {
     CString::new(p.to_str().unwrap()).unwrap()
-}
-
-fn last_error() -> String {
-    unsafe { std::ffi::CStr::from_ptr(weft_last_error_message()) }
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn c_mesh(mesh: &Mesh) -> *mut weft_mesh {
-    let p: Vec<f64> = mesh.positions().iter().flatten().copied().collect();
-    let t: Vec<u32> = mesh.triangles().iter().flatten().copied().collect();
-    let mut out = null_mut();
-    let s = unsafe {
-        weft_mesh_new(
-            p.as_ptr(),
-            mesh.vertex_count(),
-            t.as_ptr(),
-            mesh.triangle_count(),
-            &mut out,
-        )
-    };
-    assert_eq!(s, weft_status::WEFT_OK, "{}", last_error());
-    out
 }
 
 /// A C solver of `mesh` flattened with the defaults.

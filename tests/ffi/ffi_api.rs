@@ -1,6 +1,7 @@
 //! The C ABI called directly from Rust: results bit-identical to the Rust API, the NULL /
 //! short-buffer / bad-mesh paths, cancellation and continuation, options checking.
 
+use crate::ffi_common::last_error;
 use std::ffi::{c_int, c_void, CStr};
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
@@ -29,13 +30,6 @@ fn cylinder(nx: u32, ny: u32) -> (Vec<f64>, Vec<u32>) {
         let a = 2.0 * x; // 2 radians of a unit-radius cylinder: developable
         [a.cos(), a.sin(), 1.5 * y]
     })
-}
-
-fn last_error() -> String {
-    unsafe { CStr::from_ptr(weft_last_error_message()) }
-        .to_str()
-        .unwrap()
-        .to_owned()
 }
 
 unsafe fn mesh(p: &[f64], t: &[u32]) -> *mut weft_mesh {

@@ -2,6 +2,7 @@
 //! bit; bad seams and calls out of order get statuses naming the problem and leave the
 //! outputs untouched.
 
+use crate::ffi_common::{c_mesh, last_error};
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
@@ -10,21 +11,6 @@ use weft::generate;
 
 const NX: usize = 10;
 const NY: usize = 14;
-
-fn last_error() -> String {
-    unsafe { CStr::from_ptr(weft_last_error_message()) }
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn c_mesh(mesh: &weft::Mesh) -> *mut weft_mesh {
-    let p: Vec<f64> = mesh.positions().iter().flatten().copied().collect();
-    let t: Vec<u32> = mesh.triangles().iter().flatten().copied().collect();
-    let mut out = null_mut();
-    let s = unsafe { weft_mesh_new(p.as_ptr(), p.len() / 3, t.as_ptr(), t.len() / 3, &mut out) };
-    assert_eq!(s, weft_status::WEFT_OK);
-    out
-}
 
 fn column(i: usize) -> Vec<u32> {
     (0..=NY).map(|j| generate::grid_index(NX, i, j)).collect()

@@ -11,7 +11,7 @@
 mod support;
 // Every helper under its usual name (`crate::common::X`), whether or not a file here uses it.
 #[allow(unused_imports)]
-use support::{cli_common, common, cut_common, robustness_common, temp_dir};
+use support::{cli_common, common, cut_common, ffi_common, robustness_common, temp_dir};
 
 mod conditioning_ffi;
 mod cut_ffi;

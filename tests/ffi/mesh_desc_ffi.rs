@@ -2,16 +2,10 @@
 //! 16-bit indices with a pad per face give the mesh, and the flattening, of `weft_mesh_new`
 //! on the same values converted, bit for bit; the desc's checks name the field.
 
+use crate::ffi_common::last_error;
 use std::ffi::{c_void, CStr};
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
-
-fn last_error() -> String {
-    unsafe { CStr::from_ptr(weft_last_error_message()) }
-        .to_str()
-        .unwrap()
-        .to_owned()
-}
 
 /// A host vertex: position, normal, texture coordinate (the normal and uv are never read).
 #[repr(C)]

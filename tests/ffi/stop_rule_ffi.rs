@@ -2,6 +2,7 @@
 //! bit-identical to the Rust API's with the same rule; a value that is no
 //! `weft_stop_rule` is refused, naming it.
 
+use crate::ffi_common::last_error;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
@@ -20,13 +21,6 @@ fn torus_patch() -> (Vec<f64>, Vec<u32>) {
     let p = mesh.positions().iter().flatten().copied().collect();
     let t = mesh.triangles().iter().flatten().copied().collect();
     (p, t)
-}
-
-fn last_error() -> String {
-    unsafe { CStr::from_ptr(weft_last_error_message()) }
-        .to_str()
-        .unwrap()
-        .to_owned()
 }
 
 #[test]

@@ -17,6 +17,8 @@ pub mod cli_common;
 pub mod common;
 /// Closed and tubular meshes for the cut tests, and the consistency check of a cut.
 pub mod cut_common;
+/// The C-API helpers of `tests/ffi`: the last error message, a mesh handle.
+pub mod ffi_common;
 /// The bad-input catalogue (Rust API, CLI; the C tests hold the same cases).
 pub mod robustness_common;
 /// A fresh scratch folder per test.

@@ -29,6 +29,40 @@ impl From<UnitsArg> for Units {
     }
 }
 
+/// The drawing's unit and scale, shared by `weft export` and `weft garment`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct DrawingArgs {
+    /// Drawing unit (SVG width/height, DXF $INSUNITS)
+    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
+    pub units: UnitsArg,
+    /// Drawing units per uv (mesh) unit, e.g. 1000 for a mesh in metres drawn in mm
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    pub scale: f64,
+}
+
+impl DrawingArgs {
+    pub fn svg_options(&self) -> SvgOptions {
+        SvgOptions {
+            units: self.units.into(),
+            scale: self.scale,
+            ..SvgOptions::default()
+        }
+    }
+
+    pub fn dxf_options(&self, astm: bool) -> DxfOptions {
+        DxfOptions {
+            units: self.units.into(),
+            scale: self.scale,
+            astm,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum DxfFlavorArg {
     /// Named layers (CUT_LINE, SEW_LINE, GRAIN_LINE, ISOLINES_U/V, LABELS), R12 POLYLINE
@@ -75,17 +109,8 @@ pub struct ExportArgs {
     /// Draw u- and v-isolines at spacing H (uv units) as internal lines
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub isolines: Option<f64>,
-    /// Drawing unit (SVG width/height, DXF $INSUNITS)
-    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
-    pub units: UnitsArg,
-    /// Drawing units per uv unit (e.g. 1000 for a mesh in metres drawn in mm)
-    #[arg(
-        long,
-        value_name = "S",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
-    pub scale: f64,
+    #[command(flatten)]
+    pub drawing: DrawingArgs,
     /// Piece name (labels, DXF "Piece Name:" text and block name)
     #[arg(long, value_name = "PIECE", default_value = "PIECE")]
     pub name: String,
@@ -170,11 +195,7 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
         piece.darts = weft::darts::read_dart_sides(&text)
             .map_err(|e| Failure::input(format!("{}: {}", args.input.display(), e.message)))?;
     }
-    let svg_options = SvgOptions {
-        units: args.units.into(),
-        scale: args.scale,
-        ..SvgOptions::default()
-    };
+    let svg_options = args.drawing.svg_options();
     // Every text is made before the first file is written: a drawing that fails leaves
     // no partial set of files.
     let mut texts: Vec<(&Path, &str, String)> = Vec::new();
@@ -187,11 +208,7 @@ pub fn run(args: &ExportArgs) -> Result<u8, Failure> {
         texts.push((path, "the SVG", text));
     }
     if let Some(path) = &args.dxf {
-        let dxf_options = DxfOptions {
-            units: args.units.into(),
-            scale: args.scale,
-            astm: flavor == DxfFlavor::Astm,
-        };
+        let dxf_options = args.drawing.dxf_options(flavor == DxfFlavor::Astm);
         let text = export::dxf::to_dxf_string_as(&piece, &dxf_options, flavor).map_err(weft_err)?;
         texts.push((path, "the DXF", text));
     }

@@ -4,13 +4,13 @@
 //! Everything is read, checked, solved and drawn before OUTDIR is touched: bad input
 //! (exit 2) writes nothing there.
 
-use crate::export::UnitsArg;
+use crate::export::DrawingArgs;
 use crate::output::{self, Out};
 use crate::Failure;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use weft::export::sheet::{notch_length, sheet_dxf, sheet_svg, SheetPiece};
-use weft::export::{DxfOptions, SvgOptions, Units};
+use weft::export::Units;
 use weft::garment::{notches, sheet_layout, Garment, GarmentOptions, GarmentSolution};
 use weft::{Piece, PieceOptions, SolverOptions};
 
@@ -27,17 +27,8 @@ pub struct GarmentArgs {
     /// No summary on stderr
     #[arg(short, long)]
     pub quiet: bool,
-    /// Drawing unit of the SVG and DXF
-    #[arg(long, value_enum, default_value_t = UnitsArg::Mm)]
-    pub units: UnitsArg,
-    /// Drawing units per uv (mesh) unit, e.g. 1000 for a mesh in metres drawn in mm
-    #[arg(
-        long,
-        value_name = "S",
-        default_value_t = 1.0,
-        allow_negative_numbers = true
-    )]
-    pub scale: f64,
+    #[command(flatten)]
+    pub drawing: DrawingArgs,
     /// Notch spacing along the seams in mesh units [default: 10 cm on the drawing, i.e.
     /// 100 mm / (scale · the unit in mm)]
     #[arg(long, value_name = "D", allow_negative_numbers = true)]
@@ -62,16 +53,15 @@ pub struct GarmentArgs {
 }
 
 pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
-    let units: Units = args.units.into();
-    if !(args.scale.is_finite() && args.scale > 0.0) {
+    let (units, scale): (Units, f64) = (args.drawing.units.into(), args.drawing.scale);
+    if !(scale.is_finite() && scale > 0.0) {
         return Err(Failure::input(format!(
-            "--scale must be positive and finite, got {}",
-            args.scale
+            "--scale must be positive and finite, got {scale}"
         )));
     }
     let spacing = args
         .notch_spacing
-        .unwrap_or(100.0 / (units.millimetres() * args.scale));
+        .unwrap_or(100.0 / (units.millimetres() * scale));
     if !(spacing.is_finite() && spacing > 0.0) {
         return Err(Failure::input(format!(
             "--notch-spacing must be positive and finite, got {spacing}"
@@ -129,28 +119,15 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
         let text = weft::io::obj::to_obj_string(&piece.mesh, &p.uv).map_err(weft_err)?;
         texts.push((path.clone(), text));
     }
-    let sheet = sheet_pieces(
-        &garment,
-        &solution,
-        spacing,
-        notch_length(units, args.scale),
-    )
-    .map_err(weft_err)?;
+    let sheet =
+        sheet_pieces(&garment, &solution, spacing, notch_length(units, scale)).map_err(weft_err)?;
     let title = format!("weft garment {}", args.input.display());
-    let svg_options = SvgOptions {
-        units,
-        scale: args.scale,
-        ..SvgOptions::default()
-    };
+    let svg_options = args.drawing.svg_options();
     texts.push((
         svg_path,
         sheet_svg(&sheet, &title, &svg_options).map_err(weft_err)?,
     ));
-    let dxf_options = DxfOptions {
-        units,
-        scale: args.scale,
-        astm: true,
-    };
+    let dxf_options = args.drawing.dxf_options(true);
     texts.push((dxf_path, sheet_dxf(&sheet, &dxf_options).map_err(weft_err)?));
     std::fs::create_dir_all(&args.output)
         .map_err(|e| Failure::other(format!("cannot create {}: {e}", args.output.display())))?;
