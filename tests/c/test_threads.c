@@ -4,24 +4,13 @@
  * ThreadSanitizer and run with the installed suppressions (tests/c/tsan.supp). The mesh has more
  * than 16384 faces, so the setup's parallel paths run too. */
 #include "weft.h"
+#include "check.h"
 #include "meshes.h"
 
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int failures = 0;
-
-#define CHECK(cond, ...)                                                                   \
-    do {                                                                                   \
-        if (!(cond)) {                                                                     \
-            fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond);     \
-            fprintf(stderr, __VA_ARGS__);                                                  \
-            fprintf(stderr, " [last error: %s]\n", weft_last_error_message());            \
-            ++failures;                                                                    \
-        }                                                                                  \
-    } while (0)
 
 /* Threads of this process whose name starts with `prefix` (all of them for ""). */
 static size_t thread_count_named(const char *prefix) {

@@ -2,6 +2,7 @@
  * cancellation and continuation, 8 threads bit-identical to a serial run.
  * Usage: weft_c_tests [--quick]   (--quick: smaller meshes, for valgrind). */
 #include "weft.h"
+#include "check.h"
 #include "meshes.h"
 
 #include <pthread.h>
@@ -10,18 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static int failures = 0, checks = 0, quick = 0;
-
-#define CHECK(cond, ...)                                                         \
-    do {                                                                         \
-        ++checks;                                                                \
-        if (!(cond)) {                                                           \
-            ++failures;                                                          \
-            fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                        \
-            fprintf(stderr, " [last error: %s]\n", weft_last_error_message());  \
-        }                                                                        \
-    } while (0)
+static int quick = 0;
 
 #define CHECK_STATUS(call, expected)                                             \
     do {                                                                         \
