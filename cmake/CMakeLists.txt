@@ -42,8 +42,14 @@ set(WEFT_CARGO_TARGET_DIR "${_weft_default_target}" CACHE PATH
 # file); empty = the host. Cargo then writes to <target dir>/<triple>/release.
 set(WEFT_RUST_TARGET "" CACHE STRING "Rust target triple to build libweft for (empty: the host)")
 option(WEFT_CARGO_OFFLINE "Pass --offline to cargo (vendored or pre-fetched dependencies)" OFF)
+# OFF: the cargo feature `parallel` is left out, so libweft has no rayon and starts no thread
+# (embedded targets); every call runs on the calling thread, with the same results.
+option(WEFT_PARALLEL "Build libweft with its worker pool (the cargo feature parallel)" ON)
 
 set(_cargo_args build --release --lib --no-default-features --manifest-path "${WEFT_ROOT}/Cargo.toml")
+if(WEFT_PARALLEL)
+  list(APPEND _cargo_args --features parallel)
+endif()
 set(_cargo_out "${WEFT_CARGO_TARGET_DIR}/release")
 if(WEFT_RUST_TARGET)
   list(APPEND _cargo_args --target "${WEFT_RUST_TARGET}")
@@ -118,13 +124,14 @@ if(WIN32)
   list(APPEND _staged "${WEFT_STAGE_DIR}/${_import_name}")
 endif()
 
-# The library alone: --no-default-features leaves the command-line tool's dependencies out.
+# The library alone: --no-default-features leaves the command-line tool's dependencies out
+# (and, with WEFT_PARALLEL, --features parallel puts the worker pool back).
 add_custom_target(weft_cargo ALL
   COMMAND "${CMAKE_COMMAND}" -E env "CARGO_TARGET_DIR=${WEFT_CARGO_TARGET_DIR}" "${WEFT_CARGO}" ${_cargo_args}
   ${_stage_commands}
   BYPRODUCTS ${_staged}
   WORKING_DIRECTORY "${WEFT_ROOT}"
-  COMMENT "cargo build --release --lib --no-default-features (weft ${PROJECT_VERSION})"
+  COMMENT "cargo build --release --lib --no-default-features (weft ${PROJECT_VERSION}, WEFT_PARALLEL=${WEFT_PARALLEL})"
   USES_TERMINAL)
 
 find_package(Threads REQUIRED)

@@ -6,9 +6,9 @@
 # Miri), so LSCM, the global step and Solver::step; FaceGeometry and the other rayon loops
 # (run, but too slowly to be worth it). Those run natively under ASan/UBSan/valgrind (C tests)
 # and libFuzzer+ASan (fuzz targets).
-# --no-default-features: the library without the command-line tool's dependencies (clap,
-# indicatif, plotters), which Miri would otherwise build for nothing (cold, 291 -> 245 s of
-# CPU here).
+# --no-default-features --features parallel: the library as shipped, without the
+# command-line tool's dependencies (clap, indicatif, plotters), which Miri would otherwise
+# build for nothing (cold, 291 -> 245 s of CPU here).
 # Needs nightly with the miri component; when it cannot be installed (offline), prints
 # "SKIPPED: ..." naming what is missing and exits 0.
 set -euo pipefail
@@ -33,4 +33,4 @@ cargo +nightly miri setup >/dev/null 2>&1 || skip "cargo miri setup failed (need
 target_dir=${WEFT_MIRI_TARGET_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/weft/miri-target}
 mkdir -p "$target_dir"
 MIRIFLAGS="${MIRIFLAGS:--Zmiri-strict-provenance}" \
-    cargo +nightly miri test --target-dir "$target_dir" --no-default-features --test robustness_miri
+    cargo +nightly miri test --target-dir "$target_dir" --no-default-features --features parallel --test robustness_miri

@@ -9,7 +9,7 @@
 
 use crate::linalg::Mat2;
 use crate::mesh::Mesh;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// Per-face data, `#F` entries each.
 #[derive(Debug, Clone)]

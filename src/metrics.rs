@@ -10,7 +10,7 @@
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, small, Mat2};
 use crate::mesh::Mesh;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// Fabric measures of one face.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,6 @@
 //! Issue 6, the pure-Rust core under Miri (scripts/miri.sh runs this file with
-//! `cargo +nightly miri test --no-default-features --test robustness_miri`; it also runs as
-//! a normal test).
+//! `cargo +nightly miri test --no-default-features --features parallel --test
+//! robustness_miri`; it also runs as a normal test).
 //! Covered: OBJ/OFF parsing (incl. tobj), array checks, topology and validation, the exact
 //! Chebyshev projection (the local step) on a handful of Jacobians, and the C ABI's mesh and
 //! constraint functions (pointer checks, output writes, the thread-local last error, the panic

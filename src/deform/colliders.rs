@@ -17,7 +17,7 @@ use crate::mesh::Mesh;
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// A solid the cloth may not enter.
 #[derive(Clone)]

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::linalg::{deterministic_sum, Slot, CHUNK};
 use crate::mesh::{validate_with, Mesh, ProblemKind, Topology};
 use crate::metrics::FaceMetrics;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::time::Instant;
 
 /// A deformation in progress (see the module docs).

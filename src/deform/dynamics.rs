@@ -11,7 +11,7 @@
 //! Shapes: all per-vertex arrays are `#V by 3`; `mass` has `#V` entries (0 for unused).
 
 use crate::linalg::CHUNK;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The state carried between time steps.
 #[derive(Debug, Clone)]

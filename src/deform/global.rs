@@ -18,7 +18,7 @@ use super::options::DeformerOptions;
 use crate::error::Result;
 use crate::linalg::{FixedSolve, Slot, CHUNK};
 use crate::mesh::Topology;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The factored reduced system.
 pub struct GlobalSystem {

@@ -12,7 +12,7 @@
 use super::domain::{Jacobian, UvDomain};
 use crate::geometry::{cross3, dot3, norm3, scale3, sub3};
 use crate::linalg::CHUNK;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// Unit vector along `a`, or `fallback` when `a` is zero / not finite.
 fn unit_or(a: [f64; 3], fallback: [f64; 3]) -> [f64; 3] {

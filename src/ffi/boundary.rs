@@ -78,7 +78,7 @@ fn install_hook() {
             // A panic on a rayon worker is re-raised (with its payload, without the hook) on the
             // thread that called into weft, where the boundary reports it; in a C program the
             // rayon pool is weft's own, so its workers only ever run weft code.
-            let worker = rayon::current_thread_index().is_some();
+            let worker = crate::parallel::current_thread_index().is_some();
             if !inside && !worker {
                 return previous(info);
             }
@@ -490,7 +490,7 @@ mod tests {
 
     #[test]
     fn a_panic_on_a_rayon_worker_is_caught_with_its_message() {
-        use rayon::prelude::*;
+        use crate::parallel::prelude::*;
         let status = ffi_call(|| {
             (0..64u32).into_par_iter().for_each(|i| {
                 if i == 63 {

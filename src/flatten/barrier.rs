@@ -32,7 +32,7 @@
 use super::injective::{Box2, Grid};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The area ratio below which the barrier acts: a face squeezed to a tenth of its area
 /// (or sheared to a yarn angle under 5.7° at unit yarn length).

@@ -36,7 +36,7 @@
 use crate::error::{Error, Result};
 use crate::geometry::{cross3, dot3, norm3, scale3, sub3, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 

@@ -23,7 +23,7 @@ use super::layout::{vertex_corners, AxisLayout, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
 use crate::linalg::{FixedSolve, Mat2, Slot, CHUNK, RENUMBER_FROM};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::time::Instant;
 
 /// One factorisation and the axes it serves.

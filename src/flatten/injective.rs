@@ -21,7 +21,7 @@
 //! `#V by 2`, triangles `#F by 3`, the outline one boundary loop of vertex indices.
 
 use crate::linalg::CHUNK;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The fraction of the largest safe step that is taken, t = min(1, 0.8·t_max): the value
 /// of libigl's `flip_avoiding_line_search`, SLIM's reference implementation. Any factor

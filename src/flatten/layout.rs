@@ -10,7 +10,7 @@
 use crate::constraints::Constraints;
 use crate::error::{Error, ErrorKind, Result};
 use crate::linalg::{Scalar, Slot, UpperCsc};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The slots of one axis and the values of its fixed slots.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,7 +13,7 @@ use super::chebyshev_batch::{project_batch, Batch, Settled, LANES};
 use super::options::Method;
 use crate::geometry::FaceGeometry;
 use crate::linalg::{Mat2, CHUNK};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// The per-face yarn angle carried between iterations as (cos α, sin α); NaN before the
 /// first local step.

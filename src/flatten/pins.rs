@@ -6,7 +6,7 @@ use crate::geometry::{norm3, sub3};
 use crate::linalg::breadth_first_order;
 use crate::mesh::heap::HeapItem;
 use crate::mesh::{Mesh, Topology};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::collections::BinaryHeap;
 
 /// The vertex graph with edge lengths, renumbered breadth-first so that a sweep's memory

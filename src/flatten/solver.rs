@@ -33,7 +33,7 @@ use crate::linalg::{deterministic_sum, join_if, Mat2, CHUNK, PARALLEL_SETUP_FROM
 use crate::mesh::{validate_with, Mesh, Topology};
 use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use crate::outline::{edge_crossings, outline_edges, Overlaps};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::ops::ControlFlow;
 use std::time::Instant;
 

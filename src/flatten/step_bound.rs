@@ -27,7 +27,7 @@
 //! gives the same step, bit for bit. When it fails, the exact test runs and its uv becomes
 //! the new reference.
 
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 use crate::linalg::CHUNK;
 

@@ -48,7 +48,7 @@ use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, SparseCholesky};
 use crate::mesh::Mesh;
 use crate::metrics::ErrorSummary;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::time::Instant;
 
 /// Options of [`Garment::solve`].

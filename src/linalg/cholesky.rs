@@ -30,7 +30,7 @@ use faer::sparse::linalg::SymbolicSupernodalParams;
 use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{c64, Conj, MatMut, Par, Side};
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::ops::AddAssign;
 
 /// The scalar types we factor: f64 and c64.
@@ -668,12 +668,8 @@ mod tests {
         let x: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.37).sin()).collect();
         let b = apply(&x);
         let solve = |chol: &mut SparseCholesky, threads: usize, ncols: usize, b: &[f64]| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
             let mut y = b.to_vec();
-            pool.install(|| chol.solve_in_place(&mut y, ncols)).unwrap();
+            crate::parallel::in_pool(threads, || chol.solve_in_place(&mut y, ncols)).unwrap();
             y
         };
         let two = solve(&mut chol, 2, 2, &b);
@@ -722,12 +718,8 @@ mod tests {
             MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(2, Par::Seq)).unwrap();
         triangular_solves(symbolic, values, &mut together, 2, false, &mut two_columns);
         for threads in [1, 2, 8] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
             let mut x = b.clone();
-            pool.install(|| chol.solve_in_place(&mut x, 2)).unwrap();
+            crate::parallel::in_pool(threads, || chol.solve_in_place(&mut x, 2)).unwrap();
             assert!(x
                 .iter()
                 .zip(&together)

@@ -13,7 +13,7 @@ pub use fixed_solve::{FixedSolve, Slot};
 pub use small::Mat2;
 
 use crate::parallel::install;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 
 /// Faces (or vertices) per parallel work item. Fixed, so that reductions add the same
 /// partial sums in the same order whatever the number of threads.
@@ -113,13 +113,6 @@ fn chunked_sum(len: usize, chunk_sum: impl Fn(usize) -> f64 + Sync) -> f64 {
 mod tests {
     use super::*;
 
-    fn pool(threads: usize) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("a thread pool")
-    }
-
     /// Both sides of the sequential threshold, lengths that are not multiples of 4 or of
     /// CHUNK, and a call from inside pools of 1, 2 and 8 threads: the same bits every time,
     /// and within rounding (n ε Σ|aᵢbᵢ|) of a plain left-to-right sum.
@@ -139,7 +132,7 @@ mod tests {
             let dot = deterministic_dot(&a, &b);
             let sum = deterministic_sum(len, |i| a[i] * b[i]);
             for threads in [1, 2, 8] {
-                let (d, s) = pool(threads).install(|| {
+                let (d, s) = crate::parallel::in_pool(threads, || {
                     (
                         deterministic_dot(&a, &b),
                         deterministic_sum(len, |i| a[i] * b[i]),

@@ -1,4 +1,4 @@
-//! weft's own worker pool: every parallel region of the library runs through [`install`]
+//! weft's own worker pool (the `parallel` feature): every parallel region of the library runs through [`install`]
 //! (or [`join`]), never on rayon's global pool.
 //!
 //! The reason is `fork()`. A forked child has only the thread that called `fork`; the
@@ -14,7 +14,7 @@
 //! see its thread-locals. From inside a rayon worker (a nested region, or a Rust caller that
 //! runs weft inside its own pool with `ThreadPool::install`) a region runs on that pool.
 //!
-//! The thread count is [`set_threads`]' (0, the default: `RAYON_NUM_THREADS`, else the
+//! The thread count is [`set_threads`](super::set_threads)' (0, the default: `RAYON_NUM_THREADS`, else the
 //! available parallelism). A changed count builds a new pool on the next region; the old
 //! one is dropped once the calls still running on it return. A count of one means the
 //! calling thread only: each calling thread gets a pool of its own that has no worker
@@ -22,18 +22,10 @@
 //! worker, so every parallel iterator and join runs inline on it. Results never depend on
 //! the count: every reduction adds fixed chunks in a fixed order.
 
-use crate::error::{Error, Result};
+use super::requested;
 use rayon::ThreadPool;
 use std::cell::{Cell, RefCell};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
-
-/// The largest count [`set_threads`] accepts: far beyond any machine weft runs on, low
-/// enough that a garbage value is refused before threads are spawned for it.
-pub const MAX_THREADS: usize = 4096;
-
-/// The requested thread count; 0 = automatic.
-static THREADS: AtomicUsize = AtomicUsize::new(0);
 
 /// The shared pool, the process that built it and the count it was built for.
 struct Slot {
@@ -55,24 +47,10 @@ thread_local! {
     static IN_CALLER_POOL: Cell<bool> = const { Cell::new(false) };
 }
 
-/// Sets the number of threads weft computes with, for every later call in this process:
-/// 0 = automatic (`RAYON_NUM_THREADS`, else one per available core), 1 = the calling thread
-/// only (no worker thread is started), n = a pool of n workers. Calls already running finish
-/// with the count they started with. Results are bit-identical for every count.
-pub fn set_threads(threads: usize) -> Result<()> {
-    if threads > MAX_THREADS {
-        return Err(Error::invalid_argument(format!(
-            "thread count {threads} is above the limit of {MAX_THREADS} (0 = automatic)"
-        )));
-    }
-    THREADS.store(threads, Ordering::SeqCst);
-    Ok(())
-}
-
-/// The number of threads the next call computes with (the count [`set_threads`] was given,
-/// or for 0 the automatic one).
+/// The number of threads the next call computes with (the count
+/// [`set_threads`](super::set_threads) was given, or for 0 the automatic one).
 pub fn threads() -> usize {
-    match THREADS.load(Ordering::SeqCst) {
+    match requested() {
         0 => automatic_threads(),
         n => n,
     }
@@ -96,10 +74,27 @@ pub fn install<R: Send>(op: impl FnOnce() -> R + Send) -> R {
     if rayon::current_thread_index().is_some() && !in_caller_pool {
         return op();
     }
-    match THREADS.load(Ordering::SeqCst) {
+    match requested() {
         1 => caller_pool().install(op),
         n => shared_pool(n).install(op),
     }
+}
+
+/// The index of the current thread in the rayon pool it is a worker of (weft's or a
+/// caller's), `None` on any other thread.
+pub fn current_thread_index() -> Option<usize> {
+    rayon::current_thread_index()
+}
+
+/// `op` in a pool of its own of `threads` workers, as a Rust caller running weft inside
+/// its own pool would: for the tests that compare results across thread counts.
+#[cfg(test)]
+pub fn in_pool<R: Send>(threads: usize, op: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool")
+        .install(op)
 }
 
 /// `rayon::join(a, b)` on weft's pool.
@@ -181,6 +176,7 @@ fn build(threads: usize) -> ThreadPool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::parallel::{set_threads, MAX_THREADS};
 
     /// The regions run on weft's pool: its workers are named, rayon's global ones are not.
     #[test]

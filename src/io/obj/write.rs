@@ -18,7 +18,7 @@
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use rayon::prelude::*;
+use crate::parallel::prelude::*;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# weft without the `parallel` feature: builds the library with no rayon at all (checked in
+# the dependency tree) and compares what it computes with the default, multi-threaded build,
+# bit for bit: examples/build_bits.rs prints a hash of every stage's floats (flatten, grain
+# flatten, metrics, isolines, OBJ text, deformer, garment) and the two outputs must be equal.
+#
+# The parallel run uses the features of the test command's Rust test step (`--features
+# bench`), whose build of the example it reuses; the serial one rebuilds weft alone.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+out=target/serial-bits
+mkdir -p "$out"
+
+rayon_crates=$(cargo tree --no-default-features -e normal --prefix none | grep -c '^rayon' || true)
+if [ "$rayon_crates" -ne 0 ]; then
+    echo "the build without the parallel feature still depends on rayon:" >&2
+    cargo tree --no-default-features -e normal -i rayon >&2 || true
+    exit 1
+fi
+echo "no rayon without the parallel feature"
+
+cargo run --quiet --release --features bench --example build_bits > "$out/parallel.txt"
+cargo run --quiet --release --no-default-features --features test-meshes --example build_bits \
+    > "$out/serial.txt"
+if ! cmp -s "$out/parallel.txt" "$out/serial.txt"; then
+    echo "the serial build computes other bits than the parallel one:" >&2
+    diff "$out/parallel.txt" "$out/serial.txt" >&2 || true
+    exit 1
+fi
+cat "$out/serial.txt"
+echo "serial build: the bits of the parallel build ($(wc -l < "$out/serial.txt") stages)"
