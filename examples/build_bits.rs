@@ -39,9 +39,9 @@ impl Bits {
         self.words += 1;
     }
 
-    fn floats<'a>(mut self, xs: impl IntoIterator<Item = &'a f64>) -> Self {
+    fn floats<X: std::borrow::Borrow<f64>>(mut self, xs: impl IntoIterator<Item = X>) -> Self {
         for x in xs {
-            self.word(x.to_bits());
+            self.word(x.borrow().to_bits());
         }
         self
     }
@@ -52,6 +52,8 @@ impl Bits {
 }
 
 fn main() {
+    // Accepted by both builds; the serial one computes on the calling thread regardless.
+    weft::set_threads(2).expect("a valid count");
     // 18240 faces, cut open to a disk.
     let sphere = generate::hemisphere(48, 1.0);
     let cut = weft::cut_to_disk(&sphere).expect("a disk");
@@ -69,12 +71,16 @@ fn main() {
     bits.line("flatten uv");
     let metrics = solver.face_metrics();
     Bits::new()
-        .floats(metrics.iter().flat_map(|m| [m.error, m.stretch_u, m.stretch_v, m.yarn_angle]))
+        .floats(
+            metrics
+                .iter()
+                .flat_map(|m| [m.error, m.stretch_u, m.stretch_v, m.yarn_angle]),
+        )
         .floats(solver.objective_history())
         .line("face metrics, objective history");
 
     let mut grain = Constraints::new();
-    grain.set_grain([0.0, 0.0, 1.0], None);
+    grain.set_grain([1.0, 0.0, 0.0], None);
     let mut solver = Solver::new(piece, &grain, &options).expect("valid");
     solver.flatten().expect("flattens along the grain");
     Bits::new()
@@ -95,6 +101,12 @@ fn main() {
         text.word(u64::from_le_bytes(word));
     }
     text.line("OBJ text");
+    // 1.5 MB: read by two threads side by side in the parallel build, one after the other
+    // in the serial one.
+    let read = weft::io::read_obj_str(&obj).expect("reads back");
+    Bits::new()
+        .floats(read.positions().iter().flatten())
+        .line("OBJ read back");
 
     let deform = DeformerOptions {
         gravity: [0.0, 0.0, -9.81],
@@ -114,7 +126,8 @@ fn main() {
 
     // Two pieces sewn side by side (the garment solver runs the pieces in parallel).
     let (nx, ny) = (16, 24);
-    let column = |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
+    let column =
+        |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
     let [front, back] = generate::bodice_tube(nx, ny);
     let mut garment = Garment::new();
     let y = Some(Grain {
@@ -136,6 +149,9 @@ fn main() {
         .floats(&solution.objective_history)
         .line("garment uv");
 
-    // To stderr: differs between the builds by design.
-    eprintln!("weft computed with {} thread(s)", weft::threads());
+    // To stderr, for scripts/serial-bits.sh: these differ between the builds by design.
+    eprintln!("weft::threads() = {}", weft::threads());
+    if let Ok(tasks) = std::fs::read_dir("/proc/self/task") {
+        eprintln!("threads in this process = {}", tasks.count());
+    }
 }

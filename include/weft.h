@@ -52,6 +52,9 @@
  *   256 KiB or more. Every call returns only once that work is done, and results do not
  *   depend on the number of threads. Beside a host's own pool (TBB, OpenMP) set a count
  *   that leaves it room, or 1.
+ *   A library built without the cargo feature `parallel` (CMake -DWEFT_PARALLEL=OFF)
+ *   starts no thread at all: every call runs on the calling thread with the same results,
+ *   weft_set_threads accepts any count up to 4096 and changes nothing, weft_threads() is 1.
  * - fork(): a forked child may call weft, also when the parent already has (a server that
  *   forks workers, Python multiprocessing with the "fork" start method). The pool's threads
  *   do not survive a fork, so the child's first call that needs them starts a pool of its

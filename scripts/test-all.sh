@@ -13,7 +13,8 @@
 #    shipped, without the test-only features that make internals public);
 # 5. the Python test dependencies (pip, tests/requirements.txt);
 # 6. cargo test --release --no-fail-fast --features bench (every test binary runs even after
-#    a failure; the feature adds weft-bench and its tests);
+#    a failure; the feature adds weft-bench and its tests), then bash scripts/serial-bits.sh
+#    (the library without the `parallel` feature: no rayon, and the default build's bits);
 # 7. bash tests/c/run.sh (the C ABI: ctest, ASan+UBSan, TSan suppressions, valgrind,
 #    install/consumer with --strip and pkg-config; without tests/cpp, which step 8 runs);
 # 8. bash tests/cpp/run.sh (C++ with OpenMesh, compared against CGAL's parameterizations);
@@ -143,6 +144,8 @@ step "clippy (library and weft as shipped)" cargo clippy -- -D warnings
 # ezdxf reads our DXF back in tests/integration/export.rs (a reader not written here).
 step "python test deps" python3 -m pip install --quiet -r tests/requirements.txt
 step "rust tests" cargo test --release --no-fail-fast --features bench
+# Reuses the example that step built; rebuilds weft alone without the feature.
+step "serial build (no rayon): the parallel build's bits" bash scripts/serial-bits.sh
 
 # --- 7.-9. C, C++, Python -------------------------------------------------------------------
 if [ -f tests/c/run.sh ]; then

@@ -14,10 +14,10 @@ use crate::error::{Error, Result};
 use crate::geometry::{dot3, norm3, scale3, sub3};
 use crate::linalg::CHUNK;
 use crate::mesh::Mesh;
+use crate::parallel::prelude::*;
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{TriMesh, TriMeshFlags};
-use crate::parallel::prelude::*;
 
 /// A solid the cloth may not enter.
 #[derive(Clone)]

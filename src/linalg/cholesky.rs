@@ -16,6 +16,7 @@
 
 use crate::error::{Error, Result};
 use crate::fallible::{ensure_available, out_of_memory, try_vec};
+use crate::parallel::prelude::*;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::PermRef;
@@ -30,7 +31,6 @@ use faer::sparse::linalg::SymbolicSupernodalParams;
 use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{c64, Conj, MatMut, Par, Side};
-use crate::parallel::prelude::*;
 use std::ops::AddAssign;
 
 /// The scalar types we factor: f64 and c64.

@@ -89,7 +89,10 @@ impl<I: Iterator> Serial<I> {
     }
 
     /// rayon's `reduce`: `identity()` combined with every item in order.
-    pub fn reduce<ID: Fn() -> I::Item + Sync + Send, F: Fn(I::Item, I::Item) -> I::Item + Sync + Send>(
+    pub fn reduce<
+        ID: Fn() -> I::Item + Sync + Send,
+        F: Fn(I::Item, I::Item) -> I::Item + Sync + Send,
+    >(
         self,
         identity: ID,
         op: F,
@@ -175,7 +178,63 @@ impl<T> ParallelSliceMut<T> for [T] {
 /// The names rayon's prelude brings in that weft's code uses.
 pub mod prelude {
     pub use super::{
-        IntoParallelIterator, IntoParallelRefIterator, IntoParallelRefMutIterator,
-        ParallelSlice, ParallelSliceMut,
+        IntoParallelIterator, IntoParallelRefIterator, IntoParallelRefMutIterator, ParallelSlice,
+        ParallelSliceMut,
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::prelude::*;
+    use super::*;
+
+    #[test]
+    fn regions_run_on_the_calling_thread_in_order() {
+        let caller = std::thread::current().id();
+        let order = std::sync::Mutex::new(Vec::new());
+        let (a, b) = join(
+            || {
+                order.lock().unwrap().push('a');
+                std::thread::current().id()
+            },
+            || {
+                order.lock().unwrap().push('b');
+                std::thread::current().id()
+            },
+        );
+        assert_eq!((a, b), (caller, caller));
+        assert_eq!(*order.lock().unwrap(), ['a', 'b']);
+        assert_eq!(install(|| std::thread::current().id()), caller);
+        assert_eq!(current_thread_index(), None);
+        crate::parallel::set_threads(3).expect("a valid count");
+        assert_eq!(threads(), 1, "any count runs on the calling thread");
+        assert!(crate::parallel::set_threads(crate::parallel::MAX_THREADS + 1).is_err());
+    }
+
+    /// The adapters keep rayon's order: zip, enumerate, chunks and collect line up item by
+    /// item, and reduce starts from the identity.
+    #[test]
+    fn adapters_keep_the_order_of_the_items() {
+        let a: Vec<u32> = (0..10).collect();
+        let mut b = vec![0u32; 10];
+        b.par_chunks_mut(3)
+            .zip(a.par_chunks(3))
+            .enumerate()
+            .for_each(|(c, (out, inp))| {
+                for (o, i) in out.iter_mut().zip(inp) {
+                    *o = 100 * c as u32 + i;
+                }
+            });
+        assert_eq!(b, [0, 1, 2, 103, 104, 105, 206, 207, 208, 309]);
+        let pairs: Vec<(u32, u32)> = a
+            .par_iter()
+            .map(|&x| x)
+            .zip(b.par_iter_mut().map(|y| *y))
+            .collect();
+        assert_eq!(pairs[4], (4, 104));
+        let flat: Vec<u32> = (0..3u32).into_par_iter().flat_map_iter(|i| 0..i).collect();
+        assert_eq!(flat, [0, 0, 1]);
+        assert_eq!((1..5u32).into_par_iter().reduce(|| 10, |x, y| x * y), 240);
+        assert_eq!(a.par_iter().sum::<u32>(), 45);
+    }
 }

@@ -196,10 +196,11 @@ const OBJ_KEYWORDS: &[&str] = &[
 /// by side (see `chunk_pipe`): the ordering polygon needs the number of vertices up front,
 /// which a quick count of `v` lines gives. When that count disagrees with the scan's
 /// (blanks other than ASCII ones around a `v`), or no thread can be started, or the text
-/// is short, the two passes run one after the other. A scan error comes first; tobj's
+/// is short, or weft is built without the `parallel` feature (which starts no thread), the
+/// two passes run one after the other. A scan error comes first; tobj's
 /// result is returned as is for the caller to rank.
 fn scan_and_load(text: &str) -> Result<(ObjScan, Result<tobj::Mesh>)> {
-    if text.len() >= PIPE_FROM_BYTES {
+    if cfg!(feature = "parallel") && text.len() >= PIPE_FROM_BYTES {
         let expected = count_vertex_statements(text);
         let piped = chunk_pipe::pipe(
             ordering_polygon(expected),
