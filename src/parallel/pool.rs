@@ -268,7 +268,7 @@ mod tests {
     #[test]
     fn no_region_uses_rayons_global_pool() {
         run_in_child(
-            "parallel::tests::pipeline_with_a_dead_global_pool",
+            "parallel::pool::tests::pipeline_with_a_dead_global_pool",
             DEAD_GLOBAL_POOL,
         );
     }
@@ -280,7 +280,7 @@ mod tests {
     #[test]
     fn thread_counts_give_the_same_bits() {
         run_in_child(
-            "parallel::tests::thread_counts_in_a_process_of_their_own",
+            "parallel::pool::tests::thread_counts_in_a_process_of_their_own",
             THREAD_COUNTS,
         );
     }
