@@ -23,6 +23,15 @@ echo "no rayon without the parallel feature"
 
 cargo run --quiet --release --features bench --example build_bits \
     > "$out/parallel.txt" 2> "$out/parallel.err"
+# Code only the parallel build uses shows up as warnings here (clippy -D warnings runs on the
+# default build only): they fail the step.
+cargo build --quiet --release --no-default-features --features test-meshes --example build_bits \
+    2> "$out/serial-build.log" || { cat "$out/serial-build.log" >&2; exit 1; }
+if grep -q '^warning' "$out/serial-build.log"; then
+    cat "$out/serial-build.log" >&2
+    echo "the build without the parallel feature has warnings" >&2
+    exit 1
+fi
 cargo run --quiet --release --no-default-features --features test-meshes --example build_bits \
     > "$out/serial.txt" 2> "$out/serial.err"
 cat "$out/parallel.err" "$out/serial.err"
