@@ -10,6 +10,9 @@
 //! generated pieces along their natural axis.
 
 use std::time::Instant;
+#[path = "../tests/support/principal_axis.rs"]
+mod principal_axis;
+use principal_axis::principal_axis;
 use weft::{generate, Constraints, Mesh, Solver, SolverOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -17,32 +20,6 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The largest-variance direction of the vertex positions (power iteration).
-fn principal_axis(mesh: &Mesh) -> [f64; 3] {
-    let p = mesh.positions();
-    let n = p.len() as f64;
-    let mut c = [0.0; 3];
-    for q in p {
-        (0..3).for_each(|k| c[k] += q[k] / n);
-    }
-    let mut m = [[0.0; 3]; 3];
-    for q in p {
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += (q[i] - c[i]) * (q[j] - c[j]);
-            }
-        }
-    }
-    let mut v = [1.0, 0.7, 0.3];
-    for _ in 0..200 {
-        let w: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
-            .collect();
-        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        v = [w[0] / l, w[1] / l, w[2] / l];
-    }
-    v
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

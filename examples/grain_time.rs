@@ -5,11 +5,17 @@
 //!
 //! ```text
 //! cargo run --release --example grain_time -- [--shared DIR] [--runs N] [--history]
+//!     [--only NAME] [--anderson M]
 //! ```
 //! `--history` also prints the objective after every iteration of the last run of each
 //! (per unit area, relative to the final one) at iterations 0, 10, 20, ….
+//! `--only` keeps the pieces whose name starts with NAME; `--anderson` sets the Anderson
+//! history length of both runs (default: the solver's).
 
 use std::time::Instant;
+#[path = "../tests/support/principal_axis.rs"]
+mod principal_axis;
+use principal_axis::principal_axis;
 use weft::{generate, Constraints, Mesh, Solver, SolverOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -55,7 +61,10 @@ fn main() {
          local s | global s | error_avg | angle ° |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let options = SolverOptions::default();
+    let mut options = SolverOptions::default();
+    if let Some(m) = value("--anderson") {
+        options.anderson_history = m.parse().expect("--anderson M");
+    }
     for (name, mesh, axis) in &pieces {
         let mut with = Constraints::new();
         with.set_grain(*axis, None);
@@ -109,32 +118,4 @@ fn main() {
             }
         }
     }
-}
-
-/// The largest-variance direction of the vertex positions (power iteration), as
-/// `grain_bench` takes it.
-fn principal_axis(mesh: &Mesh) -> [f64; 3] {
-    let p = mesh.positions();
-    let n = p.len() as f64;
-    let mut c = [0.0; 3];
-    for q in p {
-        (0..3).for_each(|k| c[k] += q[k] / n);
-    }
-    let mut m = [[0.0; 3]; 3];
-    for q in p {
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += (q[i] - c[i]) * (q[j] - c[j]);
-            }
-        }
-    }
-    let mut v = [1.0, 0.7, 0.3];
-    for _ in 0..200 {
-        let w: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
-            .collect();
-        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        v = [w[0] / l, w[1] / l, w[2] / l];
-    }
-    v
 }

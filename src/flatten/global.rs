@@ -3,7 +3,11 @@
 //!
 //! u and v decouple into two Poisson problems with the cotangent Laplacian. Each axis is
 //! reduced by its constraint layout; when both layouts agree (always, without
-//! constraints) one factorisation serves both with a 2-column solve. Factored once per
+//! constraints) one factorisation serves both with a 2-column solve. A grain line adds its
+//! penalty to the v system only; with one layout for both axes that is a low-rank update
+//! E C Eᵀ of the shared matrix on the line's few vertices, solved by the
+//! Sherman–Morrison–Woodbury identity (`linalg::woodbury`): the one factor and its
+//! 2-column solve for u and v, then a rank-k correction of v. Factored once per
 //! constraint set; each call is a gather of the right-hand side, the triangular solves
 //! and a write-back, with no allocation (every buffer, partial sums included, is kept
 //! between calls).
@@ -22,7 +26,8 @@ use super::grain_line::GrainLine;
 use super::layout::{vertex_corners, AxisLayout, Unknowns};
 use crate::error::Result;
 use crate::geometry::FaceGeometry;
-use crate::linalg::{FixedSolve, Mat2, Slot, CHUNK, RENUMBER_FROM};
+use crate::linalg::fixed_solve::Coupling;
+use crate::linalg::{FixedSolve, LowRankUpdate, Mat2, Slot, CHUNK, RENUMBER_FROM};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -38,6 +43,15 @@ struct Block {
     /// with this block's vertices in elimination order: its right-hand side is gathered
     /// straight into elimination order and the solve skips both permutations.
     permuted: bool,
+    /// The grain line's penalty as a low-rank update of the v column (the second).
+    grain: Option<GrainUpdate>,
+}
+
+/// A grain line's penalty on a block serving both axes: the Woodbury correction and the
+/// penalty's couplings to fixed values, rows in the block's numbering.
+struct GrainUpdate {
+    update: LowRankUpdate,
+    coupling: Vec<Coupling>,
 }
 
 /// Seconds spent per pass over all [`GlobalStep::solve`] calls (for benchmarks).
@@ -100,7 +114,8 @@ impl GlobalStep {
     }
 
     /// [`new`](Self::new) with a grain line's penalty added to the v system (see
-    /// `grain_line`); u and v then have their own factorisations.
+    /// `grain_line`). When u and v share their layout, the penalty is a Woodbury update of
+    /// the shared factor; else it is assembled into v's own factorisation.
     pub fn with_grain_line(
         geometry: &FaceGeometry,
         triangles: &[[u32; 3]],
@@ -108,17 +123,32 @@ impl GlobalStep {
         vertex_order: Option<&[u32]>,
         grain_line: Option<&GrainLine>,
     ) -> Result<GlobalStep> {
+        GlobalStep::build(geometry, triangles, layouts, vertex_order, grain_line, true)
+    }
+
+    /// [`with_grain_line`](Self::with_grain_line); without `woodbury` a grain line always
+    /// gets v its own factorisation (the tests' reference).
+    fn build(
+        geometry: &FaceGeometry,
+        triangles: &[[u32; 3]],
+        layouts: [AxisLayout; 2],
+        vertex_order: Option<&[u32]>,
+        grain_line: Option<&GrainLine>,
+        woodbury: bool,
+    ) -> Result<GlobalStep> {
         let n = layouts[0].slots.len();
         let (vertex_ptr, corners) = vertex_corners(n, triangles);
         let corners_of =
             |v: u32| &corners[vertex_ptr[v as usize] as usize..vertex_ptr[v as usize + 1] as usize];
         let grain_line = grain_line.filter(|l| !l.is_empty());
-        let groups: Vec<Vec<usize>> =
-            if layouts[0].slots == layouts[1].slots && grain_line.is_none() {
-                vec![vec![0, 1]]
-            } else {
-                vec![vec![0], vec![1]]
-            };
+        let shared = layouts[0].slots == layouts[1].slots;
+        let low_rank_line = grain_line.filter(|_| shared && woodbury);
+        let assembled_line = grain_line.filter(|_| low_rank_line.is_none());
+        let groups: Vec<Vec<usize>> = if shared && assembled_line.is_none() {
+            vec![vec![0, 1]]
+        } else {
+            vec![vec![0], vec![1]]
+        };
         let mut blocks = Vec::new();
         let mut gather_order = Vec::new();
         for axes in groups {
@@ -128,7 +158,7 @@ impl GlobalStep {
                 unknowns.assemble(triangles, corners_of, |t, [_, i], [_, j]| {
                     let g = &geometry.grad[t];
                     let laplacian = geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
-                    Some(match grain_line {
+                    Some(match assembled_line {
                         Some(line) if axes == [1] => laplacian + line.entry(t, i, j),
                         _ => laplacian,
                     })
@@ -152,19 +182,39 @@ impl GlobalStep {
             let kappa = condition_lower_bound(solve.factor_mut(), largest);
             check_condition(kappa, system, geometry)?;
             let permuted = blocks.is_empty() && single_vertex;
+            // The row of each free slot in this block's right-hand sides.
+            let mut row_of_slot: Vec<u32> = (0..layout.free_count as u32).collect();
             if permuted {
-                gather_order = solve
-                    .rows_in_elimination_order()
+                let order = solve.rows_in_elimination_order();
+                for (k, &u) in order.iter().enumerate() {
+                    row_of_slot[u as usize] = k as u32;
+                }
+                gather_order = order
                     .iter()
                     .map(|&u| unknowns.vertices(u as usize)[0])
                     .collect();
             }
+            let grain = match low_rank_line {
+                Some(line) if axes.len() == 2 => {
+                    let (slots, c, coupling) = line.on_slots(triangles, &layout.slots);
+                    let rows = slots.iter().map(|&i| row_of_slot[i as usize]).collect();
+                    let m = layout.free_count;
+                    let update = LowRankUpdate::new(m, rows, &c, |x| solve.solve_in_place(x, 1))?;
+                    let coupling = coupling
+                        .into_iter()
+                        .map(|(i, f, w)| (row_of_slot[i as usize], f, w))
+                        .collect();
+                    Some(GrainUpdate { update, coupling })
+                }
+                _ => None,
+            };
             let rhs = vec![0.0; layout.free_count * axes.len()];
             blocks.push(Block {
                 solve,
                 axes,
                 rhs,
                 permuted,
+                grain,
             });
         }
         let mut position = vec![u32::MAX; n];
@@ -384,6 +434,13 @@ impl GlobalStep {
                 .apply_fixed(&mut block.rhs, axes.len(), |f, col| {
                     layouts[axes[col]].fixed_values[f as usize]
                 });
+            if let Some(grain) = &block.grain {
+                let fixed = &layouts[1].fixed_values;
+                let v = &mut block.rhs[m..2 * m];
+                for &(row, f, w) in &grain.coupling {
+                    v[row as usize] -= w * fixed[f as usize];
+                }
+            }
         }
         if let (Some(r), Some(request)) = (&residual_gather, gradient.as_mut()) {
             // The few positions past the fused passes: pins, the translation anchor (its
@@ -415,6 +472,10 @@ impl GlobalStep {
             block
                 .solve
                 .solve_in_place(&mut block.rhs, block.axes.len())?;
+            if let Some(grain) = &mut block.grain {
+                let m = block.rhs.len() / 2;
+                grain.update.correct(&mut block.rhs[m..]);
+            }
         }
         self.timings.solve += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
@@ -553,5 +614,125 @@ impl Gather<'_> {
             acc[1] += a * (y[2] * g0 + y[3] * g1);
         }
         acc
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constraints::Constraints;
+    use crate::generate;
+    use nalgebra::{DMatrix, SymmetricEigen};
+
+    fn condition(a: &DMatrix<f64>) -> f64 {
+        let e = SymmetricEigen::new(a.clone()).eigenvalues;
+        let (l, h) = e
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+        h / l
+    }
+
+    /// The Woodbury global step against v's own factorisation of the Laplacian plus the
+    /// penalty, on a saddle with a stiff grain-like line of three faces around a pinned
+    /// vertex (so the penalty also couples to a fixed value). The tolerance is the one
+    /// derived in `linalg::woodbury`'s test, 8 ε (κ(A_v) + (κ(A) (‖x‖ + ‖Z t‖) + κ(S)
+    /// ‖Z t‖) / ‖x_v‖), with x the solve without the line (A⁻¹ r up to the coupling) and
+    /// Z t ≈ x − x_v; u, untouched by the line, agrees to the rounding of a 2-column solve
+    /// against a 1-column one, within the same bound with κ(A).
+    #[test]
+    fn the_woodbury_update_matches_the_separate_v_factor() {
+        let mesh = generate::saddle(14, 1.0, 0.6);
+        let triangles = mesh.triangles();
+        let geometry = FaceGeometry::new(&mesh);
+        let n = mesh.vertex_count();
+        let centre = (n / 2) as u32;
+        let line_faces: Vec<u32> = (0..triangles.len() as u32)
+            .filter(|&t| triangles[t as usize].contains(&centre))
+            .take(3)
+            .collect();
+        assert_eq!(line_faces.len(), 3);
+        let line = GrainLine::from_forms(
+            line_faces
+                .iter()
+                .map(|&t| {
+                    let c = geometry.grad[t as usize].map(|g| 0.8 * g[0] + 0.6 * g[1]);
+                    let w = 1e4 * geometry.area[t as usize];
+                    let form = std::array::from_fn(|i| std::array::from_fn(|j| w * c[i] * c[j]));
+                    (t, form)
+                })
+                .collect(),
+        );
+        let mut constraints = Constraints::new();
+        constraints.pin_uv(centre, 0.1, -0.2);
+        let referenced = vec![true; n];
+        let layouts = || {
+            [0, 1].map(|axis| AxisLayout::new(axis, &referenced, &constraints, &[], 0).unwrap())
+        };
+        let targets: Vec<Mat2> = (0..triangles.len())
+            .map(|t| {
+                let (a, b) = ((t as f64 * 0.37).sin(), (t as f64 * 0.11).cos());
+                [1.0 + 0.1 * a, 0.05 * b, -0.05 * b, 1.0 - 0.1 * a]
+            })
+            .collect();
+        let solve = |line: Option<&GrainLine>, woodbury: bool| {
+            let mut step =
+                GlobalStep::build(&geometry, triangles, layouts(), None, line, woodbury).unwrap();
+            let mut uv = vec![[0.0; 2]; n];
+            step.solve(&targets, &mut uv, None).unwrap();
+            (step, uv)
+        };
+        let (woodbury_step, woodbury) = solve(Some(&line), true);
+        let (separate_step, separate) = solve(Some(&line), false);
+        let (_, plain) = solve(None, true);
+        assert_eq!(woodbury_step.blocks.len(), 1);
+        assert!(woodbury_step.blocks[0].permuted);
+        assert_eq!(separate_step.blocks.len(), 2);
+        let kappa_s = woodbury_step.blocks[0]
+            .grain
+            .as_ref()
+            .unwrap()
+            .update
+            .capacitance_condition();
+
+        let layout = &layouts()[1];
+        let m = layout.free_count;
+        let mut a = DMatrix::<f64>::zeros(m, m);
+        let mut a_v = DMatrix::<f64>::zeros(m, m);
+        for (t, tri) in triangles.iter().enumerate() {
+            let g = &geometry.grad[t];
+            for i in 0..3 {
+                for j in 0..3 {
+                    if let (Slot::Free(p), Slot::Free(q)) =
+                        (layout.slots[tri[i] as usize], layout.slots[tri[j] as usize])
+                    {
+                        let l = geometry.area[t] * (g[i][0] * g[j][0] + g[i][1] * g[j][1]);
+                        a[(p as usize, q as usize)] += l;
+                        a_v[(p as usize, q as usize)] += l + line.entry(t, i, j);
+                    }
+                }
+            }
+        }
+        let (kappa_a, kappa_v) = (condition(&a), condition(&a_v));
+        let norm = |uv: &[[f64; 2]], axis: usize, other: Option<&[[f64; 2]]>| {
+            let d = |k: usize| uv[k][axis] - other.map_or(0.0, |o| o[k][axis]);
+            (0..n).map(|k| d(k) * d(k)).sum::<f64>().sqrt()
+        };
+        let eps = f64::EPSILON;
+        let x = norm(&plain, 1, None);
+        let x_v = norm(&separate, 1, None);
+        let zt = norm(&plain, 1, Some(&woodbury));
+        let tolerance = 8.0 * eps * (kappa_v + (kappa_a * (x + zt) + kappa_s * zt) / x_v);
+        let relative = norm(&woodbury, 1, Some(&separate)) / x_v;
+        assert!(
+            relative <= tolerance,
+            "v: relative difference {relative:e} above {tolerance:e} \
+             (κ(A) {kappa_a:e}, κ(A_v) {kappa_v:e}, κ(S) {kappa_s:e})"
+        );
+        // The line is stiff: v moved by far more than the tolerance.
+        assert!(zt / x_v > 1e3 * tolerance, "{}", zt / x_v);
+        let relative_u = norm(&woodbury, 0, Some(&separate)) / norm(&separate, 0, None);
+        assert!(relative_u <= 16.0 * eps * kappa_a, "u: {relative_u:e}");
+        // The pinned vertex keeps its value in both.
+        assert_eq!(woodbury[centre as usize], [0.1, -0.2]);
     }
 }

@@ -15,11 +15,15 @@
 //! `w (Σ_k v_k ∇φ_k·τ)²`, `w = GRAIN_LINE_WEIGHT · ℓ · h`, i.e. `GRAIN_LINE_WEIGHT` times
 //! the face's own Laplacian stiffness along τ. Each term couples only the three vertices of
 //! one face, so the v system keeps the sparsity of the Laplacian and is factored once, like
-//! every other constraint. The loop minimises the objective plus this term, which is part
-//! of the reported objective; both steps still never increase the sum.
+//! every other constraint; when u and v share their layout the term is a low-rank update
+//! of the shared factor instead ([`GrainLine::on_slots`], `linalg::woodbury`). The loop
+//! minimises the objective plus this term, which is part of the reported objective; both
+//! steps still never increase the sum.
 
 use super::drape::{self, Seed};
 use crate::geometry::{dot3, norm3, sub3, FaceGeometry};
+use crate::linalg::fixed_solve::Coupling;
+use crate::linalg::Slot;
 use crate::mesh::{Mesh, Topology};
 
 /// Chords of the generator each way from the grain vertex that carry the penalty. One is
@@ -112,6 +116,56 @@ impl GrainLine {
             Ok(k) => self.forms[k][i][j],
             Err(_) => 0.0,
         }
+    }
+
+    /// The penalty as a quadratic form on the slots of a v layout: the free slots it
+    /// touches (`k`, in order of first appearance, faces ascending), its `k by k` matrix
+    /// on them (row-major) and its couplings `(free slot, fixed slot, entry)` to the fixed
+    /// slots (the right-hand side of the free slot loses entry times the fixed value), in
+    /// face order. Corners on one slot (a yarn line) add into one unknown, as in the
+    /// global step's assembly.
+    pub fn on_slots(
+        &self,
+        triangles: &[[u32; 3]],
+        slots: &[Slot],
+    ) -> (Vec<u32>, Vec<f64>, Vec<Coupling>) {
+        let mut free: Vec<u32> = Vec::new();
+        for &f in &self.faces {
+            for v in triangles[f as usize] {
+                if let Slot::Free(i) = slots[v as usize] {
+                    if !free.contains(&i) {
+                        free.push(i);
+                    }
+                }
+            }
+        }
+        let k = free.len();
+        let index = |i: u32| free.iter().position(|&x| x == i).expect("a touched slot");
+        let mut matrix = vec![0.0; k * k];
+        let mut coupling = Vec::new();
+        for (&f, form) in self.faces.iter().zip(&self.forms) {
+            let t = triangles[f as usize];
+            for a in 0..3 {
+                for b in 0..3 {
+                    match (slots[t[a] as usize], slots[t[b] as usize]) {
+                        (Slot::Free(i), Slot::Free(j)) => {
+                            matrix[index(i) * k + index(j)] += form[a][b]
+                        }
+                        (Slot::Free(i), Slot::Fixed(x)) => coupling.push((i, x, form[a][b])),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        (free, matrix, coupling)
+    }
+
+    /// A line from its forms, faces ascending and distinct (for tests of its users).
+    #[cfg(test)]
+    pub(crate) fn from_forms(terms: Vec<(u32, [[f64; 3]; 3])>) -> GrainLine {
+        assert!(terms.windows(2).all(|w| w[0].0 < w[1].0));
+        let (faces, forms) = terms.into_iter().unzip();
+        GrainLine { faces, forms }
     }
 
     /// The penalty of `uv` (`#V by 2`; only v is read), summed in face order.

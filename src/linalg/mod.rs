@@ -1,9 +1,11 @@
 //! Linear algebra: the sparse Cholesky wrapper, the fixed-value solve built on it
-//! ([`FixedSolve`]), 2x2 matrix helpers and deterministic parallel reductions.
+//! ([`FixedSolve`]), low-rank updates of a factored system ([`LowRankUpdate`]), 2x2
+//! matrix helpers and deterministic parallel reductions.
 
 mod cholesky;
 pub mod fixed_solve;
 pub mod small;
+pub mod woodbury;
 
 pub use cholesky::{
     adjacency_of_upper, breadth_first_order, fill_reducing_order, FactorTimings, Scalar,
@@ -11,6 +13,7 @@ pub use cholesky::{
 };
 pub use fixed_solve::{FixedSolve, Slot};
 pub use small::Mat2;
+pub use woodbury::LowRankUpdate;
 
 use crate::parallel::install;
 use rayon::prelude::*;

@@ -2,6 +2,7 @@
 //! lines seeding it, and the grain report.
 
 use crate::common::*;
+use crate::principal_axis::principal_axis;
 use weft::{generate, Constraints, ErrorKind, Mesh, Method, Solver, SolverOptions};
 
 /// The saddle z = (x² − y²)/400 (k = 1/200), meshed by its exact compass net with
@@ -396,23 +397,6 @@ fn cylinder_grain_by_default_is_exact_and_parallel_to_the_axis() {
     );
 }
 
-/// The largest-variance direction of the vertices (the grain the benchmark gives the
-/// shared meshes).
-fn principal_axis(mesh: &Mesh) -> [f64; 3] {
-    let p = mesh.positions();
-    let n = p.len() as f64;
-    let c: [f64; 3] = std::array::from_fn(|k| p.iter().map(|q| q[k]).sum::<f64>() / n);
-    let m: [[f64; 3]; 3] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| p.iter().map(|q| (q[i] - c[i]) * (q[j] - c[j])).sum())
-    });
-    let mut v = [1.0, 0.7, 0.3];
-    for _ in 0..200 {
-        let w: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| m[i][j] * v[j]).sum());
-        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        v = w.map(|x| x / l);
-    }
-    v
-}
 
 /// Flattens with and without `grain` by default and checks the grain's targets: the warp
 /// yarn through the seed within 0.5° of the grain, error_avg at most twice that without a

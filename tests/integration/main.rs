@@ -20,7 +20,7 @@
 
 #[path = "../support/mod.rs"]
 mod support;
-use support::{cli_common, common, cut_common, robustness_common, temp_dir};
+use support::{cli_common, common, cut_common, principal_axis, robustness_common, temp_dir};
 
 // The benchmark binary's tests, with the feature that builds it (`weft-bench`).
 #[cfg(feature = "bench")]

@@ -17,6 +17,8 @@ pub mod cli_common;
 pub mod common;
 /// Closed and tubular meshes for the cut tests, and the consistency check of a cut.
 pub mod cut_common;
+/// The largest-variance direction of a mesh's vertices (the grain given to shared meshes).
+pub mod principal_axis;
 /// The bad-input catalogue (Rust API, CLI; the C tests hold the same cases).
 pub mod robustness_common;
 /// A fresh scratch folder per test.
