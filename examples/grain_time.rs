@@ -9,6 +9,8 @@
 //! ```
 //! `--history` also prints the objective after every iteration of the last run of each
 //! (per unit area, relative to the final one) at iterations 0, 10, 20, ….
+//! The last column is the first iteration at which the grain run's objective is at most the
+//! final objective of the run without a grain (equal quality).
 //! `--only` keeps the pieces whose name starts with NAME; `--anderson` sets the Anderson
 //! history length of both runs (default: the solver's).
 
@@ -58,9 +60,9 @@ fn main() {
     }
     println!(
         "| mesh | faces | grain | iterations | local steps | whole s | start s | factor s | \
-         local s | global s | error_avg | angle ° |"
+         local s | global s | error_avg | angle ° | to no-grain objective |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut options = SolverOptions::default();
     if let Some(m) = value("--anderson") {
         options.anderson_history = m.parse().expect("--anderson M");
@@ -82,8 +84,20 @@ fn main() {
                 last[k] = Some((s, report));
             }
         }
+        let mut plain_final = f64::NAN;
         for k in 0..2 {
             let (s, report) = last[k].take().expect("at least one run");
+            let h = s.objective_history();
+            // The iteration at which the grain run's objective is first at most the final
+            // objective of the run without a grain (equal quality).
+            let reach = if k == 0 {
+                plain_final = h[h.len() - 1];
+                "—".to_string()
+            } else {
+                h.iter()
+                    .position(|&o| o <= plain_final)
+                    .map_or("never".into(), |i| i.to_string())
+            };
             let e = s.error();
             let angle = match s.grain_report() {
                 Some(r) => format!("{:.4}", r.angle_deg),
@@ -93,7 +107,7 @@ fn main() {
                 .map(|i| median(seconds[k].iter().map(|s| s[i]).collect()))
                 .collect();
             println!(
-                "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4e} | {angle} |",
+                "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4e} | {angle} | {reach} |",
                 mesh.triangle_count(),
                 if k == 1 { "yes" } else { "no" },
                 report.iterations,
@@ -106,7 +120,6 @@ fn main() {
                 e.error_avg,
             );
             if history {
-                let h = s.objective_history();
                 let last = h[h.len() - 1];
                 let line: Vec<String> = h
                     .iter()

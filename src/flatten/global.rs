@@ -723,6 +723,11 @@ mod tests {
         let zt = norm(&plain, 1, Some(&woodbury));
         let tolerance = 8.0 * eps * (kappa_v + (kappa_a * (x + zt) + kappa_s * zt) / x_v);
         let relative = norm(&woodbury, 1, Some(&separate)) / x_v;
+        println!(
+            "v: relative difference {relative:e}, tolerance {tolerance:e} (κ(A) {kappa_a:e}, \
+             κ(A_v) {kappa_v:e}, κ(S) {kappa_s:e}, ‖Zt‖/‖x_v‖ {:e})",
+            zt / x_v
+        );
         assert!(
             relative <= tolerance,
             "v: relative difference {relative:e} above {tolerance:e} \

@@ -267,6 +267,11 @@ mod tests {
             8.0 * eps * (kappa_v + (kappa_a * (x_norm + norm(&zt)) + kappa_s * norm(&zt)) / x_v);
         let difference: Vec<f64> = woodbury.iter().zip(&reference).map(|(a, b)| a - b).collect();
         let relative = norm(&difference) / x_v;
+        println!(
+            "relative difference {relative:e}, tolerance {tolerance:e} (κ(A) {kappa_a:e}, \
+             κ(A+UUᵀ) {kappa_v:e}, κ(S) {kappa_s:e}, ‖Zt‖/‖x_v‖ {:e})",
+            norm(&zt) / x_v
+        );
         assert!(
             relative <= tolerance,
             "relative difference {relative:e} above {tolerance:e} \
