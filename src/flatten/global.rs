@@ -665,9 +665,8 @@ mod tests {
         let mut constraints = Constraints::new();
         constraints.pin_uv(centre, 0.1, -0.2);
         let referenced = vec![true; n];
-        let layouts = || {
-            [0, 1].map(|axis| AxisLayout::new(axis, &referenced, &constraints, &[], 0).unwrap())
-        };
+        let layouts =
+            || [0, 1].map(|axis| AxisLayout::new(axis, &referenced, &constraints, &[], 0).unwrap());
         let targets: Vec<Mat2> = (0..triangles.len())
             .map(|t| {
                 let (a, b) = ((t as f64 * 0.37).sin(), (t as f64 * 0.11).cos());

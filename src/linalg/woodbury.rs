@@ -265,7 +265,11 @@ mod tests {
         let eps = f64::EPSILON;
         let tolerance =
             8.0 * eps * (kappa_v + (kappa_a * (x_norm + norm(&zt)) + kappa_s * norm(&zt)) / x_v);
-        let difference: Vec<f64> = woodbury.iter().zip(&reference).map(|(a, b)| a - b).collect();
+        let difference: Vec<f64> = woodbury
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| a - b)
+            .collect();
         let relative = norm(&difference) / x_v;
         println!(
             "relative difference {relative:e}, tolerance {tolerance:e} (κ(A) {kappa_a:e}, \
@@ -281,8 +285,13 @@ mod tests {
         assert!(norm(&zt) > 1e-3 * x_v);
         // And the Woodbury solution satisfies the updated system to the same order.
         let a_v = dense(n, &updated);
-        let residual = &a_v * DVector::from_column_slice(&woodbury) - DVector::from_column_slice(&r);
-        assert!(residual.norm() <= tolerance * a_v.norm() * x_v, "{}", residual.norm());
+        let residual =
+            &a_v * DVector::from_column_slice(&woodbury) - DVector::from_column_slice(&r);
+        assert!(
+            residual.norm() <= tolerance * a_v.norm() * x_v,
+            "{}",
+            residual.norm()
+        );
     }
 
     /// A zero update has rank 0 and changes nothing; a singular one (two equal rank-one

@@ -397,7 +397,6 @@ fn cylinder_grain_by_default_is_exact_and_parallel_to_the_axis() {
     );
 }
 
-
 /// Flattens with and without `grain` by default and checks the grain's targets: the warp
 /// yarn through the seed within 0.5° of the grain, error_avg at most twice that without a
 /// grain, and no fold or outline crossing where the piece without a grain has none.

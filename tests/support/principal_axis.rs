@@ -11,25 +11,15 @@ use weft::Mesh;
 pub fn principal_axis(mesh: &Mesh) -> [f64; 3] {
     let p = mesh.positions();
     let n = p.len() as f64;
-    let mut c = [0.0; 3];
-    for q in p {
-        (0..3).for_each(|k| c[k] += q[k] / n);
-    }
-    let mut m = [[0.0; 3]; 3];
-    for q in p {
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += (q[i] - c[i]) * (q[j] - c[j]);
-            }
-        }
-    }
+    let c: [f64; 3] = std::array::from_fn(|k| p.iter().map(|q| q[k]).sum::<f64>() / n);
+    let m: [[f64; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| p.iter().map(|q| (q[i] - c[i]) * (q[j] - c[j])).sum())
+    });
     let mut v = [1.0, 0.7, 0.3];
     for _ in 0..200 {
-        let w: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
-            .collect();
+        let w: [f64; 3] = std::array::from_fn(|i| (0..3).map(|j| m[i][j] * v[j]).sum());
         let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        v = [w[0] / l, w[1] / l, w[2] / l];
+        v = w.map(|x| x / l);
     }
     v
 }
