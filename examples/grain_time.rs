@@ -5,11 +5,19 @@
 //!
 //! ```text
 //! cargo run --release --example grain_time -- [--shared DIR] [--runs N] [--history]
+//!     [--only NAME] [--anderson M]
 //! ```
 //! `--history` also prints the objective after every iteration of the last run of each
 //! (per unit area, relative to the final one) at iterations 0, 10, 20, ….
+//! The last column is the first iteration at which the grain run's objective is at most the
+//! final objective of the run without a grain (equal quality).
+//! `--only` keeps the pieces whose name starts with NAME; `--anderson` sets the Anderson
+//! history length of both runs (default: the solver's).
 
 use std::time::Instant;
+#[path = "../tests/support/principal_axis.rs"]
+mod principal_axis;
+use principal_axis::principal_axis;
 use weft::{generate, Constraints, Mesh, Solver, SolverOptions};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -52,10 +60,13 @@ fn main() {
     }
     println!(
         "| mesh | faces | grain | iterations | local steps | whole s | start s | factor s | \
-         local s | global s | error_avg | angle ° |"
+         local s | global s | error_avg | angle ° | to no-grain objective |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let options = SolverOptions::default();
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut options = SolverOptions::default();
+    if let Some(m) = value("--anderson") {
+        options.anderson_history = m.parse().expect("--anderson M");
+    }
     for (name, mesh, axis) in &pieces {
         let mut with = Constraints::new();
         with.set_grain(*axis, None);
@@ -73,8 +84,20 @@ fn main() {
                 last[k] = Some((s, report));
             }
         }
+        let mut plain_final = f64::NAN;
         for k in 0..2 {
             let (s, report) = last[k].take().expect("at least one run");
+            let h = s.objective_history();
+            // The iteration at which the grain run's objective is first at most the final
+            // objective of the run without a grain (equal quality).
+            let reach = if k == 0 {
+                plain_final = h[h.len() - 1];
+                "—".to_string()
+            } else {
+                h.iter()
+                    .position(|&o| o <= plain_final)
+                    .map_or("never".into(), |i| i.to_string())
+            };
             let e = s.error();
             let angle = match s.grain_report() {
                 Some(r) => format!("{:.4}", r.angle_deg),
@@ -84,7 +107,7 @@ fn main() {
                 .map(|i| median(seconds[k].iter().map(|s| s[i]).collect()))
                 .collect();
             println!(
-                "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4e} | {angle} |",
+                "| {name} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4e} | {angle} | {reach} |",
                 mesh.triangle_count(),
                 if k == 1 { "yes" } else { "no" },
                 report.iterations,
@@ -97,7 +120,6 @@ fn main() {
                 e.error_avg,
             );
             if history {
-                let h = s.objective_history();
                 let last = h[h.len() - 1];
                 let line: Vec<String> = h
                     .iter()
@@ -109,32 +131,4 @@ fn main() {
             }
         }
     }
-}
-
-/// The largest-variance direction of the vertex positions (power iteration), as
-/// `grain_bench` takes it.
-fn principal_axis(mesh: &Mesh) -> [f64; 3] {
-    let p = mesh.positions();
-    let n = p.len() as f64;
-    let mut c = [0.0; 3];
-    for q in p {
-        (0..3).for_each(|k| c[k] += q[k] / n);
-    }
-    let mut m = [[0.0; 3]; 3];
-    for q in p {
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += (q[i] - c[i]) * (q[j] - c[j]);
-            }
-        }
-    }
-    let mut v = [1.0, 0.7, 0.3];
-    for _ in 0..200 {
-        let w: Vec<f64> = (0..3)
-            .map(|i| (0..3).map(|j| m[i][j] * v[j]).sum())
-            .collect();
-        let l = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-        v = [w[0] / l, w[1] / l, w[2] / l];
-    }
-    v
 }

@@ -19,6 +19,8 @@ pub mod common;
 pub mod cut_common;
 /// The C-API helpers of `tests/ffi`: the last error message, a mesh handle.
 pub mod ffi_common;
+/// The largest-variance direction of a mesh's vertices (the grain given to shared meshes).
+pub mod principal_axis;
 /// The bad-input catalogue (Rust API, CLI; the C tests hold the same cases).
 pub mod robustness_common;
 /// A fresh scratch folder per test.
