@@ -4,10 +4,9 @@
 
 use crate::cut_common::*;
 use crate::ffi_common::{c_mesh, last_error};
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
-use weft::Mesh;
 
 #[test]
 fn tube_cut_and_flattened_through_the_c_api() {

@@ -11,7 +11,6 @@ use std::process::Command;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
 use weft::generate::{self, grid_index};
-use weft::Mesh;
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("weft-export-ffi-{}", std::process::id()));

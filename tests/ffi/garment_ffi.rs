@@ -3,7 +3,6 @@
 //! outputs untouched.
 
 use crate::ffi_common::{c_mesh, last_error};
-use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
 use weft::garment::{Garment, GarmentOptions};

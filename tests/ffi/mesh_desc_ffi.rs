@@ -3,7 +3,7 @@
 //! on the same values converted, bit for bit; the desc's checks name the field.
 
 use crate::ffi_common::last_error;
-use std::ffi::{c_void, CStr};
+use std::ffi::c_void;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
 

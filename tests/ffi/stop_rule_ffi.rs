@@ -3,7 +3,6 @@
 //! `weft_stop_rule` is refused, naming it.
 
 use crate::ffi_common::last_error;
-use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 use weft::ffi::*;
 
