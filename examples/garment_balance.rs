@@ -5,8 +5,13 @@
 //! warp at each piece's grain vertex.
 //!
 //! ```text
-//! cargo run --release --example garment_balance [-- MAX_BALANCE...]
+//! cargo run --release --example garment_balance -- [--iterations N] [--lbfgs M]
+//!     [--weight W] [--run-to-cap] [MAX_BALANCE...]
 //! ```
+//!
+//! `--iterations` is `max_iterations` (default 500), `--lbfgs` the joint L-BFGS history
+//! (default 0: Anderson), `--weight` the seam weight (default 1000); `--run-to-cap` sets
+//! the seam tolerance to 0 so the stop rule never fires and every run makes N iterations.
 
 use weft::constraints::Grain;
 use weft::garment::{Garment, GarmentOptions};
@@ -32,18 +37,26 @@ fn main() {
     g.add_seam((1, &column(NX)), (0, &column(0)), false);
     println!("| max_balance | iterations | seam mismatch | front ratio | back ratio | front warp ° | back warp ° |");
     println!("|---|---|---|---|---|---|---|");
-    // The bounds to try: the arguments, else a default sweep.
-    let mut bounds: Vec<f64> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse().expect("max_balance values"))
-        .collect();
+    let mut base = GarmentOptions::default();
+    let mut bounds: Vec<f64> = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = |name: &str| args.next().unwrap_or_else(|| panic!("{name} needs a value"));
+        match a.as_str() {
+            "--iterations" => base.max_iterations = value(&a).parse().expect("--iterations N"),
+            "--lbfgs" => base.lbfgs_history = value(&a).parse().expect("--lbfgs M"),
+            "--weight" => base.seam_weight = value(&a).parse().expect("--weight W"),
+            "--run-to-cap" => base.seam_tolerance = 0.0,
+            _ => bounds.push(a.parse().expect("max_balance values")),
+        }
+    }
     if bounds.is_empty() {
         bounds = vec![1.0, 4.0, 8.0, 16.0, 32.0, 100.0, 1e3, 1e4, 1e6];
     }
     for max_balance in bounds {
         let options = GarmentOptions {
             max_balance,
-            ..GarmentOptions::default()
+            ..base.clone()
         };
         let s = g.solve(&options).expect("solve");
         let ratio = |k: usize| s.pieces[k].error.error_avg / s.pieces[k].separate_error.error_avg;

@@ -49,7 +49,7 @@ pub mod pins;
 #[cfg(not(feature = "bench-internals"))]
 #[allow(dead_code)] // what only the benches and tests call (see above)
 pub(crate) mod pins;
-mod quasi_newton;
+pub(crate) mod quasi_newton;
 mod solver;
 mod step_bound;
 #[cfg(feature = "bench-internals")]

@@ -42,6 +42,7 @@ use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
 use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
+use crate::flatten::quasi_newton::QuasiNewton;
 use crate::flatten::stop::objective_settled;
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
 use crate::geometry::FaceGeometry;
@@ -85,10 +86,23 @@ pub struct GarmentOptions {
     /// [`MAX_BALANCE`]; a finite number ≥ 1): how much more a nearly exact piece resists
     /// the seams' compromise than the worst piece.
     pub max_balance: f64,
+    /// L-BFGS history of the joint iterations (default 0: Anderson acceleration with
+    /// `solver.anderson_history`, as the separate flattening uses; at most 50). With m > 0
+    /// each iteration tries the L-BFGS candidate with the pieces' global matrices as the
+    /// initial inverse Hessian (Liu et al. 2017, "Quasi-Newton methods for real-time
+    /// simulation of hyperelastic materials"; the two-loop recursion of
+    /// `flatten::quasi_newton`) under a backtracking Armijo test, else the plain step, so E
+    /// stays non-increasing. It reaches the joint optimum in far fewer iterations than
+    /// Anderson's extrapolation, but the default stop rule fires before either has
+    /// converged, so it pays only with a larger `max_iterations`.
+    pub lbfgs_history: u32,
 }
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
+
+/// The sufficient-decrease fraction of the L-BFGS candidate's backtracking test.
+const ARMIJO: f64 = 1e-4;
 
 /// The per-piece face weights c_p (see [`GarmentOptions::balance`]).
 fn piece_weights(separate: &[ErrorSummary], balance: bool, max_balance: f64) -> Vec<f64> {
@@ -114,6 +128,7 @@ impl Default for GarmentOptions {
             seam_tolerance: 1e-4,
             balance: true,
             max_balance: MAX_BALANCE,
+            lbfgs_history: 0,
         }
     }
 }
@@ -137,6 +152,12 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "the largest balance weight must be a finite number >= 1, got {}",
                 self.max_balance
+            )));
+        }
+        if self.lbfgs_history > 50 {
+            return Err(Error::invalid_argument(format!(
+                "lbfgs_history must be at most 50, got {}",
+                self.lbfgs_history
             )));
         }
         if !(self.seam_tolerance.is_finite() && self.seam_tolerance >= 0.0) {
@@ -249,10 +270,13 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     let (mut energy, mut flipped) = joint.local_step(&uv, &mut systems);
     let mut history = vec![energy];
     let dim: usize = uv.iter().map(|u| 2 * u.len()).sum();
-    let mut anderson = (options.solver.anderson_history > 0)
+    let mut anderson = (options.lbfgs_history == 0 && options.solver.anderson_history > 0)
         .then(|| Anderson::new(options.solver.anderson_history as usize, dim));
+    let mut quasi_newton = (options.lbfgs_history > 0)
+        .then(|| QuasiNewton::new(options.lbfgs_history as usize, dim));
     let (mut flat_uv, mut flat_plain, mut flat_accelerated) =
         (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
+    let (mut residual, mut gradient) = (vec![0.0; dim], vec![0.0; dim]);
     let mut converged = false;
     let mut iterations = 0;
     loop {
@@ -268,7 +292,39 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         let mut plain = uv.clone();
         joint.global_step(&mut plain, &mut systems)?;
         let mut accepted = false;
-        if let Some(aa) = &mut anderson {
+        if let Some(qn) = &mut quasi_newton {
+            flatten_into(&uv, &mut flat_uv);
+            flatten_into(&plain, &mut flat_plain);
+            for ((r, p), x) in residual.iter_mut().zip(&flat_plain).zip(&flat_uv) {
+                *r = p - x;
+            }
+            joint.half_gradient(&residual, &systems, &mut gradient);
+            if let Some(slope) = qn.candidate(&flat_uv, &gradient, &residual, &mut flat_accelerated)
+            {
+                let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
+                for step in [1.0, 0.5] {
+                    if step < 1.0 {
+                        for (a, x) in flat_accelerated.iter_mut().zip(&flat_uv) {
+                            *a = 0.5 * (*a + x);
+                        }
+                    }
+                    if !flat_accelerated.iter().all(|x| x.is_finite()) {
+                        break;
+                    }
+                    let mut candidate = uv.clone();
+                    unflatten_from(&flat_accelerated, &mut candidate);
+                    let (e, f) = joint.local_step(&candidate, &mut systems);
+                    // ∇E = 2g, so the decrease of E promised along step·d is 2·step·gᵀd.
+                    if e <= energy + ARMIJO * 2.0 * step * slope && f <= flipped {
+                        (uv, energy, flipped, accepted) = (candidate, e, f, true);
+                        break;
+                    }
+                    for (s, y) in systems.iter_mut().zip(&saved) {
+                        s.yarn.clone_from(y);
+                    }
+                }
+            }
+        } else if let Some(aa) = &mut anderson {
             flatten_into(&uv, &mut flat_uv);
             flatten_into(&plain, &mut flat_plain);
             aa.extrapolate(&flat_uv, &flat_plain, &mut flat_accelerated);
@@ -397,6 +453,34 @@ impl Joint<'_> {
     }
 }
 
+impl Joint<'_> {
+    /// The objective's half-gradient g = −L f at fixed targets (L each piece's global
+    /// matrix, f = G(x) − x its plain step's residual), flattened like `residual`.
+    fn half_gradient(&self, residual: &[f64], systems: &[PieceSystem], out: &mut [f64]) {
+        let mut offset = 0;
+        let mut ranges = Vec::with_capacity(systems.len());
+        for s in systems {
+            let len = 2 * s.unknown.len();
+            ranges.push(offset..offset + len);
+            offset += len;
+        }
+        let mut outs: Vec<&mut [f64]> = Vec::with_capacity(systems.len());
+        let mut rest = out;
+        for r in &ranges {
+            let (head, tail) = rest.split_at_mut(r.len());
+            outs.push(head);
+            rest = tail;
+        }
+        crate::parallel::install(|| {
+            systems
+                .par_iter()
+                .zip(ranges.par_iter())
+                .zip(outs.par_iter_mut())
+                .for_each(|((s, r), out)| s.half_gradient(&residual[r.clone()], out))
+        });
+    }
+}
+
 /// The seams as edge lists: per seam and side, the (piece, slot) of each edge, where the
 /// slot indexes the piece's [`PieceSystem::edges`].
 struct SeamEdges {
@@ -511,6 +595,8 @@ fn norm(v: [f64; 2]) -> f64 {
 /// The v system of a piece with a grain line: its factor, its anchor column and the line.
 struct VSystem {
     chol: SparseCholesky,
+    /// The upper triangle of its matrix (for the half-gradient).
+    upper: Vec<(u32, u32, f64)>,
     anchor_column: Vec<(u32, f64)>,
     line: GrainLine,
 }
@@ -529,6 +615,9 @@ struct PieceSystem {
     /// The anchor's column of the full matrix: (unknown, value).
     anchor_column: Vec<(u32, f64)>,
     chol: SparseCholesky,
+    /// The upper triangle of `chol`'s matrix, duplicates summed by the factorisation (for
+    /// the half-gradient).
+    upper: Vec<(u32, u32, f64)>,
     /// With a grain line: the v system (`chol` then solves u alone), its anchor column and
     /// the line.
     v_system: Option<VSystem>,
@@ -613,16 +702,18 @@ impl PieceSystem {
                         }
                     }
                 }
-                let chol_v = SparseCholesky::factor(m as usize, upper_v, 1)?;
+                let chol_v = SparseCholesky::factor(m as usize, upper_v.clone(), 1)?;
                 Some(VSystem {
                     chol: chol_v,
+                    upper: upper_v,
                     anchor_column: anchor_v,
                     line: line.clone(),
                 })
             }
             None => None,
         };
-        let chol = SparseCholesky::factor(m as usize, upper, if line.is_some() { 1 } else { 2 })?;
+        let columns = if line.is_some() { 1 } else { 2 };
+        let chol = SparseCholesky::factor(m as usize, upper.clone(), columns)?;
         let f = mesh.triangle_count();
         Ok(PieceSystem {
             geometry,
@@ -630,6 +721,7 @@ impl PieceSystem {
             anchor,
             anchor_column,
             chol,
+            upper,
             v_system,
             faces,
             weight,
@@ -670,6 +762,45 @@ impl PieceSystem {
             energy += v.line.energy(triangles, uv);
         }
         (energy, flipped)
+    }
+
+    /// −L f for this piece's residual `f` (vertex-interleaved u, v), into `out` in the same
+    /// layout; zero at the anchor and unused vertices, which do not move.
+    fn half_gradient(&self, f: &[f64], out: &mut [f64]) {
+        let m = self.rhs.len() / 2;
+        let reduced = |axis: usize| {
+            let mut x = vec![0.0; m];
+            for (v, &i) in self.unknown.iter().enumerate() {
+                if i != u32::MAX {
+                    x[i as usize] = f[2 * v + axis];
+                }
+            }
+            x
+        };
+        let apply = |upper: &[(u32, u32, f64)], x: &[f64]| {
+            let mut y = vec![0.0; m];
+            for &(i, j, value) in upper {
+                let (i, j) = (i as usize, j as usize);
+                y[i] += value * x[j];
+                if i != j {
+                    y[j] += value * x[i];
+                }
+            }
+            y
+        };
+        let gu = apply(&self.upper, &reduced(0));
+        let gv = match &self.v_system {
+            Some(system) => apply(&system.upper, &reduced(1)),
+            None => apply(&self.upper, &reduced(1)),
+        };
+        for (v, &i) in self.unknown.iter().enumerate() {
+            let (u, w) = match i {
+                u32::MAX => (0.0, 0.0),
+                i => (-gu[i as usize], -gv[i as usize]),
+            };
+            out[2 * v] = u;
+            out[2 * v + 1] = w;
+        }
     }
 
     /// The exact minimiser of E over this piece's uv for the current targets, into `uv`

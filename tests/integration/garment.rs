@@ -136,6 +136,44 @@ fn bodice_side_seams_match() {
     check_quality("bodice", &g, &s, 3.0, 1.0);
 }
 
+/// The bodice target asserted directly, each piece against its own separate
+/// flattening with no floor: at the joint optimum both pieces are within 3× (seams within
+/// 0.1 %, warp within 1°). The default stop rule fires hundreds of iterations before the
+/// optimum (a slow mode: the split of the seams' length change between the pieces), so
+/// this runs L-BFGS to a fixed count. The balance bound 8 is the minimax of the two
+/// ratios at the optimum (docs/notes/2026-12-24-garment-convergence.md: front 1.52×,
+/// back 1.50× at 6000 iterations; 4 and 16 also meet the target there, unbounded 1/e_p
+/// does not: front 3.8×).
+#[test]
+fn bodice_each_piece_within_three_times_its_own_error() {
+    let g = bodice();
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        max_iterations: 2000,
+        seam_tolerance: 0.0,
+        max_balance: 8.0,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert_eq!(s.iterations, 2000);
+    assert!(separate_mismatch(&s, &g) > 0.01, "a real test");
+    for seam in &s.seams {
+        assert!(seam.relative_difference <= 1e-3, "{seam:?}");
+    }
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        println!("{}: ratio {ratio:.3}, warp {angle:.4}°", p.name);
+        assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
+        assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
+        assert_eq!(p.error.flipped, 0, "{}", p.name);
+    }
+    let h = &s.objective_history;
+    for k in 1..h.len() {
+        assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "objective rose at {k}");
+    }
+}
+
 /// The joint phase stops at the first iteration where the seams match (within the seam
 /// tolerance) and the objective has settled by the quality rule — not hundreds of
 /// iterations later: one iteration earlier the objective had not settled yet, or the seams
