@@ -272,8 +272,8 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     let dim: usize = uv.iter().map(|u| 2 * u.len()).sum();
     let mut anderson = (options.lbfgs_history == 0 && options.solver.anderson_history > 0)
         .then(|| Anderson::new(options.solver.anderson_history as usize, dim));
-    let mut quasi_newton = (options.lbfgs_history > 0)
-        .then(|| QuasiNewton::new(options.lbfgs_history as usize, dim));
+    let mut quasi_newton =
+        (options.lbfgs_history > 0).then(|| QuasiNewton::new(options.lbfgs_history as usize, dim));
     let (mut flat_uv, mut flat_plain, mut flat_accelerated) =
         (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
     let (mut residual, mut gradient) = (vec![0.0; dim], vec![0.0; dim]);

@@ -213,6 +213,31 @@ fn sleeve_sewn_to_itself_matches() {
     check_quality("sleeve", &g, &s, 5.0, 1.0);
 }
 
+/// The sleeve at the joint optimum (L-BFGS to a fixed count): within 3× of its own
+/// separate error with no floor (measured 1.25× at 500 iterations, 0.90× at 2000: the
+/// separate flattening is itself short of its optimum).
+#[test]
+fn sleeve_within_three_times_its_own_error_with_lbfgs() {
+    let mut g = Garment::new();
+    g.add_piece("sleeve", generate::sleeve_tube(NX, NY), grain());
+    g.add_seam((0, &column(0)), (0, &column(NX)), false);
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        max_iterations: 500,
+        seam_tolerance: 0.0,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert!(separate_mismatch(&s, &g) > 1e-3, "a real test");
+    assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
+    let p = &s.pieces[0];
+    let ratio = p.error.error_avg / p.separate_error.error_avg;
+    let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+    assert!(ratio <= 3.0, "error ratio {ratio}");
+    assert!(angle.abs() <= 1.0, "warp {angle}°");
+    assert_eq!(p.error.flipped, 0);
+}
+
 #[test]
 fn three_piece_garment_matches() {
     let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
@@ -485,5 +510,19 @@ fn garment_benchmark() {
     println!(
         "median one by one {a:.3}s, joint {b:.3}s, ratio {:.2}",
         b / a
+    );
+    // The joint L-BFGS iterations under the default stop rule, once, for comparison.
+    let clock = std::time::Instant::now();
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).unwrap();
+    println!(
+        "joint with L-BFGS(10): {:.3}s ({} iterations, converged {}, mismatch {:.2e})",
+        clock.elapsed().as_secs_f64(),
+        s.iterations,
+        s.converged,
+        s.max_seam_mismatch
     );
 }
