@@ -184,9 +184,7 @@ fn grain_constraints(args: &FlattenArgs) -> Result<weft::Constraints, Failure> {
         }
         (None, None) => {}
     }
-    if args.iteration.method == MethodArg::Lscm
-        && (c.grain().is_some() || c.grain_curve().is_some())
-    {
+    if args.iteration.method == MethodArg::Lscm && (c.grain().is_some() || c.grain_curve().is_some()) {
         return Err(Failure::input(
             "--grain and --grain-curve need --method chebyshev or arap (lscm has no draped start)",
         ));
