@@ -125,6 +125,11 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
     }
 }
 
+/// The defaults: seams within 0.1 %, warp within 1°, and each piece's error bounded
+/// against max(its own, a quarter of the worst piece's). The default stop ends the joint
+/// phase long before its optimum (the test below asserts the 3× there), with the
+/// front at 3.0× its own; the bound 3.3 guards that level against regressions with a
+/// tenth of margin for the last-bit changes of the path an accelerated run takes.
 #[test]
 fn bodice_side_seams_match() {
     let g = bodice();
@@ -133,7 +138,45 @@ fn bodice_side_seams_match() {
         separate_mismatch(&s, &g) > 0.01,
         "the bodice must be a real test"
     );
-    check_quality("bodice", &g, &s, 3.0, 1.0);
+    check_quality("bodice", &g, &s, 3.3, 1.0);
+}
+
+/// The bodice target asserted directly, each piece against its own separate
+/// flattening with no floor: at the joint optimum both pieces are within 3× (seams within
+/// 0.1 %, warp within 1°). The default stop rule fires hundreds of iterations before the
+/// optimum (a slow mode: the split of the seams' length change between the pieces), so
+/// this runs L-BFGS to a fixed count. The balance bound 8 is the minimax of the two
+/// ratios at the optimum (docs/notes/2026-12-24-garment-convergence.md: front 1.52×,
+/// back 1.50× at 6000 iterations; 4 and 16 also meet the target there, unbounded 1/e_p
+/// does not: front 3.8×).
+#[test]
+fn bodice_each_piece_within_three_times_its_own_error() {
+    let g = bodice();
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        max_iterations: 2000,
+        seam_tolerance: 0.0,
+        max_balance: 8.0,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert_eq!(s.iterations, 2000);
+    assert!(separate_mismatch(&s, &g) > 0.01, "a real test");
+    for seam in &s.seams {
+        assert!(seam.relative_difference <= 1e-3, "{seam:?}");
+    }
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        println!("{}: ratio {ratio:.3}, warp {angle:.4}°", p.name);
+        assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
+        assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
+        assert_eq!(p.error.flipped, 0, "{}", p.name);
+    }
+    let h = &s.objective_history;
+    for k in 1..h.len() {
+        assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "objective rose at {k}");
+    }
 }
 
 /// The joint phase stops at the first iteration where the seams match (within the seam
@@ -173,6 +216,31 @@ fn sleeve_sewn_to_itself_matches() {
     // The joint iterations hold each piece's grain line, so the seam that closes the tube
     // cannot turn the warp at the seed off the grain: the 1°.
     check_quality("sleeve", &g, &s, 5.0, 1.0);
+}
+
+/// The sleeve at the joint optimum (L-BFGS to a fixed count): within 3× of its own
+/// separate error with no floor (measured 1.25× at 500 iterations, 0.90× at 2000: the
+/// separate flattening is itself short of its optimum).
+#[test]
+fn sleeve_within_three_times_its_own_error_with_lbfgs() {
+    let mut g = Garment::new();
+    g.add_piece("sleeve", generate::sleeve_tube(NX, NY), grain());
+    g.add_seam((0, &column(0)), (0, &column(NX)), false);
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        max_iterations: 500,
+        seam_tolerance: 0.0,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert!(separate_mismatch(&s, &g) > 1e-3, "a real test");
+    assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
+    let p = &s.pieces[0];
+    let ratio = p.error.error_avg / p.separate_error.error_avg;
+    let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+    assert!(ratio <= 3.0, "error ratio {ratio}");
+    assert!(angle.abs() <= 1.0, "warp {angle}°");
+    assert_eq!(p.error.flipped, 0);
 }
 
 #[test]
@@ -447,5 +515,19 @@ fn garment_benchmark() {
     println!(
         "median one by one {a:.3}s, joint {b:.3}s, ratio {:.2}",
         b / a
+    );
+    // The joint L-BFGS iterations under the default stop rule, once, for comparison.
+    let clock = std::time::Instant::now();
+    let options = GarmentOptions {
+        lbfgs_history: 10,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).unwrap();
+    println!(
+        "joint with L-BFGS(10): {:.3}s ({} iterations, converged {}, mismatch {:.2e})",
+        clock.elapsed().as_secs_f64(),
+        s.iterations,
+        s.converged,
+        s.max_seam_mismatch
     );
 }
