@@ -21,6 +21,14 @@
     not(test),
     deny(clippy::print_stdout, clippy::print_stderr, clippy::dbg_macro)
 )]
+// Unsafe code is confined: the C ABI (`ffi`, whose pointer access is in `ffi/boundary.rs`)
+// and the one call of the AVX2 copy of the Chebyshev projection (`flatten/chebyshev_batch.rs`,
+// a `#[target_feature]` function, which is `unsafe` to call on the supported Rust versions)
+// are the only places allowed it. Every unsafe block states, in a `// SAFETY:` comment, the
+// precondition it relies on.
+#![deny(unsafe_code)]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod constraints;
 pub mod darts;
@@ -28,6 +36,8 @@ pub mod deform;
 pub mod error;
 pub mod export;
 pub mod fallible;
+// The C ABI: `#[no_mangle]` and `unsafe extern "C"` functions, and the pointer helpers.
+#[allow(unsafe_code)]
 pub mod ffi;
 pub mod flatten;
 pub mod garment;

@@ -1,4 +1,4 @@
-//! The handles file of `weft deform --handles` (`weft::deform::handles::parse_handles`, as
+//! The handles file of `weft deform --handles` (`weft::deform::parse_handles`, as
 //! the command reads it) on arbitrary text, and the parsed handles through
 //! `Deformer::set_handles` and a few iterations on a small flat piece: never a panic; a
 //! parse error is `InvalidArgument` naming a line that exists; `set_handles` refuses with
@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let text = String::from_utf8_lossy(rest);
-    let handles = match weft::deform::handles::parse_handles(&text) {
+    let handles = match weft::deform::parse_handles(&text) {
         Ok(h) => h,
         Err(e) => {
             assert_eq!(e.kind, ErrorKind::InvalidArgument, "{e:?}");

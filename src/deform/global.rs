@@ -54,10 +54,6 @@ impl GlobalSystem {
         })
     }
 
-    pub fn slots(&self) -> &[Slot] {
-        &self.slots
-    }
-
     /// Solves Q x = b for the free vertices, `vertex_rhs` holding b per vertex (`#V by 3`);
     /// fixed vertices keep (and are read from) their entries of `x`. On failure `x` is
     /// unchanged.

@@ -1,5 +1,6 @@
 //! The panic boundary every exported body runs in, the failure type it converts to a status,
-//! and the checked pointer → reference/slice conversions.
+//! and the pointer helpers: the only code in `ffi` that reads or writes through a pointer
+//! received from C (handles, input arrays, outputs, strings), each access checked first.
 //!
 //! A panic must never unwind into C (that is undefined behaviour) and must never abort the
 //! host program: [`ffi_call`] and [`ffi_value`] catch it, record its message as the thread's
@@ -11,7 +12,9 @@
 use super::last_error;
 use super::status::weft_status;
 use std::cell::{Cell, RefCell};
+use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
 use std::sync::Once;
 
 /// A failed call: the status to return and the message for `weft_last_error_message`.
@@ -158,68 +161,85 @@ pub fn ffi_value<T>(fallback: T, body: impl FnOnce() -> T) -> T {
     guarded(|| Ok(body())).unwrap_or(fallback)
 }
 
-/// `ptr` as a shared reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a handle in use by the
-/// call running the current callback `WEFT_ERR_BUSY`.
-///
-/// # Safety
-/// `ptr` is NULL or points to a live `T` not mutated during `'a`.
-pub unsafe fn reference<'a, T>(ptr: *const T, what: &str) -> Result<&'a T, Failure> {
-    check_not_busy(ptr, what)?;
-    // SAFETY: non-null checked; validity is the caller's contract.
-    unsafe { ptr.as_ref() }.ok_or_else(|| Failure::null(what))
+// ---------------------------------------------------------------------------------------
+// The pointer helpers: every read or write through a pointer received from C.
+//
+// They are safe functions, visible in `ffi` only, and the exported functions call them with
+// their own arguments and nothing else. Those functions are `unsafe extern "C"`: their
+// safety contract is the header's preamble, which every caller (C, or Rust through
+// `weft::ffi`) accepts: a pointer argument is NULL or valid for reads (writes, for an
+// output) of its documented length and type; a handle is live (made by its `_new`, not yet
+// freed); a handle passed as const is not modified by another thread during the call, a
+// handle passed as non-const is not used by another thread at all; a string is
+// NUL-terminated. What that contract leaves to weft is checked here before any access:
+// NULL, alignment, lengths whose byte size overflows `isize`, and handles that are busy
+// (in use by the call that is running the caller's callback, so that an exclusive borrow
+// is never aliased). The casts live in one place, as in rustls-ffi's `ffi.rs`.
+// ---------------------------------------------------------------------------------------
+
+/// A new handle for C: `value` moved to the heap, owned by the caller until its `_free`
+/// passes it to [`free_handle`].
+pub(super) fn new_handle<T>(value: T) -> *mut T {
+    Box::into_raw(Box::new(value))
 }
 
-/// `ptr` as an exclusive reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a busy handle
-/// `WEFT_ERR_BUSY`.
-///
-/// # Safety
-/// `ptr` is NULL or points to a live `T` not accessed elsewhere during `'a`.
-pub unsafe fn reference_mut<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
-    check_not_busy(ptr, what)?;
-    // SAFETY: as for `reference`.
-    unsafe { ptr.as_mut() }.ok_or_else(|| Failure::null(what))
-}
-
-/// `ptr` as an optional shared reference, for the exports that answer NULL with a value
-/// (counts are 0 for NULL); a busy handle is `WEFT_ERR_BUSY`.
-///
-/// # Safety
-/// As for [`reference`].
-pub unsafe fn nullable<'a, T>(ptr: *const T, what: &str) -> Result<Option<&'a T>, Failure> {
-    check_not_busy(ptr, what)?;
-    // SAFETY: as for `reference`.
-    Ok(unsafe { ptr.as_ref() })
-}
-
-/// Releases a handle made by `Box::into_raw`; NULL is a no-op. A busy handle is not freed
+/// Releases a handle made by [`new_handle`]; NULL is a no-op. A busy handle is not freed
 /// (its call is still using it): the call records `WEFT_ERR_BUSY`'s message instead.
-///
-/// # Safety
-/// `ptr` is NULL or came from `Box::into_raw` and was not freed since.
-pub unsafe fn free_handle<T>(ptr: *mut T, what: &str) {
+pub(super) fn free_handle<T>(ptr: *mut T, what: &str) {
     if ptr.is_null() {
         return;
     }
     match check_not_busy(ptr, what) {
-        // SAFETY: non-null, from `Box::into_raw` (the caller's contract), not in use.
+        // SAFETY: a non-NULL handle argument is live and came from `new_handle`
+        // (`Box::into_raw`; header: handles are released once by their `_free`); not busy,
+        // so no running call holds a reference to it.
         Ok(()) => drop(unsafe { Box::from_raw(ptr) }),
         Err(f) => last_error::set(&f.message),
     }
 }
 
+/// A handle argument as a shared reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a handle in
+/// use by the call running the current callback `WEFT_ERR_BUSY`.
+pub(super) fn reference<'a, T>(ptr: *const T, what: &str) -> Result<&'a T, Failure> {
+    nullable(ptr, what)?.ok_or_else(|| Failure::null(what))
+}
+
+/// A nullable pointer argument (a handle, an options struct) as an optional shared
+/// reference; a busy handle is `WEFT_ERR_BUSY`.
+pub(super) fn nullable<'a, T>(ptr: *const T, what: &str) -> Result<Option<&'a T>, Failure> {
+    check_not_busy(ptr, what)?;
+    if !ptr.is_aligned() {
+        return Err(Failure::invalid(format!("argument `{what}` is misaligned")));
+    }
+    // SAFETY: aligned (checked); a non-NULL argument points to a live `T` that nothing
+    // modifies during the call (header: pointers are NULL or valid, a const handle is not
+    // modified by another thread meanwhile); not busy, so no exclusive borrow of it exists.
+    Ok(unsafe { ptr.as_ref() })
+}
+
+/// A handle argument as an exclusive reference; NULL is `WEFT_ERR_NULL_ARGUMENT`, a busy
+/// handle `WEFT_ERR_BUSY`.
+pub(super) fn reference_mut<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
+    check_not_busy(ptr, what)?;
+    if !ptr.is_aligned() {
+        return Err(Failure::invalid(format!("argument `{what}` is misaligned")));
+    }
+    // SAFETY: aligned (checked); a non-NULL handle argument is live and no other thread
+    // uses it during the call (header: a non-const handle is used by one thread at a
+    // time); not busy, so no call on this thread holds a reference to it either.
+    unsafe { ptr.as_mut() }.ok_or_else(|| Failure::null(what))
+}
+
 /// The body of an export that answers a query on a nullable handle with a value: `f` of
 /// the handle, or `fallback` for NULL, for a busy handle (its message recorded) and on a
 /// panic.
-///
-/// # Safety
-/// As for [`reference`].
-pub unsafe fn query<T, R: Copy>(
+pub(super) fn query<T, R: Copy>(
     ptr: *const T,
     what: &str,
     fallback: R,
     f: impl FnOnce(&T) -> R,
 ) -> R {
-    ffi_value(fallback, || match unsafe { nullable(ptr, what) } {
+    ffi_value(fallback, || match nullable(ptr, what) {
         Ok(Some(handle)) => f(handle),
         Ok(None) => fallback,
         Err(failure) => {
@@ -239,10 +259,10 @@ thread_local! {
 /// this thread (from the callback the call runs) refuses with `WEFT_ERR_BUSY` instead of
 /// aliasing the call's exclusive reference. Callbacks run on the calling thread, so a
 /// thread-local list sees every re-entry; the list is never read through the handle.
-pub struct BusyGuard(usize);
+pub(super) struct BusyGuard(usize);
 
 impl BusyGuard {
-    pub fn mark<T>(ptr: *const T) -> BusyGuard {
+    pub(super) fn mark<T>(ptr: *const T) -> BusyGuard {
         let address = ptr as usize;
         BUSY.with(|b| b.borrow_mut().push(address));
         BusyGuard(address)
@@ -275,15 +295,65 @@ fn check_not_busy<T>(ptr: *const T, what: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-/// An output pointer: checked for NULL (and alignment) before any work, written on success.
-pub fn output<T>(ptr: *mut T, what: &str) -> Result<*mut T, Failure> {
+/// A NUL-terminated string argument; NULL is `WEFT_ERR_NULL_ARGUMENT`.
+pub(super) fn c_str<'a>(ptr: *const c_char, what: &str) -> Result<&'a CStr, Failure> {
+    check_not_busy(ptr, what)?;
+    if ptr.is_null() {
+        return Err(Failure::null(what));
+    }
+    // SAFETY: non-NULL (checked); a string argument is NUL-terminated and not modified
+    // during the call (header: pointers are valid, strings NUL-terminated).
+    Ok(unsafe { CStr::from_ptr(ptr) })
+}
+
+/// The file path argument `path` (NUL-terminated; bytes on Unix, UTF-8 elsewhere).
+pub(super) fn path(ptr: *const c_char) -> Result<PathBuf, Failure> {
+    let bytes = c_str(ptr, "path")?.to_bytes();
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        Ok(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
+    }
+    #[cfg(not(unix))]
+    {
+        std::str::from_utf8(bytes)
+            .map(PathBuf::from)
+            .map_err(|_| Failure::invalid("path is not valid UTF-8"))
+    }
+}
+
+/// An output argument, checked for NULL and alignment before any work; [`Out::write`]
+/// stores the result on success (outputs are written only on success).
+pub(super) struct Out<T>(*mut T);
+
+impl<T> Out<T> {
+    /// Stores `value` (the previous contents, possibly uninitialised, are not read or
+    /// dropped).
+    pub(super) fn write(self, value: T) {
+        // SAFETY: non-NULL and aligned (checked by `output`); an output argument is valid
+        // for a write of one `T` and not accessed by anyone else during the call (header).
+        unsafe { self.0.write(value) }
+    }
+}
+
+/// The output argument `what`: NULL is `WEFT_ERR_NULL_ARGUMENT`, misaligned
+/// `WEFT_ERR_INVALID_ARGUMENT`.
+pub(super) fn output<T>(ptr: *mut T, what: &str) -> Result<Out<T>, Failure> {
     if ptr.is_null() {
         return Err(Failure::null(what));
     }
     if !ptr.is_aligned() {
         return Err(Failure::invalid(format!("argument `{what}` is misaligned")));
     }
-    Ok(ptr)
+    Ok(Out(ptr))
+}
+
+/// A nullable output argument (`None` for NULL, not wanted), otherwise as [`output`].
+pub(super) fn optional_output<T>(ptr: *mut T, what: &str) -> Result<Option<Out<T>>, Failure> {
+    if ptr.is_null() {
+        return Ok(None);
+    }
+    output(ptr, what).map(Some)
 }
 
 fn check_array<T>(ptr: *const T, len: usize, what: &str) -> Result<(), Failure> {
@@ -304,30 +374,30 @@ fn check_array<T>(ptr: *const T, len: usize, what: &str) -> Result<(), Failure> 
     Ok(())
 }
 
-/// `len` elements at `ptr` as a slice; NULL is `WEFT_ERR_NULL_ARGUMENT` (even for `len == 0`).
-///
-/// # Safety
-/// `ptr` is NULL or points to `len` initialised `T`s not mutated during `'a`.
-pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a [T], Failure> {
+/// The input array `what` of `len` elements at `ptr` as a slice; NULL is
+/// `WEFT_ERR_NULL_ARGUMENT` (even for `len == 0`).
+pub(super) fn slice<'a, T>(ptr: *const T, len: usize, what: &str) -> Result<&'a [T], Failure> {
     check_array(ptr, len, what)?;
-    // SAFETY: non-null, aligned, size fits isize; validity is the caller's contract.
+    // SAFETY: non-NULL, aligned, `len` elements within `isize::MAX` bytes (checked); an
+    // input array holds `len` initialised elements not modified during the call (header:
+    // an array is valid for its documented length, the length the caller passes with it).
     Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
 }
 
 /// The rows a getter writes: the buffer argument's name, what one row is (for messages), how
 /// many values of the element type make one row, and the exported function that returns the
 /// number of rows needed (the `_count` function of the getter protocol).
-pub struct Rows {
-    pub buffer: &'static str,
-    pub unit: &'static str,
-    pub width: usize,
-    pub count: &'static str,
+pub(super) struct Rows {
+    buffer: &'static str,
+    unit: &'static str,
+    width: usize,
+    count: &'static str,
 }
 
 impl Rows {
     /// Rows of `width` values written to the argument `buffer`, `unit` for messages
     /// ("vertices"), counted by the exported function `count`.
-    pub const fn new(
+    pub(super) const fn new(
         buffer: &'static str,
         width: usize,
         unit: &'static str,
@@ -348,7 +418,7 @@ impl Rows {
 /// `WEFT_ERR_BUFFER_TOO_SMALL` (the message names the needed count and the `_count` function
 /// that returns it) and leaves the buffer untouched. `Ok(None)` for the size query, otherwise
 /// the number of values to write (`needed` rows).
-pub fn check_capacity<T>(
+pub(super) fn check_capacity<T>(
     out: *mut T,
     capacity: usize,
     needed: usize,
@@ -387,7 +457,7 @@ pub fn check_capacity<T>(
 /// The part of [`check_capacity`] that needs no count: NULL with a non-zero capacity is
 /// `WEFT_ERR_NULL_ARGUMENT`. For getters whose count is never 0 and that check the handle's
 /// state first, so that a NULL buffer is reported as such whatever the state.
-pub fn check_buffer<T>(out: *mut T, capacity: usize, buffer: &str) -> Result<(), Failure> {
+pub(super) fn check_buffer<T>(out: *mut T, capacity: usize, buffer: &str) -> Result<(), Failure> {
     if out.is_null() && capacity > 0 {
         return Err(Failure::null(buffer));
     }
@@ -399,11 +469,7 @@ pub fn check_buffer<T>(out: *mut T, capacity: usize, buffer: &str) -> Result<(),
 /// of them; it is not called for a size query or a refused buffer) through raw pointer
 /// writes: the buffer may be uninitialised, so no reference to it is ever formed, and the
 /// part past `needed` rows is never touched.
-///
-/// # Safety
-/// `out` is NULL or points to `capacity x rows.width` writable `T`s not accessed elsewhere
-/// meanwhile.
-pub unsafe fn write_array<T: Copy, I: IntoIterator<Item = T>>(
+pub(super) fn write_array<T: Copy, I: IntoIterator<Item = T>>(
     out: *mut T,
     capacity: usize,
     needed: usize,
@@ -415,7 +481,9 @@ pub unsafe fn write_array<T: Copy, I: IntoIterator<Item = T>>(
     };
     let mut written = 0;
     for (i, value) in values().into_iter().take(len).enumerate() {
-        // SAFETY: i < len <= capacity x width; non-null and aligned checked above.
+        // SAFETY: non-NULL and aligned (checked); i < len = needed x width <= capacity x
+        // width, and a getter's buffer is valid for writes of `capacity` rows (header: the
+        // getter protocol) that nothing else accesses during the call.
         unsafe { out.add(i).write(value) };
         written = i + 1;
     }
@@ -427,25 +495,19 @@ pub unsafe fn write_array<T: Copy, I: IntoIterator<Item = T>>(
 /// checked against `expected` (the mesh's vertex count) before the array is read: a wrong
 /// count would read past the caller's buffer. NULL and overflow are refused, naming the
 /// argument.
-///
-/// # Safety
-/// `uv` is NULL or points to `2 * vertex_count` readable doubles.
-pub unsafe fn uv_rows(
+pub(super) fn uv_rows(
     uv: *const f64,
     vertex_count: usize,
     expected: usize,
     of: &str,
 ) -> Result<Vec<[f64; 2]>, Failure> {
-    unsafe { rows_in::<2>(uv, vertex_count, (expected, of, "vertices"), "uv") }
+    rows_in::<2>(uv, vertex_count, (expected, of, "vertices"), "uv")
 }
 
 /// `count` rows of `N` values read from the flat C array `ptr` (argument `what`), after
 /// checking `count` against `expected = (rows, owner, unit)` (e.g. `(12, "the mesh",
 /// "vertices")`) so that nothing is read past the caller's buffer when the count is wrong.
-///
-/// # Safety
-/// `ptr` is NULL or points to `N * count` readable doubles.
-pub unsafe fn rows_in<const N: usize>(
+pub(super) fn rows_in<const N: usize>(
     ptr: *const f64,
     count: usize,
     expected: (usize, &str, &str),
@@ -460,12 +522,104 @@ pub unsafe fn rows_in<const N: usize>(
     let len = count
         .checked_mul(N)
         .ok_or_else(|| Failure::invalid(format!("the row count of `{what}` is too large")))?;
-    // SAFETY: `slice` checks for NULL; the caller promises `len` readable doubles.
-    let flat = unsafe { slice(ptr, len, what) }?;
+    let flat = slice(ptr, len, what)?;
     Ok(flat
         .chunks_exact(N)
         .map(|r| std::array::from_fn(|k| r[k]))
         .collect())
+}
+
+/// A strided input array of rows of three elements (a host's interleaved vertex buffer):
+/// row i is the three consecutive elements at byte offset `i * stride`. Made only by
+/// [`Strided::new`], which checks the layout against the count.
+pub(super) struct Strided {
+    base: *const c_void,
+    stride: usize,
+    count: usize,
+    size: usize,
+}
+
+/// The element type of a strided array: its size in bytes (the alignment the array must
+/// have) and its C name, for messages.
+pub(super) struct Element {
+    pub(super) size: usize,
+    pub(super) name: &'static str,
+}
+
+impl Strided {
+    /// The array `ptr` of `count` rows at byte stride `stride` (0 = packed), checked: at
+    /// least one row of three elements and a multiple of the element's size; the pointer
+    /// aligned to it; the whole extent `(count - 1) * stride + row` within `isize::MAX`.
+    /// Every failure names the desc field (`field` the stride's prefix, `array` the
+    /// pointer).
+    pub(super) fn new(
+        ptr: *const c_void,
+        stride: usize,
+        count: usize,
+        element: &Element,
+        (field, array): (&str, &str),
+    ) -> Result<Strided, Failure> {
+        let row = 3 * element.size;
+        let stride = if stride == 0 { row } else { stride };
+        if stride < row {
+            return Err(Failure::invalid(format!(
+                "desc.{field}_stride {stride} is below one row of 3 {} ({row} bytes)",
+                element.name
+            )));
+        }
+        if stride % element.size != 0 {
+            return Err(Failure::invalid(format!(
+                "desc.{field}_stride {stride} is not a multiple of {} (the alignment of {})",
+                element.size, element.name
+            )));
+        }
+        if count > 0 && ptr.is_null() {
+            return Err(Failure::null(&format!("desc.{array}")));
+        }
+        if (ptr as usize) % element.size != 0 {
+            return Err(Failure::invalid(format!(
+                "desc.{array} is not aligned to {} bytes (the alignment of {})",
+                element.size, element.name
+            )));
+        }
+        let extent = count
+            .checked_sub(1)
+            .map_or(Some(0), |last| last.checked_mul(stride)?.checked_add(row));
+        if extent.map_or(true, |bytes| bytes > isize::MAX as usize) {
+            return Err(Failure::invalid(format!(
+                "desc.{array}: {count} rows at a stride of {stride} bytes exceed the address space"
+            )));
+        }
+        Ok(Strided {
+            base: ptr,
+            stride,
+            count,
+            size: element.size,
+        })
+    }
+
+    /// Row `i` (`i < count`) of three `T` (the element type it was checked for), converted
+    /// by `f`.
+    pub(super) fn row<T: Copy, U>(&self, i: usize, f: impl Fn(T) -> U) -> [U; 3] {
+        assert!(
+            i < self.count,
+            "row {i} of a strided array of {}",
+            self.count
+        );
+        assert_eq!(
+            std::mem::size_of::<T>(),
+            self.size,
+            "element type of a strided array"
+        );
+        // SAFETY: the array holds `count` rows at `stride` (header: the desc describes
+        // valid buffers), i < count, and row i's three elements lie within the extent `new`
+        // checked against `isize::MAX`; base and stride are multiples of size_of::<T>(),
+        // itself a multiple of T's alignment, so every element read is aligned.
+        unsafe {
+            let p = self.base.cast::<u8>().add(i * self.stride).cast::<T>();
+            std::array::from_fn(|k| f(p.add(k).read()))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -476,6 +630,8 @@ mod tests {
     fn a_panic_becomes_weft_err_panic_with_its_message() {
         let status = ffi_call(|| panic!("boom {}", 42));
         assert_eq!(status, weft_status::WEFT_ERR_PANIC);
+        // SAFETY: `last_error::get` returns a NUL-terminated string that lives until the
+        // next failing call on this thread.
         let msg = unsafe { std::ffi::CStr::from_ptr(last_error::get()) }
             .to_str()
             .unwrap()
@@ -500,6 +656,8 @@ mod tests {
             Ok(())
         });
         assert_eq!(status, weft_status::WEFT_ERR_PANIC);
+        // SAFETY: `last_error::get` returns a NUL-terminated string that lives until the
+        // next failing call on this thread.
         let msg = unsafe { std::ffi::CStr::from_ptr(last_error::get()) }
             .to_str()
             .unwrap()
@@ -509,25 +667,25 @@ mod tests {
 
     #[test]
     fn null_and_short_buffers_are_failures() {
-        let r = unsafe { slice::<f64>(std::ptr::null(), 0, "uv") };
+        let r = slice::<f64>(std::ptr::null(), 0, "uv");
         assert_eq!(r.unwrap_err().status, weft_status::WEFT_ERR_NULL_ARGUMENT);
         let rows = Rows::new("uv_out", 2, "vertices", "weft_solver_vertex_count");
         let mut buf = [7.0f64; 6];
-        let e = unsafe { write_array(buf.as_mut_ptr(), 2, 3, &rows, || [1.0; 6]) }.unwrap_err();
+        let e = write_array(buf.as_mut_ptr(), 2, 3, &rows, || [1.0; 6]).unwrap_err();
         assert_eq!(e.status, weft_status::WEFT_ERR_BUFFER_TOO_SMALL);
         assert!(e.message.contains('3') && e.message.contains("weft_solver_vertex_count"));
         assert_eq!(buf, [7.0; 6], "a refused buffer is untouched");
-        let query = unsafe { write_array(std::ptr::null_mut(), 0, 3, &rows, || [1.0; 6]) };
+        let query = write_array(std::ptr::null_mut(), 0, 3, &rows, || [1.0; 6]);
         assert_eq!(query, Ok(()), "(NULL, 0) is a size query");
-        let null = unsafe { write_array(std::ptr::null_mut(), 1, 3, &rows, || [1.0; 6]) };
+        let null = write_array(std::ptr::null_mut(), 1, 3, &rows, || [1.0; 6]);
         assert_eq!(
             null.unwrap_err().status,
             weft_status::WEFT_ERR_NULL_ARGUMENT
         );
         let mut long = [7.0f64; 8];
-        unsafe { write_array(long.as_mut_ptr(), 4, 3, &rows, || [1.0; 6]) }.unwrap();
+        write_array(long.as_mut_ptr(), 4, 3, &rows, || [1.0; 6]).unwrap();
         assert_eq!(long, [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 7.0, 7.0]);
-        let wrong = unsafe { uv_rows(std::ptr::null(), 4, 3, "the mesh") }.unwrap_err();
+        let wrong = uv_rows(std::ptr::null(), 4, 3, "the mesh").unwrap_err();
         assert_eq!(
             wrong.status,
             weft_status::WEFT_ERR_INVALID_ARGUMENT,

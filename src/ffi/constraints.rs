@@ -1,6 +1,8 @@
 //! `weft_constraints`: pins and yarn lines.
 
-use super::boundary::{ffi_call, ffi_value, free_handle, output, reference_mut, slice, Failure};
+use super::boundary::{
+    ffi_call, ffi_value, free_handle, new_handle, output, reference_mut, slice, Failure,
+};
 use super::status::weft_status;
 use crate::Constraints;
 
@@ -17,11 +19,9 @@ pub struct weft_constraints {
 pub unsafe extern "C" fn weft_constraints_new(out: *mut *mut weft_constraints) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let handle = Box::into_raw(Box::new(weft_constraints {
+        out.write(new_handle(weft_constraints {
             inner: Constraints::new(),
         }));
-        // SAFETY: `out` checked non-null and aligned.
-        unsafe { out.write(handle) };
         Ok(())
     })
 }
@@ -29,7 +29,7 @@ pub unsafe extern "C" fn weft_constraints_new(out: *mut *mut weft_constraints) -
 /// Releases a constraint set. NULL is a no-op. Solvers built with it keep their own copy.
 #[no_mangle]
 pub unsafe extern "C" fn weft_constraints_free(constraints: *mut weft_constraints) {
-    ffi_value((), || unsafe { free_handle(constraints, "constraints") })
+    ffi_value((), || free_handle(constraints, "constraints"))
 }
 
 /// Pins `vertex` at `(u, v)`. `u` and `v` must be finite (`WEFT_ERR_INVALID_ARGUMENT`).
@@ -41,7 +41,7 @@ pub unsafe extern "C" fn weft_constraints_pin_uv(
     v: f64,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
+        let c = reference_mut(constraints, "constraints")?;
         if !(u.is_finite() && v.is_finite()) {
             return Err(Failure::invalid(format!(
                 "vertex {vertex} is pinned to a non-finite uv ({u}, {v})"
@@ -61,7 +61,7 @@ pub unsafe extern "C" fn weft_constraints_same_u(
     count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
+        let c = reference_mut(constraints, "constraints")?;
         let vertices = line(vertices, count)?;
         c.inner.same_u(vertices);
         Ok(())
@@ -77,7 +77,7 @@ pub unsafe extern "C" fn weft_constraints_same_v(
     count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
+        let c = reference_mut(constraints, "constraints")?;
         let vertices = line(vertices, count)?;
         c.inner.same_v(vertices);
         Ok(())
@@ -85,7 +85,7 @@ pub unsafe extern "C" fn weft_constraints_same_v(
 }
 
 fn line<'a>(vertices: *const u32, count: usize) -> Result<&'a [u32], Failure> {
-    let vertices = unsafe { slice(vertices, count, "vertices") }?;
+    let vertices = slice(vertices, count, "vertices")?;
     if vertices.is_empty() {
         return Err(Failure::invalid(
             "a yarn line needs at least one vertex (count is 0)",
@@ -109,7 +109,7 @@ pub unsafe extern "C" fn weft_constraints_set_grain(
     vertex: i64,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
+        let c = reference_mut(constraints, "constraints")?;
         if !(x.is_finite() && y.is_finite() && z.is_finite()) || (x == 0.0 && y == 0.0 && z == 0.0)
         {
             return Err(Failure::invalid(format!(
@@ -141,8 +141,8 @@ pub unsafe extern "C" fn weft_constraints_set_grain_curve(
     count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
-        let vertices = unsafe { slice(vertices, count, "vertices") }?;
+        let c = reference_mut(constraints, "constraints")?;
+        let vertices = slice(vertices, count, "vertices")?;
         if vertices.len() < 2 {
             return Err(Failure::invalid(format!(
                 "the grain curve needs at least two vertices (count is {count})"
@@ -159,7 +159,7 @@ pub unsafe extern "C" fn weft_constraints_clear_grain(
     constraints: *mut weft_constraints,
 ) -> weft_status {
     ffi_call(|| {
-        let c = unsafe { reference_mut(constraints, "constraints") }?;
+        let c = reference_mut(constraints, "constraints")?;
         c.inner.clear_grain();
         Ok(())
     })

@@ -3,13 +3,13 @@
 //! and `crate::seams`.
 
 use super::boundary::{
-    check_capacity, ffi_call, ffi_value, free_handle, output, query, reference, slice, uv_rows,
-    write_array, Failure, Rows,
+    self, check_capacity, ffi_call, ffi_value, free_handle, new_handle, output, query, reference,
+    slice, uv_rows, write_array, Failure, Out, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
 use crate::mesh::{cut_along, cut_to_disk, cut_to_disk_along, CutMesh};
-use std::ffi::{c_char, CStr};
+use std::ffi::c_char;
 
 /// A mesh cut open, with the way back to the original. Its cut mesh (from
 /// `weft_cut_get_mesh`) has the original faces in the original order with renumbered
@@ -21,10 +21,8 @@ pub struct weft_cut {
     inner: CutMesh,
 }
 
-fn cut_out(cut: CutMesh, out: *mut *mut weft_cut) {
-    let handle = Box::into_raw(Box::new(weft_cut { inner: cut }));
-    // SAFETY: `out` was checked non-null and aligned by `output` before any work.
-    unsafe { out.write(handle) };
+fn cut_out(cut: CutMesh, out: Out<*mut weft_cut>) {
+    out.write(new_handle(weft_cut { inner: cut }));
 }
 
 /// Cuts `mesh` open into a topological disk automatically: several boundary loops (a tube)
@@ -41,7 +39,7 @@ pub unsafe extern "C" fn weft_mesh_cut_to_disk(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         cut_out(cut_to_disk(&mesh.inner)?, out);
         Ok(())
     })
@@ -68,15 +66,15 @@ pub unsafe extern "C" fn weft_mesh_cut_along(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let mut seams = Vec::with_capacity(seam_count.min(1 << 20));
         if seam_count > 0 {
-            let lengths = unsafe { slice(seam_lengths, seam_count, "seam_lengths") }?;
+            let lengths = slice(seam_lengths, seam_count, "seam_lengths")?;
             let total = lengths
                 .iter()
                 .try_fold(0usize, |s, &l| s.checked_add(l))
                 .ok_or_else(|| Failure::invalid("the seam lengths overflow"))?;
-            let vertices = unsafe { slice(seam_vertices, total, "seam_vertices") }?;
+            let vertices = slice(seam_vertices, total, "seam_vertices")?;
             let mut start = 0;
             for &l in lengths {
                 seams.push(vertices[start..start + l].to_vec());
@@ -96,7 +94,7 @@ pub unsafe extern "C" fn weft_mesh_cut_along(
 /// Releases a cut. NULL is a no-op. Meshes obtained from it stay valid.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_free(cut: *mut weft_cut) {
-    ffi_value((), || unsafe { free_handle(cut, "cut") })
+    ffi_value((), || free_handle(cut, "cut"))
 }
 
 /// The cut mesh as a new mesh handle (a copy; free it with `weft_mesh_free`): flatten it
@@ -108,12 +106,10 @@ pub unsafe extern "C" fn weft_cut_get_mesh(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let cut = unsafe { reference(cut, "cut") }?;
-        let handle = Box::into_raw(Box::new(weft_mesh {
+        let cut = reference(cut, "cut")?;
+        out.write(new_handle(weft_mesh {
             inner: cut.inner.mesh().clone(),
         }));
-        // SAFETY: `out` was checked non-null and aligned above.
-        unsafe { out.write(handle) };
         Ok(())
     })
 }
@@ -121,13 +117,13 @@ pub unsafe extern "C" fn weft_cut_get_mesh(
 /// The number of vertices of the cut mesh; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_vertex_count(cut: *const weft_cut) -> usize {
-    unsafe { query(cut, "cut", 0, |c| c.inner.mesh().vertex_count()) }
+    query(cut, "cut", 0, |c| c.inner.mesh().vertex_count())
 }
 
 /// The number of vertices of the original mesh; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_original_vertex_count(cut: *const weft_cut) -> usize {
-    unsafe { query(cut, "cut", 0, |c| c.inner.original_vertex_count()) }
+    query(cut, "cut", 0, |c| c.inner.original_vertex_count())
 }
 
 /// Copies the vertex map into `map_out` (`capacity` uint32: per cut vertex, its original
@@ -140,16 +136,16 @@ pub unsafe extern "C" fn weft_cut_get_vertex_map(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let map = unsafe { reference(cut, "cut") }?.inner.vertex_map();
+        let map = reference(cut, "cut")?.inner.vertex_map();
         let rows = Rows::new("map_out", 1, "vertices", "weft_cut_vertex_count");
-        unsafe { write_array(map_out, capacity, map.len(), &rows, || map.iter().copied()) }
+        write_array(map_out, capacity, map.len(), &rows, || map.iter().copied())
     })
 }
 
 /// The number of seam pairs (cut edges); 0 for NULL or an uncut mesh.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_seam_pair_count(cut: *const weft_cut) -> usize {
-    unsafe { query(cut, "cut", 0, |c| c.inner.seam_edges().len()) }
+    query(cut, "cut", 0, |c| c.inner.seam_edges().len())
 }
 
 /// Copies the seam pairs into `pairs_out` (`capacity x 6` uint32 per pair: the original
@@ -164,7 +160,7 @@ pub unsafe extern "C" fn weft_cut_get_seam_pairs(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let pairs = unsafe { reference(cut, "cut") }?.inner.seam_edges();
+        let pairs = reference(cut, "cut")?.inner.seam_edges();
         let rows = Rows::new("pairs_out", 6, "pairs", "weft_cut_seam_pair_count");
         let values = || {
             pairs.iter().flat_map(|e| {
@@ -178,14 +174,14 @@ pub unsafe extern "C" fn weft_cut_get_seam_pairs(
                 ]
             })
         };
-        unsafe { write_array(pairs_out, capacity, pairs.len(), &rows, values) }
+        write_array(pairs_out, capacity, pairs.len(), &rows, values)
     })
 }
 
 /// The number of seams (user seams first, then automatic ones); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_cut_seam_count(cut: *const weft_cut) -> usize {
-    unsafe { query(cut, "cut", 0, |c| c.inner.seams().len()) }
+    query(cut, "cut", 0, |c| c.inner.seams().len())
 }
 
 /// Copies, per seam, its range of seam pairs into `ranges_out` (`capacity x 2` size_t:
@@ -200,7 +196,7 @@ pub unsafe extern "C" fn weft_cut_get_seams(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let seams = unsafe { reference(cut, "cut") }?.inner.seams();
+        let seams = reference(cut, "cut")?.inner.seams();
         let n = seams.len();
         let ranges = Rows::new("ranges_out", 2, "seams", "weft_cut_seam_count");
         let user = Rows::new("is_user_out", 1, "seams", "weft_cut_seam_count");
@@ -208,21 +204,17 @@ pub unsafe extern "C" fn weft_cut_get_seams(
         if !is_user_out.is_null() {
             check_capacity(is_user_out, capacity, n, &user)?;
         }
-        unsafe {
-            write_array(ranges_out, capacity, n, &ranges, || {
-                seams.iter().flat_map(|s| [s.edges.start, s.edges.len()])
-            })
-        }?;
+        write_array(ranges_out, capacity, n, &ranges, || {
+            seams.iter().flat_map(|s| [s.edges.start, s.edges.len()])
+        })?;
         if is_user_out.is_null() {
             return Ok(());
         }
-        unsafe {
-            write_array(is_user_out, capacity, n, &user, || {
-                seams
-                    .iter()
-                    .map(|s| s.origin == crate::mesh::SeamOrigin::User)
-            })
-        }
+        write_array(is_user_out, capacity, n, &user, || {
+            seams
+                .iter()
+                .map(|s| s.origin == crate::mesh::SeamOrigin::User)
+        })
     })
 }
 
@@ -242,18 +234,16 @@ pub unsafe extern "C" fn weft_cut_seam_report(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let cut = unsafe { reference(cut, "cut") }?;
+        let cut = reference(cut, "cut")?;
         let expected = cut.inner.mesh().vertex_count();
-        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the cut mesh") }?;
+        let uv = uv_rows(uv, vertex_count, expected, "the cut mesh")?;
         let report = crate::seams::seam_report(&cut.inner, &uv)?;
         let rows = Rows::new("report_out", 4, "seams", "weft_cut_seam_count");
-        unsafe {
-            write_array(report_out, capacity, report.len(), &rows, || {
-                report
-                    .iter()
-                    .flat_map(|s| [s.length_3d, s.left_uv, s.right_uv, s.difference])
-            })
-        }
+        write_array(report_out, capacity, report.len(), &rows, || {
+            report
+                .iter()
+                .flat_map(|s| [s.length_3d, s.left_uv, s.right_uv, s.difference])
+        })
     })
 }
 
@@ -270,21 +260,10 @@ pub unsafe extern "C" fn weft_cut_write_obj(
     path: *const c_char,
 ) -> weft_status {
     ffi_call(|| {
-        let cut = unsafe { reference(cut, "cut") }?;
-        unsafe { reference(path, "path") }?;
-        // SAFETY: non-null checked; the caller passes a NUL-terminated string.
-        let bytes = unsafe { CStr::from_ptr(path) }.to_bytes();
-        #[cfg(unix)]
-        let path = {
-            use std::os::unix::ffi::OsStrExt;
-            std::path::PathBuf::from(std::ffi::OsStr::from_bytes(bytes))
-        };
-        #[cfg(not(unix))]
-        let path = std::str::from_utf8(bytes)
-            .map(std::path::PathBuf::from)
-            .map_err(|_| Failure::invalid("path is not valid UTF-8"))?;
+        let cut = reference(cut, "cut")?;
+        let path = boundary::path(path)?;
         let expected = cut.inner.mesh().vertex_count();
-        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the cut mesh") }?;
+        let uv = uv_rows(uv, vertex_count, expected, "the cut mesh")?;
         crate::io::obj::write_obj_cut(&path, &cut.inner, &uv)?;
         Ok(())
     })

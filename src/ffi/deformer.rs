@@ -2,8 +2,8 @@
 //! positions and per-face stretch / shear).
 
 use super::boundary::{
-    ffi_call, ffi_value, free_handle, output, query, reference, reference_mut, rows_in, slice,
-    uv_rows, write_array, Failure, Rows,
+    ffi_call, ffi_value, free_handle, new_handle, nullable, optional_output, output, query,
+    reference, reference_mut, rows_in, slice, uv_rows, write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
@@ -110,13 +110,11 @@ fn new_deformer(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let options = unsafe { options.as_ref() }
+        let options = nullable(options, "options")?
             .map(options_to)
             .unwrap_or_default();
         let inner = build(&options)?;
-        let handle = Box::into_raw(Box::new(weft_deformer { inner }));
-        // SAFETY: `out` checked non-null and aligned.
-        unsafe { out.write(handle) };
+        out.write(new_handle(weft_deformer { inner }));
         Ok(())
     })
 }
@@ -134,9 +132,9 @@ pub unsafe extern "C" fn weft_deformer_new(
     out: *mut *mut weft_deformer,
 ) -> weft_status {
     new_deformer(out, options, |o| {
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let expected = mesh.inner.vertex_count();
-        let rows = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
+        let rows = uv_rows(uv, vertex_count, expected, "the mesh")?;
         Ok(Deformer::new(&mesh.inner, &rows, o)?)
     })
 }
@@ -154,9 +152,9 @@ pub unsafe extern "C" fn weft_deformer_new_corner_uv(
     out: *mut *mut weft_deformer,
 ) -> weft_status {
     new_deformer(out, options, |o| {
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let expected = (mesh.inner.triangle_count(), "the mesh", "triangles");
-        let uv = unsafe { rows_in::<6>(corner_uv, triangle_count, expected, "corner_uv") }?;
+        let uv = rows_in::<6>(corner_uv, triangle_count, expected, "corner_uv")?;
         let rows: Vec<[[f64; 2]; 3]> = uv
             .iter()
             .map(|r| [[r[0], r[1]], [r[2], r[3]], [r[4], r[5]]])
@@ -168,7 +166,7 @@ pub unsafe extern "C" fn weft_deformer_new_corner_uv(
 /// Releases a deformer. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_free(deformer: *mut weft_deformer) {
-    ffi_value((), || unsafe { free_handle(deformer, "deformer") })
+    ffi_value((), || free_handle(deformer, "deformer"))
 }
 
 /// Replaces the options (NULL is an error). The next step refactors only when the shear or
@@ -179,8 +177,8 @@ pub unsafe extern "C" fn weft_deformer_set_options(
     options: *const weft_deformer_options,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
-        let o = unsafe { reference(options, "options") }?;
+        let d = reference_mut(deformer, "deformer")?;
+        let o = reference(options, "options")?;
         d.inner.set_options(&options_to(o))?;
         Ok(())
     })
@@ -197,8 +195,8 @@ fn handle_rows(
     let len = count
         .checked_mul(3)
         .ok_or_else(|| Failure::invalid("count is too large"))?;
-    let v = unsafe { slice(vertices, count, "vertices") }?;
-    let t = unsafe { slice(targets, len, "targets") }?;
+    let v = slice(vertices, count, "vertices")?;
+    let t = slice(targets, len, "targets")?;
     Ok(v.iter()
         .zip(t.chunks_exact(3))
         .map(|(&v, p)| (v, [p[0], p[1], p[2]]))
@@ -217,7 +215,7 @@ pub unsafe extern "C" fn weft_deformer_set_handles(
     count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
+        let d = reference_mut(deformer, "deformer")?;
         let rows = handle_rows(vertices, targets, count)?;
         d.inner.set_handles(&rows)?;
         Ok(())
@@ -234,7 +232,7 @@ pub unsafe extern "C" fn weft_deformer_move_handles(
     count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
+        let d = reference_mut(deformer, "deformer")?;
         let rows = handle_rows(vertices, targets, count)?;
         let mut moved = d.inner.handles().to_vec();
         for &(v, p) in &rows {
@@ -262,9 +260,9 @@ pub unsafe extern "C" fn weft_deformer_add_plane(
     normal: *const f64,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
-        let p = unsafe { slice(point, 3, "point") }?;
-        let n = unsafe { slice(normal, 3, "normal") }?;
+        let d = reference_mut(deformer, "deformer")?;
+        let p = slice(point, 3, "point")?;
+        let n = slice(normal, 3, "normal")?;
         let c = Collider::plane([p[0], p[1], p[2]], [n[0], n[1], n[2]])?;
         d.inner.add_collider(c);
         Ok(())
@@ -279,8 +277,8 @@ pub unsafe extern "C" fn weft_deformer_add_sphere(
     radius: f64,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
-        let c = unsafe { slice(center, 3, "center") }?;
+        let d = reference_mut(deformer, "deformer")?;
+        let c = slice(center, 3, "center")?;
         let s = Collider::sphere([c[0], c[1], c[2]], radius)?;
         d.inner.add_collider(s);
         Ok(())
@@ -295,8 +293,8 @@ pub unsafe extern "C" fn weft_deformer_add_mesh_collider(
     mesh: *const weft_mesh,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
-        let m = unsafe { reference(mesh, "mesh") }?;
+        let d = reference_mut(deformer, "deformer")?;
+        let m = reference(mesh, "mesh")?;
         let c = Collider::mesh(&m.inner)?;
         d.inner.add_collider(c);
         Ok(())
@@ -309,25 +307,20 @@ pub unsafe extern "C" fn weft_deformer_clear_colliders(
     deformer: *mut weft_deformer,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
+        let d = reference_mut(deformer, "deformer")?;
         d.inner.clear_colliders();
         Ok(())
     })
 }
 
-fn write_report(r: DeformReport, out: *mut weft_deform_report) {
-    if !out.is_null() {
-        // SAFETY: non-null, checked aligned by the caller before running.
-        unsafe {
-            out.write(weft_deform_report {
-                iterations: r.iterations,
-                converged: r.converged,
-                objective: r.objective,
-                change: r.change,
-                pushed: r.pushed,
-                seconds: r.seconds,
-            })
-        };
+fn report_from(r: DeformReport) -> weft_deform_report {
+    weft_deform_report {
+        iterations: r.iterations,
+        converged: r.converged,
+        objective: r.objective,
+        change: r.change,
+        pushed: r.pushed,
+        seconds: r.seconds,
     }
 }
 
@@ -337,12 +330,12 @@ fn run(
     body: impl FnOnce(&mut Deformer) -> crate::Result<DeformReport>,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
-        if !report.is_null() {
-            output(report, "report")?;
-        }
+        let d = reference_mut(deformer, "deformer")?;
+        let report = optional_output(report, "report")?;
         let r = body(&mut d.inner)?;
-        write_report(r, report);
+        if let Some(out) = report {
+            out.write(report_from(r));
+        }
         Ok(())
     })
 }
@@ -371,13 +364,13 @@ pub unsafe extern "C" fn weft_deformer_deform(
 /// The mesh's vertex count (the rows of the positions); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_vertex_count(deformer: *const weft_deformer) -> usize {
-    unsafe { query(deformer, "deformer", 0, |d| d.inner.mesh().vertex_count()) }
+    query(deformer, "deformer", 0, |d| d.inner.mesh().vertex_count())
 }
 
 /// The mesh's triangle count (the length of per-face outputs); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_deformer_triangle_count(deformer: *const weft_deformer) -> usize {
-    unsafe { query(deformer, "deformer", 0, |d| d.inner.mesh().triangle_count()) }
+    query(deformer, "deformer", 0, |d| d.inner.mesh().triangle_count())
 }
 
 /// Copies the current positions into `positions_out` (`capacity x 3` doubles).
@@ -390,15 +383,11 @@ pub unsafe extern "C" fn weft_deformer_get_positions(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let x = unsafe { reference(deformer, "deformer") }?
-            .inner
-            .positions();
+        let x = reference(deformer, "deformer")?.inner.positions();
         let rows = Rows::new("positions_out", 3, "vertices", "weft_deformer_vertex_count");
-        unsafe {
-            write_array(positions_out, capacity, x.len(), &rows, || {
-                x.iter().flatten().copied()
-            })
-        }
+        write_array(positions_out, capacity, x.len(), &rows, || {
+            x.iter().flatten().copied()
+        })
     })
 }
 
@@ -411,9 +400,9 @@ pub unsafe extern "C" fn weft_deformer_set_positions(
     vertex_count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference_mut(deformer, "deformer") }?;
+        let d = reference_mut(deformer, "deformer")?;
         let expected = (d.inner.mesh().vertex_count(), "the mesh", "vertices");
-        let rows = unsafe { rows_in::<3>(positions, vertex_count, expected, "positions") }?;
+        let rows = rows_in::<3>(positions, vertex_count, expected, "positions")?;
         d.inner.set_positions(&rows)?;
         Ok(())
     })
@@ -429,14 +418,12 @@ pub unsafe extern "C" fn weft_deformer_face_stretch(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference(deformer, "deformer") }?;
+        let d = reference(deformer, "deformer")?;
         let n = d.inner.mesh().triangle_count();
         let rows = Rows::new("out", 2, "triangles", "weft_deformer_triangle_count");
-        unsafe {
-            write_array(out, capacity, n, &rows, || {
-                d.inner.face_stretch().into_iter().flatten()
-            })
-        }
+        write_array(out, capacity, n, &rows, || {
+            d.inner.face_stretch().into_iter().flatten()
+        })
     })
 }
 
@@ -450,9 +437,9 @@ pub unsafe extern "C" fn weft_deformer_shear_angles(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let d = unsafe { reference(deformer, "deformer") }?;
+        let d = reference(deformer, "deformer")?;
         let n = d.inner.mesh().triangle_count();
         let rows = Rows::new("out_deg", 1, "triangles", "weft_deformer_triangle_count");
-        unsafe { write_array(out_deg, capacity, n, &rows, || d.inner.shear_angles_deg()) }
+        write_array(out_deg, capacity, n, &rows, || d.inner.shear_angles_deg())
     })
 }

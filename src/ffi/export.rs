@@ -11,7 +11,8 @@
 //! writers are deterministic (same input, same bytes), so the two runs agree.
 
 use super::boundary::{
-    ffi_call, ffi_value, output, reference, uv_rows, write_array, Failure, Rows,
+    self, c_str, ffi_call, ffi_value, nullable, output, reference, uv_rows, write_array, Failure,
+    Rows,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -21,7 +22,8 @@ use crate::export::svg::{pattern_svg, pattern_svg_cad, SvgOptions};
 use crate::export::Units;
 use crate::mesh::Mesh;
 use crate::pattern::{Piece, PieceOptions};
-use std::ffi::{c_char, CStr};
+use std::borrow::Cow;
+use std::ffi::c_char;
 use std::path::PathBuf;
 
 /// `weft_export_options.units`: millimetres (the default).
@@ -115,8 +117,7 @@ struct Options {
 }
 
 fn options_from(options: *const weft_export_options) -> Result<Options, Failure> {
-    // SAFETY: NULL or a valid struct, by the header's contract.
-    let o = unsafe { options.as_ref() }
+    let o = nullable(options, "options")?
         .copied()
         .unwrap_or_else(defaults);
     let units = match o.units {
@@ -159,8 +160,7 @@ fn options_from(options: *const weft_export_options) -> Result<Options, Failure>
     let name = if o.name.is_null() {
         "PIECE".to_string()
     } else {
-        // SAFETY: non-null; the caller passes a NUL-terminated string.
-        unsafe { CStr::from_ptr(o.name) }
+        c_str(o.name, "options.name")?
             .to_str()
             .map_err(|_| Failure::invalid("options.name is not valid UTF-8"))?
             .to_string()
@@ -217,7 +217,7 @@ fn obj_text(mesh: &Mesh, uv: &[[f64; 2]]) -> Result<String, Failure> {
 pub(crate) fn solver_piece<'a>(
     solver: *const weft_solver,
 ) -> Result<(&'a Mesh, &'a [[f64; 2]]), Failure> {
-    let s = &unsafe { reference(solver, "solver") }?.inner;
+    let s = &reference(solver, "solver")?.inner;
     if !s.has_uv() {
         return Err(Failure::invalid(
             "the solver has no uv yet: call weft_solver_init_lscm, weft_solver_set_uv, \
@@ -233,26 +233,9 @@ pub(crate) fn mesh_piece<'a>(
     uv: *const f64,
     vertex_count: usize,
 ) -> Result<(&'a Mesh, Vec<[f64; 2]>), Failure> {
-    let mesh = &unsafe { reference(mesh, "mesh") }?.inner;
-    let uv = unsafe { uv_rows(uv, vertex_count, mesh.vertex_count(), "the mesh") }?;
+    let mesh = &reference(mesh, "mesh")?.inner;
+    let uv = uv_rows(uv, vertex_count, mesh.vertex_count(), "the mesh")?;
     Ok((mesh, uv))
-}
-
-fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {
-    unsafe { reference(path, "path") }?;
-    // SAFETY: non-null; the caller passes a NUL-terminated string.
-    let bytes = unsafe { CStr::from_ptr(path) }.to_bytes();
-    #[cfg(unix)]
-    {
-        use std::os::unix::ffi::OsStrExt;
-        Ok(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
-    }
-    #[cfg(not(unix))]
-    {
-        std::str::from_utf8(bytes)
-            .map(PathBuf::from)
-            .map_err(|_| Failure::invalid("path is not valid UTF-8"))
-    }
 }
 
 /// Writes `text` to `path` atomically (a failure keeps an existing file as it was).
@@ -271,12 +254,9 @@ fn fill(
     count: &'static str,
 ) -> Result<(), Failure> {
     let rows = Rows::new("buffer", 1, "bytes", count);
-    // SAFETY: `buffer` is NULL or holds `capacity` writable bytes, by the header's contract.
-    unsafe {
-        write_array(buffer, capacity, text.len() + 1, &rows, || {
-            text.bytes().chain(std::iter::once(0)).map(|b| b as c_char)
-        })
-    }
+    write_array(buffer, capacity, text.len() + 1, &rows, || {
+        text.bytes().chain(std::iter::once(0)).map(|b| b as c_char)
+    })
 }
 
 /// Writes a count to the caller's `count` (checked before any work by [`output`]).
@@ -285,10 +265,104 @@ pub(crate) fn put_count(
     value: impl FnOnce() -> Result<usize, Failure>,
 ) -> Result<(), Failure> {
     let count = output(count, "count")?;
-    let n = value()?;
-    // SAFETY: `count` checked non-null and aligned.
-    unsafe { count.write(n) };
+    count.write(value()?);
     Ok(())
+}
+
+/// What an export function writes: a drawing of the piece or the mesh with its uv.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Svg,
+    Dxf,
+    Obj,
+}
+
+/// Where the piece comes from: a solver's current uv, or a mesh and a uv array.
+#[derive(Clone, Copy)]
+enum Source {
+    Solver(*const weft_solver),
+    Uv(*const weft_mesh, *const f64, usize),
+}
+
+/// Where the text goes: a file (replaced atomically), a caller's buffer by the getter
+/// protocol, or only its size (with the NUL) into `*count`.
+#[derive(Clone, Copy)]
+enum Sink {
+    File(*const c_char),
+    Buffer(*mut c_char, usize),
+    Count(*mut usize),
+}
+
+impl Source {
+    /// The mesh and the uv (borrowed from the solver, or read from the array).
+    fn piece<'a>(self) -> Result<(&'a Mesh, Cow<'a, [[f64; 2]]>), Failure> {
+        Ok(match self {
+            Source::Solver(solver) => {
+                let (mesh, uv) = solver_piece(solver)?;
+                (mesh, Cow::Borrowed(uv))
+            }
+            Source::Uv(mesh, uv, vertex_count) => {
+                let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
+                (mesh, Cow::Owned(uv))
+            }
+        })
+    }
+}
+
+impl Format {
+    /// The text, as the CLI writes it (`options` is not read for OBJ).
+    fn text(
+        self,
+        mesh: &Mesh,
+        uv: &[[f64; 2]],
+        options: *const weft_export_options,
+    ) -> Result<String, Failure> {
+        match self {
+            Format::Svg => svg_text(mesh, uv, &options_from(options)?),
+            Format::Dxf => dxf_text(mesh, uv, &options_from(options)?),
+            Format::Obj => obj_text(mesh, uv),
+        }
+    }
+
+    /// The exported `_count` function that gives the buffer size for this format and
+    /// source (named in the message of a short buffer).
+    fn count_function(self, source: Source) -> &'static str {
+        match (self, matches!(source, Source::Uv(..))) {
+            (Format::Svg, false) => "weft_export_svg_count",
+            (Format::Svg, true) => "weft_export_svg_uv_count",
+            (Format::Dxf, false) => "weft_export_dxf_count",
+            (Format::Dxf, true) => "weft_export_dxf_uv_count",
+            (Format::Obj, false) => "weft_export_obj_count",
+            (Format::Obj, true) => "weft_export_obj_uv_count",
+        }
+    }
+}
+
+/// The one body of the export functions: the text of `source` in `format` with `options`,
+/// to `sink`. The checks run in the order the header documents: the path and the count
+/// pointer before any work, then the source, then the options, then the writer.
+fn export_to(
+    format: Format,
+    source: Source,
+    options: *const weft_export_options,
+    sink: Sink,
+) -> weft_status {
+    ffi_call(|| {
+        let text = || {
+            let (mesh, uv) = source.piece()?;
+            format.text(mesh, &uv, options)
+        };
+        match sink {
+            Sink::File(path) => {
+                let path = boundary::path(path)?;
+                to_file(path, &text()?)
+            }
+            Sink::Buffer(buffer, capacity) => {
+                fill(buffer, capacity, &text()?, format.count_function(source))
+            }
+            Sink::Count(count) => put_count(count, || Ok(text()?.len() + 1)),
+        }
+    })
 }
 
 /// Writes the pattern of the solver's current uv as SVG to `path` (NUL-terminated), as
@@ -305,11 +379,12 @@ pub unsafe extern "C" fn weft_export_svg(
     options: *const weft_export_options,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        to_file(path, &svg_text(mesh, uv, &options_from(options)?)?)
-    })
+    export_to(
+        Format::Svg,
+        Source::Solver(solver),
+        options,
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_svg` for the flattening `uv` (`vertex_count x 2` doubles; `vertex_count`
@@ -323,11 +398,12 @@ pub unsafe extern "C" fn weft_export_svg_uv(
     options: *const weft_export_options,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        to_file(path, &svg_text(mesh, &uv, &options_from(options)?)?)
-    })
+    export_to(
+        Format::Svg,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_svg`, into `buffer` (`capacity` bytes) instead of a file: the text and a
@@ -343,15 +419,12 @@ pub unsafe extern "C" fn weft_export_svg_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = solver_piece(solver)?;
-        fill(
-            buffer,
-            capacity,
-            &svg_text(mesh, uv, &options_from(options)?)?,
-            "weft_export_svg_count",
-        )
-    })
+    export_to(
+        Format::Svg,
+        Source::Solver(solver),
+        options,
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_svg_to_buffer` writes: the length of the text of `weft_export_svg`
@@ -364,12 +437,12 @@ pub unsafe extern "C" fn weft_export_svg_count(
     options: *const weft_export_options,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = solver_piece(solver)?;
-            Ok(svg_text(mesh, uv, &options_from(options)?)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Svg,
+        Source::Solver(solver),
+        options,
+        Sink::Count(count),
+    )
 }
 
 /// As `weft_export_svg_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
@@ -384,15 +457,12 @@ pub unsafe extern "C" fn weft_export_svg_uv_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        fill(
-            buffer,
-            capacity,
-            &svg_text(mesh, &uv, &options_from(options)?)?,
-            "weft_export_svg_uv_count",
-        )
-    })
+    export_to(
+        Format::Svg,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_svg_uv_to_buffer` writes (as `weft_export_svg_count` for the
@@ -405,12 +475,12 @@ pub unsafe extern "C" fn weft_export_svg_uv_count(
     options: *const weft_export_options,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-            Ok(svg_text(mesh, &uv, &options_from(options)?)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Svg,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::Count(count),
+    )
 }
 
 /// Writes the pattern of the solver's current uv as ASCII DXF to `path`, as
@@ -425,11 +495,12 @@ pub unsafe extern "C" fn weft_export_dxf(
     options: *const weft_export_options,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        to_file(path, &dxf_text(mesh, uv, &options_from(options)?)?)
-    })
+    export_to(
+        Format::Dxf,
+        Source::Solver(solver),
+        options,
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_dxf` for the flattening `uv` of `mesh` (as `weft_export_svg_uv`).
@@ -441,11 +512,12 @@ pub unsafe extern "C" fn weft_export_dxf_uv(
     options: *const weft_export_options,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        to_file(path, &dxf_text(mesh, &uv, &options_from(options)?)?)
-    })
+    export_to(
+        Format::Dxf,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_dxf`, into `buffer` (`capacity` bytes): the text and its NUL, by the
@@ -458,15 +530,12 @@ pub unsafe extern "C" fn weft_export_dxf_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = solver_piece(solver)?;
-        fill(
-            buffer,
-            capacity,
-            &dxf_text(mesh, uv, &options_from(options)?)?,
-            "weft_export_dxf_count",
-        )
-    })
+    export_to(
+        Format::Dxf,
+        Source::Solver(solver),
+        options,
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_dxf_to_buffer` writes: the length of the text of `weft_export_dxf`
@@ -479,12 +548,12 @@ pub unsafe extern "C" fn weft_export_dxf_count(
     options: *const weft_export_options,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = solver_piece(solver)?;
-            Ok(dxf_text(mesh, uv, &options_from(options)?)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Dxf,
+        Source::Solver(solver),
+        options,
+        Sink::Count(count),
+    )
 }
 
 /// As `weft_export_dxf_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
@@ -499,15 +568,12 @@ pub unsafe extern "C" fn weft_export_dxf_uv_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        fill(
-            buffer,
-            capacity,
-            &dxf_text(mesh, &uv, &options_from(options)?)?,
-            "weft_export_dxf_uv_count",
-        )
-    })
+    export_to(
+        Format::Dxf,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_dxf_uv_to_buffer` writes (as `weft_export_dxf_count` for the
@@ -520,12 +586,12 @@ pub unsafe extern "C" fn weft_export_dxf_uv_count(
     options: *const weft_export_options,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-            Ok(dxf_text(mesh, &uv, &options_from(options)?)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Dxf,
+        Source::Uv(mesh, uv, vertex_count),
+        options,
+        Sink::Count(count),
+    )
 }
 
 /// Writes the solver's mesh and current uv as Wavefront OBJ to `path`, as `weft flatten -o`
@@ -537,11 +603,12 @@ pub unsafe extern "C" fn weft_export_obj(
     solver: *const weft_solver,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = solver_piece(solver)?;
-        to_file(path, &obj_text(mesh, uv)?)
-    })
+    export_to(
+        Format::Obj,
+        Source::Solver(solver),
+        std::ptr::null(),
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_obj` for the flattening `uv` (`vertex_count x 2` doubles) of `mesh`.
@@ -552,11 +619,12 @@ pub unsafe extern "C" fn weft_export_obj_uv(
     vertex_count: usize,
     path: *const c_char,
 ) -> weft_status {
-    ffi_call(|| {
-        let path = path_from(path)?;
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        to_file(path, &obj_text(mesh, &uv)?)
-    })
+    export_to(
+        Format::Obj,
+        Source::Uv(mesh, uv, vertex_count),
+        std::ptr::null(),
+        Sink::File(path),
+    )
 }
 
 /// As `weft_export_obj`, into `buffer` (`capacity` bytes): the text and its NUL, by the
@@ -568,15 +636,12 @@ pub unsafe extern "C" fn weft_export_obj_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = solver_piece(solver)?;
-        fill(
-            buffer,
-            capacity,
-            &obj_text(mesh, uv)?,
-            "weft_export_obj_count",
-        )
-    })
+    export_to(
+        Format::Obj,
+        Source::Solver(solver),
+        std::ptr::null(),
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_obj_to_buffer` writes: the length of the text of `weft_export_obj`
@@ -588,12 +653,12 @@ pub unsafe extern "C" fn weft_export_obj_count(
     solver: *const weft_solver,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = solver_piece(solver)?;
-            Ok(obj_text(mesh, uv)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Obj,
+        Source::Solver(solver),
+        std::ptr::null(),
+        Sink::Count(count),
+    )
 }
 
 /// As `weft_export_obj_to_buffer` for the flattening `uv` (`vertex_count x 2` doubles) of
@@ -607,15 +672,12 @@ pub unsafe extern "C" fn weft_export_obj_uv_to_buffer(
     buffer: *mut c_char,
     capacity: usize,
 ) -> weft_status {
-    ffi_call(|| {
-        let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-        fill(
-            buffer,
-            capacity,
-            &obj_text(mesh, &uv)?,
-            "weft_export_obj_uv_count",
-        )
-    })
+    export_to(
+        Format::Obj,
+        Source::Uv(mesh, uv, vertex_count),
+        std::ptr::null(),
+        Sink::Buffer(buffer, capacity),
+    )
 }
 
 /// The size in bytes that `weft_export_obj_uv_to_buffer` writes (as `weft_export_obj_count` for the
@@ -627,10 +689,10 @@ pub unsafe extern "C" fn weft_export_obj_uv_count(
     vertex_count: usize,
     count: *mut usize,
 ) -> weft_status {
-    ffi_call(|| {
-        put_count(count, || {
-            let (mesh, uv) = mesh_piece(mesh, uv, vertex_count)?;
-            Ok(obj_text(mesh, &uv)?.len() + 1)
-        })
-    })
+    export_to(
+        Format::Obj,
+        Source::Uv(mesh, uv, vertex_count),
+        std::ptr::null(),
+        Sink::Count(count),
+    )
 }

@@ -1,14 +1,14 @@
 //! `weft_garment`: pieces and seams flattened jointly (seams of equal uv length).
 
 use super::boundary::{
-    check_buffer, ffi_call, ffi_value, output, query, reference, reference_mut, slice, write_array,
-    Failure, Rows,
+    c_str, check_buffer, ffi_call, ffi_value, free_handle, new_handle, output, query, reference,
+    reference_mut, slice, write_array, Failure, Rows,
 };
 use super::mesh::weft_mesh;
 use super::status::weft_status;
 use crate::constraints::Grain;
 use crate::garment::{Garment, GarmentOptions, GarmentSolution};
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_char, c_int};
 
 /// A garment: pieces (meshes with a name and an optional grain) and seams, and after
 /// `weft_garment_solve` its solution.
@@ -43,12 +43,10 @@ pub struct weft_seam_report {
 pub unsafe extern "C" fn weft_garment_new(out: *mut *mut weft_garment) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let handle = Box::into_raw(Box::new(weft_garment {
+        out.write(new_handle(weft_garment {
             inner: Garment::new(),
             solution: None,
         }));
-        // SAFETY: `out` checked non-null and aligned.
-        unsafe { out.write(handle) };
         Ok(())
     })
 }
@@ -56,12 +54,7 @@ pub unsafe extern "C" fn weft_garment_new(out: *mut *mut weft_garment) -> weft_s
 /// Releases a garment. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_free(garment: *mut weft_garment) {
-    ffi_value((), || {
-        if !garment.is_null() {
-            // SAFETY: a non-null handle came from `Box::into_raw` in `weft_garment_new`.
-            drop(unsafe { Box::from_raw(garment) });
-        }
-    })
+    ffi_value((), || free_handle(garment, "garment"))
 }
 
 /// Adds a piece: a copy of `mesh`, called `name` (UTF-8, NUL-terminated; unique, usable as
@@ -79,20 +72,16 @@ pub unsafe extern "C" fn weft_garment_add_piece(
     index_out: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference_mut(garment, "garment") }?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let g = reference_mut(garment, "garment")?;
+        let mesh = reference(mesh, "mesh")?;
         let index_out = output(index_out, "index_out")?;
-        if name.is_null() {
-            return Err(Failure::null("name"));
-        }
-        // SAFETY: non-null checked; the caller passes a NUL-terminated string.
-        let name = unsafe { CStr::from_ptr(name) }
+        let name = c_str(name, "name")?
             .to_str()
             .map_err(|_| Failure::invalid("argument `name` is not UTF-8"))?;
         let grain = if grain.is_null() {
             None
         } else {
-            let d = unsafe { slice(grain, 3, "grain") }?;
+            let d = slice(grain, 3, "grain")?;
             let at_vertex =
                 match grain_vertex {
                     v if v < 0 => None,
@@ -107,8 +96,7 @@ pub unsafe extern "C" fn weft_garment_add_piece(
         };
         let k = g.inner.add_piece(name, mesh.inner.clone(), grain);
         g.solution = None;
-        // SAFETY: `index_out` checked non-null and aligned.
-        unsafe { index_out.write(k) };
+        index_out.write(k);
         Ok(())
     })
 }
@@ -126,7 +114,7 @@ pub unsafe extern "C" fn weft_garment_set_shrinkage(
     weft_pct: f64,
 ) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference_mut(garment, "garment") }?;
+        let g = reference_mut(garment, "garment")?;
         let s = [warp_pct, weft_pct];
         match piece {
             usize::MAX => g.inner.shrinkage = s,
@@ -164,16 +152,15 @@ pub unsafe extern "C" fn weft_garment_add_seam(
     index_out: *mut usize,
 ) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference_mut(garment, "garment") }?;
+        let g = reference_mut(garment, "garment")?;
         let index_out = output(index_out, "index_out")?;
-        let a = unsafe { slice(vertices_a, count_a, "vertices_a") }?;
-        let b = unsafe { slice(vertices_b, count_b, "vertices_b") }?;
+        let a = slice(vertices_a, count_a, "vertices_a")?;
+        let b = slice(vertices_b, count_b, "vertices_b")?;
         let k = g
             .inner
             .add_seam((piece_a, a), (piece_b, b), match_points != 0);
         g.solution = None;
-        // SAFETY: `index_out` checked non-null and aligned.
-        unsafe { index_out.write(k) };
+        index_out.write(k);
         Ok(())
     })
 }
@@ -185,7 +172,7 @@ pub unsafe extern "C" fn weft_garment_add_seam(
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_solve(garment: *mut weft_garment) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference_mut(garment, "garment") }?;
+        let g = reference_mut(garment, "garment")?;
         g.solution = None;
         g.solution = Some(g.inner.solve(&GarmentOptions::default())?);
         Ok(())
@@ -201,13 +188,13 @@ fn solution(g: &weft_garment) -> Result<&GarmentSolution, Failure> {
 /// The number of pieces added; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_piece_count(garment: *const weft_garment) -> usize {
-    unsafe { query(garment, "garment", 0, |g| g.inner.pieces.len()) }
+    query(garment, "garment", 0, |g| g.inner.pieces.len())
 }
 
 /// The number of seams added; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_seam_count(garment: *const weft_garment) -> usize {
-    unsafe { query(garment, "garment", 0, |g| g.inner.seams.len()) }
+    query(garment, "garment", 0, |g| g.inner.seams.len())
 }
 
 /// The vertex count of piece `piece` (the rows `weft_garment_get_uv` writes); 0 for NULL
@@ -217,14 +204,12 @@ pub unsafe extern "C" fn weft_garment_piece_vertex_count(
     garment: *const weft_garment,
     piece: usize,
 ) -> usize {
-    unsafe {
-        query(garment, "garment", 0, |g| {
-            g.inner
-                .pieces
-                .get(piece)
-                .map_or(0, |p| p.mesh.vertex_count())
-        })
-    }
+    query(garment, "garment", 0, |g| {
+        g.inner
+            .pieces
+            .get(piece)
+            .map_or(0, |p| p.mesh.vertex_count())
+    })
 }
 
 /// Writes the cut uv of piece `piece` (`capacity x 2` doubles, u v per vertex; shrinkage
@@ -240,7 +225,7 @@ pub unsafe extern "C" fn weft_garment_get_uv(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference(garment, "garment") }?;
+        let g = reference(garment, "garment")?;
         check_buffer(uv_out, capacity, "uv_out")?;
         let s = solution(g)?;
         let p = s.pieces.get(piece).ok_or_else(|| {
@@ -250,11 +235,9 @@ pub unsafe extern "C" fn weft_garment_get_uv(
             ))
         })?;
         let rows = Rows::new("uv_out", 2, "vertices", "weft_garment_piece_vertex_count");
-        unsafe {
-            write_array(uv_out, capacity, p.uv.len(), &rows, || {
-                p.uv.iter().flatten().copied()
-            })
-        }
+        write_array(uv_out, capacity, p.uv.len(), &rows, || {
+            p.uv.iter().flatten().copied()
+        })
     })
 }
 
@@ -268,7 +251,7 @@ pub unsafe extern "C" fn weft_garment_seam_report(
     out: *mut weft_seam_report,
 ) -> weft_status {
     ffi_call(|| {
-        let g = unsafe { reference(garment, "garment") }?;
+        let g = reference(garment, "garment")?;
         let out = output(out, "out")?;
         let s = solution(g)?;
         let r = s.seams.get(seam).ok_or_else(|| {
@@ -287,8 +270,7 @@ pub unsafe extern "C" fn weft_garment_seam_report(
             cut_length_a: r.cut_length_a,
             cut_length_b: r.cut_length_b,
         };
-        // SAFETY: `out` checked non-null and aligned.
-        unsafe { out.write(report) };
+        out.write(report);
         Ok(())
     })
 }

@@ -1,13 +1,13 @@
 //! `weft_mesh`: construction from flat arrays and files, queries, validation.
 
 use super::boundary::{
-    ffi_call, ffi_value, free_handle, output, query, reference, slice, write_array, Failure, Rows,
+    self, ffi_call, ffi_value, free_handle, new_handle, output, query, reference, slice,
+    write_array, Failure, Out, Rows,
 };
 use super::status::weft_status;
 use crate::mesh::{MAX_TRIANGLES, MAX_VERTICES};
 use crate::Mesh;
-use std::ffi::{c_char, CStr};
-use std::path::PathBuf;
+use std::ffi::c_char;
 
 /// An immutable triangle mesh: `vertex_count x 3` double positions and
 /// `triangle_count x 3` uint32 corner indices (counter-clockwise corners give the outward
@@ -17,10 +17,8 @@ pub struct weft_mesh {
     pub(crate) inner: Mesh,
 }
 
-pub(super) fn mesh_out(mesh: Mesh, out: *mut *mut weft_mesh) {
-    let handle = Box::into_raw(Box::new(weft_mesh { inner: mesh }));
-    // SAFETY: `out` was checked non-null and aligned by `output` before any work.
-    unsafe { out.write(handle) };
+pub(super) fn mesh_out(mesh: Mesh, out: Out<*mut weft_mesh>) {
+    out.write(new_handle(weft_mesh { inner: mesh }));
 }
 
 /// Builds a mesh from `positions` (`vertex_count x 3` doubles, x y z per vertex) and
@@ -44,8 +42,8 @@ pub unsafe extern "C" fn weft_mesh_new(
         let out = output(out, "out")?;
         let nv = values(vertex_count, MAX_VERTICES, "vertex_count", "vertices")?;
         let nt = values(triangle_count, MAX_TRIANGLES, "triangle_count", "triangles")?;
-        let positions = unsafe { slice(positions, nv, "positions") }?;
-        let triangles = unsafe { slice(triangles, nt, "triangles") }?;
+        let positions = slice(positions, nv, "positions")?;
+        let triangles = slice(triangles, nt, "triangles")?;
         mesh_out(Mesh::from_flat(positions, triangles)?, out);
         Ok(())
     })
@@ -62,26 +60,6 @@ pub(super) fn values(count: usize, limit: usize, what: &str, unit: &str) -> Resu
     }
 }
 
-fn path_from(path: *const c_char) -> Result<PathBuf, Failure> {
-    // SAFETY: non-null checked; the caller passes a NUL-terminated string.
-    let bytes = unsafe {
-        reference(path, "path")?;
-        CStr::from_ptr(path)
-    }
-    .to_bytes();
-    #[cfg(unix)]
-    {
-        use std::os::unix::ffi::OsStrExt;
-        Ok(PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
-    }
-    #[cfg(not(unix))]
-    {
-        std::str::from_utf8(bytes)
-            .map(PathBuf::from)
-            .map_err(|_| Failure::invalid("path is not valid UTF-8"))
-    }
-}
-
 /// Reads a Wavefront OBJ file (NUL-terminated path; polygons are fan-triangulated, vertex
 /// order is the file's). `WEFT_ERR_IO` when the file cannot be read, `WEFT_ERR_INVALID_MESH`
 /// when it is malformed (the message names the line). On success `*out` receives a new
@@ -93,7 +71,7 @@ pub unsafe extern "C" fn weft_mesh_from_obj(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let path = path_from(path)?;
+        let path = boundary::path(path)?;
         mesh_out(crate::io::read_obj(&path)?, out);
         Ok(())
     })
@@ -108,7 +86,7 @@ pub unsafe extern "C" fn weft_mesh_from_file(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let path = path_from(path)?;
+        let path = boundary::path(path)?;
         mesh_out(Mesh::from_file(&path)?, out);
         Ok(())
     })
@@ -117,19 +95,19 @@ pub unsafe extern "C" fn weft_mesh_from_file(
 /// Releases a mesh. NULL is a no-op. Solvers built from the mesh stay valid (they own a copy).
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_free(mesh: *mut weft_mesh) {
-    ffi_value((), || unsafe { free_handle(mesh, "mesh") })
+    ffi_value((), || free_handle(mesh, "mesh"))
 }
 
 /// The number of vertices; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_vertex_count(mesh: *const weft_mesh) -> usize {
-    unsafe { query(mesh, "mesh", 0, |m| m.inner.vertex_count()) }
+    query(mesh, "mesh", 0, |m| m.inner.vertex_count())
 }
 
 /// The number of triangles; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_triangle_count(mesh: *const weft_mesh) -> usize {
-    unsafe { query(mesh, "mesh", 0, |m| m.inner.triangle_count()) }
+    query(mesh, "mesh", 0, |m| m.inner.triangle_count())
 }
 
 /// Checks that the mesh can be flattened: `WEFT_OK` for a valid disk; otherwise the status
@@ -139,7 +117,7 @@ pub unsafe extern "C" fn weft_mesh_triangle_count(mesh: *const weft_mesh) -> usi
 #[no_mangle]
 pub unsafe extern "C" fn weft_mesh_validate(mesh: *const weft_mesh) -> weft_status {
     ffi_call(|| {
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         match mesh.inner.validate().first_error() {
             Some(e) => Err(e.into()),
             None => Ok(()),
@@ -157,13 +135,11 @@ pub unsafe extern "C" fn weft_mesh_get_positions(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let m = &unsafe { reference(mesh, "mesh") }?.inner;
+        let m = &reference(mesh, "mesh")?.inner;
         let rows = Rows::new("positions_out", 3, "vertices", "weft_mesh_vertex_count");
-        unsafe {
-            write_array(positions_out, capacity, m.vertex_count(), &rows, || {
-                m.positions().iter().flatten().copied()
-            })
-        }
+        write_array(positions_out, capacity, m.vertex_count(), &rows, || {
+            m.positions().iter().flatten().copied()
+        })
     })
 }
 
@@ -176,12 +152,10 @@ pub unsafe extern "C" fn weft_mesh_get_triangles(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let m = &unsafe { reference(mesh, "mesh") }?.inner;
+        let m = &reference(mesh, "mesh")?.inner;
         let rows = Rows::new("triangles_out", 3, "triangles", "weft_mesh_triangle_count");
-        unsafe {
-            write_array(triangles_out, capacity, m.triangle_count(), &rows, || {
-                m.triangles().iter().flatten().copied()
-            })
-        }
+        write_array(triangles_out, capacity, m.triangle_count(), &rows, || {
+            m.triangles().iter().flatten().copied()
+        })
     })
 }

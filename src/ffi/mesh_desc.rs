@@ -3,7 +3,7 @@
 //! manner of xatlas' `MeshDecl`, so that interleaved or single-precision buffers go in
 //! without a conversion pass by the caller.
 
-use super::boundary::{ffi_call, output, reference, Failure};
+use super::boundary::{ffi_call, output, reference, Element, Failure, Strided};
 use super::mesh::{mesh_out, values, weft_mesh};
 use super::status::weft_status;
 use crate::mesh::{MAX_TRIANGLES, MAX_VERTICES};
@@ -71,73 +71,6 @@ pub struct weft_mesh_desc {
     pub triangle_count: usize,
 }
 
-/// Element size (= alignment) in bytes and name of a described element type.
-struct Element {
-    size: usize,
-    name: &'static str,
-}
-
-/// The byte stride of a strided array, checked: `stride` 0 means packed; otherwise at
-/// least one row of three elements and a multiple of the element's alignment; the pointer
-/// aligned; the whole extent `(count - 1) * stride + row` within `isize::MAX`. Every
-/// failure names the desc field (`field` the stride's prefix, `array` the pointer).
-fn checked_stride(
-    ptr: *const c_void,
-    stride: usize,
-    count: usize,
-    element: &Element,
-    (field, array): (&str, &str),
-) -> Result<usize, Failure> {
-    let row = 3 * element.size;
-    let stride = if stride == 0 { row } else { stride };
-    if stride < row {
-        return Err(Failure::invalid(format!(
-            "desc.{field}_stride {stride} is below one row of 3 {} ({row} bytes)",
-            element.name
-        )));
-    }
-    if stride % element.size != 0 {
-        return Err(Failure::invalid(format!(
-            "desc.{field}_stride {stride} is not a multiple of {} (the alignment of {})",
-            element.size, element.name
-        )));
-    }
-    if count > 0 && ptr.is_null() {
-        return Err(Failure::null(&format!("desc.{array}")));
-    }
-    if (ptr as usize) % element.size != 0 {
-        return Err(Failure::invalid(format!(
-            "desc.{array} is not aligned to {} bytes (the alignment of {})",
-            element.size, element.name
-        )));
-    }
-    let extent = count
-        .checked_sub(1)
-        .map_or(Some(0), |last| last.checked_mul(stride)?.checked_add(row));
-    if extent.map_or(true, |bytes| bytes > isize::MAX as usize) {
-        return Err(Failure::invalid(format!(
-            "desc.{array}: {count} rows at a stride of {stride} bytes exceed the address space"
-        )));
-    }
-    Ok(stride)
-}
-
-/// Row `i` of three `T` at byte offset `i * stride` from `base`, converted by `f`.
-///
-/// # Safety
-/// `base` is aligned for `T`, `stride` a multiple of its alignment, and the row lies in the
-/// caller's buffer (checked by [`checked_stride`] against the caller's count).
-unsafe fn row<T: Copy, U>(
-    base: *const c_void,
-    stride: usize,
-    i: usize,
-    f: impl Fn(T) -> U,
-) -> [U; 3] {
-    // SAFETY: in bounds and aligned by the caller's contract and `checked_stride`.
-    let p = unsafe { base.cast::<u8>().add(i * stride).cast::<T>() };
-    std::array::from_fn(|k| f(unsafe { p.add(k).read() }))
-}
-
 /// Builds a mesh from the buffers `desc` describes (copied and converted exactly: floats to
 /// double, 16-bit indices to 32-bit), with the same result as `weft_mesh_new` on the same
 /// values in its packed layout, bit for bit. Refused with `WEFT_ERR_INVALID_ARGUMENT`
@@ -155,7 +88,7 @@ pub unsafe extern "C" fn weft_mesh_new_ex(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let d = *unsafe { reference(desc, "desc") }?;
+        let d = *reference(desc, "desc")?;
         values(
             d.vertex_count,
             MAX_VERTICES,
@@ -207,30 +140,28 @@ pub unsafe extern "C" fn weft_mesh_new_ex(
                 name: "uint16_t",
             },
         };
-        let ps = checked_stride(
+        let ps = Strided::new(
             d.positions,
             d.position_stride,
             nv,
             &position,
             ("position", "positions"),
         )?;
-        let is = checked_stride(d.indices, d.index_stride, nt, &corner, ("index", "indices"))?;
+        let is = Strided::new(d.indices, d.index_stride, nt, &corner, ("index", "indices"))?;
         let mut positions =
             crate::fallible::try_with_capacity(nv, "the copy of the mesh positions")?;
         for v in 0..nv {
-            // SAFETY: v < vertex_count; layout checked by `checked_stride`.
             positions.push(match scalar {
-                weft_scalar_type::F64 => unsafe { row::<f64, f64>(d.positions, ps, v, |x| x) },
-                weft_scalar_type::F32 => unsafe { row::<f32, f64>(d.positions, ps, v, f64::from) },
+                weft_scalar_type::F64 => ps.row::<f64, f64>(v, |x| x),
+                weft_scalar_type::F32 => ps.row::<f32, f64>(v, f64::from),
             });
         }
         let mut triangles =
             crate::fallible::try_with_capacity(nt, "the copy of the mesh triangles")?;
         for t in 0..nt {
-            // SAFETY: t < triangle_count; layout checked by `checked_stride`.
             triangles.push(match index {
-                weft_index_type::U32 => unsafe { row::<u32, u32>(d.indices, is, t, |i| i) },
-                weft_index_type::U16 => unsafe { row::<u16, u32>(d.indices, is, t, u32::from) },
+                weft_index_type::U32 => is.row::<u32, u32>(t, |i| i),
+                weft_index_type::U16 => is.row::<u16, u32>(t, u32::from),
             });
         }
         mesh_out(Mesh::new(positions, triangles)?, out);

@@ -4,26 +4,34 @@
 //! module by `build.rs` (cbindgen); the conventions and the thread-safety rules are stated in
 //! the header's preamble (`cbindgen.toml`).
 //!
-//! Every exported body runs inside [`boundary::ffi_call`] / [`boundary::ffi_value`].
+//! Every exported body runs inside `boundary::ffi_call` / `boundary::ffi_value`, and every
+//! access through a pointer it receives goes through the checked helpers of
+//! `boundary.rs` (handles, input arrays, outputs, strings): the exported functions hold no
+//! unsafe code of their own but for the call of the progress callback.
 
 // The pointer contract of every export is the one stated once in the header's preamble
 // (pointers are NULL or valid for the documented lengths); repeating it per function as a
 // `# Safety` section would only add noise to the generated header.
 #![allow(clippy::missing_safety_doc)]
 
+// The panic boundary is public only for the tests that call it directly (a panic inside
+// an exported body); its pointer helpers stay private to `ffi` either way.
+#[cfg(feature = "bench-internals")]
 pub mod boundary;
-pub mod constraints;
-pub mod cut;
-pub mod deformer;
-pub mod export;
-pub mod garment;
-pub mod last_error;
-pub mod mesh;
-pub mod mesh_desc;
-pub mod outline;
-pub mod polylines;
-pub mod solver;
-pub mod status;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod boundary;
+mod constraints;
+mod cut;
+mod deformer;
+mod export;
+mod garment;
+mod last_error;
+mod mesh;
+mod mesh_desc;
+mod outline;
+mod polylines;
+mod solver;
+mod status;
 
 pub use constraints::*;
 pub use cut::*;

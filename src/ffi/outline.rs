@@ -54,20 +54,14 @@ fn outline_out(
         check_capacity(uv_out, capacity, n, &uv_rows)?;
     }
     if !vertices_out.is_null() {
-        // SAFETY: `vertices_out` holds `capacity` uint32 by the header's contract.
-        unsafe {
-            write_array(vertices_out, capacity, n, &vertex_rows, || {
-                outline.vertices.iter().copied()
-            })
-        }?;
+        write_array(vertices_out, capacity, n, &vertex_rows, || {
+            outline.vertices.iter().copied()
+        })?;
     }
     if !uv_out.is_null() {
-        // SAFETY: `uv_out` holds `capacity x 2` doubles by the header's contract.
-        unsafe {
-            write_array(uv_out, capacity, n, &uv_rows, || {
-                outline.points.iter().flatten().copied()
-            })
-        }?;
+        write_array(uv_out, capacity, n, &uv_rows, || {
+            outline.points.iter().flatten().copied()
+        })?;
     }
     Ok(())
 }
@@ -191,12 +185,9 @@ fn seam_out(
     count: &'static str,
 ) -> Result<(), Failure> {
     let spec = Rows::new("out", 3, "rows", count);
-    // SAFETY: `out` holds `capacity x 3` doubles by the header's contract.
-    unsafe {
-        write_array(out, capacity, rows.len(), &spec, || {
-            rows.iter().flatten().copied()
-        })
-    }
+    write_array(out, capacity, rows.len(), &spec, || {
+        rows.iter().flatten().copied()
+    })
 }
 
 /// The seam-allowance offset of the piece of the solver's current uv: the outline offset
@@ -296,14 +287,11 @@ fn segment_out(
         length_uv,
         edges,
     } = pattern::boundary_segment(mesh, uv, from, to)?;
-    // SAFETY: `out` checked non-null and aligned.
-    unsafe {
-        out.write(weft_boundary_segment_report {
-            length_3d,
-            length_uv,
-            edge_count: edges,
-        })
-    };
+    out.write(weft_boundary_segment_report {
+        length_3d,
+        length_uv,
+        edge_count: edges,
+    });
     Ok(())
 }
 

@@ -2,7 +2,8 @@
 //! isoline crossings): construction from (mesh, uv) or from a solver, queries, `_free`.
 
 use super::boundary::{
-    ffi_call, ffi_value, free_handle, output, query, reference, uv_rows, write_array, Failure, Rows,
+    ffi_call, ffi_value, free_handle, new_handle, output, query, reference, uv_rows, write_array,
+    Failure, Out, Rows,
 };
 use super::mesh::weft_mesh;
 use super::solver::weft_solver;
@@ -60,10 +61,8 @@ fn compute_lines(
     Ok(lines)
 }
 
-fn lines_out(lines: Vec<Isoline>, out: *mut *mut weft_polylines) {
-    let handle = Box::into_raw(Box::new(weft_polylines { lines }));
-    // SAFETY: `out` was checked non-null and aligned by `output` before any work.
-    unsafe { out.write(handle) };
+fn lines_out(lines: Vec<Isoline>, out: Out<*mut weft_polylines>) {
+    out.write(new_handle(weft_polylines { lines }));
 }
 
 /// Computes the isolines of `axis` (`WEFT_AXIS_U`, `WEFT_AXIS_V` or `WEFT_AXIS_BOTH`) at the
@@ -89,9 +88,9 @@ pub unsafe extern "C" fn weft_isolines_from_uv(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let expected = mesh.inner.vertex_count();
-        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
+        let uv = uv_rows(uv, vertex_count, expected, "the mesh")?;
         lines_out(compute_lines(&mesh.inner, &uv, axis, spacing, offset)?, out);
         Ok(())
     })
@@ -108,7 +107,7 @@ pub unsafe extern "C" fn weft_isolines_from_solver(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let solver = &unsafe { reference(solver, "solver") }?.inner;
+        let solver = &reference(solver, "solver")?.inner;
         lines_out(
             compute_lines(solver.mesh(), solver.uv(), axis, spacing, offset)?,
             out,
@@ -120,18 +119,25 @@ pub unsafe extern "C" fn weft_isolines_from_solver(
 /// Releases polylines. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_free(polylines: *mut weft_polylines) {
-    ffi_value((), || unsafe { free_handle(polylines, "polylines") })
+    ffi_value((), || free_handle(polylines, "polylines"))
 }
 
-fn line_at<'a>(p: *const weft_polylines, index: usize) -> Option<&'a Isoline> {
-    // SAFETY: NULL or a live handle, by the header's contract; the borrow ends in the call.
-    unsafe { p.as_ref() }.and_then(|p| p.lines.get(index))
+/// `f` of polyline `index`, `fallback` for NULL or an index out of range (as [`query`]).
+fn line_query<R: Copy>(
+    polylines: *const weft_polylines,
+    index: usize,
+    fallback: R,
+    f: impl FnOnce(&Isoline) -> R,
+) -> R {
+    query(polylines, "polylines", fallback, |p| {
+        p.lines.get(index).map_or(fallback, f)
+    })
 }
 
 /// The number of polylines; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_polylines_count(polylines: *const weft_polylines) -> usize {
-    unsafe { query(polylines, "polylines", 0, |p| p.lines.len()) }
+    query(polylines, "polylines", 0, |p| p.lines.len())
 }
 
 /// The number of points of polyline `index` (the rows `weft_polylines_points_uv` and
@@ -141,7 +147,7 @@ pub unsafe extern "C" fn weft_polylines_point_count(
     polylines: *const weft_polylines,
     index: usize,
 ) -> usize {
-    ffi_value(0, || line_at(polylines, index).map_or(0, |l| l.len()))
+    line_query(polylines, index, 0, |l| l.len())
 }
 
 /// The same as `weft_polylines_point_count` (the name of 0.1.0, kept for the ABI).
@@ -150,7 +156,7 @@ pub unsafe extern "C" fn weft_polylines_length(
     polylines: *const weft_polylines,
     index: usize,
 ) -> usize {
-    unsafe { weft_polylines_point_count(polylines, index) }
+    line_query(polylines, index, 0, |l| l.len())
 }
 
 /// Whether polyline `index` is closed (a loop); false for NULL or an index out of range.
@@ -159,9 +165,7 @@ pub unsafe extern "C" fn weft_polylines_is_closed(
     polylines: *const weft_polylines,
     index: usize,
 ) -> bool {
-    ffi_value(false, || {
-        line_at(polylines, index).is_some_and(|l| l.closed)
-    })
+    line_query(polylines, index, false, |l| l.closed)
 }
 
 /// The axis of polyline `index` (`WEFT_AXIS_U` or `WEFT_AXIS_V`); `WEFT_AXIS_BOTH` for NULL
@@ -171,11 +175,9 @@ pub unsafe extern "C" fn weft_polylines_axis(
     polylines: *const weft_polylines,
     index: usize,
 ) -> u32 {
-    ffi_value(WEFT_AXIS_BOTH, || {
-        line_at(polylines, index).map_or(WEFT_AXIS_BOTH, |l| match l.axis {
-            Axis::U => WEFT_AXIS_U,
-            Axis::V => WEFT_AXIS_V,
-        })
+    line_query(polylines, index, WEFT_AXIS_BOTH, |l| match l.axis {
+        Axis::U => WEFT_AXIS_U,
+        Axis::V => WEFT_AXIS_V,
     })
 }
 
@@ -185,9 +187,7 @@ pub unsafe extern "C" fn weft_polylines_level(
     polylines: *const weft_polylines,
     index: usize,
 ) -> f64 {
-    ffi_value(f64::NAN, || {
-        line_at(polylines, index).map_or(f64::NAN, |l| l.level)
-    })
+    line_query(polylines, index, f64::NAN, |l| l.level)
 }
 
 fn copy_points<const N: usize>(
@@ -198,7 +198,7 @@ fn copy_points<const N: usize>(
     pick: impl Fn(&Isoline) -> &[[f64; N]],
 ) -> weft_status {
     ffi_call(|| {
-        let p = unsafe { reference(polylines, "polylines") }?;
+        let p = reference(polylines, "polylines")?;
         let line = p.lines.get(index).ok_or_else(|| {
             Failure::invalid(format!(
                 "polyline index {index} is out of range (count {})",
@@ -207,11 +207,9 @@ fn copy_points<const N: usize>(
         })?;
         let points = pick(line);
         let rows = Rows::new("points_out", N, "points", "weft_polylines_point_count");
-        unsafe {
-            write_array(out, capacity, points.len(), &rows, || {
-                points.iter().flatten().copied()
-            })
-        }
+        write_array(out, capacity, points.len(), &rows, || {
+            points.iter().flatten().copied()
+        })
     })
 }
 
@@ -246,12 +244,10 @@ fn net_out(
     uv: &[[f64; 2]],
     spacing: f64,
     offsets: [f64; 2],
-    out: *mut *mut weft_net,
+    out: Out<*mut weft_net>,
 ) -> Result<(), Failure> {
     let net = isolines::net(mesh, uv, spacing, offsets[0], offsets[1])?;
-    let handle = Box::into_raw(Box::new(weft_net { net }));
-    // SAFETY: `out` was checked non-null and aligned by `output` before any work.
-    unsafe { out.write(handle) };
+    out.write(new_handle(weft_net { net }));
     Ok(())
 }
 
@@ -272,9 +268,9 @@ pub unsafe extern "C" fn weft_net_from_uv(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let expected = mesh.inner.vertex_count();
-        let uv = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
+        let uv = uv_rows(uv, vertex_count, expected, "the mesh")?;
         net_out(&mesh.inner, &uv, spacing, [offset_u, offset_v], out)
     })
 }
@@ -290,7 +286,7 @@ pub unsafe extern "C" fn weft_net_from_solver(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let solver = &unsafe { reference(solver, "solver") }?.inner;
+        let solver = &reference(solver, "solver")?.inner;
         net_out(
             solver.mesh(),
             solver.uv(),
@@ -304,19 +300,19 @@ pub unsafe extern "C" fn weft_net_from_solver(
 /// Releases a net. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_free(net: *mut weft_net) {
-    ffi_value((), || unsafe { free_handle(net, "net") })
+    ffi_value((), || free_handle(net, "net"))
 }
 
 /// The number of nodes; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_node_count(net: *const weft_net) -> usize {
-    unsafe { query(net, "net", 0, |n| n.net.xyz.len()) }
+    query(net, "net", 0, |n| n.net.xyz.len())
 }
 
 /// The number of edges; 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_net_edge_count(net: *const weft_net) -> usize {
-    unsafe { query(net, "net", 0, |n| n.net.edges.len()) }
+    query(net, "net", 0, |n| n.net.edges.len())
 }
 
 fn net_array<T: Copy, const N: usize>(
@@ -327,14 +323,12 @@ fn net_array<T: Copy, const N: usize>(
     pick: impl Fn(&Net) -> &[[T; N]],
 ) -> weft_status {
     ffi_call(|| {
-        let n = unsafe { reference(net, "net") }?;
+        let n = reference(net, "net")?;
         let values = pick(&n.net);
         let rows = Rows::new("out", N, unit, count);
-        unsafe {
-            write_array(out, capacity, values.len(), &rows, || {
-                values.iter().flatten().copied()
-            })
-        }
+        write_array(out, capacity, values.len(), &rows, || {
+            values.iter().flatten().copied()
+        })
     })
 }
 

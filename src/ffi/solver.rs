@@ -1,8 +1,8 @@
 //! `weft_solver`: options, the step API, results and measures.
 
 use super::boundary::{
-    check_buffer, ffi_call, ffi_value, free_handle, output, query, reference, reference_mut,
-    uv_rows, write_array, BusyGuard, Failure, Rows,
+    check_buffer, ffi_call, ffi_value, free_handle, new_handle, nullable, optional_output, output,
+    query, reference, reference_mut, uv_rows, write_array, BusyGuard, Failure, Rows,
 };
 use super::constraints::weft_constraints;
 use super::mesh::weft_mesh;
@@ -270,20 +270,18 @@ pub unsafe extern "C" fn weft_solver_new(
 ) -> weft_status {
     ffi_call(|| {
         let out = output(out, "out")?;
-        let mesh = unsafe { reference(mesh, "mesh") }?;
+        let mesh = reference(mesh, "mesh")?;
         let empty = Constraints::new();
-        let constraints = unsafe { constraints.as_ref() }.map_or(&empty, |c| &c.inner);
-        let options = unsafe { options.as_ref() }
+        let constraints = nullable(constraints, "constraints")?.map_or(&empty, |c| &c.inner);
+        let options = nullable(options, "options")?
             .copied()
             .unwrap_or_else(|| options_from(&SolverOptions::default()));
         let inner = Solver::new(&mesh.inner, constraints, &options_to(&options)?)?;
-        let handle = Box::into_raw(Box::new(weft_solver {
+        out.write(new_handle(weft_solver {
             inner,
             progress: options.progress,
             user_data: options.user_data,
         }));
-        // SAFETY: `out` checked non-null and aligned.
-        unsafe { out.write(handle) };
         Ok(())
     })
 }
@@ -291,7 +289,7 @@ pub unsafe extern "C" fn weft_solver_new(
 /// Releases a solver. NULL is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_free(solver: *mut weft_solver) {
-    ffi_value((), || unsafe { free_handle(solver, "solver") })
+    ffi_value((), || free_handle(solver, "solver"))
 }
 
 /// Sets the stop rule of the following `weft_solver_step` / `weft_solver_flatten` calls
@@ -303,7 +301,7 @@ pub unsafe extern "C" fn weft_solver_set_stop_rule(
     rule: RawStopRule,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         let rule = match rule.0 {
             r if r == weft_stop_rule::Quality as u32 => StopRule::Quality,
             r if r == weft_stop_rule::Motion as u32 => StopRule::Motion,
@@ -326,7 +324,7 @@ pub unsafe extern "C" fn weft_solver_set_progress(
     user_data: *mut c_void,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         s.progress = progress;
         s.user_data = user_data;
         Ok(())
@@ -345,7 +343,7 @@ pub unsafe extern "C" fn weft_solver_set_injective(
     injective: bool,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         s.inner.set_injective(injective);
         Ok(())
     })
@@ -356,7 +354,7 @@ pub unsafe extern "C" fn weft_solver_set_injective(
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_init_lscm(solver: *mut weft_solver) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         s.inner.init_lscm()?;
         Ok(())
     })
@@ -369,7 +367,7 @@ pub unsafe extern "C" fn weft_solver_init_lscm(solver: *mut weft_solver) -> weft
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_init_drape(solver: *mut weft_solver) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         s.inner.init_drape()?;
         Ok(())
     })
@@ -385,26 +383,21 @@ pub unsafe extern "C" fn weft_solver_set_uv(
     vertex_count: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
+        let s = reference_mut(solver, "solver")?;
         let expected = s.inner.mesh().vertex_count();
-        let rows = unsafe { uv_rows(uv, vertex_count, expected, "the mesh") }?;
+        let rows = uv_rows(uv, vertex_count, expected, "the mesh")?;
         s.inner.set_uv(&rows)?;
         Ok(())
     })
 }
 
-fn write_report(report: Report, out: *mut weft_report) {
-    if !out.is_null() {
-        // SAFETY: non-null, checked aligned by the caller before running.
-        unsafe {
-            out.write(weft_report {
-                iterations: report.iterations,
-                converged: report.converged,
-                objective: report.objective,
-                error_avg: report.error_avg,
-                seconds: report.seconds,
-            })
-        };
+fn report_from(report: Report) -> weft_report {
+    weft_report {
+        iterations: report.iterations,
+        converged: report.converged,
+        objective: report.objective,
+        error_avg: report.error_avg,
+        seconds: report.seconds,
     }
 }
 
@@ -414,21 +407,24 @@ fn run(
     body: impl FnOnce(&mut Solver, &mut dyn FnMut(u32, f64) -> ControlFlow<()>) -> crate::Result<Report>,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference_mut(solver, "solver") }?;
-        if !report.is_null() {
-            output(report, "report")?;
-        }
+        let s = reference_mut(solver, "solver")?;
+        let report = optional_output(report, "report")?;
         // The callback may hand the solver back to weft: such calls are refused while `s`
         // is borrowed here.
         let _busy = BusyGuard::mark(solver);
         let (progress, user_data) = (s.progress, s.user_data);
         let mut callback = |iteration: u32, objective: f64| match progress {
-            // SAFETY: the caller registered `progress` with this `user_data`.
+            // SAFETY: a non-NULL `progress` is a function of the `weft_progress_fn` type,
+            // registered by the caller with this `user_data`, that does not unwind (header:
+            // the progress callback's contract); nothing of weft's is borrowed by it, since
+            // re-entry with this solver is refused while the call runs (`BusyGuard`).
             Some(f) if unsafe { f(iteration, objective, user_data) } != 0 => ControlFlow::Break(()),
             _ => ControlFlow::Continue(()),
         };
         let r = body(&mut s.inner, &mut callback)?;
-        write_report(r, report);
+        if let Some(out) = report {
+            out.write(report_from(r));
+        }
         Ok(())
     })
 }
@@ -464,19 +460,19 @@ pub unsafe extern "C" fn weft_solver_flatten(
 /// The mesh's vertex count (the rows of the uv); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_vertex_count(solver: *const weft_solver) -> usize {
-    unsafe { query(solver, "solver", 0, |s| s.inner.mesh().vertex_count()) }
+    query(solver, "solver", 0, |s| s.inner.mesh().vertex_count())
 }
 
 /// The mesh's triangle count (the length of per-face outputs); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_triangle_count(solver: *const weft_solver) -> usize {
-    unsafe { query(solver, "solver", 0, |s| s.inner.mesh().triangle_count()) }
+    query(solver, "solver", 0, |s| s.inner.mesh().triangle_count())
 }
 
 /// Iterations since the last start (LSCM or `weft_solver_set_uv`); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_iterations(solver: *const weft_solver) -> u32 {
-    unsafe { query(solver, "solver", 0, |s| s.inner.iterations()) }
+    query(solver, "solver", 0, |s| s.inner.iterations())
 }
 
 /// Copies the current uv into `uv_out` (`capacity x 2` doubles, u v per vertex;
@@ -492,7 +488,7 @@ pub unsafe extern "C" fn weft_solver_get_uv(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         check_buffer(uv_out, capacity, "uv_out")?;
         if !s.inner.has_uv() {
             return Err(Failure::invalid(
@@ -502,11 +498,9 @@ pub unsafe extern "C" fn weft_solver_get_uv(
         }
         let uv = s.inner.uv();
         let rows = Rows::new("uv_out", 2, "vertices", "weft_solver_vertex_count");
-        unsafe {
-            write_array(uv_out, capacity, uv.len(), &rows, || {
-                uv.iter().flatten().copied()
-            })
-        }
+        write_array(uv_out, capacity, uv.len(), &rows, || {
+            uv.iter().flatten().copied()
+        })
     })
 }
 
@@ -519,7 +513,7 @@ pub unsafe extern "C" fn weft_solver_grain(
     out: *mut weft_grain_report,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         let out = output(out, "out")?;
         let Some(g) = s.inner.grain_report() else {
             return Err(Failure::invalid(
@@ -533,8 +527,7 @@ pub unsafe extern "C" fn weft_solver_grain(
             vertex: g.vertex,
             angle_deg: g.angle_deg,
         };
-        // SAFETY: checked non-null and aligned.
-        unsafe { out.write(report) };
+        out.write(report);
         Ok(())
     })
 }
@@ -546,7 +539,7 @@ pub unsafe extern "C" fn weft_solver_error(
     out: *mut weft_error_summary,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         let out = output(out, "out")?;
         let e = s.inner.error();
         let summary = weft_error_summary {
@@ -557,8 +550,7 @@ pub unsafe extern "C" fn weft_solver_error(
             flipped: e.flipped,
             max_shear_deg: e.max_shear_deg,
         };
-        // SAFETY: checked non-null and aligned.
-        unsafe { out.write(summary) };
+        out.write(summary);
         Ok(())
     })
 }
@@ -585,12 +577,11 @@ pub unsafe extern "C" fn weft_solver_overlaps(
     out_count: *mut u32,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         let out = output(out_count, "out_count")?;
         require_uv(s)?;
         let count = s.inner.overlaps().count;
-        // SAFETY: checked non-null and aligned.
-        unsafe { out.write(count) };
+        out.write(count);
         Ok(())
     })
 }
@@ -605,14 +596,12 @@ fn per_face<T: Copy>(
     f: impl Fn(&crate::FaceMetrics) -> T,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         let n = s.inner.mesh().triangle_count();
         let rows = Rows::new(buffer, 1, "triangles", "weft_solver_triangle_count");
-        unsafe {
-            write_array(out, capacity, n, &rows, || {
-                s.inner.face_metrics().iter().map(&f).collect::<Vec<_>>()
-            })
-        }
+        write_array(out, capacity, n, &rows, || {
+            s.inner.face_metrics().iter().map(&f).collect::<Vec<_>>()
+        })
     })
 }
 
@@ -661,13 +650,17 @@ pub unsafe extern "C" fn weft_solver_face_metrics(
 /// uv, then one per iteration since the last start (0 before the first iteration); 0 for NULL.
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_objective_history_count(solver: *const weft_solver) -> usize {
-    unsafe { query(solver, "solver", 0, |s| s.inner.objective_history().len()) }
+    history_count(solver)
+}
+
+fn history_count(solver: *const weft_solver) -> usize {
+    query(solver, "solver", 0, |s| s.inner.objective_history().len())
 }
 
 /// The same as `weft_solver_objective_history_count` (the name of 0.1.0, kept for the ABI).
 #[no_mangle]
 pub unsafe extern "C" fn weft_solver_objective_history_length(solver: *const weft_solver) -> usize {
-    unsafe { weft_solver_objective_history_count(solver) }
+    history_count(solver)
 }
 
 /// Writes the local-global objective history since the last start (`capacity` doubles,
@@ -681,13 +674,11 @@ pub unsafe extern "C" fn weft_solver_objective_history(
     capacity: usize,
 ) -> weft_status {
     ffi_call(|| {
-        let s = unsafe { reference(solver, "solver") }?;
+        let s = reference(solver, "solver")?;
         let history = s.inner.objective_history();
         let rows = Rows::new("out", 1, "entries", "weft_solver_objective_history_count");
-        unsafe {
-            write_array(out, capacity, history.len(), &rows, || {
-                history.iter().copied()
-            })
-        }
+        write_array(out, capacity, history.len(), &rows, || {
+            history.iter().copied()
+        })
     })
 }

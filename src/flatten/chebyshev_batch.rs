@@ -75,6 +75,7 @@ impl Default for Settled {
 
 /// Projects a batch; `sin_min` = sin α0 (the allowed yarn angles [α0, π − α0] are exactly
 /// those with sin α ≥ sin α0).
+#[allow(unsafe_code)] // the call of the AVX2 copy below
 pub fn project_batch(batch: &Batch, sin_min: f64, out: &mut Settled) {
     #[cfg(all(target_arch = "x86_64", not(miri)))]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -85,8 +86,11 @@ pub fn project_batch(batch: &Batch, sin_min: f64, out: &mut Settled) {
     project_lanes(batch, sin_min, out);
 }
 
+// `unsafe` only because a `#[target_feature]` function must be on Rust before 1.86 (the
+// crate's minimum is 1.80); its body is safe code compiled for AVX2.
 #[cfg(all(target_arch = "x86_64", not(miri)))]
 #[target_feature(enable = "avx2")]
+#[allow(unsafe_code)]
 unsafe fn project_batch_avx2(batch: &Batch, sin_min: f64, out: &mut Settled) {
     project_lanes(batch, sin_min, out);
 }

@@ -78,7 +78,7 @@ fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
 pub fn read_handles(path: &Path) -> Result<Vec<(u32, [f64; 3])>, Failure> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
-    weft::deform::handles::parse_handles(&text)
+    weft::deform::parse_handles(&text)
         .map_err(|e| Failure::input(format!("{}: {}", path.display(), e.message)))
 }
 
