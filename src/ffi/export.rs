@@ -293,9 +293,12 @@ enum Sink {
     Count(*mut usize),
 }
 
+/// A uv borrowed from a solver or read from a caller's array.
+type Uv<'a> = Cow<'a, [[f64; 2]]>;
+
 impl Source {
-    /// The mesh and the uv (borrowed from the solver, or read from the array).
-    fn piece<'a>(self) -> Result<(&'a Mesh, Cow<'a, [[f64; 2]]>), Failure> {
+    /// The mesh and the uv.
+    fn piece<'a>(self) -> Result<(&'a Mesh, Uv<'a>), Failure> {
         Ok(match self {
             Source::Solver(solver) => {
                 let (mesh, uv) = solver_piece(solver)?;
