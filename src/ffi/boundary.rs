@@ -324,6 +324,7 @@ pub(super) fn path(ptr: *const c_char) -> Result<PathBuf, Failure> {
 
 /// An output argument, checked for NULL and alignment before any work; [`Out::write`]
 /// stores the result on success (outputs are written only on success).
+#[derive(Debug)]
 pub(super) struct Out<T>(*mut T);
 
 impl<T> Out<T> {
@@ -532,6 +533,7 @@ pub(super) fn rows_in<const N: usize>(
 /// A strided input array of rows of three elements (a host's interleaved vertex buffer):
 /// row i is the three consecutive elements at byte offset `i * stride`. Made only by
 /// [`Strided::new`], which checks the layout against the count.
+#[derive(Debug)]
 pub(super) struct Strided {
     base: *const c_void,
     stride: usize,
@@ -691,5 +693,97 @@ mod tests {
             weft_status::WEFT_ERR_INVALID_ARGUMENT,
             "count before NULL"
         );
+    }
+
+    #[test]
+    fn handles_outputs_and_strings_are_checked_before_any_access() {
+        let h = new_handle(5u64);
+        assert_eq!(*reference(h.cast_const(), "thing").unwrap(), 5);
+        *reference_mut(h, "thing").unwrap() = 6;
+        assert_eq!(nullable(h.cast_const(), "thing").unwrap(), Some(&6));
+        let null = reference::<u64>(std::ptr::null(), "thing").unwrap_err();
+        assert_eq!(null.status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        assert!(null.message.contains("`thing`"), "{}", null.message);
+        assert_eq!(nullable::<u64>(std::ptr::null(), "thing"), Ok(None));
+        let misaligned = h.cast::<u8>().wrapping_add(1).cast::<u64>();
+        let e = reference(misaligned.cast_const(), "thing").unwrap_err();
+        assert_eq!(e.status, weft_status::WEFT_ERR_INVALID_ARGUMENT);
+        {
+            let _busy = BusyGuard::mark(h.cast_const());
+            let e = reference_mut(h, "thing").unwrap_err();
+            assert_eq!(e.status, weft_status::WEFT_ERR_BUSY);
+            // A busy handle is not freed (its call still uses it); the message says why.
+            free_handle(h, "thing");
+            // SAFETY: `last_error::get` returns a NUL-terminated string that lives until
+            // the next failing call on this thread.
+            let recorded = unsafe { std::ffi::CStr::from_ptr(last_error::get()) };
+            assert_eq!(recorded.to_str(), Ok(e.message.as_str()));
+        }
+        assert_eq!(
+            *reference(h.cast_const(), "thing").unwrap(),
+            6,
+            "kept while busy"
+        );
+        free_handle(h, "thing");
+        free_handle::<u64>(std::ptr::null_mut(), "thing");
+
+        let mut slot = 0usize;
+        output(std::ptr::addr_of_mut!(slot), "count")
+            .unwrap()
+            .write(7);
+        assert_eq!(slot, 7);
+        let e = output::<usize>(std::ptr::null_mut(), "count").unwrap_err();
+        assert_eq!(e.status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        assert!(optional_output::<usize>(std::ptr::null_mut(), "report")
+            .unwrap()
+            .is_none());
+
+        assert_eq!(
+            c_str(c"piece".as_ptr(), "name").unwrap().to_bytes(),
+            b"piece"
+        );
+        let e = c_str(std::ptr::null(), "name").unwrap_err();
+        assert_eq!(e.status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        assert_eq!(path(c"a/b.obj".as_ptr()).unwrap(), PathBuf::from("a/b.obj"));
+    }
+
+    #[test]
+    fn strided_rows_read_interleaved_buffers_and_refuse_bad_layouts() {
+        // Two vertices of x y z and one padding float each: a stride of 16 bytes.
+        let data: [f32; 8] = [1.0, 2.0, 3.0, 9.0, 4.0, 5.0, 6.0, 9.0];
+        let float = Element {
+            size: 4,
+            name: "float",
+        };
+        let names = ("position", "positions");
+        let s = Strided::new(data.as_ptr().cast(), 16, 2, &float, names).unwrap();
+        assert_eq!(s.row::<f32, f64>(0, f64::from), [1.0, 2.0, 3.0]);
+        assert_eq!(s.row::<f32, f64>(1, f64::from), [4.0, 5.0, 6.0]);
+        // Packed (stride 0): rows follow each other.
+        let packed = Strided::new(data.as_ptr().cast(), 0, 2, &float, names).unwrap();
+        assert_eq!(packed.row::<f32, f32>(1, |x| x), [9.0, 4.0, 5.0]);
+        let short = Strided::new(data.as_ptr().cast(), 8, 2, &float, names).unwrap_err();
+        assert!(
+            short.message.contains("desc.position_stride 8"),
+            "{}",
+            short.message
+        );
+        let odd = Strided::new(data.as_ptr().cast(), 14, 2, &float, names).unwrap_err();
+        assert!(
+            odd.message.contains("not a multiple of 4"),
+            "{}",
+            odd.message
+        );
+        let null = Strided::new(std::ptr::null(), 0, 1, &float, names).unwrap_err();
+        assert_eq!(null.status, weft_status::WEFT_ERR_NULL_ARGUMENT);
+        assert!(Strided::new(std::ptr::null(), 0, 0, &float, names).is_ok());
+        let huge = Strided::new(data.as_ptr().cast(), 16, usize::MAX / 8, &float, names);
+        assert!(huge.unwrap_err().message.contains("address space"));
+        // A row past the count is a panic (caught at the boundary), never a read.
+        let status = ffi_call(|| {
+            s.row::<f32, f32>(2, |x| x);
+            Ok(())
+        });
+        assert_eq!(status, weft_status::WEFT_ERR_PANIC);
     }
 }

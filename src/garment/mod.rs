@@ -1,15 +1,15 @@
 //! Garments: several pieces flattened together so that the two sides of every seam come
 //! out with equal uv length (the garment does not pucker when sewn).
 //!
-//! - [`description`]: the garment as JSON (pieces with their meshes, seams as vertex
+//! - `description.rs`: the garment as JSON (pieces with their meshes, seams as vertex
 //!   paths), read with serde; mesh paths are relative to the JSON file.
-//! - [`validate`]: the checks made before anything is solved, each refusal naming the
+//! - `validate.rs`: the checks made before anything is solved, each refusal naming the
 //!   seam, the piece and the vertex.
-//! - [`joint`]: the joint solve (per-piece Chebyshev local–global steps coupled by seam
+//! - `joint.rs`: the joint solve (per-piece Chebyshev local–global steps coupled by seam
 //!   length targets).
-//! - [`shrinkage`]: the compensation of washing shrinkage in the cut pattern.
-//! - [`layout`]: the pieces side by side on one sheet, and the notches along the seams.
-//! - [`report`]: per seam its 3-D length and the uv length of each side.
+//! - `shrinkage.rs`: the compensation of washing shrinkage in the cut pattern.
+//! - `layout.rs`: the pieces side by side on one sheet, and the notches along the seams.
+//! - `report.rs`: per seam its 3-D length and the uv length of each side.
 //!
 //! ```no_run
 //! use weft::garment::{Garment, GarmentOptions};
@@ -21,12 +21,18 @@
 //! # Ok::<(), weft::Error>(())
 //! ```
 
-pub mod description;
-pub mod joint;
-pub mod layout;
+// Private: what a program uses is re-exported below (every public item is semver surface).
+// `report` is public with `bench-internals` for the tests that measure seam sides with
+// its `path_length`.
+mod description;
+mod joint;
+mod layout;
+#[cfg(feature = "bench-internals")]
 pub mod report;
-pub mod shrinkage;
-pub mod validate;
+#[cfg(not(feature = "bench-internals"))]
+mod report;
+mod shrinkage;
+mod validate;
 
 pub use joint::{GarmentOptions, GarmentSolution, PieceSolution};
 pub use layout::{notches, sheet_layout, Notch};
