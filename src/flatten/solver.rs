@@ -108,6 +108,13 @@ pub struct Solver {
     barrier_energy: Vec<f64>,
     /// Where the line search's exact tests can be skipped (see `step_bound`).
     step_bound: StepBound,
+    /// The fraction of its candidate step that this iteration took (1 unless the line
+    /// search cut it).
+    step_taken: f64,
+    /// Iterations since the start whose step the line search cut below [`SHORT_STEP`].
+    short_steps: u32,
+    /// Whether the last `step` call ended on a stop rule.
+    stop_rule_held: bool,
 }
 
 const PER_VERTEX: &str = "the solver's per-vertex state";
@@ -204,6 +211,9 @@ impl Solver {
             trial_load_uv: Vec::new(),
             barrier_energy: Vec::new(),
             step_bound: StepBound::default(),
+            step_taken: 1.0,
+            short_steps: 0,
+            stop_rule_held: false,
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -516,6 +526,7 @@ impl Solver {
         self.iterations = 0;
         self.acceleration_off = false;
         self.barrier = false;
+        self.short_steps = 0;
     }
 
     /// Runs up to `k` iterations, fewer when a stop rule is met. When no uv has been set,
@@ -543,15 +554,32 @@ impl Solver {
     /// safeguards and returns that result with `injective_abandoned` set, its folds and
     /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
     /// result is not lower in error_avg, the injective one is kept. The option stays on.
+    ///
+    /// The first attempt is judged after `STALL_PROBE` (5) iterations: when every one of
+    /// them had its step cut by the line search below a tenth of its length and the piece
+    /// is no fabric there, the line search is pressed on collapse or contact from the
+    /// start (Octo_cut2: every step cut to 1e-2 … 1e-5, error_avg 14 after five), and
+    /// the barrier attempt starts at once instead of after the stalled run.
     pub fn flatten_with_progress(
         &mut self,
         progress: &mut dyn FnMut(u32, f64) -> ControlFlow<()>,
     ) -> Result<Report> {
-        let mut first = self.step_with_progress(self.options.max_iterations, progress)?;
-        if !(self.options.injective
-            && self.options.method != Method::Lscm
-            && !is_fabric_error(first.error_avg))
-        {
+        let safeguarded = self.options.injective && self.options.method != Method::Lscm;
+        let probe = match safeguarded && !self.barrier {
+            true => STALL_PROBE.min(self.options.max_iterations),
+            false => self.options.max_iterations,
+        };
+        let mut first = self.step_with_progress(probe, progress)?;
+        let stalled = self.short_steps == self.iterations && !is_fabric_error(first.error_avg);
+        if probe < self.options.max_iterations && !self.stop_rule_held && !stalled {
+            let rest = self.step_with_progress(self.options.max_iterations - probe, progress)?;
+            first = Report {
+                iterations: first.iterations + rest.iterations,
+                seconds: first.seconds + rest.seconds,
+                ..rest
+            };
+        }
+        if !(safeguarded && !is_fabric_error(first.error_avg)) {
             return Ok(first);
         }
         if !self.barrier {
@@ -646,6 +674,7 @@ impl Solver {
                 }
             }
         }
+        self.stop_rule_held = stop_rule_met;
         let error = self.error();
         report.error_avg = error.error_avg;
         report.flipped = error.flipped;
@@ -739,6 +768,7 @@ impl Solver {
         }
         let mut change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
         self.plain_step = 1.0;
+        self.step_taken = 1.0;
         (self.energy, self.flipped) = if self.quasi_newton.is_some() {
             self.accept_quasi_newton_or_plain()
         } else if self.anderson.is_some() && !self.acceleration_off {
@@ -751,6 +781,9 @@ impl Solver {
         // and the run ends.
         if self.plain_step < 1.0 {
             change *= self.plain_step;
+        }
+        if self.step_taken < SHORT_STEP {
+            self.short_steps += 1;
         }
         self.history.push(self.objective_out(self.energy));
         self.energies.push(self.energy);
@@ -796,6 +829,7 @@ impl Solver {
                 return self.take_plain();
             }
             line_point(&self.uv, &mut self.accelerated, t);
+            self.step_taken = t;
         }
         let (e, flipped) = self.local_step_at(Candidate::Accelerated);
         let lower = finite && e < self.energy;
@@ -848,6 +882,7 @@ impl Solver {
             let descent = !self.barrier || e <= self.energy;
             if (flipped <= self.flipped && descent) || self.plain_step == 0.0 {
                 std::mem::swap(&mut self.uv, &mut self.plain);
+                self.step_taken = self.plain_step;
                 return (e, flipped);
             }
             self.yarn.copy_from_slice(&self.saved_yarn);
@@ -922,6 +957,7 @@ impl Solver {
             {
                 cut = self.safe_step(Candidate::Accelerated);
                 line_point(&self.uv, &mut self.accelerated, cut);
+                self.step_taken = cut;
             }
             let slope = if cut < 1.0 { cut * slope } else { slope };
             for step in [1.0, 0.5] {
@@ -1122,6 +1158,14 @@ pub struct Timings {
 
 /// How often the plain step is halved when rounding inverts a face (see `take_plain`).
 const ROUNDING_RETRIES: u32 = 8;
+
+/// Iterations after which `flatten` judges whether its first injective attempt has
+/// stalled (see `flatten_with_progress`).
+const STALL_PROBE: u32 = 5;
+
+/// A step cut by the line search below this fraction of its candidate is short: the
+/// candidate runs into a collapse or a contact within a tenth of its length.
+const SHORT_STEP: f64 = 0.1;
 
 /// How often the plain step is halved when it raises the combined energy of the barrier.
 const BARRIER_RETRIES: u32 = 30;

@@ -29,7 +29,7 @@
 
 use rayon::prelude::*;
 
-use crate::linalg::CHUNK;
+use crate::linalg::{CHUNK, SEQUENTIAL_SUM_BELOW};
 
 /// The references and separations of the last exact tests (empty until they ran).
 #[derive(Default)]
@@ -43,8 +43,11 @@ pub(crate) struct StepBound {
 }
 
 /// max_k ρ² over the `count` vertices `at(k)` = (vertex, its reference position) (see the
-/// module docs), in parallel over fixed chunks (a maximum is exact in any order). A NaN
-/// anywhere gives NaN, which certifies nothing.
+/// module docs). A NaN anywhere gives NaN, which certifies nothing. Below
+/// [`SEQUENTIAL_SUM_BELOW`] vertices on the calling thread: the pass is a few flops per
+/// vertex, far less than a round trip to the pool, which the certificate would otherwise
+/// pay on every candidate step; above it in parallel over fixed chunks (a maximum is
+/// exact in any order, so the result is the same for any thread count).
 fn drift_sq(
     at: impl Fn(usize) -> (usize, [f64; 2]) + Sync,
     count: usize,
@@ -63,7 +66,7 @@ fn drift_sq(
         let d1 = (far[0] - r[0]).powi(2) + (far[1] - r[1]).powi(2);
         nan_max(d0, d1)
     };
-    if count <= CHUNK {
+    if count < SEQUENTIAL_SUM_BELOW {
         return (0..count).map(one).fold(0.0, nan_max);
     }
     crate::parallel::install(|| {
