@@ -84,17 +84,11 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
 }
 
 /// The smallest face max step over all faces for the motion `to − from`, in parallel over
-/// fixed chunks from `SEQUENTIAL_FACE_TEST_BELOW` faces (a minimum is exact in any
-/// order, so the result is the same for any thread count).
+/// fixed chunks (a minimum is exact in any order, so the result is the same for any
+/// thread count).
 pub fn faces_max_step(triangles: &[[u32; 3]], from: &[[f64; 2]], to: &[[f64; 2]]) -> f64 {
     faces_max_step_and_width(triangles, from, to).0
 }
-
-/// Below this many faces the face test runs on the calling thread. It is a few dozen
-/// flops per face and runs once or twice per iteration, so on small pieces a round trip
-/// to the pool (a wake-up of its sleeping workers, then a wait) costs more than the test;
-/// the minimum is exact in any order, so either way gives the same bits.
-const SEQUENTIAL_FACE_TEST_BELOW: usize = 1 << 14;
 
 /// [`faces_max_step`] and, from the same pass, the squared smallest width (least
 /// altitude, 2·area / longest edge) of the uv triangles at `from`, 0 when one of them is
@@ -105,20 +99,16 @@ pub(crate) fn faces_max_step_and_width(
     to: &[[f64; 2]],
 ) -> (f64, f64) {
     let min2 = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.min(b.1));
-    let faces = |chunk: &[[u32; 3]]| {
-        chunk.iter().fold((f64::INFINITY, f64::INFINITY), |m, t| {
-            let p = t.map(|v| from[v as usize]);
-            let d = t.map(|v| sub(to[v as usize], from[v as usize]));
-            min2(m, (face_max_step(p, d), width_sq(p)))
-        })
-    };
-    if triangles.len() < SEQUENTIAL_FACE_TEST_BELOW {
-        return faces(triangles);
-    }
     crate::parallel::install(|| {
         triangles
             .par_chunks(CHUNK)
-            .map(faces)
+            .map(|chunk| {
+                chunk.iter().fold((f64::INFINITY, f64::INFINITY), |m, t| {
+                    let p = t.map(|v| from[v as usize]);
+                    let d = t.map(|v| sub(to[v as usize], from[v as usize]));
+                    min2(m, (face_max_step(p, d), width_sq(p)))
+                })
+            })
             .reduce(|| (f64::INFINITY, f64::INFINITY), min2)
     })
 }
