@@ -379,6 +379,36 @@ fn octo_cut2_folds_only_without_the_safeguards() {
     assert!(report.error_avg <= 0.287, "{report:?}");
 }
 
+/// Octo_cut2's first injective attempt (the flip-free line search alone from the Tutte
+/// start) has every step cut below a tenth from its first iteration: `flatten` gives it up
+/// after its 5 probe iterations and starts the barrier attempt (the progress callback's
+/// iteration count starts again at 1 with each start), instead of running it to its stall
+/// (61 iterations).
+#[test]
+fn octo_cut2_gives_up_the_stalled_attempt_after_the_probe() {
+    let Some(mesh) = shared_mesh("Octo_cut2.obj") else {
+        return;
+    };
+    let mut s = Solver::new(&mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+    let mut runs: Vec<u32> = Vec::new();
+    let report = s
+        .flatten_with_progress(&mut |iteration, _| {
+            if iteration == 1 {
+                runs.push(0);
+            }
+            *runs.last_mut().unwrap() += 1;
+            std::ops::ControlFlow::Continue(())
+        })
+        .unwrap();
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    assert_eq!(runs[0], 5, "{runs:?}");
+    assert_eq!(report.iterations, runs[0] + runs[1], "{report:?}");
+    assert!(
+        !report.injective_abandoned && report.error_avg <= 0.287,
+        "{report:?}"
+    );
+}
+
 /// The ruffle of cone angle 3π (a circle-skirt hem): its isometric development winds 1.5
 /// times round; by default the piece shears instead, with no flip and no crossing, at
 /// error_avg ≤ 1e-3 (the target); the 1.9π one stays exact.
