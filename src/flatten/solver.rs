@@ -579,7 +579,7 @@ impl Solver {
                 ..rest
             };
         }
-        if !(safeguarded && !is_fabric_error(first.error_avg)) {
+        if !safeguarded || is_fabric_error(first.error_avg) {
             return Ok(first);
         }
         if !self.barrier {
