@@ -1,4 +1,4 @@
-//! Issue 6, the pure-Rust core under Miri (scripts/miri.sh runs this file with
+//! The pure-Rust core under Miri (scripts/miri.sh runs this file with
 //! `cargo +nightly miri test --no-default-features --features parallel --test
 //! robustness_miri`; it also runs as a normal test).
 //! Covered: OBJ/OFF parsing (incl. tobj), array checks, topology and validation, the exact

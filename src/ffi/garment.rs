@@ -7,7 +7,7 @@ use super::boundary::{
 use super::mesh::weft_mesh;
 use super::status::weft_status;
 use crate::constraints::Grain;
-use crate::garment::{Garment, GarmentOptions, GarmentSolution};
+use crate::garment::{Garment, GarmentOptions, GarmentSolution, SeamReport};
 use std::ffi::{c_char, c_int};
 
 /// A garment: pieces (meshes with a name and an optional grain) and seams, and after
@@ -260,17 +260,41 @@ pub unsafe extern "C" fn weft_garment_seam_report(
                 s.seams.len()
             ))
         })?;
-        let report = weft_seam_report {
-            length_3d_a: r.length_3d_a,
-            length_3d_b: r.length_3d_b,
-            uv_length_a: r.uv_length_a,
-            uv_length_b: r.uv_length_b,
-            difference: r.difference,
-            relative_difference: r.relative_difference,
-            cut_length_a: r.cut_length_a,
-            cut_length_b: r.cut_length_b,
-        };
-        out.write(report);
+        out.write(weft_seam_report::from(r));
         Ok(())
     })
+}
+
+impl From<&SeamReport> for weft_seam_report {
+    /// Every field of the Rust report is named here, none with `..`: a field added to
+    /// [`SeamReport`] does not compile until it is carried over to the C struct or left out
+    /// on purpose, so the two cannot drift apart unnoticed.
+    fn from(r: &SeamReport) -> weft_seam_report {
+        let SeamReport {
+            // Strings and the seam's larger 3-D length: the C caller has the names it gave
+            // and both 3-D lengths.
+            name: _,
+            piece_a: _,
+            piece_b: _,
+            length_3d: _,
+            length_3d_a,
+            length_3d_b,
+            uv_length_a,
+            uv_length_b,
+            difference,
+            relative_difference,
+            cut_length_a,
+            cut_length_b,
+        } = *r;
+        weft_seam_report {
+            length_3d_a,
+            length_3d_b,
+            uv_length_a,
+            uv_length_b,
+            difference,
+            relative_difference,
+            cut_length_a,
+            cut_length_b,
+        }
+    }
 }

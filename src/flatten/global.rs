@@ -16,8 +16,8 @@
 //! with their face, A_t and ∇φ_k, in the factor's elimination order (neighbouring
 //! vertices together, whatever the mesh numbering). Without yarn lines the right-hand
 //! side is gathered straight into that order, so the gather streams through the corners,
-//! the solve needs no permutation, and the sums are those of the per-vertex gather of
-//! earlier versions (ascending corners), bit for bit.
+//! the solve needs no permutation, and each vertex's sum runs over its corners in
+//! ascending order, the order of a per-vertex gather, bit for bit.
 
 use super::conditioning::{
     check_condition, condition_lower_bound, factor_failure, largest_diagonal,

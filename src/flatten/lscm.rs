@@ -411,8 +411,9 @@ fn solve_assembled<T: Scalar>(
 }
 
 /// The right-hand side of the real system: the couplings of free to fixed positions,
-/// applied face by face in the order the triplet assembly of earlier versions used, so
-/// that (with the same ordering) the result is bit-identical to theirs.
+/// applied face by face in the order of the triplet assembly (faces ascending, corners in
+/// face order), so that the sums, and with them the bits, do not depend on how the matrix
+/// is stored.
 fn fixed_rhs(
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],

@@ -1,4 +1,4 @@
-/* Issue 6, the C API: every bad input is refused with its specific status and a message
+/* The C API: every bad input is refused with its specific status and a message
  * naming the element at fault (never a crash, never WEFT_ERR_PANIC); a non-finite solve is
  * WEFT_ERR_SOLVE_FAILED with the previous uv intact; 8 threads may read one const solver
  * and mesh at once (header "Thread safety"). Run plain, under ASan+UBSan and under valgrind.

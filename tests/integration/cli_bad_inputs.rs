@@ -1,4 +1,4 @@
-//! Issue 6, the `weft` binary: every bad file of the catalogue (tests/support/robustness_common.rs)
+//! The `weft` binary: every bad file of the catalogue (tests/support/robustness_common.rs)
 //! gives exit status 2 with one `weft: error:` message naming the element at fault (for
 //! both `flatten` and `check`), no panic text, no output file; invalid options are exit 2
 //! naming the option.

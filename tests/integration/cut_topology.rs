@@ -1,4 +1,4 @@
-//! Issue 9: non-disk patches become disks — automatic cuts (tube, capped cylinder, sphere,
+//! Non-disk patches become disks — automatic cuts (tube, capped cylinder, sphere,
 //! torus, torus with a hole) and user seams — with consistent vertex maps and seam pairs, a
 //! developable flattening of the cut tube, the seam report and the OBJ write-back.
 

@@ -117,9 +117,9 @@ fn check_octo_cut2_renderings(o: &weft::SolverOptions, spread: f64) {
 
 /// The result must not hinge on how the input happens to be written. Octo_cut2 is the
 /// mesh on which accelerated iterations once ended anywhere between error_avg 8e-2 and 2.5
-/// depending on float32 rounding, a rotation, a relabelling or a change of units (issue 2;
-/// a nearly collapsed uv triangle dominates the average). Five renderings of the mesh must
-/// now end within 5% of each other (measured: 1.344e-2…1.356e-2) and below the authors.
+/// depending on float32 rounding, a rotation, a relabelling or a change of units (a nearly
+/// collapsed uv triangle dominates the average). Five renderings of the mesh must end
+/// within 5% of each other and below the authors.
 #[test]
 fn octo_cut2_result_does_not_depend_on_how_the_input_is_written() {
     check_octo_cut2_renderings(&options(Method::Chebyshev), 1.05);

@@ -1,4 +1,4 @@
-//! Issue 6, Rust API: every bad input of the catalogue (tests/support/robustness_common.rs) is refused
+//! Rust API: every bad input of the catalogue (tests/support/robustness_common.rs) is refused
 //! with its specific `ErrorKind` and a message naming the element at fault; unreferenced
 //! vertices are ignored; contradictory constraints, bad options and bad warm starts are
 //! refused; extreme but valid inputs never come back as NaN.

@@ -1,4 +1,4 @@
-//! Issue 6, concurrency (header "Thread safety"): distinct handles are independent — 8
+//! Concurrency (header "Thread safety"): distinct handles are independent — 8
 //! threads each flattening with their own solver give results bit-identical to a serial run;
 //! a const handle may be read by several threads at once — 8 threads reading one solver and
 //! one mesh concurrently get exactly what a single reader gets.

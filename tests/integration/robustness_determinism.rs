@@ -1,4 +1,4 @@
-//! Issue 6, determinism: the same input gives bit-identical output across runs and for any
+//! Determinism: the same input gives bit-identical output across runs and for any
 //! thread count — the Rust API inside rayon pools of 1, 2 and 8 threads, and the `weft`
 //! binary run with RAYON_NUM_THREADS=1, 2 and 8 (output files compared byte for byte).
 
