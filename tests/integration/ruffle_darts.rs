@@ -425,3 +425,63 @@ fn polylines_on(dxf: &str, layer: &str) -> Vec<(bool, usize)> {
     }
     out
 }
+
+/// Sewn back together, a dart's two sides must have one length, like a garment seam's
+/// (0.1 %). On the hemisphere the free flattening leaves them apart (the fabric either side
+/// of the slit shears differently); `flatten_with_darts` sews them with the garment's joint
+/// solve, point by point, and the piece stays injective.
+#[test]
+fn dart_sides_are_sewn_to_equal_length() {
+    let mesh = generate::hemisphere(8, 1.0);
+    let limits = weft::DartOptions {
+        max_darts: 2,
+        ..weft::DartOptions::default()
+    };
+    let constraints = weft::Constraints::new();
+    let options = weft::SolverOptions::default();
+    let free = weft::darts::flatten_with_darts_by(&mesh, &limits, &mut |m: &Mesh| {
+        let mut s = weft::Solver::new(m, &constraints, &options)?;
+        let report = s.flatten()?;
+        Ok((s.uv().to_vec(), report))
+    })
+    .unwrap();
+    let worst_free = free
+        .darts
+        .iter()
+        .map(|d| weft::darts::side_mismatch(d.uv_lengths))
+        .fold(0.0, f64::max);
+    let sewn = weft::flatten_with_darts(&mesh, &constraints, &options, &limits).unwrap();
+    assert_eq!(sewn.darts.len(), free.darts.len());
+    println!("hemisphere darts: free side mismatch {worst_free:.3e}");
+    assert!(
+        worst_free > weft::darts::SIDE_TOLERANCE,
+        "a real test: {worst_free:e}"
+    );
+    for (k, d) in sewn.darts.iter().enumerate() {
+        let m = weft::darts::side_mismatch(d.uv_lengths);
+        // The measured lengths of the returned uv, not only the report's.
+        let sides = sewn.dart_sides(k);
+        let length = |s: &Vec<[f64; 2]>| {
+            s.windows(2)
+                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                .sum::<f64>()
+        };
+        let [a, b] = [length(&sides[0]), length(&sides[1])];
+        assert!(
+            (a - d.uv_lengths[0]).abs() <= 1e-12 * a && (b - d.uv_lengths[1]).abs() <= 1e-12 * b
+        );
+        println!("  dart {k}: sides {a:.6} / {b:.6}, mismatch {m:.3e}");
+        assert!(m <= weft::darts::SIDE_TOLERANCE, "dart {k}: {m:e}");
+    }
+    assert_eq!(sewn.error.flipped, 0);
+    assert_eq!(crossings(sewn.cut.mesh(), &sewn.uv), 0);
+    let e = error_of(sewn.cut.mesh(), &sewn.uv);
+    assert!((e.error_avg - sewn.error.error_avg).abs() <= 1e-12 * e.error_avg);
+    // Sewing costs fabric quality only within reason: at most 3× the free piece's error.
+    assert!(
+        sewn.error.error_avg <= 3.0 * free.error.error_avg,
+        "{} against {}",
+        sewn.error.error_avg,
+        free.error.error_avg
+    );
+}

@@ -3,7 +3,8 @@
 //!
 //! Output OBJ: the `--seams` format (the original `v`, one `vt` per cut vertex, `f
 //! a/ta b/tb c/tc`: [`weft::io::obj::write_obj_cut`]); the `--svg` pattern draws the darts as
-//! sew lines. The summary lists the darts; the JSON adds `darts` (per dart `path`,
+//! sew lines. Darts whose two sides differ by more than a seam may are sewn to equal
+//! length ([`weft::darts::match_sides`]). The summary lists the darts; the JSON adds `darts` (per dart `path`,
 //! `length_3d`, `uv_lengths` [left, right], `reason`) and `dart_limits`.
 
 use crate::pipeline::{self, Outcome};
@@ -55,11 +56,20 @@ pub fn run(
                 }
             },
         );
-    let piece = match (result, failure) {
+    let mut piece = match (result, failure) {
         (_, Some(f)) => return Err(f),
         (r, None) => r.map_err(|e| Failure::from_weft(&e))?,
     };
     let mut outcome = last.expect("the dart loop flattens at least once");
+    // The darts' sides sewn to equal length: the pattern's uv, error and grain become those
+    // of the sewn piece.
+    let sewn = weft::darts::match_sides(&mut piece, constraints, options, darts)
+        .map_err(|e| Failure::from_weft(&e))?;
+    if let Some(grain) = sewn {
+        outcome.uv = piece.uv.clone();
+        outcome.error = piece.error;
+        outcome.grain = grain;
+    }
     if let Some(g) = &mut outcome.grain {
         g.vertex = piece.cut.vertex_map()[g.vertex as usize];
     }

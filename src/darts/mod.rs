@@ -33,8 +33,9 @@
 //! per dart side, written back with per-corner vt by [`to_obj_string`], the format of
 //! [`crate::io::obj::write_obj_cut`] plus comments naming the vt of each dart side), its
 //! uv, and per dart its vertex path in original indices (point first), its 3-D length and
-//! the uv lengths of its two sides: sewn back together they must match, and do to within
-//! the stretch the error allows (a side of length L changes by at most about L √D²).
+//! the uv lengths of its two sides. Sewn back together they must match: when a dart's sides
+//! differ by more than a seam may (0.1 %), [`flatten_with_darts`] sews them to equal length
+//! with the garment's joint solve ([`match_sides`], in `sides.rs`).
 //!
 //! Errors: the options are checked (`InvalidArgument`); the mesh and the solver errors pass
 //! through. No printing; the result is a pure function of the inputs (deterministic ties
@@ -48,6 +49,9 @@ use crate::metrics::{face_metrics, summarize, ErrorSummary, FaceMetrics};
 use crate::outline::outline_edges;
 use crate::{Constraints, Report, Solver, SolverOptions};
 use std::collections::BinaryHeap;
+
+mod sides;
+pub use sides::{match_sides, side_mismatch, SIDE_TOLERANCE};
 
 /// The default error target of [`DartOptions::max_error`] (see the module docs).
 pub const DEFAULT_MAX_ERROR: f64 = 1e-4;
@@ -286,19 +290,22 @@ pub fn read_dart_sides(text: &str) -> Result<Vec<[Vec<[f64; 2]>; 2]>> {
 }
 
 /// Flattens `mesh` (a disk) with `options`, cutting darts until the flattening is within
-/// `darts`' limits or `darts.max_darts` are cut (see the module docs). `constraints` name
-/// vertices of `mesh`; the cut keeps their numbers.
+/// `darts`' limits or `darts.max_darts` are cut, then sews the darts' sides to equal length
+/// where they differ ([`match_sides`]; see the module docs). `constraints` name vertices of
+/// `mesh`; the cut keeps their numbers.
 pub fn flatten_with_darts(
     mesh: &Mesh,
     constraints: &Constraints,
     options: &SolverOptions,
     darts: &DartOptions,
 ) -> Result<DartedPiece> {
-    flatten_with_darts_by(mesh, darts, &mut |m: &Mesh| {
+    let mut piece = flatten_with_darts_by(mesh, darts, &mut |m: &Mesh| {
         let mut solver = Solver::new(m, constraints, options)?;
         let report = solver.flatten()?;
         Ok((solver.uv().to_vec(), report))
-    })
+    })?;
+    match_sides(&mut piece, constraints, options, darts)?;
+    Ok(piece)
 }
 
 /// One flattening of the dart loop: the uv of the given (cut) mesh and its report.
@@ -306,7 +313,8 @@ pub type FlattenFn<'a> = dyn FnMut(&Mesh) -> Result<(Vec<[f64; 2]>, Report)> + '
 
 /// [`flatten_with_darts`] with the flattening done by `flatten(mesh)` (returning the uv
 /// and its report), e.g. to time it or keep more of the solver's output. `flatten` is
-/// called once per round, on the cut mesh of that round.
+/// called once per round, on the cut mesh of that round. The darts' sides are left as
+/// flattened: call [`match_sides`] on the result to sew them to equal length.
 pub fn flatten_with_darts_by(
     mesh: &Mesh,
     options: &DartOptions,
