@@ -9,7 +9,9 @@
 //! *opening*), by Dijkstra over the 3-D edge lengths (ties to the lower vertex index). The
 //! mesh is cut open along it ([`crate::mesh::cut_along`], as `--seams` does: the point
 //! stays one vertex, the others split into the two sides), flattened again from scratch,
-//! and so on until the limits hold or [`DartOptions::max_darts`] darts are cut. This is how
+//! and so on until the limits hold, [`DartOptions::max_darts`] darts are cut, or a dart
+//! does not improve the piece (the error or shear it was cut for no lower, or another limit
+//! newly broken: that dart is not kept and the round before it is the result). This is how
 //! darts are placed in pattern making: the point at the peak of curvature (where the
 //! fabric must stretch or shear most), the opening on the seam line.
 //!
@@ -325,6 +327,8 @@ pub fn flatten_with_darts_by(
     let mut reasons: Vec<DartReason> = Vec::new();
     let mut rounds = Vec::new();
     let mut cut = cut_along(mesh, &[])?;
+    // The round before the last dart, kept to fall back to.
+    let mut kept: Option<Flattened> = None;
     loop {
         let current = cut.mesh();
         let (uv, report) = flatten(current)?;
@@ -342,6 +346,21 @@ pub fn flatten_with_darts_by(
             overlaps,
             iterations: report.iterations,
         });
+        let worse = match (&kept, rounds.as_slice(), reasons.last()) {
+            (Some(_), [.., before, after], Some(&reason)) => {
+                !improves(options, reason, before, after)
+            }
+            _ => false,
+        };
+        if worse {
+            if let Some(before) = kept.take() {
+                // The last dart made the piece worse: a pattern maker would not keep it.
+                paths.pop();
+                reasons.pop();
+                let still = violated(options, &before.error, before.overlaps);
+                return Ok(finish(before, paths, reasons, still, rounds));
+            }
+        }
         let reason = violated(options, &error, overlaps);
         let point = match reason {
             Some(r) if paths.len() < options.max_darts => {
@@ -350,29 +369,52 @@ pub fn flatten_with_darts_by(
             _ => None,
         };
         let Some((apex, reason)) = point else {
-            return Ok(finish(
-                cut, uv, paths, reasons, report, error, overlaps, reason, rounds,
-            ));
+            let last = Flattened {
+                cut,
+                uv,
+                report,
+                error,
+                overlaps,
+            };
+            return Ok(finish(last, paths, reasons, reason, rounds));
         };
         let path = path_to_outline(current, &topology, apex);
         paths.push(path.iter().map(|&v| cut.vertex_map()[v as usize]).collect());
         reasons.push(reason);
-        cut = cut_along(mesh, &paths)?;
+        let next = cut_along(mesh, &paths)?;
+        kept = Some(Flattened {
+            cut: std::mem::replace(&mut cut, next),
+            uv,
+            report,
+            error,
+            overlaps,
+        });
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn finish(
+/// One round's flattening of the dart loop.
+struct Flattened {
     cut: CutMesh,
     uv: Vec<[f64; 2]>,
-    paths: Vec<Vec<u32>>,
-    reasons: Vec<DartReason>,
     report: Report,
     error: ErrorSummary,
     overlaps: usize,
+}
+
+fn finish(
+    last: Flattened,
+    paths: Vec<Vec<u32>>,
+    reasons: Vec<DartReason>,
     violated: Option<DartReason>,
     rounds: Vec<DartRound>,
 ) -> DartedPiece {
+    let Flattened {
+        cut,
+        uv,
+        report,
+        error,
+        overlaps,
+    } = last;
     let lengths = crate::seams::seam_report(&cut, &uv).expect("the uv is the cut mesh's");
     let darts = paths
         .into_iter()
@@ -395,6 +437,38 @@ fn finish(
         within_limits: violated.is_none(),
         rounds,
     }
+}
+
+/// Whether the round `after` a dart cut for `reason` is better than the round `before`
+/// it: it breaks no limit that `before` kept, and, for a dart cut for the error or the
+/// shear, that measure went down.
+fn improves(
+    options: &DartOptions,
+    reason: DartReason,
+    before: &DartRound,
+    after: &DartRound,
+) -> bool {
+    let broken = |r: &DartRound| {
+        [
+            r.flipped > 0,
+            r.error_avg.is_nan() || r.error_avg > options.max_error,
+            options.shear_limit_deg > 0.0 && r.max_shear_deg > options.max_shear_deg(),
+            r.overlaps > 0,
+        ]
+    };
+    let newly_broken = broken(after)
+        .iter()
+        .zip(broken(before))
+        .any(|(&now, was)| now && !was);
+    let better = match reason {
+        DartReason::Error => after.error_avg < before.error_avg,
+        DartReason::Shear => after.max_shear_deg < before.max_shear_deg,
+        // Folds and crossings are counts that a first dart may not lower yet (a frill
+        // needs several before its outline clears): such a dart is judged by the other
+        // limits only.
+        DartReason::Flipped | DartReason::Overlap => true,
+    };
+    better && !newly_broken
 }
 
 /// The first limit the flattening breaks, if any.

@@ -321,11 +321,26 @@ fn max_darts_zero_cuts_nothing_and_bad_targets_are_refused() {
         .map(|r| r["error_avg"].as_f64().unwrap())
         .collect();
     println!("hemisphere --darts: error_avg per round {errors:?}");
-    assert_eq!(
-        report["darts"].as_array().unwrap().len(),
-        weft::darts::DEFAULT_MAX_DARTS
+    // A dart is kept only when its round lowered the error (the limit it was cut for); the
+    // first one that does not ends the loop, so either all 8 were kept or the last round
+    // is the rejected one, recorded but not the result.
+    let kept = report["darts"].as_array().unwrap().len();
+    assert!((1..=weft::darts::DEFAULT_MAX_DARTS).contains(&kept));
+    for k in 1..=kept {
+        assert!(errors[k] < errors[k - 1], "round {k}: {errors:?}");
+    }
+    if kept < weft::darts::DEFAULT_MAX_DARTS {
+        assert_eq!(errors.len(), kept + 2, "{errors:?}");
+        assert!(errors[kept + 1] >= errors[kept], "{errors:?}");
+    }
+    // The result is that round with the darts' sides sewn to equal length, which costs
+    // some of its quality back.
+    let sewn = report["error_avg"].as_f64().unwrap();
+    assert!(
+        sewn >= errors[kept] && sewn <= 3.0 * errors[kept],
+        "{sewn} against {errors:?}"
     );
-    assert!(errors[errors.len() - 1] < 0.9 * errors[0], "{errors:?}");
+    assert!(errors[kept] < 0.9 * errors[0], "{errors:?}");
     for (args, needle) in [
         (vec!["--darts", "--max-error", "0"], "max_error"),
         (vec!["--darts", "--max-error", "nan"], "max_error"),

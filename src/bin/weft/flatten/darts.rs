@@ -15,8 +15,8 @@ use std::time::Instant;
 use weft::darts::{flatten_with_darts_by, DartOptions, DartedPiece};
 use weft::{Piece, PieceOptions, SolverOptions};
 
-/// Reads `input`, runs the dart loop (each round through [`pipeline::flatten_mesh`], whose
-/// last outcome is returned) and has `write(piece, pattern)` write the outputs, `pattern`
+/// Reads `input`, runs the dart loop (each round through [`pipeline::flatten_mesh`]; the
+/// outcome of the round whose darts were kept is returned) and has `write(piece, pattern)` write the outputs, `pattern`
 /// making the SVG text with the darts drawn.
 pub fn run(
     input: &Path,
@@ -31,7 +31,8 @@ pub fn run(
     let start = Instant::now();
     let mesh = pipeline::load(input)?;
     let t_read = start.elapsed().as_secs_f64();
-    let mut last: Option<Outcome> = None;
+    // Every round's outcome: the result is the round of the last dart kept.
+    let mut outcomes: Vec<Outcome> = Vec::new();
     let mut failure: Option<Failure> = None;
     let result =
         flatten_with_darts_by(
@@ -46,7 +47,7 @@ pub fn run(
             ) {
                 Ok(o) => {
                     let done = (o.uv.clone(), o.report);
-                    last = Some(o);
+                    outcomes.push(o);
                     Ok(done)
                 }
                 Err(f) => {
@@ -60,7 +61,8 @@ pub fn run(
         (_, Some(f)) => return Err(f),
         (r, None) => r.map_err(|e| Failure::from_weft(&e))?,
     };
-    let mut outcome = last.expect("the dart loop flattens at least once");
+    // Round k is the flattening with k darts.
+    let mut outcome = outcomes.swap_remove(piece.darts.len());
     // The darts' sides sewn to equal length: the pattern's uv, error and grain become those
     // of the sewn piece.
     let sewn = weft::darts::match_sides(&mut piece, constraints, options, darts)
