@@ -622,15 +622,8 @@ mod tests {
     use super::*;
     use crate::constraints::Constraints;
     use crate::generate;
-    use nalgebra::{DMatrix, SymmetricEigen};
-
-    fn condition(a: &DMatrix<f64>) -> f64 {
-        let e = SymmetricEigen::new(a.clone()).eigenvalues;
-        let (l, h) = e
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
-        h / l
-    }
+    use crate::linalg::woodbury::tests::condition;
+    use nalgebra::DMatrix;
 
     /// The Woodbury global step against v's own factorisation of the Laplacian plus the
     /// penalty, on a saddle with a stiff grain-like line of three faces around a pinned

@@ -11,55 +11,38 @@
 //! check one step alone (no semver promise). Without the feature, the parts of `chebyshev`,
 //! `global`, `layout` and `pins` that only those call are unused, and allowed to be.
 
+/// One step's module: public with `bench-internals`, crate-private without, where the
+/// parts only the benches and tests call are allowed to be unused (see above).
+macro_rules! step_module {
+    ($name:ident) => {
+        #[cfg(feature = "bench-internals")]
+        pub mod $name;
+        #[cfg(not(feature = "bench-internals"))]
+        #[allow(dead_code)]
+        pub(crate) mod $name;
+    };
+}
+
 pub(crate) mod anderson;
 pub(crate) mod barrier;
-#[cfg(feature = "bench-internals")]
-pub mod chebyshev;
-#[cfg(not(feature = "bench-internals"))]
-#[allow(dead_code)] // what only the benches and tests call (see above)
-pub(crate) mod chebyshev;
+step_module!(chebyshev);
 mod chebyshev_batch;
 pub(crate) mod conditioning;
 pub(crate) mod drape;
-#[cfg(feature = "bench-internals")]
-pub mod global;
-#[cfg(not(feature = "bench-internals"))]
-#[allow(dead_code)] // what only the benches and tests call (see above)
-pub(crate) mod global;
+step_module!(global);
 mod grain;
 pub(crate) mod grain_line;
-#[cfg(feature = "bench-internals")]
-pub mod injective;
-#[cfg(not(feature = "bench-internals"))]
-#[allow(dead_code)] // what only the benches and tests call (see above)
-pub(crate) mod injective;
-#[cfg(feature = "bench-internals")]
-pub mod layout;
-#[cfg(not(feature = "bench-internals"))]
-#[allow(dead_code)] // what only the benches and tests call (see above)
-pub(crate) mod layout;
+step_module!(injective);
+step_module!(layout);
 pub(crate) mod local_step;
-#[cfg(feature = "bench-internals")]
-pub mod lscm;
-#[cfg(not(feature = "bench-internals"))]
-pub(crate) mod lscm;
+step_module!(lscm);
 mod options;
-#[cfg(feature = "bench-internals")]
-pub mod pins;
-#[cfg(not(feature = "bench-internals"))]
-#[allow(dead_code)] // what only the benches and tests call (see above)
-pub(crate) mod pins;
+step_module!(pins);
 pub(crate) mod quasi_newton;
 mod solver;
 mod step_bound;
-#[cfg(feature = "bench-internals")]
-pub mod stop;
-#[cfg(not(feature = "bench-internals"))]
-pub(crate) mod stop;
-#[cfg(feature = "bench-internals")]
-pub mod tutte;
-#[cfg(not(feature = "bench-internals"))]
-pub(crate) mod tutte;
+step_module!(stop);
+step_module!(tutte);
 
 pub use grain::GrainReport;
 pub use lscm::LscmWeighting;

@@ -160,7 +160,7 @@ impl LowRankUpdate {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::linalg::SparseCholesky;
 
@@ -199,7 +199,8 @@ mod tests {
         a
     }
 
-    fn condition(a: &DMatrix<f64>) -> f64 {
+    /// The 2-norm condition number of a symmetric positive definite matrix.
+    pub(crate) fn condition(a: &DMatrix<f64>) -> f64 {
         let e = SymmetricEigen::new(a.clone()).eigenvalues;
         let (l, h) = e
             .iter()

@@ -91,16 +91,8 @@ fn series_reports_every_phase_and_plots() {
                 error.is_finite() && error < 1.0,
                 "{family} {size}: error_avg {error}"
             );
-            for phase in [
-                "whole s",
-                "read s",
-                "validate s",
-                "LSCM s",
-                "factor s",
-                "iterations s",
-                "local ms/it",
-                "global ms/it",
-            ] {
+            // The timing columns, "whole s" to "global ms/it".
+            for phase in &COLUMNS[3..11] {
                 let t = number(phase);
                 assert!(t.is_finite() && t >= 0.0, "{family} {size} {phase}: {t}");
             }

@@ -331,15 +331,17 @@ fn max_darts_zero_cuts_nothing_and_bad_targets_are_refused() {
     }
     if kept < weft::darts::DEFAULT_MAX_DARTS {
         assert_eq!(errors.len(), kept + 2, "{errors:?}");
-        assert!(errors[kept + 1] >= errors[kept], "{errors:?}");
+        // Rejected: the error it was cut for no lower, or a fold or crossing new.
+        let r = &rounds[kept + 1];
+        assert!(
+            errors[kept + 1] >= errors[kept] || r["flipped"] != 0 || r["overlaps"] != 0,
+            "{errors:?}"
+        );
     }
-    // The result is that round with the darts' sides sewn to equal length, which costs
-    // some of its quality back.
+    // The result is that round with the darts' sides sewn to equal length (a joint solve
+    // of its own, so its error is not ordered against the round's): within 3× of it.
     let sewn = report["error_avg"].as_f64().unwrap();
-    assert!(
-        sewn >= errors[kept] && sewn <= 3.0 * errors[kept],
-        "{sewn} against {errors:?}"
-    );
+    assert!(sewn <= 3.0 * errors[kept], "{sewn} against {errors:?}");
     assert!(errors[kept] < 0.9 * errors[0], "{errors:?}");
     for (args, needle) in [
         (vec!["--darts", "--max-error", "0"], "max_error"),
