@@ -156,10 +156,11 @@ fuzz_target!(|input: Input| {
                     ),
                     "{e:?}"
                 );
-                // Constraints that force a fold are refused when the injective global
-                // step is first built, naming the face.
+                // Constraints checked when the global step is first built: a forced fold
+                // names its face, two vertices forced to coincide name the vertex.
                 if e.kind == ErrorKind::InvalidConstraints {
-                    assert!(e.face.is_some() && e.message.contains("face"), "{e:?}");
+                    assert!(e.face.is_some() || e.vertex.is_some(), "{e:?}");
+                    assert!(names_elements(&e.message, e.vertex, e.face), "{e:?}");
                     assert!(!e.message.contains("  "), "{e:?}");
                 }
                 if e.kind == ErrorKind::SolveFailed {
