@@ -98,18 +98,34 @@ pub(crate) fn faces_max_step_and_width(
     from: &[[f64; 2]],
     to: &[[f64; 2]],
 ) -> (f64, f64) {
-    let min2 = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.min(b.1));
     crate::parallel::install(|| {
         triangles
             .par_chunks(CHUNK)
-            .map(|chunk| {
-                chunk.iter().fold((f64::INFINITY, f64::INFINITY), |m, t| {
-                    let p = t.map(|v| from[v as usize]);
-                    let d = t.map(|v| sub(to[v as usize], from[v as usize]));
-                    min2(m, (face_max_step(p, d), width_sq(p)))
-                })
-            })
-            .reduce(|| (f64::INFINITY, f64::INFINITY), min2)
+            .map(|chunk| chunk_max_step_and_width(chunk, from, to))
+            .reduce(|| NO_LIMIT, min_pair)
+    })
+}
+
+/// The (max step, squared width) of no face: the identity of [`min_pair`].
+pub(crate) const NO_LIMIT: (f64, f64) = (f64::INFINITY, f64::INFINITY);
+
+/// The componentwise minimum of two (max step, squared width) pairs: exact in any order,
+/// so chunks may be combined in any grouping.
+pub(crate) fn min_pair(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    (a.0.min(b.0), a.1.min(b.1))
+}
+
+/// [`faces_max_step_and_width`] over one chunk of faces, on the calling thread: what the
+/// local step's fused pass (`local_step::local_step_and_max_step`) computes per chunk.
+pub(crate) fn chunk_max_step_and_width(
+    triangles: &[[u32; 3]],
+    from: &[[f64; 2]],
+    to: &[[f64; 2]],
+) -> (f64, f64) {
+    triangles.iter().fold(NO_LIMIT, |m, t| {
+        let p = t.map(|v| from[v as usize]);
+        let d = t.map(|v| sub(to[v as usize], from[v as usize]));
+        min_pair(m, (face_max_step(p, d), width_sq(p)))
     })
 }
 

@@ -10,6 +10,7 @@
 
 use super::chebyshev::{project, project_cold, project_rotation, ScanGrid};
 use super::chebyshev_batch::{project_batch, Batch, Settled, LANES};
+use super::injective::{chunk_max_step_and_width, min_pair};
 use super::options::Method;
 use crate::geometry::FaceGeometry;
 use crate::linalg::{Mat2, CHUNK};
@@ -34,15 +35,57 @@ pub fn local_step(
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],
     uv: &[[f64; 2]],
-    (lo, hi): (f64, f64),
+    range: (f64, f64),
     outputs: LocalOutputs<'_>,
 ) -> u32 {
+    let per_chunk = |_: &[[u32; 3]]| ();
+    chunked_pass(method, geometry, triangles, uv, range, outputs, per_chunk, |_, _| ()).0
+}
+
+/// [`local_step`] at `to` and, from the same pass over the faces, the smallest face max
+/// step and squared width of the motion from `from` to `to`, as
+/// `injective::faces_max_step_and_width` gives them (the same per-chunk code, combined by
+/// a minimum, so the same bits).
+///
+/// The line search needs the max step before it knows the point to run the local step at,
+/// so the local step here is speculative: it is the local step of the line search's point
+/// whenever that point is `to` itself (the step not cut). One round trip to the pool then
+/// does the work of two: on a loaded machine each round trip costs about as much as the
+/// face test, and a worker left idle for a serial pass has to be woken for the next one.
+/// Shapes as [`local_step`]; returns (flipped faces at `to`, (max step, width²)).
+pub(crate) fn local_step_and_max_step(
+    method: Method,
+    geometry: &FaceGeometry,
+    triangles: &[[u32; 3]],
+    (from, to): (&[[f64; 2]], &[[f64; 2]]),
+    range: (f64, f64),
+    outputs: LocalOutputs<'_>,
+) -> (u32, (f64, f64)) {
+    let per_chunk = |chunk: &[[u32; 3]]| chunk_max_step_and_width(chunk, from, to);
+    chunked_pass(method, geometry, triangles, to, range, outputs, per_chunk, min_pair)
+}
+
+/// The local step over fixed chunks of [`CHUNK`] faces in parallel, with `per_chunk` of
+/// each chunk's triangles computed by the same task and combined by `combine` (which must
+/// not depend on the grouping, like a minimum; the flipped counts are summed exactly).
+#[allow(clippy::too_many_arguments)]
+fn chunked_pass<R: Copy + Send + Sync>(
+    method: Method,
+    geometry: &FaceGeometry,
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+    (lo, hi): (f64, f64),
+    outputs: LocalOutputs<'_>,
+    per_chunk: impl Fn(&[[u32; 3]]) -> R + Sync,
+    combine: impl Fn(R, R) -> R + Sync + Send,
+) -> (u32, R) {
     debug_assert!((lo + hi - std::f64::consts::PI).abs() < 1e-12);
     let LocalOutputs {
         targets,
         yarn,
         distance_sq,
     } = outputs;
+    let identity = per_chunk(&[]);
     crate::parallel::install(|| {
         targets
             .par_chunks_mut(CHUNK)
@@ -51,18 +94,23 @@ pub fn local_step(
             .enumerate()
             .map(|(c, ((targets, yarn), dist))| {
                 let first = c * CHUNK;
+                let extra = per_chunk(&triangles[first..first + targets.len()]);
                 let jacobian = |i: usize| geometry.jacobian(first + i, &triangles[first + i], uv);
                 let chunk = ChunkOutputs {
                     targets,
                     yarn,
                     dist,
                 };
-                match method {
+                let flipped = match method {
                     Method::Arap => rotation_chunk(jacobian, chunk),
                     _ => chebyshev_chunk(jacobian, chunk, (lo, hi)),
-                }
+                };
+                (flipped, extra)
             })
-            .sum()
+            .reduce(
+                || (0, identity),
+                |a, b| (a.0 + b.0, combine(a.1, b.1)),
+            )
     })
 }
 

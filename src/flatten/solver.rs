@@ -17,7 +17,7 @@ use super::grain::{draped_uv, seed_for, turn_to_grain, GrainReport};
 use super::grain_line::GrainLine;
 use super::injective::{faces_max_step_and_width, outline_contact_and_clearance, STEP_FRACTION};
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
-use super::local_step::{local_step, LocalOutputs, YarnAngle};
+use super::local_step::{local_step, local_step_and_max_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
 use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
@@ -108,6 +108,9 @@ pub struct Solver {
     barrier_energy: Vec<f64>,
     /// Where the line search's exact tests can be skipped (see `step_bound`).
     step_bound: StepBound,
+    /// Whether the last line search took its full step: the next one then runs its exact
+    /// face test together with a speculative local step (see `safe_step_speculating`).
+    last_step_uncut: bool,
     /// The fraction of its candidate step that this iteration took (1 unless the line
     /// search cut it).
     step_taken: f64,
@@ -211,6 +214,7 @@ impl Solver {
             trial_load_uv: Vec::new(),
             barrier_energy: Vec::new(),
             step_bound: StepBound::default(),
+            last_step_uncut: true,
             step_taken: 1.0,
             short_steps: 0,
             stop_rule_held: false,
@@ -819,8 +823,10 @@ impl Solver {
             .accelerated
             .iter()
             .all(|w| w[0].is_finite() && w[1].is_finite());
+        let mut speculative = None;
         if self.options.injective && finite {
-            let t = self.safe_step(Candidate::Accelerated);
+            let t;
+            (t, speculative) = self.safe_step_speculating(Candidate::Accelerated, true);
             // With the barrier an extrapolation cut short by the step limit is dropped for
             // the plain step, whose direction the barrier turns away from collapse: kept,
             // such points advanced by 1e-5 of their length per iteration on Octo_cut2.
@@ -828,10 +834,17 @@ impl Solver {
                 self.yarn.copy_from_slice(&self.saved_yarn);
                 return self.take_plain();
             }
+            if t < 1.0 {
+                // The speculative local step (if any) was at the uncut point.
+                self.yarn.copy_from_slice(&self.saved_yarn);
+            }
             line_point(&self.uv, &mut self.accelerated, t);
             self.step_taken = t;
         }
-        let (e, flipped) = self.local_step_at(Candidate::Accelerated);
+        let (e, flipped) = match speculative {
+            Some(flipped) => self.finish_local_step(Candidate::Accelerated, flipped),
+            None => self.local_step_at(Candidate::Accelerated),
+        };
         let lower = finite && e < self.energy;
         if lower && flipped <= self.flipped {
             std::mem::swap(&mut self.uv, &mut self.accelerated);
@@ -863,8 +876,13 @@ impl Solver {
             std::mem::swap(&mut self.uv, &mut self.plain);
             return self.local_step_at(Candidate::Current);
         }
-        self.plain_step = self.safe_step(Candidate::Plain);
         self.saved_yarn.copy_from_slice(&self.yarn);
+        let mut speculative;
+        (self.plain_step, speculative) = self.safe_step_speculating(Candidate::Plain, true);
+        if speculative.is_none() {
+            // A speculative local step at the uncut point may have moved the warm start.
+            self.yarn.copy_from_slice(&self.saved_yarn);
+        }
         self.accelerated.copy_from_slice(&self.plain);
         // With the barrier the plain step is a descent direction of the combined energy
         // but not its minimiser along the segment: backtrack until it does not increase.
@@ -878,7 +896,11 @@ impl Solver {
                 self.plain_step = 0.0;
             }
             line_point(&self.uv, &mut self.plain, self.plain_step);
-            let (e, flipped) = self.local_step_at(Candidate::Plain);
+            // The speculative local step is this point's only while the step is uncut.
+            let (e, flipped) = match speculative.take().filter(|_| self.plain_step == 1.0) {
+                Some(flipped) => self.finish_local_step(Candidate::Plain, flipped),
+                None => self.local_step_at(Candidate::Plain),
+            };
             let descent = !self.barrier || e <= self.energy;
             if (flipped <= self.flipped && descent) || self.plain_step == 0.0 {
                 std::mem::swap(&mut self.uv, &mut self.plain);
@@ -899,15 +921,50 @@ impl Solver {
     /// Each exact test is skipped when the certificate of `step_bound` proves it finds
     /// nothing on [0, 1 / STEP_FRACTION]: the step is then the same, bit for bit.
     fn safe_step(&mut self, which: Candidate) -> f64 {
+        self.safe_step_speculating(which, false).0
+    }
+
+    /// [`Solver::safe_step`]; with `speculate`, when the exact face test runs, it runs in
+    /// one pass with the local step at the full candidate (`local_step_and_max_step`).
+    /// Returns the step and, when that local step is the one of the step's point (the
+    /// step is 1), its count of flipped faces: the targets, yarn angles and distances then
+    /// hold its results and [`Solver::finish_local_step`] completes it, with the same bits
+    /// as `local_step_at` on the same point. Otherwise the yarn angles may hold the
+    /// speculative ones, and the caller restores its saved warm start before the local
+    /// step at the cut point.
+    ///
+    /// The speculation is wasted work when the step is cut, so it is tried only while the
+    /// previous line search did not cut its step (a cut is rare where nothing folds, and
+    /// comes in runs where something nearly does); the step is the same either way.
+    fn safe_step_speculating(&mut self, which: Candidate, speculate: bool) -> (f64, Option<u32>) {
         let to = match which {
             Candidate::Plain => &self.plain,
             Candidate::Accelerated => &self.accelerated,
-            Candidate::Current => return 1.0,
+            Candidate::Current => return (1.0, None),
         };
         let (uv, bound) = (&self.uv, &mut self.step_bound);
         let reach = 1.0 / STEP_FRACTION;
+        let mut speculative = None;
         let faces = if bound.faces_certified(uv, to, reach) {
             f64::INFINITY
+        } else if speculate && self.last_step_uncut {
+            let start = Instant::now();
+            let (flipped, (t, width_sq)) = local_step_and_max_step(
+                self.options.method,
+                &self.geometry,
+                self.mesh.triangles(),
+                (uv, to),
+                self.options.yarn_angle_range(),
+                LocalOutputs {
+                    targets: &mut self.targets,
+                    yarn: &mut self.yarn,
+                    distance_sq: &mut self.distance,
+                },
+            );
+            self.timings.local += start.elapsed().as_secs_f64();
+            bound.set_faces(uv, width_sq);
+            speculative = Some(flipped);
+            t
         } else {
             let (t, width_sq) = faces_max_step_and_width(self.mesh.triangles(), uv, to);
             bound.set_faces(uv, width_sq);
@@ -923,7 +980,9 @@ impl Solver {
             bound.set_outline(k, outline, uv, clearance_sq);
             contact = contact.min(t);
         }
-        (STEP_FRACTION * faces.min(contact)).min(1.0)
+        let step = (STEP_FRACTION * faces.min(contact)).min(1.0);
+        self.last_step_uncut = step == 1.0;
+        (step, speculative.filter(|_| step == 1.0))
     }
 
     /// The L-BFGS candidate (see `quasi_newton`) under the same safeguard as Anderson's,
@@ -1031,6 +1090,20 @@ impl Solver {
                 distance_sq: &mut self.distance,
             },
         );
+        self.timings.local += start.elapsed().as_secs_f64();
+        self.finish_local_step(which, flipped)
+    }
+
+    /// The rest of [`Solver::local_step_at`] once the per-face pass has filled the targets,
+    /// yarn angles and distances for the uv of `which` (the pass found `flipped` inverted
+    /// or collapsed faces): the objective, with the grain line's and the barrier's terms.
+    fn finish_local_step(&mut self, which: Candidate, flipped: u32) -> (f64, u32) {
+        let start = Instant::now();
+        let uv = match which {
+            Candidate::Current => &self.uv,
+            Candidate::Plain => &self.plain,
+            Candidate::Accelerated => &self.accelerated,
+        };
         let (area, dist) = (&self.geometry.area, &self.distance);
         let mut e = deterministic_sum(dist.len(), |t| area[t] * dist[t]);
         if let Some(line) = &self.grain_line {
