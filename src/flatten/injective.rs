@@ -83,25 +83,73 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// [`face_max_step`] where it may be below `horizon`; infinity for a triangle whose signed
+/// area provably stays positive on [0, horizon], without solving the quadratic.
+///
+/// On [0, T] the quadratic a t² + b t + c is at least c + T·min(b, 0) + T²·min(a, 0). When
+/// that bound exceeds a relative margin of the terms' magnitudes (far above their
+/// rounding), the polynomial has no root in [0, T], and neither has the computed one: the
+/// stable root formula of [`quadratic_roots`] gives each root the sign its coefficients'
+/// signs imply (no cancellation), and moves a root by a relative rounding amount, so a
+/// root it returns would lie in [0, T(1 + 1e-9)] only if the polynomial came within
+/// rounding of zero there. Hence the smallest value over any set of faces equals the
+/// smallest [`face_max_step`] whenever that is below `horizon` (up to rounding at the
+/// horizon itself), and is at least about `horizon` otherwise. Most faces of a step far
+/// from collapse take the cheap branch: no square root, no division.
+pub fn face_max_step_within(p: [[f64; 2]; 3], d: [[f64; 2]; 3], horizon: f64) -> f64 {
+    let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
+    let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
+    let c = cross(e1, e2);
+    if c.is_nan() || c <= 0.0 {
+        return f64::INFINITY;
+    }
+    let b = cross(e1, f2) + cross(f1, e2);
+    let a = cross(f1, f2);
+    let (tb, ta) = (horizon * b, horizon * horizon * a);
+    let lower = c + tb.min(0.0) + ta.min(0.0);
+    // NaN (a non-finite motion or horizon) fails the test and takes the exact path.
+    if lower > PROVABLY_POSITIVE * (c + tb.abs() + ta.abs()) {
+        return f64::INFINITY;
+    }
+    let (roots, n) = quadratic_roots(a, b, c);
+    roots[..n]
+        .iter()
+        .copied()
+        .filter(|&t| t > 0.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The relative margin of [`face_max_step_within`]'s lower bound: ten million times the
+/// rounding of its few operations.
+const PROVABLY_POSITIVE: f64 = 1e-9;
+
+/// How far the line search's face test looks, in units of the candidate step: its result
+/// matters only below 1 / [`STEP_FRACTION`] (beyond, the step is 1 and the outline test's
+/// horizon 1 / STEP_FRACTION either way), and twice that leaves the rounding at the
+/// horizon far from where it could matter.
+pub(crate) const FACE_HORIZON: f64 = 2.0 / STEP_FRACTION;
+
 /// The smallest face max step over all faces for the motion `to − from`, in parallel over
 /// fixed chunks (a minimum is exact in any order, so the result is the same for any
 /// thread count).
 pub fn faces_max_step(triangles: &[[u32; 3]], from: &[[f64; 2]], to: &[[f64; 2]]) -> f64 {
-    faces_max_step_and_width(triangles, from, to).0
+    faces_max_step_and_width(triangles, from, to, f64::INFINITY).0
 }
 
-/// [`faces_max_step`] and, from the same pass, the squared smallest width (least
-/// altitude, 2·area / longest edge) of the uv triangles at `from`, 0 when one of them is
-/// not positive: the separation of the step certificate (see `step_bound`).
+/// [`faces_max_step`] (exact below `horizon`, see [`face_max_step_within`]) and, from the
+/// same pass, the squared smallest width (least altitude, 2·area / longest edge) of the uv
+/// triangles at `from`, 0 when one of them is not positive: the separation of the step
+/// certificate (see `step_bound`).
 pub(crate) fn faces_max_step_and_width(
     triangles: &[[u32; 3]],
     from: &[[f64; 2]],
     to: &[[f64; 2]],
+    horizon: f64,
 ) -> (f64, f64) {
     crate::parallel::install(|| {
         triangles
             .par_chunks(CHUNK)
-            .map(|chunk| chunk_max_step_and_width(chunk, from, to))
+            .map(|chunk| chunk_max_step_and_width(chunk, from, to, horizon))
             .reduce(|| NO_LIMIT, min_pair)
     })
 }
@@ -121,11 +169,16 @@ pub(crate) fn chunk_max_step_and_width(
     triangles: &[[u32; 3]],
     from: &[[f64; 2]],
     to: &[[f64; 2]],
+    horizon: f64,
 ) -> (f64, f64) {
+    let step = |p, d| match horizon.is_finite() {
+        true => face_max_step_within(p, d, horizon),
+        false => face_max_step(p, d),
+    };
     triangles.iter().fold(NO_LIMIT, |m, t| {
         let p = t.map(|v| from[v as usize]);
         let d = t.map(|v| sub(to[v as usize], from[v as usize]));
-        min_pair(m, (face_max_step(p, d), width_sq(p)))
+        min_pair(m, (step(p, d), width_sq(p)))
     })
 }
 
@@ -399,4 +452,52 @@ fn contact_and_clearance(
         }
     }
     (first, clear_sq)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::SplitMix64;
+
+    /// Random triangles and motions, from tiny to collapsing many times over, including
+    /// near-double roots and roots just past the horizon: the bounded test returns the
+    /// exact step wherever that is below the horizon, and never a value well below the
+    /// horizon where the exact step is not.
+    #[test]
+    fn face_max_step_within_is_exact_below_the_horizon() {
+        let mut rng = SplitMix64::new(21);
+        let horizon = FACE_HORIZON;
+        let (mut below, mut skipped) = (0, 0);
+        for round in 0..20_000 {
+            let scale = 10f64.powf(-3.0 + 4.0 * rng.next_f64());
+            let p: [[f64; 2]; 3] = std::array::from_fn(|_| [rng.symmetric(), rng.symmetric()]);
+            let mut d: [[f64; 2]; 3] =
+                std::array::from_fn(|_| [scale * rng.symmetric(), scale * rng.symmetric()]);
+            if round % 4 == 0 {
+                // The apex moves onto the opposite edge's line at a time near the horizon.
+                let t0 = horizon * (0.9 + 0.2 * rng.next_f64());
+                let (e, q) = (sub(p[1], p[0]), sub(p[2], p[0]));
+                let len_sq = e[0] * e[0] + e[1] * e[1];
+                let s = (q[0] * e[0] + q[1] * e[1]) / len_sq;
+                let foot = [p[0][0] + s * e[0], p[0][1] + s * e[1]];
+                d = [[0.0; 2], [0.0; 2], [(foot[0] - p[2][0]) / t0, (foot[1] - p[2][1]) / t0]];
+            }
+            let exact = face_max_step(p, d);
+            let within = face_max_step_within(p, d, horizon);
+            if exact < horizon {
+                below += 1;
+                assert_eq!(within.to_bits(), exact.to_bits(), "round {round}");
+            } else {
+                assert!(within >= horizon * (1.0 - 1e-9), "round {round}: {within}");
+                skipped += usize::from(within == f64::INFINITY && exact.is_finite());
+            }
+        }
+        // Both branches are exercised: collapses before the horizon, and collapses after it
+        // that the bound dismisses without solving.
+        assert!(below > 1000 && skipped > 1000, "{below} / {skipped}");
+        // Non-finite motion: the exact path, which limits nothing here.
+        let p = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        let d = [[f64::NAN, 0.0], [0.0; 2], [0.0; 2]];
+        assert_eq!(face_max_step_within(p, d, horizon), face_max_step(p, d));
+    }
 }

@@ -43,7 +43,7 @@ pub fn local_step(
 }
 
 /// [`local_step`] at `to` and, from the same pass over the faces, the smallest face max
-/// step and squared width of the motion from `from` to `to`, as
+/// step (exact below `horizon`) and squared width of the motion from `from` to `to`, as
 /// `injective::faces_max_step_and_width` gives them (the same per-chunk code, combined by
 /// a minimum, so the same bits).
 ///
@@ -57,11 +57,11 @@ pub(crate) fn local_step_and_max_step(
     method: Method,
     geometry: &FaceGeometry,
     triangles: &[[u32; 3]],
-    (from, to): (&[[f64; 2]], &[[f64; 2]]),
+    (from, to, horizon): (&[[f64; 2]], &[[f64; 2]], f64),
     range: (f64, f64),
     outputs: LocalOutputs<'_>,
 ) -> (u32, (f64, f64)) {
-    let per_chunk = |chunk: &[[u32; 3]]| chunk_max_step_and_width(chunk, from, to);
+    let per_chunk = |chunk: &[[u32; 3]]| chunk_max_step_and_width(chunk, from, to, horizon);
     chunked_pass(method, geometry, triangles, to, range, outputs, per_chunk, min_pair)
 }
 

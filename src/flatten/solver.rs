@@ -15,7 +15,9 @@ use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
 use super::grain::{draped_uv, seed_for, turn_to_grain, GrainReport};
 use super::grain_line::GrainLine;
-use super::injective::{faces_max_step_and_width, outline_contact_and_clearance, STEP_FRACTION};
+use super::injective::{
+    faces_max_step_and_width, outline_contact_and_clearance, FACE_HORIZON, STEP_FRACTION,
+};
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, local_step_and_max_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
@@ -953,7 +955,7 @@ impl Solver {
                 self.options.method,
                 &self.geometry,
                 self.mesh.triangles(),
-                (uv, to),
+                (uv, to, FACE_HORIZON),
                 self.options.yarn_angle_range(),
                 LocalOutputs {
                     targets: &mut self.targets,
@@ -966,7 +968,8 @@ impl Solver {
             speculative = Some(flipped);
             t
         } else {
-            let (t, width_sq) = faces_max_step_and_width(self.mesh.triangles(), uv, to);
+            let (t, width_sq) =
+                faces_max_step_and_width(self.mesh.triangles(), uv, to, FACE_HORIZON);
             bound.set_faces(uv, width_sq);
             t
         };

@@ -175,7 +175,7 @@ mod tests {
         let (mut certified, mut refused) = (0, 0);
         for round in 0..400 {
             let mut bound = StepBound::default();
-            let (t, width_sq) = faces_max_step_and_width(triangles, &uv, &uv);
+            let (t, width_sq) = faces_max_step_and_width(triangles, &uv, &uv, horizon);
             assert_eq!(t, f64::INFINITY);
             // The grid's cells are 0.1 × 0.1 right triangles: width 0.1 / √2.
             assert!((width_sq - 0.005).abs() < 1e-12, "{width_sq}");
@@ -245,7 +245,7 @@ mod tests {
     fn nan_and_inverted_faces_certify_nothing() {
         let (mesh, uv) = plane(4, 4, 1.0, 1.0);
         let mut bound = StepBound::default();
-        let (_, w) = faces_max_step_and_width(mesh.triangles(), &uv, &uv);
+        let (_, w) = faces_max_step_and_width(mesh.triangles(), &uv, &uv, 1.25);
         bound.set_faces(&uv, w);
         assert!(bound.faces_certified(&uv, &uv, 1.25));
         let mut to = uv.clone();
@@ -253,7 +253,7 @@ mod tests {
         assert!(!bound.faces_certified(&uv, &to, 1.25));
         let mut flipped = uv.clone();
         flipped[6] = [flipped[6][0] + 10.0, flipped[6][1]];
-        let (_, w) = faces_max_step_and_width(mesh.triangles(), &flipped, &flipped);
+        let (_, w) = faces_max_step_and_width(mesh.triangles(), &flipped, &flipped, 1.25);
         assert_eq!(w, 0.0);
         bound.set_faces(&flipped, w);
         assert!(!bound.faces_certified(&flipped, &flipped, 1.25));
