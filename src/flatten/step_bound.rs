@@ -64,22 +64,48 @@ fn drift_sq(
         ];
         let d0 = (p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2);
         let d1 = (far[0] - r[0]).powi(2) + (far[1] - r[1]).powi(2);
-        nan_max(d0, d1)
+        [d0, d1]
     };
     if count < SEQUENTIAL_SUM_BELOW {
-        return (0..count).map(one).fold(0.0, nan_max);
+        return range_max(0..count, one);
     }
     crate::parallel::install(|| {
         (0..count.div_ceil(CHUNK))
             .into_par_iter()
-            .map(|c| {
-                (c * CHUNK..((c + 1) * CHUNK).min(count))
-                    .map(one)
-                    .fold(0.0, nan_max)
-            })
+            .map(|c| range_max(c * CHUNK..((c + 1) * CHUNK).min(count), one))
             .reduce(|| 0.0, nan_max)
     })
 }
+
+/// The largest of the pairs `one(k)` over `range` (at least 0), NaN when any is: the same
+/// value as folding them with [`nan_max`] (a maximum is exact in any order), kept in
+/// [`LANES`] running maxima and one NaN flag, so that consecutive vertices do not wait on
+/// each other's comparison.
+fn range_max(range: std::ops::Range<usize>, one: impl Fn(usize) -> [f64; 2]) -> f64 {
+    let mut lanes = [0.0f64; LANES];
+    let mut nan = false;
+    let mut visit = |lane: &mut f64, k: usize| {
+        let [d0, d1] = one(k);
+        nan |= d0.is_nan() | d1.is_nan();
+        *lane = lane.max(d0).max(d1);
+    };
+    let full = range.start + (range.len() / LANES) * LANES;
+    for k in (range.start..full).step_by(LANES) {
+        for (j, lane) in lanes.iter_mut().enumerate() {
+            visit(lane, k + j);
+        }
+    }
+    for k in full..range.end {
+        visit(&mut lanes[0], k);
+    }
+    match nan {
+        true => f64::NAN,
+        false => lanes.into_iter().fold(0.0, f64::max),
+    }
+}
+
+/// The running maxima of [`range_max`].
+const LANES: usize = 4;
 
 /// The maximum, NaN when either is (f64::max drops a NaN): a non-finite motion is never
 /// certified.
@@ -238,6 +264,30 @@ mod tests {
             contacts += usize::from(exact.is_finite());
         }
         assert!(contacts > 10, "{contacts}");
+    }
+
+    /// The lane maxima give the value of the sequential NaN-keeping fold, for ranges of
+    /// every length and start (the tail after the last full group of lanes included).
+    #[test]
+    fn range_max_is_the_sequential_maximum() {
+        let mut rng = SplitMix64::new(11);
+        let values: Vec<[f64; 2]> = (0..40)
+            .map(|_| [rng.next_f64(), 3.0 * rng.next_f64()])
+            .collect();
+        for start in 0..9 {
+            for end in start..values.len() {
+                let fold = (start..end)
+                    .map(|k| nan_max(values[k][0], values[k][1]))
+                    .fold(0.0, nan_max);
+                let lanes = range_max(start..end, |k| values[k]);
+                assert_eq!(lanes.to_bits(), fold.to_bits(), "{start}..{end}");
+                let mut with_nan = values.clone();
+                if end > start {
+                    with_nan[end - 1][(end % 2) as usize] = f64::NAN;
+                    assert!(range_max(start..end, |k| with_nan[k]).is_nan());
+                }
+            }
+        }
     }
 
     /// NaN in the motion certifies nothing; an inverted face disables the face certificate.
