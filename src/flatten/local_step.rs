@@ -39,7 +39,17 @@ pub fn local_step(
     outputs: LocalOutputs<'_>,
 ) -> u32 {
     let per_chunk = |_: &[[u32; 3]]| ();
-    chunked_pass(method, geometry, triangles, uv, range, outputs, per_chunk, |_, _| ()).0
+    chunked_pass(
+        method,
+        geometry,
+        triangles,
+        uv,
+        range,
+        outputs,
+        per_chunk,
+        |_, _| (),
+    )
+    .0
 }
 
 /// [`local_step`] at `to` and, from the same pass over the faces, the smallest face max
@@ -62,7 +72,9 @@ pub(crate) fn local_step_and_max_step(
     outputs: LocalOutputs<'_>,
 ) -> (u32, (f64, f64)) {
     let per_chunk = |chunk: &[[u32; 3]]| chunk_max_step_and_width(chunk, from, to, horizon);
-    chunked_pass(method, geometry, triangles, to, range, outputs, per_chunk, min_pair)
+    chunked_pass(
+        method, geometry, triangles, to, range, outputs, per_chunk, min_pair,
+    )
 }
 
 /// The local step over fixed chunks of [`CHUNK`] faces in parallel, with `per_chunk` of
@@ -107,10 +119,7 @@ fn chunked_pass<R: Copy + Send + Sync>(
                 };
                 (flipped, extra)
             })
-            .reduce(
-                || (0, identity),
-                |a, b| (a.0 + b.0, combine(a.1, b.1)),
-            )
+            .reduce(|| (0, identity), |a, b| (a.0 + b.0, combine(a.1, b.1)))
     })
 }
 

@@ -283,7 +283,7 @@ mod tests {
                 assert_eq!(lanes.to_bits(), fold.to_bits(), "{start}..{end}");
                 let mut with_nan = values.clone();
                 if end > start {
-                    with_nan[end - 1][(end % 2) as usize] = f64::NAN;
+                    with_nan[end - 1][end % 2] = f64::NAN;
                     assert!(range_max(start..end, |k| with_nan[k]).is_nan());
                 }
             }
