@@ -96,7 +96,7 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
 /// smallest [`face_max_step`] whenever that is below `horizon` (up to rounding at the
 /// horizon itself), and is at least about `horizon` otherwise. Most faces of a step far
 /// from collapse take the cheap branch: no square root, no division.
-pub fn face_max_step_within(p: [[f64; 2]; 3], d: [[f64; 2]; 3], horizon: f64) -> f64 {
+pub(crate) fn face_max_step_within(p: [[f64; 2]; 3], d: [[f64; 2]; 3], horizon: f64) -> f64 {
     let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
     let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
     let c = cross(e1, e2);
