@@ -7,12 +7,14 @@
 //!
 //! ```text
 //! cargo run --release --example garment_balance -- [--iterations N] [--lbfgs M]
-//!     [--weight W] [--run-to-cap] [--garment bodice|sleeve|three] [MAX_BALANCE...]
+//!     [--weight W] [--run-to-cap] [--no-split] [--garment bodice|sleeve|three]
+//!     [MAX_BALANCE...]
 //! ```
 //!
 //! `--iterations` is `max_iterations` (default 500), `--lbfgs` the joint L-BFGS history
 //! (default 0: Anderson), `--weight` the seam weight (default 1000); `--run-to-cap` sets
-//! the seam tolerance to 0 so the stop rule never fires and every run makes N iterations.
+//! the seam tolerance to 0 so the stop rule never fires and every run makes N iterations;
+//! `--no-split` turns off `seam_split` (the plain global step).
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -45,6 +47,7 @@ fn main() {
             "--lbfgs" => base.lbfgs_history = value(&a).parse().expect("--lbfgs M"),
             "--weight" => base.seam_weight = value(&a).parse().expect("--weight W"),
             "--run-to-cap" => base.seam_tolerance = 0.0,
+            "--no-split" => base.seam_split = false,
             "--garment" => which = value(&a),
             _ => bounds.push(a.parse().expect("max_balance values")),
         }
@@ -76,11 +79,11 @@ fn main() {
     }
     let names: Vec<&str> = g.pieces.iter().map(|p| p.name.as_str()).collect();
     println!(
-        "| max_balance | iterations | seam mismatch | {} ratio | {} warp ° |",
+        "| max_balance | iterations | seam mismatch | seam 0 uv | {} ratio | {} warp ° |",
         names.join(" ratio | "),
         names.join(" warp ° | ")
     );
-    println!("|---|---|---|{}", "---|".repeat(2 * k));
+    println!("|---|---|---|---|{}", "---|".repeat(2 * k));
     if bounds.is_empty() {
         bounds = vec![1.0, 4.0, 8.0, 16.0, 32.0, 100.0, 1e3, 1e4, 1e6];
     }
@@ -96,9 +99,10 @@ fn main() {
         let ratios: Vec<String> = (0..k).map(|p| format!("{:.2}", ratio(p))).collect();
         let warps: Vec<String> = (0..k).map(|p| format!("{:.3}", warp(p))).collect();
         println!(
-            "| {max_balance} | {} | {:.2e} | {} | {} |",
+            "| {max_balance} | {} | {:.2e} | {:.5} | {} | {} |",
             s.iterations,
             s.max_seam_mismatch,
+            s.seams[0].uv_length_a,
             ratios.join(" | "),
             warps.join(" | ")
         );
