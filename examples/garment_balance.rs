@@ -7,14 +7,16 @@
 //!
 //! ```text
 //! cargo run --release --example garment_balance -- [--iterations N] [--lbfgs M]
-//!     [--weight W] [--run-to-cap] [--no-split] [--garment bodice|sleeve|three]
-//!     [MAX_BALANCE...]
+//!     [--weight W] [--run-to-cap] [--split] [--anderson M] [--no-grain]
+//!     [--garment bodice|sleeve|three] [MAX_BALANCE...]
 //! ```
 //!
 //! `--iterations` is `max_iterations` (default 500), `--lbfgs` the joint L-BFGS history
 //! (default 0: Anderson), `--weight` the seam weight (default 1000); `--run-to-cap` sets
 //! the seam tolerance to 0 so the stop rule never fires and every run makes N iterations;
-//! `--no-split` turns off `seam_split` (the plain global step).
+//! `--split` turns on `seam_split` (the bordered global step), `--anderson` sets the
+//! joint Anderson history (`solver.anderson_history`, default 5), `--no-grain` flattens
+//! without a grain. The seam column lists each seam's uv length (side a).
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -29,7 +31,7 @@ fn column(i: usize) -> Vec<u32> {
 }
 
 fn main() {
-    let grain = Some(Grain {
+    let mut grain = Some(Grain {
         direction: [0.0, 1.0, 0.0],
         at_vertex: None,
     });
@@ -47,8 +49,10 @@ fn main() {
             "--lbfgs" => base.lbfgs_history = value(&a).parse().expect("--lbfgs M"),
             "--weight" => base.seam_weight = value(&a).parse().expect("--weight W"),
             "--run-to-cap" => base.seam_tolerance = 0.0,
-            "--no-split" => base.seam_split = false,
+            "--split" => base.seam_split = true,
+            "--anderson" => base.solver.anderson_history = value(&a).parse().expect("--anderson M"),
             "--garment" => which = value(&a),
+            "--no-grain" => grain = None,
             _ => bounds.push(a.parse().expect("max_balance values")),
         }
     }
@@ -79,7 +83,7 @@ fn main() {
     }
     let names: Vec<&str> = g.pieces.iter().map(|p| p.name.as_str()).collect();
     println!(
-        "| max_balance | iterations | seam mismatch | seam 0 uv | {} ratio | {} warp ° |",
+        "| max_balance | iterations | seam mismatch | seam uv lengths | {} ratio | {} warp ° |",
         names.join(" ratio | "),
         names.join(" warp ° | ")
     );
@@ -99,10 +103,10 @@ fn main() {
         let ratios: Vec<String> = (0..k).map(|p| format!("{:.2}", ratio(p))).collect();
         let warps: Vec<String> = (0..k).map(|p| format!("{:.3}", warp(p))).collect();
         println!(
-            "| {max_balance} | {} | {:.2e} | {:.5} | {} | {} |",
+            "| {max_balance} | {} | {:.2e} | {} | {} | {} |",
             s.iterations,
             s.max_seam_mismatch,
-            s.seams[0].uv_length_a,
+            s.seams.iter().map(|r| format!("{:.5}", r.uv_length_a)).collect::<Vec<_>>().join(" "),
             ratios.join(" | "),
             warps.join(" | ")
         );

@@ -150,7 +150,7 @@ impl Default for GarmentOptions {
             balance: true,
             max_balance: MAX_BALANCE,
             lbfgs_history: 0,
-            seam_split: true,
+            seam_split: false,
         }
     }
 }
@@ -766,12 +766,14 @@ impl SeamEdges {
                 for (k, &e) in slots[side].iter().enumerate() {
                     let v = self.vector(uv, piece, e);
                     let (len, target) = (lengths[side][k], targets[side][k].max(0.0));
-                    let dir = if len > 0.0 {
-                        [v[0] / len, v[1] / len]
+                    let (t, dir) = if len > 0.0 {
+                        (
+                            [v[0] * target / len, v[1] * target / len],
+                            [v[0] / len, v[1] / len],
+                        )
                     } else {
-                        [0.0, 0.0]
+                        ([0.0, 0.0], [0.0, 0.0])
                     };
-                    let t = [dir[0] * target, dir[1] * target];
                     systems[piece].edge_target[e] = t;
                     systems[piece].edge_dir[e] = dir;
                     energy += (v[0] - t[0]).powi(2) + (v[1] - t[1]).powi(2);
@@ -1089,5 +1091,30 @@ impl PieceSystem {
             };
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve_dense;
+
+    /// A system that needs row exchanges (zero leading pivot), solved to rounding.
+    #[test]
+    fn dense_solve_pivots() {
+        let a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
+        let x = [1.0, -2.0, 0.5];
+        let b: Vec<f64> = (0..3)
+            .map(|r| (0..3).map(|c| a[3 * r + c] * x[c]).sum())
+            .collect();
+        let got = solve_dense(a, b).expect("regular");
+        for (g, x) in got.iter().zip(x) {
+            assert!((g - x).abs() <= 1e-14, "{got:?}");
+        }
+    }
+
+    #[test]
+    fn dense_solve_refuses_a_singular_system() {
+        assert!(solve_dense(vec![1.0, 2.0, 2.0, 4.0], vec![1.0, 2.0]).is_none());
+        assert!(solve_dense(vec![0.0; 4], vec![1.0, 2.0]).is_none());
     }
 }

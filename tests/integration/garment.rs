@@ -179,6 +179,37 @@ fn bodice_each_piece_within_three_times_its_own_error() {
     }
 }
 
+/// The bordered global step (`seam_split`: each seam's common length a variable of the
+/// global step, condensed onto the few lengths): seams within 0.1 %, warp within 1°, a
+/// non-increasing objective (each step an exact block minimiser) and a result independent
+/// of the thread count (the pieces' extra solves run in parallel, the small system on one
+/// thread). It does not bring the default stop nearer the optimum (front 3.61× its own at
+/// 112 iterations, against 3.00× at 193 without it: the slow mode is not the split within
+/// a seam, docs/notes/2026-12-24-garment-split.md), so the error bound against max(own,
+/// a quarter of the worst) is 4, a tenth above the measured front.
+#[test]
+fn bodice_with_the_seam_split_step() {
+    let options = GarmentOptions {
+        seam_split: true,
+        ..GarmentOptions::default()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| bodice().solve(&options).expect("solve"))
+    };
+    let (one, two) = (run(1), run(2));
+    check_quality("bodice split", &bodice(), &two, 4.0, 1.0);
+    for (a, b) in one.pieces.iter().zip(&two.pieces) {
+        assert_eq!(a.uv, b.uv, "{}", a.name);
+    }
+    // The step changes the path: without it the same run takes another iteration count.
+    let plain = bodice().solve(&GarmentOptions::default()).expect("solve");
+    assert_ne!(plain.objective_history, two.objective_history);
+}
+
 /// The joint phase stops at the first iteration where the seams match (within the seam
 /// tolerance) and the objective has settled by the quality rule — not hundreds of
 /// iterations later: one iteration earlier the objective had not settled yet, or the seams
