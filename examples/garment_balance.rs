@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! cargo run --release --example garment_balance -- [--iterations N] [--lbfgs M]
-//!     [--weight W] [--run-to-cap] [--split] [--anderson M] [--no-grain]
+//!     [--weight W] [--run-to-cap] [--split] [--anderson M] [--no-grain] [--mirror]
 //!     [--garment bodice|sleeve|three] [MAX_BALANCE...]
 //! ```
 //!
@@ -16,7 +16,8 @@
 //! the seam tolerance to 0 so the stop rule never fires and every run makes N iterations;
 //! `--split` turns on `seam_split` (the bordered global step), `--anderson` sets the
 //! joint Anderson history (`solver.anderson_history`, default 5), `--no-grain` flattens
-//! without a grain. The seam column lists each seam's uv length (side a).
+//! without a grain, `--mirror` solves the garment's mirror image x → −x (the same
+//! shapes, each grid's diagonals the other way). The seam column lists each seam's uv length (side a).
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -38,6 +39,7 @@ fn main() {
     let mut base = GarmentOptions::default();
     let mut bounds: Vec<f64> = Vec::new();
     let mut which = String::from("bodice");
+    let mut mirror = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = |name: &str| {
@@ -53,6 +55,7 @@ fn main() {
             "--anderson" => base.solver.anderson_history = value(&a).parse().expect("--anderson M"),
             "--garment" => which = value(&a),
             "--no-grain" => grain = None,
+            "--mirror" => mirror = true,
             _ => bounds.push(a.parse().expect("max_balance values")),
         }
     }
@@ -75,6 +78,23 @@ fn main() {
     };
     let k = panels.len();
     for (name, mesh) in panels {
+        // The mirror image x → −x (winding reversed to keep the normal outward): the same
+        // garment with the grid's diagonals the other way.
+        let mesh = if mirror {
+            let positions = mesh
+                .positions()
+                .iter()
+                .map(|p| [-p[0], p[1], p[2]])
+                .collect();
+            let triangles = mesh
+                .triangles()
+                .iter()
+                .map(|t| [t[0], t[2], t[1]])
+                .collect();
+            weft::Mesh::new(positions, triangles).expect("mirrored mesh")
+        } else {
+            mesh
+        };
         g.add_piece(name, mesh, grain);
     }
     // Each panel's column NX is sewn to the next one's column 0 (a sleeve to itself).
@@ -83,11 +103,11 @@ fn main() {
     }
     let names: Vec<&str> = g.pieces.iter().map(|p| p.name.as_str()).collect();
     println!(
-        "| max_balance | iterations | seam mismatch | seam uv lengths | {} ratio | {} warp ° |",
+        "| max_balance | iterations | E | seam mismatch | seam uv lengths | {} ratio | {} warp ° |",
         names.join(" ratio | "),
         names.join(" warp ° | ")
     );
-    println!("|---|---|---|---|{}", "---|".repeat(2 * k));
+    println!("|---|---|---|---|---|{}", "---|".repeat(2 * k));
     if bounds.is_empty() {
         bounds = vec![1.0, 4.0, 8.0, 16.0, 32.0, 100.0, 1e3, 1e4, 1e6];
     }
@@ -103,10 +123,15 @@ fn main() {
         let ratios: Vec<String> = (0..k).map(|p| format!("{:.2}", ratio(p))).collect();
         let warps: Vec<String> = (0..k).map(|p| format!("{:.3}", warp(p))).collect();
         println!(
-            "| {max_balance} | {} | {:.2e} | {} | {} | {} |",
+            "| {max_balance} | {} | {:.6e} | {:.2e} | {} | {} | {} |",
             s.iterations,
+            s.objective_history[s.objective_history.len() - 1],
             s.max_seam_mismatch,
-            s.seams.iter().map(|r| format!("{:.5}", r.uv_length_a)).collect::<Vec<_>>().join(" "),
+            s.seams
+                .iter()
+                .map(|r| format!("{:.5}", r.uv_length_a))
+                .collect::<Vec<_>>()
+                .join(" "),
             ratios.join(" | "),
             warps.join(" | ")
         );

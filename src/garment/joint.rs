@@ -23,7 +23,6 @@
 //!    the pieces are solved independently, in parallel, each exactly as on one thread:
 //!    the result is bit-identical for any thread count. A seam between two parts of one
 //!    piece (a sleeve sewn to itself) is just two edge sets in one system.
-//!
 //! 3. with `seam_split`, the global step also moves each seam's common length L_s (the
 //!    length both sides' targets sum to): the targets become t_i + ê_i ΔL_s / n_side
 //!    (ê_i the target's direction, every edge of a side shifted alike, so both sides
@@ -32,12 +31,14 @@
 //!    seam side σ one extra solve z_σ = A_p⁻¹ (w / n_σ) d_σ with the piece's factor (d_σ
 //!    the right-hand side's derivative in ΔL), then the small dense system of the
 //!    seams' stationarity, Σ_σ∈s (1/n_σ) Σ_i∈σ ê_i·(e_i − t_i) = 0, and uv = uv⁰ + Σ ΔL z.
-//!    The reason: with t fixed, the penalty pins each seam at its current common length
-//!    with weight w, so the split of the seams' length change between the pieces moves
-//!    by about (the pieces' stiffness along it) / w per iteration — the slow mode the
-//!    objective barely sees, along which plain, Anderson and L-BFGS iterations crawl.
-//!    With L_s a variable of the global step that mode is solved exactly each iteration
-//!    (primal decomposition on the seam lengths, the inner solve one linear step).
+//!    With t fixed, the penalty pins each seam at its current common length with weight
+//!    w, so the split of a seam's length change between its two sides moves by about
+//!    (the pieces' stiffness along it) / w per plain iteration; with L_s a variable of the
+//!    global step it is solved exactly each iteration (primal decomposition on the seam
+//!    lengths, the inner solve one linear step). Off by default: on the test garments it
+//!    does not bring the default stop nearer the joint optimum, whose slow approach is a
+//!    change of the seams' lengths against each other that the pieces' interiors have to
+//!    follow (docs/notes/2026-12-24-garment-split.md).
 //!
 //! Each step minimises E over its block of variables exactly (the face projection never
 //! returns a worse target than the previous one), so E is non-increasing over the
@@ -111,11 +112,11 @@ pub struct GarmentOptions {
     /// Anderson's extrapolation, but the default stop rule fires before either has
     /// converged, so it pays only with a larger `max_iterations`.
     pub lbfgs_history: u32,
-    /// Solve each seam's common length exactly in every global step (default true; the
+    /// Solve each seam's common length exactly in every global step (default false; the
     /// seams with `match_points` keep the plain step): the bordered global step of the
-    /// module documentation. Without it the split of a seam's length change between its two
-    /// sides moves by about (face stiffness / seam weight) per iteration and the default
-    /// stop fires far from the joint optimum. Used with Anderson (`lbfgs_history` 0).
+    /// module documentation, a static condensation costing one extra solve per seam side
+    /// and iteration. Used with Anderson (`lbfgs_history` 0) only: the L-BFGS gradient is
+    /// that of the plain step. Measured no nearer the optimum at the default stop.
     pub seam_split: bool,
 }
 
@@ -577,7 +578,11 @@ impl Joint<'_> {
                 let [p, q] = system.edges[e];
                 let (a, b) = (x[p as usize], x[q as usize]);
                 let (d, t) = (system.edge_dir[e], system.edge_target[e]);
-                let (tx, ty) = if minus_target { (t[0], t[1]) } else { (0.0, 0.0) };
+                let (tx, ty) = if minus_target {
+                    (t[0], t[1])
+                } else {
+                    (0.0, 0.0)
+                };
                 sum += d[0] * (b[0] - a[0] - tx) + d[1] * (b[1] - a[1] - ty);
             }
             sum
@@ -601,7 +606,11 @@ impl Joint<'_> {
         for side in sides {
             let shift = delta[side.variable] / side.slots.len() as f64;
             let system = &systems[side.piece];
-            if side.slots.iter().any(|&e| norm(system.edge_target[e]) + shift < 0.0) {
+            if side
+                .slots
+                .iter()
+                .any(|&e| norm(system.edge_target[e]) + shift < 0.0)
+            {
                 return Ok(());
             }
         }
@@ -626,7 +635,8 @@ fn solve_dense(mut a: Vec<f64>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         return None;
     }
     for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
+        let pivot =
+            (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))?;
         if a[pivot * n + col].abs() <= 1e-13 * scale {
             return None;
         }
