@@ -127,8 +127,10 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
 
 /// The defaults: seams within 0.1 %, warp within 1°, and each piece's error bounded
 /// against max(its own, a quarter of the worst piece's). The default stop ends the joint
-/// phase long before its optimum (the test below asserts the 3× there), with the
-/// front at 3.0× its own; the bound 3.3 guards that level against regressions with a
+/// phase long before its optimum (the test below asserts the 3× there), near a
+/// state that keeps the bodice's mirror symmetry (both side seams one length) where the
+/// optimum breaks it (docs/notes/2026-12-24-garment-split.md), with the front at 3.0× its
+/// own; the bound 3.3 guards that level against regressions with a
 /// tenth of margin for the last-bit changes of the path an accelerated run takes.
 #[test]
 fn bodice_side_seams_match() {
@@ -144,8 +146,9 @@ fn bodice_side_seams_match() {
 /// The bodice target asserted directly, each piece against its own separate
 /// flattening with no floor: at the joint optimum both pieces are within 3× (seams within
 /// 0.1 %, warp within 1°). The default stop rule fires hundreds of iterations before the
-/// optimum (a slow mode: the split of the seams' length change between the pieces), so
-/// this runs L-BFGS to a fixed count. The balance bound 8 is the minimax of the two
+/// optimum (a slow mode: at the optimum one side seam is 3 % longer than the other, and
+/// leaving the symmetric state takes L-BFGS hundreds of iterations), so this runs L-BFGS
+/// to a fixed count. The balance bound 8 is the minimax of the two
 /// ratios at the optimum (docs/notes/2026-12-24-garment-convergence.md: front 1.52×,
 /// back 1.50× at 6000 iterations; 4 and 16 also meet the target there, unbounded 1/e_p
 /// does not: front 3.8×).
