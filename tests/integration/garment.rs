@@ -127,8 +127,10 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
 
 /// The defaults: seams within 0.1 %, warp within 1°, and each piece's error bounded
 /// against max(its own, a quarter of the worst piece's). The default stop ends the joint
-/// phase long before its optimum (the test below asserts the 3× there), with the
-/// front at 3.0× its own; the bound 3.3 guards that level against regressions with a
+/// phase long before its optimum (the test below asserts the 3× there), near a
+/// state that keeps the bodice's mirror symmetry (both side seams one length) where the
+/// optimum breaks it (docs/notes/2026-12-24-garment-split.md), with the front at 3.0× its
+/// own; the bound 3.3 guards that level against regressions with a
 /// tenth of margin for the last-bit changes of the path an accelerated run takes.
 #[test]
 fn bodice_side_seams_match() {
@@ -144,8 +146,9 @@ fn bodice_side_seams_match() {
 /// The bodice target asserted directly, each piece against its own separate
 /// flattening with no floor: at the joint optimum both pieces are within 3× (seams within
 /// 0.1 %, warp within 1°). The default stop rule fires hundreds of iterations before the
-/// optimum (a slow mode: the split of the seams' length change between the pieces), so
-/// this runs L-BFGS to a fixed count. The balance bound 8 is the minimax of the two
+/// optimum (a slow mode: at the optimum one side seam is 3 % longer than the other, and
+/// leaving the symmetric state takes L-BFGS hundreds of iterations), so this runs L-BFGS
+/// to a fixed count. The balance bound 8 is the minimax of the two
 /// ratios at the optimum (docs/notes/2026-12-24-garment-convergence.md: front 1.52×,
 /// back 1.50× at 6000 iterations; 4 and 16 also meet the target there, unbounded 1/e_p
 /// does not: front 3.8×).
@@ -177,6 +180,37 @@ fn bodice_each_piece_within_three_times_its_own_error() {
     for k in 1..h.len() {
         assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "objective rose at {k}");
     }
+}
+
+/// The bordered global step (`seam_split`: each seam's common length a variable of the
+/// global step, condensed onto the few lengths): seams within 0.1 %, warp within 1°, a
+/// non-increasing objective (each step an exact block minimiser) and a result independent
+/// of the thread count (the pieces' extra solves run in parallel, the small system on one
+/// thread). It does not bring the default stop nearer the optimum (front 3.61× its own at
+/// 112 iterations, against 3.00× at 193 without it: the slow mode is not the split within
+/// a seam, docs/notes/2026-12-24-garment-split.md), so the error bound against max(own,
+/// a quarter of the worst) is 4, a tenth above the measured front.
+#[test]
+fn bodice_with_the_seam_split_step() {
+    let options = GarmentOptions {
+        seam_split: true,
+        ..GarmentOptions::default()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| bodice().solve(&options).expect("solve"))
+    };
+    let (one, two) = (run(1), run(2));
+    check_quality("bodice split", &bodice(), &two, 4.0, 1.0);
+    for (a, b) in one.pieces.iter().zip(&two.pieces) {
+        assert_eq!(a.uv, b.uv, "{}", a.name);
+    }
+    // The step changes the path: without it the same run takes another iteration count.
+    let plain = bodice().solve(&GarmentOptions::default()).expect("solve");
+    assert_ne!(plain.objective_history, two.objective_history);
 }
 
 /// The joint phase stops at the first iteration where the seams match (within the seam
