@@ -34,12 +34,22 @@ use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
 use crate::parallel::prelude::*;
 
-/// The area ratio below which the barrier acts: a face squeezed to a tenth of its area
-/// (or sheared to a yarn angle under 5.7° at unit yarn length).
-pub const BARRIER_WIDTH: f64 = 0.1;
+/// The area ratio below which the barrier acts: 1, the smallest area ratio of any
+/// Chebyshev Jacobian (unit yarns at angle α span sin α of 3D area per unit of uv area,
+/// so det Y(α) = 1 / sin α ≥ 1). The barrier thus never acts on a face at a target of the
+/// local step, and acts on every face squeezed below all of them, early enough that the
+/// step direction turns before the flip-free line search has to cut it. A narrow barrier
+/// (0.1) only saw a face once it was nearly collapsed: Octo_cut2's error_avg then
+/// flickered between 0.06 and 1.9 as faces dipped towards collapse, and the run needed
+/// about 450 iterations to stay below the authors' error; with this width it stays below
+/// it from iteration 16 and falls steadily (docs/notes/2026-12-24-octo-barrier-run.md).
+pub const BARRIER_WIDTH: f64 = 1.0;
 
-/// μ, the barrier's weight against the Chebyshev term.
-pub const BARRIER_WEIGHT: f64 = 100.0;
+/// μ, the barrier's weight against the Chebyshev term: equal weight. The barrier of width
+/// 1 is (1 − d)² ln(1/d) ≈ the objective's own scale on a squeezed face; a heavier weight
+/// (10, 100) held the faces further from collapse but slowed the descent of the
+/// Chebyshev term (measured in the note above).
+pub const BARRIER_WEIGHT: f64 = 1.0;
 
 /// b(d) and b'(d) of the clamped log barrier (see the module) of width [`BARRIER_WIDTH`].
 pub fn barrier(d: f64) -> (f64, f64) {
@@ -236,7 +246,7 @@ mod tests {
         assert_eq!(barrier(h), (0.0, 0.0));
         let (v, s) = barrier(h * (1.0 - 1e-9));
         assert!(v.abs() < 1e-18 && s.abs() < 1e-9, "{v:e} {s:e}");
-        for d in [1e-6, 1e-3, 0.03, 0.09] {
+        for d in [1e-6, 1e-3, 0.03, 0.09, 0.5, 0.95] {
             let e = 1e-7 * d;
             let numeric = (barrier(d + e).0 - barrier(d - e).0) / (2.0 * e);
             let (_, slope) = barrier(d);
@@ -247,6 +257,25 @@ mod tests {
             assert!(slope < 0.0, "the barrier falls towards d̂");
         }
         assert!(barrier(1e-300).0 > barrier(1e-3).0);
+    }
+
+    /// Every Chebyshev Jacobian is outside the barrier: unit yarns at angle α (J with
+    /// columns (1, 0) and (cos α, sin α)) give B = J⁻¹ with det B = 1 / sin α ≥ 1, where
+    /// the barrier and its slope are zero; a face squeezed just below (det 0.99) is
+    /// inside it.
+    #[test]
+    fn barrier_leaves_every_chebyshev_jacobian_alone() {
+        for k in 1..180 {
+            let alpha = (k as f64).to_radians();
+            let (c, s) = (alpha.cos(), alpha.sin());
+            // B = J⁻¹ = [[1, −c/s], [0, 1/s]].
+            let b = [1.0, -c / s, 0.0, 1.0 / s];
+            let d = b[0] * b[3] - b[1] * b[2];
+            assert!(d >= 1.0, "α {k}°: det {d}");
+            assert_eq!(barrier(d), (0.0, 0.0), "α {k}°");
+        }
+        let (v, s) = barrier(0.99);
+        assert!(v > 0.0 && s < 0.0, "{v:e} {s:e}");
     }
 
     /// A notch about to close: outline vertex 3 at (1, 0.1) hangs just above edge 0-1 of

@@ -549,7 +549,7 @@ impl Solver {
     /// faces and limbs pressed on collapse and on each other from the Tutte start), it
     /// starts again with the collapse and outline barrier (see `barrier`) on the runs
     /// from the Tutte start, whose step direction turns away from collapse (Octo_cut2:
-    /// error_avg 8.2e-2, no fold). When that too ends at no fabric, the solver gives up on
+    /// error_avg 1.5e-2, no fold). When that too ends at no fabric, the solver gives up on
     /// injectivity for this call: it starts again (as [`Solver::init_start`]) without the
     /// safeguards and returns that result with `injective_abandoned` set, its folds and
     /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
