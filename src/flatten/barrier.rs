@@ -30,6 +30,7 @@
 //! get no barrier: the flip-free line search never lets a positive face reach 0).
 
 use super::injective::{Box2, Grid};
+use super::stop::QUALITY_WINDOW;
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
 use crate::parallel::prelude::*;
@@ -50,6 +51,32 @@ pub const BARRIER_WIDTH: f64 = 1.0;
 /// (10, 100) held the faces further from collapse but slowed the descent of the
 /// Chebyshev term (measured in the note above).
 pub const BARRIER_WEIGHT: f64 = 1.0;
+
+/// The barrier run's settled rate: its combined energy fell by at most this fraction over
+/// the last [`QUALITY_WINDOW`] iterations (0.5 % per iteration on average; the quality
+/// rule's [`QUALITY_DECREASE`](super::stop::QUALITY_DECREASE) is 2 %). The barrier run is
+/// the fallback for pieces whose optimum folds, where the plain trajectory creeps: on
+/// Octo_cut2 the energy still falls 2 % per window for 700 iterations while error_avg
+/// goes from 4.3e-2 (iteration 219, where this rate holds) to 1.5e-2, both far below the
+/// authors' 0.287; the run ends at the cuttable piece, not at the end of the creep.
+pub const BARRIER_RUN_DECREASE: f64 = 0.2;
+
+/// Whether the barrier run's energy history (`energies[0]` its start's, one entry per
+/// iteration after it, non-increasing) has settled: a full window of [`QUALITY_WINDOW`]
+/// iterations (the run always starts afresh from the Tutte embedding, whose first steps
+/// the line search cuts to 1e-4 of their length) in which it fell by at most
+/// [`BARRIER_RUN_DECREASE`] of its value: the windowed relative-decrease test of
+/// [`objective_settled`](super::stop::objective_settled) at a coarser rate.
+pub fn barrier_run_settled(energies: &[f64]) -> bool {
+    if energies.len() <= QUALITY_WINDOW {
+        return false;
+    }
+    let (before, last) = (
+        energies[energies.len() - 1 - QUALITY_WINDOW],
+        energies[energies.len() - 1],
+    );
+    before - last <= BARRIER_RUN_DECREASE * before
+}
 
 /// b(d) and b'(d) of the clamped log barrier (see the module) of width [`BARRIER_WIDTH`].
 pub fn barrier(d: f64) -> (f64, f64) {
@@ -257,6 +284,24 @@ mod tests {
             assert!(slope < 0.0, "the barrier falls towards d̂");
         }
         assert!(barrier(1e-300).0 > barrier(1e-3).0);
+    }
+
+    /// The barrier run's rule needs a full window and holds at a decrease of at most
+    /// 20 % over it: a stall from the start does not stop it, 0.6 % per iteration
+    /// (21 % per window) does not settle, 0.4 % (15 %) does.
+    #[test]
+    fn barrier_run_settles_over_a_full_window_only() {
+        let flat = vec![1.0; QUALITY_WINDOW];
+        assert!(!barrier_run_settled(&flat));
+        let flat = vec![1.0; QUALITY_WINDOW + 1];
+        assert!(barrier_run_settled(&flat));
+        let geometric = |rate: f64| -> Vec<f64> {
+            (0..=2 * QUALITY_WINDOW)
+                .map(|k| rate.powi(k as i32))
+                .collect()
+        };
+        assert!(!barrier_run_settled(&geometric(0.994)));
+        assert!(barrier_run_settled(&geometric(0.996)));
     }
 
     /// Every Chebyshev Jacobian is outside the barrier: unit yarns at angle α (J with

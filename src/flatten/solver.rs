@@ -9,7 +9,7 @@
 //! the history is non-increasing.
 
 use super::anderson::Anderson;
-use super::barrier::{apply_barrier, OutlineBarrier};
+use super::barrier::{apply_barrier, barrier_run_settled, OutlineBarrier};
 use super::drape::default_yarn_length;
 use super::drape::Seed;
 use super::global::{GlobalStep, Gradient};
@@ -549,7 +549,7 @@ impl Solver {
     /// faces and limbs pressed on collapse and on each other from the Tutte start), it
     /// starts again with the collapse and outline barrier (see `barrier`) on the runs
     /// from the Tutte start, whose step direction turns away from collapse (Octo_cut2:
-    /// error_avg 1.5e-2, no fold). When that too ends at no fabric, the solver gives up on
+    /// error_avg 4.3e-2, no fold). When that too ends at no fabric, the solver gives up on
     /// injectivity for this call: it starts again (as [`Solver::init_start`]) without the
     /// safeguards and returns that result with `injective_abandoned` set, its folds and
     /// overlaps in [`Solver::error`], rather than a piece at error_avg 1e5; when that
@@ -694,9 +694,14 @@ impl Solver {
             StopRule::Quality => {
                 // In the solver's units, where neither the objectives nor the area underflow.
                 let area = deterministic_sum(self.geometry.area.len(), |t| self.geometry.area[t]);
+                // The barrier run settles at its own, coarser rate (see `barrier`).
+                let settled = match self.barrier && o.injective {
+                    true => barrier_run_settled(&self.energies),
+                    false => objective_settled(&self.energies, area),
+                };
                 (change < o.tolerance * MOTION_FLOOR && motion_floor_allowed(&self.energies))
                     || energy_stalled
-                    || objective_settled(&self.energies, area)
+                    || settled
             }
         }
     }
