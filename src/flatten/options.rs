@@ -34,7 +34,9 @@ pub enum StopRule {
     /// the last 40 iterations (a windowed relative function-value test), or the objective
     /// per unit area is at rounding level (an exact piece), or the relative uv change is
     /// below a thousandth of `tolerance` while the objective fell by at most 0.05 % in the
-    /// last iteration (nothing moves any more). See `flatten::stop`.
+    /// last iteration (nothing moves any more). See `flatten::stop`. The barrier run of
+    /// `Solver::flatten` (for pieces whose optimum folds) settles at 20 % over the 40
+    /// iterations instead (see `flatten::barrier`).
     #[default]
     Quality,
     /// The paper's rule: when the relative uv change of one iteration falls below
