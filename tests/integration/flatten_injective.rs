@@ -329,6 +329,39 @@ fn check_shared(meshes: &[(&str, f64)]) {
     }
 }
 
+/// Octo_cut2's barrier run must not hinge on how the input is written: the narrow
+/// barrier of before let error_avg flicker between 0.06 and 1.9 along the run, so where
+/// it stopped decided the result. With the barrier acting below area ratio 1 the error
+/// falls steadily; five renderings (float32, rotated, relabelled, in mm, as read) must
+/// all end injective (independent counts), below the authors' 0.287, within a factor 3
+/// of each other, in at most 400 iterations (the quality rule alone needed 733; the
+/// narrow barrier 928). Measured: 173–224 iterations, error_avg 2.98e-2 … 5.66e-2.
+#[test]
+fn octo_cut2_barrier_run_does_not_depend_on_how_the_input_is_written() {
+    let Some(variants) = crate::flatten_shared_meshes::octo_cut2_renderings() else {
+        return;
+    };
+    let mut errors = Vec::new();
+    for (name, mesh) in &variants {
+        let mut s = Solver::new(mesh, &Constraints::new(), &SolverOptions::default()).unwrap();
+        let report = s.flatten().unwrap();
+        println!(
+            "Octo_cut2 {name}: {} iterations, error_avg {:e}",
+            report.iterations, report.error_avg
+        );
+        assert!(!report.injective_abandoned, "{name}: {report:?}");
+        assert_eq!(flipped(mesh, s.uv()), 0, "{name}: flipped");
+        assert_eq!(crossings(mesh, s.uv()), 0, "{name}: crossings");
+        assert!(report.error_avg <= 0.287, "{name}: {report:?}");
+        assert!(report.iterations <= 400, "{name}: {report:?}");
+        errors.push(report.error_avg);
+    }
+    let (lo, hi) = errors
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &e| (a.min(e), b.max(e)));
+    assert!(hi <= 3.0 * lo, "error_avg spread {lo:e}…{hi:e}");
+}
+
 /// Where nothing folds, the safeguards change nothing measurable.
 #[test]
 fn non_folding_shared_meshes_are_unchanged() {

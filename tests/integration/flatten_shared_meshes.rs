@@ -57,7 +57,7 @@ fn bob_matches_the_authors() {
 }
 
 /// Five renderings of Octo_cut2: float32 coordinates, rotated, relabelled, in mm, as read.
-fn octo_cut2_renderings() -> Option<Vec<(&'static str, weft::Mesh)>> {
+pub(crate) fn octo_cut2_renderings() -> Option<Vec<(&'static str, weft::Mesh)>> {
     let mesh = shared_mesh("Octo_cut2.obj")?;
     let p = mesh.positions();
     let t = mesh.triangles().to_vec();
