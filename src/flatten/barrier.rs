@@ -56,9 +56,10 @@ pub const BARRIER_WEIGHT: f64 = 1.0;
 /// the last [`QUALITY_WINDOW`] iterations (0.5 % per iteration on average; the quality
 /// rule's [`QUALITY_DECREASE`](super::stop::QUALITY_DECREASE) is 2 %). The barrier run is
 /// the fallback for pieces whose optimum folds, where the plain trajectory creeps: on
-/// Octo_cut2 the energy still falls 2 % per window for 700 iterations while error_avg
-/// goes from 4.3e-2 (iteration 219, where this rate holds) to 1.5e-2, both far below the
-/// authors' 0.287; the run ends at the cuttable piece, not at the end of the creep.
+/// Octo_cut2 the energy falls by more than 2 % per window until iteration 728, while
+/// error_avg goes from 4.3e-2 (iteration 219, where this rate holds) to 1.5e-2, both far
+/// below the authors' 0.287; the run ends at the cuttable piece, not at the end of the
+/// creep.
 pub const BARRIER_RUN_DECREASE: f64 = 0.2;
 
 /// Whether the barrier run's energy history (`energies[0]` its start's, one entry per
