@@ -67,14 +67,26 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
 /// signed area on [0, t): its smallest positive root, or infinity. A triangle that starts
 /// with area ≤ 0 does not limit the step (infinity).
 pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
+    match signed_area_polynomial(p, d) {
+        Some([a, b, c]) => smallest_positive_root(a, b, c),
+        None => f64::INFINITY,
+    }
+}
+
+/// Twice the signed area of triangle `p + t d` as a t² + b t + c, `[a, b, c]`; None when
+/// the triangle starts with area ≤ 0 (or NaN), which does not limit the step.
+fn signed_area_polynomial(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> Option<[f64; 3]> {
     let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
     let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
     let c = cross(e1, e2);
     if c.is_nan() || c <= 0.0 {
-        return f64::INFINITY;
+        return None;
     }
-    let b = cross(e1, f2) + cross(f1, e2);
-    let a = cross(f1, f2);
+    Some([cross(f1, f2), cross(e1, f2) + cross(f1, e2), c])
+}
+
+/// The smallest positive root of a t² + b t + c, or infinity.
+fn smallest_positive_root(a: f64, b: f64, c: f64) -> f64 {
     let (roots, n) = quadratic_roots(a, b, c);
     roots[..n]
         .iter()
@@ -97,26 +109,16 @@ pub fn face_max_step(p: [[f64; 2]; 3], d: [[f64; 2]; 3]) -> f64 {
 /// horizon itself), and is at least about `horizon` otherwise. Most faces of a step far
 /// from collapse take the cheap branch: no square root, no division.
 pub(crate) fn face_max_step_within(p: [[f64; 2]; 3], d: [[f64; 2]; 3], horizon: f64) -> f64 {
-    let (e1, e2) = (sub(p[1], p[0]), sub(p[2], p[0]));
-    let (f1, f2) = (sub(d[1], d[0]), sub(d[2], d[0]));
-    let c = cross(e1, e2);
-    if c.is_nan() || c <= 0.0 {
+    let Some([a, b, c]) = signed_area_polynomial(p, d) else {
         return f64::INFINITY;
-    }
-    let b = cross(e1, f2) + cross(f1, e2);
-    let a = cross(f1, f2);
+    };
     let (tb, ta) = (horizon * b, horizon * horizon * a);
     let lower = c + tb.min(0.0) + ta.min(0.0);
     // NaN (a non-finite motion or horizon) fails the test and takes the exact path.
     if lower > PROVABLY_POSITIVE * (c + tb.abs() + ta.abs()) {
         return f64::INFINITY;
     }
-    let (roots, n) = quadratic_roots(a, b, c);
-    roots[..n]
-        .iter()
-        .copied()
-        .filter(|&t| t > 0.0)
-        .fold(f64::INFINITY, f64::min)
+    smallest_positive_root(a, b, c)
 }
 
 /// The relative margin of [`face_max_step_within`]'s lower bound: ten million times the
