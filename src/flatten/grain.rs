@@ -5,8 +5,9 @@
 //! the grain vertex, when given, must lie on it), the grain (direction projected onto the
 //! surface at its vertex), or — for the Chebyshev method with no pins — the longest
 //! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
-//! The start: the net of [`drape`] gives uv to the vertices it reaches; LSCM with those
-//! pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
+//! The start: the net of [`drape`] gives uv to the vertices it reaches (from a grain
+//! direction, only to those within [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with
+//! those pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
 //! lines). User pins keep their place: the draped uv is translated onto them on average.
 
 use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
