@@ -5,8 +5,9 @@
 //! the grain vertex, when given, must lie on it), the grain (direction projected onto the
 //! surface at its vertex), or — for the Chebyshev method with no pins — the longest
 //! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
-//! The start: the net of [`drape`] gives uv to the vertices it reaches; LSCM with those
-//! pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
+//! The start: the net of [`drape`] gives uv to the vertices it reaches (from a grain
+//! direction, only to those within [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with
+//! those pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
 //! lines). User pins keep their place: the draped uv is translated onto them on average.
 
 use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
@@ -159,6 +160,9 @@ pub struct DrapedStart {
 /// The draped start (see the module docs). Falls back to LSCM turned so that its warp at
 /// the seed runs along the grain when the net reaches fewer than two vertices or its fill
 /// folds (the solver then holds the yarn through the seed by the whole grain line).
+///
+/// With a grain direction (no grain curve) only the net's vertices within
+/// [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM fills the rest.
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -166,6 +170,33 @@ pub fn draped_uv(
     constraints: &Constraints,
     seed: &Seed,
     options: &SolverOptions,
+) -> Result<DrapedStart> {
+    let core = (constraints.grain().is_some() && constraints.grain_curve().is_none())
+        .then_some(DRAPE_CORE_RINGS);
+    draped_uv_with_core(mesh, topology, geometry, constraints, seed, options, core)
+}
+
+/// Edge rings round the seed whose net uv a start from a grain direction keeps (LSCM, with
+/// them pinned, fills the rest). The whole net is exact along its two geodesic generators,
+/// the optimum's net is not, and the local–global iterations creep from the one to the
+/// other: measured (default options, grain along the natural or principal axis;
+/// docs/notes/2026-12-24-grain-iterations.md), the whole net / 2 rings take pringles2 99 /
+/// 72 iterations, the generated bodice front 184 / 66, spline panel 96 / 47, lofted sail
+/// 41 / 40, irregular sheet 60 / 57, the compass saddle 213 / 70, each to an error_avg within
+/// 0.5–1.1× of the whole net's. The core still fixes the start's orientation and scale
+/// (the grain line runs inside it).
+pub const DRAPE_CORE_RINGS: usize = 2;
+
+/// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
+/// net).
+fn draped_uv_with_core(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    constraints: &Constraints,
+    seed: &Seed,
+    options: &SolverOptions,
+    core: Option<usize>,
 ) -> Result<DrapedStart> {
     let h = default_yarn_length(mesh, topology);
     let min_angle = options
@@ -175,6 +206,9 @@ pub fn draped_uv(
     let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
     let mut reached = net.vertex_uv(mesh, &topology.referenced);
     keep_consistent(mesh, geometry, topology, seed.vertex, &mut reached);
+    if let Some(rings) = core {
+        keep_core(mesh, topology, seed.vertex, rings, &mut reached);
+    }
     // Vertices on yarn lines or pinned by the user keep their own constraints.
     let n = mesh.vertex_count();
     let mut constrained = vec![false; n];
@@ -240,6 +274,39 @@ pub fn draped_uv(
         uv,
         net_reached: None,
     })
+}
+
+/// Forgets the draped uv of every vertex more than `rings` edges from `seed`.
+fn keep_core(
+    mesh: &Mesh,
+    topology: &Topology,
+    seed: u32,
+    rings: usize,
+    reached: &mut [Option<[f64; 2]>],
+) {
+    let tris = mesh.triangles();
+    let mut near = vec![false; reached.len()];
+    near[seed as usize] = true;
+    let mut front = vec![seed];
+    for _ in 0..rings {
+        let mut next = Vec::new();
+        for v in front {
+            for &c in topology.corners_of_vertex(v) {
+                for &w in &tris[(c / 3) as usize] {
+                    if !near[w as usize] {
+                        near[w as usize] = true;
+                        next.push(w);
+                    }
+                }
+            }
+        }
+        front = next;
+    }
+    for (r, n) in reached.iter_mut().zip(&near) {
+        if !n {
+            *r = None;
+        }
+    }
 }
 
 /// Keeps the draped uv only where it is a plausible net: on the faces reachable from the
@@ -347,12 +414,18 @@ mod tests {
     use super::*;
     use crate::generate;
 
-    /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the net's fill folds:
-    /// the draped start is the turned LSCM fallback (the integration tests check that its
-    /// grain is still kept), while the milder one of amplitude 0.15 keeps the net.
+    /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the whole net's fill
+    /// folds: the draped start is the turned LSCM fallback, while the milder one of
+    /// amplitude 0.15 keeps the net. The net's core round the seed (a grain direction's
+    /// start) fills without folding on both.
     #[test]
     fn a_strongly_curved_egg_crate_falls_back() {
-        for (amplitude, falls_back) in [(0.3, true), (0.15, false)] {
+        for (amplitude, core, falls_back) in [
+            (0.3, None, true),
+            (0.15, None, false),
+            (0.3, Some(DRAPE_CORE_RINGS), false),
+            (0.15, Some(DRAPE_CORE_RINGS), false),
+        ] {
             let mesh = generate::egg_crate(32, amplitude, 1.0);
             let topology = Topology::new(&mesh);
             let geometry = FaceGeometry::new(&mesh);
@@ -362,11 +435,12 @@ mod tests {
             let seed = seed_for(&mesh, &topology, &geometry, &c, options.method)
                 .unwrap()
                 .unwrap();
-            let start = draped_uv(&mesh, &topology, &geometry, &c, &seed, &options).unwrap();
+            let start = draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core)
+                .unwrap();
             assert_eq!(
                 start.net_reached.is_none(),
                 falls_back,
-                "amplitude {amplitude}"
+                "amplitude {amplitude}, core {core:?}"
             );
         }
     }

@@ -449,9 +449,10 @@ enum ErrorBound {
 }
 
 /// Pieces on which the draped start falls back to LSCM turned onto the grain (the net's
-/// fill folds; see the unit test in `grain`): the grain line along the warp generator
-/// still holds the yarn through the seed on the grain. Without it the warp at the seed
-/// drifted off the grain during the iterations.
+/// fill folds: cathead, Octo_cut2; the egg crates did with the whole net and keep its core
+/// since `DRAPE_CORE_RINGS`, see the unit test in `grain`): the grain line along the warp
+/// generator still holds the yarn through the seed on the grain. Without it the warp at the
+/// seed drifted off the grain during the iterations.
 #[test]
 fn fallback_starts_keep_the_grain_at_the_seed() {
     check_grain_kept(
