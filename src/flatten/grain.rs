@@ -6,7 +6,8 @@
 //! surface at its vertex), or — for the Chebyshev method with no pins — the longest
 //! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
 //! The start: the net of [`drape`] gives uv to the vertices it reaches (from a grain
-//! direction, only to those within [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with
+//! direction on a piece that is not [`is_developable`], only to those within
+//! [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with
 //! those pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
 //! lines). User pins keep their place: the draped uv is translated onto them on average.
 
@@ -15,7 +16,7 @@ use super::lscm::lscm;
 use super::options::{Method, SolverOptions};
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::geometry::{cross3, dot3, norm3, uv_signed_area, FaceGeometry};
+use crate::geometry::{cross3, dot3, norm3, sub3, uv_signed_area, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
 use crate::metrics::FaceMetrics;
 
@@ -161,8 +162,9 @@ pub struct DrapedStart {
 /// the seed runs along the grain when the net reaches fewer than two vertices or its fill
 /// folds (the solver then holds the yarn through the seed by the whole grain line).
 ///
-/// With a grain direction (no grain curve) only the net's vertices within
-/// [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM fills the rest.
+/// With a grain direction (no grain curve) on a piece that is not [`is_developable`], only
+/// the net's vertices within [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM
+/// fills the rest; on a developable piece the whole net is kept.
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -171,8 +173,10 @@ pub fn draped_uv(
     seed: &Seed,
     options: &SolverOptions,
 ) -> Result<DrapedStart> {
-    let core = (constraints.grain().is_some() && constraints.grain_curve().is_none())
-        .then_some(DRAPE_CORE_RINGS);
+    let core = (constraints.grain().is_some()
+        && constraints.grain_curve().is_none()
+        && !is_developable(mesh, topology))
+    .then_some(DRAPE_CORE_RINGS);
     draped_uv_with_core(mesh, topology, geometry, constraints, seed, options, core)
 }
 
@@ -186,6 +190,45 @@ pub fn draped_uv(
 /// 0.5–1.1× of the whole net's. The core still fixes the start's orientation and scale
 /// (the grain line runs inside it).
 pub const DRAPE_CORE_RINGS: usize = 2;
+
+/// Largest angle defect, in radians, at which an interior vertex counts as flat for
+/// [`is_developable`]. A corner angle computed from rounded positions is off by about
+/// ε·|p|/ℓ (ε = 2.2e-16, |p| the coordinates' magnitude, ℓ the edge length they are
+/// subtracted over), so an exactly developable mesh whose vertices are f64 values shows
+/// defects of order 1e-13 even at |p|/ℓ = 1e3 with ten corners round a vertex; 1e-9 leaves
+/// four orders of margin. A doubly curved piece has defect K·A (Gaussian curvature times the
+/// vertex's area): on the garment-like pieces measured
+/// (docs/notes/2026-12-24-grain-iterations.md) the largest is 8.6e-5 rad and more. Angles are scale-free, so the tolerance holds at any mesh size.
+pub const DEVELOPABLE_ANGLE_DEFECT: f64 = 1e-9;
+
+/// Whether the piece is developable: at every interior vertex the angle defect 2π − Σ of
+/// its corner angles (the discrete Gaussian curvature of Descartes' angle-defect theorem,
+/// as in Meyer et al. 2003, "Discrete differential-geometry operators") is at most
+/// [`DEVELOPABLE_ANGLE_DEFECT`] in magnitude. A developable piece unfolds isometrically,
+/// its draped net is exact everywhere, so the draped start keeps all of it; a doubly curved
+/// piece's net is exact along its generators only, and [`draped_uv`] keeps its core. A
+/// piece without interior vertices counts as developable (a strip of triangles unfolds).
+pub fn is_developable(mesh: &Mesh, topology: &Topology) -> bool {
+    max_angle_defect(mesh, topology) <= DEVELOPABLE_ANGLE_DEFECT
+}
+
+/// The largest |angle defect| over the referenced interior vertices (0 without any).
+pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
+    let p = mesh.positions();
+    let mut angle_sum = vec![0.0; mesh.vertex_count()];
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let o = p[t[k] as usize];
+            let a = sub3(p[t[(k + 1) % 3] as usize], o);
+            let b = sub3(p[t[(k + 2) % 3] as usize], o);
+            angle_sum[t[k] as usize] += norm3(cross3(a, b)).atan2(dot3(a, b));
+        }
+    }
+    (0..mesh.vertex_count() as u32)
+        .filter(|&v| topology.referenced[v as usize] && !topology.is_boundary_vertex(v))
+        .map(|v| (2.0 * std::f64::consts::PI - angle_sum[v as usize]).abs())
+        .fold(0.0, f64::max)
+}
 
 /// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
 /// net).
@@ -413,6 +456,48 @@ pub fn report(
 mod tests {
     use super::*;
     use crate::generate;
+
+    /// Cylinder and cone patches (every cell in the plane of two rulings) are developable
+    /// up to rounding, also scaled by 1000 and moved; the saddle and the garment-like pieces
+    /// the grain runs are timed on are not (their smallest largest defect, the irregular
+    /// sheet's, is 8.6e-5 rad).
+    #[test]
+    fn angle_defect_tells_developable_pieces() {
+        let big = generate::cylinder_patch(120, 160, 1000.0, 2.0, 3000.0).0;
+        let developable = [
+            (
+                "cylinder",
+                generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0).0,
+            ),
+            (
+                "moved cylinder ×1000",
+                generate::rigid_motion(&big, [1.0, 2.0, 3.0], 0.7, [1e3, -5e2, 7.0]),
+            ),
+            ("cone", generate::cone_patch(16, 12, 0.5, 1.0, 2.0, 2.0).0),
+        ];
+        for (name, mesh) in &developable {
+            let d = max_angle_defect(mesh, &Topology::new(mesh));
+            // The rounding estimate of DEVELOPABLE_ANGLE_DEFECT's docs.
+            assert!(d <= 1e-13, "{name}: largest angle defect {d:e}");
+            assert!(is_developable(mesh, &Topology::new(mesh)), "{name}");
+        }
+        let curved = [
+            ("saddle", generate::saddle(16, 1.0, 0.1), 3.9e-5),
+            ("bodice front", generate::bodice_front(48, 5), 1.4e-2),
+            ("spline panel", generate::spline_panel(48, 9), 1.6e-4),
+            ("lofted sail", generate::lofted_sail(48, 5), 1.0e-4),
+            (
+                "irregular sheet",
+                generate::irregular_sheet(20_000, 3),
+                8.5e-5,
+            ),
+        ];
+        for (name, mesh, at_least) in &curved {
+            let d = max_angle_defect(mesh, &Topology::new(mesh));
+            assert!(d >= *at_least, "{name}: largest angle defect {d:e}");
+            assert!(!is_developable(mesh, &Topology::new(mesh)), "{name}");
+        }
+    }
 
     /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the whole net's fill
     /// folds: the draped start is the turned LSCM fallback, while the milder one of
