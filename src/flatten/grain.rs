@@ -7,9 +7,9 @@
 //! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
 //! The start: the net of [`drape`] gives uv to the vertices it reaches (from a grain
 //! direction on a piece that is not [`is_developable`], only to those within
-//! [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with
-//! those pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
-//! lines). User pins keep their place: the draped uv is translated onto them on average.
+//! [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with those pinned fills the rest
+//! (vertices on yarn lines stay free, so the fill satisfies the lines). User pins keep
+//! their place: the draped uv is translated onto them on average.
 
 use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
 use super::lscm::lscm;
@@ -197,8 +197,9 @@ pub const DRAPE_CORE_RINGS: usize = 2;
 /// subtracted over), so an exactly developable mesh whose vertices are f64 values shows
 /// defects of order 1e-13 even at |p|/ℓ = 1e3 with ten corners round a vertex; 1e-9 leaves
 /// four orders of margin. A doubly curved piece has defect K·A (Gaussian curvature times the
-/// vertex's area): on the garment-like pieces measured
-/// (docs/notes/2026-12-24-grain-iterations.md) the largest is 8.6e-5 rad and more. Angles are scale-free, so the tolerance holds at any mesh size.
+/// vertex's area): of the garment-like pieces measured
+/// (docs/notes/2026-12-24-grain-iterations.md) the irregular sheet has the smallest largest
+/// defect, 8.6e-5 rad. Angles are scale-free, so the tolerance holds at any mesh size.
 pub const DEVELOPABLE_ANGLE_DEFECT: f64 = 1e-9;
 
 /// Whether the piece is developable: at every interior vertex the angle defect 2π − Σ of
@@ -212,7 +213,8 @@ pub fn is_developable(mesh: &Mesh, topology: &Topology) -> bool {
     max_angle_defect(mesh, topology) <= DEVELOPABLE_ANGLE_DEFECT
 }
 
-/// The largest |angle defect| over the referenced interior vertices (0 without any).
+/// The largest |angle defect| over the referenced interior vertices (0 without any; NaN
+/// when a corner angle is, so that such a piece never counts as developable).
 pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
     let p = mesh.positions();
     let mut angle_sum = vec![0.0; mesh.vertex_count()];
@@ -227,7 +229,7 @@ pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
     (0..mesh.vertex_count() as u32)
         .filter(|&v| topology.referenced[v as usize] && !topology.is_boundary_vertex(v))
         .map(|v| (2.0 * std::f64::consts::PI - angle_sum[v as usize]).abs())
-        .fold(0.0, f64::max)
+        .fold(0.0, |m: f64, d| if d.is_nan() || d > m { d } else { m })
 }
 
 /// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
