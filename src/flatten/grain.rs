@@ -5,16 +5,18 @@
 //! the grain vertex, when given, must lie on it), the grain (direction projected onto the
 //! surface at its vertex), or — for the Chebyshev method with no pins — the longest
 //! same-v (warp) or same-u (weft) line of at least three vertices that is an edge path.
-//! The start: the net of [`drape`] gives uv to the vertices it reaches; LSCM with those
-//! pinned fills the rest (vertices on yarn lines stay free, so the fill satisfies the
-//! lines). User pins keep their place: the draped uv is translated onto them on average.
+//! The start: the net of [`drape`] gives uv to the vertices it reaches (from a grain
+//! direction on a piece that is not [`is_developable`], only to those within
+//! [`DRAPE_CORE_RINGS`] edge rings of the seed); LSCM with those pinned fills the rest
+//! (vertices on yarn lines stay free, so the fill satisfies the lines). User pins keep
+//! their place: the draped uv is translated onto them on average.
 
 use super::drape::{self, default_yarn_length, Seed, MIN_DRAPE_YARN_ANGLE_DEG};
 use super::lscm::lscm;
 use super::options::{Method, SolverOptions};
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::geometry::{cross3, dot3, norm3, uv_signed_area, FaceGeometry};
+use crate::geometry::{cross3, dot3, norm3, sub3, uv_signed_area, FaceGeometry};
 use crate::mesh::{Mesh, Topology};
 use crate::metrics::FaceMetrics;
 
@@ -159,6 +161,10 @@ pub struct DrapedStart {
 /// The draped start (see the module docs). Falls back to LSCM turned so that its warp at
 /// the seed runs along the grain when the net reaches fewer than two vertices or its fill
 /// folds (the solver then holds the yarn through the seed by the whole grain line).
+///
+/// With a grain direction (no grain curve) on a piece that is not [`is_developable`], only
+/// the net's vertices within [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM
+/// fills the rest; on a developable piece the whole net is kept.
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -166,6 +172,76 @@ pub fn draped_uv(
     constraints: &Constraints,
     seed: &Seed,
     options: &SolverOptions,
+) -> Result<DrapedStart> {
+    let core = (constraints.grain().is_some()
+        && constraints.grain_curve().is_none()
+        && !is_developable(mesh, topology))
+    .then_some(DRAPE_CORE_RINGS);
+    draped_uv_with_core(mesh, topology, geometry, constraints, seed, options, core)
+}
+
+/// Edge rings round the seed whose net uv a start from a grain direction keeps (LSCM, with
+/// them pinned, fills the rest). The whole net is exact along its two geodesic generators,
+/// the optimum's net is not, and the local–global iterations creep from the one to the
+/// other: measured (default options, grain along the natural or principal axis;
+/// docs/notes/2026-12-24-grain-iterations.md), the whole net / 2 rings take pringles2 99 /
+/// 72 iterations, the generated bodice front 184 / 66, spline panel 96 / 47, lofted sail
+/// 41 / 40, irregular sheet 60 / 57, the compass saddle 213 / 70, each to an error_avg within
+/// 0.5–1.1× of the whole net's. The core still fixes the start's orientation and scale
+/// (the grain line runs inside it).
+pub const DRAPE_CORE_RINGS: usize = 2;
+
+/// Largest angle defect, in radians, at which an interior vertex counts as flat for
+/// [`is_developable`]. A corner angle computed from rounded positions is off by about
+/// ε·|p|/ℓ (ε = 2.2e-16, |p| the coordinates' magnitude, ℓ the edge length they are
+/// subtracted over), so an exactly developable mesh whose vertices are f64 values shows
+/// defects of order 1e-13 even at |p|/ℓ = 1e3 with ten corners round a vertex; 1e-9 leaves
+/// four orders of margin. A doubly curved piece has defect K·A (Gaussian curvature times the
+/// vertex's area): of the garment-like pieces measured
+/// (docs/notes/2026-12-24-grain-iterations.md) the irregular sheet has the smallest largest
+/// defect, 8.6e-5 rad. Angles are scale-free, so the tolerance holds at any mesh size.
+pub const DEVELOPABLE_ANGLE_DEFECT: f64 = 1e-9;
+
+/// Whether the piece is developable: at every interior vertex the angle defect 2π − Σ of
+/// its corner angles (the discrete Gaussian curvature of Descartes' angle-defect theorem,
+/// as in Meyer et al. 2003, "Discrete differential-geometry operators") is at most
+/// [`DEVELOPABLE_ANGLE_DEFECT`] in magnitude. A developable piece unfolds isometrically,
+/// its draped net is exact everywhere, so the draped start keeps all of it; a doubly curved
+/// piece's net is exact along its generators only, and [`draped_uv`] keeps its core. A
+/// piece without interior vertices counts as developable (a strip of triangles unfolds).
+pub fn is_developable(mesh: &Mesh, topology: &Topology) -> bool {
+    max_angle_defect(mesh, topology) <= DEVELOPABLE_ANGLE_DEFECT
+}
+
+/// The largest |angle defect| over the referenced interior vertices (0 without any; NaN
+/// when a corner angle is, so that such a piece never counts as developable).
+pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
+    let p = mesh.positions();
+    let mut angle_sum = vec![0.0; mesh.vertex_count()];
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let o = p[t[k] as usize];
+            let a = sub3(p[t[(k + 1) % 3] as usize], o);
+            let b = sub3(p[t[(k + 2) % 3] as usize], o);
+            angle_sum[t[k] as usize] += norm3(cross3(a, b)).atan2(dot3(a, b));
+        }
+    }
+    (0..mesh.vertex_count() as u32)
+        .filter(|&v| topology.referenced[v as usize] && !topology.is_boundary_vertex(v))
+        .map(|v| (2.0 * std::f64::consts::PI - angle_sum[v as usize]).abs())
+        .fold(0.0, |m: f64, d| if d.is_nan() || d > m { d } else { m })
+}
+
+/// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
+/// net).
+fn draped_uv_with_core(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    constraints: &Constraints,
+    seed: &Seed,
+    options: &SolverOptions,
+    core: Option<usize>,
 ) -> Result<DrapedStart> {
     let h = default_yarn_length(mesh, topology);
     let min_angle = options
@@ -175,6 +251,9 @@ pub fn draped_uv(
     let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
     let mut reached = net.vertex_uv(mesh, &topology.referenced);
     keep_consistent(mesh, geometry, topology, seed.vertex, &mut reached);
+    if let Some(rings) = core {
+        keep_core(mesh, topology, seed.vertex, rings, &mut reached);
+    }
     // Vertices on yarn lines or pinned by the user keep their own constraints.
     let n = mesh.vertex_count();
     let mut constrained = vec![false; n];
@@ -240,6 +319,39 @@ pub fn draped_uv(
         uv,
         net_reached: None,
     })
+}
+
+/// Forgets the draped uv of every vertex more than `rings` edges from `seed`.
+fn keep_core(
+    mesh: &Mesh,
+    topology: &Topology,
+    seed: u32,
+    rings: usize,
+    reached: &mut [Option<[f64; 2]>],
+) {
+    let tris = mesh.triangles();
+    let mut near = vec![false; reached.len()];
+    near[seed as usize] = true;
+    let mut front = vec![seed];
+    for _ in 0..rings {
+        let mut next = Vec::new();
+        for v in front {
+            for &c in topology.corners_of_vertex(v) {
+                for &w in &tris[(c / 3) as usize] {
+                    if !near[w as usize] {
+                        near[w as usize] = true;
+                        next.push(w);
+                    }
+                }
+            }
+        }
+        front = next;
+    }
+    for (r, n) in reached.iter_mut().zip(&near) {
+        if !n {
+            *r = None;
+        }
+    }
 }
 
 /// Keeps the draped uv only where it is a plausible net: on the faces reachable from the
@@ -347,12 +459,60 @@ mod tests {
     use super::*;
     use crate::generate;
 
-    /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the net's fill folds:
-    /// the draped start is the turned LSCM fallback (the integration tests check that its
-    /// grain is still kept), while the milder one of amplitude 0.15 keeps the net.
+    /// Cylinder and cone patches (every cell in the plane of two rulings) are developable
+    /// up to rounding, also scaled by 1000 and moved; the saddle and the garment-like pieces
+    /// the grain runs are timed on are not (their smallest largest defect, the irregular
+    /// sheet's, is 8.6e-5 rad).
+    #[test]
+    fn angle_defect_tells_developable_pieces() {
+        let big = generate::cylinder_patch(120, 160, 1000.0, 2.0, 3000.0).0;
+        let developable = [
+            (
+                "cylinder",
+                generate::cylinder_patch(12, 16, 1.0, 2.0, 3.0).0,
+            ),
+            (
+                "moved cylinder ×1000",
+                generate::rigid_motion(&big, [1.0, 2.0, 3.0], 0.7, [1e3, -5e2, 7.0]),
+            ),
+            ("cone", generate::cone_patch(16, 12, 0.5, 1.0, 2.0, 2.0).0),
+        ];
+        for (name, mesh) in &developable {
+            let d = max_angle_defect(mesh, &Topology::new(mesh));
+            // The rounding estimate of DEVELOPABLE_ANGLE_DEFECT's docs.
+            assert!(d <= 1e-13, "{name}: largest angle defect {d:e}");
+            assert!(is_developable(mesh, &Topology::new(mesh)), "{name}");
+        }
+        let curved = [
+            ("saddle", generate::saddle(16, 1.0, 0.1), 3.9e-5),
+            ("bodice front", generate::bodice_front(48, 5), 1.4e-2),
+            ("spline panel", generate::spline_panel(48, 9), 1.6e-4),
+            ("lofted sail", generate::lofted_sail(48, 5), 1.0e-4),
+            (
+                "irregular sheet",
+                generate::irregular_sheet(20_000, 3),
+                8.5e-5,
+            ),
+        ];
+        for (name, mesh, at_least) in &curved {
+            let d = max_angle_defect(mesh, &Topology::new(mesh));
+            assert!(d >= *at_least, "{name}: largest angle defect {d:e}");
+            assert!(!is_developable(mesh, &Topology::new(mesh)), "{name}");
+        }
+    }
+
+    /// The egg crate z = 0.3 sin 2πx sin 2πy is curved enough that the whole net's fill
+    /// folds: the draped start is the turned LSCM fallback, while the milder one of
+    /// amplitude 0.15 keeps the net. The net's core round the seed (a grain direction's
+    /// start) fills without folding on both.
     #[test]
     fn a_strongly_curved_egg_crate_falls_back() {
-        for (amplitude, falls_back) in [(0.3, true), (0.15, false)] {
+        for (amplitude, core, falls_back) in [
+            (0.3, None, true),
+            (0.15, None, false),
+            (0.3, Some(DRAPE_CORE_RINGS), false),
+            (0.15, Some(DRAPE_CORE_RINGS), false),
+        ] {
             let mesh = generate::egg_crate(32, amplitude, 1.0);
             let topology = Topology::new(&mesh);
             let geometry = FaceGeometry::new(&mesh);
@@ -362,11 +522,12 @@ mod tests {
             let seed = seed_for(&mesh, &topology, &geometry, &c, options.method)
                 .unwrap()
                 .unwrap();
-            let start = draped_uv(&mesh, &topology, &geometry, &c, &seed, &options).unwrap();
+            let start = draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core)
+                .unwrap();
             assert_eq!(
                 start.net_reached.is_none(),
                 falls_back,
-                "amplitude {amplitude}"
+                "amplitude {amplitude}, core {core:?}"
             );
         }
     }
