@@ -334,8 +334,9 @@ impl Solver {
     }
 
     /// Starts from the draped net (see `grain`): a compass Chebyshev net walked on the
-    /// surface from the seed along the grain (from a grain direction, kept within
-    /// `grain::DRAPE_CORE_RINGS` edge rings of the seed), LSCM filling the rest. The
+    /// surface from the seed along the grain (from a grain direction on a piece that is
+    /// not developable, kept within `grain::DRAPE_CORE_RINGS` edge rings of the seed),
+    /// LSCM filling the rest. The
     /// seed is the grain curve's, the grain's, or (Chebyshev method, no pins) the longest
     /// same-v or same-u edge path's; with none of them this is an `InvalidArgument`.
     ///
