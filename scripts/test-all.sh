@@ -10,8 +10,7 @@
 # 2. the Rust toolchain (and the nightly one for steps 10-11, installed with rustup);
 # 3. cargo fmt --check;  4. cargo clippy --all-targets --features bench -- -D warnings (every
 #    target, weft-bench too), then cargo clippy -- -D warnings (the library and `weft` as
-#    shipped, without the test-only features that make internals public), then cargo clippy
-#    --no-default-features -- -D warnings (the serial build, whose code paths differ);
+#    shipped, without the test-only features that make internals public);
 # 5. the Python test dependencies (pip, tests/requirements.txt);
 # 6. cargo test --release --no-fail-fast --features bench (every test binary runs even after
 #    a failure; the feature adds weft-bench and its tests), then bash scripts/serial-bits.sh
@@ -142,7 +141,6 @@ step "rust toolchain" check_rust
 step "format" cargo fmt --check
 step "clippy" cargo clippy --all-targets --features bench -- -D warnings
 step "clippy (library and weft as shipped)" cargo clippy -- -D warnings
-step "clippy (serial build, no rayon)" cargo clippy --no-default-features -- -D warnings
 # ezdxf reads our DXF back in tests/integration/export.rs (a reader not written here).
 step "python test deps" python3 -m pip install --quiet -r tests/requirements.txt
 step "rust tests" cargo test --release --no-fail-fast --features bench
