@@ -30,7 +30,7 @@
 //! get no barrier: the flip-free line search never lets a positive face reach 0).
 
 use super::injective::{Box2, Grid};
-use super::stop::QUALITY_WINDOW;
+use super::stop::{fell_at_most, QUALITY_WINDOW};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, CHUNK};
 use crate::parallel::prelude::*;
@@ -72,11 +72,7 @@ pub fn barrier_run_settled(energies: &[f64]) -> bool {
     if energies.len() <= QUALITY_WINDOW {
         return false;
     }
-    let (before, last) = (
-        energies[energies.len() - 1 - QUALITY_WINDOW],
-        energies[energies.len() - 1],
-    );
-    before - last <= BARRIER_RUN_DECREASE * before
+    fell_at_most(energies, QUALITY_WINDOW, BARRIER_RUN_DECREASE)
 }
 
 /// b(d) and b'(d) of the clamped log barrier (see the module) of width [`BARRIER_WIDTH`].

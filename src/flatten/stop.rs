@@ -56,8 +56,18 @@ pub fn objective_settled(history: &[f64], area: f64) -> bool {
     if window == 0 {
         return false;
     }
-    let before = history[history.len() - 1 - window];
-    before - last <= QUALITY_DECREASE * (window as f64 / QUALITY_WINDOW as f64) * before
+    fell_at_most(history, window, QUALITY_DECREASE * (window as f64 / QUALITY_WINDOW as f64))
+}
+
+/// Whether the last value of `history` is at most `fraction` below the one `window`
+/// iterations earlier (`window` < `history.len()`): the windowed relative decrease both the
+/// quality rule and the barrier run's rule (see `barrier`) test.
+pub(crate) fn fell_at_most(history: &[f64], window: usize, fraction: f64) -> bool {
+    let (before, last) = (
+        history[history.len() - 1 - window],
+        history[history.len() - 1],
+    );
+    before - last <= fraction * before
 }
 
 #[cfg(test)]
