@@ -29,6 +29,7 @@ step_module!(chebyshev);
 mod chebyshev_batch;
 pub(crate) mod conditioning;
 pub(crate) mod drape;
+pub(crate) mod face_hessian;
 step_module!(global);
 mod grain;
 pub(crate) mod grain_line;
