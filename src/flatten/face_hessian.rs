@@ -74,7 +74,7 @@ pub fn distance_hessian(b: &Mat2, alpha: f64, range: (f64, f64), curvature: Curv
 /// The unclamped Hessian 2 (I − T M⁻¹ Tᵀ), or `None` where M is not safely positive
 /// definite (for the finite-difference tests).
 #[cfg(test)]
-fn exact_hessian(b: &Mat2, alpha: f64, range: (f64, f64)) -> Option<Mat4> {
+pub(crate) fn exact_hessian(b: &Mat2, alpha: f64, range: (f64, f64)) -> Option<Mat4> {
     let frame = TargetFrame::new(b, alpha);
     let at_limit = alpha <= range.0 || alpha >= range.1;
     let m = frame.curvature_matrix(b, at_limit)?;

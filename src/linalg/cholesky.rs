@@ -297,6 +297,45 @@ pub struct SparseCholesky<T: Scalar = f64> {
     workspace: MemBuffer,
     column_workspaces: Vec<MemBuffer>,
     max_rhs: usize,
+    /// Fingerprint of the factored pattern (see [`pattern_fingerprint`]): a
+    /// [`refactor`](SparseCholesky::refactor) must present the same pattern.
+    pattern: u64,
+    /// The numeric factorisation's workspace, kept by the first refactorisation.
+    factor_workspace: Option<MemBuffer>,
+}
+
+/// Why a numeric refactorisation ([`SparseCholesky::refactor`]) failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RefactorError {
+    /// A pivot was not positive: the matrix is not positive definite (`pivot` is its
+    /// position in elimination order). The factor holds garbage until the next success.
+    NotPositiveDefinite { pivot: usize },
+    /// Anything else: a different pattern, non-finite values, no memory for the workspace.
+    Failed(Error),
+}
+
+impl From<RefactorError> for Error {
+    fn from(e: RefactorError) -> Error {
+        match e {
+            RefactorError::NotPositiveDefinite { pivot } => Error::solve_failed(format!(
+                "the system matrix is not positive definite (pivot {pivot} of the elimination)"
+            )),
+            RefactorError::Failed(e) => e,
+        }
+    }
+}
+
+/// FNV-1a over the dimension, column pointers and row indices of an upper-triangle
+/// pattern: cheap next to a factorisation, and any change of the pattern changes it.
+fn pattern_fingerprint(col_ptr: &[u32], row_idx: &[u32]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &x in std::iter::once(&(col_ptr.len() as u32))
+        .chain(col_ptr)
+        .chain(row_idx)
+    {
+        h = (h ^ u64::from(x)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }
 
 impl<T: Scalar> SparseCholesky<T> {
@@ -446,9 +485,69 @@ impl<T: Scalar> SparseCholesky<T> {
                 workspace,
                 column_workspaces,
                 max_rhs,
+                pattern: pattern_fingerprint(&matrix.col_ptr, &matrix.row_idx),
+                factor_workspace: None,
             },
             timings,
         ))
+    }
+
+    /// Numeric refactorisation: factors `matrix`, which must have the pattern this factor
+    /// was made from (same `col_ptr` and `row_idx`, new values), reusing the symbolic
+    /// analysis (ordering, elimination tree, supernodes) and, from the second call on, the
+    /// workspace: no allocation. The symbolic/numeric split of sparse Cholesky (George &
+    /// Liu 1981; faer's `SymbolicCholesky` / `factorize_numeric_llt`). The arithmetic is
+    /// that of a fresh [`factor_csc`](Self::factor_csc) with the same ordering, so the
+    /// factor has the same bits. A non-positive pivot is
+    /// [`RefactorError::NotPositiveDefinite`]; never a panic.
+    pub fn refactor(&mut self, matrix: &UpperCsc<T>) -> std::result::Result<(), RefactorError> {
+        if matrix.n != self.dim()
+            || matrix.col_ptr.len() != matrix.n + 1
+            || matrix.values.len() != matrix.row_idx.len()
+            || pattern_fingerprint(&matrix.col_ptr, &matrix.row_idx) != self.pattern
+        {
+            return Err(RefactorError::Failed(Error::solve_failed(
+                "refactorisation with a pattern other than the factored one",
+            )));
+        }
+        if !matrix.values.iter().all(|v| v.is_finite_value()) {
+            return Err(RefactorError::Failed(Error::solve_failed(
+                "the system matrix has non-finite entries",
+            )));
+        }
+        if self.factor_workspace.is_none() {
+            let req = self
+                .symbolic
+                .factorize_numeric_llt_scratch::<T>(Par::Seq, Default::default());
+            let mem = MemBuffer::try_new(req).map_err(|_| {
+                RefactorError::Failed(out_of_memory(
+                    "the factorisation workspace",
+                    req.size_bytes(),
+                ))
+            })?;
+            self.factor_workspace = Some(mem);
+        }
+        let n = matrix.n;
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &matrix.col_ptr, None, &matrix.row_idx);
+        let a = SparseColMatRef::new(pattern, &matrix.values);
+        let workspace = self.factor_workspace.as_mut().expect("allocated above");
+        self.symbolic
+            .factorize_numeric_llt::<T>(
+                &mut self.values,
+                a,
+                Side::Upper,
+                LltRegularization::default(),
+                Par::Seq,
+                MemStack::new(workspace),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| match e {
+                faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => {
+                    RefactorError::NotPositiveDefinite { pivot: index }
+                }
+            })
     }
 
     /// Number of unknowns.
@@ -725,6 +824,59 @@ mod tests {
                 .zip(&together)
                 .all(|(a, c)| a.to_bits() == c.to_bits()));
         }
+    }
+
+    /// A refactorisation has the bits of a fresh factorisation of the same matrix, and
+    /// reports an indefinite one as such (then recovers on the next SPD values).
+    #[test]
+    fn refactor_matches_a_fresh_factor_bit_for_bit() {
+        let n = 30 * 30;
+        let first = UpperCsc::from_triplets(n, grid_triplets(30, 30));
+        let (mut chol, _) = SparseCholesky::<f64>::factor_csc(&first, None, 1).unwrap();
+        let mut second = first.clone();
+        for (k, v) in second.values.iter_mut().enumerate() {
+            *v *= 1.0 + 0.25 * (k as f64 * 0.7).sin().abs();
+        }
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.29).cos()).collect();
+        let solve = |chol: &mut SparseCholesky| {
+            let mut x = b.clone();
+            chol.solve_in_place(&mut x, 1).unwrap();
+            x
+        };
+        chol.refactor(&second).unwrap();
+        let refactored = solve(&mut chol);
+        let (mut fresh, _) = SparseCholesky::<f64>::factor_csc(&second, None, 1).unwrap();
+        assert!(chol
+            .values
+            .iter()
+            .zip(&fresh.values)
+            .all(|(a, c)| a.to_bits() == c.to_bits()));
+        let fresh_x = solve(&mut fresh);
+        assert!(refactored
+            .iter()
+            .zip(&fresh_x)
+            .all(|(a, c)| a.to_bits() == c.to_bits()));
+        // Negating the diagonal makes it negative definite.
+        let mut indefinite = first.clone();
+        for j in 0..n {
+            let last = first.col_ptr[j + 1] as usize - 1;
+            indefinite.values[last] = -indefinite.values[last];
+        }
+        assert!(matches!(
+            chol.refactor(&indefinite),
+            Err(RefactorError::NotPositiveDefinite { .. })
+        ));
+        chol.refactor(&second).unwrap();
+        assert!(solve(&mut chol)
+            .iter()
+            .zip(&fresh_x)
+            .all(|(a, c)| a.to_bits() == c.to_bits()));
+        // Another pattern is refused, not factored.
+        let other = UpperCsc::from_triplets(n, grid_triplets(20, 45));
+        assert!(matches!(
+            chol.refactor(&other),
+            Err(RefactorError::Failed(_))
+        ));
     }
 
     #[test]

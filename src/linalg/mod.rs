@@ -8,8 +8,8 @@ pub mod small;
 pub mod woodbury;
 
 pub use cholesky::{
-    adjacency_of_upper, breadth_first_order, fill_reducing_order, FactorTimings, Scalar,
-    SparseCholesky, UpperCsc, RENUMBER_FROM,
+    adjacency_of_upper, breadth_first_order, fill_reducing_order, FactorTimings, RefactorError,
+    Scalar, SparseCholesky, UpperCsc, RENUMBER_FROM,
 };
 pub use fixed_solve::{FixedSolve, Slot};
 pub use small::Mat2;
