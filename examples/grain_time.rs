@@ -5,14 +5,15 @@
 //!
 //! ```text
 //! cargo run --release --example grain_time -- [--shared DIR] [--runs N] [--history]
-//!     [--only NAME] [--anderson M]
+//!     [--only NAME] [--anderson M] [--newton]
 //! ```
 //! `--history` also prints the objective after every iteration of the last run of each
 //! (per unit area, relative to the final one) at iterations 0, 10, 20, ….
 //! The last column is the first iteration at which the grain run's objective is at most the
 //! final objective of the run without a grain (equal quality).
 //! `--only` keeps the pieces whose name starts with NAME; `--anderson` sets the Anderson
-//! history length of both runs (default: the solver's).
+//! history length of both runs (default: the solver's); `--newton` turns on the Newton
+//! phase (`SolverOptions::newton`) for both runs.
 
 use std::time::Instant;
 #[path = "../tests/support/principal_axis.rs"]
@@ -64,6 +65,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut options = SolverOptions::default();
+    options.newton = args.iter().any(|a| a == "--newton");
     if let Some(m) = value("--anderson") {
         options.anderson_history = m.parse().expect("--anderson M");
     }
@@ -119,6 +121,13 @@ fn main() {
                 m[4],
                 e.error_avg,
             );
+            if options.newton {
+                let n = s.newton_seconds();
+                println!(
+                    "    newton s: assemble {:.4} refactor {:.4} solve {:.4}",
+                    n[0], n[1], n[2]
+                );
+            }
             if history {
                 let last = h[h.len() - 1];
                 let line: Vec<String> = h

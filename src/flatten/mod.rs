@@ -36,6 +36,7 @@ pub(crate) mod grain_line;
 step_module!(injective);
 step_module!(layout);
 pub(crate) mod local_step;
+pub(crate) mod newton;
 pub(crate) mod newton_system;
 step_module!(lscm);
 mod options;

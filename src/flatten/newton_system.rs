@@ -67,20 +67,11 @@ impl NewtonSystem {
         layouts: [&AxisLayout; 2],
         extra: &[(u32, u32)],
     ) -> Result<NewtonSystem> {
-        let n = layouts[0].slots.len();
-        let offset = [0, layouts[0].free_count as u32];
+        let unknown = numbering(layouts);
         let dim = layouts[0].free_count + layouts[1].free_count;
         if dim == 0 {
             return Err(Error::solve_failed("the Newton system has no unknowns"));
         }
-        let unknown: Vec<[u32; 2]> = (0..n)
-            .map(|v| {
-                [0, 1].map(|a| match layouts[a].slots[v] {
-                    Slot::Free(i) => offset[a] + i,
-                    _ => NONE,
-                })
-            })
-            .collect();
         if let Some(&(r, c)) = extra.iter().find(|&&(r, c)| r > c || c as usize >= dim) {
             return Err(Error::invalid_argument(format!(
                 "extra Newton entry ({r}, {c}) is not in the upper triangle of {dim} unknowns"
@@ -266,6 +257,35 @@ impl NewtonSystem {
                 };
             }
         }
+    }
+}
+
+/// Per vertex, the unknowns of (u, v) in a system on `layouts` ([`NONE`]: fixed or
+/// unused): u's free slot i is unknown i, v's free slot j is unknown `u_free + j`.
+fn numbering(layouts: [&AxisLayout; 2]) -> Vec<[u32; 2]> {
+    let offset = [0, layouts[0].free_count as u32];
+    (0..layouts[0].slots.len())
+        .map(|v| {
+            [0, 1].map(|a| match layouts[a].slots[v] {
+                Slot::Free(i) => offset[a] + i,
+                _ => NONE,
+            })
+        })
+        .collect()
+}
+
+/// The unknown of vertex `v`'s coordinate `axis` in a system on `layouts` (what
+/// [`NewtonSystem::unknown`] will say), for building its extra triplets before it exists.
+pub fn unknown_of(layouts: [&AxisLayout; 2], v: u32, axis: usize) -> Option<u32> {
+    match layouts[axis].slots[v as usize] {
+        Slot::Free(i) => Some(
+            i + if axis == 1 {
+                layouts[0].free_count as u32
+            } else {
+                0
+            },
+        ),
+        _ => None,
     }
 }
 

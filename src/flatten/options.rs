@@ -91,6 +91,11 @@ pub struct SolverOptions {
     /// face inverting or the outline touching itself (see `injective`). False gives the
     /// paper's unconstrained iterations, which may fold.
     pub injective: bool,
+    /// Gauss–Newton steps with Levenberg–Marquardt damping (see `flatten::newton`) in
+    /// place of Anderson's extrapolation, for the Chebyshev method (default false). Each
+    /// iteration then also assembles and refactors a 2n × 2n system; barrier runs keep
+    /// the plain local–global steps. Measurements: BENCHMARKS.md, grain rows.
+    pub newton: bool,
 }
 
 impl Default for SolverOptions {
@@ -106,6 +111,7 @@ impl Default for SolverOptions {
             anderson_history: 5,
             lbfgs_history: 0,
             injective: true,
+            newton: false,
         }
     }
 }

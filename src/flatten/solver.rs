@@ -21,6 +21,7 @@ use super::injective::{
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, local_step_and_max_step, LocalOutputs, YarnAngle};
 use super::lscm::{lscm_assemble, lscm_start};
+use super::newton::NewtonPhase;
 use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
 use super::quasi_newton::QuasiNewton;
@@ -120,6 +121,11 @@ pub struct Solver {
     short_steps: u32,
     /// Whether the last `step` call ended on a stop rule.
     stop_rule_held: bool,
+    /// The Newton phase (with `options.newton`), built on its first step; dropped on
+    /// every start and with the grain line.
+    newton: Option<NewtonPhase>,
+    /// Set when the Newton phase's damping grew past use; cleared on start.
+    newton_off: bool,
 }
 
 const PER_VERTEX: &str = "the solver's per-vertex state";
@@ -220,6 +226,8 @@ impl Solver {
             step_taken: 1.0,
             short_steps: 0,
             stop_rule_held: false,
+            newton: None,
+            newton_off: false,
         };
         // Contradictions in the constraints surface here, not mid-run, with the values
         // as given; the solver then keeps the pins in its own units.
@@ -280,6 +288,7 @@ impl Solver {
         if line != self.grain_line {
             self.grain_line = line;
             self.global = None;
+            self.newton = None;
         }
     }
 
@@ -535,6 +544,8 @@ impl Solver {
         self.acceleration_off = false;
         self.barrier = false;
         self.short_steps = 0;
+        self.newton = None;
+        self.newton_off = false;
     }
 
     /// Runs up to `k` iterations, fewer when a stop rule is met. When no uv has been set,
@@ -783,7 +794,9 @@ impl Solver {
         let mut change = relative_change(&self.previous_uv, &self.plain, &self.topology.referenced);
         self.plain_step = 1.0;
         self.step_taken = 1.0;
-        (self.energy, self.flipped) = if self.quasi_newton.is_some() {
+        (self.energy, self.flipped) = if self.newton_wanted() {
+            self.accept_newton_or_plain()?
+        } else if self.quasi_newton.is_some() {
             self.accept_quasi_newton_or_plain()
         } else if self.anderson.is_some() && !self.acceleration_off {
             self.accept_accelerated_or_plain()
@@ -1051,6 +1064,80 @@ impl Solver {
             }
         }
         self.take_plain()
+    }
+
+    /// Whether this iteration takes a Newton step (see `newton`): asked for, the Chebyshev
+    /// method, not a barrier run (whose Hessian the system lacks), damping not given up.
+    fn newton_wanted(&self) -> bool {
+        self.options.newton
+            && self.options.method == Method::Chebyshev
+            && !(self.barrier && self.options.injective)
+            && !self.newton_off
+    }
+
+    /// The Gauss–Newton / Levenberg–Marquardt candidate (see `newton`) cut by the
+    /// flip-free bound, with the backtracking Armijo test of the L-BFGS candidate: the
+    /// (cut) step, then half of it, is kept if it lowers E by at least `ARMIJO` of the
+    /// decrease its slope promises and flips no more faces than the current uv; the
+    /// damping then falls. Else the damping rises and the iteration takes the plain step,
+    /// which never increases E.
+    fn accept_newton_or_plain(&mut self) -> Result<(f64, u32)> {
+        let clock = Instant::now();
+        if self.newton.is_none() {
+            let layouts = self.layouts(false)?;
+            self.newton = Some(NewtonPhase::new(
+                self.mesh.triangles(),
+                [&layouts[0], &layouts[1]],
+                self.grain_line.as_ref(),
+            )?);
+        }
+        let range = self.options.yarn_angle_range();
+        let phase = self.newton.as_mut().expect("built above");
+        let triangles = self.mesh.triangles();
+        let line = self.grain_line.as_ref();
+        phase.gradient_at(triangles, &self.geometry, &self.uv, &self.targets, line);
+        let slope =
+            phase.direction_at(triangles, &self.geometry, &self.uv, &self.yarn, range, line)?;
+        self.timings.acceleration += clock.elapsed().as_secs_f64();
+        if let Some(slope) = slope {
+            phase.moved(&self.uv, 1.0, &mut self.accelerated);
+            let finite = self
+                .accelerated
+                .iter()
+                .all(|w| w[0].is_finite() && w[1].is_finite());
+            self.saved_yarn.copy_from_slice(&self.yarn);
+            let mut cut = 1.0;
+            if self.options.injective && finite {
+                cut = self.safe_step(Candidate::Accelerated);
+                line_point(&self.uv, &mut self.accelerated, cut);
+                self.step_taken = cut;
+            }
+            for step in [1.0, 0.5] {
+                if step < 1.0 {
+                    for (a, x) in self.accelerated.iter_mut().zip(&self.uv) {
+                        *a = [0.5 * (a[0] + x[0]), 0.5 * (a[1] + x[1])];
+                    }
+                }
+                let (e, flipped) = self.local_step_at(Candidate::Accelerated);
+                let sufficient = e <= self.energy + ARMIJO * cut * step * slope;
+                if finite && sufficient && flipped <= self.flipped {
+                    std::mem::swap(&mut self.uv, &mut self.accelerated);
+                    self.newton.as_mut().expect("built above").accept();
+                    return Ok((e, flipped));
+                }
+                self.yarn.copy_from_slice(&self.saved_yarn);
+            }
+            self.newton.as_mut().expect("built above").reject();
+        }
+        if self.newton.as_ref().is_some_and(NewtonPhase::given_up) {
+            self.newton_off = true;
+        }
+        Ok(self.take_plain())
+    }
+
+    /// Seconds of the Newton phase since its start: assembly, refactorisation, solve.
+    pub fn newton_seconds(&self) -> [f64; 3] {
+        self.newton.as_ref().map_or([0.0; 3], |n| n.seconds)
     }
 
     /// B_t − Y_t per face for `uv` and its targets, from which the global step gathers the
@@ -1366,6 +1453,47 @@ pub const ERROR_AVG_LIMIT: f64 = 1.0;
 mod tests {
     use super::*;
     use crate::constraints::Constraints;
+
+    /// With the Newton phase on, a grain run (grain line, draped start, translation pin)
+    /// and a pinned run with a yarn line never increase the objective, take Newton steps,
+    /// reach the default run's objective within a factor 2, and give the same bits on 1
+    /// and 2 threads.
+    #[test]
+    fn newton_phase_descends_and_is_reproducible() {
+        let mesh = crate::generate::spline_panel(16, 9);
+        let mut grain = Constraints::new();
+        grain.set_grain([0.0, 1.0, 0.0], None);
+        let mut pinned = Constraints::new();
+        pinned.pin_uv(0, 0.0, 0.0).same_u(&[1, 2]);
+        for constraints in [grain, pinned] {
+            let run = |newton: bool, threads: usize| {
+                let options = SolverOptions {
+                    newton,
+                    ..SolverOptions::default()
+                };
+                crate::parallel::in_pool(threads, || {
+                    let mut s = Solver::new(&mesh, &constraints, &options).unwrap();
+                    s.flatten().unwrap();
+                    let accepted = s.newton.as_ref().map_or(0, |n| n.accepted);
+                    (s.uv().to_vec(), s.objective_history().to_vec(), accepted)
+                })
+            };
+            let (uv, history, accepted) = run(true, 2);
+            assert!(accepted > 0, "no Newton step was taken");
+            for w in history.windows(2) {
+                assert!(w[1] <= w[0], "the objective rose: {} -> {}", w[0], w[1]);
+            }
+            let (uv1, history1, _) = run(true, 1);
+            assert!(uv
+                .iter()
+                .zip(&uv1)
+                .all(|(a, b)| a.map(f64::to_bits) == b.map(f64::to_bits)));
+            assert_eq!(history.len(), history1.len());
+            let (_, plain, _) = run(false, 2);
+            let (e, e0) = (history[history.len() - 1], plain[plain.len() - 1]);
+            assert!(e <= 2.0 * e0, "Newton {e:e} against default {e0:e}");
+        }
+    }
 
     /// The half-gradient L-BFGS pairs with its steps must be that of the objective: by the
     /// envelope theorem, d/dε E(x + εd) = 2 gᵀd where the projection is unique. Checked
