@@ -64,8 +64,10 @@ fn main() {
          local s | global s | error_avg | angle ° | to no-grain objective |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let mut options = SolverOptions::default();
-    options.newton = args.iter().any(|a| a == "--newton");
+    let mut options = SolverOptions {
+        newton: args.iter().any(|a| a == "--newton"),
+        ..SolverOptions::default()
+    };
     if let Some(m) = value("--anderson") {
         options.anderson_history = m.parse().expect("--anderson M");
     }
