@@ -3,11 +3,12 @@
 //! busy machine slows both alike) and the warp angle at the seed.
 //!
 //! ```text
-//! cargo run --release --example grain_bench -- [--shared DIR] [--runs N]
+//! cargo run --release --example grain_bench -- [--shared DIR] [--runs N] [--newton]
 //! ```
 //! The shared meshes (DIR, default `../shared/meshes`, skipped when absent) get the grain
 //! along their principal axis (the largest-variance direction of the vertices); the
-//! generated pieces along their natural axis.
+//! generated pieces along their natural axis. `--newton` turns on the Newton phase
+//! (`SolverOptions::newton`) for both starts.
 
 use std::time::Instant;
 #[path = "../tests/support/principal_axis.rs"]
@@ -77,7 +78,10 @@ fn main() {
         "| mesh | faces | start | iterations | seconds (median / min) | error_avg | max shear ° | warp angle at seed ° |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    let options = SolverOptions::default();
+    let options = SolverOptions {
+        newton: args.iter().any(|a| a == "--newton"),
+        ..SolverOptions::default()
+    };
     for (name, mesh, axis) in &pieces {
         let mut with = Constraints::new();
         with.set_grain(*axis, None);
