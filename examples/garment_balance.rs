@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! cargo run --release --example garment_balance -- [--iterations N] [--lbfgs M]
-//!     [--weight W] [--run-to-cap] [--split] [--anderson M] [--no-grain] [--mirror]
+//!     [--weight W] [--run-to-cap] [--split] [--newton N] [--anderson M] [--no-grain] [--mirror]
 //!     [--garment bodice|sleeve|three] [MAX_BALANCE...]
 //! ```
 //!
@@ -52,6 +52,7 @@ fn main() {
             "--weight" => base.seam_weight = value(&a).parse().expect("--weight W"),
             "--run-to-cap" => base.seam_tolerance = 0.0,
             "--split" => base.seam_split = true,
+            "--newton" => base.newton_iterations = value(&a).parse().expect("--newton N"),
             "--anderson" => base.solver.anderson_history = value(&a).parse().expect("--anderson M"),
             "--garment" => which = value(&a),
             "--no-grain" => grain = None,
@@ -123,8 +124,10 @@ fn main() {
         let ratios: Vec<String> = (0..k).map(|p| format!("{:.2}", ratio(p))).collect();
         let warps: Vec<String> = (0..k).map(|p| format!("{:.3}", warp(p))).collect();
         println!(
-            "| {max_balance} | {} | {:.6e} | {:.2e} | {} | {} | {} |",
+            "| {max_balance} | {}+{} ({:.2}s) | {:.6e} | {:.2e} | {} | {} | {} |",
             s.iterations,
+            s.newton_iterations,
+            s.seconds_joint,
             s.objective_history[s.objective_history.len() - 1],
             s.max_seam_mismatch,
             s.seams

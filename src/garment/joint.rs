@@ -42,6 +42,7 @@ use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
+use crate::flatten::face_hessian::Curvature;
 use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
 use crate::flatten::quasi_newton::QuasiNewton;
@@ -54,6 +55,7 @@ use crate::metrics::ErrorSummary;
 use crate::parallel::prelude::*;
 use std::time::Instant;
 
+mod newton;
 mod seam_split;
 
 /// Options of [`Garment::solve`].
@@ -106,7 +108,17 @@ pub struct GarmentOptions {
     /// and iteration. Used with Anderson (`lbfgs_history` 0) only: the L-BFGS gradient is
     /// that of the plain step. Measured no nearer the optimum at the default stop.
     pub seam_split: bool,
+    /// Most joint Newton steps after the local–global phase stops (default see
+    /// [`NEWTON_ITERATIONS`]; 0 turns the polish off; Chebyshev only): a
+    /// Levenberg–Marquardt step on all pieces at once with the projected-Newton Hessian of
+    /// the faces and the seams' rank-one coupling (see `joint::newton`), which moves the
+    /// pieces' in-plane bending and the seams together where local–global steps creep.
+    /// It stops earlier once a step lowers E by less than a 1e-12 fraction.
+    pub newton_iterations: u32,
 }
+
+/// The default of [`GarmentOptions::newton_iterations`].
+pub const NEWTON_ITERATIONS: u32 = 0;
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
@@ -140,6 +152,7 @@ impl Default for GarmentOptions {
             max_balance: MAX_BALANCE,
             lbfgs_history: 0,
             seam_split: false,
+            newton_iterations: NEWTON_ITERATIONS,
         }
     }
 }
@@ -163,6 +176,12 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "the largest balance weight must be a finite number >= 1, got {}",
                 self.max_balance
+            )));
+        }
+        if self.newton_iterations > 10_000 {
+            return Err(Error::invalid_argument(format!(
+                "newton_iterations must be at most 10000, got {}",
+                self.newton_iterations
             )));
         }
         if self.lbfgs_history > 50 {
@@ -206,8 +225,10 @@ pub struct PieceSolution {
 pub struct GarmentSolution {
     pub pieces: Vec<PieceSolution>,
     pub seams: Vec<SeamReport>,
-    /// Joint iterations run.
+    /// Joint local–global iterations run.
     pub iterations: u32,
+    /// Joint Newton steps accepted after them (see [`GarmentOptions::newton_iterations`]).
+    pub newton_iterations: u32,
     /// Whether the stop rule was met (else `max_iterations` ended the run).
     pub converged: bool,
     /// E after each iteration's local step (non-increasing).
@@ -365,6 +386,19 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         history.push(energy);
         iterations += 1;
     }
+    let mut newton_iterations = 0;
+    if options.newton_iterations > 0 && options.solver.method == Method::Chebyshev {
+        let polish = newton::polish(
+            &joint,
+            if std::env::var_os("WEFT_GN_TMP").is_some() { Curvature::GaussNewton } else { Curvature::Exact },
+            options.newton_iterations,
+            &mut uv,
+            &mut systems,
+            (&mut energy, &mut flipped),
+            &mut history,
+        )?;
+        newton_iterations = polish.iterations;
+    }
     let seconds_joint = clock.elapsed().as_secs_f64();
     let mut pieces = Vec::with_capacity(garment.pieces.len());
     let finished = solvers.into_iter().zip(uv).zip(separate_uv);
@@ -392,6 +426,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         pieces,
         seams: reports,
         iterations,
+        newton_iterations,
         converged,
         objective_history: history,
         max_seam_mismatch,

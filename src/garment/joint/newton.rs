@@ -1,0 +1,555 @@
+//! The joint Newton polish: a Levenberg–Marquardt step on all pieces at once.
+//!
+//! After eliminating the face targets and the seam targets (both are exact minimisers of
+//! the local step) the joint objective is a function of uv alone:
+//!
+//!   E(uv) = Σ_p c_p [Σ_t A_t ‖B_t − P(B_t)‖² + grain_p(v)] + w Σ_j κ_j r_j²,
+//!
+//! where r_j = S_a − S_b is a seam's length difference (κ_j = 1/(n_a + n_b): the
+//! minimum of Σ |e_i − t_i|² over the equal-length targets, see the local step in
+//! `joint`), or for a `match_points` seam one edge pair's |a_k| − |b_k| (κ_j = 1/2). The
+//! local–global iterations resolve the low-frequency in-plane bending the seams ask for
+//! very slowly; a Newton-type step moves the pieces' interiors and the seams together.
+//!
+//! The model Hessian (projected Newton, Teran, Sifakis, Irving & Fedkiw 2005; each part
+//! positive semi-definite):
+//! - faces: c_p A_t Gᵀ H_t G with H_t = `face_hessian::distance_hessian` (u and v coupled),
+//! - the grain line: its exact, constant Hessian 2 c_p Q on v,
+//! - seams: the Gauss–Newton part 2wκ_j g_j g_jᵀ (g_j = ∇r_j, rank one, coupling the
+//!   pieces) and of the second-order part 2wκ_j r_j ∇²r_j only the edges whose
+//!   (I − ê êᵀ)/|e| enters with a positive sign,
+//! - Levenberg–Marquardt damping μ · 2L_p, L_p the piece's local–global matrix (Moré 1978,
+//!   "The Levenberg–Marquardt algorithm: implementation and theory": the damping metric is
+//!   the one the local–global steps already precondition with).
+//!
+//! Each piece keeps its own sparse factor of its block; the seams' rank-one terms are
+//! applied by the Sherman–Morrison–Woodbury identity over the block-diagonal factors
+//! (Golub & Van Loan, "Matrix Computations", §2.1.4): Z = A⁻¹U (one solve per seam term
+//! and piece), S = I + UᵀZ, d = x − Z S⁻¹ Uᵀ x for x = A⁻¹(−∇E). The step is cut to
+//! `STEP_FRACTION` of the largest flip-free step (`injective::faces_max_step`) and then
+//! backtracked until Armijo's sufficient decrease holds on E with no more flipped faces,
+//! so E is non-increasing; a failed search raises μ. Every per-piece part runs on one
+//! thread in a fixed order and the small dense parts run serially, so the result is
+//! bit-identical for any thread count.
+//!
+//! The per-piece assembly and factorisation here is a minimal one (a fresh
+//! `SparseCholesky::factor` per step).
+
+use super::{Joint, PieceSystem, SeamEdges};
+use crate::error::{Error, Result};
+use crate::flatten::face_hessian::{distance_hessian, Curvature};
+use crate::flatten::injective::{faces_max_step, STEP_FRACTION};
+use crate::flatten::local_step::YarnAngle;
+use crate::linalg::SparseCholesky;
+use crate::parallel::prelude::*;
+use nalgebra::{DMatrix, DVector};
+
+/// The sufficient-decrease fraction of the backtracking test.
+const ARMIJO: f64 = 1e-4;
+/// The first damping factor, and its bounds.
+const MU_START: f64 = 1e-3;
+const MU_MIN: f64 = 1e-9;
+const MU_MAX: f64 = 1e6;
+/// Halvings of the step before the search gives up (and μ rises).
+const BACKTRACKS: usize = 30;
+/// The polish stops once an accepted step lowers E by less than this fraction.
+const MIN_DECREASE: f64 = 1e-12;
+
+/// One seam residual r_j = Σ sign · |e| over its edges, with its weight κ_j.
+pub(super) struct SeamTerm {
+    /// (piece, edge slot in the piece's system, sign).
+    edges: Vec<(usize, usize, f64)>,
+    kappa: f64,
+}
+
+/// The seam residuals of the eliminated objective (see the module docs).
+pub(super) fn seam_terms(seams: &SeamEdges) -> Vec<SeamTerm> {
+    let mut terms = Vec::new();
+    for (pieces, slots, match_points) in &seams.seams {
+        if *match_points {
+            for (&a, &b) in slots[0].iter().zip(&slots[1]) {
+                terms.push(SeamTerm {
+                    edges: vec![(pieces[0], a, 1.0), (pieces[1], b, -1.0)],
+                    kappa: 0.5,
+                });
+            }
+        } else {
+            let mut edges: Vec<(usize, usize, f64)> =
+                slots[0].iter().map(|&e| (pieces[0], e, 1.0)).collect();
+            edges.extend(slots[1].iter().map(|&e| (pieces[1], e, -1.0)));
+            let kappa = 1.0 / (slots[0].len() + slots[1].len()) as f64;
+            terms.push(SeamTerm { edges, kappa });
+        }
+    }
+    terms
+}
+
+/// The uv vector of edge `slot` of `piece`'s system.
+fn edge_vector(systems: &[PieceSystem], uv: &[Vec<[f64; 2]>], piece: usize, slot: usize) -> [f64; 2] {
+    let [p, q] = systems[piece].edges[slot];
+    let (a, b) = (uv[piece][p as usize], uv[piece][q as usize]);
+    [b[0] - a[0], b[1] - a[1]]
+}
+
+impl SeamTerm {
+    /// r_j at `uv`.
+    pub(super) fn residual(&self, systems: &[PieceSystem], uv: &[Vec<[f64; 2]>]) -> f64 {
+        self.edges
+            .iter()
+            .map(|&(p, e, sign)| {
+                let v = edge_vector(systems, uv, p, e);
+                sign * v[0].hypot(v[1])
+            })
+            .sum()
+    }
+
+    /// ∇r_j as (piece, vertex, [∂/∂u, ∂/∂v]) entries, two per edge.
+    pub(super) fn gradient(
+        &self,
+        systems: &[PieceSystem],
+        uv: &[Vec<[f64; 2]>],
+    ) -> Vec<(usize, u32, [f64; 2])> {
+        let mut out = Vec::with_capacity(2 * self.edges.len());
+        for &(p, e, sign) in &self.edges {
+            let v = edge_vector(systems, uv, p, e);
+            let len = v[0].hypot(v[1]);
+            if len > 0.0 {
+                let d = [sign * v[0] / len, sign * v[1] / len];
+                let [a, b] = systems[p].edges[e];
+                out.push((p, b, d));
+                out.push((p, a, [-d[0], -d[1]]));
+            }
+        }
+        out
+    }
+}
+
+/// The reduced layout of one piece: unknown i of `PieceSystem::unknown` owns rows 2i (u)
+/// and 2i + 1 (v).
+fn row(system: &PieceSystem, vertex: u32, axis: usize) -> Option<usize> {
+    match system.unknown[vertex as usize] {
+        u32::MAX => None,
+        i => Some(2 * i as usize + axis),
+    }
+}
+
+/// The yarn angle α of a face's (cos α, sin α), or the unsheared net where it is not set.
+fn yarn_alpha(y: &YarnAngle) -> f64 {
+    let a = y[1].atan2(y[0]);
+    if a.is_finite() && a > 0.0 && a < std::f64::consts::PI {
+        a
+    } else {
+        std::f64::consts::FRAC_PI_2
+    }
+}
+
+/// One piece's half of ∇E (faces and grain line; the seams are added by the caller), in
+/// the reduced layout. The face targets must be the local step's at `uv`.
+fn piece_gradient(system: &PieceSystem, triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> Vec<f64> {
+    let mut g = vec![0.0; system.rhs.len()];
+    for (t, tri) in triangles.iter().enumerate() {
+        let b = system.geometry.jacobian(t, tri, uv);
+        let y = &system.targets[t];
+        let s = 2.0 * system.faces * system.geometry.area[t];
+        let r = [b[0] - y[0], b[1] - y[1], b[2] - y[2], b[3] - y[3]];
+        let gr = &system.geometry.grad[t];
+        for k in 0..3 {
+            let du = s * (r[0] * gr[k][0] + r[1] * gr[k][1]);
+            let dv = s * (r[2] * gr[k][0] + r[3] * gr[k][1]);
+            if let Some(i) = row(system, tri[k], 0) {
+                g[i] += du;
+                g[i + 1] += dv;
+            }
+        }
+    }
+    if let Some(vs) = &system.v_system {
+        for (t, form) in vs.line.terms() {
+            let tri = triangles[t];
+            for i in 0..3 {
+                if let Some(ri) = row(system, tri[i], 1) {
+                    for j in 0..3 {
+                        g[ri] += 2.0 * system.faces * form[i][j] * uv[tri[j] as usize][1];
+                    }
+                }
+            }
+        }
+    }
+    g
+}
+
+/// One piece's block of the model Hessian (faces, grain line, the seams' positive
+/// second-order edges `seam_edges` as (edge slot, coefficient), damping μ·2L) as upper
+/// triplets of the reduced layout.
+fn piece_hessian(
+    system: &PieceSystem,
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+    (range, curvature, mu): ((f64, f64), Curvature, f64),
+    seam_edges: &[(usize, f64)],
+) -> Vec<(u32, u32, f64)> {
+    let mut upper = Vec::with_capacity(21 * triangles.len() + 3 * system.upper.len());
+    let mut push = |a: Option<usize>, b: Option<usize>, value: f64| {
+        if let (Some(a), Some(b)) = (a, b) {
+            if a <= b {
+                upper.push((a as u32, b as u32, value));
+            }
+        }
+    };
+    for (t, tri) in triangles.iter().enumerate() {
+        let b = system.geometry.jacobian(t, tri, uv);
+        let h = distance_hessian(&b, yarn_alpha(&system.yarn[t]), range, curvature);
+        let s = system.faces * system.geometry.area[t];
+        let gr = &system.geometry.grad[t];
+        for k in 0..3 {
+            for x in 0..2 {
+                for l in 0..3 {
+                    for y in 0..2 {
+                        let mut value = 0.0;
+                        for i in 0..2 {
+                            for j in 0..2 {
+                                value += gr[k][i] * h[2 * x + i][2 * y + j] * gr[l][j];
+                            }
+                        }
+                        push(row(system, tri[k], x), row(system, tri[l], y), s * value);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(vs) = &system.v_system {
+        for (t, form) in vs.line.terms() {
+            let tri = triangles[t];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let value = 2.0 * system.faces * form[i][j];
+                    push(row(system, tri[i], 1), row(system, tri[j], 1), value);
+                }
+            }
+        }
+    }
+    for &(slot, coefficient) in seam_edges {
+        let [p, q] = system.edges[slot];
+        let (a, b) = (uv[p as usize], uv[q as usize]);
+        let v = [b[0] - a[0], b[1] - a[1]];
+        let len = v[0].hypot(v[1]);
+        if len <= 0.0 {
+            continue;
+        }
+        let e = [v[0] / len, v[1] / len];
+        for x in 0..2 {
+            for y in 0..2 {
+                let identity = if x == y { 1.0 } else { 0.0 };
+                let value = coefficient * (identity - e[x] * e[y]) / len;
+                for (r, c, sign) in [(p, p, 1.0), (q, q, 1.0), (p, q, -1.0), (q, p, -1.0)] {
+                    push(row(system, r, x), row(system, c, y), sign * value);
+                }
+            }
+        }
+    }
+    for &(i, j, value) in &system.upper {
+        for axis in 0..2 {
+            let (a, b) = (2 * i as usize + axis, 2 * j as usize + axis);
+            upper.push((a as u32, b as u32, 2.0 * mu * value));
+        }
+    }
+    upper
+}
+
+/// The Newton direction's linear algebra: the pieces' factors and the seams' Woodbury
+/// coupling.
+struct JointSystem {
+    factors: Vec<SparseCholesky>,
+    /// Per seam term, the sparse column √(2wκ_j) ∇r_j as (piece, reduced row, value).
+    columns: Vec<Vec<(usize, usize, f64)>>,
+    /// Z = A⁻¹U per piece, column-major (reduced rows by seam terms).
+    z: Vec<Vec<f64>>,
+    capacitance: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>>,
+}
+
+impl JointSystem {
+    fn solve_blocks(&mut self, x: &mut [Vec<f64>], ncols: usize) -> Result<()> {
+        let solved: Vec<Result<()>> = crate::parallel::install(|| {
+            self.factors
+                .par_iter_mut()
+                .zip(x.par_iter_mut())
+                .map(|(f, x)| {
+                    if f.dim() == 0 {
+                        Ok(())
+                    } else {
+                        f.solve_in_place(x, ncols)
+                    }
+                })
+                .collect()
+        });
+        solved.into_iter().collect()
+    }
+
+    fn new(
+        factors: Vec<SparseCholesky>,
+        columns: Vec<Vec<(usize, usize, f64)>>,
+        dims: &[usize],
+    ) -> Result<JointSystem> {
+        let r = columns.len();
+        let mut z: Vec<Vec<f64>> = dims.iter().map(|&n| vec![0.0; n * r]).collect();
+        for (j, column) in columns.iter().enumerate() {
+            for &(p, i, value) in column {
+                z[p][j * dims[p] + i] += value;
+            }
+        }
+        let mut system = JointSystem {
+            factors,
+            columns,
+            z: Vec::new(),
+            capacitance: None,
+        };
+        if r > 0 {
+            system.solve_blocks(&mut z, r)?;
+            let mut s = DMatrix::<f64>::identity(r, r);
+            for a in 0..r {
+                for b in 0..r {
+                    let dot: f64 = system.columns[a]
+                        .iter()
+                        .map(|&(p, i, value)| value * z[p][b * dims[p] + i])
+                        .sum();
+                    s[(a, b)] += dot;
+                }
+            }
+            let s = (&s + s.transpose()) * 0.5;
+            system.capacitance = Some(nalgebra::Cholesky::new(s).ok_or_else(|| {
+                Error::solve_failed("the seams' capacitance matrix is not positive definite")
+            })?);
+        }
+        system.z = z;
+        Ok(system)
+    }
+
+    /// (A + U Uᵀ)⁻¹ `x`, in place.
+    fn solve(&mut self, x: &mut [Vec<f64>]) -> Result<()> {
+        self.solve_blocks(x, 1)?;
+        if let Some(c) = &self.capacitance {
+            let r = self.columns.len();
+            let mut t = DVector::from_iterator(
+                r,
+                self.columns
+                    .iter()
+                    .map(|col| col.iter().map(|&(p, i, v)| v * x[p][i]).sum::<f64>()),
+            );
+            c.solve_mut(&mut t);
+            for (p, x) in x.iter_mut().enumerate() {
+                let n = x.len();
+                for (j, &tj) in t.iter().enumerate() {
+                    let z = &self.z[p][j * n..(j + 1) * n];
+                    for (x, z) in x.iter_mut().zip(z) {
+                        *x -= z * tj;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// ∇E at `uv` in the pieces' reduced layouts; the systems must hold the local step at
+/// `uv`. Returns it with the seam residuals' gradients (for the Hessian).
+#[allow(clippy::type_complexity)]
+pub(super) fn gradient(
+    joint: &Joint,
+    terms: &[SeamTerm],
+    uv: &[Vec<[f64; 2]>],
+    systems: &[PieceSystem],
+) -> (Vec<Vec<f64>>, Vec<(f64, Vec<(usize, u32, [f64; 2])>)>) {
+    let mut g: Vec<Vec<f64>> = crate::parallel::install(|| {
+        systems
+            .par_iter()
+            .zip(joint.garment.pieces.par_iter())
+            .zip(uv.par_iter())
+            .map(|((s, p), uv)| piece_gradient(s, p.mesh.triangles(), uv))
+            .collect()
+    });
+    let w = joint.seam_weight;
+    let mut residuals = Vec::with_capacity(terms.len());
+    for term in terms {
+        let r = term.residual(systems, uv);
+        let dr = term.gradient(systems, uv);
+        let s = 2.0 * w * term.kappa * r;
+        for &(p, v, d) in &dr {
+            for axis in 0..2 {
+                if let Some(i) = row(&systems[p], v, axis) {
+                    g[p][i] += s * d[axis];
+                }
+            }
+        }
+        residuals.push((r, dr));
+    }
+    (g, residuals)
+}
+
+/// What the polish did.
+pub(super) struct Polish {
+    pub iterations: u32,
+}
+
+/// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
+/// hold, with objective `energy` and `flipped` faces), appending each accepted E to
+/// `history`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn polish(
+    joint: &Joint,
+    curvature: Curvature,
+    max_iterations: u32,
+    uv: &mut Vec<Vec<[f64; 2]>>,
+    systems: &mut [PieceSystem],
+    (energy, flipped): (&mut f64, &mut u32),
+    history: &mut Vec<f64>,
+) -> Result<Polish> {
+    let terms = seam_terms(joint.seams);
+    let mut mu = MU_START;
+    let mut iterations = 0;
+    while iterations < max_iterations {
+        let (g, residuals) = gradient(joint, &terms, uv, systems);
+        let direction = match newton_direction(joint, curvature, mu, &terms, uv, systems, &g, &residuals)
+        {
+            Ok(d) => d,
+            Err(_) if mu < MU_MAX => {
+                mu *= 10.0;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let slope: f64 = g
+            .iter()
+            .zip(&direction)
+            .map(|(g, d)| g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>())
+            .sum();
+        if !(slope < 0.0) {
+            break;
+        }
+        // Per piece, the uv motion of the full step.
+        let motion: Vec<Vec<[f64; 2]>> = systems
+            .iter()
+            .zip(&direction)
+            .map(|(s, d)| {
+                s.unknown
+                    .iter()
+                    .map(|&i| match i {
+                        u32::MAX => [0.0; 2],
+                        i => [d[2 * i as usize], d[2 * i as usize + 1]],
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut step: f64 = 1.0;
+        for ((piece, x), m) in joint.garment.pieces.iter().zip(uv.iter()).zip(&motion) {
+            let to: Vec<[f64; 2]> = x.iter().zip(m).map(|(a, d)| [a[0] + d[0], a[1] + d[1]]).collect();
+            step = step.min(STEP_FRACTION * faces_max_step(piece.mesh.triangles(), x, &to));
+        }
+        let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
+        let mut accepted = None;
+        for _ in 0..BACKTRACKS {
+            let candidate: Vec<Vec<[f64; 2]>> = uv
+                .iter()
+                .zip(&motion)
+                .map(|(x, m)| {
+                    x.iter()
+                        .zip(m)
+                        .map(|(a, d)| [a[0] + step * d[0], a[1] + step * d[1]])
+                        .collect()
+                })
+                .collect();
+            let (e, f) = joint.local_step(&candidate, systems);
+            if e <= *energy + ARMIJO * step * slope && f <= *flipped {
+                accepted = Some((candidate, e, f));
+                break;
+            }
+            for (s, y) in systems.iter_mut().zip(&saved) {
+                s.yarn.clone_from(y);
+            }
+            step *= 0.5;
+        }
+        match accepted {
+            Some((candidate, e, f)) => {
+                let decrease = *energy - e;
+                *uv = candidate;
+                (*energy, *flipped) = (e, f);
+                history.push(e);
+                iterations += 1;
+                mu = if step >= 1.0 { (mu * 0.25).max(MU_MIN) } else { mu };
+                if decrease <= MIN_DECREASE * e {
+                    break;
+                }
+            }
+            None => {
+                // Restore the systems' local step at the unchanged uv.
+                joint.local_step(uv, systems);
+                if mu >= MU_MAX {
+                    break;
+                }
+                mu *= 10.0;
+            }
+        }
+    }
+    Ok(Polish { iterations })
+}
+
+/// −H⁻¹ ∇E for the model Hessian with damping `mu`, in the reduced layouts.
+#[allow(clippy::too_many_arguments)]
+fn newton_direction(
+    joint: &Joint,
+    curvature: Curvature,
+    mu: f64,
+    terms: &[SeamTerm],
+    uv: &[Vec<[f64; 2]>],
+    systems: &[PieceSystem],
+    g: &[Vec<f64>],
+    residuals: &[(f64, Vec<(usize, u32, [f64; 2])>)],
+) -> Result<Vec<Vec<f64>>> {
+    let w = joint.seam_weight;
+    // The seams' second-order edges that keep the blocks positive semi-definite.
+    let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); systems.len()];
+    for (term, (r, _)) in terms.iter().zip(residuals) {
+        for &(p, e, sign) in &term.edges {
+            let c = 2.0 * w * term.kappa * r * sign;
+            if c > 0.0 {
+                seam_edges[p].push((e, c));
+            }
+        }
+    }
+    let range = joint.range;
+    let factors: Vec<Result<SparseCholesky>> = crate::parallel::install(|| {
+        systems
+            .par_iter()
+            .zip(joint.garment.pieces.par_iter())
+            .zip(uv.par_iter())
+            .zip(seam_edges.par_iter())
+            .map(|(((s, p), uv), edges)| {
+                let upper = piece_hessian(s, p.mesh.triangles(), uv, (range, curvature, mu), edges);
+                SparseCholesky::factor(s.rhs.len(), upper, terms.len().max(1))
+            })
+            .collect()
+    });
+    let factors = factors.into_iter().collect::<Result<Vec<_>>>()?;
+    let columns: Vec<Vec<(usize, usize, f64)>> = terms
+        .iter()
+        .zip(residuals)
+        .map(|(term, (_, dr))| {
+            let s = (2.0 * w * term.kappa).sqrt();
+            let mut col = Vec::with_capacity(2 * dr.len());
+            for &(p, v, d) in dr {
+                for axis in 0..2 {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        col.push((p, i, s * d[axis]));
+                    }
+                }
+            }
+            col
+        })
+        .collect();
+    let dims: Vec<usize> = systems.iter().map(|s| s.rhs.len()).collect();
+    let mut system = JointSystem::new(factors, columns, &dims)?;
+    let mut x: Vec<Vec<f64>> = g.iter().map(|g| g.iter().map(|v| -v).collect()).collect();
+    system.solve(&mut x)?;
+    if x.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Error::solve_failed("the joint Newton step is not finite"));
+    }
+    Ok(x)
+}
