@@ -390,7 +390,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     if options.newton_iterations > 0 && options.solver.method == Method::Chebyshev {
         let polish = newton::polish(
             &joint,
-            if std::env::var_os("WEFT_GN_TMP").is_some() { Curvature::GaussNewton } else { Curvature::Exact },
+            Curvature::Exact,
             options.newton_iterations,
             &mut uv,
             &mut systems,

@@ -85,7 +85,12 @@ pub(super) fn seam_terms(seams: &SeamEdges) -> Vec<SeamTerm> {
 }
 
 /// The uv vector of edge `slot` of `piece`'s system.
-fn edge_vector(systems: &[PieceSystem], uv: &[Vec<[f64; 2]>], piece: usize, slot: usize) -> [f64; 2] {
+fn edge_vector(
+    systems: &[PieceSystem],
+    uv: &[Vec<[f64; 2]>],
+    piece: usize,
+    slot: usize,
+) -> [f64; 2] {
     let [p, q] = systems[piece].edges[slot];
     let (a, b) = (uv[piece][p as usize], uv[piece][q as usize]);
     [b[0] - a[0], b[1] - a[1]]
@@ -290,10 +295,24 @@ impl JointSystem {
         dims: &[usize],
     ) -> Result<JointSystem> {
         let r = columns.len();
-        let mut z: Vec<Vec<f64>> = dims.iter().map(|&n| vec![0.0; n * r]).collect();
+        // Per piece, the seam terms touching it: only those columns of Z are non-zero.
+        let mut touching: Vec<Vec<usize>> = vec![Vec::new(); dims.len()];
+        for (j, column) in columns.iter().enumerate() {
+            for &(p, _, _) in column {
+                if touching[p].last() != Some(&j) {
+                    touching[p].push(j);
+                }
+            }
+        }
+        let mut local: Vec<Vec<f64>> = dims
+            .iter()
+            .zip(&touching)
+            .map(|(&n, t)| vec![0.0; n * t.len()])
+            .collect();
         for (j, column) in columns.iter().enumerate() {
             for &(p, i, value) in column {
-                z[p][j * dims[p] + i] += value;
+                let k = touching[p].binary_search(&j).expect("a touching term");
+                local[p][k * dims[p] + i] += value;
             }
         }
         let mut system = JointSystem {
@@ -302,8 +321,27 @@ impl JointSystem {
             z: Vec::new(),
             capacitance: None,
         };
+        let mut z: Vec<Vec<f64>> = dims.iter().map(|&n| vec![0.0; n * r]).collect();
         if r > 0 {
-            system.solve_blocks(&mut z, r)?;
+            let solved: Vec<Result<()>> = crate::parallel::install(|| {
+                system
+                    .factors
+                    .par_iter_mut()
+                    .zip(local.par_iter_mut())
+                    .zip(touching.par_iter())
+                    .map(|((f, x), t)| match t.len() {
+                        0 => Ok(()),
+                        k => f.solve_in_place(x, k),
+                    })
+                    .collect()
+            });
+            solved.into_iter().collect::<Result<()>>()?;
+            for p in 0..dims.len() {
+                let n = dims[p];
+                for (k, &j) in touching[p].iter().enumerate() {
+                    z[p][j * n..(j + 1) * n].copy_from_slice(&local[p][k * n..(k + 1) * n]);
+                }
+            }
             let mut s = DMatrix::<f64>::identity(r, r);
             for a in 0..r {
                 for b in 0..r {
@@ -407,15 +445,15 @@ pub(super) fn polish(
     let mut iterations = 0;
     while iterations < max_iterations {
         let (g, residuals) = gradient(joint, &terms, uv, systems);
-        let direction = match newton_direction(joint, curvature, mu, &terms, uv, systems, &g, &residuals)
-        {
-            Ok(d) => d,
-            Err(_) if mu < MU_MAX => {
-                mu *= 10.0;
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
+        let direction =
+            match newton_direction(joint, curvature, mu, &terms, uv, systems, &g, &residuals) {
+                Ok(d) => d,
+                Err(_) if mu < MU_MAX => {
+                    mu *= 10.0;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
         let slope: f64 = g
             .iter()
             .zip(&direction)
@@ -438,11 +476,16 @@ pub(super) fn polish(
                     .collect()
             })
             .collect();
-        let mut step: f64 = 1.0;
+        let mut bound = f64::INFINITY;
         for ((piece, x), m) in joint.garment.pieces.iter().zip(uv.iter()).zip(&motion) {
-            let to: Vec<[f64; 2]> = x.iter().zip(m).map(|(a, d)| [a[0] + d[0], a[1] + d[1]]).collect();
-            step = step.min(STEP_FRACTION * faces_max_step(piece.mesh.triangles(), x, &to));
+            let to: Vec<[f64; 2]> = x
+                .iter()
+                .zip(m)
+                .map(|(a, d)| [a[0] + d[0], a[1] + d[1]])
+                .collect();
+            bound = bound.min(STEP_FRACTION * faces_max_step(piece.mesh.triangles(), x, &to));
         }
+        let mut step = bound.min(1.0);
         let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
         let mut accepted = None;
         for _ in 0..BACKTRACKS {
@@ -466,6 +509,37 @@ pub(super) fn polish(
             }
             step *= 0.5;
         }
+        if let (Some(best), true) = (&mut accepted, step >= 1.0) {
+            // The full step passed: try longer ones along the same direction while E keeps
+            // falling (the model's curvature overestimates the clamped directions').
+            let mut longer = 2.0 * step;
+            while longer <= bound {
+                let best_yarn: Vec<Vec<YarnAngle>> =
+                    systems.iter().map(|s| s.yarn.clone()).collect();
+                let candidate: Vec<Vec<[f64; 2]>> = uv
+                    .iter()
+                    .zip(&motion)
+                    .map(|(x, m)| {
+                        x.iter()
+                            .zip(m)
+                            .map(|(a, d)| [a[0] + longer * d[0], a[1] + longer * d[1]])
+                            .collect()
+                    })
+                    .collect();
+                let (e, f) = joint.local_step(&candidate, systems);
+                if e < best.1 && f <= *flipped {
+                    *best = (candidate, e, f);
+                    step = longer;
+                    longer *= 2.0;
+                } else {
+                    for (s, y) in systems.iter_mut().zip(&best_yarn) {
+                        s.yarn.clone_from(y);
+                    }
+                    joint.local_step(&best.0, systems);
+                    break;
+                }
+            }
+        }
         match accepted {
             Some((candidate, e, f)) => {
                 let decrease = *energy - e;
@@ -473,7 +547,11 @@ pub(super) fn polish(
                 (*energy, *flipped) = (e, f);
                 history.push(e);
                 iterations += 1;
-                mu = if step >= 1.0 { (mu * 0.25).max(MU_MIN) } else { mu };
+                mu = if step >= 1.0 {
+                    (mu * 0.25).max(MU_MIN)
+                } else {
+                    mu
+                };
                 if decrease <= MIN_DECREASE * e {
                     break;
                 }
@@ -514,16 +592,25 @@ fn newton_direction(
             }
         }
     }
+    // Per piece, how many seam terms touch it: the columns of its Woodbury solve.
+    let mut touch_count = vec![0usize; systems.len()];
+    for term in terms {
+        let mut pieces: Vec<usize> = term.edges.iter().map(|e| e.0).collect();
+        pieces.dedup();
+        pieces.sort_unstable();
+        pieces.dedup();
+        pieces.iter().for_each(|&p| touch_count[p] += 1);
+    }
     let range = joint.range;
     let factors: Vec<Result<SparseCholesky>> = crate::parallel::install(|| {
         systems
             .par_iter()
             .zip(joint.garment.pieces.par_iter())
             .zip(uv.par_iter())
-            .zip(seam_edges.par_iter())
-            .map(|(((s, p), uv), edges)| {
+            .zip(seam_edges.par_iter().zip(touch_count.par_iter()))
+            .map(|(((s, p), uv), (edges, &touching))| {
                 let upper = piece_hessian(s, p.mesh.triangles(), uv, (range, curvature, mu), edges);
-                SparseCholesky::factor(s.rhs.len(), upper, terms.len().max(1))
+                SparseCholesky::factor(s.rhs.len(), upper, touching.max(1))
             })
             .collect()
     });
@@ -552,4 +639,221 @@ fn newton_direction(
         return Err(Error::solve_failed("the joint Newton step is not finite"));
     }
     Ok(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{piece_weights, Joint, PieceSystem, SeamEdges};
+    use super::*;
+    use crate::constraints::Constraints;
+    use crate::flatten::{Solver, SolverOptions};
+    use crate::garment::Garment;
+    use crate::generate;
+
+    /// A small bodice (both seams sewn, grain y), its separate flattenings, and the joint
+    /// parts `solve` builds from them; `match_points` sews the first seam point to point.
+    fn small_bodice(match_points: bool) -> (Garment, Vec<Vec<[f64; 2]>>, SeamEdges, Vec<f64>) {
+        let (nx, ny) = (4, 6);
+        let [front, back] = generate::bodice_tube(nx, ny);
+        let mut g = Garment::new();
+        let grain = crate::constraints::Grain {
+            direction: [0.0, 1.0, 0.0],
+            at_vertex: None,
+        };
+        g.add_piece("front", front, Some(grain));
+        g.add_piece("back", back, Some(grain));
+        let column =
+            |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
+        g.add_seam((0, &column(nx)), (1, &column(0)), match_points);
+        g.add_seam((1, &column(nx)), (0, &column(0)), false);
+        let mut uv = Vec::new();
+        let mut errors = Vec::new();
+        for p in &g.pieces {
+            let mut c = Constraints::new();
+            c.set_grain([0.0, 1.0, 0.0], None);
+            let mut s = Solver::new(&p.mesh, &c, &SolverOptions::default()).unwrap();
+            s.flatten().unwrap();
+            uv.push(s.uv().to_vec());
+            errors.push(s.error());
+        }
+        let seams = SeamEdges::new(&g);
+        let weights = piece_weights(&errors, true, 4.0);
+        (g, uv, seams, weights)
+    }
+
+    fn systems_of(g: &Garment, seams: &SeamEdges, weights: &[f64]) -> Vec<PieceSystem> {
+        // The grain line of a fresh solver of each piece (the one `solve` keeps).
+        g.pieces
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let mut c = Constraints::new();
+                c.set_grain([0.0, 1.0, 0.0], None);
+                let s = Solver::new(&p.mesh, &c, &SolverOptions::default()).unwrap();
+                PieceSystem::new(
+                    &p.mesh,
+                    seams.edges_of(k),
+                    weights[k],
+                    1000.0,
+                    s.grain_line(),
+                )
+                .unwrap()
+            })
+            .collect()
+    }
+
+    fn joint<'a>(g: &'a Garment, seams: &'a SeamEdges, weights: &'a [f64]) -> Joint<'a> {
+        let options = SolverOptions::default();
+        Joint {
+            garment: g,
+            seams,
+            piece_weight: weights,
+            seam_weight: 1000.0,
+            method: options.method,
+            range: options.yarn_angle_range(),
+        }
+    }
+
+    /// A state off the separate flattenings, so that the seams pull (a smooth bend of
+    /// each piece that changes its seam lengths).
+    fn perturbed(uv: &[Vec<[f64; 2]>]) -> Vec<Vec<[f64; 2]>> {
+        uv.iter()
+            .enumerate()
+            .map(|(k, uv)| {
+                let s = 0.02 * (k as f64 + 1.0);
+                uv.iter()
+                    .map(|w| [w[0] * (1.0 + s * w[1]), w[1] + s * w[0] * w[0]])
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// ∇E against central differences of E (the local step's objective: faces with their
+    /// exact projections, the grain line, the eliminated seam targets), for whole-length
+    /// and point-matched seams.
+    #[test]
+    fn gradient_matches_finite_differences_of_the_joint_objective() {
+        for match_points in [false, true] {
+            let (g, uv, seams, weights) = small_bodice(match_points);
+            let mut systems = systems_of(&g, &seams, &weights);
+            let joint = joint(&g, &seams, &weights);
+            let terms = seam_terms(&seams);
+            let uv = perturbed(&uv);
+            let (e0, _) = joint.local_step(&uv, &mut systems);
+            let (grad, _) = gradient(&joint, &terms, &uv, &systems);
+            let scale = grad.iter().flatten().fold(0.0f64, |a, g| a.max(g.abs()));
+            assert!(scale > 1e-3 * e0.max(1e-12), "a real test: {scale} {e0}");
+            let h = 1e-6;
+            let mut worst = 0.0f64;
+            for p in 0..2 {
+                for (v, &i) in systems[p].unknown.clone().iter().enumerate().step_by(3) {
+                    if i == u32::MAX {
+                        continue;
+                    }
+                    for axis in 0..2 {
+                        let mut at = |delta: f64| {
+                            let mut x = uv.clone();
+                            x[p][v][axis] += delta;
+                            joint.local_step(&x, &mut systems).0
+                        };
+                        let fd = (at(h) - at(-h)) / (2.0 * h);
+                        worst = worst.max((fd - grad[p][2 * i as usize + axis]).abs());
+                    }
+                }
+            }
+            // Central differences err by O(h²)·E''' plus the rounding of E over h.
+            assert!(
+                worst <= 1e-6 * scale,
+                "match_points {match_points}: {worst} of {scale}"
+            );
+        }
+    }
+
+    /// The seams' Gauss–Newton coupling applied by Woodbury solves the full system: for a
+    /// right-hand side r, the direction d satisfies (A + Σ 2wκ gᵀg) d = r, checked by
+    /// applying the blocks and the rank-one terms explicitly.
+    #[test]
+    fn woodbury_step_solves_the_coupled_system() {
+        let (g, uv, seams, weights) = small_bodice(false);
+        let mut systems = systems_of(&g, &seams, &weights);
+        let joint = joint(&g, &seams, &weights);
+        let terms = seam_terms(&seams);
+        let uv = perturbed(&uv);
+        joint.local_step(&uv, &mut systems);
+        let (grad, residuals) = gradient(&joint, &terms, &uv, &systems);
+        let mu = 1e-3;
+        let d = newton_direction(
+            &joint,
+            Curvature::Exact,
+            mu,
+            &terms,
+            &uv,
+            &systems,
+            &grad,
+            &residuals,
+        )
+        .unwrap();
+        // H d, block by block (the same seam second-order edges as the step uses) ...
+        let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 2];
+        for (term, (r, _)) in terms.iter().zip(&residuals) {
+            for &(p, e, sign) in &term.edges {
+                let c = 2000.0 * term.kappa * r * sign;
+                if c > 0.0 {
+                    seam_edges[p].push((e, c));
+                }
+            }
+        }
+        let mut hd: Vec<Vec<f64>> = Vec::new();
+        for p in 0..2 {
+            let upper = piece_hessian(
+                &systems[p],
+                g.pieces[p].mesh.triangles(),
+                &uv[p],
+                (joint.range, Curvature::Exact, mu),
+                &seam_edges[p],
+            );
+            let mut y = vec![0.0; d[p].len()];
+            for (i, j, v) in upper {
+                let (i, j) = (i as usize, j as usize);
+                y[i] += v * d[p][j];
+                if i != j {
+                    y[j] += v * d[p][i];
+                }
+            }
+            hd.push(y);
+        }
+        // ... plus the rank-one seam terms across the pieces.
+        let mut coupled = 0.0f64;
+        for (term, (_, dr)) in terms.iter().zip(&residuals) {
+            let c = 2000.0 * term.kappa;
+            let mut dot = 0.0;
+            for &(p, v, gr) in dr {
+                for axis in 0..2 {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        dot += gr[axis] * d[p][i];
+                    }
+                }
+            }
+            coupled = coupled.max((c * dot).abs());
+            for &(p, v, gr) in dr {
+                for axis in 0..2 {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        hd[p][i] += c * dot * gr[axis];
+                    }
+                }
+            }
+        }
+        let scale = grad.iter().flatten().fold(0.0f64, |a, g| a.max(g.abs()));
+        assert!(
+            coupled > 1e-3 * scale,
+            "the seams couple: {coupled} of {scale}"
+        );
+        let worst = hd
+            .iter()
+            .flatten()
+            .zip(grad.iter().flatten())
+            .fold(0.0f64, |a, (hd, g)| a.max((hd + g).abs()));
+        // A direct solve's backward error: a few hundred ulps of the matrix times d.
+        assert!(worst <= 1e-9 * scale, "{worst} of {scale}");
+    }
 }

@@ -1,0 +1,53 @@
+//! Times the joint phases of the 10 pieces × 20k faces garment of the `garment_benchmark`
+//! test (tube panels 50 × 200, grain y), once per given `newton_iterations` value:
+//!
+//! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS...]
+//!
+//! Prints per run the local–global iterations, the Newton steps, the seconds of the
+//! separate and joint phases, the final E and the seam mismatch.
+
+use std::f64::consts::PI;
+use weft::constraints::Grain;
+use weft::garment::{Garment, GarmentOptions};
+use weft::generate;
+
+fn main() {
+    let counts: Vec<u32> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("NEWTON_ITERATIONS"))
+        .collect();
+    let cuts: Vec<f64> = (0..10).map(|k| -PI + 0.2 * PI * k as f64).collect();
+    let (nx, ny) = (50, 200);
+    let mut g = Garment::new();
+    for (k, mesh) in generate::tube_panels(&cuts, nx, ny, true)
+        .into_iter()
+        .enumerate()
+    {
+        let grain = Grain {
+            direction: [0.0, 1.0, 0.0],
+            at_vertex: None,
+        };
+        g.add_piece(&format!("p{k}"), mesh, Some(grain));
+    }
+    let col = |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
+    for k in 0..10 {
+        g.add_seam((k, &col(nx)), ((k + 1) % 10, &col(0)), false);
+    }
+    for newton_iterations in counts {
+        let options = GarmentOptions {
+            newton_iterations,
+            ..GarmentOptions::default()
+        };
+        let s = g.solve(&options).expect("solve");
+        let h = &s.objective_history;
+        println!(
+            "newton {newton_iterations}: {} + {} iterations, separate {:.3}s, joint {:.3}s, E {:.6e}, mismatch {:.2e}",
+            s.iterations,
+            s.newton_iterations,
+            s.seconds_separate,
+            s.seconds_joint,
+            h[h.len() - 1],
+            s.max_seam_mismatch
+        );
+    }
+}
