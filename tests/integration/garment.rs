@@ -182,6 +182,62 @@ fn bodice_each_piece_within_three_times_its_own_error() {
     }
 }
 
+/// The bodice target under the default options plus the joint Newton polish
+/// (`newton_iterations`): each piece within 3× its own separate error with no floor, seams
+/// within 0.1 %, warp within 1°, E non-increasing. Measured (bound 4, 129 local–global
+/// iterations): 60 Newton steps front 0.78×, back 2.11× (30 steps: 3.13×, 50: 2.69×,
+/// 100: 1.40×; see docs/notes/2026-12-24-garment-newton.md).
+#[test]
+fn bodice_each_piece_within_three_times_its_own_error_with_newton() {
+    let g = bodice();
+    let options = GarmentOptions {
+        newton_iterations: 60,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert!(s.newton_iterations > 0 && s.newton_iterations <= 60);
+    assert!(separate_mismatch(&s, &g) > 0.01, "a real test");
+    for seam in &s.seams {
+        assert!(seam.relative_difference <= 1e-3, "{seam:?}");
+    }
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        println!("{}: ratio {ratio:.3}, warp {angle:.4}°", p.name);
+        assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
+        assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
+        assert_eq!(p.error.flipped, 0, "{}", p.name);
+    }
+    let h = &s.objective_history;
+    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
+    for k in 1..h.len() {
+        assert!(h[k] <= h[k - 1], "objective rose at {k}");
+    }
+}
+
+/// The sleeve with the Newton polish: within 3× its own error with no floor (measured
+/// 1.10× after 28 steps, where a step's decrease falls below the 1e-12 stop; 1.83×
+/// without the polish).
+#[test]
+fn sleeve_within_three_times_its_own_error_with_newton() {
+    let mut g = Garment::new();
+    g.add_piece("sleeve", generate::sleeve_tube(NX, NY), grain());
+    g.add_seam((0, &column(0)), (0, &column(NX)), false);
+    let options = GarmentOptions {
+        newton_iterations: 100,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    assert!(s.newton_iterations > 0);
+    assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
+    let p = &s.pieces[0];
+    let ratio = p.error.error_avg / p.separate_error.error_avg;
+    let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+    assert!(ratio <= 3.0, "error ratio {ratio}");
+    assert!(angle.abs() <= 1.0, "warp {angle}°");
+    assert_eq!(p.error.flipped, 0);
+}
+
 /// The bordered global step (`seam_split`: each seam's common length a variable of the
 /// global step, condensed onto the few lengths): seams within 0.1 %, warp within 1°, a
 /// non-increasing objective (each step an exact block minimiser) and a result independent
@@ -356,13 +412,26 @@ fn results_do_not_depend_on_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| bodice().solve(&GarmentOptions::default()).expect("solve"))
+        let newton = GarmentOptions {
+            newton_iterations: 10,
+            ..GarmentOptions::default()
+        };
+        pool.install(|| {
+            let g = bodice();
+            (
+                g.solve(&GarmentOptions::default()).expect("solve"),
+                g.solve(&newton).expect("solve with newton"),
+            )
+        })
     };
     let (one, two) = (run(1), run(2));
-    for (a, b) in one.pieces.iter().zip(&two.pieces) {
-        assert_eq!(a.uv, b.uv, "{}", a.name);
+    for (one, two) in [(&one.0, &two.0), (&one.1, &two.1)] {
+        for (a, b) in one.pieces.iter().zip(&two.pieces) {
+            assert_eq!(a.uv, b.uv, "{}", a.name);
+        }
+        assert_eq!(one.objective_history, two.objective_history);
     }
-    assert_eq!(one.objective_history, two.objective_history);
+    assert_eq!(one.1.newton_iterations, 10);
 }
 
 /// A bodice garment file with `seams` (JSON text of the seams array) and its error.
