@@ -233,6 +233,10 @@ fn sleeve_within_three_times_its_own_error_with_newton() {
     let p = &s.pieces[0];
     let ratio = p.error.error_avg / p.separate_error.error_avg;
     let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+    println!(
+        "sleeve: {} + {} iterations, ratio {ratio:.3}",
+        s.iterations, s.newton_iterations
+    );
     assert!(ratio <= 3.0, "error ratio {ratio}");
     assert!(angle.abs() <= 1.0, "warp {angle}°");
     assert_eq!(p.error.flipped, 0);

@@ -109,11 +109,7 @@ impl SeamTerm {
     }
 
     /// ∇r_j as (piece, vertex, [∂/∂u, ∂/∂v]) entries, two per edge.
-    pub(super) fn gradient(
-        &self,
-        systems: &[PieceSystem],
-        uv: &[Vec<[f64; 2]>],
-    ) -> Vec<(usize, u32, [f64; 2])> {
+    pub(super) fn gradient(&self, systems: &[PieceSystem], uv: &[Vec<[f64; 2]>]) -> SeamGradient {
         let mut out = Vec::with_capacity(2 * self.edges.len());
         for &(p, e, sign) in &self.edges {
             let v = edge_vector(systems, uv, p, e);
@@ -138,15 +134,21 @@ fn row(system: &PieceSystem, vertex: u32, axis: usize) -> Option<usize> {
     }
 }
 
-/// The yarn angle α of a face's (cos α, sin α), or the unsheared net where it is not set.
-fn yarn_alpha(y: &YarnAngle) -> f64 {
+/// The yarn angle α of a face's (cos α, sin α) and the curvature form to use there: where
+/// the local step has given the face no projection (α unset or outside (0, π)), the
+/// unsheared net with the Gauss–Newton form, which needs only the target set's tangent
+/// plane and not the residual against a projection.
+fn yarn_alpha(y: &YarnAngle, curvature: Curvature) -> (f64, Curvature) {
     let a = y[1].atan2(y[0]);
     if a.is_finite() && a > 0.0 && a < std::f64::consts::PI {
-        a
+        (a, curvature)
     } else {
-        std::f64::consts::FRAC_PI_2
+        (std::f64::consts::FRAC_PI_2, Curvature::GaussNewton)
     }
 }
+
+/// A seam residual's gradient: (piece, vertex, [∂/∂u, ∂/∂v]) entries.
+type SeamGradient = Vec<(usize, u32, [f64; 2])>;
 
 /// One piece's half of ∇E (faces and grain line; the seams are added by the caller), in
 /// the reduced layout. The face targets must be the local step's at `uv`.
@@ -202,7 +204,8 @@ fn piece_hessian(
     };
     for (t, tri) in triangles.iter().enumerate() {
         let b = system.geometry.jacobian(t, tri, uv);
-        let h = distance_hessian(&b, yarn_alpha(&system.yarn[t]), range, curvature);
+        let (alpha, form) = yarn_alpha(&system.yarn[t], curvature);
+        let h = distance_hessian(&b, alpha, range, form);
         let s = system.faces * system.geometry.area[t];
         let gr = &system.geometry.grad[t];
         for k in 0..3 {
@@ -389,13 +392,12 @@ impl JointSystem {
 
 /// ∇E at `uv` in the pieces' reduced layouts; the systems must hold the local step at
 /// `uv`. Returns it with the seam residuals' gradients (for the Hessian).
-#[allow(clippy::type_complexity)]
 pub(super) fn gradient(
     joint: &Joint,
     terms: &[SeamTerm],
     uv: &[Vec<[f64; 2]>],
     systems: &[PieceSystem],
-) -> (Vec<Vec<f64>>, Vec<(f64, Vec<(usize, u32, [f64; 2])>)>) {
+) -> (Vec<Vec<f64>>, Vec<(f64, SeamGradient)>) {
     let mut g: Vec<Vec<f64>> = crate::parallel::install(|| {
         systems
             .par_iter()
@@ -411,9 +413,9 @@ pub(super) fn gradient(
         let dr = term.gradient(systems, uv);
         let s = 2.0 * w * term.kappa * r;
         for &(p, v, d) in &dr {
-            for axis in 0..2 {
+            for (axis, d) in d.iter().enumerate() {
                 if let Some(i) = row(&systems[p], v, axis) {
-                    g[p][i] += s * d[axis];
+                    g[p][i] += s * d;
                 }
             }
         }
@@ -459,7 +461,7 @@ pub(super) fn polish(
             .zip(&direction)
             .map(|(g, d)| g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>())
             .sum();
-        if !(slope < 0.0) {
+        if slope.is_nan() || slope >= 0.0 {
             break;
         }
         // Per piece, the uv motion of the full step.
@@ -579,7 +581,7 @@ fn newton_direction(
     uv: &[Vec<[f64; 2]>],
     systems: &[PieceSystem],
     g: &[Vec<f64>],
-    residuals: &[(f64, Vec<(usize, u32, [f64; 2])>)],
+    residuals: &[(f64, SeamGradient)],
 ) -> Result<Vec<Vec<f64>>> {
     let w = joint.seam_weight;
     // The seams' second-order edges that keep the blocks positive semi-definite.
@@ -622,9 +624,9 @@ fn newton_direction(
             let s = (2.0 * w * term.kappa).sqrt();
             let mut col = Vec::with_capacity(2 * dr.len());
             for &(p, v, d) in dr {
-                for axis in 0..2 {
+                for (axis, d) in d.iter().enumerate() {
                     if let Some(i) = row(&systems[p], v, axis) {
-                        col.push((p, i, s * d[axis]));
+                        col.push((p, i, s * d));
                     }
                 }
             }
@@ -828,17 +830,17 @@ mod tests {
             let c = 2000.0 * term.kappa;
             let mut dot = 0.0;
             for &(p, v, gr) in dr {
-                for axis in 0..2 {
+                for (axis, gr) in gr.iter().enumerate() {
                     if let Some(i) = row(&systems[p], v, axis) {
-                        dot += gr[axis] * d[p][i];
+                        dot += gr * d[p][i];
                     }
                 }
             }
             coupled = coupled.max((c * dot).abs());
             for &(p, v, gr) in dr {
-                for axis in 0..2 {
+                for (axis, gr) in gr.iter().enumerate() {
                     if let Some(i) = row(&systems[p], v, axis) {
-                        hd[p][i] += c * dot * gr[axis];
+                        hd[p][i] += c * dot * gr;
                     }
                 }
             }
