@@ -763,9 +763,10 @@ mod tests {
                     }
                 }
             }
-            // Central differences err by O(h²)·E''' plus the rounding of E over h.
+            // Central differences err by O(h²)·E''' plus the rounding of E over h (measured
+            // 2e-10 of the largest entry).
             assert!(
-                worst <= 1e-6 * scale,
+                worst <= 1e-8 * scale,
                 "match_points {match_points}: {worst} of {scale}"
             );
         }
@@ -855,7 +856,8 @@ mod tests {
             .flatten()
             .zip(grad.iter().flatten())
             .fold(0.0f64, |a, (hd, g)| a.max((hd + g).abs()));
-        // A direct solve's backward error: a few hundred ulps of the matrix times d.
-        assert!(worst <= 1e-9 * scale, "{worst} of {scale}");
+        // A direct solve's backward error: a few hundred ulps of the matrix times d (measured
+        // 2e-13 of the largest entry).
+        assert!(worst <= 1e-11 * scale, "{worst} of {scale}");
     }
 }
