@@ -4,7 +4,8 @@
 //! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS...]
 //!
 //! Prints per run the local–global iterations, the Newton steps, the seconds of the
-//! separate and joint phases, the final E and the seam mismatch.
+//! separate and joint phases, the final E and the seam mismatch, then each piece's joint
+//! error_avg over its reference max(e_p, e_max / max_balance) and over its own e_p.
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -49,5 +50,27 @@ fn main() {
             h[h.len() - 1],
             s.max_seam_mismatch
         );
+        // Each piece's joint error against the balance's floor of its separate one,
+        // max(e_p, e_max / max_balance).
+        let e_max = s
+            .pieces
+            .iter()
+            .map(|p| p.separate_error.error_avg)
+            .fold(0.0, f64::max);
+        let ratios: Vec<String> = s
+            .pieces
+            .iter()
+            .map(|p| {
+                let floor = p.separate_error.error_avg.max(e_max / options.max_balance);
+                format!("{:.2}", p.error.error_avg / floor)
+            })
+            .collect();
+        println!("  piece error / reference: {}", ratios.join(" "));
+        let own: Vec<String> = s
+            .pieces
+            .iter()
+            .map(|p| format!("{:.2}", p.error.error_avg / p.separate_error.error_avg))
+            .collect();
+        println!("  piece error / its own separate error: {}", own.join(" "));
     }
 }

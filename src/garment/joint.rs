@@ -113,12 +113,31 @@ pub struct GarmentOptions {
     /// Levenberg–Marquardt step on all pieces at once with the projected-Newton Hessian of
     /// the faces and the seams' rank-one coupling (see `joint::newton`), which moves the
     /// pieces' in-plane bending and the seams together where local–global steps creep.
-    /// It stops earlier once a step lowers E by less than a 1e-12 fraction.
+    /// It runs only while some piece is off its quality (see `piece_error_ratio`) and
+    /// stops earlier once a step lowers E by less than a 1e-12 fraction: this is a cap.
     pub newton_iterations: u32,
+    /// The quality the Newton polish works towards (default [`PIECE_ERROR_RATIO`]; a
+    /// finite number ≥ 0, 0 = polish to the other stops): the joint phase asks for matched
+    /// seams with every piece close to its own separate quality, so the polish runs while
+    /// some piece's joint error_avg exceeds this factor of its reference
+    /// max(e_p, e_max / max_balance) — the balance's own floor, so that a piece that is
+    /// nearly exact on its own is judged as the balance weighs it — and stops once every
+    /// piece is within it.
+    pub piece_error_ratio: f64,
 }
 
-/// The default of [`GarmentOptions::newton_iterations`].
-pub const NEWTON_ITERATIONS: u32 = 0;
+/// The default of [`GarmentOptions::newton_iterations`]: a cap, reached only by a polish
+/// that keeps some piece over [`GarmentOptions::piece_error_ratio`].
+pub const NEWTON_ITERATIONS: u32 = 100;
+
+/// The default of [`GarmentOptions::piece_error_ratio`]: below the 3× of its own error a
+/// piece may reach in the joint solve, with margin.
+pub const PIECE_ERROR_RATIO: f64 = 2.0;
+
+/// The reference error of a piece for [`GarmentOptions::piece_error_ratio`] is at least
+/// this fraction of the worst piece's separate error: a piece exact to rounding on its own
+/// is not held to a multiple of its rounding error.
+pub const EXACT_PIECE: f64 = 1e-3;
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
@@ -153,6 +172,7 @@ impl Default for GarmentOptions {
             lbfgs_history: 0,
             seam_split: false,
             newton_iterations: NEWTON_ITERATIONS,
+            piece_error_ratio: PIECE_ERROR_RATIO,
         }
     }
 }
@@ -182,6 +202,12 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "newton_iterations must be at most 10000, got {}",
                 self.newton_iterations
+            )));
+        }
+        if !(self.piece_error_ratio.is_finite() && self.piece_error_ratio >= 0.0) {
+            return Err(Error::invalid_argument(format!(
+                "piece_error_ratio must be a finite number >= 0, got {}",
+                self.piece_error_ratio
             )));
         }
         if self.lbfgs_history > 50 {
@@ -388,10 +414,18 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     }
     let mut newton_iterations = 0;
     if options.newton_iterations > 0 && options.solver.method == Method::Chebyshev {
+        let largest = separate_error
+            .iter()
+            .map(|e| e.error_avg)
+            .fold(0.0, f64::max);
+        let allowed: Vec<f64> = separate_error
+            .iter()
+            .map(|e| options.piece_error_ratio * e.error_avg.max(largest * EXACT_PIECE))
+            .collect();
         let polish = newton::polish(
             &joint,
             Curvature::Exact,
-            options.newton_iterations,
+            (options.newton_iterations, &allowed),
             &mut uv,
             &mut systems,
             (&mut energy, &mut flipped),

@@ -125,22 +125,35 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
     }
 }
 
-/// The defaults: seams within 0.1 %, warp within 1°, and each piece's error bounded
-/// against max(its own, a quarter of the worst piece's). The default stop ends the joint
-/// phase long before its optimum (the test below asserts the 3× there), near a
-/// state that keeps the bodice's mirror symmetry (both side seams one length) where the
-/// optimum breaks it (docs/notes/2026-12-24-garment-split.md), with the front at 3.0× its
-/// own; the bound 3.3 guards that level against regressions with a
-/// tenth of margin for the last-bit changes of the path an accelerated run takes.
+/// The bodice target under the defaults: seams within 0.1 %, warp within 1°, no
+/// flips, E non-increasing, and each piece within 3× its own separate error with no floor.
+/// The local–global phase stops near a state that keeps the bodice's mirror symmetry
+/// (front 2.79×, back 13.3× its own), where the optimum breaks it
+/// (docs/notes/2026-12-24-garment-split.md); the Newton polish then runs until every piece
+/// is within `piece_error_ratio` (2) of its own error, so that bound holds exactly when the
+/// polish stopped on it before its cap (measured 48 steps: front 1.99×, back 2.00×).
 #[test]
 fn bodice_side_seams_match() {
     let g = bodice();
-    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    let options = GarmentOptions::default();
+    let s = g.solve(&options).expect("solve");
     assert!(
         separate_mismatch(&s, &g) > 0.01,
         "the bodice must be a real test"
     );
-    check_quality("bodice", &g, &s, 3.3, 1.0);
+    check_quality("bodice", &g, &s, 3.0, 1.0);
+    println!("bodice: {} + {} steps", s.iterations, s.newton_iterations);
+    assert!(s.newton_iterations > 0 && s.newton_iterations < options.newton_iterations);
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        assert!(
+            ratio <= options.piece_error_ratio,
+            "{}: error ratio {ratio}",
+            p.name
+        );
+    }
+    let h = &s.objective_history;
+    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
 }
 
 /// The bodice target asserted directly, each piece against its own separate
@@ -182,42 +195,10 @@ fn bodice_each_piece_within_three_times_its_own_error() {
     }
 }
 
-/// The bodice target under the default options plus the joint Newton polish
-/// (`newton_iterations`): each piece within 3× its own separate error with no floor, seams
-/// within 0.1 %, warp within 1°, E non-increasing. Measured (bound 4, 129 local–global
-/// iterations): 60 Newton steps front 0.78×, back 2.11× (30 steps: 3.13×, 50: 2.69×,
-/// 100: 1.40×; see docs/notes/2026-12-24-garment-newton.md).
-#[test]
-fn bodice_each_piece_within_three_times_its_own_error_with_newton() {
-    let g = bodice();
-    let options = GarmentOptions {
-        newton_iterations: 60,
-        ..GarmentOptions::default()
-    };
-    let s = g.solve(&options).expect("solve");
-    assert!(s.newton_iterations > 0 && s.newton_iterations <= 60);
-    assert!(separate_mismatch(&s, &g) > 0.01, "a real test");
-    for seam in &s.seams {
-        assert!(seam.relative_difference <= 1e-3, "{seam:?}");
-    }
-    for p in &s.pieces {
-        let ratio = p.error.error_avg / p.separate_error.error_avg;
-        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
-        println!("{}: ratio {ratio:.3}, warp {angle:.4}°", p.name);
-        assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
-        assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
-        assert_eq!(p.error.flipped, 0, "{}", p.name);
-    }
-    let h = &s.objective_history;
-    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
-    for k in 1..h.len() {
-        assert!(h[k] <= h[k - 1], "objective rose at {k}");
-    }
-}
-
-/// The sleeve with the Newton polish: within 3× its own error with no floor (measured
-/// 1.10× after 28 steps, where a step's decrease falls below the 1e-12 stop; 1.83×
-/// without the polish).
+/// The sleeve with the Newton polish run to its other stops (`piece_error_ratio` 0; by
+/// default it does not run: the sleeve is at 1.83× its own error after the local–global
+/// phase): within 3× its own error with no floor (measured 1.10× after 28 steps, where a
+/// step's decrease falls below the 1e-12 stop).
 #[test]
 fn sleeve_within_three_times_its_own_error_with_newton() {
     let mut g = Garment::new();
@@ -225,10 +206,11 @@ fn sleeve_within_three_times_its_own_error_with_newton() {
     g.add_seam((0, &column(0)), (0, &column(NX)), false);
     let options = GarmentOptions {
         newton_iterations: 100,
+        piece_error_ratio: 0.0,
         ..GarmentOptions::default()
     };
     let s = g.solve(&options).expect("solve");
-    assert!(s.newton_iterations > 0);
+    assert!(s.newton_iterations > 0 && s.newton_iterations < 100);
     assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
     let p = &s.pieces[0];
     let ratio = p.error.error_avg / p.separate_error.error_avg;
@@ -284,7 +266,8 @@ fn joint_phase_stops_once_the_objective_settles() {
         tube_garment(panels, &["front", "back_right", "back_left"])
     }] {
         let s = g.solve(&GarmentOptions::default()).expect("solve");
-        let h = &s.objective_history;
+        // The local–global phase's part of the history (the Newton polish's steps follow).
+        let h = &s.objective_history[..s.iterations as usize + 1];
         // The objective is far above the rounding floor, so the area does not matter.
         assert!(h[h.len() - 1] > 1e-12, "{}", h[h.len() - 1]);
         assert!(s.converged && objective_settled(h, 1.0));
@@ -337,13 +320,22 @@ fn sleeve_within_three_times_its_own_error_with_lbfgs() {
     assert_eq!(p.error.flipped, 0);
 }
 
+/// The defaults on three pieces, two of them nearly exact on their own (7e-9 against the
+/// front's 4e-6): after the local–global phase they are at 216× and 213× their own
+/// errors; the polish, moving only the pieces over twice their own error, runs to its cap
+/// of 100 steps and leaves 1.86×, 1.99×, 2.46× (docs/notes/2026-12-24-garment-newton.md),
+/// within the 3× with no floor.
 #[test]
 fn three_piece_garment_matches() {
     let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
     let g = tube_garment(panels, &["front", "back_right", "back_left"]);
     let s = g.solve(&GarmentOptions::default()).expect("solve");
     assert_eq!(s.seams.len(), 3);
-    check_quality("three pieces", &g, &s, 5.0, 1.0);
+    check_quality("three pieces", &g, &s, 3.0, 1.0);
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
+    }
 }
 
 #[test]
@@ -416,8 +408,10 @@ fn results_do_not_depend_on_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
+        // The defaults polish only the pieces over their quality; this polishes all.
         let newton = GarmentOptions {
             newton_iterations: 10,
+            piece_error_ratio: 0.0,
             ..GarmentOptions::default()
         };
         pool.install(|| {

@@ -41,6 +41,7 @@ use crate::flatten::face_hessian::{distance_hessian, Curvature};
 use crate::flatten::injective::{faces_max_step, STEP_FRACTION};
 use crate::flatten::local_step::YarnAngle;
 use crate::linalg::SparseCholesky;
+use crate::metrics::{face_metrics, summarize};
 use crate::parallel::prelude::*;
 use nalgebra::{DMatrix, DVector};
 
@@ -266,7 +267,8 @@ fn piece_hessian(
 /// The Newton direction's linear algebra: the pieces' factors and the seams' Woodbury
 /// coupling.
 struct JointSystem {
-    factors: Vec<SparseCholesky>,
+    /// None for a piece held fixed (its block removed from the system).
+    factors: Vec<Option<SparseCholesky>>,
     /// Per seam term, the sparse column √(2wκ_j) ∇r_j as (piece, reduced row, value).
     columns: Vec<Vec<(usize, usize, f64)>>,
     /// Z = A⁻¹U per piece, column-major (reduced rows by seam terms).
@@ -280,12 +282,9 @@ impl JointSystem {
             self.factors
                 .par_iter_mut()
                 .zip(x.par_iter_mut())
-                .map(|(f, x)| {
-                    if f.dim() == 0 {
-                        Ok(())
-                    } else {
-                        f.solve_in_place(x, ncols)
-                    }
+                .map(|(f, x)| match f {
+                    Some(f) if f.dim() > 0 => f.solve_in_place(x, ncols),
+                    _ => Ok(()),
                 })
                 .collect()
         });
@@ -293,7 +292,7 @@ impl JointSystem {
     }
 
     fn new(
-        factors: Vec<SparseCholesky>,
+        factors: Vec<Option<SparseCholesky>>,
         columns: Vec<Vec<(usize, usize, f64)>>,
         dims: &[usize],
     ) -> Result<JointSystem> {
@@ -332,9 +331,9 @@ impl JointSystem {
                     .par_iter_mut()
                     .zip(local.par_iter_mut())
                     .zip(touching.par_iter())
-                    .map(|((f, x), t)| match t.len() {
-                        0 => Ok(()),
-                        k => f.solve_in_place(x, k),
+                    .map(|((f, x), t)| match (f, t.len()) {
+                        (Some(f), k) if k > 0 => f.solve_in_place(x, k),
+                        _ => Ok(()),
                     })
                     .collect()
             });
@@ -429,14 +428,31 @@ pub(super) struct Polish {
     pub iterations: u32,
 }
 
+/// Per piece, whether its error_avg at `uv` exceeds its `allowed` value (the measure of
+/// `Solver::error`, so the rule sees what the solution reports).
+fn pieces_over(
+    joint: &Joint,
+    systems: &[PieceSystem],
+    uv: &[Vec<[f64; 2]>],
+    allowed: &[f64],
+) -> Vec<bool> {
+    let pieces = systems.iter().zip(&joint.garment.pieces);
+    pieces
+        .zip(uv.iter().zip(allowed))
+        .map(|((s, p), (uv, &allowed))| {
+            summarize(&s.geometry, &face_metrics(&p.mesh, &s.geometry, uv)).error_avg > allowed
+        })
+        .collect()
+}
+
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
-/// hold, with objective `energy` and `flipped` faces), appending each accepted E to
-/// `history`.
+/// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
+/// exceeds its `allowed` value, appending each accepted E to `history`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn polish(
     joint: &Joint,
     curvature: Curvature,
-    max_iterations: u32,
+    (max_iterations, allowed): (u32, &[f64]),
     uv: &mut Vec<Vec<[f64; 2]>>,
     systems: &mut [PieceSystem],
     (energy, flipped): (&mut f64, &mut u32),
@@ -446,16 +462,33 @@ pub(super) fn polish(
     let mut mu = MU_START;
     let mut iterations = 0;
     while iterations < max_iterations {
-        let (g, residuals) = gradient(joint, &terms, uv, systems);
-        let direction =
-            match newton_direction(joint, curvature, mu, &terms, uv, systems, &g, &residuals) {
-                Ok(d) => d,
-                Err(_) if mu < MU_MAX => {
-                    mu *= 10.0;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            };
+        let active = pieces_over(joint, systems, uv, allowed);
+        if !active.contains(&true) {
+            break;
+        }
+        let (mut g, residuals) = gradient(joint, &terms, uv, systems);
+        // The pieces within their quality are held: a block Newton step on the others
+        // (the principal submatrix of the model Hessian, the gradient restricted to them).
+        for (g, _) in g.iter_mut().zip(&active).filter(|(_, &a)| !a) {
+            g.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let direction = match newton_direction(
+            joint,
+            curvature,
+            (mu, &active),
+            &terms,
+            uv,
+            systems,
+            &g,
+            &residuals,
+        ) {
+            Ok(d) => d,
+            Err(_) if mu < MU_MAX => {
+                mu *= 10.0;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let slope: f64 = g
             .iter()
             .zip(&direction)
@@ -576,7 +609,7 @@ pub(super) fn polish(
 fn newton_direction(
     joint: &Joint,
     curvature: Curvature,
-    mu: f64,
+    (mu, active): (f64, &[bool]),
     terms: &[SeamTerm],
     uv: &[Vec<[f64; 2]>],
     systems: &[PieceSystem],
@@ -589,7 +622,7 @@ fn newton_direction(
     for (term, (r, _)) in terms.iter().zip(residuals) {
         for &(p, e, sign) in &term.edges {
             let c = 2.0 * w * term.kappa * r * sign;
-            if c > 0.0 {
+            if c > 0.0 && active[p] {
                 seam_edges[p].push((e, c));
             }
         }
@@ -597,22 +630,30 @@ fn newton_direction(
     // Per piece, how many seam terms touch it: the columns of its Woodbury solve.
     let mut touch_count = vec![0usize; systems.len()];
     for term in terms {
-        let mut pieces: Vec<usize> = term.edges.iter().map(|e| e.0).collect();
+        let mut pieces: Vec<usize> = term
+            .edges
+            .iter()
+            .map(|e| e.0)
+            .filter(|&p| active[p])
+            .collect();
         pieces.dedup();
         pieces.sort_unstable();
         pieces.dedup();
         pieces.iter().for_each(|&p| touch_count[p] += 1);
     }
     let range = joint.range;
-    let factors: Vec<Result<SparseCholesky>> = crate::parallel::install(|| {
+    let factors: Vec<Result<Option<SparseCholesky>>> = crate::parallel::install(|| {
         systems
             .par_iter()
             .zip(joint.garment.pieces.par_iter())
-            .zip(uv.par_iter())
+            .zip(uv.par_iter().zip(active.par_iter()))
             .zip(seam_edges.par_iter().zip(touch_count.par_iter()))
-            .map(|(((s, p), uv), (edges, &touching))| {
+            .map(|(((s, p), (uv, &active)), (edges, &touching))| {
+                if !active || s.rhs.is_empty() {
+                    return Ok(None);
+                }
                 let upper = piece_hessian(s, p.mesh.triangles(), uv, (range, curvature, mu), edges);
-                SparseCholesky::factor(s.rhs.len(), upper, touching.max(1))
+                SparseCholesky::factor(s.rhs.len(), upper, touching.max(1)).map(Some)
             })
             .collect()
     });
@@ -623,7 +664,7 @@ fn newton_direction(
         .map(|(term, (_, dr))| {
             let s = (2.0 * w * term.kappa).sqrt();
             let mut col = Vec::with_capacity(2 * dr.len());
-            for &(p, v, d) in dr {
+            for &(p, v, d) in dr.iter().filter(|e| active[e.0]) {
                 for (axis, d) in d.iter().enumerate() {
                     if let Some(i) = row(&systems[p], v, axis) {
                         col.push((p, i, s * d));
@@ -788,7 +829,7 @@ mod tests {
         let d = newton_direction(
             &joint,
             Curvature::Exact,
-            mu,
+            (mu, &[true, true]),
             &terms,
             &uv,
             &systems,
