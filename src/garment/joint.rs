@@ -499,6 +499,18 @@ struct Joint<'a> {
 impl Joint<'_> {
     /// The local step of seams and faces at `uv`: the objective E and the flipped faces.
     fn local_step(&self, uv: &[Vec<[f64; 2]>], systems: &mut [PieceSystem]) -> (f64, u32) {
+        self.local_step_of(uv, systems, None)
+    }
+
+    /// [`local_step`](Self::local_step) redoing only the faces of the pieces `moved`
+    /// marks (all with None): the others keep their last local step, which is theirs at
+    /// `uv` when their uv has not changed since.
+    fn local_step_of(
+        &self,
+        uv: &[Vec<[f64; 2]>],
+        systems: &mut [PieceSystem],
+        moved: Option<&[bool]>,
+    ) -> (f64, u32) {
         let seam_energy = self.seams.local_step(uv, systems);
         let (method, range) = (self.method, self.range);
         let faces: Vec<(f64, u32)> = crate::parallel::install(|| {
@@ -506,7 +518,13 @@ impl Joint<'_> {
                 .par_iter_mut()
                 .zip(self.garment.pieces.par_iter())
                 .zip(uv.par_iter())
-                .map(|((s, p), uv)| s.local_step(method, p.mesh.triangles(), uv, range))
+                .enumerate()
+                .map(|(k, ((s, p), uv))| {
+                    if moved.is_none_or(|m| m[k]) {
+                        s.last_local = s.local_step(method, p.mesh.triangles(), uv, range);
+                    }
+                    s.last_local
+                })
                 .collect()
         });
         let face_energy: f64 = faces
@@ -723,6 +741,8 @@ struct PieceSystem {
     /// Per vertex right-hand side (u, v), then the column-major system right-hand side.
     vertex_rhs: Vec<[f64; 2]>,
     rhs: Vec<f64>,
+    /// What the last local step returned (its face energy and flipped faces).
+    last_local: (f64, u32),
 }
 
 impl PieceSystem {
@@ -824,6 +844,7 @@ impl PieceSystem {
             distance: vec![0.0; f],
             vertex_rhs: vec![[0.0; 2]; n],
             rhs: vec![0.0; 2 * m as usize],
+            last_local: (0.0, 0),
         })
     }
 

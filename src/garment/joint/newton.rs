@@ -428,21 +428,19 @@ pub(super) struct Polish {
     pub iterations: u32,
 }
 
-/// Per piece, whether its error_avg at `uv` exceeds its `allowed` value (the measure of
-/// `Solver::error`, so the rule sees what the solution reports).
-fn pieces_over(
+/// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
+/// what the solution reports) of the pieces `moved` marks.
+fn piece_errors(
     joint: &Joint,
     systems: &[PieceSystem],
     uv: &[Vec<[f64; 2]>],
-    allowed: &[f64],
-) -> Vec<bool> {
-    let pieces = systems.iter().zip(&joint.garment.pieces);
-    pieces
-        .zip(uv.iter().zip(allowed))
-        .map(|((s, p), (uv, &allowed))| {
-            summarize(&s.geometry, &face_metrics(&p.mesh, &s.geometry, uv)).error_avg > allowed
-        })
-        .collect()
+    moved: &[bool],
+    errors: &mut [f64],
+) {
+    let pieces = systems.iter().zip(&joint.garment.pieces).zip(uv);
+    for ((((s, p), uv), e), _) in pieces.zip(errors).zip(moved).filter(|x| *x.1) {
+        *e = summarize(&s.geometry, &face_metrics(&p.mesh, &s.geometry, uv)).error_avg;
+    }
 }
 
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
@@ -461,8 +459,10 @@ pub(super) fn polish(
     let terms = seam_terms(joint.seams);
     let mut mu = MU_START;
     let mut iterations = 0;
+    let mut errors = vec![0.0; systems.len()];
+    piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
     while iterations < max_iterations {
-        let active = pieces_over(joint, systems, uv, allowed);
+        let active: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
         if !active.contains(&true) {
             break;
         }
@@ -534,7 +534,7 @@ pub(super) fn polish(
                         .collect()
                 })
                 .collect();
-            let (e, f) = joint.local_step(&candidate, systems);
+            let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
             if e <= *energy + ARMIJO * step * slope && f <= *flipped {
                 accepted = Some((candidate, e, f));
                 break;
@@ -561,7 +561,7 @@ pub(super) fn polish(
                             .collect()
                     })
                     .collect();
-                let (e, f) = joint.local_step(&candidate, systems);
+                let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
                 if e < best.1 && f <= *flipped {
                     *best = (candidate, e, f);
                     step = longer;
@@ -570,7 +570,7 @@ pub(super) fn polish(
                     for (s, y) in systems.iter_mut().zip(&best_yarn) {
                         s.yarn.clone_from(y);
                     }
-                    joint.local_step(&best.0, systems);
+                    joint.local_step_of(&best.0, systems, Some(&active));
                     break;
                 }
             }
@@ -579,6 +579,7 @@ pub(super) fn polish(
             Some((candidate, e, f)) => {
                 let decrease = *energy - e;
                 *uv = candidate;
+                piece_errors(joint, systems, uv, &active, &mut errors);
                 (*energy, *flipped) = (e, f);
                 history.push(e);
                 iterations += 1;
@@ -593,7 +594,7 @@ pub(super) fn polish(
             }
             None => {
                 // Restore the systems' local step at the unchanged uv.
-                joint.local_step(uv, systems);
+                joint.local_step_of(uv, systems, Some(&active));
                 if mu >= MU_MAX {
                     break;
                 }
