@@ -34,7 +34,10 @@ mod report;
 mod shrinkage;
 mod validate;
 
-pub use joint::{GarmentOptions, GarmentSolution, PieceSolution};
+pub use joint::{
+    GarmentOptions, GarmentSolution, PieceSolution, EXACT_PIECE, NEWTON_ITERATIONS,
+    PIECE_ERROR_RATIO,
+};
 pub use layout::{notches, sheet_layout, Notch};
 pub use report::SeamReport;
 

@@ -47,6 +47,15 @@ pub struct GarmentArgs {
     /// Least total error instead of balancing the pieces' relative errors
     #[arg(long)]
     pub no_balance: bool,
+    /// The joint Newton polish runs while some piece's error exceeds R times its own
+    /// separate error (0: to its other stops)
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = weft::garment::PIECE_ERROR_RATIO,
+        allow_negative_numbers = true
+    )]
+    pub piece_error_ratio: f64,
     /// Write even when an output names an input file (which is then replaced)
     #[arg(long)]
     pub force: bool,
@@ -72,6 +81,7 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
         seam_weight: args.seam_weight,
         max_iterations: args.max_iters,
         balance: !args.no_balance,
+        piece_error_ratio: args.piece_error_ratio,
         ..GarmentOptions::default()
     };
     options.check().map_err(|e| Failure::input(e.message))?;

@@ -32,8 +32,16 @@
 //! thread in a fixed order and the small dense parts run serially, so the result is
 //! bit-identical for any thread count.
 //!
+//! The polish runs while some piece's error_avg exceeds its allowed value (see
+//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it: a
+//! block (Gauss–Seidel–) Newton step on the principal submatrix of the model Hessian for
+//! their unknowns, the other pieces held where they are (their gradient zeroed, their
+//! blocks neither assembled nor factored, their faces not re-projected in the line
+//! search), which still lowers E. A piece within its quality has nothing to gain for the
+//! rule, and on a large garment only the few pieces over it pay for a factorisation.
+//!
 //! The per-piece assembly and factorisation here is a minimal one (a fresh
-//! `SparseCholesky::factor` per step).
+//! `SparseCholesky::factor` per step and moved piece).
 
 use super::{Joint, PieceSystem, SeamEdges};
 use crate::error::{Error, Result};
