@@ -520,7 +520,7 @@ impl Joint<'_> {
                 .zip(uv.par_iter())
                 .enumerate()
                 .map(|(k, ((s, p), uv))| {
-                    if moved.is_none_or(|m| m[k]) {
+                    if moved.map_or(true, |m| m[k]) {
                         s.last_local = s.local_step(method, p.mesh.triangles(), uv, range);
                     }
                     s.last_local
