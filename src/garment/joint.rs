@@ -42,6 +42,7 @@ use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
 use crate::flatten::anderson::Anderson;
+use crate::flatten::face_hessian::Curvature;
 use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
 use crate::flatten::quasi_newton::QuasiNewton;
@@ -54,6 +55,7 @@ use crate::metrics::ErrorSummary;
 use crate::parallel::prelude::*;
 use std::time::Instant;
 
+mod newton;
 mod seam_split;
 
 /// Options of [`Garment::solve`].
@@ -106,7 +108,36 @@ pub struct GarmentOptions {
     /// and iteration. Used with Anderson (`lbfgs_history` 0) only: the L-BFGS gradient is
     /// that of the plain step. Measured no nearer the optimum at the default stop.
     pub seam_split: bool,
+    /// Most joint Newton steps after the local–global phase stops (default see
+    /// [`NEWTON_ITERATIONS`]; 0 turns the polish off; Chebyshev only): a
+    /// Levenberg–Marquardt step on all pieces at once with the projected-Newton Hessian of
+    /// the faces and the seams' rank-one coupling (see `joint::newton`), which moves the
+    /// pieces' in-plane bending and the seams together where local–global steps creep.
+    /// It runs only while some piece is off its quality (see `piece_error_ratio`) and
+    /// stops earlier once a step lowers E by less than a 1e-12 fraction: this is a cap.
+    pub newton_iterations: u32,
+    /// The quality the Newton polish works towards (default [`PIECE_ERROR_RATIO`]; a
+    /// finite number ≥ 0, 0 = polish to the other stops): the joint phase asks for matched
+    /// seams with every piece close to its own separate quality, so the polish runs while
+    /// some piece's joint error_avg exceeds this factor of its reference
+    /// max(e_p, e_max / max_balance) — the balance's own floor, so that a piece that is
+    /// nearly exact on its own is judged as the balance weighs it — and stops once every
+    /// piece is within it.
+    pub piece_error_ratio: f64,
 }
+
+/// The default of [`GarmentOptions::newton_iterations`]: a cap, reached only by a polish
+/// that keeps some piece over [`GarmentOptions::piece_error_ratio`].
+pub const NEWTON_ITERATIONS: u32 = 100;
+
+/// The default of [`GarmentOptions::piece_error_ratio`]: below the 3× of its own error a
+/// piece may reach in the joint solve, with margin.
+pub const PIECE_ERROR_RATIO: f64 = 2.0;
+
+/// The reference error of a piece for [`GarmentOptions::piece_error_ratio`] is at least
+/// this fraction of the worst piece's separate error: a piece exact to rounding on its own
+/// is not held to a multiple of its rounding error.
+pub const EXACT_PIECE: f64 = 1e-3;
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
@@ -140,6 +171,8 @@ impl Default for GarmentOptions {
             max_balance: MAX_BALANCE,
             lbfgs_history: 0,
             seam_split: false,
+            newton_iterations: NEWTON_ITERATIONS,
+            piece_error_ratio: PIECE_ERROR_RATIO,
         }
     }
 }
@@ -163,6 +196,18 @@ impl GarmentOptions {
             return Err(Error::invalid_argument(format!(
                 "the largest balance weight must be a finite number >= 1, got {}",
                 self.max_balance
+            )));
+        }
+        if self.newton_iterations > 10_000 {
+            return Err(Error::invalid_argument(format!(
+                "newton_iterations must be at most 10000, got {}",
+                self.newton_iterations
+            )));
+        }
+        if !(self.piece_error_ratio.is_finite() && self.piece_error_ratio >= 0.0) {
+            return Err(Error::invalid_argument(format!(
+                "piece_error_ratio must be a finite number >= 0, got {}",
+                self.piece_error_ratio
             )));
         }
         if self.lbfgs_history > 50 {
@@ -206,8 +251,10 @@ pub struct PieceSolution {
 pub struct GarmentSolution {
     pub pieces: Vec<PieceSolution>,
     pub seams: Vec<SeamReport>,
-    /// Joint iterations run.
+    /// Joint local–global iterations run.
     pub iterations: u32,
+    /// Joint Newton steps accepted after them (see [`GarmentOptions::newton_iterations`]).
+    pub newton_iterations: u32,
     /// Whether the stop rule was met (else `max_iterations` ended the run).
     pub converged: bool,
     /// E after each iteration's local step (non-increasing).
@@ -365,6 +412,27 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         history.push(energy);
         iterations += 1;
     }
+    let mut newton_iterations = 0;
+    if options.newton_iterations > 0 && options.solver.method == Method::Chebyshev {
+        let largest = separate_error
+            .iter()
+            .map(|e| e.error_avg)
+            .fold(0.0, f64::max);
+        let allowed: Vec<f64> = separate_error
+            .iter()
+            .map(|e| options.piece_error_ratio * e.error_avg.max(largest * EXACT_PIECE))
+            .collect();
+        let polish = newton::polish(
+            &joint,
+            Curvature::Exact,
+            (options.newton_iterations, &allowed),
+            &mut uv,
+            &mut systems,
+            (&mut energy, &mut flipped),
+            &mut history,
+        )?;
+        newton_iterations = polish.iterations;
+    }
     let seconds_joint = clock.elapsed().as_secs_f64();
     let mut pieces = Vec::with_capacity(garment.pieces.len());
     let finished = solvers.into_iter().zip(uv).zip(separate_uv);
@@ -392,6 +460,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         pieces,
         seams: reports,
         iterations,
+        newton_iterations,
         converged,
         objective_history: history,
         max_seam_mismatch,
@@ -430,6 +499,18 @@ struct Joint<'a> {
 impl Joint<'_> {
     /// The local step of seams and faces at `uv`: the objective E and the flipped faces.
     fn local_step(&self, uv: &[Vec<[f64; 2]>], systems: &mut [PieceSystem]) -> (f64, u32) {
+        self.local_step_of(uv, systems, None)
+    }
+
+    /// [`local_step`](Self::local_step) redoing only the faces of the pieces `moved`
+    /// marks (all with None): the others keep their last local step, which is theirs at
+    /// `uv` when their uv has not changed since.
+    fn local_step_of(
+        &self,
+        uv: &[Vec<[f64; 2]>],
+        systems: &mut [PieceSystem],
+        moved: Option<&[bool]>,
+    ) -> (f64, u32) {
         let seam_energy = self.seams.local_step(uv, systems);
         let (method, range) = (self.method, self.range);
         let faces: Vec<(f64, u32)> = crate::parallel::install(|| {
@@ -437,7 +518,13 @@ impl Joint<'_> {
                 .par_iter_mut()
                 .zip(self.garment.pieces.par_iter())
                 .zip(uv.par_iter())
-                .map(|((s, p), uv)| s.local_step(method, p.mesh.triangles(), uv, range))
+                .enumerate()
+                .map(|(k, ((s, p), uv))| {
+                    if moved.map_or(true, |m| m[k]) {
+                        s.last_local = s.local_step(method, p.mesh.triangles(), uv, range);
+                    }
+                    s.last_local
+                })
                 .collect()
         });
         let face_energy: f64 = faces
@@ -654,6 +741,8 @@ struct PieceSystem {
     /// Per vertex right-hand side (u, v), then the column-major system right-hand side.
     vertex_rhs: Vec<[f64; 2]>,
     rhs: Vec<f64>,
+    /// What the last local step returned (its face energy and flipped faces).
+    last_local: (f64, u32),
 }
 
 impl PieceSystem {
@@ -755,6 +844,7 @@ impl PieceSystem {
             distance: vec![0.0; f],
             vertex_rhs: vec![[0.0; 2]; n],
             rhs: vec![0.0; 2 * m as usize],
+            last_local: (0.0, 0),
         })
     }
 

@@ -1,0 +1,913 @@
+//! The joint Newton polish: a Levenberg–Marquardt step on all pieces at once.
+//!
+//! After eliminating the face targets and the seam targets (both are exact minimisers of
+//! the local step) the joint objective is a function of uv alone:
+//!
+//!   E(uv) = Σ_p c_p [Σ_t A_t ‖B_t − P(B_t)‖² + grain_p(v)] + w Σ_j κ_j r_j²,
+//!
+//! where r_j = S_a − S_b is a seam's length difference (κ_j = 1/(n_a + n_b): the
+//! minimum of Σ |e_i − t_i|² over the equal-length targets, see the local step in
+//! `joint`), or for a `match_points` seam one edge pair's |a_k| − |b_k| (κ_j = 1/2). The
+//! local–global iterations resolve the low-frequency in-plane bending the seams ask for
+//! very slowly; a Newton-type step moves the pieces' interiors and the seams together.
+//!
+//! The model Hessian (projected Newton, Teran, Sifakis, Irving & Fedkiw 2005; each part
+//! positive semi-definite):
+//! - faces: c_p A_t Gᵀ H_t G with H_t = `face_hessian::distance_hessian` (u and v coupled),
+//! - the grain line: its exact, constant Hessian 2 c_p Q on v,
+//! - seams: the Gauss–Newton part 2wκ_j g_j g_jᵀ (g_j = ∇r_j, rank one, coupling the
+//!   pieces) and of the second-order part 2wκ_j r_j ∇²r_j only the edges whose
+//!   (I − ê êᵀ)/|e| enters with a positive sign,
+//! - Levenberg–Marquardt damping μ · 2L_p, L_p the piece's local–global matrix (Moré 1978,
+//!   "The Levenberg–Marquardt algorithm: implementation and theory": the damping metric is
+//!   the one the local–global steps already precondition with).
+//!
+//! Each piece keeps its own sparse factor of its block; the seams' rank-one terms are
+//! applied by the Sherman–Morrison–Woodbury identity over the block-diagonal factors
+//! (Golub & Van Loan, "Matrix Computations", §2.1.4): Z = A⁻¹U (one solve per seam term
+//! and piece), S = I + UᵀZ, d = x − Z S⁻¹ Uᵀ x for x = A⁻¹(−∇E). The step is cut to
+//! `STEP_FRACTION` of the largest flip-free step (`injective::faces_max_step`) and then
+//! backtracked until Armijo's sufficient decrease holds on E with no more flipped faces,
+//! so E is non-increasing; a failed search raises μ. Every per-piece part runs on one
+//! thread in a fixed order and the small dense parts run serially, so the result is
+//! bit-identical for any thread count.
+//!
+//! The polish runs while some piece's error_avg exceeds its allowed value (see
+//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it: a
+//! block (Gauss–Seidel–) Newton step on the principal submatrix of the model Hessian for
+//! their unknowns, the other pieces held where they are (their gradient zeroed, their
+//! blocks neither assembled nor factored, their faces not re-projected in the line
+//! search), which still lowers E. A piece within its quality has nothing to gain for the
+//! rule, and on a large garment only the few pieces over it pay for a factorisation.
+//!
+//! The per-piece assembly and factorisation here is a minimal one (a fresh
+//! `SparseCholesky::factor` per step and moved piece).
+
+use super::{Joint, PieceSystem, SeamEdges};
+use crate::error::{Error, Result};
+use crate::flatten::face_hessian::{distance_hessian, Curvature};
+use crate::flatten::injective::{faces_max_step, STEP_FRACTION};
+use crate::flatten::local_step::YarnAngle;
+use crate::linalg::SparseCholesky;
+use crate::metrics::{face_metrics, summarize};
+use crate::parallel::prelude::*;
+use nalgebra::{DMatrix, DVector};
+
+/// The sufficient-decrease fraction of the backtracking test.
+const ARMIJO: f64 = 1e-4;
+/// The first damping factor, and its bounds.
+const MU_START: f64 = 1e-3;
+const MU_MIN: f64 = 1e-9;
+const MU_MAX: f64 = 1e6;
+/// Halvings of the step before the search gives up (and μ rises).
+const BACKTRACKS: usize = 30;
+/// The polish stops once an accepted step lowers E by less than this fraction.
+const MIN_DECREASE: f64 = 1e-12;
+
+/// One seam residual r_j = Σ sign · |e| over its edges, with its weight κ_j.
+pub(super) struct SeamTerm {
+    /// (piece, edge slot in the piece's system, sign).
+    edges: Vec<(usize, usize, f64)>,
+    kappa: f64,
+}
+
+/// The seam residuals of the eliminated objective (see the module docs).
+pub(super) fn seam_terms(seams: &SeamEdges) -> Vec<SeamTerm> {
+    let mut terms = Vec::new();
+    for (pieces, slots, match_points) in &seams.seams {
+        if *match_points {
+            for (&a, &b) in slots[0].iter().zip(&slots[1]) {
+                terms.push(SeamTerm {
+                    edges: vec![(pieces[0], a, 1.0), (pieces[1], b, -1.0)],
+                    kappa: 0.5,
+                });
+            }
+        } else {
+            let mut edges: Vec<(usize, usize, f64)> =
+                slots[0].iter().map(|&e| (pieces[0], e, 1.0)).collect();
+            edges.extend(slots[1].iter().map(|&e| (pieces[1], e, -1.0)));
+            let kappa = 1.0 / (slots[0].len() + slots[1].len()) as f64;
+            terms.push(SeamTerm { edges, kappa });
+        }
+    }
+    terms
+}
+
+/// The uv vector of edge `slot` of `piece`'s system.
+fn edge_vector(
+    systems: &[PieceSystem],
+    uv: &[Vec<[f64; 2]>],
+    piece: usize,
+    slot: usize,
+) -> [f64; 2] {
+    let [p, q] = systems[piece].edges[slot];
+    let (a, b) = (uv[piece][p as usize], uv[piece][q as usize]);
+    [b[0] - a[0], b[1] - a[1]]
+}
+
+impl SeamTerm {
+    /// r_j at `uv`.
+    pub(super) fn residual(&self, systems: &[PieceSystem], uv: &[Vec<[f64; 2]>]) -> f64 {
+        self.edges
+            .iter()
+            .map(|&(p, e, sign)| {
+                let v = edge_vector(systems, uv, p, e);
+                sign * v[0].hypot(v[1])
+            })
+            .sum()
+    }
+
+    /// ∇r_j as (piece, vertex, [∂/∂u, ∂/∂v]) entries, two per edge.
+    pub(super) fn gradient(&self, systems: &[PieceSystem], uv: &[Vec<[f64; 2]>]) -> SeamGradient {
+        let mut out = Vec::with_capacity(2 * self.edges.len());
+        for &(p, e, sign) in &self.edges {
+            let v = edge_vector(systems, uv, p, e);
+            let len = v[0].hypot(v[1]);
+            if len > 0.0 {
+                let d = [sign * v[0] / len, sign * v[1] / len];
+                let [a, b] = systems[p].edges[e];
+                out.push((p, b, d));
+                out.push((p, a, [-d[0], -d[1]]));
+            }
+        }
+        out
+    }
+}
+
+/// The reduced layout of one piece: unknown i of `PieceSystem::unknown` owns rows 2i (u)
+/// and 2i + 1 (v).
+fn row(system: &PieceSystem, vertex: u32, axis: usize) -> Option<usize> {
+    match system.unknown[vertex as usize] {
+        u32::MAX => None,
+        i => Some(2 * i as usize + axis),
+    }
+}
+
+/// The yarn angle α of a face's (cos α, sin α) and the curvature form to use there: where
+/// the local step has given the face no projection (α unset or outside (0, π)), the
+/// unsheared net with the Gauss–Newton form, which needs only the target set's tangent
+/// plane and not the residual against a projection.
+fn yarn_alpha(y: &YarnAngle, curvature: Curvature) -> (f64, Curvature) {
+    let a = y[1].atan2(y[0]);
+    if a.is_finite() && a > 0.0 && a < std::f64::consts::PI {
+        (a, curvature)
+    } else {
+        (std::f64::consts::FRAC_PI_2, Curvature::GaussNewton)
+    }
+}
+
+/// A seam residual's gradient: (piece, vertex, [∂/∂u, ∂/∂v]) entries.
+type SeamGradient = Vec<(usize, u32, [f64; 2])>;
+
+/// One piece's half of ∇E (faces and grain line; the seams are added by the caller), in
+/// the reduced layout. The face targets must be the local step's at `uv`.
+fn piece_gradient(system: &PieceSystem, triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> Vec<f64> {
+    let mut g = vec![0.0; system.rhs.len()];
+    for (t, tri) in triangles.iter().enumerate() {
+        let b = system.geometry.jacobian(t, tri, uv);
+        let y = &system.targets[t];
+        let s = 2.0 * system.faces * system.geometry.area[t];
+        let r = [b[0] - y[0], b[1] - y[1], b[2] - y[2], b[3] - y[3]];
+        let gr = &system.geometry.grad[t];
+        for k in 0..3 {
+            let du = s * (r[0] * gr[k][0] + r[1] * gr[k][1]);
+            let dv = s * (r[2] * gr[k][0] + r[3] * gr[k][1]);
+            if let Some(i) = row(system, tri[k], 0) {
+                g[i] += du;
+                g[i + 1] += dv;
+            }
+        }
+    }
+    if let Some(vs) = &system.v_system {
+        for (t, form) in vs.line.terms() {
+            let tri = triangles[t];
+            for i in 0..3 {
+                if let Some(ri) = row(system, tri[i], 1) {
+                    for j in 0..3 {
+                        g[ri] += 2.0 * system.faces * form[i][j] * uv[tri[j] as usize][1];
+                    }
+                }
+            }
+        }
+    }
+    g
+}
+
+/// One piece's block of the model Hessian (faces, grain line, the seams' positive
+/// second-order edges `seam_edges` as (edge slot, coefficient), damping μ·2L) as upper
+/// triplets of the reduced layout.
+fn piece_hessian(
+    system: &PieceSystem,
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+    (range, curvature, mu): ((f64, f64), Curvature, f64),
+    seam_edges: &[(usize, f64)],
+) -> Vec<(u32, u32, f64)> {
+    let mut upper = Vec::with_capacity(21 * triangles.len() + 3 * system.upper.len());
+    let mut push = |a: Option<usize>, b: Option<usize>, value: f64| {
+        if let (Some(a), Some(b)) = (a, b) {
+            if a <= b {
+                upper.push((a as u32, b as u32, value));
+            }
+        }
+    };
+    for (t, tri) in triangles.iter().enumerate() {
+        let b = system.geometry.jacobian(t, tri, uv);
+        let (alpha, form) = yarn_alpha(&system.yarn[t], curvature);
+        let h = distance_hessian(&b, alpha, range, form);
+        let s = system.faces * system.geometry.area[t];
+        let gr = &system.geometry.grad[t];
+        for k in 0..3 {
+            for x in 0..2 {
+                for l in 0..3 {
+                    for y in 0..2 {
+                        let mut value = 0.0;
+                        for i in 0..2 {
+                            for j in 0..2 {
+                                value += gr[k][i] * h[2 * x + i][2 * y + j] * gr[l][j];
+                            }
+                        }
+                        push(row(system, tri[k], x), row(system, tri[l], y), s * value);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(vs) = &system.v_system {
+        for (t, form) in vs.line.terms() {
+            let tri = triangles[t];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let value = 2.0 * system.faces * form[i][j];
+                    push(row(system, tri[i], 1), row(system, tri[j], 1), value);
+                }
+            }
+        }
+    }
+    for &(slot, coefficient) in seam_edges {
+        let [p, q] = system.edges[slot];
+        let (a, b) = (uv[p as usize], uv[q as usize]);
+        let v = [b[0] - a[0], b[1] - a[1]];
+        let len = v[0].hypot(v[1]);
+        if len <= 0.0 {
+            continue;
+        }
+        let e = [v[0] / len, v[1] / len];
+        for x in 0..2 {
+            for y in 0..2 {
+                let identity = if x == y { 1.0 } else { 0.0 };
+                let value = coefficient * (identity - e[x] * e[y]) / len;
+                for (r, c, sign) in [(p, p, 1.0), (q, q, 1.0), (p, q, -1.0), (q, p, -1.0)] {
+                    push(row(system, r, x), row(system, c, y), sign * value);
+                }
+            }
+        }
+    }
+    for &(i, j, value) in &system.upper {
+        for axis in 0..2 {
+            let (a, b) = (2 * i as usize + axis, 2 * j as usize + axis);
+            upper.push((a as u32, b as u32, 2.0 * mu * value));
+        }
+    }
+    upper
+}
+
+/// The Newton direction's linear algebra: the pieces' factors and the seams' Woodbury
+/// coupling.
+struct JointSystem {
+    /// None for a piece held fixed (its block removed from the system).
+    factors: Vec<Option<SparseCholesky>>,
+    /// Per seam term, the sparse column √(2wκ_j) ∇r_j as (piece, reduced row, value).
+    columns: Vec<Vec<(usize, usize, f64)>>,
+    /// Z = A⁻¹U per piece, column-major (reduced rows by seam terms).
+    z: Vec<Vec<f64>>,
+    capacitance: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>>,
+}
+
+impl JointSystem {
+    fn solve_blocks(&mut self, x: &mut [Vec<f64>], ncols: usize) -> Result<()> {
+        let solved: Vec<Result<()>> = crate::parallel::install(|| {
+            self.factors
+                .par_iter_mut()
+                .zip(x.par_iter_mut())
+                .map(|(f, x)| match f {
+                    Some(f) if f.dim() > 0 => f.solve_in_place(x, ncols),
+                    _ => Ok(()),
+                })
+                .collect()
+        });
+        solved.into_iter().collect()
+    }
+
+    fn new(
+        factors: Vec<Option<SparseCholesky>>,
+        columns: Vec<Vec<(usize, usize, f64)>>,
+        dims: &[usize],
+    ) -> Result<JointSystem> {
+        let r = columns.len();
+        // Per piece, the seam terms touching it: only those columns of Z are non-zero.
+        let mut touching: Vec<Vec<usize>> = vec![Vec::new(); dims.len()];
+        for (j, column) in columns.iter().enumerate() {
+            for &(p, _, _) in column {
+                if touching[p].last() != Some(&j) {
+                    touching[p].push(j);
+                }
+            }
+        }
+        let mut local: Vec<Vec<f64>> = dims
+            .iter()
+            .zip(&touching)
+            .map(|(&n, t)| vec![0.0; n * t.len()])
+            .collect();
+        for (j, column) in columns.iter().enumerate() {
+            for &(p, i, value) in column {
+                let k = touching[p].binary_search(&j).expect("a touching term");
+                local[p][k * dims[p] + i] += value;
+            }
+        }
+        let mut system = JointSystem {
+            factors,
+            columns,
+            z: Vec::new(),
+            capacitance: None,
+        };
+        let mut z: Vec<Vec<f64>> = dims.iter().map(|&n| vec![0.0; n * r]).collect();
+        if r > 0 {
+            let solved: Vec<Result<()>> = crate::parallel::install(|| {
+                system
+                    .factors
+                    .par_iter_mut()
+                    .zip(local.par_iter_mut())
+                    .zip(touching.par_iter())
+                    .map(|((f, x), t)| match (f, t.len()) {
+                        (Some(f), k) if k > 0 => f.solve_in_place(x, k),
+                        _ => Ok(()),
+                    })
+                    .collect()
+            });
+            solved.into_iter().collect::<Result<()>>()?;
+            for p in 0..dims.len() {
+                let n = dims[p];
+                for (k, &j) in touching[p].iter().enumerate() {
+                    z[p][j * n..(j + 1) * n].copy_from_slice(&local[p][k * n..(k + 1) * n]);
+                }
+            }
+            let mut s = DMatrix::<f64>::identity(r, r);
+            for a in 0..r {
+                for b in 0..r {
+                    let dot: f64 = system.columns[a]
+                        .iter()
+                        .map(|&(p, i, value)| value * z[p][b * dims[p] + i])
+                        .sum();
+                    s[(a, b)] += dot;
+                }
+            }
+            let s = (&s + s.transpose()) * 0.5;
+            system.capacitance = Some(nalgebra::Cholesky::new(s).ok_or_else(|| {
+                Error::solve_failed("the seams' capacitance matrix is not positive definite")
+            })?);
+        }
+        system.z = z;
+        Ok(system)
+    }
+
+    /// (A + U Uᵀ)⁻¹ `x`, in place.
+    fn solve(&mut self, x: &mut [Vec<f64>]) -> Result<()> {
+        self.solve_blocks(x, 1)?;
+        if let Some(c) = &self.capacitance {
+            let r = self.columns.len();
+            let mut t = DVector::from_iterator(
+                r,
+                self.columns
+                    .iter()
+                    .map(|col| col.iter().map(|&(p, i, v)| v * x[p][i]).sum::<f64>()),
+            );
+            c.solve_mut(&mut t);
+            for (p, x) in x.iter_mut().enumerate() {
+                let n = x.len();
+                for (j, &tj) in t.iter().enumerate() {
+                    let z = &self.z[p][j * n..(j + 1) * n];
+                    for (x, z) in x.iter_mut().zip(z) {
+                        *x -= z * tj;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// ∇E at `uv` in the pieces' reduced layouts; the systems must hold the local step at
+/// `uv`. Returns it with the seam residuals' gradients (for the Hessian).
+pub(super) fn gradient(
+    joint: &Joint,
+    terms: &[SeamTerm],
+    uv: &[Vec<[f64; 2]>],
+    systems: &[PieceSystem],
+) -> (Vec<Vec<f64>>, Vec<(f64, SeamGradient)>) {
+    let mut g: Vec<Vec<f64>> = crate::parallel::install(|| {
+        systems
+            .par_iter()
+            .zip(joint.garment.pieces.par_iter())
+            .zip(uv.par_iter())
+            .map(|((s, p), uv)| piece_gradient(s, p.mesh.triangles(), uv))
+            .collect()
+    });
+    let w = joint.seam_weight;
+    let mut residuals = Vec::with_capacity(terms.len());
+    for term in terms {
+        let r = term.residual(systems, uv);
+        let dr = term.gradient(systems, uv);
+        let s = 2.0 * w * term.kappa * r;
+        for &(p, v, d) in &dr {
+            for (axis, d) in d.iter().enumerate() {
+                if let Some(i) = row(&systems[p], v, axis) {
+                    g[p][i] += s * d;
+                }
+            }
+        }
+        residuals.push((r, dr));
+    }
+    (g, residuals)
+}
+
+/// What the polish did.
+pub(super) struct Polish {
+    pub iterations: u32,
+}
+
+/// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
+/// what the solution reports) of the pieces `moved` marks.
+fn piece_errors(
+    joint: &Joint,
+    systems: &[PieceSystem],
+    uv: &[Vec<[f64; 2]>],
+    moved: &[bool],
+    errors: &mut [f64],
+) {
+    let pieces = systems.iter().zip(&joint.garment.pieces).zip(uv);
+    for ((((s, p), uv), e), _) in pieces.zip(errors).zip(moved).filter(|x| *x.1) {
+        *e = summarize(&s.geometry, &face_metrics(&p.mesh, &s.geometry, uv)).error_avg;
+    }
+}
+
+/// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
+/// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
+/// exceeds its `allowed` value, appending each accepted E to `history`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn polish(
+    joint: &Joint,
+    curvature: Curvature,
+    (max_iterations, allowed): (u32, &[f64]),
+    uv: &mut Vec<Vec<[f64; 2]>>,
+    systems: &mut [PieceSystem],
+    (energy, flipped): (&mut f64, &mut u32),
+    history: &mut Vec<f64>,
+) -> Result<Polish> {
+    let terms = seam_terms(joint.seams);
+    let mut mu = MU_START;
+    let mut iterations = 0;
+    let mut errors = vec![0.0; systems.len()];
+    piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
+    while iterations < max_iterations {
+        let active: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
+        if !active.contains(&true) {
+            break;
+        }
+        let (mut g, residuals) = gradient(joint, &terms, uv, systems);
+        // The pieces within their quality are held: a block Newton step on the others
+        // (the principal submatrix of the model Hessian, the gradient restricted to them).
+        for (g, _) in g.iter_mut().zip(&active).filter(|(_, &a)| !a) {
+            g.iter_mut().for_each(|v| *v = 0.0);
+        }
+        let direction = match newton_direction(
+            joint,
+            curvature,
+            (mu, &active),
+            &terms,
+            uv,
+            systems,
+            &g,
+            &residuals,
+        ) {
+            Ok(d) => d,
+            Err(_) if mu < MU_MAX => {
+                mu *= 10.0;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let slope: f64 = g
+            .iter()
+            .zip(&direction)
+            .map(|(g, d)| g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>())
+            .sum();
+        if slope.is_nan() || slope >= 0.0 {
+            break;
+        }
+        // Per piece, the uv motion of the full step.
+        let motion: Vec<Vec<[f64; 2]>> = systems
+            .iter()
+            .zip(&direction)
+            .map(|(s, d)| {
+                s.unknown
+                    .iter()
+                    .map(|&i| match i {
+                        u32::MAX => [0.0; 2],
+                        i => [d[2 * i as usize], d[2 * i as usize + 1]],
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut bound = f64::INFINITY;
+        for ((piece, x), m) in joint.garment.pieces.iter().zip(uv.iter()).zip(&motion) {
+            let to: Vec<[f64; 2]> = x
+                .iter()
+                .zip(m)
+                .map(|(a, d)| [a[0] + d[0], a[1] + d[1]])
+                .collect();
+            bound = bound.min(STEP_FRACTION * faces_max_step(piece.mesh.triangles(), x, &to));
+        }
+        let mut step = bound.min(1.0);
+        let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
+        let mut accepted = None;
+        for _ in 0..BACKTRACKS {
+            let candidate: Vec<Vec<[f64; 2]>> = uv
+                .iter()
+                .zip(&motion)
+                .map(|(x, m)| {
+                    x.iter()
+                        .zip(m)
+                        .map(|(a, d)| [a[0] + step * d[0], a[1] + step * d[1]])
+                        .collect()
+                })
+                .collect();
+            let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
+            if e <= *energy + ARMIJO * step * slope && f <= *flipped {
+                accepted = Some((candidate, e, f));
+                break;
+            }
+            for (s, y) in systems.iter_mut().zip(&saved) {
+                s.yarn.clone_from(y);
+            }
+            step *= 0.5;
+        }
+        if let (Some(best), true) = (&mut accepted, step >= 1.0) {
+            // The full step passed: try longer ones along the same direction while E keeps
+            // falling (the model's curvature overestimates the clamped directions').
+            let mut longer = 2.0 * step;
+            while longer <= bound {
+                let best_yarn: Vec<Vec<YarnAngle>> =
+                    systems.iter().map(|s| s.yarn.clone()).collect();
+                let candidate: Vec<Vec<[f64; 2]>> = uv
+                    .iter()
+                    .zip(&motion)
+                    .map(|(x, m)| {
+                        x.iter()
+                            .zip(m)
+                            .map(|(a, d)| [a[0] + longer * d[0], a[1] + longer * d[1]])
+                            .collect()
+                    })
+                    .collect();
+                let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
+                if e < best.1 && f <= *flipped {
+                    *best = (candidate, e, f);
+                    step = longer;
+                    longer *= 2.0;
+                } else {
+                    for (s, y) in systems.iter_mut().zip(&best_yarn) {
+                        s.yarn.clone_from(y);
+                    }
+                    joint.local_step_of(&best.0, systems, Some(&active));
+                    break;
+                }
+            }
+        }
+        match accepted {
+            Some((candidate, e, f)) => {
+                let decrease = *energy - e;
+                *uv = candidate;
+                piece_errors(joint, systems, uv, &active, &mut errors);
+                (*energy, *flipped) = (e, f);
+                history.push(e);
+                iterations += 1;
+                mu = if step >= 1.0 {
+                    (mu * 0.25).max(MU_MIN)
+                } else {
+                    mu
+                };
+                if decrease <= MIN_DECREASE * e {
+                    break;
+                }
+            }
+            None => {
+                // Restore the systems' local step at the unchanged uv.
+                joint.local_step_of(uv, systems, Some(&active));
+                if mu >= MU_MAX {
+                    break;
+                }
+                mu *= 10.0;
+            }
+        }
+    }
+    Ok(Polish { iterations })
+}
+
+/// −H⁻¹ ∇E for the model Hessian with damping `mu`, in the reduced layouts.
+#[allow(clippy::too_many_arguments)]
+fn newton_direction(
+    joint: &Joint,
+    curvature: Curvature,
+    (mu, active): (f64, &[bool]),
+    terms: &[SeamTerm],
+    uv: &[Vec<[f64; 2]>],
+    systems: &[PieceSystem],
+    g: &[Vec<f64>],
+    residuals: &[(f64, SeamGradient)],
+) -> Result<Vec<Vec<f64>>> {
+    let w = joint.seam_weight;
+    // The seams' second-order edges that keep the blocks positive semi-definite.
+    let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); systems.len()];
+    for (term, (r, _)) in terms.iter().zip(residuals) {
+        for &(p, e, sign) in &term.edges {
+            let c = 2.0 * w * term.kappa * r * sign;
+            if c > 0.0 && active[p] {
+                seam_edges[p].push((e, c));
+            }
+        }
+    }
+    // Per piece, how many seam terms touch it: the columns of its Woodbury solve.
+    let mut touch_count = vec![0usize; systems.len()];
+    for term in terms {
+        let mut pieces: Vec<usize> = term
+            .edges
+            .iter()
+            .map(|e| e.0)
+            .filter(|&p| active[p])
+            .collect();
+        pieces.dedup();
+        pieces.sort_unstable();
+        pieces.dedup();
+        pieces.iter().for_each(|&p| touch_count[p] += 1);
+    }
+    let range = joint.range;
+    let factors: Vec<Result<Option<SparseCholesky>>> = crate::parallel::install(|| {
+        systems
+            .par_iter()
+            .zip(joint.garment.pieces.par_iter())
+            .zip(uv.par_iter().zip(active.par_iter()))
+            .zip(seam_edges.par_iter().zip(touch_count.par_iter()))
+            .map(|(((s, p), (uv, &active)), (edges, &touching))| {
+                if !active || s.rhs.is_empty() {
+                    return Ok(None);
+                }
+                let upper = piece_hessian(s, p.mesh.triangles(), uv, (range, curvature, mu), edges);
+                SparseCholesky::factor(s.rhs.len(), upper, touching.max(1)).map(Some)
+            })
+            .collect()
+    });
+    let factors = factors.into_iter().collect::<Result<Vec<_>>>()?;
+    let columns: Vec<Vec<(usize, usize, f64)>> = terms
+        .iter()
+        .zip(residuals)
+        .map(|(term, (_, dr))| {
+            let s = (2.0 * w * term.kappa).sqrt();
+            let mut col = Vec::with_capacity(2 * dr.len());
+            for &(p, v, d) in dr.iter().filter(|e| active[e.0]) {
+                for (axis, d) in d.iter().enumerate() {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        col.push((p, i, s * d));
+                    }
+                }
+            }
+            col
+        })
+        .collect();
+    let dims: Vec<usize> = systems.iter().map(|s| s.rhs.len()).collect();
+    let mut system = JointSystem::new(factors, columns, &dims)?;
+    let mut x: Vec<Vec<f64>> = g.iter().map(|g| g.iter().map(|v| -v).collect()).collect();
+    system.solve(&mut x)?;
+    if x.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(Error::solve_failed("the joint Newton step is not finite"));
+    }
+    Ok(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{piece_weights, Joint, PieceSystem, SeamEdges};
+    use super::*;
+    use crate::constraints::Constraints;
+    use crate::flatten::{Solver, SolverOptions};
+    use crate::garment::Garment;
+    use crate::generate;
+
+    /// A small bodice (both seams sewn, grain y), its separate flattenings, and the joint
+    /// parts `solve` builds from them; `match_points` sews the first seam point to point.
+    fn small_bodice(match_points: bool) -> (Garment, Vec<Vec<[f64; 2]>>, SeamEdges, Vec<f64>) {
+        let (nx, ny) = (4, 6);
+        let [front, back] = generate::bodice_tube(nx, ny);
+        let mut g = Garment::new();
+        let grain = crate::constraints::Grain {
+            direction: [0.0, 1.0, 0.0],
+            at_vertex: None,
+        };
+        g.add_piece("front", front, Some(grain));
+        g.add_piece("back", back, Some(grain));
+        let column =
+            |i: usize| -> Vec<u32> { (0..=ny).map(|j| generate::grid_index(nx, i, j)).collect() };
+        g.add_seam((0, &column(nx)), (1, &column(0)), match_points);
+        g.add_seam((1, &column(nx)), (0, &column(0)), false);
+        let mut uv = Vec::new();
+        let mut errors = Vec::new();
+        for p in &g.pieces {
+            let mut c = Constraints::new();
+            c.set_grain([0.0, 1.0, 0.0], None);
+            let mut s = Solver::new(&p.mesh, &c, &SolverOptions::default()).unwrap();
+            s.flatten().unwrap();
+            uv.push(s.uv().to_vec());
+            errors.push(s.error());
+        }
+        let seams = SeamEdges::new(&g);
+        let weights = piece_weights(&errors, true, 4.0);
+        (g, uv, seams, weights)
+    }
+
+    fn systems_of(g: &Garment, seams: &SeamEdges, weights: &[f64]) -> Vec<PieceSystem> {
+        // The grain line of a fresh solver of each piece (the one `solve` keeps).
+        g.pieces
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let mut c = Constraints::new();
+                c.set_grain([0.0, 1.0, 0.0], None);
+                let s = Solver::new(&p.mesh, &c, &SolverOptions::default()).unwrap();
+                PieceSystem::new(
+                    &p.mesh,
+                    seams.edges_of(k),
+                    weights[k],
+                    1000.0,
+                    s.grain_line(),
+                )
+                .unwrap()
+            })
+            .collect()
+    }
+
+    fn joint<'a>(g: &'a Garment, seams: &'a SeamEdges, weights: &'a [f64]) -> Joint<'a> {
+        let options = SolverOptions::default();
+        Joint {
+            garment: g,
+            seams,
+            piece_weight: weights,
+            seam_weight: 1000.0,
+            method: options.method,
+            range: options.yarn_angle_range(),
+        }
+    }
+
+    /// A state off the separate flattenings, so that the seams pull (a smooth bend of
+    /// each piece that changes its seam lengths).
+    fn perturbed(uv: &[Vec<[f64; 2]>]) -> Vec<Vec<[f64; 2]>> {
+        uv.iter()
+            .enumerate()
+            .map(|(k, uv)| {
+                let s = 0.02 * (k as f64 + 1.0);
+                uv.iter()
+                    .map(|w| [w[0] * (1.0 + s * w[1]), w[1] + s * w[0] * w[0]])
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// ∇E against central differences of E (the local step's objective: faces with their
+    /// exact projections, the grain line, the eliminated seam targets), for whole-length
+    /// and point-matched seams.
+    #[test]
+    fn gradient_matches_finite_differences_of_the_joint_objective() {
+        for match_points in [false, true] {
+            let (g, uv, seams, weights) = small_bodice(match_points);
+            let mut systems = systems_of(&g, &seams, &weights);
+            let joint = joint(&g, &seams, &weights);
+            let terms = seam_terms(&seams);
+            let uv = perturbed(&uv);
+            let (e0, _) = joint.local_step(&uv, &mut systems);
+            let (grad, _) = gradient(&joint, &terms, &uv, &systems);
+            let scale = grad.iter().flatten().fold(0.0f64, |a, g| a.max(g.abs()));
+            assert!(scale > 1e-3 * e0.max(1e-12), "a real test: {scale} {e0}");
+            let h = 1e-6;
+            let mut worst = 0.0f64;
+            for p in 0..2 {
+                for (v, &i) in systems[p].unknown.clone().iter().enumerate().step_by(3) {
+                    if i == u32::MAX {
+                        continue;
+                    }
+                    for axis in 0..2 {
+                        let mut at = |delta: f64| {
+                            let mut x = uv.clone();
+                            x[p][v][axis] += delta;
+                            joint.local_step(&x, &mut systems).0
+                        };
+                        let fd = (at(h) - at(-h)) / (2.0 * h);
+                        worst = worst.max((fd - grad[p][2 * i as usize + axis]).abs());
+                    }
+                }
+            }
+            // Central differences err by O(h²)·E''' plus the rounding of E over h (measured
+            // 2e-10 of the largest entry).
+            assert!(
+                worst <= 1e-8 * scale,
+                "match_points {match_points}: {worst} of {scale}"
+            );
+        }
+    }
+
+    /// The seams' Gauss–Newton coupling applied by Woodbury solves the full system: for a
+    /// right-hand side r, the direction d satisfies (A + Σ 2wκ gᵀg) d = r, checked by
+    /// applying the blocks and the rank-one terms explicitly.
+    #[test]
+    fn woodbury_step_solves_the_coupled_system() {
+        let (g, uv, seams, weights) = small_bodice(false);
+        let mut systems = systems_of(&g, &seams, &weights);
+        let joint = joint(&g, &seams, &weights);
+        let terms = seam_terms(&seams);
+        let uv = perturbed(&uv);
+        joint.local_step(&uv, &mut systems);
+        let (grad, residuals) = gradient(&joint, &terms, &uv, &systems);
+        let mu = 1e-3;
+        let d = newton_direction(
+            &joint,
+            Curvature::Exact,
+            (mu, &[true, true]),
+            &terms,
+            &uv,
+            &systems,
+            &grad,
+            &residuals,
+        )
+        .unwrap();
+        // H d, block by block (the same seam second-order edges as the step uses) ...
+        let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 2];
+        for (term, (r, _)) in terms.iter().zip(&residuals) {
+            for &(p, e, sign) in &term.edges {
+                let c = 2000.0 * term.kappa * r * sign;
+                if c > 0.0 {
+                    seam_edges[p].push((e, c));
+                }
+            }
+        }
+        let mut hd: Vec<Vec<f64>> = Vec::new();
+        for p in 0..2 {
+            let upper = piece_hessian(
+                &systems[p],
+                g.pieces[p].mesh.triangles(),
+                &uv[p],
+                (joint.range, Curvature::Exact, mu),
+                &seam_edges[p],
+            );
+            let mut y = vec![0.0; d[p].len()];
+            for (i, j, v) in upper {
+                let (i, j) = (i as usize, j as usize);
+                y[i] += v * d[p][j];
+                if i != j {
+                    y[j] += v * d[p][i];
+                }
+            }
+            hd.push(y);
+        }
+        // ... plus the rank-one seam terms across the pieces.
+        let mut coupled = 0.0f64;
+        for (term, (_, dr)) in terms.iter().zip(&residuals) {
+            let c = 2000.0 * term.kappa;
+            let mut dot = 0.0;
+            for &(p, v, gr) in dr {
+                for (axis, gr) in gr.iter().enumerate() {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        dot += gr * d[p][i];
+                    }
+                }
+            }
+            coupled = coupled.max((c * dot).abs());
+            for &(p, v, gr) in dr {
+                for (axis, gr) in gr.iter().enumerate() {
+                    if let Some(i) = row(&systems[p], v, axis) {
+                        hd[p][i] += c * dot * gr;
+                    }
+                }
+            }
+        }
+        let scale = grad.iter().flatten().fold(0.0f64, |a, g| a.max(g.abs()));
+        assert!(
+            coupled > 1e-3 * scale,
+            "the seams couple: {coupled} of {scale}"
+        );
+        let worst = hd
+            .iter()
+            .flatten()
+            .zip(grad.iter().flatten())
+            .fold(0.0f64, |a, (hd, g)| a.max((hd + g).abs()));
+        // A direct solve's backward error: a few hundred ulps of the matrix times d (measured
+        // 2e-13 of the largest entry).
+        assert!(worst <= 1e-11 * scale, "{worst} of {scale}");
+    }
+}
