@@ -509,6 +509,9 @@ pub struct Net {
 }
 
 /// Walks the compass net from `seed` (see the module docs); `min_yarn_angle` in radians.
+/// With `max_index` = Some(n) only the nodes (i, j) with |i|, |j| ≤ n are made: each node
+/// depends only on the nodes of the index rectangle between it and the seed, so those are
+/// the whole net's nodes bit for bit, made and ordered as in the whole net.
 pub fn drape(
     mesh: &Mesh,
     topology: &Topology,
@@ -516,6 +519,7 @@ pub fn drape(
     seed: &Seed,
     h: f64,
     min_yarn_angle: f64,
+    max_index: Option<usize>,
 ) -> Net {
     let s = Surface::new(mesh, topology, geometry);
     let v = seed.vertex;
@@ -549,7 +553,8 @@ pub fn drape(
             Some(path) => trace_path(&s, path, v, forward, h),
             None => trace_geodesic(&s, v, angle, h),
         };
-        for (k, node) in nodes.into_iter().enumerate() {
+        let kept = max_index.unwrap_or(usize::MAX);
+        for (k, node) in nodes.into_iter().take(kept).enumerate() {
             let k = k as i32 + 1;
             net.insert((step.0 * k, step.1 * k), node);
         }
@@ -810,6 +815,17 @@ impl Net {
     fn insert(&mut self, key: (i32, i32), node: Node) {
         self.nodes.insert(key, node);
         self.order.push(key);
+    }
+
+    /// The least distance from the seed's node to a node (i, j) with max(|i|, |j|) = n
+    /// (infinite when the net has none).
+    pub fn nearest_on_ring(&self, n: usize) -> f64 {
+        let o = self.nodes.get(&(0, 0)).map_or([0.0; 3], |node| node.p);
+        self.nodes
+            .iter()
+            .filter(|(&(i, j), _)| i.unsigned_abs().max(j.unsigned_abs()) as usize == n)
+            .map(|(_, node)| norm3(sub3(node.p, o)))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// uv of every vertex that lies in a net cell (`None` elsewhere and for unreferenced
@@ -1220,7 +1236,15 @@ mod tests {
             warp_path: None,
             weft_path: None,
         };
-        drape(mesh, &topology, &geometry, &seed, h, min_deg.to_radians())
+        drape(
+            mesh,
+            &topology,
+            &geometry,
+            &seed,
+            h,
+            min_deg.to_radians(),
+            None,
+        )
     }
 
     /// On a flat irregular sheet the geodesics are straight lines (also through vertices

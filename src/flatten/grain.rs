@@ -164,7 +164,8 @@ pub struct DrapedStart {
 ///
 /// With a grain direction (no grain curve) on a piece that is not [`is_developable`], only
 /// the net's vertices within [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM
-/// fills the rest; on a developable piece the whole net is kept.
+/// fills the rest, and only the part of the net those vertices need is walked; on a
+/// developable piece the whole net is walked and kept.
 pub fn draped_uv(
     mesh: &Mesh,
     topology: &Topology,
@@ -248,11 +249,19 @@ fn draped_uv_with_core(
         .yarn_angle_range()
         .0
         .max(MIN_DRAPE_YARN_ANGLE_DEG.to_radians());
-    let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
+    let near = core.map(|rings| within_rings(mesh, topology, seed.vertex, rings));
+    let net = match &near {
+        Some(near) => core_net(mesh, topology, geometry, seed, h, min_angle, near),
+        None => drape::drape(mesh, topology, geometry, seed, h, min_angle, None),
+    };
     let mut reached = net.vertex_uv(mesh, &topology.referenced);
     keep_consistent(mesh, geometry, topology, seed.vertex, &mut reached);
-    if let Some(rings) = core {
-        keep_core(mesh, topology, seed.vertex, rings, &mut reached);
+    if let Some(near) = &near {
+        for (r, n) in reached.iter_mut().zip(near) {
+            if !n {
+                *r = None;
+            }
+        }
     }
     // Vertices on yarn lines or pinned by the user keep their own constraints.
     let n = mesh.vertex_count();
@@ -321,16 +330,10 @@ fn draped_uv_with_core(
     })
 }
 
-/// Forgets the draped uv of every vertex more than `rings` edges from `seed`.
-fn keep_core(
-    mesh: &Mesh,
-    topology: &Topology,
-    seed: u32,
-    rings: usize,
-    reached: &mut [Option<[f64; 2]>],
-) {
+/// Per vertex, whether it is within `rings` edges of `seed`.
+fn within_rings(mesh: &Mesh, topology: &Topology, seed: u32, rings: usize) -> Vec<bool> {
     let tris = mesh.triangles();
-    let mut near = vec![false; reached.len()];
+    let mut near = vec![false; mesh.vertex_count()];
     near[seed as usize] = true;
     let mut front = vec![seed];
     for _ in 0..rings {
@@ -347,10 +350,56 @@ fn keep_core(
         }
         front = next;
     }
-    for (r, n) in reached.iter_mut().zip(&near) {
-        if !n {
-            *r = None;
+    near
+}
+
+/// The part of the draped net that the core's vertices (`near`) take their uv from: the
+/// nodes within an index box about the seed. A vertex takes its uv from a cell whose
+/// centre is within 1.25 h of it ([`drape::Net::vertex_uv`]), and a cell's corners are
+/// within h of its centre, so the nodes needed lie within R = r + 2.25 h of the seed, r the
+/// core's largest distance from it. The box grows from max(|i|, |j|) ≤ ⌈R / h⌉ + 1 until
+/// every node on its outer ring is farther than R + h/2 from the seed. On a plane that
+/// bounds the nodes outside the box too: the net is a lattice of rhombi, |x|² is a convex
+/// quadratic of the index, a node outside is at least as far as the point where the
+/// segment to it leaves the box, and along a side of the ring (length h) |x|² dips at most
+/// h²/4 below its nearer end. On a curved piece the box is the plane's rule (the core's
+/// radius is a few h). Inside the box the nodes are the whole net's bit for bit
+/// ([`drape::drape`]); [`keep_consistent`]'s flood then runs over the box's net only, so a
+/// core vertex joined to the seed through good faces only outside the box would lose its
+/// net uv (none did on the pieces of docs/notes/2026-12-24-grain-iterations.md).
+fn core_net(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    h: f64,
+    min_angle: f64,
+    near: &[bool],
+) -> drape::Net {
+    let p = mesh.positions();
+    let o = p[seed.vertex as usize];
+    let r = near
+        .iter()
+        .zip(p)
+        .filter(|(&n, _)| n)
+        .map(|(_, &x)| norm3(sub3(x, o)))
+        .fold(0.0, f64::max);
+    let reach = r + 2.25 * h;
+    // No generator has more nodes than this (the drape's trace stops there), so a box this
+    // wide is the whole net.
+    let whole = 4 * mesh.triangle_count() + 16;
+    let first = (reach / h).ceil() + 1.0;
+    let mut n = if first < whole as f64 {
+        first as usize
+    } else {
+        whole
+    };
+    loop {
+        let net = drape::drape(mesh, topology, geometry, seed, h, min_angle, Some(n));
+        if n >= whole || net.nearest_on_ring(n) > reach + 0.5 * h {
+            return net;
         }
+        n = (n + n / 2 + 1).min(whole);
     }
 }
 
