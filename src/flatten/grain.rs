@@ -166,19 +166,36 @@ pub struct DrapedStart {
 /// the net's vertices within [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM
 /// fills the rest, and only the part of the net those vertices need is walked; on a
 /// developable piece the whole net is walked and kept.
-pub fn draped_uv(
+///
+/// `beside` runs on the net's reached vertices (the `net_reached` a start the net gives
+/// returns) side by side with the LSCM fill, as soon as the net is walked; its result is
+/// `None` when the net reaches fewer than two vertices (the start is then the fallback)
+/// or `beside` is. The caller's work (the global step's factorisation for the grain line
+/// through the net) thus overlaps the fill; it must not depend on the fill, and is wasted
+/// when the fill folds and the fallback is taken.
+pub fn draped_uv<R: Send>(
     mesh: &Mesh,
     topology: &Topology,
     geometry: &FaceGeometry,
     constraints: &Constraints,
     seed: &Seed,
     options: &SolverOptions,
-) -> Result<DrapedStart> {
+    beside: Option<impl FnOnce(&[bool]) -> R + Send>,
+) -> (Result<DrapedStart>, Option<R>) {
     let core = (constraints.grain().is_some()
         && constraints.grain_curve().is_none()
         && !is_developable(mesh, topology))
     .then_some(DRAPE_CORE_RINGS);
-    draped_uv_with_core(mesh, topology, geometry, constraints, seed, options, core)
+    draped_uv_with_core(
+        mesh,
+        topology,
+        geometry,
+        constraints,
+        seed,
+        options,
+        core,
+        beside,
+    )
 }
 
 /// Edge rings round the seed whose net uv a start from a grain direction keeps (LSCM, with
@@ -235,7 +252,8 @@ pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
 
 /// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
 /// net).
-fn draped_uv_with_core(
+#[allow(clippy::too_many_arguments)]
+fn draped_uv_with_core<R: Send>(
     mesh: &Mesh,
     topology: &Topology,
     geometry: &FaceGeometry,
@@ -243,7 +261,8 @@ fn draped_uv_with_core(
     seed: &Seed,
     options: &SolverOptions,
     core: Option<usize>,
-) -> Result<DrapedStart> {
+    beside: Option<impl FnOnce(&[bool]) -> R + Send>,
+) -> (Result<DrapedStart>, Option<R>) {
     let h = default_yarn_length(mesh, topology);
     let min_angle = options
         .yarn_angle_range()
@@ -296,13 +315,20 @@ fn draped_uv_with_core(
         }
     }
     let referenced = topology.referenced.iter().filter(|&&r| r).count();
-    let filled = if count == referenced {
+    let net_reached: Vec<bool> = reached.iter().map(Option::is_some).collect();
+    let (filled, side) = if count == referenced {
         // The net reaches every vertex: nothing to fill.
-        Some(reached.iter().map(|w| w.unwrap_or([0.0; 2])).collect())
+        let uv = reached.iter().map(|w| w.unwrap_or([0.0; 2])).collect();
+        (Some(uv), beside.map(|f| f(&net_reached)))
     } else if count >= 2 {
-        lscm(mesh, geometry, topology, &fill, options.lscm_weighting).ok()
+        let (uv, side) = crate::linalg::join_if(
+            beside.is_some(),
+            || lscm(mesh, geometry, topology, &fill, options.lscm_weighting).ok(),
+            || beside.map(|f| f(&net_reached)),
+        );
+        (uv, side)
     } else {
-        None
+        (None, None)
     };
     if let Some(uv) = filled {
         if !mesh
@@ -310,24 +336,27 @@ fn draped_uv_with_core(
             .iter()
             .any(|t| uv_signed_area(t, &uv) <= 0.0)
         {
-            let net_reached = Some(reached.iter().map(Option::is_some).collect());
-            return Ok(DrapedStart { uv, net_reached });
+            let net_reached = Some(net_reached);
+            return (Ok(DrapedStart { uv, net_reached }), side);
         }
     }
-    let mut uv = lscm(
+    let uv = lscm(
         mesh,
         geometry,
         topology,
         constraints,
         options.lscm_weighting,
-    )?;
-    if pins.is_empty() {
-        turn_to_grain(mesh, topology, geometry, seed, &mut uv);
-    }
-    Ok(DrapedStart {
-        uv,
-        net_reached: None,
-    })
+    );
+    let start = uv.map(|mut uv| {
+        if pins.is_empty() {
+            turn_to_grain(mesh, topology, geometry, seed, &mut uv);
+        }
+        DrapedStart {
+            uv,
+            net_reached: None,
+        }
+    });
+    (start, side)
 }
 
 /// Per vertex, whether it is within `rings` edges of `seed`.
@@ -571,8 +600,10 @@ mod tests {
             let seed = seed_for(&mesh, &topology, &geometry, &c, options.method)
                 .unwrap()
                 .unwrap();
-            let start = draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core)
-                .unwrap();
+            let none = None::<fn(&[bool])>;
+            let (start, _) =
+                draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core, none);
+            let start = start.unwrap();
             assert_eq!(
                 start.net_reached.is_none(),
                 falls_back,

@@ -363,10 +363,18 @@ impl Solver {
         };
         let t = Instant::now();
         let with_line = self.wants_grain_line();
+        let wants_factor = self.global.is_none() && self.options.method != Method::Lscm;
         // Without a grain line the global step does not depend on the start: it is
-        // factored beside the drape. With one it needs the drape's net first.
-        let factor_too = !with_line && self.global.is_none() && self.options.method != Method::Lscm;
-        let (start, global) = crate::parallel::join(
+        // factored beside the drape. With one it depends on the net's reach only: it is
+        // factored, for the line through the net, beside the LSCM fill, and kept when
+        // the start is the net's (else the iterations factor it for the whole line).
+        let factor_too = !with_line && wants_factor;
+        let line_factor = (with_line && wants_factor).then_some(|reached: &[bool]| {
+            let line = self.grain_line_through(&seed, reached);
+            let global = self.factor_global_for(None, line.as_ref());
+            (line, global)
+        });
+        let ((start, speculated), global) = crate::parallel::join(
             || {
                 draped_uv(
                     self.work_mesh(),
@@ -375,6 +383,7 @@ impl Solver {
                     &self.constraints,
                     &seed,
                     &self.options,
+                    line_factor,
                 )
             },
             || factor_too.then(|| self.factor_global(None)),
@@ -385,6 +394,11 @@ impl Solver {
             seconds -= factor.min(seconds);
             self.global = Some(global?);
         }
+        let speculated = speculated.map(|(line, (global, factor))| {
+            self.timings.factor += factor;
+            seconds -= factor.min(seconds);
+            (line, global)
+        });
         let start = start?;
         self.timings.lscm += seconds;
         self.start_from(start.uv);
@@ -399,22 +413,32 @@ impl Solver {
             // A start the net gave has the line as its warp yarn as far as the net
             // reached; any other start (LSCM or Tutte turned onto the grain) gets the
             // whole line, which the iterations then make a warp yarn.
-            let reached = match start.net_reached {
-                Some(reached) if !replaced => reached,
-                _ => vec![true; self.mesh.vertex_count()],
-            };
-            let h = default_yarn_length(self.work_mesh(), &self.topology);
-            let line = GrainLine::new(
-                self.work_mesh(),
-                &self.topology,
-                &self.geometry,
-                &seed,
-                h,
-                &reached,
-            );
-            self.set_grain_line((!line.is_empty()).then_some(line));
+            let from_net = start.net_reached.filter(|_| !replaced);
+            let reached = from_net.unwrap_or_else(|| vec![true; self.mesh.vertex_count()]);
+            let line = self.grain_line_through(&seed, &reached);
+            let same = matches!(&speculated, Some((guessed, _)) if *guessed == line);
+            self.set_grain_line(line);
+            // A factorisation that failed is left to the iterations, which report it.
+            if let (true, Some((_, Ok(global)))) = (same, speculated) {
+                self.global = Some(global);
+            }
         }
         Ok(())
+    }
+
+    /// The grain line through the seed as far as the faces it enters have every corner
+    /// `reached` (see [`GrainLine::new`]); `None` when it is empty.
+    fn grain_line_through(&self, seed: &Seed, reached: &[bool]) -> Option<GrainLine> {
+        let h = default_yarn_length(self.work_mesh(), &self.topology);
+        let line = GrainLine::new(
+            self.work_mesh(),
+            &self.topology,
+            &self.geometry,
+            seed,
+            h,
+            reached,
+        );
+        (!line.is_empty()).then_some(line)
     }
 
     /// The start `step` and `flatten` make when no uv is set: [`Solver::init_drape`] when
@@ -479,6 +503,15 @@ impl Solver {
     /// Assembles and factors the global step for the current constraints, with its time;
     /// `vertex_order` as for [`GlobalStep::new`].
     fn factor_global(&self, vertex_order: Option<&[u32]>) -> (Result<GlobalStep>, f64) {
+        self.factor_global_for(vertex_order, self.grain_line.as_ref())
+    }
+
+    /// [`Solver::factor_global`] for the grain line `line` instead of the solver's.
+    fn factor_global_for(
+        &self,
+        vertex_order: Option<&[u32]>,
+        line: Option<&GrainLine>,
+    ) -> (Result<GlobalStep>, f64) {
         let t = Instant::now();
         let global = self.layouts(self.options.injective).and_then(|layouts| {
             GlobalStep::with_grain_line(
@@ -486,7 +519,7 @@ impl Solver {
                 self.mesh.triangles(),
                 layouts,
                 vertex_order,
-                self.grain_line.as_ref(),
+                line,
             )
         });
         (global, t.elapsed().as_secs_f64())
