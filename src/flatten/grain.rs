@@ -164,20 +164,38 @@ pub struct DrapedStart {
 ///
 /// With a grain direction (no grain curve) on a piece that is not [`is_developable`], only
 /// the net's vertices within [`DRAPE_CORE_RINGS`] edge rings of the seed are kept and LSCM
-/// fills the rest; on a developable piece the whole net is kept.
-pub fn draped_uv(
+/// fills the rest, and only the part of the net those vertices need is walked; on a
+/// developable piece the whole net is walked and kept.
+///
+/// `beside` runs on the net's reached vertices (the `net_reached` a start the net gives
+/// returns) side by side with the LSCM fill, as soon as the net is walked; its result is
+/// `None` when the net reaches fewer than two vertices (the start is then the fallback)
+/// or `beside` is. The caller's work (the global step's factorisation for the grain line
+/// through the net) thus overlaps the fill; it must not depend on the fill, and is wasted
+/// when the fill folds and the fallback is taken.
+pub fn draped_uv<R: Send>(
     mesh: &Mesh,
     topology: &Topology,
     geometry: &FaceGeometry,
     constraints: &Constraints,
     seed: &Seed,
     options: &SolverOptions,
-) -> Result<DrapedStart> {
+    beside: Option<impl FnOnce(&[bool]) -> R + Send>,
+) -> (Result<DrapedStart>, Option<R>) {
     let core = (constraints.grain().is_some()
         && constraints.grain_curve().is_none()
         && !is_developable(mesh, topology))
     .then_some(DRAPE_CORE_RINGS);
-    draped_uv_with_core(mesh, topology, geometry, constraints, seed, options, core)
+    draped_uv_with_core(
+        mesh,
+        topology,
+        geometry,
+        constraints,
+        seed,
+        options,
+        core,
+        beside,
+    )
 }
 
 /// Edge rings round the seed whose net uv a start from a grain direction keeps (LSCM, with
@@ -234,7 +252,8 @@ pub fn max_angle_defect(mesh: &Mesh, topology: &Topology) -> f64 {
 
 /// [`draped_uv`] keeping the net within `core` edge rings of the seed (`None`: the whole
 /// net).
-fn draped_uv_with_core(
+#[allow(clippy::too_many_arguments)]
+fn draped_uv_with_core<R: Send>(
     mesh: &Mesh,
     topology: &Topology,
     geometry: &FaceGeometry,
@@ -242,17 +261,26 @@ fn draped_uv_with_core(
     seed: &Seed,
     options: &SolverOptions,
     core: Option<usize>,
-) -> Result<DrapedStart> {
+    beside: Option<impl FnOnce(&[bool]) -> R + Send>,
+) -> (Result<DrapedStart>, Option<R>) {
     let h = default_yarn_length(mesh, topology);
     let min_angle = options
         .yarn_angle_range()
         .0
         .max(MIN_DRAPE_YARN_ANGLE_DEG.to_radians());
-    let net = drape::drape(mesh, topology, geometry, seed, h, min_angle);
+    let near = core.map(|rings| within_rings(mesh, topology, seed.vertex, rings));
+    let net = match &near {
+        Some(near) => core_net(mesh, topology, geometry, seed, h, min_angle, near),
+        None => drape::drape(mesh, topology, geometry, seed, h, min_angle, None),
+    };
     let mut reached = net.vertex_uv(mesh, &topology.referenced);
     keep_consistent(mesh, geometry, topology, seed.vertex, &mut reached);
-    if let Some(rings) = core {
-        keep_core(mesh, topology, seed.vertex, rings, &mut reached);
+    if let Some(near) = &near {
+        for (r, n) in reached.iter_mut().zip(near) {
+            if !n {
+                *r = None;
+            }
+        }
     }
     // Vertices on yarn lines or pinned by the user keep their own constraints.
     let n = mesh.vertex_count();
@@ -287,13 +315,20 @@ fn draped_uv_with_core(
         }
     }
     let referenced = topology.referenced.iter().filter(|&&r| r).count();
-    let filled = if count == referenced {
+    let net_reached: Vec<bool> = reached.iter().map(Option::is_some).collect();
+    let (filled, side) = if count == referenced {
         // The net reaches every vertex: nothing to fill.
-        Some(reached.iter().map(|w| w.unwrap_or([0.0; 2])).collect())
+        let uv = reached.iter().map(|w| w.unwrap_or([0.0; 2])).collect();
+        (Some(uv), beside.map(|f| f(&net_reached)))
     } else if count >= 2 {
-        lscm(mesh, geometry, topology, &fill, options.lscm_weighting).ok()
+        let (uv, side) = crate::linalg::join_if(
+            beside.is_some(),
+            || lscm(mesh, geometry, topology, &fill, options.lscm_weighting).ok(),
+            || beside.map(|f| f(&net_reached)),
+        );
+        (uv, side)
     } else {
-        None
+        (None, None)
     };
     if let Some(uv) = filled {
         if !mesh
@@ -301,36 +336,33 @@ fn draped_uv_with_core(
             .iter()
             .any(|t| uv_signed_area(t, &uv) <= 0.0)
         {
-            let net_reached = Some(reached.iter().map(Option::is_some).collect());
-            return Ok(DrapedStart { uv, net_reached });
+            let net_reached = Some(net_reached);
+            return (Ok(DrapedStart { uv, net_reached }), side);
         }
     }
-    let mut uv = lscm(
+    let uv = lscm(
         mesh,
         geometry,
         topology,
         constraints,
         options.lscm_weighting,
-    )?;
-    if pins.is_empty() {
-        turn_to_grain(mesh, topology, geometry, seed, &mut uv);
-    }
-    Ok(DrapedStart {
-        uv,
-        net_reached: None,
-    })
+    );
+    let start = uv.map(|mut uv| {
+        if pins.is_empty() {
+            turn_to_grain(mesh, topology, geometry, seed, &mut uv);
+        }
+        DrapedStart {
+            uv,
+            net_reached: None,
+        }
+    });
+    (start, side)
 }
 
-/// Forgets the draped uv of every vertex more than `rings` edges from `seed`.
-fn keep_core(
-    mesh: &Mesh,
-    topology: &Topology,
-    seed: u32,
-    rings: usize,
-    reached: &mut [Option<[f64; 2]>],
-) {
+/// Per vertex, whether it is within `rings` edges of `seed`.
+fn within_rings(mesh: &Mesh, topology: &Topology, seed: u32, rings: usize) -> Vec<bool> {
     let tris = mesh.triangles();
-    let mut near = vec![false; reached.len()];
+    let mut near = vec![false; mesh.vertex_count()];
     near[seed as usize] = true;
     let mut front = vec![seed];
     for _ in 0..rings {
@@ -347,10 +379,56 @@ fn keep_core(
         }
         front = next;
     }
-    for (r, n) in reached.iter_mut().zip(&near) {
-        if !n {
-            *r = None;
+    near
+}
+
+/// The part of the draped net that the core's vertices (`near`) take their uv from: the
+/// nodes within an index box about the seed. A vertex takes its uv from a cell whose
+/// centre is within 1.25 h of it ([`drape::Net::vertex_uv`]), and a cell's corners are
+/// within h of its centre, so the nodes needed lie within R = r + 2.25 h of the seed, r the
+/// core's largest distance from it. The box grows from max(|i|, |j|) ≤ ⌈R / h⌉ + 1 until
+/// every node on its outer ring is farther than R + h/2 from the seed. On a plane that
+/// bounds the nodes outside the box too: the net is a lattice of rhombi, |x|² is a convex
+/// quadratic of the index, a node outside is at least as far as the point where the
+/// segment to it leaves the box, and along a side of the ring (length h) |x|² dips at most
+/// h²/4 below its nearer end. On a curved piece the box is the plane's rule (the core's
+/// radius is a few h). Inside the box the nodes are the whole net's bit for bit
+/// ([`drape::drape`]); [`keep_consistent`]'s flood then runs over the box's net only, so a
+/// core vertex joined to the seed through good faces only outside the box would lose its
+/// net uv (none did on the pieces of docs/notes/2026-12-24-grain-iterations.md).
+fn core_net(
+    mesh: &Mesh,
+    topology: &Topology,
+    geometry: &FaceGeometry,
+    seed: &Seed,
+    h: f64,
+    min_angle: f64,
+    near: &[bool],
+) -> drape::Net {
+    let p = mesh.positions();
+    let o = p[seed.vertex as usize];
+    let r = near
+        .iter()
+        .zip(p)
+        .filter(|(&n, _)| n)
+        .map(|(_, &x)| norm3(sub3(x, o)))
+        .fold(0.0, f64::max);
+    let reach = r + 2.25 * h;
+    // No generator has more nodes than this (the drape's trace stops there), so a box this
+    // wide is the whole net.
+    let whole = 4 * mesh.triangle_count() + 16;
+    let first = (reach / h).ceil() + 1.0;
+    let mut n = if first < whole as f64 {
+        first as usize
+    } else {
+        whole
+    };
+    loop {
+        let net = drape::drape(mesh, topology, geometry, seed, h, min_angle, Some(n));
+        if n >= whole || net.nearest_on_ring(n) > reach + 0.5 * h {
+            return net;
         }
+        n = (n + n / 2 + 1).min(whole);
     }
 }
 
@@ -522,8 +600,10 @@ mod tests {
             let seed = seed_for(&mesh, &topology, &geometry, &c, options.method)
                 .unwrap()
                 .unwrap();
-            let start = draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core)
-                .unwrap();
+            let none = None::<fn(&[bool])>;
+            let (start, _) =
+                draped_uv_with_core(&mesh, &topology, &geometry, &c, &seed, &options, core, none);
+            let start = start.unwrap();
             assert_eq!(
                 start.net_reached.is_none(),
                 falls_back,
