@@ -120,9 +120,10 @@ pub struct GarmentOptions {
     /// finite number ≥ 0, 0 = polish to the other stops): the joint phase asks for matched
     /// seams with every piece close to its own separate quality, so the polish runs while
     /// some piece's joint error_avg exceeds this factor of its reference
-    /// max(e_p, e_max / max_balance) — the balance's own floor, so that a piece that is
-    /// nearly exact on its own is judged as the balance weighs it — and stops once every
-    /// piece is within it.
+    /// max(e_p, e_max · [`EXACT_PIECE`]) — its own separate error, floored so that a piece
+    /// exact to rounding on its own is not held to a multiple of its rounding error (the
+    /// balance's floor e_max / max_balance was measured too lenient: the bodice's back,
+    /// 13× its own error, is 1.35× of it) — and stops once every piece is within it.
     pub piece_error_ratio: f64,
 }
 

@@ -451,6 +451,19 @@ fn piece_errors(
     }
 }
 
+/// Each piece's uv moved by `step` times its `motion`.
+fn moved_by(uv: &[Vec<[f64; 2]>], motion: &[Vec<[f64; 2]>], step: f64) -> Vec<Vec<[f64; 2]>> {
+    uv.iter()
+        .zip(motion)
+        .map(|(x, m)| {
+            x.iter()
+                .zip(m)
+                .map(|(a, d)| [a[0] + step * d[0], a[1] + step * d[1]])
+                .collect()
+        })
+        .collect()
+}
+
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
 /// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
 /// exceeds its `allowed` value, appending each accepted E to `history`.
@@ -532,16 +545,7 @@ pub(super) fn polish(
         let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
         let mut accepted = None;
         for _ in 0..BACKTRACKS {
-            let candidate: Vec<Vec<[f64; 2]>> = uv
-                .iter()
-                .zip(&motion)
-                .map(|(x, m)| {
-                    x.iter()
-                        .zip(m)
-                        .map(|(a, d)| [a[0] + step * d[0], a[1] + step * d[1]])
-                        .collect()
-                })
-                .collect();
+            let candidate = moved_by(uv, &motion, step);
             let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
             if e <= *energy + ARMIJO * step * slope && f <= *flipped {
                 accepted = Some((candidate, e, f));
@@ -559,16 +563,7 @@ pub(super) fn polish(
             while longer <= bound {
                 let best_yarn: Vec<Vec<YarnAngle>> =
                     systems.iter().map(|s| s.yarn.clone()).collect();
-                let candidate: Vec<Vec<[f64; 2]>> = uv
-                    .iter()
-                    .zip(&motion)
-                    .map(|(x, m)| {
-                        x.iter()
-                            .zip(m)
-                            .map(|(a, d)| [a[0] + longer * d[0], a[1] + longer * d[1]])
-                            .collect()
-                    })
-                    .collect();
+                let candidate = moved_by(uv, &motion, longer);
                 let (e, f) = joint.local_step_of(&candidate, systems, Some(&active));
                 if e < best.1 && f <= *flipped {
                     *best = (candidate, e, f);
