@@ -47,6 +47,9 @@ pub struct GarmentArgs {
     /// Least total error instead of balancing the pieces' relative errors
     #[arg(long)]
     pub no_balance: bool,
+    /// Most joint Newton polish steps after the local-global phase (0: off)
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub newton: u32,
     /// The joint Newton polish runs while some piece's error exceeds R times its own
     /// separate error (0: to its other stops)
     #[arg(
@@ -82,6 +85,7 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
         max_iterations: args.max_iters,
         balance: !args.no_balance,
         piece_error_ratio: args.piece_error_ratio,
+        newton_iterations: args.newton,
         ..GarmentOptions::default()
     };
     options.check().map_err(|e| Failure::input(e.message))?;
