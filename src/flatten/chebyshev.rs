@@ -108,7 +108,7 @@ impl Angle {
 
 /// C = R_{π/4}ᵀ B.
 #[inline]
-fn rt_times(b: &Mat2) -> Mat2 {
+pub(crate) fn rt_times(b: &Mat2) -> Mat2 {
     let k = FRAC_1_SQRT_2;
     [
         k * (b[0] + b[2]),

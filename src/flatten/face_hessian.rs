@@ -31,6 +31,8 @@
 //! The face term of an objective Σ_t w_t ‖B_t(uv) − P(B_t)‖² is then w_t Gᵀ H_t G with G the
 //! 4 × 6 map from the face's corner uv to vec(B_t) (`FaceGeometry::grad`).
 
+use super::chebyshev::rt_times;
+use crate::linalg::small::sub;
 use crate::linalg::Mat2;
 use nalgebra::{Matrix4, SymmetricEigen};
 use std::f64::consts::FRAC_1_SQRT_2;
@@ -145,13 +147,7 @@ impl TargetFrame {
 /// (cos φ, sin φ) of the Procrustes-optimal V for the singular values (λ1, λ2): the same
 /// rotation `chebyshev::target_for` builds its target with.
 fn procrustes_rotation(b: &Mat2, l1: f64, l2: f64) -> (f64, f64) {
-    let k = FRAC_1_SQRT_2;
-    let c = [
-        k * (b[0] + b[2]),
-        k * (b[1] + b[3]),
-        k * (b[2] - b[0]),
-        k * (b[3] - b[1]),
-    ];
+    let c = rt_times(b);
     let (x, y) = (c[0] * l1 + c[3] * l2, c[1] * l1 - c[2] * l2);
     let r = x.hypot(y);
     if r > 0.0 {
@@ -171,10 +167,6 @@ fn compose(a1: f64, a2: f64, c: f64, s: f64) -> Mat2 {
         k * (a1 * c - a2 * s),
         k * (a1 * s + a2 * c),
     ]
-}
-
-fn sub(a: &Mat2, b: &Mat2) -> Mat2 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
 }
 
 fn dot(a: &Mat2, b: &Mat2) -> f64 {

@@ -202,7 +202,7 @@ impl NewtonSystem {
     /// `out` = H x with the assembled matrix (`dim` entries each; symmetric product of
     /// the upper triangle). For checks of a step against the model (the tests; the
     /// single-piece solver does not need it).
-    #[allow(dead_code)]
+    #[cfg(test)]
     pub fn apply(&self, x: &[f64], out: &mut [f64]) {
         assert!(x.len() == self.dim && out.len() == self.dim);
         out.iter_mut().for_each(|o| *o = 0.0);
