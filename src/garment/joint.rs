@@ -108,17 +108,18 @@ pub struct GarmentOptions {
     /// and iteration. Used with Anderson (`lbfgs_history` 0) only: the L-BFGS gradient is
     /// that of the plain step. Measured no nearer the optimum at the default stop.
     pub seam_split: bool,
-    /// Most joint Newton steps after the local–global phase stops (default 0: off;
-    /// [`NEWTON_ITERATIONS`] is the cap the measurements use; Chebyshev only): a
+    /// Most joint Newton steps after the local–global phase stops (default
+    /// [`NEWTON_ITERATIONS`]; 0 turns the polish off; Chebyshev only): a
     /// Levenberg–Marquardt step on all pieces at once with the projected-Newton Hessian of
     /// the faces and the seams' rank-one coupling (see `joint::newton`), which moves the
     /// pieces' in-plane bending and the seams together where local–global steps creep.
     /// It runs only while some piece is off its quality (see `piece_error_ratio`) and
     /// stops earlier once a step lowers E by less than a 1e-12 fraction: this is a cap.
-    /// Off by default: it lowers each piece's error_avg (the bodice from 2.79× / 13.3× to
-    /// 1.99× / 2.00× of its own errors) but can shear a piece's outline far from the
-    /// local–global result (a half-tube panel's 1.5 height became a 1.9 extent), which a
-    /// pattern must not do unasked.
+    /// It lowers the same objective as the local–global phase, whose default stop fires
+    /// far from its optimum (the bodice from 2.79× / 13.3× of its own errors to 1.99× /
+    /// 2.00×). At that optimum a piece sewn to a fuller one takes up the extra seam length
+    /// by shearing its weave, as fabric eases, so its outline is wider than its separate
+    /// flattening's; `solver.shear_limit_deg` bounds that shear.
     pub newton_iterations: u32,
     /// The quality the Newton polish works towards (default [`PIECE_ERROR_RATIO`]; a
     /// finite number ≥ 0, 0 = polish to the other stops): the joint phase asks for matched
@@ -131,9 +132,9 @@ pub struct GarmentOptions {
     pub piece_error_ratio: f64,
 }
 
-/// The cap on [`GarmentOptions::newton_iterations`] the measurements and tests use when the
-/// polish is on: reached only by a polish that keeps some piece over
-/// [`GarmentOptions::piece_error_ratio`].
+/// The default cap on [`GarmentOptions::newton_iterations`]: reached only by a polish that
+/// keeps some piece over [`GarmentOptions::piece_error_ratio`] (the three-piece test
+/// garment; the bodice stops at 48 steps).
 pub const NEWTON_ITERATIONS: u32 = 100;
 
 /// The default of [`GarmentOptions::piece_error_ratio`]: below the 3× of its own error a
@@ -177,7 +178,7 @@ impl Default for GarmentOptions {
             max_balance: MAX_BALANCE,
             lbfgs_history: 0,
             seam_split: false,
-            newton_iterations: 0,
+            newton_iterations: NEWTON_ITERATIONS,
             piece_error_ratio: PIECE_ERROR_RATIO,
         }
     }

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::flatten::stop::objective_settled;
-use weft::garment::{Garment, GarmentOptions, GarmentSolution, NEWTON_ITERATIONS};
+use weft::garment::{Garment, GarmentOptions, GarmentSolution};
 use weft::{generate, ErrorKind, Mesh};
 
 const NX: usize = 16;
@@ -125,37 +125,22 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
     }
 }
 
-/// The defaults: seams within 0.1 %, warp within 1°, and each piece's error bounded
-/// against max(its own, a quarter of the worst piece's). The default stop ends the joint
-/// phase near a state that keeps the bodice's mirror symmetry (both side seams one length)
-/// where the optimum breaks it (docs/notes/2026-12-24-garment-split.md), with the front at
-/// 2.8× its own; the bound 3.3 guards that level against regressions with a tenth of margin
-/// for the last-bit changes of the path an accelerated run takes.
+/// The bodice target with the defaults: seams within 0.1 %, warp within 1°, no
+/// flips, E non-increasing, and each piece within 3× its own separate error with no floor.
+/// The local–global phase stops near a state that keeps the bodice's mirror symmetry (front
+/// 2.8×, back 13× its own error; docs/notes/2026-12-24-garment-split.md); the Newton polish
+/// then runs until every piece is within `piece_error_ratio` (2) of its own error, so that
+/// bound holds exactly when the polish stopped on it before its cap (measured 48 steps:
+/// front 1.99×, back 2.00×).
 #[test]
 fn bodice_side_seams_match() {
     let g = bodice();
-    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    let options = GarmentOptions::default();
+    let s = g.solve(&options).expect("solve");
     assert!(
         separate_mismatch(&s, &g) > 0.01,
         "the bodice must be a real test"
     );
-    check_quality("bodice", &g, &s, 3.3, 1.0);
-    assert_eq!(s.newton_iterations, 0, "the polish is off by default");
-}
-
-/// The bodice target with the Newton polish on: seams within 0.1 %, warp within 1°,
-/// no flips, E non-increasing, and each piece within 3× its own separate error with no
-/// floor. The polish runs until every piece is within `piece_error_ratio` (2) of its own
-/// error, so that bound holds exactly when the polish stopped on it before its cap
-/// (measured 48 steps: front 1.99×, back 2.00×).
-#[test]
-fn bodice_within_three_times_with_the_newton_polish() {
-    let g = bodice();
-    let options = GarmentOptions {
-        newton_iterations: NEWTON_ITERATIONS,
-        ..GarmentOptions::default()
-    };
-    let s = g.solve(&options).expect("solve");
     check_quality("bodice", &g, &s, 3.0, 1.0);
     println!("bodice: {} + {} steps", s.iterations, s.newton_iterations);
     assert!(s.newton_iterations > 0 && s.newton_iterations < options.newton_iterations);
@@ -335,29 +320,17 @@ fn sleeve_within_three_times_its_own_error_with_lbfgs() {
     assert_eq!(p.error.flipped, 0);
 }
 
+/// Three pieces, two of them nearly exact on their own (7e-9 against the front's 4e-6),
+/// with the defaults: after the local–global phase they are at 216× and 213× their own
+/// errors; the Newton polish, moving only the pieces over twice their own error, runs to its
+/// cap of 100 steps and leaves 1.86×, 1.99×, 2.46× (docs/notes/2026-12-24-garment-newton.md),
+/// within the 3× with no floor.
 #[test]
 fn three_piece_garment_matches() {
     let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
     let g = tube_garment(panels, &["front", "back_right", "back_left"]);
     let s = g.solve(&GarmentOptions::default()).expect("solve");
     assert_eq!(s.seams.len(), 3);
-    check_quality("three pieces", &g, &s, 5.0, 1.0);
-}
-
-/// Three pieces, two of them nearly exact on their own (7e-9 against the front's 4e-6),
-/// with the Newton polish on: after the local–global phase they are at 216× and 213×
-/// their own errors; the polish, moving only the pieces over twice their own error, runs
-/// to its cap of 100 steps and leaves 1.86×, 1.99×, 2.46×
-/// (docs/notes/2026-12-24-garment-newton.md), within the 3× with no floor.
-#[test]
-fn three_pieces_within_three_times_with_the_newton_polish() {
-    let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
-    let g = tube_garment(panels, &["front", "back_right", "back_left"]);
-    let options = GarmentOptions {
-        newton_iterations: NEWTON_ITERATIONS,
-        ..GarmentOptions::default()
-    };
-    let s = g.solve(&options).expect("solve");
     check_quality("three pieces", &g, &s, 3.0, 1.0);
     for p in &s.pieces {
         let ratio = p.error.error_avg / p.separate_error.error_avg;

@@ -48,7 +48,7 @@ pub struct GarmentArgs {
     #[arg(long)]
     pub no_balance: bool,
     /// Most joint Newton polish steps after the local-global phase (0: off)
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = weft::garment::NEWTON_ITERATIONS)]
     pub newton: u32,
     /// The joint Newton polish runs while some piece's error exceeds R times its own
     /// separate error (0: to its other stops)
@@ -59,6 +59,15 @@ pub struct GarmentArgs {
         allow_negative_numbers = true
     )]
     pub piece_error_ratio: f64,
+    /// Smallest allowed yarn angle α0 in degrees (0..=90) of every piece, in the separate
+    /// and the joint solve: shear at most 90° − α0; 0 = no limit
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub shear_limit: f64,
     /// Write even when an output names an input file (which is then replaced)
     #[arg(long)]
     pub force: bool,
@@ -80,7 +89,10 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
         )));
     }
     let options = GarmentOptions {
-        solver: SolverOptions::default(),
+        solver: SolverOptions {
+            shear_limit_deg: args.shear_limit,
+            ..SolverOptions::default()
+        },
         seam_weight: args.seam_weight,
         max_iterations: args.max_iters,
         balance: !args.no_balance,
