@@ -485,6 +485,178 @@ typedef struct weft_export_options {
 } weft_export_options;
 
 /**
+ * Options of `weft_garment_solve_with`. Always start from `weft_garment_options_default()`
+ * and change fields, so that fields added in later versions get their defaults.
+ */
+typedef struct weft_garment_options {
+  /**
+   * The energy of every piece (default `WEFT_METHOD_CHEBYSHEV`; `WEFT_METHOD_ARAP`
+   * too, not `WEFT_METHOD_LSCM`: the joint solve iterates).
+   */
+  weft_method method;
+  /**
+   * Smallest allowed yarn angle in degrees, 0 to 90 (default 0 = no limit), in the
+   * separate and the joint flattening: every face's shear stays at most
+   * 90 - shear_limit_deg degrees. The joint optimum eases a seam sewn to a fuller piece
+   * by shearing the weave; this bounds that shear.
+   */
+  double shear_limit_deg;
+  /**
+   * Most iterations of each piece's own flattening, the joint solve's start (default
+   * 1000; at least 1).
+   */
+  uint32_t piece_max_iterations;
+  /**
+   * Anderson acceleration history of the separate and the joint iterations, 0 to 50
+   * (default 5; 0 = plain local-global iterations).
+   */
+  uint32_t anderson_history;
+  /**
+   * Seam weight relative to the cotangent weights (default 1000; positive and finite):
+   * the seams' two sides differ in uv length by O(1/seam_weight).
+   */
+  double seam_weight;
+  /**
+   * Most joint local-global iterations (default 500).
+   */
+  uint32_t max_iterations;
+  /**
+   * The joint iterations stop once every seam's relative length difference is at most
+   * this (default 1e-4; finite, >= 0) and the joint objective has settled.
+   */
+  double seam_tolerance;
+  /**
+   * Balance the pieces' relative errors (default true): a piece nearly exact on its
+   * own resists the seams' compromise up to `max_balance` times more than the worst.
+   */
+  bool balance;
+  /**
+   * The largest face weight the balance gives a piece (default 4; finite, >= 1).
+   */
+  double max_balance;
+  /**
+   * L-BFGS history of the joint iterations, 0 to 50 (default 0: Anderson).
+   */
+  uint32_t lbfgs_history;
+  /**
+   * Solve each seam's common length exactly in every global step (default false).
+   */
+  bool seam_split;
+  /**
+   * Most joint Newton (Levenberg-Marquardt) steps after the local-global phase (default
+   * 100, at most 10000; 0 = no polish; Chebyshev only). They run only while some piece's
+   * error exceeds `piece_error_ratio` times its reference (see `weft_piece_report`).
+   */
+  uint32_t newton_iterations;
+  /**
+   * The quality the Newton polish works towards (default 2; finite, >= 0): it stops once
+   * every piece's `error_ratio` is at most this.
+   */
+  double piece_error_ratio;
+} weft_garment_options;
+
+/**
+ * What `weft_garment_solve_with` did.
+ */
+typedef struct weft_garment_report {
+  /**
+   * Joint local-global iterations run.
+   */
+  uint32_t iterations;
+  /**
+   * Joint Newton steps accepted after them (0 with `newton_iterations` 0).
+   */
+  uint32_t newton_iterations;
+  /**
+   * Whether the local-global phase met its stop rule (seams within `seam_tolerance`,
+   * the objective settled) before `max_iterations`.
+   */
+  bool converged;
+  /**
+   * The largest relative seam length difference |a - b| / max(a, b) of the result.
+   */
+  double max_seam_mismatch;
+  /**
+   * The joint objective at the end (seams and faces, see the Rust `garment::joint`).
+   */
+  double objective;
+  /**
+   * Wall time in seconds of the separate flattenings and of the joint phase.
+   */
+  double seconds_separate;
+  double seconds_joint;
+} weft_garment_report;
+
+/**
+ * One piece of a solved garment: its Chebyshev error at finished size (paper Eq. 12, 3-D
+ * areas), against that of the same piece flattened on its own (the joint solve's start).
+ */
+typedef struct weft_piece_report {
+  /**
+   * sum(A_t D_t^2) / sum(A_t) of the piece in the garment.
+   */
+  double error_avg;
+  /**
+   * Largest per-face D^2 of the piece in the garment.
+   */
+  double face_max;
+  /**
+   * Largest shear angle |90 deg - yarn angle| over its faces not flipped, degrees.
+   */
+  double max_shear_deg;
+  /**
+   * Faces whose uv triangle is inverted or collapsed.
+   */
+  uint32_t flipped;
+  /**
+   * Pairs of outline edges that cross or touch in uv (the piece overlaps itself).
+   */
+  uint32_t overlaps;
+  /**
+   * The same four measures of the piece's own flattening.
+   */
+  double separate_error_avg;
+  double separate_max_shear_deg;
+  uint32_t separate_flipped;
+  uint32_t separate_overlaps;
+  /**
+   * Iterations of the piece's own flattening (the joint iterations are the garment's:
+   * `weft_garment_report`).
+   */
+  uint32_t separate_iterations;
+  /**
+   * The error the Newton polish measures the piece against: its separate error_avg, but
+   * at least 1e-3 of the largest separate error_avg of the garment (a piece exact to
+   * rounding on its own is not held to a multiple of its rounding error).
+   */
+  double reference_error_avg;
+  /**
+   * error_avg / reference_error_avg: the polish runs while some piece's ratio is above
+   * `piece_error_ratio` (0 when the reference is 0).
+   */
+  double error_ratio;
+  /**
+   * Whether the piece was given a grain; the two grain fields are meaningful only then.
+   */
+  bool has_grain;
+  /**
+   * Degrees between the grain and the warp yarn through `grain_vertex` in the result
+   * (as `weft_grain_report.angle_deg`); NaN without a grain or when the uv is degenerate
+   * there.
+   */
+  double grain_angle_deg;
+  /**
+   * The grain's seed vertex (given, else the one nearest the area centroid); 0 without.
+   */
+  uint32_t grain_vertex;
+  /**
+   * The shrinkage applied to the cut uv, percent.
+   */
+  double shrinkage_warp_pct;
+  double shrinkage_weft_pct;
+} weft_piece_report;
+
+/**
  * One seam of a solved garment (lengths in mesh units).
  */
 typedef struct weft_seam_report {
@@ -1353,12 +1525,34 @@ enum weft_status weft_garment_add_seam(struct weft_garment *garment,
                                        size_t *index_out);
 
 /**
- * Validates the garment and flattens all pieces jointly with the default options. Bad
- * garments are `WEFT_ERR_INVALID_ARGUMENT` with a message naming the seam, the piece and
- * the vertex; a piece's mesh that is not a disk is the solver's status, its message
- * prefixed with the piece name.
+ * Validates the garment and flattens all pieces jointly with the default options: the
+ * same as `weft_garment_solve_with(garment, NULL, NULL)`. Bad garments are
+ * `WEFT_ERR_INVALID_ARGUMENT` with a message naming the seam, the piece and the vertex; a
+ * piece's mesh that is not a disk is the solver's status, its message prefixed with the
+ * piece name.
  */
 enum weft_status weft_garment_solve(struct weft_garment *garment);
+
+/**
+ * Validates the garment and flattens all pieces jointly with `options` (NULL for
+ * `weft_garment_options_default()`). `report` (nullable) receives what the solve did, on
+ * success only. A bad option is `WEFT_ERR_INVALID_ARGUMENT` with a message naming the field
+ * (`options.seam_weight: ...`), checked before anything is solved; the garment's own
+ * failures are those of `weft_garment_solve`. Any failure leaves the garment unsolved.
+ */
+enum weft_status weft_garment_solve_with(struct weft_garment *garment,
+                                         const struct weft_garment_options *options,
+                                         struct weft_garment_report *report);
+
+/**
+ * Writes the report of piece `piece` of the solved garment to `*out`: its error, shear,
+ * flips, overlaps and grain in the garment, against its own separate flattening's.
+ * `WEFT_ERR_INVALID_ARGUMENT` (`*out` untouched) before a solve or for a piece out of
+ * range.
+ */
+enum weft_status weft_garment_piece_report(const struct weft_garment *garment,
+                                           size_t piece,
+                                           struct weft_piece_report *out);
 
 /**
  * The number of pieces added; 0 for NULL.
@@ -1396,6 +1590,14 @@ enum weft_status weft_garment_get_uv(const struct weft_garment *garment,
 enum weft_status weft_garment_seam_report(const struct weft_garment *garment,
                                           size_t seam,
                                           struct weft_seam_report *out);
+
+/**
+ * The default garment options (those of the Rust `GarmentOptions::default()`): Chebyshev,
+ * no shear limit, 1000 separate iterations, Anderson history 5, seam weight 1000, 500
+ * joint iterations, seam tolerance 1e-4, balance on with at most 4, no L-BFGS, no seam
+ * split, up to 100 Newton steps towards a piece error ratio of 2.
+ */
+struct weft_garment_options weft_garment_options_default(void);
 
 /**
  * The message of the most recent failed weft call on the calling thread, naming the

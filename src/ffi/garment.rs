@@ -1,9 +1,11 @@
 //! `weft_garment`: pieces and seams flattened jointly (seams of equal uv length).
 
 use super::boundary::{
-    c_str, check_buffer, ffi_call, ffi_value, free_handle, new_handle, output, query, reference,
-    reference_mut, slice, write_array, Failure, Rows,
+    c_str, check_buffer, ffi_call, ffi_value, free_handle, new_handle, nullable,
+    optional_output, output, query, reference, reference_mut, slice, write_array, Failure, Rows,
 };
+use super::garment_options::{options_to, weft_garment_options};
+use super::garment_report::{piece_report, weft_garment_report, weft_piece_report};
 use super::mesh::weft_mesh;
 use super::status::weft_status;
 use crate::constraints::Grain;
@@ -165,16 +167,73 @@ pub unsafe extern "C" fn weft_garment_add_seam(
     })
 }
 
-/// Validates the garment and flattens all pieces jointly with the default options. Bad
-/// garments are `WEFT_ERR_INVALID_ARGUMENT` with a message naming the seam, the piece and
-/// the vertex; a piece's mesh that is not a disk is the solver's status, its message
-/// prefixed with the piece name.
+/// Validates the garment and flattens all pieces jointly with the default options: the
+/// same as `weft_garment_solve_with(garment, NULL, NULL)`. Bad garments are
+/// `WEFT_ERR_INVALID_ARGUMENT` with a message naming the seam, the piece and the vertex; a
+/// piece's mesh that is not a disk is the solver's status, its message prefixed with the
+/// piece name.
 #[no_mangle]
 pub unsafe extern "C" fn weft_garment_solve(garment: *mut weft_garment) -> weft_status {
+    solve(garment, std::ptr::null(), std::ptr::null_mut())
+}
+
+/// Validates the garment and flattens all pieces jointly with `options` (NULL for
+/// `weft_garment_options_default()`). `report` (nullable) receives what the solve did, on
+/// success only. A bad option is `WEFT_ERR_INVALID_ARGUMENT` with a message naming the field
+/// (`options.seam_weight: ...`), checked before anything is solved; the garment's own
+/// failures are those of `weft_garment_solve`. Any failure leaves the garment unsolved.
+#[no_mangle]
+pub unsafe extern "C" fn weft_garment_solve_with(
+    garment: *mut weft_garment,
+    options: *const weft_garment_options,
+    report: *mut weft_garment_report,
+) -> weft_status {
+    solve(garment, options, report)
+}
+
+fn solve(
+    garment: *mut weft_garment,
+    options: *const weft_garment_options,
+    report: *mut weft_garment_report,
+) -> weft_status {
     ffi_call(|| {
         let g = reference_mut(garment, "garment")?;
+        let options = match nullable(options, "options")? {
+            Some(o) => options_to(o)?,
+            None => GarmentOptions::default(),
+        };
+        let report = optional_output(report, "report")?;
         g.solution = None;
-        g.solution = Some(g.inner.solve(&GarmentOptions::default())?);
+        let s = g.inner.solve(&options)?;
+        if let Some(out) = report {
+            out.write(weft_garment_report::from(&s));
+        }
+        g.solution = Some(s);
+        Ok(())
+    })
+}
+
+/// Writes the report of piece `piece` of the solved garment to `*out`: its error, shear,
+/// flips, overlaps and grain in the garment, against its own separate flattening's.
+/// `WEFT_ERR_INVALID_ARGUMENT` (`*out` untouched) before a solve or for a piece out of
+/// range.
+#[no_mangle]
+pub unsafe extern "C" fn weft_garment_piece_report(
+    garment: *const weft_garment,
+    piece: usize,
+    out: *mut weft_piece_report,
+) -> weft_status {
+    ffi_call(|| {
+        let g = reference(garment, "garment")?;
+        let out = output(out, "out")?;
+        let s = solution(g)?;
+        if piece >= s.pieces.len() {
+            return Err(Failure::invalid(format!(
+                "piece {piece} is out of range: the garment has {}",
+                s.pieces.len()
+            )));
+        }
+        out.write(piece_report(s, piece));
         Ok(())
     })
 }
@@ -182,7 +241,11 @@ pub unsafe extern "C" fn weft_garment_solve(garment: *mut weft_garment) -> weft_
 fn solution(g: &weft_garment) -> Result<&GarmentSolution, Failure> {
     g.solution
         .as_ref()
-        .ok_or_else(|| Failure::invalid("the garment is not solved: call weft_garment_solve"))
+        .ok_or_else(|| {
+            Failure::invalid(
+                "the garment is not solved: call weft_garment_solve or weft_garment_solve_with",
+            )
+        })
 }
 
 /// The number of pieces added; 0 for NULL.
