@@ -198,12 +198,12 @@ fn solve(
 ) -> weft_status {
     ffi_call(|| {
         let g = reference_mut(garment, "garment")?;
+        g.solution = None;
         let options = match nullable(options, "options")? {
             Some(o) => options_to(o)?,
             None => GarmentOptions::default(),
         };
         let report = optional_output(report, "report")?;
-        g.solution = None;
         let s = g.inner.solve(&options)?;
         if let Some(out) = report {
             out.write(weft_garment_report::from(&s));
