@@ -427,6 +427,9 @@ inline weft_solver_options solver_options_default() { return weft_solver_options
 /** The default deformer options (weft_deformer_options_default). */
 inline weft_deformer_options deformer_options_default() { return weft_deformer_options_default(); }
 
+/** The default garment options (weft_garment_options_default). */
+inline weft_garment_options garment_options_default() { return weft_garment_options_default(); }
+
 /**
  * A mesh's buffers as the host holds them (weft_mesh_desc, after xatlas' MeshDecl), for
  * Mesh(const MeshDesc &) / Mesh::create(const MeshDesc &): positions float or double,
@@ -1344,6 +1347,14 @@ public:
     /** Validates and flattens all pieces jointly; a failure names the seam, the piece and
      *  the vertex at fault. */
     detail::ret<void> solve() { return detail::finish(detail::outcome(weft_garment_solve(handle_.get()))); }
+    /** Validates and flattens all pieces jointly with `options` (start from
+     *  garment_options_default()); returns what the solve did. A bad option fails naming
+     *  the field (`options.seam_weight: ...`) and leaves the garment unsolved. */
+    detail::ret<weft_garment_report> solve(const weft_garment_options &options) {
+        weft_garment_report out{};
+        weft_status status = weft_garment_solve_with(handle_.get(), &options, &out);
+        return detail::finish(detail::then<weft_garment_report>(status, [&] { return out; }));
+    }
     std::size_t piece_count() const noexcept { return weft_garment_piece_count(handle_.get()); }
     std::size_t seam_count() const noexcept { return weft_garment_seam_count(handle_.get()); }
     /** The vertex count of `piece` (the rows uv(piece) holds; 0 out of range). */
@@ -1383,6 +1394,27 @@ public:
             out.push_back(r);
         }
         return detail::finish(result<std::vector<weft_seam_report>>(std::move(out)));
+    }
+    /** The report of piece `piece` (its error, shear, flips, overlaps and grain against its
+     *  own separate flattening's); fails before solve() or for a piece out of range. */
+    detail::ret<weft_piece_report> piece_report(std::size_t piece) const {
+        weft_piece_report out{};
+        weft_status status = weft_garment_piece_report(handle_.get(), piece, &out);
+        return detail::finish(detail::then<weft_piece_report>(status, [&] { return out; }));
+    }
+    /** Every piece's report, in the order the pieces were added. */
+    detail::ret<std::vector<weft_piece_report>> piece_report() const {
+        std::vector<weft_piece_report> out;
+        const std::size_t n = piece_count();
+        for (std::size_t k = 0; k < n; ++k) {
+            weft_piece_report r{};
+            weft_status status = weft_garment_piece_report(handle_.get(), k, &r);
+            if (status != WEFT_OK) {
+                return detail::finish(result<std::vector<weft_piece_report>>(status, weft_last_error_message()));
+            }
+            out.push_back(r);
+        }
+        return detail::finish(result<std::vector<weft_piece_report>>(std::move(out)));
     }
     /** The C handle (owned by this object). */
     weft_garment *get() const noexcept { return handle_.get(); }

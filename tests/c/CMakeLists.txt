@@ -137,7 +137,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 
 # The garment handle: a two-piece tube solved with matched seams, and its bad input.
-weft_c_test(c_garment weft_c_garment SOURCE test_garment.c SANITIZED)
+weft_c_test(c_garment weft_c_garment SOURCE test_garment.c SANITIZED VALGRIND)
 
 # Pattern output from C: SVG and DXF (plain, ASTM, OpenSCAD) and OBJ to files and buffers,
 # the outline, the seam allowance and the boundary report.

@@ -84,6 +84,46 @@ static void test_garment() {
         for (double x : uv) finite = finite && std::isfinite(x);
         EXPECT(finite);
     }
+    // The piece reports: the error within 3x the piece's reference (its separate error,
+    // floored at 1e-3 of the largest), no flips, the warp on the grain within 1 degree.
+    std::vector<weft_piece_report> pieces = g.piece_report();
+    EXPECT(pieces.size() == 2);
+    const double largest = std::fmax(pieces[0].separate_error_avg, pieces[1].separate_error_avg);
+    for (const weft_piece_report &p : pieces) {
+        std::printf("garment piece: error %.3e (separate %.3e, ratio %.3f), shear %.2f deg, grain %.4f deg\n",
+                    p.error_avg, p.separate_error_avg, p.error_ratio, p.max_shear_deg, p.grain_angle_deg);
+        EXPECT(p.reference_error_avg == std::fmax(p.separate_error_avg, 1e-3 * largest));
+        EXPECT(p.error_avg <= 3.0 * p.reference_error_avg && p.flipped == 0 && p.overlaps == 0);
+        EXPECT(p.has_grain && p.grain_angle_deg <= 1.0);
+    }
+    // Options: the defaults give the same uv as solve(); no polish gives no Newton step; a
+    // shear limit of 75 degrees keeps every face within 15 degrees of square to the error
+    // level (sqrt(face_max) radians: see tests/c/test_garment.c); a bad field is named.
+    std::vector<double> before = g.uv(0);
+    weft_garment_options o = weft::garment_options_default();
+    weft_garment_report rep = g.solve(o);
+    EXPECT(g.uv(0) == before && rep.max_seam_mismatch <= 1e-3 && rep.newton_iterations <= o.newton_iterations);
+    o.newton_iterations = 0;
+    EXPECT(g.solve(o).newton_iterations == 0);
+    o = weft::garment_options_default();
+    o.shear_limit_deg = 75.0;
+    g.solve(o);
+    for (const weft_piece_report &p : g.piece_report())
+        EXPECT(p.max_shear_deg <= 15.0 + std::sqrt(p.face_max) * 180.0 / pi);
+    o.seam_weight = -1.0;
+    try {
+        g.solve(o);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.status() == WEFT_ERR_INVALID_ARGUMENT && e.message().find("options.seam_weight:") != std::string::npos);
+    }
+    try {
+        g.piece_report(0);
+        EXPECT(false);
+    } catch (const weft::Error &e) {
+        EXPECT(e.message().find("not solved") != std::string::npos);
+    }
+    g.solve();
     std::vector<weft_seam_report> seams = g.seam_report();
     EXPECT(seams.size() == 2);
     for (const weft_seam_report &r : seams) {

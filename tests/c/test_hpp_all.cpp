@@ -891,6 +891,23 @@ static void test_garment() {
             EXPECT(ratio >= 1.1 && ratio <= 1.0 / 0.9 + 1e-12);
     }
     EXPECT(OK(g.seam_report(1)).uv_length_b == all[1].uv_length_b);
+    // The piece reports carry the shrinkage; options and the solve's report.
+    std::vector<weft_piece_report> pieces = OK(g.piece_report());
+    EXPECT(pieces.size() == 2 && pieces[1].shrinkage_warp_pct == 10.0 && pieces[1].shrinkage_weft_pct == 0.0);
+    EXPECT(OK(g.piece_report(0)).error_avg == pieces[0].error_avg && pieces[0].flipped == 0);
+    EXPECT(pieces[0].error_avg <= 3.0 * pieces[0].reference_error_avg);
+    f = FAILURE(g.piece_report(2));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("piece 2"));
+    weft_garment_options o = weft::garment_options_default();
+    o.newton_iterations = 0;
+    weft_garment_report rep = OK(g.solve(o));
+    EXPECT(rep.newton_iterations == 0 && rep.max_seam_mismatch <= 1e-3 && rep.iterations >= 1);
+    o.max_balance = 0.5;
+    f = FAILURE(g.solve(o));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("options.max_balance:"));
+    f = FAILURE(g.piece_report(0));
+    EXPECT(f.status == WEFT_ERR_INVALID_ARGUMENT && f.has("not solved"));
+    OK(g.solve());
     std::vector<double> uv = OK(g.uv(0)), into(uv.size());
     OK(g.uv(0, into));
     EXPECT(uv.size() == 2 * (nx + 1) * (ny + 1) && into == uv);
