@@ -20,7 +20,7 @@ from ._lib import has, library_path, set_threads, status_name, threads, version
 from .constraints import Constraints
 from .cut import Cut, Seam, cut_along, cut_to_disk
 from .deform import Deformer, DeformReport, deformer_options
-from .garment import Garment, SeamReport
+from .garment import Garment, GarmentReport, PieceReport, SeamReport, garment_options
 from .export import (
     Pattern, boundary_loops, boundary_segment, grain_line, outline, polygon_area, read_obj_uv, seam_allowance,
     write_obj,
@@ -33,9 +33,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AXIS_BOTH", "AXIS_U", "AXIS_V", "Constraints", "Cut", "DeformReport", "Deformer",
-    "ErrorSummary", "FaceMetrics", "Garment", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
-    "Polyline", "Report", "Seam", "SeamReport", "Solver", "Status", "WeftError", "boundary_loops", "boundary_segment",
-    "cut_along", "cut_to_disk", "deformer_options", "flatten", "grain_line", "has",
+    "ErrorSummary", "FaceMetrics", "Garment", "GarmentReport", "GrainReport", "LibraryNotFoundError", "Mesh", "Net", "Pattern",
+    "PieceReport", "Polyline", "Report", "Seam", "SeamReport", "Solver", "Status", "WeftError", "boundary_loops", "boundary_segment",
+    "cut_along", "cut_to_disk", "deformer_options", "flatten", "garment_options", "grain_line", "has",
     "isolines", "library_path", "net", "outline", "polygon_area", "read_obj_uv", "seam_allowance", "set_threads",
     "solver_options", "status_name", "threads", "version", "write_obj",
 ]

@@ -142,6 +142,64 @@ class SeamReport(Structure):
     ]
 
 
+class GarmentOptions(Structure):
+    """``struct weft_garment_options``."""
+
+    _fields_ = [
+        ("method", c_int),  # enum weft_method
+        ("shear_limit_deg", c_double),
+        ("piece_max_iterations", c_uint32),
+        ("anderson_history", c_uint32),
+        ("seam_weight", c_double),
+        ("max_iterations", c_uint32),
+        ("seam_tolerance", c_double),
+        ("balance", c_bool),
+        ("max_balance", c_double),
+        ("lbfgs_history", c_uint32),
+        ("seam_split", c_bool),
+        ("newton_iterations", c_uint32),
+        ("piece_error_ratio", c_double),
+    ]
+
+
+class GarmentReport(Structure):
+    """``struct weft_garment_report``."""
+
+    _fields_ = [
+        ("iterations", c_uint32),
+        ("newton_iterations", c_uint32),
+        ("converged", c_bool),
+        ("max_seam_mismatch", c_double),
+        ("objective", c_double),
+        ("seconds_separate", c_double),
+        ("seconds_joint", c_double),
+    ]
+
+
+class PieceReport(Structure):
+    """``struct weft_piece_report``."""
+
+    _fields_ = [
+        ("error_avg", c_double),
+        ("face_max", c_double),
+        ("max_shear_deg", c_double),
+        ("flipped", c_uint32),
+        ("overlaps", c_uint32),
+        ("separate_error_avg", c_double),
+        ("separate_max_shear_deg", c_double),
+        ("separate_flipped", c_uint32),
+        ("separate_overlaps", c_uint32),
+        ("separate_iterations", c_uint32),
+        ("reference_error_avg", c_double),
+        ("error_ratio", c_double),
+        ("has_grain", c_bool),
+        ("grain_angle_deg", c_double),
+        ("grain_vertex", c_uint32),
+        ("shrinkage_warp_pct", c_double),
+        ("shrinkage_weft_pct", c_double),
+    ]
+
+
 class ExportOptions(Structure):
     """``struct weft_export_options``."""
 
@@ -179,6 +237,9 @@ STRUCTS: Dict[str, type] = {
     "weft_deformer_options": DeformerOptions,
     "weft_deform_report": DeformReport,
     "weft_seam_report": SeamReport,
+    "weft_garment_options": GarmentOptions,
+    "weft_garment_report": GarmentReport,
+    "weft_piece_report": PieceReport,
     "weft_export_options": ExportOptions,
     "weft_boundary_segment_report": BoundarySegmentReport,
 }
@@ -255,6 +316,9 @@ PROTOTYPES: Dict[str, Tuple[Any, List[Any]]] = {
         [_P, c_size_t, _U32, c_size_t, c_size_t, _U32, c_size_t, c_int, POINTER(c_size_t)],
     ),
     "weft_garment_solve": (_S, [_P]),
+    "weft_garment_options_default": (GarmentOptions, []),
+    "weft_garment_solve_with": (_S, [_P, POINTER(GarmentOptions), POINTER(GarmentReport)]),
+    "weft_garment_piece_report": (_S, [_P, c_size_t, POINTER(PieceReport)]),
     "weft_garment_get_uv": (_S, [_P, c_size_t, _D, c_size_t]),
     "weft_garment_piece_count": (c_size_t, [_P]),
     "weft_garment_seam_count": (c_size_t, [_P]),

@@ -9,8 +9,97 @@ from typing import Any, Optional, Sequence
 import numpy as np
 
 from . import _lib
+from ._errors import Status, WeftError
 from ._util import Handle, as_f64, as_u32
 from .mesh import Mesh
+from .solver import METHODS, _DictLike, _enum
+
+_INT_OPTIONS = (
+    "piece_max_iterations",
+    "anderson_history",
+    "max_iterations",
+    "lbfgs_history",
+    "newton_iterations",
+)
+_FLOAT_OPTIONS = ("shear_limit_deg", "seam_weight", "seam_tolerance", "max_balance", "piece_error_ratio")
+_BOOL_OPTIONS = ("balance", "seam_split")
+
+
+def garment_options(**options: Any) -> _lib.GarmentOptions:
+    """A ``weft_garment_options`` from the library's defaults and keyword overrides.
+
+    Keys (the C fields): ``method`` ("chebyshev", "arap"), ``shear_limit_deg``,
+    ``piece_max_iterations``, ``anderson_history``, ``seam_weight``, ``max_iterations``,
+    ``seam_tolerance``, ``balance``, ``max_balance``, ``lbfgs_history``, ``seam_split``,
+    ``newton_iterations``, ``piece_error_ratio``. An unknown key or a value of the wrong type
+    raises :class:`WeftError` (``INVALID_ARGUMENT``) here; a value out of range is refused by
+    :meth:`Garment.solve`, the message naming the field (``options.seam_weight: ...``).
+    """
+    o = _lib.fn("weft_garment_options_default")()
+    for key, value in options.items():
+        if key == "method":
+            o.method = _enum(value, METHODS, "method")
+        elif key in _INT_OPTIONS:
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) <= 0xFFFFFFFF:
+                raise WeftError(Status.INVALID_ARGUMENT, f"{key}: expected a non-negative int, got {value!r}")
+            setattr(o, key, int(value))
+        elif key in _FLOAT_OPTIONS:
+            setattr(o, key, float(value))
+        elif key in _BOOL_OPTIONS:
+            if not isinstance(value, (bool, np.bool_)):
+                raise WeftError(Status.INVALID_ARGUMENT, f"{key}: expected a bool, got {value!r}")
+            setattr(o, key, bool(value))
+        else:
+            raise WeftError(Status.INVALID_ARGUMENT, f"unknown garment option {key!r}")
+    return o
+
+
+@dataclass(frozen=True)
+class GarmentReport(_DictLike):
+    """What one :meth:`Garment.solve` did (``weft_garment_report``)."""
+
+    #: Joint local-global iterations, then the Newton steps accepted after them.
+    iterations: int
+    newton_iterations: int
+    #: Whether the local-global phase met its stop rule before ``max_iterations``.
+    converged: bool
+    #: The largest relative seam length difference of the result.
+    max_seam_mismatch: float
+    #: The joint objective at the end.
+    objective: float
+    seconds_separate: float
+    seconds_joint: float
+
+
+@dataclass(frozen=True)
+class PieceReport(_DictLike):
+    """One piece of the solved garment against its own separate flattening
+    (``weft_piece_report``): Chebyshev error (3-D areas), shear, flips, outline overlaps,
+    grain."""
+
+    error_avg: float
+    face_max: float
+    max_shear_deg: float
+    flipped: int
+    overlaps: int
+    separate_error_avg: float
+    separate_max_shear_deg: float
+    separate_flipped: int
+    separate_overlaps: int
+    #: Iterations of the piece's own flattening.
+    separate_iterations: int
+    #: The separate error_avg, floored at 1e-3 of the garment's largest; ``error_ratio`` is
+    #: error_avg over it (the Newton polish runs while some ratio exceeds
+    #: ``piece_error_ratio``).
+    reference_error_avg: float
+    error_ratio: float
+    #: Whether the piece has a grain; ``grain_angle_deg`` (warp against grain at
+    #: ``grain_vertex``) is NaN without one.
+    has_grain: bool
+    grain_angle_deg: float
+    grain_vertex: int
+    shrinkage_warp_pct: float
+    shrinkage_weft_pct: float
 
 
 @dataclass(frozen=True)
@@ -35,8 +124,9 @@ class Garment(Handle):
 
     ``add_piece`` / ``add_seam`` return indices; :meth:`solve` checks the garment (a bad
     seam raises :class:`WeftError` naming the seam, the piece and the vertex) and flattens
-    all pieces jointly; then :meth:`uv` gives each piece's cut uv and :meth:`seam_report`
-    each seam's lengths.
+    all pieces jointly; then :meth:`uv` gives each piece's cut uv, :meth:`seam_report`
+    each seam's lengths and :meth:`piece_report` each piece's error against its own
+    separate flattening.
     """
 
     _free = "weft_garment_free"
@@ -98,9 +188,21 @@ class Garment(Handle):
         self._seams += 1
         return int(index.value)
 
-    def solve(self) -> None:
-        """Validates and flattens all pieces jointly (default options)."""
-        _lib.call("weft_garment_solve", self._handle)
+    def solve(self, **options: Any) -> GarmentReport:
+        """Validates and flattens all pieces jointly; ``options`` as in
+        :func:`garment_options` (none: the defaults). Returns what the solve did. A bad
+        option raises :class:`WeftError` (``INVALID_ARGUMENT``) naming the field, and leaves
+        the garment unsolved."""
+        o = garment_options(**options)
+        r = _lib.GarmentReport()
+        _lib.call("weft_garment_solve_with", self._handle, byref(o), byref(r))
+        return GarmentReport(**{f: getattr(r, f) for f, _ in r._fields_})
+
+    def piece_report(self, piece: int) -> PieceReport:
+        """The report of piece ``piece`` of the solved garment."""
+        r = _lib.PieceReport()
+        _lib.call("weft_garment_piece_report", self._handle, int(piece), byref(r))
+        return PieceReport(**{f: getattr(r, f) for f, _ in r._fields_})
 
     def uv(self, piece: int) -> np.ndarray:
         """The cut uv of piece ``piece`` (``#V x 2``, shrinkage applied)."""
