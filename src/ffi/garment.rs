@@ -1,8 +1,8 @@
 //! `weft_garment`: pieces and seams flattened jointly (seams of equal uv length).
 
 use super::boundary::{
-    c_str, check_buffer, ffi_call, ffi_value, free_handle, new_handle, nullable,
-    optional_output, output, query, reference, reference_mut, slice, write_array, Failure, Rows,
+    c_str, check_buffer, ffi_call, ffi_value, free_handle, new_handle, nullable, optional_output,
+    output, query, reference, reference_mut, slice, write_array, Failure, Rows,
 };
 use super::garment_options::{options_to, weft_garment_options};
 use super::garment_report::{piece_report, weft_garment_report, weft_piece_report};
@@ -239,13 +239,11 @@ pub unsafe extern "C" fn weft_garment_piece_report(
 }
 
 fn solution(g: &weft_garment) -> Result<&GarmentSolution, Failure> {
-    g.solution
-        .as_ref()
-        .ok_or_else(|| {
-            Failure::invalid(
-                "the garment is not solved: call weft_garment_solve or weft_garment_solve_with",
-            )
-        })
+    g.solution.as_ref().ok_or_else(|| {
+        Failure::invalid(
+            "the garment is not solved: call weft_garment_solve or weft_garment_solve_with",
+        )
+    })
 }
 
 /// The number of pieces added; 0 for NULL.

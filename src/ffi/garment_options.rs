@@ -233,18 +233,27 @@ mod tests {
             ("options.seam_weight:", |o| o.seam_weight = -1.0),
             ("options.seam_weight:", |o| o.seam_weight = f64::NAN),
             ("options.max_balance:", |o| o.max_balance = 0.5),
-            ("options.newton_iterations:", |o| o.newton_iterations = 10_001),
+            ("options.newton_iterations:", |o| {
+                o.newton_iterations = 10_001
+            }),
             ("options.piece_error_ratio:", |o| o.piece_error_ratio = -1.0),
             ("options.shear_limit_deg:", |o| o.shear_limit_deg = 91.0),
-            ("options.method:", |o| o.method = RawMethod(weft_method::Lscm as u32)),
+            ("options.method:", |o| {
+                o.method = RawMethod(weft_method::Lscm as u32)
+            }),
             ("options.method: 9 is not", |o| o.method = RawMethod(9)),
-            ("options.piece_max_iterations:", |o| o.piece_max_iterations = 0),
+            ("options.piece_max_iterations:", |o| {
+                o.piece_max_iterations = 0
+            }),
         ];
         for (want, spoil) in cases {
             let mut o = weft_garment_options_default();
             spoil(&mut o);
             let e = options_to(&o).unwrap_err();
-            assert_eq!(e.status, super::super::status::weft_status::WEFT_ERR_INVALID_ARGUMENT);
+            assert_eq!(
+                e.status,
+                super::super::status::weft_status::WEFT_ERR_INVALID_ARGUMENT
+            );
             assert!(e.message.starts_with(want), "{want}: {}", e.message);
         }
     }
