@@ -229,7 +229,8 @@ mod tests {
 
     #[test]
     fn a_bad_field_is_named() {
-        let cases: [(&str, fn(&mut weft_garment_options)); 9] = [
+        type Spoil = fn(&mut weft_garment_options);
+        let cases: [(&str, Spoil); 9] = [
             ("options.seam_weight:", |o| o.seam_weight = -1.0),
             ("options.seam_weight:", |o| o.seam_weight = f64::NAN),
             ("options.max_balance:", |o| o.max_balance = 0.5),
