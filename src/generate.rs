@@ -1031,20 +1031,7 @@ pub fn lofted_sail(n: usize, seed: u64) -> Mesh {
 pub fn tube_panels(cuts: &[f64], nx: usize, ny: usize, bust: bool) -> Vec<Mesh> {
     assert!(!cuts.is_empty() && cuts.windows(2).all(|w| w[0] < w[1]));
     assert!(cuts[cuts.len() - 1] < cuts[0] + 2.0 * PI);
-    let surface = move |phi: f64, y: f64| {
-        let waist = 0.13 + 0.02 * ((y - 0.25) / 0.35).powi(2).min(1.0);
-        let bump = |c: f64| {
-            let d = waist * (phi - c);
-            (-(d * d + (y - 0.42).powi(2)) / 0.004).exp()
-        };
-        let r = waist
-            + if bust {
-                0.03 * (bump(0.4) + bump(-0.4))
-            } else {
-                0.0
-            };
-        [r * phi.sin(), y, r * phi.cos()]
-    };
+    let surface = move |phi: f64, y: f64| torso_point(phi, y, bust);
     (0..cuts.len())
         .map(|k| {
             let from = cuts[k];
@@ -1076,4 +1063,282 @@ pub fn sleeve_tube(nx: usize, ny: usize) -> Mesh {
         let r = taper + 0.02 * (-(d * d + (y - 0.3).powi(2)) / 0.003).exp();
         [r * phi.sin(), y, r * phi.cos()]
     })
+}
+
+// ---------------------------------------------------------------------------------------
+// The garment catalogue (tests/integration/garment_catalogue.rs): pieces of garments whose
+// seams are known vertex paths. Every generator returns disk-topology pieces, normal
+// outward, and says which vertex paths are the same 3-D curve (the seams).
+// ---------------------------------------------------------------------------------------
+
+/// A point of the torso of [`tube_panels`] at angle `phi` (from the centre front +z towards
+/// +x) and height `y` ∈ [0, 0.6], with the two bust bulges when `bust`.
+pub fn torso_point(phi: f64, y: f64, bust: bool) -> [f64; 3] {
+    let waist = 0.13 + 0.02 * ((y - 0.25) / 0.35).powi(2).min(1.0);
+    let bump = |c: f64| {
+        let d = waist * (phi - c);
+        (-(d * d + (y - 0.42).powi(2)) / 0.004).exp()
+    };
+    let r = waist
+        + if bust {
+            0.03 * (bump(0.4) + bump(-0.4))
+        } else {
+            0.0
+        };
+    [r * phi.sin(), y, r * phi.cos()]
+}
+
+/// Panels of the torso of [`tube_panels`] cut along curves: panel k spans φ from
+/// `cuts[k](t)` to `cuts[k + 1](t)` (the last one to `cuts[0](t) + 2π`) at height
+/// y = 0.6 t, as a `sizes[k] = [nx, ny]` [`grid`] (i around, j up). Panel k's column nx
+/// and panel k + 1's column 0 lie on the same 3-D curve (φ = cuts[k + 1](t)), sampled at
+/// each panel's own rows: with different `ny` the two sides of that seam have different
+/// vertex counts, and a cut that depends on t is a curved seam (a princess line). The cuts
+/// must not cross: cuts[k](t) < cuts[k + 1](t) < cuts[0](t) + 2π for every t.
+pub fn torso_panels(cuts: &[&dyn Fn(f64) -> f64], sizes: &[[usize; 2]], bust: bool) -> Vec<Mesh> {
+    assert!(!cuts.is_empty() && cuts.len() == sizes.len());
+    (0..cuts.len())
+        .map(|k| {
+            let from = cuts[k];
+            let [nx, ny] = sizes[k];
+            grid(nx, ny, |s, t| {
+                let to = match cuts.get(k + 1) {
+                    Some(c) => c(t),
+                    None => cuts[0](t) + 2.0 * PI,
+                };
+                let a = from(t);
+                assert!(a < to, "the cuts of torso_panels cross at t = {t}");
+                torso_point(a + s * (to - a), 0.6 * t, bust)
+            })
+        })
+        .collect()
+}
+
+/// `mesh`, an `nx × ny` [`grid`], slit along column `column` from its bottom row up to row
+/// `tip` (a dart: fabric sewn to itself where the 3-D surface has more length than a
+/// plane can give it; flattened, the slit opens into a wedge). The vertices (column, j),
+/// j < tip, get copies (appended in order of j) used by the faces right of the column; the
+/// tip (column, tip) stays one vertex. Returns the slit mesh and the two legs of the dart,
+/// both from the bottom row to the tip: the left one through the original vertices, the
+/// right one through the copies, so leg `[0]` is sewn to leg `[1]` vertex by vertex.
+pub fn dart(mesh: &Mesh, nx: usize, ny: usize, column: usize, tip: usize) -> (Mesh, [Vec<u32>; 2]) {
+    assert!(0 < column && column < nx && 0 < tip && tip < ny);
+    assert_eq!(mesh.vertex_count(), (nx + 1) * (ny + 1));
+    let mut positions = mesh.positions().to_vec();
+    let n = positions.len() as u32;
+    let slit = |v: u32| {
+        let (i, j) = (v as usize % (nx + 1), v as usize / (nx + 1));
+        (i == column && j < tip).then_some(j)
+    };
+    for j in 0..tip {
+        positions.push(positions[grid_index(nx, column, j) as usize]);
+    }
+    let triangles = mesh
+        .triangles()
+        .iter()
+        .map(|t| {
+            let right = t.iter().any(|&v| v as usize % (nx + 1) == column + 1);
+            if !right {
+                return *t;
+            }
+            t.map(|v| match slit(v) {
+                Some(j) => n + j as u32,
+                None => v,
+            })
+        })
+        .collect();
+    let left: Vec<u32> = (0..=tip).map(|j| grid_index(nx, column, j)).collect();
+    let mut right: Vec<u32> = (0..tip).map(|j| n + j as u32).collect();
+    right.push(grid_index(nx, column, tip));
+    (mesh_from(positions, triangles), [left, right])
+}
+
+/// The radius at height y ∈ [0, 0.7] of [`skirt_gores`]: 0.12 at the waist (y = 0.7),
+/// widening with a convex hip curve to 0.165 at y = 0.5, then flaring linearly to 0.26 at
+/// the hem (y = 0). Not linear in y, so the skirt is doubly curved (not developable).
+pub fn skirt_radius(y: f64) -> f64 {
+    if y >= 0.5 {
+        let d = (y - 0.5) / 0.2;
+        0.165 - 0.045 * d * d
+    } else {
+        0.165 + 0.095 * (0.5 - y) / 0.5
+    }
+}
+
+/// A skirt: the surface of revolution of [`skirt_radius`] around the y axis, cut into
+/// `gores` equal gores along rulings (gore k spans φ ∈ [2πk/g, 2π(k + 1)/g] shifted by half
+/// a gore, so the centre front φ = 0 is a gore's middle), each an `nx × ny` grid whose
+/// interior vertices are jittered by [`irregular`] (`jitter` cell sizes, seed `seed + k`:
+/// a non-uniform triangulation; the seam columns stay where they are). Gore k's column nx
+/// is the same 3-D curve, with the same vertices, as gore k + 1's column 0.
+pub fn skirt_gores(gores: usize, nx: usize, ny: usize, jitter: f64, seed: u64) -> Vec<Mesh> {
+    assert!(gores >= 1);
+    let width = 2.0 * PI / gores as f64;
+    (0..gores)
+        .map(|k| {
+            let from = (k as f64 - 0.5) * width;
+            irregular(nx, ny, jitter, seed + k as u64, |s, t| {
+                let (phi, y) = (from + s * width, 0.7 * t);
+                let r = skirt_radius(y);
+                [r * phi.sin(), y, r * phi.cos()]
+            })
+            .0
+        })
+        .collect()
+}
+
+/// The height at angle φ of the armhole seam of [`set_in_sleeve`]: 0.40 + 0.06 cos φ (high
+/// over the shoulder, φ = 0; low at the underarm, φ = ±π), a curved seam.
+pub fn armhole_height(phi: f64) -> f64 {
+    0.40 + 0.06 * phi.cos()
+}
+
+/// A set-in sleeve in two pieces: the sleeve of [`sleeve_tube`] (radius 0.09 tapering to
+/// the wrist, an elbow bulge) below the curved armhole line y = [`armhole_height`]`(φ)`,
+/// and the cap above it up to y = 0.55, with a shoulder bulge of height 0.015 over φ = 0.
+/// Both are grids cut along the underarm φ = ±π (`sleeve = [nx, ny]`, `cap = [nx, ny]`),
+/// each sewn to itself there (columns 0 and nx are the same 3-D curve); the sleeve's top
+/// row (j = ny) and the cap's bottom row (j = 0) are the same 3-D curve, sampled at each
+/// piece's own columns.
+pub fn set_in_sleeve(sleeve: [usize; 2], cap: [usize; 2]) -> [Mesh; 2] {
+    let arm = |phi: f64, y: f64| {
+        let taper = 0.09 - 0.03 * (1.0 - y / 0.55);
+        let d = taper * (phi - 1.0);
+        let elbow = 0.02 * (-(d * d + (y - 0.2).powi(2)) / 0.003).exp();
+        let e = taper * phi;
+        let shoulder = 0.015 * (-(e * e + (y - 0.5).powi(2)) / 0.002).exp();
+        let r = taper + elbow + shoulder;
+        [r * phi.sin(), y, r * phi.cos()]
+    };
+    let lower = grid(sleeve[0], sleeve[1], |s, t| {
+        let phi = PI * (2.0 * s - 1.0);
+        arm(phi, t * armhole_height(phi))
+    });
+    let upper = grid(cap[0], cap[1], |s, t| {
+        let phi = PI * (2.0 * s - 1.0);
+        let y0 = armhole_height(phi);
+        arm(phi, y0 + t * (0.55 - y0))
+    });
+    [lower, upper]
+}
+
+/// A seam found by [`split_faces`]: pieces `pieces[0]` and `pieces[1]` (indices into its
+/// result), and the seam's vertex path in each piece's numbering; `paths[0][k]` and
+/// `paths[1][k]` are the same vertex of the unsplit mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitSeam {
+    pub pieces: [usize; 2],
+    pub paths: [Vec<u32>; 2],
+}
+
+/// `mesh` cut into pieces by face labels (`labels[f]` ∈ 0..`count`): piece p has the faces
+/// labelled p, its vertices in their order in `mesh`. Every maximal chain of edges between
+/// faces of two different labels is returned as a seam (a closed chain as a path whose
+/// last vertex is its first; a chain through a vertex where more than two such edges meet
+/// is split there). The caller chooses labels that leave every piece a disk.
+pub fn split_faces(mesh: &Mesh, labels: &[usize], count: usize) -> (Vec<Mesh>, Vec<SplitSeam>) {
+    assert_eq!(labels.len(), mesh.triangle_count());
+    let n = mesh.vertex_count();
+    let mut local = vec![vec![u32::MAX; n]; count];
+    let mut pieces: Vec<(Vec<[f64; 3]>, Vec<[u32; 3]>)> = vec![(Vec::new(), Vec::new()); count];
+    for (t, &p) in mesh.triangles().iter().zip(labels) {
+        let tri = t.map(|v| {
+            let slot = &mut local[p][v as usize];
+            if *slot == u32::MAX {
+                *slot = pieces[p].0.len() as u32;
+                pieces[p].0.push(mesh.positions()[v as usize]);
+            }
+            *slot
+        });
+        pieces[p].1.push(tri);
+    }
+    // Per undirected edge, the labels of its faces.
+    let mut faces: std::collections::BTreeMap<[u32; 2], Vec<usize>> = Default::default();
+    for (t, &p) in mesh.triangles().iter().zip(labels) {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            faces.entry([a.min(b), a.max(b)]).or_default().push(p);
+        }
+    }
+    // The cut edges per label pair, chained into paths.
+    let mut pairs: std::collections::BTreeMap<[usize; 2], Vec<[u32; 2]>> = Default::default();
+    for (e, l) in &faces {
+        if l.len() == 2 && l[0] != l[1] {
+            pairs.entry([l[0].min(l[1]), l[0].max(l[1])]).or_default().push(*e);
+        }
+    }
+    let mut seams = Vec::new();
+    for (pair, edges) in pairs {
+        let mut around: std::collections::BTreeMap<u32, Vec<usize>> = Default::default();
+        for (k, e) in edges.iter().enumerate() {
+            around.entry(e[0]).or_default().push(k);
+            around.entry(e[1]).or_default().push(k);
+        }
+        let mut used = vec![false; edges.len()];
+        // Chains start at their ends (vertices not of degree 2), then closed loops.
+        let starts: Vec<u32> = around
+            .iter()
+            .filter(|(_, es)| es.len() != 2)
+            .map(|(&v, _)| v)
+            .chain(edges.iter().map(|e| e[0]))
+            .collect();
+        for start in starts {
+            while let Some(&k) = around[&start].iter().find(|&&k| !used[k]) {
+                let mut path = vec![start];
+                let mut edge = k;
+                loop {
+                    used[edge] = true;
+                    let e = edges[edge];
+                    let next = if e[0] == *path.last().unwrap() { e[1] } else { e[0] };
+                    path.push(next);
+                    let onward = &around[&next];
+                    if onward.len() != 2 {
+                        break;
+                    }
+                    match onward.iter().find(|&&j| !used[j]) {
+                        Some(&j) => edge = j,
+                        None => break,
+                    }
+                }
+                let paths = pair.map(|p| path.iter().map(|&v| local[p][v as usize]).collect());
+                seams.push(SplitSeam {
+                    pieces: pair,
+                    paths,
+                });
+            }
+        }
+    }
+    let meshes = pieces
+        .into_iter()
+        .map(|(positions, triangles)| mesh_from(positions, triangles))
+        .collect();
+    (meshes, seams)
+}
+
+/// A doubly curved square patch (the paraboloid z = −0.6 (x² + y²) over [−0.5, 0.5]², an
+/// `n × n` grid, interior vertices jittered by `jitter` cell sizes with `seed`, see
+/// [`irregular`]) cut into two triangular halves along its anti-diagonal i + j = n, by
+/// [`split_faces`]. `staircase` false: the cut runs along the cells' diagonal edges, a
+/// straight seam of diagonal edges; true: it takes whole cells (cell (i, j) in the first
+/// half when i + j < n), a zig-zag seam of alternating horizontal and vertical edges.
+pub fn diagonal_halves(n: usize, staircase: bool, jitter: f64, seed: u64) -> (Vec<Mesh>, Vec<SplitSeam>) {
+    let (mesh, _) = irregular(n, n, jitter, seed, |s, t| {
+        let (x, y) = (s - 0.5, t - 0.5);
+        [x, y, -0.6 * (x * x + y * y)]
+    });
+    let labels: Vec<usize> = (0..mesh.triangle_count())
+        .map(|f| {
+            let (cell, second) = (f / 2, f % 2 == 1);
+            let sum = cell % n + cell / n;
+            let first = if staircase {
+                sum < n
+            } else {
+                // The first triangle of a cell touches i + j + 1 at most, the second
+                // i + j + 2.
+                sum + usize::from(second) < n
+            };
+            usize::from(!first)
+        })
+        .collect();
+    split_faces(&mesh, &labels, 2)
 }

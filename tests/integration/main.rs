@@ -47,6 +47,7 @@ mod flatten_shared_meshes;
 mod flatten_step_api;
 mod flatten_stop_rule;
 mod garment;
+mod garment_catalogue;
 mod garment_cli;
 mod generate_benchmark_meshes;
 mod mesh_readers;

@@ -307,6 +307,7 @@ fn report_json(
         "input": args.input.display().to_string(),
         "output": args.output.display().to_string(),
         "iterations": s.iterations,
+        "newton_iterations": s.newton_iterations,
         "converged": s.converged,
         "seconds_separate": s.seconds_separate,
         "seconds_joint": s.seconds_joint,

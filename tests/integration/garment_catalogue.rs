@@ -1,0 +1,515 @@
+//! A catalogue of generated garments solved with `GarmentOptions::default()`, the way the
+//! garment-CAD programs and cutting rooms of issue 22 run them, each asserted against the
+//! issue's targets: every seam within 0.1 %, every piece within 3× its own separate
+//! error, the warp within 1° of the grain, no folds, no outline self-crossing, finite uv,
+//! a non-increasing objective. Then one garment through `weft garment --json` (report
+//! fields, sheet layout, notches), and the bad or unusual inputs a CAD program may send.
+//!
+//! The garments (generators in `weft::generate`): a bodice whose front and back have
+//! different resolutions (the two sides of a seam have different vertex counts); a
+//! princess bodice (a front with a bust dart, a seam joining two parts of one piece, and a
+//! back in two pieces joined by a curved seam; pieces with and without grain, grain_at,
+//! shrinkage); a four-gore skirt on jittered triangulations with matched points; a set-in
+//! sleeve (a curved armhole seam between pieces of different resolutions, both pieces sewn
+//! to themselves at the underarm); a square cut along the mesh diagonals, once straight
+//! along the diagonal edges and once as a zig-zag staircase with matched points.
+//!
+//! Numbers: docs/notes/2026-12-24-garment-catalogue.md.
+
+use crate::cli_common::*;
+use crate::temp_dir::TempDir;
+use std::f64::consts::PI;
+use weft::constraints::Grain;
+use weft::garment::{Garment, GarmentOptions, GarmentSolution, EXACT_PIECE};
+use weft::generate::{self, grid_index};
+use weft::{ErrorKind, Mesh};
+
+/// The issue's bound on a piece's joint error_avg against its own separate flattening's.
+const PIECE_RATIO: f64 = 3.0;
+/// The issue's bound on a seam's relative length difference.
+const SEAM: f64 = 1e-3;
+/// The issue's bound on the warp's angle to the grain, degrees.
+const GRAIN_DEG: f64 = 1.0;
+
+fn warp() -> Option<Grain> {
+    Some(Grain {
+        direction: [0.0, 1.0, 0.0],
+        at_vertex: None,
+    })
+}
+
+fn warp_at(v: u32) -> Option<Grain> {
+    Some(Grain {
+        direction: [0.0, 1.0, 0.0],
+        at_vertex: Some(v),
+    })
+}
+
+fn column(nx: usize, ny: usize, i: usize) -> Vec<u32> {
+    (0..=ny).map(|j| grid_index(nx, i, j)).collect()
+}
+
+fn row(nx: usize, j: usize) -> Vec<u32> {
+    (0..=nx).map(|i| grid_index(nx, i, j)).collect()
+}
+
+/// A bodice cut at both side seams, the front (with the bust) at 20 × 30 cells and the back
+/// at 12 × 18: each side seam joins 31 vertices to 19.
+fn mixed_resolution() -> Garment {
+    let cuts: [&dyn Fn(f64) -> f64; 2] = [&|_| -0.5 * PI, &|_| 0.5 * PI];
+    let sizes = [[20, 30], [12, 18]];
+    let panels = generate::torso_panels(&cuts, &sizes, true);
+    let mut g = Garment::new();
+    for (mesh, name) in panels.into_iter().zip(["front", "back"]) {
+        g.add_piece(name, mesh, warp());
+    }
+    g.add_seam((0, &column(20, 30, 20)), (1, &column(12, 18, 0)), false);
+    g.add_seam((1, &column(12, 18, 12)), (0, &column(20, 30, 0)), false);
+    g.seams[0].name = "right side".into();
+    g.seams[1].name = "left side".into();
+    g
+}
+
+/// The princess bodice's front dart: column 10 of 16 (φ ≈ 0.39, under the bust apex) from
+/// the waist up to row 14 of 24 (y = 0.35).
+const DART: (usize, usize) = (10, 14);
+
+/// A bodice in three pieces: the front (bust bulges, 16 × 24) with a dart sewn to itself
+/// (see [`DART`]) and the grain set at its centre vertex with grain_at; the back in two
+/// pieces (10 × 24 each) joined at the centre back by a curved seam that bows out by 0.3
+/// rad at mid-height, the right one without grain. Shrinkage 3 % warp / 1.5 % weft for the
+/// garment, 5 / 2 % for the left back.
+fn princess_bodice() -> Garment {
+    let centre_back = |t: f64| PI + 0.3 * (PI * t).sin();
+    let cuts: [&dyn Fn(f64) -> f64; 3] = [&|_| -0.5 * PI, &|_| 0.5 * PI, &centre_back];
+    let sizes = [[16, 24], [10, 24], [10, 24]];
+    let mut panels = generate::torso_panels(&cuts, &sizes, true);
+    let (front, legs) = generate::dart(&panels[0], 16, 24, DART.0, DART.1);
+    panels[0] = front;
+    let mut g = Garment::new();
+    let grains = [warp_at(grid_index(16, 8, 12)), None, warp()];
+    for ((mesh, name), grain) in panels
+        .into_iter()
+        .zip(["front", "back_right", "back_left"])
+        .zip(grains)
+    {
+        g.add_piece(name, mesh, grain);
+    }
+    g.add_seam((0, &column(16, 24, 16)), (1, &column(10, 24, 0)), false);
+    g.add_seam((1, &column(10, 24, 10)), (2, &column(10, 24, 0)), false);
+    g.add_seam((2, &column(10, 24, 10)), (0, &column(16, 24, 0)), false);
+    g.add_seam((0, &legs[0]), (0, &legs[1]), false);
+    for (s, name) in g
+        .seams
+        .iter_mut()
+        .zip(["right side", "centre back", "left side", "dart"])
+    {
+        s.name = name.into();
+    }
+    g.shrinkage = [3.0, 1.5];
+    g.pieces[2].shrinkage = Some([5.0, 2.0]);
+    g
+}
+
+/// Four gores of 16 × 28 cells on jittered triangulations (0.3 cells): two with the warp
+/// as grain, one with grain_at an interior vertex, one without; the seams at the centre
+/// front and back with matched points.
+fn skirt() -> Garment {
+    let (nx, ny) = (16, 28);
+    let gores = generate::skirt_gores(4, nx, ny, 0.3, 11);
+    let mut g = Garment::new();
+    let grains = [warp(), warp(), warp_at(grid_index(nx, 5, 20)), None];
+    for (k, (mesh, grain)) in gores.into_iter().zip(grains).enumerate() {
+        g.add_piece(&format!("gore{k}"), mesh, grain);
+    }
+    for k in 0..4 {
+        let s = g.add_seam(
+            (k, &column(nx, ny, nx)),
+            ((k + 1) % 4, &column(nx, ny, 0)),
+            k % 2 == 1,
+        );
+        g.seams[s].name = format!("gore{k}-gore{}", (k + 1) % 4);
+    }
+    g
+}
+
+/// A set-in sleeve: the sleeve (24 × 30) and its cap (20 × 10), joined by the curved
+/// armhole seam (25 vertices against 21), each sewn to itself at the underarm.
+fn set_in_sleeve() -> Garment {
+    let [sleeve, cap] = generate::set_in_sleeve([24, 30], [20, 10]);
+    let mut g = Garment::new();
+    g.add_piece("sleeve", sleeve, warp());
+    g.add_piece("cap", cap, warp());
+    g.add_seam((0, &column(24, 30, 0)), (0, &column(24, 30, 24)), false);
+    g.add_seam((1, &column(20, 10, 0)), (1, &column(20, 10, 20)), false);
+    g.add_seam((0, &row(24, 30)), (1, &row(20, 0)), false);
+    for (s, name) in g.seams.iter_mut().zip(["underarm", "cap underarm", "armhole"]) {
+        s.name = name.into();
+    }
+    g
+}
+
+/// A doubly curved square (24 × 24, jittered 0.25 cells) in two halves along the
+/// anti-diagonal: `staircase` false along the cells' diagonal edges, one half with grain;
+/// true along a zig-zag of grid edges, with matched points, neither half with grain.
+fn diagonal(staircase: bool) -> Garment {
+    let (pieces, seams) = generate::diagonal_halves(24, staircase, 0.25, 7);
+    assert_eq!(seams.len(), 1, "one cut");
+    let mut g = Garment::new();
+    let grain = if staircase { None } else { warp() };
+    for (k, mesh) in pieces.into_iter().enumerate() {
+        g.add_piece(&format!("half{k}"), mesh, if k == 0 { grain } else { None });
+    }
+    let s = &seams[0];
+    g.add_seam(
+        (s.pieces[0], &s.paths[0]),
+        (s.pieces[1], &s.paths[1]),
+        staircase,
+    );
+    g
+}
+
+/// The largest relative difference between the two sides of a seam in the pieces'
+/// separate flattenings (how much the joint solve had to do).
+fn separate_mismatch(g: &Garment, s: &GarmentSolution) -> f64 {
+    g.seams
+        .iter()
+        .map(|seam| {
+            let len = |side: &weft::garment::SeamSide| {
+                let uv = &s.pieces[side.piece].separate_uv;
+                weft::garment::report::path_length(uv, &side.vertices)
+            };
+            let (a, b) = (len(&seam.a), len(&seam.b));
+            (a - b).abs() / a.max(b)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A piece's joint error_avg over its reference: its own separate error_avg, floored at
+/// [`EXACT_PIECE`] times the garment's largest separate error_avg — the reference the
+/// Newton polish works towards (`GarmentOptions::piece_error_ratio`). The floor is needed
+/// because a piece that is exact to rounding on its own (a developable gore: 1e-30) cannot
+/// stay within 3× of its rounding error once sewn to a piece that is not: the seams'
+/// compromise is a finite strain, and any finite strain is infinitely many times zero. The
+/// floor is a thousandth of the worst piece, so it only applies to such pieces.
+fn piece_ratio(s: &GarmentSolution, k: usize) -> f64 {
+    let largest = s
+        .pieces
+        .iter()
+        .map(|p| p.separate_error.error_avg)
+        .fold(0.0, f64::max);
+    let p = &s.pieces[k];
+    p.error.error_avg / p.separate_error.error_avg.max(EXACT_PIECE * largest)
+}
+
+/// Solves `g` with the defaults, prints its numbers (the note's table) and asserts the
+/// issue's targets.
+fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
+    let clock = std::time::Instant::now();
+    let s = g.solve(&GarmentOptions::default()).expect("solve");
+    let seconds = clock.elapsed().as_secs_f64();
+    let faces: Vec<usize> = g.pieces.iter().map(|p| p.mesh.triangle_count()).collect();
+    println!(
+        "{name}: faces {faces:?}, {} + {} newton steps (converged {}), {seconds:.2} s \
+         ({:.2} separate + {:.2} joint); seams separate {:.3e} -> joint {:.3e}",
+        s.iterations,
+        s.newton_iterations,
+        s.converged,
+        s.seconds_separate,
+        s.seconds_joint,
+        separate_mismatch(g, &s),
+        s.max_seam_mismatch
+    );
+    for r in &s.seams {
+        println!(
+            "  seam {:<14} 3D {:.5}/{:.5}, uv {:.6} / {:.6}, rel {:.2e}",
+            r.name, r.length_3d_a, r.length_3d_b, r.uv_length_a, r.uv_length_b, r.relative_difference
+        );
+    }
+    for (k, p) in s.pieces.iter().enumerate() {
+        println!(
+            "  piece {:<10} error_avg {:.3e} (alone {:.3e}) ratio {:.3}, warp {:.3}°, \
+             flipped {}, overlaps {}, max shear {:.1}°",
+            p.name,
+            p.error.error_avg,
+            p.separate_error.error_avg,
+            piece_ratio(&s, k),
+            p.grain.map_or(f64::NAN, |g| g.angle_deg),
+            p.error.flipped,
+            p.error.overlaps,
+            p.error.max_shear_deg
+        );
+    }
+    for r in &s.seams {
+        assert!(r.relative_difference <= SEAM, "{name}: {r:?}");
+    }
+    for (k, p) in s.pieces.iter().enumerate() {
+        let ratio = piece_ratio(&s, k);
+        assert!(ratio <= PIECE_RATIO, "{name}: {} error ratio {ratio}", p.name);
+        if let Some(grain) = p.grain {
+            assert!(
+                grain.angle_deg.abs() <= GRAIN_DEG,
+                "{name}: {} warp {}° off the grain",
+                p.name,
+                grain.angle_deg
+            );
+        }
+        assert_eq!(g.pieces[k].grain.is_some(), p.grain.is_some(), "{name}");
+        assert_eq!(p.error.flipped, 0, "{name}: {} folds", p.name);
+        assert_eq!(p.error.overlaps, 0, "{name}: {} outline crosses itself", p.name);
+        for uv in [&p.uv, &p.finished_uv] {
+            assert!(
+                uv.iter().flatten().all(|x| x.is_finite()),
+                "{name}: {} uv not finite",
+                p.name
+            );
+        }
+    }
+    let h = &s.objective_history;
+    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
+    for k in 1..h.len() {
+        // Each step is an exact block minimiser or an accepted descent step: E never
+        // rises beyond the rounding of its own sum.
+        assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "{name}: E rose at {k}: {} -> {}", h[k - 1], h[k]);
+    }
+    s
+}
+
+#[test]
+fn mixed_resolution_bodice() {
+    let g = mixed_resolution();
+    assert_ne!(g.seams[0].a.vertices.len(), g.seams[0].b.vertices.len());
+    let s = solve_and_check("mixed resolution", &g);
+    assert!(separate_mismatch(&g, &s) > 0.01, "a real test");
+}
+
+#[test]
+fn princess_bodice_with_dart_and_curved_back_seam() {
+    let g = princess_bodice();
+    let s = solve_and_check("princess bodice", &g);
+    assert!(separate_mismatch(&g, &s) > 1e-3, "a real test");
+    // The dart opens: its legs, one curve in 3-D, end apart at the waist in uv.
+    let uv = &s.pieces[0].finished_uv;
+    let seam = &g.seams[3];
+    let (a, b) = (uv[seam.a.vertices[0] as usize], uv[seam.b.vertices[0] as usize]);
+    let opening = (a[0] - b[0]).hypot(a[1] - b[1]);
+    println!("  dart opening at the waist {opening:.4}");
+    assert!(opening > 1e-3, "the dart does not open: {opening}");
+    // Shrinkage: the cut piece is the finished one scaled per axis by 1 / (1 − p/100).
+    for (k, expect) in [[3.0, 1.5], [3.0, 1.5], [5.0, 2.0]].into_iter().enumerate() {
+        let p = &s.pieces[k];
+        assert_eq!(p.shrinkage, expect, "{}", p.name);
+        for (c, f) in p.uv.iter().zip(&p.finished_uv) {
+            for axis in 0..2 {
+                let want = f[axis] / (1.0 - expect[axis] / 100.0);
+                assert!((c[axis] - want).abs() <= 1e-12 * want.abs().max(1.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn skirt_of_four_jittered_gores() {
+    let g = skirt();
+    let s = solve_and_check("skirt", &g);
+    assert!(separate_mismatch(&g, &s) > 1e-3, "a real test");
+    // The matched seams: every vertex at the same arc length on both sides.
+    for seam in g.seams.iter().filter(|s| s.match_points) {
+        let (ua, ub) = (
+            &s.pieces[seam.a.piece].finished_uv,
+            &s.pieces[seam.b.piece].finished_uv,
+        );
+        for k in 1..seam.a.vertices.len() {
+            let la = weft::garment::report::path_length(ua, &seam.a.vertices[..=k]);
+            let lb = weft::garment::report::path_length(ub, &seam.b.vertices[..=k]);
+            assert!((la - lb).abs() <= SEAM * la.max(lb), "{}: vertex {k}", seam.name);
+        }
+    }
+}
+
+#[test]
+fn set_in_sleeve_with_curved_armhole() {
+    let g = set_in_sleeve();
+    assert_ne!(g.seams[2].a.vertices.len(), g.seams[2].b.vertices.len());
+    solve_and_check("set-in sleeve", &g);
+}
+
+#[test]
+fn square_cut_along_the_diagonal() {
+    solve_and_check("diagonal", &diagonal(false));
+}
+
+#[test]
+fn square_cut_along_a_zig_zag() {
+    let g = diagonal(true);
+    // The staircase alternates horizontal and vertical edges: 2n edges along the cut.
+    assert_eq!(g.seams[0].a.vertices.len(), 2 * 24 + 1);
+    solve_and_check("zig-zag", &g);
+}
+
+/// The same garment on one thread and on two: the same bits.
+#[test]
+fn catalogue_results_do_not_depend_on_the_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| princess_bodice().solve(&GarmentOptions::default()).unwrap())
+    };
+    let (one, two) = (run(1), run(2));
+    for (a, b) in one.pieces.iter().zip(&two.pieces) {
+        assert_eq!(a.uv, b.uv, "{}", a.name);
+    }
+    assert_eq!(one.objective_history, two.objective_history);
+    assert_eq!(one.seams, two.seams);
+}
+
+fn obj_text(mesh: &Mesh) -> String {
+    let mut s = String::new();
+    for p in mesh.positions() {
+        s += &format!("v {:?} {:?} {:?}\n", p[0], p[1], p[2]);
+    }
+    for t in mesh.triangles() {
+        s += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    s
+}
+
+/// `g` as a garment folder: NAME.obj per piece and garment.json.
+fn garment_dir(g: &Garment) -> TempDir {
+    let dir = TempDir::new("garment_catalogue");
+    let mut pieces = Vec::new();
+    for p in &g.pieces {
+        dir.write(&format!("{}.obj", p.name), obj_text(&p.mesh));
+        let mut entry = serde_json::json!({"name": p.name, "mesh": format!("{}.obj", p.name)});
+        if let Some(grain) = p.grain {
+            entry["grain"] = serde_json::json!(grain.direction);
+            if let Some(v) = grain.at_vertex {
+                entry["grain_at"] = serde_json::json!(v);
+            }
+        }
+        if let Some(s) = p.shrinkage {
+            entry["shrinkage"] = serde_json::json!(s);
+        }
+        pieces.push(entry);
+    }
+    let seams: Vec<serde_json::Value> = g
+        .seams
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "name": s.name,
+                "match_points": s.match_points,
+                "a": {"piece": g.pieces[s.a.piece].name, "vertices": s.a.vertices},
+                "b": {"piece": g.pieces[s.b.piece].name, "vertices": s.b.vertices},
+            })
+        })
+        .collect();
+    let json = serde_json::json!({"shrinkage": g.shrinkage, "pieces": pieces, "seams": seams});
+    dir.write("garment.json", json.to_string());
+    dir
+}
+
+/// The `points` of an SVG polygon or polyline as (x, y).
+fn svg_points(node: roxmltree::Node) -> Vec<[f64; 2]> {
+    node.attribute("points")
+        .unwrap()
+        .split_whitespace()
+        .map(|p| {
+            let mut xy = p.split(',').map(|c| c.parse::<f64>().unwrap());
+            [xy.next().unwrap(), xy.next().unwrap()]
+        })
+        .collect()
+}
+
+/// The princess bodice through `weft garment --json`, as a CAD program drives it: the
+/// report's per-piece and per-seam fields against the library's own solve, and the sheet:
+/// pieces whose bounding boxes are disjoint, each with notches on every seam side it has.
+#[test]
+fn princess_bodice_through_the_cli() {
+    let g = princess_bodice();
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", printed(&o));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    let s = g.solve(&GarmentOptions::default()).unwrap();
+    let pieces = report["pieces"].as_array().unwrap();
+    assert_eq!(pieces.len(), 3);
+    for (p, want) in pieces.iter().zip(&s.pieces) {
+        assert_eq!(p["name"], want.name.as_str());
+        assert_eq!(p["error_avg"].as_f64().unwrap(), want.error.error_avg);
+        assert_eq!(
+            p["separate_error_avg"].as_f64().unwrap(),
+            want.separate_error.error_avg
+        );
+        for field in ["error_sum", "face_error_max", "max_shear_deg"] {
+            assert!(p[field].as_f64().unwrap().is_finite(), "{field} in {p}");
+        }
+        assert_eq!(p["flipped"], 0);
+        assert_eq!(p["overlaps"], 0);
+        assert_eq!(p["shrinkage"], serde_json::json!(want.shrinkage));
+        match want.grain {
+            Some(grain) => assert!(p["grain"]["angle_deg"].as_f64().unwrap() == grain.angle_deg),
+            None => assert!(p["grain"].is_null(), "{p}"),
+        }
+    }
+    assert_eq!(pieces[0]["grain"]["vertex"], grid_index(16, 8, 12));
+    assert_eq!(report["newton_iterations"], s.newton_iterations);
+    let seams = report["seams"].as_array().unwrap();
+    assert_eq!(seams.len(), 4);
+    for (r, want) in seams.iter().zip(&s.seams) {
+        let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
+        assert_eq!(r["name"], want.name.as_str());
+        assert_eq!(f("length_3d"), want.length_3d);
+        assert_eq!(f("uv_length_a"), want.uv_length_a);
+        assert_eq!(f("uv_length_b"), want.uv_length_b);
+        assert_eq!(f("difference"), f("uv_length_a") - f("uv_length_b"));
+        assert!(f("difference").abs() <= SEAM * f("uv_length_a"), "{r}");
+        // The two sides are one 3-D curve: equal 3-D lengths up to the sampling.
+        assert!((f("length_3d_a") - f("length_3d_b")).abs() <= 1e-3 * f("length_3d"), "{r}");
+    }
+    let svg = std::fs::read_to_string(dir.path().join("out/garment.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let groups: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("data-piece").is_some())
+        .collect();
+    assert_eq!(groups.len(), 3);
+    let boxes: Vec<([f64; 2], [f64; 2])> = groups
+        .iter()
+        .map(|grp| {
+            let cut = grp
+                .descendants()
+                .find(|n| n.attribute("class") == Some("cut_line"))
+                .expect("a cut line");
+            let pts = svg_points(cut);
+            let lo = pts.iter().fold([f64::MAX; 2], |m, p| [m[0].min(p[0]), m[1].min(p[1])]);
+            let hi = pts.iter().fold([f64::MIN; 2], |m, p| [m[0].max(p[0]), m[1].max(p[1])]);
+            (lo, hi)
+        })
+        .collect();
+    for i in 0..boxes.len() {
+        for j in i + 1..boxes.len() {
+            let (a, b) = (boxes[i], boxes[j]);
+            let apart = a.1[0] < b.0[0] || b.1[0] < a.0[0] || a.1[1] < b.0[1] || b.1[1] < a.0[1];
+            assert!(apart, "pieces {i} and {j} overlap: {a:?} {b:?}");
+        }
+    }
+    // Notches: at both ends of every seam side at least; the front has four sides
+    // (right, left, both dart legs), each back piece two.
+    for (grp, sides) in groups.iter().zip([4, 2, 2]) {
+        let notches = grp
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("notches"))
+            .flat_map(|n| n.children().filter(|c| c.has_tag_name("line")))
+            .count();
+        assert!(notches >= 2 * sides, "{:?}: {notches} notches", grp.attribute("data-piece"));
+    }
+    let dxf = std::fs::read_to_string(dir.path().join("out/garment.dxf")).unwrap();
+    for p in &g.pieces {
+        assert!(dxf.contains(&format!("Piece Name: {}", p.name)), "DXF lacks {}", p.name);
+    }
+    assert_eq!(dxf.matches("\n  0\nINSERT\n").count(), 3);
+    assert!(dxf.matches("\n  0\nLINE\n  8\n4\n").count() >= 2 * 10, "notches on layer 4");
+}
