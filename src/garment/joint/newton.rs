@@ -482,11 +482,14 @@ pub(super) fn polish(
     let mut iterations = 0;
     let mut errors = vec![0.0; systems.len()];
     piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
+    // (gcat11) Set once a block step has stalled: from then on every piece moves.
+    let mut move_all = false;
     while iterations < max_iterations {
-        let active: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
-        if !active.contains(&true) {
+        let over: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
+        if !over.contains(&true) {
             break;
         }
+        let active = if move_all { vec![true; over.len()] } else { over };
         let (mut g, residuals) = gradient(joint, &terms, uv, systems);
         // The pieces within their quality are held: a block Newton step on the others
         // (the principal submatrix of the model Hessian, the gradient restricted to them).
@@ -592,6 +595,12 @@ pub(super) fn polish(
                     mu
                 };
                 if decrease <= MIN_DECREASE * e {
+                    // (gcat11) A block step stalls when the held pieces fix the seams the
+                    // moving ones must match: move every piece before giving up.
+                    if active.contains(&false) {
+                        move_all = true;
+                        continue;
+                    }
                     break;
                 }
             }
