@@ -1264,7 +1264,10 @@ pub fn split_faces(mesh: &Mesh, labels: &[usize], count: usize) -> (Vec<Mesh>, V
     let mut pairs: std::collections::BTreeMap<[usize; 2], Vec<[u32; 2]>> = Default::default();
     for (e, l) in &faces {
         if l.len() == 2 && l[0] != l[1] {
-            pairs.entry([l[0].min(l[1]), l[0].max(l[1])]).or_default().push(*e);
+            pairs
+                .entry([l[0].min(l[1]), l[0].max(l[1])])
+                .or_default()
+                .push(*e);
         }
     }
     let mut seams = Vec::new();
@@ -1289,7 +1292,11 @@ pub fn split_faces(mesh: &Mesh, labels: &[usize], count: usize) -> (Vec<Mesh>, V
                 loop {
                     used[edge] = true;
                     let e = edges[edge];
-                    let next = if e[0] == *path.last().unwrap() { e[1] } else { e[0] };
+                    let next = if e[0] == *path.last().unwrap() {
+                        e[1]
+                    } else {
+                        e[0]
+                    };
                     path.push(next);
                     let onward = &around[&next];
                     if onward.len() != 2 {
@@ -1321,7 +1328,12 @@ pub fn split_faces(mesh: &Mesh, labels: &[usize], count: usize) -> (Vec<Mesh>, V
 /// [`split_faces`]. `staircase` false: the cut runs along the cells' diagonal edges, a
 /// straight seam of diagonal edges; true: it takes whole cells (cell (i, j) in the first
 /// half when i + j < n), a zig-zag seam of alternating horizontal and vertical edges.
-pub fn diagonal_halves(n: usize, staircase: bool, jitter: f64, seed: u64) -> (Vec<Mesh>, Vec<SplitSeam>) {
+pub fn diagonal_halves(
+    n: usize,
+    staircase: bool,
+    jitter: f64,
+    seed: u64,
+) -> (Vec<Mesh>, Vec<SplitSeam>) {
     let (mesh, _) = irregular(n, n, jitter, seed, |s, t| {
         let (x, y) = (s - 0.5, t - 0.5);
         [x, y, -0.6 * (x * x + y * y)]

@@ -13,7 +13,11 @@
 //! - with `match_points`, both sides have the same number of vertices;
 //! - the two sides' 3-D lengths within a factor 1.5 of each other (sides that far apart
 //!   are a wrong vertex path, not ease: forcing them to one uv length would wreck both
-//!   pieces).
+//!   pieces). Sides closer than that are accepted: a longer side is often intended (a
+//!   sleeve cap is eased into its armhole by a few per cent), and the solve sews both to
+//!   one uv length, the longer side's fabric taking up the difference. The seam report
+//!   gives both 3-D lengths (`length_3d_a`, `length_3d_b`) so that a program can tell
+//!   ease from a mistake; `weft garment` prints a note for sides more than 1 % apart.
 
 use super::{Garment, Seam, SeamSide};
 use crate::error::{Error, Result};

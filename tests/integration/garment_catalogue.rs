@@ -22,7 +22,7 @@ use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::garment::{Garment, GarmentOptions, GarmentSolution, EXACT_PIECE};
 use weft::generate::{self, grid_index};
-use weft::{ErrorKind, Mesh};
+use weft::Mesh;
 
 /// The bound on a piece's joint error_avg against its own separate flattening's.
 const PIECE_RATIO: f64 = 3.0;
@@ -143,7 +143,11 @@ fn set_in_sleeve() -> Garment {
     g.add_seam((0, &column(24, 30, 0)), (0, &column(24, 30, 24)), false);
     g.add_seam((1, &column(20, 10, 0)), (1, &column(20, 10, 20)), false);
     g.add_seam((0, &row(24, 30)), (1, &row(20, 0)), false);
-    for (s, name) in g.seams.iter_mut().zip(["underarm", "cap underarm", "armhole"]) {
+    for (s, name) in g
+        .seams
+        .iter_mut()
+        .zip(["underarm", "cap underarm", "armhole"])
+    {
         s.name = name.into();
     }
     g
@@ -223,7 +227,12 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
     for r in &s.seams {
         println!(
             "  seam {:<14} 3D {:.5}/{:.5}, uv {:.6} / {:.6}, rel {:.2e}",
-            r.name, r.length_3d_a, r.length_3d_b, r.uv_length_a, r.uv_length_b, r.relative_difference
+            r.name,
+            r.length_3d_a,
+            r.length_3d_b,
+            r.uv_length_a,
+            r.uv_length_b,
+            r.relative_difference
         );
     }
     for (k, p) in s.pieces.iter().enumerate() {
@@ -245,7 +254,11 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
     }
     for (k, p) in s.pieces.iter().enumerate() {
         let ratio = piece_ratio(&s, k);
-        assert!(ratio <= PIECE_RATIO, "{name}: {} error ratio {ratio}", p.name);
+        assert!(
+            ratio <= PIECE_RATIO,
+            "{name}: {} error ratio {ratio}",
+            p.name
+        );
         if let Some(grain) = p.grain {
             assert!(
                 grain.angle_deg.abs() <= GRAIN_DEG,
@@ -256,7 +269,11 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
         }
         assert_eq!(g.pieces[k].grain.is_some(), p.grain.is_some(), "{name}");
         assert_eq!(p.error.flipped, 0, "{name}: {} folds", p.name);
-        assert_eq!(p.error.overlaps, 0, "{name}: {} outline crosses itself", p.name);
+        assert_eq!(
+            p.error.overlaps, 0,
+            "{name}: {} outline crosses itself",
+            p.name
+        );
         for uv in [&p.uv, &p.finished_uv] {
             assert!(
                 uv.iter().flatten().all(|x| x.is_finite()),
@@ -270,7 +287,12 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
     for k in 1..h.len() {
         // Each step is an exact block minimiser or an accepted descent step: E never
         // rises beyond the rounding of its own sum.
-        assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "{name}: E rose at {k}: {} -> {}", h[k - 1], h[k]);
+        assert!(
+            h[k] <= h[k - 1] * (1.0 + 1e-12),
+            "{name}: E rose at {k}: {} -> {}",
+            h[k - 1],
+            h[k]
+        );
     }
     s
 }
@@ -291,7 +313,10 @@ fn princess_bodice_with_dart_and_curved_back_seam() {
     // The dart opens: its legs, one curve in 3-D, end apart at the waist in uv.
     let uv = &s.pieces[0].finished_uv;
     let seam = &g.seams[3];
-    let (a, b) = (uv[seam.a.vertices[0] as usize], uv[seam.b.vertices[0] as usize]);
+    let (a, b) = (
+        uv[seam.a.vertices[0] as usize],
+        uv[seam.b.vertices[0] as usize],
+    );
     let opening = (a[0] - b[0]).hypot(a[1] - b[1]);
     println!("  dart opening at the waist {opening:.4}");
     assert!(opening > 1e-3, "the dart does not open: {opening}");
@@ -322,7 +347,11 @@ fn skirt_of_four_jittered_gores() {
         for k in 1..seam.a.vertices.len() {
             let la = weft::garment::report::path_length(ua, &seam.a.vertices[..=k]);
             let lb = weft::garment::report::path_length(ub, &seam.b.vertices[..=k]);
-            assert!((la - lb).abs() <= SEAM * la.max(lb), "{}: vertex {k}", seam.name);
+            assert!(
+                (la - lb).abs() <= SEAM * la.max(lb),
+                "{}: vertex {k}",
+                seam.name
+            );
         }
     }
 }
@@ -342,8 +371,9 @@ fn square_cut_along_the_diagonal() {
 #[test]
 fn square_cut_along_a_zig_zag() {
     let g = diagonal(true);
-    // The staircase alternates horizontal and vertical edges: 2n edges along the cut.
-    assert_eq!(g.seams[0].a.vertices.len(), 2 * 24 + 1);
+    // The staircase alternates horizontal and vertical edges from (1, n) to (n, 1):
+    // 2 (n − 1) edges.
+    assert_eq!(g.seams[0].a.vertices.len(), 2 * (24 - 1) + 1);
     solve_and_check("zig-zag", &g);
 }
 
@@ -360,6 +390,13 @@ fn catalogue_results_do_not_depend_on_the_thread_count() {
     let (one, two) = (run(1), run(2));
     for (a, b) in one.pieces.iter().zip(&two.pieces) {
         assert_eq!(a.uv, b.uv, "{}", a.name);
+        assert_eq!(a.separate_uv, b.separate_uv, "{}", a.name);
+        assert_eq!(a.error.error_avg, b.error.error_avg, "{}", a.name);
+        assert_eq!(
+            a.separate_error.error_avg, b.separate_error.error_avg,
+            "{}",
+            a.name
+        );
     }
     assert_eq!(one.objective_history, two.objective_history);
     assert_eq!(one.seams, two.seams);
@@ -430,19 +467,45 @@ fn svg_points(node: roxmltree::Node) -> Vec<[f64; 2]> {
 fn princess_bodice_through_the_cli() {
     let g = princess_bodice();
     let dir = garment_dir(&g);
-    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out", "--json"]);
+    // Metres on the drawing in millimetres, as a cutting room plots: notches every 100 mm.
+    let o = weft(
+        dir.path(),
+        &[
+            "garment",
+            "garment.json",
+            "-o",
+            "out",
+            "--json",
+            "--scale",
+            "1000",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}", printed(&o));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
-    let s = g.solve(&GarmentOptions::default()).unwrap();
+    // What the CLI read: the same meshes, bit for bit (the OBJ text carries every f64).
+    let read = Garment::from_json_file(dir.path().join("garment.json")).unwrap();
+    for (a, b) in read.pieces.iter().zip(&g.pieces) {
+        assert_eq!(a.mesh.positions(), b.mesh.positions(), "{}", a.name);
+        assert_eq!(a.mesh.triangles(), b.mesh.triangles(), "{}", a.name);
+    }
+    let s = read.solve(&GarmentOptions::default()).unwrap();
+    // serde_json's default number parser is not correctly rounded (it may be an ulp off
+    // without its `float_roundtrip` feature): the report's numbers match to 2 ulps.
+    let same = |json: &serde_json::Value, want: f64| {
+        let got = json
+            .as_f64()
+            .unwrap_or_else(|| panic!("not a number: {json}"));
+        assert!(
+            (got - want).abs() <= 2.0 * f64::EPSILON * want.abs(),
+            "{got} != {want}"
+        );
+    };
     let pieces = report["pieces"].as_array().unwrap();
     assert_eq!(pieces.len(), 3);
     for (p, want) in pieces.iter().zip(&s.pieces) {
         assert_eq!(p["name"], want.name.as_str());
-        assert_eq!(p["error_avg"].as_f64().unwrap(), want.error.error_avg);
-        assert_eq!(
-            p["separate_error_avg"].as_f64().unwrap(),
-            want.separate_error.error_avg
-        );
+        same(&p["error_avg"], want.error.error_avg);
+        same(&p["separate_error_avg"], want.separate_error.error_avg);
         for field in ["error_sum", "face_error_max", "max_shear_deg"] {
             assert!(p[field].as_f64().unwrap().is_finite(), "{field} in {p}");
         }
@@ -450,7 +513,7 @@ fn princess_bodice_through_the_cli() {
         assert_eq!(p["overlaps"], 0);
         assert_eq!(p["shrinkage"], serde_json::json!(want.shrinkage));
         match want.grain {
-            Some(grain) => assert!(p["grain"]["angle_deg"].as_f64().unwrap() == grain.angle_deg),
+            Some(grain) => same(&p["grain"]["angle_deg"], grain.angle_deg),
             None => assert!(p["grain"].is_null(), "{p}"),
         }
     }
@@ -461,13 +524,16 @@ fn princess_bodice_through_the_cli() {
     for (r, want) in seams.iter().zip(&s.seams) {
         let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
         assert_eq!(r["name"], want.name.as_str());
-        assert_eq!(f("length_3d"), want.length_3d);
-        assert_eq!(f("uv_length_a"), want.uv_length_a);
-        assert_eq!(f("uv_length_b"), want.uv_length_b);
-        assert_eq!(f("difference"), f("uv_length_a") - f("uv_length_b"));
+        same(&r["length_3d"], want.length_3d);
+        same(&r["uv_length_a"], want.uv_length_a);
+        same(&r["uv_length_b"], want.uv_length_b);
+        same(&r["difference"], want.difference);
         assert!(f("difference").abs() <= SEAM * f("uv_length_a"), "{r}");
         // The two sides are one 3-D curve: equal 3-D lengths up to the sampling.
-        assert!((f("length_3d_a") - f("length_3d_b")).abs() <= 1e-3 * f("length_3d"), "{r}");
+        assert!(
+            (f("length_3d_a") - f("length_3d_b")).abs() <= 1e-3 * f("length_3d"),
+            "{r}"
+        );
     }
     let svg = std::fs::read_to_string(dir.path().join("out/garment.svg")).unwrap();
     let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
@@ -484,8 +550,12 @@ fn princess_bodice_through_the_cli() {
                 .find(|n| n.attribute("class") == Some("cut_line"))
                 .expect("a cut line");
             let pts = svg_points(cut);
-            let lo = pts.iter().fold([f64::MAX; 2], |m, p| [m[0].min(p[0]), m[1].min(p[1])]);
-            let hi = pts.iter().fold([f64::MIN; 2], |m, p| [m[0].max(p[0]), m[1].max(p[1])]);
+            let lo = pts
+                .iter()
+                .fold([f64::MAX; 2], |m, p| [m[0].min(p[0]), m[1].min(p[1])]);
+            let hi = pts
+                .iter()
+                .fold([f64::MIN; 2], |m, p| [m[0].max(p[0]), m[1].max(p[1])]);
             (lo, hi)
         })
         .collect();
@@ -504,12 +574,249 @@ fn princess_bodice_through_the_cli() {
             .filter(|n| n.attribute("class") == Some("notches"))
             .flat_map(|n| n.children().filter(|c| c.has_tag_name("line")))
             .count();
-        assert!(notches >= 2 * sides, "{:?}: {notches} notches", grp.attribute("data-piece"));
+        assert!(
+            notches >= 2 * sides,
+            "{:?}: {notches} notches",
+            grp.attribute("data-piece")
+        );
     }
     let dxf = std::fs::read_to_string(dir.path().join("out/garment.dxf")).unwrap();
     for p in &g.pieces {
-        assert!(dxf.contains(&format!("Piece Name: {}", p.name)), "DXF lacks {}", p.name);
+        assert!(
+            dxf.contains(&format!("Piece Name: {}", p.name)),
+            "DXF lacks {}",
+            p.name
+        );
     }
     assert_eq!(dxf.matches("\n  0\nINSERT\n").count(), 3);
-    assert!(dxf.matches("\n  0\nLINE\n  8\n4\n").count() >= 2 * 10, "notches on layer 4");
+    // Notches on layer 4: per seam side both ends and one every 100 mm of the seam's
+    // finished uv length (0.79, 0.62, 0.57, 0.45 m: 7, 6, 5, 4 inside), two sides a seam.
+    let expected: usize = s
+        .seams
+        .iter()
+        .map(|r| {
+            let length = 0.5 * (r.uv_length_a + r.uv_length_b);
+            2 * ((length / 0.1 * (1.0 - 1e-9)).ceil() as usize - 1 + 2)
+        })
+        .sum();
+    let notches = dxf.matches("\n  0\nLINE\n  8\n4\n").count();
+    assert_eq!(notches, expected, "notches on layer 4");
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad or unusual inputs a CAD program may send: each gets a specific error naming the piece
+// (and the seam, vertex or face), or a correct result; never a panic, NaN or hang.
+// ---------------------------------------------------------------------------------------
+
+const NX: usize = 16;
+const NY: usize = 24;
+
+/// The two-piece bodice (16 × 24 per piece) with its two side seams.
+fn bodice() -> Garment {
+    let [front, back] = generate::bodice_tube(NX, NY);
+    let mut g = Garment::new();
+    g.add_piece("front", front, warp());
+    g.add_piece("back", back, warp());
+    g.add_seam((0, &column(NX, NY, NX)), (1, &column(NX, NY, 0)), false);
+    g.add_seam((1, &column(NX, NY, NX)), (0, &column(NX, NY, 0)), false);
+    g
+}
+
+/// A seam whose sides differ in 3-D by a factor within `MAX_SIDE_RATIO` (1.5) is ease:
+/// accepted and sewn to one uv length; the report gives both 3-D lengths. Here the back's
+/// side is cut 4 rows short (20 of 24 edges, its 3-D length 0.83 of the front's).
+#[test]
+fn eased_seam_is_sewn_to_one_length() {
+    let mut g = bodice();
+    g.seams[0].b.vertices.truncate(NY + 1 - 4);
+    let s = g
+        .solve(&GarmentOptions::default())
+        .expect("ease is accepted");
+    let r = &s.seams[0];
+    println!("eased: {r:?}");
+    assert!(
+        (r.length_3d_b / r.length_3d_a - 20.0 / 24.0).abs() < 1e-3,
+        "{r:?}"
+    );
+    assert!(r.relative_difference <= SEAM, "{r:?}");
+    for p in &s.pieces {
+        assert_eq!(p.error.flipped, 0, "{}", p.name);
+        assert!(p.error.error_avg.is_finite(), "{}", p.name);
+    }
+}
+
+/// A seam of one edge per side (two vertices) is sewn like any other.
+#[test]
+fn one_edge_seam() {
+    let mut g = bodice();
+    g.seams[0].a.vertices.truncate(2);
+    g.seams[0].b.vertices.truncate(2);
+    let s = solve_and_check("one-edge seam", &g);
+    let p = g.pieces[0].mesh.positions();
+    let [u, v] = [0, 1].map(|k| p[g.seams[0].a.vertices[k] as usize]);
+    let edge = ((v[0] - u[0]).powi(2) + (v[1] - u[1]).powi(2) + (v[2] - u[2]).powi(2)).sqrt();
+    assert!(
+        (s.seams[0].length_3d_a - edge).abs() <= 1e-15 * edge,
+        "{:?}",
+        s.seams[0]
+    );
+}
+
+/// A piece sewn to nothing (a patch pocket) comes out as flattened on its own: the joint
+/// phase leaves it at its separate flattening's quality.
+#[test]
+fn piece_without_seams() {
+    let mut g = bodice();
+    let (pocket, _) = generate::cylinder_patch(12, 12, 0.2, 1.0, 0.15);
+    g.add_piece("pocket", generate::noisy(&pocket, 0.002, 5), None);
+    let s = solve_and_check("unsewn pocket", &g);
+    let p = &s.pieces[2];
+    println!(
+        "pocket: {:.4e} alone {:.4e}",
+        p.error.error_avg, p.separate_error.error_avg
+    );
+    assert!(p.error.error_avg <= 1.5 * p.separate_error.error_avg);
+}
+
+/// `piece` of the bodice replaced by `mesh`, the garment's solve error.
+fn refused_piece(piece: usize, mesh: Mesh) -> weft::Error {
+    let mut g = bodice();
+    g.pieces[piece].mesh = mesh;
+    match g.solve(&GarmentOptions::default()) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e,
+    }
+}
+
+/// A degenerate (zero-area) face in a piece: refused naming the piece and the face.
+#[test]
+fn degenerate_face_is_refused_naming_piece_and_face() {
+    let [_, back] = generate::bodice_tube(NX, NY);
+    let mut positions = back.positions().to_vec();
+    // Face 0 of cell (3, 5) is [(3,5), (4,5), (3,6)]: put (3,5) on the segment of the other
+    // two, so that face has zero area.
+    let (a, b, c) = (
+        grid_index(NX, 3, 5),
+        grid_index(NX, 4, 5),
+        grid_index(NX, 3, 6),
+    );
+    let (pb, pc) = (positions[b as usize], positions[c as usize]);
+    positions[a as usize] = std::array::from_fn(|k| 0.5 * (pb[k] + pc[k]));
+    let mesh = Mesh::new(positions, back.triangles().to_vec()).unwrap();
+    let e = refused_piece(1, mesh);
+    println!("{e:?}");
+    assert!(e.message.contains("piece \"back\""), "{}", e.message);
+    assert!(e.message.contains("face"), "{}", e.message);
+    assert!(
+        e.face.is_some() || e.message.contains(&format!("{}", 2 * (5 * NX + 3))),
+        "{e:?}"
+    );
+}
+
+/// A piece mesh of two components: refused naming the piece (a piece is one disk).
+#[test]
+fn piece_of_two_components_is_refused() {
+    let [_, back] = generate::bodice_tube(NX, NY);
+    let n = back.vertex_count() as u32;
+    let mut positions = back.positions().to_vec();
+    let (patch, _) = generate::plane(4, 4, 0.1, 0.1);
+    positions.extend(patch.positions().iter().map(|p| [p[0] + 1.0, p[1], p[2]]));
+    let mut triangles = back.triangles().to_vec();
+    triangles.extend(patch.triangles().iter().map(|t| t.map(|v| v + n)));
+    let e = refused_piece(1, Mesh::new(positions, triangles).unwrap());
+    println!("{e:?}");
+    assert!(e.message.contains("piece \"back\""), "{}", e.message);
+    assert!(e.message.contains("component"), "{}", e.message);
+}
+
+/// The same inputs through `weft garment`: exit 2 naming the piece, nothing written; the
+/// eased seam written with a note naming the seam.
+#[test]
+fn unusual_garments_through_the_cli() {
+    // Duplicate piece names.
+    let mut g = bodice();
+    g.pieces[1].name = "front".into();
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out"]);
+    let text = printed(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("pieces 0 and 1 are both called \"front\""),
+        "{text}"
+    );
+    assert!(!dir.path().join("out").exists());
+    // Sides 2× apart in 3-D: refused naming the seam, its pieces and the vertex paths.
+    let mut g = bodice();
+    g.seams[1].a.vertices.truncate(NY / 2 + 1);
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out"]);
+    let text = printed(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("seam \"seam 1\": side a (piece \"back\", vertices 16…220)"),
+        "{text}"
+    );
+    assert!(text.contains("more than a factor 1.5 apart"), "{text}");
+    assert!(!dir.path().join("out").exists());
+    // Two components in one piece: refused after reading, nothing written.
+    let mut g = bodice();
+    let (patch, _) = generate::plane(4, 4, 0.1, 0.1);
+    let n = g.pieces[1].mesh.vertex_count() as u32;
+    let mut positions = g.pieces[1].mesh.positions().to_vec();
+    positions.extend(patch.positions().iter().map(|p| [p[0] + 1.0, p[1], p[2]]));
+    let mut triangles = g.pieces[1].mesh.triangles().to_vec();
+    triangles.extend(patch.triangles().iter().map(|t| t.map(|v| v + n)));
+    g.pieces[1].mesh = Mesh::new(positions, triangles).unwrap();
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out"]);
+    let text = printed(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(text.contains("garment.json: piece \"back\""), "{text}");
+    assert!(!text.contains("panicked"), "{text}");
+    assert!(!dir.path().join("out").exists());
+    // Ease: written (exit 0), with a note naming the seam and the longer side.
+    let mut g = bodice();
+    g.seams[0].b.vertices.truncate(NY + 1 - 4);
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out"]);
+    let text = printed(&o);
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains(
+            "weft: note: seam \"seam 0\": side a (piece \"front\") is 20.07 % longer in 3-D"
+        ),
+        "{text}"
+    );
+    assert!(!text.contains("seam \"seam 1\": side"), "{text}");
+    assert!(dir.path().join("out/garment.svg").exists());
+}
+
+/// The princess front on its own: with its dart slit, flattened from the grain's draped
+/// start, it is 94× worse than without the slit (error_avg 3.81e-4 against 4.05e-6, shear
+/// up to 77°, the dart opening 0.43 at the waist of a piece 0.47 wide), while the same
+/// slit piece from the LSCM start (no grain) reaches 3.06e-6 (opening 0.077). A slit can
+/// only lower the optimum (it frees the piece), so the draped start leads the separate
+/// solve into a poor minimum. The cause is outside the garment code (the separate
+/// flattening, `flatten::drape`); ignored until it is fixed. With it, the princess bodice
+/// above meets its targets only against that poor separate flattening.
+#[test]
+#[ignore]
+fn darted_front_flattens_from_the_grain_as_well_as_without() {
+    let front = generate::tube_panels(&[-0.5 * PI, 0.5 * PI], NX, NY, true).remove(0);
+    let (darted, _) = generate::dart(&front, NX, NY, DART.0, DART.1);
+    let error = |grain: Option<Grain>| {
+        let mut c = weft::Constraints::new();
+        if let Some(g) = grain {
+            c.set_grain(g.direction, g.at_vertex);
+        }
+        let mut solver = weft::Solver::new(&darted, &c, &weft::SolverOptions::default()).unwrap();
+        solver.flatten().unwrap();
+        solver.error().error_avg
+    };
+    let (with_grain, without) = (error(warp()), error(None));
+    println!("darted front: grain {with_grain:.3e}, no grain {without:.3e}");
+    assert!(
+        with_grain <= 3.0 * without,
+        "grain {with_grain:e}, none {without:e}"
+    );
 }

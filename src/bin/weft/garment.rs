@@ -135,9 +135,10 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
         path: &dxf_path,
     });
     output::check(&inputs, &outputs, args.json.then_some("--json"), args.force)?;
-    let solution = garment
-        .solve(&options)
-        .map_err(|e| Failure::from_weft(&e))?;
+    let solution = garment.solve(&options).map_err(|mut e| {
+        e.message = format!("{}: {}", args.input.display(), e.message);
+        Failure::from_weft(&e)
+    })?;
     let weft_err = |e: weft::Error| Failure::from_weft(&e);
     // Every text first: a drawing that fails leaves OUTDIR untouched.
     let mut texts: Vec<(PathBuf, String)> = Vec::new();
@@ -162,6 +163,9 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
     }
     if !args.quiet {
         eprint!("{}", summary(args, &solution));
+        for note in ease_notes(&solution) {
+            eprintln!("{note}");
+        }
     }
     if args.json {
         let json = report_json(args, &garment, &solution, &obj_paths);
@@ -216,6 +220,38 @@ fn sheet_pieces(
             Ok(SheetPiece {
                 piece: Piece::new(&piece.mesh, &moved, &options)?,
                 notches,
+            })
+        })
+        .collect()
+}
+
+/// Sides whose 3-D lengths differ by more than this fraction get a note: sewn to one uv
+/// length, the longer side is eased into the shorter (intended in a sleeve cap, a mistake
+/// in a side seam). Sides more than `MAX_SIDE_RATIO` apart are refused by validation.
+const EASE_NOTE: f64 = 0.01;
+
+/// One line per seam whose sides differ in 3-D by more than [`EASE_NOTE`].
+fn ease_notes(s: &GarmentSolution) -> Vec<String> {
+    s.seams
+        .iter()
+        .filter_map(|r| {
+            let (long, short) = (
+                r.length_3d_a.max(r.length_3d_b),
+                r.length_3d_a.min(r.length_3d_b),
+            );
+            let (longer, piece) = if r.length_3d_a >= r.length_3d_b {
+                ("a", &r.piece_a)
+            } else {
+                ("b", &r.piece_b)
+            };
+            (long > (1.0 + EASE_NOTE) * short).then(|| {
+                format!(
+                    "weft: note: seam {:?}: side {longer} (piece {piece:?}) is {:.2} % longer \
+                     in 3-D ({long:.6} against {short:.6}); sewn to one uv length, it is eased \
+                     into the other side",
+                    r.name,
+                    100.0 * (long / short - 1.0)
+                )
             })
         })
         .collect()

@@ -489,7 +489,11 @@ pub(super) fn polish(
         if !over.contains(&true) {
             break;
         }
-        let active = if move_all { vec![true; over.len()] } else { over };
+        let active = if move_all {
+            vec![true; over.len()]
+        } else {
+            over
+        };
         let (mut g, residuals) = gradient(joint, &terms, uv, systems);
         // The pieces within their quality are held: a block Newton step on the others
         // (the principal submatrix of the model Hessian, the gradient restricted to them).
