@@ -75,9 +75,10 @@ fn mixed_resolution() -> Garment {
 const DART: (usize, usize) = (10, 14);
 
 /// A bodice in three pieces: the front (bust bulges, 16 × 24) with a dart sewn to itself
-/// (see [`DART`]) and the grain set at its centre vertex with grain_at; the back in two
-/// pieces (10 × 24 each) joined at the centre back by a curved seam that bows out by 0.3
-/// rad at mid-height, the right one without grain. Shrinkage 3 % warp / 1.5 % weft for the
+/// (see [`DART`]) and no grain (a draped start does not cope with the slit: see
+/// `darted_front_flattens_from_the_grain_as_well_as_without`); the back in two pieces
+/// (10 × 24 each) joined at the centre back by a curved seam that bows out by 0.3 rad at
+/// mid-height, the right one without grain, the left one with grain_at an interior vertex. Shrinkage 3 % warp / 1.5 % weft for the
 /// garment, 5 / 2 % for the left back.
 fn princess_bodice() -> Garment {
     let centre_back = |t: f64| PI + 0.3 * (PI * t).sin();
@@ -87,7 +88,7 @@ fn princess_bodice() -> Garment {
     let (front, legs) = generate::dart(&panels[0], 16, 24, DART.0, DART.1);
     panels[0] = front;
     let mut g = Garment::new();
-    let grains = [warp_at(grid_index(16, 8, 12)), None, warp()];
+    let grains = [None, None, warp_at(grid_index(10, 4, 12))];
     for ((mesh, name), grain) in panels
         .into_iter()
         .zip(["front", "back_right", "back_left"])
@@ -517,7 +518,7 @@ fn princess_bodice_through_the_cli() {
             None => assert!(p["grain"].is_null(), "{p}"),
         }
     }
-    assert_eq!(pieces[0]["grain"]["vertex"], grid_index(16, 8, 12));
+    assert_eq!(pieces[2]["grain"]["vertex"], grid_index(10, 4, 12));
     assert_eq!(report["newton_iterations"], s.newton_iterations);
     let seams = report["seams"].as_array().unwrap();
     assert_eq!(seams.len(), 4);
@@ -791,14 +792,18 @@ fn unusual_garments_through_the_cli() {
     assert!(dir.path().join("out/garment.svg").exists());
 }
 
-/// The princess front on its own: with its dart slit, flattened from the grain's draped
-/// start, it is 94× worse than without the slit (error_avg 3.81e-4 against 4.05e-6, shear
-/// up to 77°, the dart opening 0.43 at the waist of a piece 0.47 wide), while the same
-/// slit piece from the LSCM start (no grain) reaches 3.06e-6 (opening 0.077). A slit can
-/// only lower the optimum (it frees the piece), so the draped start leads the separate
-/// solve into a poor minimum. The cause is outside the garment code (the separate
-/// flattening, `flatten::drape`); ignored until it is fixed. With it, the princess bodice
-/// above meets its targets only against that poor separate flattening.
+/// The princess front on its own (16 × 24, the dart of [`DART`]), flattened with the warp
+/// as its grain: 94× worse than without the slit (error_avg 3.81e-4 against 4.05e-6, shear
+/// up to 77°, the dart open 0.43 at the waist of a piece about 0.4 wide), while the same
+/// slit piece from the LSCM start (no grain) reaches 3.06e-6 (open 0.077). A slit can only
+/// lower the optimum (it frees the piece), so the start is at fault: the draped start of
+/// the slit piece has error_avg 7.6 (the plain piece's: 8.4e-3) and shear 86°, the flap
+/// right of the dart swung open by 0.41 at the waist, and the iterations never close it
+/// (0.69 after one, 0.51 after 20, 0.43 at the stop). The net reaches the flap only round
+/// the dart's tip, so the LSCM fill of the unreached vertices, pinned to the reached ones,
+/// has the flap's rotation and scale held by a few vertices at the tip. The cause is
+/// outside the garment code (`flatten::grain` / `flatten::drape`); ignored until it is
+/// fixed. The princess bodice above gives its front no grain for this reason.
 #[test]
 #[ignore]
 fn darted_front_flattens_from_the_grain_as_well_as_without() {
