@@ -306,6 +306,54 @@ fn mixed_resolution_bodice() {
     assert!(separate_mismatch(&g, &s) > 0.01, "a real test");
 }
 
+/// The bodice at pairs of resolutions: whenever the back is the coarse 12 × 18, the polish
+/// used to stall with the front held within its quality and the back at 4.1–5.1× its own
+/// error (the back alone cannot move the seams the held front fixes); it now moves both
+/// pieces once a step on the back alone stalls.
+#[test]
+fn bodice_at_mixed_resolutions() {
+    let cuts: [&dyn Fn(f64) -> f64; 2] = [&|_| -0.5 * PI, &|_| 0.5 * PI];
+    for sizes in [
+        [[12, 18], [12, 18]],
+        [[16, 24], [12, 18]],
+        [[12, 18], [20, 30]],
+        [[20, 30], [16, 24]],
+    ] {
+        let panels = generate::torso_panels(&cuts, &sizes, true);
+        let mut g = Garment::new();
+        for (mesh, name) in panels.into_iter().zip(["front", "back"]) {
+            g.add_piece(name, mesh, warp());
+        }
+        let [[fx, fy], [bx, by]] = sizes;
+        g.add_seam((0, &column(fx, fy, fx)), (1, &column(bx, by, 0)), false);
+        g.add_seam((1, &column(bx, by, bx)), (0, &column(fx, fy, 0)), false);
+        solve_and_check(&format!("bodice {sizes:?}"), &g);
+    }
+}
+
+/// The skirt at the top of the catalogue's sizes: four gores of 36 × 64 cells (4608 faces).
+#[test]
+fn fine_skirt() {
+    let (nx, ny) = (36, 64);
+    let gores = generate::skirt_gores(4, nx, ny, 0.3, 21);
+    let mut g = Garment::new();
+    for (k, mesh) in gores.into_iter().enumerate() {
+        g.add_piece(
+            &format!("gore{k}"),
+            mesh,
+            if k == 3 { None } else { warp() },
+        );
+    }
+    for k in 0..4 {
+        g.add_seam(
+            (k, &column(nx, ny, nx)),
+            ((k + 1) % 4, &column(nx, ny, 0)),
+            false,
+        );
+    }
+    solve_and_check("fine skirt", &g);
+}
+
 #[test]
 fn princess_bodice_with_dart_and_curved_back_seam() {
     let g = princess_bodice();
