@@ -1240,7 +1240,9 @@ pub fn split_faces(mesh: &Mesh, labels: &[usize], count: usize) -> (Vec<Mesh>, V
     assert_eq!(labels.len(), mesh.triangle_count());
     let n = mesh.vertex_count();
     let mut local = vec![vec![u32::MAX; n]; count];
-    let mut pieces: Vec<(Vec<[f64; 3]>, Vec<[u32; 3]>)> = vec![(Vec::new(), Vec::new()); count];
+    // Per piece its positions and triangles.
+    type Arrays = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+    let mut pieces: Vec<Arrays> = vec![(Vec::new(), Vec::new()); count];
     for (t, &p) in mesh.triangles().iter().zip(labels) {
         let tri = t.map(|v| {
             let slot = &mut local[p][v as usize];
