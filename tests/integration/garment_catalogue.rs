@@ -298,6 +298,70 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
     s
 }
 
+/// The generators give what the garments rely on: every piece a valid disk (one component,
+/// χ = 1, one boundary loop), no unreferenced vertex, the garment valid (seam sides are
+/// boundary edge paths, no edge sewn twice), and the two sides of every seam on one 3-D
+/// curve: vertex by vertex where the counts agree, else at both ends — to 1e-4: the torso's
+/// bust bulges are not periodic in φ, so on the left side seam, φ = −π/2 on the front and
+/// 3π/2 on the back, the front has the tail of the bulge at φ = −0.4 (at most
+/// 0.03 e^(−(0.13 · 1.17)² / 0.004) ≈ 9e-5, `tube_panels`' "below 1e-4") and the back none.
+#[test]
+fn generated_garments_are_disks_sewn_along_one_curve() {
+    let garments = [
+        ("mixed resolution", mixed_resolution()),
+        ("princess bodice", princess_bodice()),
+        ("skirt", skirt()),
+        ("set-in sleeve", set_in_sleeve()),
+        ("diagonal", diagonal(false)),
+        ("zig-zag", diagonal(true)),
+    ];
+    for (name, g) in &garments {
+        g.validate().unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        for p in &g.pieces {
+            let r = p.mesh.validate();
+            assert!(r.is_valid(), "{name}: {}: {r}", p.name);
+            assert_eq!(
+                (r.components, r.euler_characteristic, r.boundary_loops),
+                (1, 1, 1),
+                "{name}: {} is not a disk",
+                p.name
+            );
+            assert!(r.unreferenced_vertices.is_empty(), "{name}: {}", p.name);
+        }
+        for seam in &g.seams {
+            let point = |side: &weft::garment::SeamSide, k: usize| {
+                g.pieces[side.piece].mesh.positions()[side.vertices[k] as usize]
+            };
+            let (na, nb) = (seam.a.vertices.len(), seam.b.vertices.len());
+            if na == nb {
+                for k in 0..na {
+                    let (a, b) = (point(&seam.a, k), point(&seam.b, k));
+                    let d = (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+                    assert!(d <= 1e-4, "{name}: {} vertex {k} apart by {d}", seam.name);
+                }
+            } else {
+                for k in [0, 1] {
+                    let (a, b) = if k == 0 {
+                        (point(&seam.a, 0), point(&seam.b, 0))
+                    } else {
+                        (point(&seam.a, na - 1), point(&seam.b, nb - 1))
+                    };
+                    let d = (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
+                    assert!(d <= 1e-4, "{name}: {} ends apart by {d}", seam.name);
+                }
+            }
+        }
+    }
+    // The dart's legs: the tip shared, the others copies; the slit mesh has the copies.
+    let front = generate::tube_panels(&[-0.5 * PI, 0.5 * PI], NX, NY, true).remove(0);
+    let (darted, legs) = generate::dart(&front, NX, NY, DART.0, DART.1);
+    assert_eq!(darted.vertex_count(), front.vertex_count() + DART.1);
+    assert_eq!(legs[0].last(), legs[1].last());
+    assert!(legs[1][..DART.1]
+        .iter()
+        .all(|&v| v as usize >= front.vertex_count()));
+}
+
 #[test]
 fn mixed_resolution_bodice() {
     let g = mixed_resolution();
@@ -837,7 +901,24 @@ fn unusual_garments_through_the_cli() {
         "{text}"
     );
     assert!(!text.contains("seam \"seam 1\": side"), "{text}");
+    assert!(!text.contains("runs the other way"), "{text}");
     assert!(dir.path().join("out/garment.svg").exists());
+    // A side given in the other order: solved (the lengths match either way), with a note.
+    let mut g = bodice();
+    g.seams[1].b.vertices.reverse();
+    let dir = garment_dir(&g);
+    let o = weft(dir.path(), &["garment", "garment.json", "-o", "out"]);
+    let text = printed(&o);
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    let first = grid_index(NX, 0, NY);
+    assert!(
+        text.contains(&format!(
+            "weft: note: seam \"seam 1\": side b (piece \"front\") runs the other way: its \
+             first vertex {first} lies on side a's last"
+        )),
+        "{text}"
+    );
+    assert_eq!(text.matches("runs the other way").count(), 1, "{text}");
 }
 
 /// The princess front on its own (16 × 24, the dart of [`DART`]), flattened with the warp

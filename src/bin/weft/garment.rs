@@ -163,7 +163,10 @@ pub fn run(args: &GarmentArgs) -> Result<u8, Failure> {
     }
     if !args.quiet {
         eprint!("{}", summary(args, &solution));
-        for note in ease_notes(&solution) {
+        for note in ease_notes(&solution)
+            .into_iter()
+            .chain(reversed_notes(&garment))
+        {
             eprintln!("{note}");
         }
     }
@@ -251,6 +254,51 @@ fn ease_notes(s: &GarmentSolution) -> Vec<String> {
                      into the other side",
                     r.name,
                     100.0 * (long / short - 1.0)
+                )
+            })
+        })
+        .collect()
+}
+
+/// How close (relative to the seam's 3-D length) the crossed ends of a seam must be, and
+/// how far apart its matched ends, for [`reversed_notes`] to say it looks reversed.
+const CROSSED_ENDS: f64 = 1e-3;
+const APART_ENDS: f64 = 0.1;
+
+/// One line per seam whose sides look sewn the wrong way round: pieces cut from one 3-D
+/// garment have the two sides of a seam on one curve, so a[0] lies on b[0]; when instead
+/// a[0] lies on b's last vertex and a's last on b[0], side b was most likely given in the
+/// other order (a[0] is sewn to b[0]), which matches the lengths but not the notches. Pieces
+/// modelled apart (their seams' ends not coinciding either way) get no note.
+fn reversed_notes(garment: &Garment) -> Vec<String> {
+    let distance = |p: [f64; 3], q: [f64; 3]| {
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    garment
+        .seams
+        .iter()
+        .filter_map(|seam| {
+            let ends = |side: &weft::garment::SeamSide| {
+                let p = garment.pieces[side.piece].mesh.positions();
+                let v = &side.vertices;
+                (p[v[0] as usize], p[v[v.len() - 1] as usize])
+            };
+            let ((a0, a1), (b0, b1)) = (ends(&seam.a), ends(&seam.b));
+            let p = garment.pieces[seam.a.piece].mesh.positions();
+            let length: f64 = seam
+                .a
+                .vertices
+                .windows(2)
+                .map(|e| distance(p[e[0] as usize], p[e[1] as usize]))
+                .sum();
+            let crossed = distance(a0, b1) + distance(a1, b0);
+            let straight = distance(a0, b0) + distance(a1, b1);
+            (crossed <= CROSSED_ENDS * length && straight > APART_ENDS * length).then(|| {
+                format!(
+                    "weft: note: seam {:?}: side b (piece {:?}) runs the other way: its first \
+                     vertex {} lies on side a's last; a[0] is sewn to b[0], so reverse one \
+                     side's vertices unless that is meant",
+                    seam.name, garment.pieces[seam.b.piece].name, seam.b.vertices[0]
                 )
             })
         })
