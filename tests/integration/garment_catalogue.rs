@@ -780,7 +780,7 @@ fn one_edge_seam() {
 #[test]
 fn piece_without_seams() {
     let mut g = bodice();
-    let (pocket, _) = generate::cylinder_patch(12, 12, 0.2, 1.0, 0.15);
+    let (pocket, _) = generate::cylinder_patch(14, 12, 0.2, 1.0, 0.15);
     g.add_piece("pocket", generate::noisy(&pocket, 0.002, 5), None);
     let s = solve_and_check("unsewn pocket", &g);
     let p = &s.pieces[2];
