@@ -928,11 +928,14 @@ fn unusual_garments_through_the_cli() {
 /// lower the optimum (it frees the piece), so the start is at fault: the draped start of
 /// the slit piece has error_avg 7.6 (the plain piece's: 8.4e-3) and shear 86°, the flap
 /// right of the dart swung open by 0.41 at the waist, and the iterations never close it
-/// (0.69 after one, 0.51 after 20, 0.43 at the stop). The net reaches the flap only round
-/// the dart's tip, so the LSCM fill of the unreached vertices, pinned to the reached ones,
-/// has the flap's rotation and scale held by a few vertices at the tip. The cause is
-/// outside the garment code (`flatten::grain` / `flatten::drape`); ignored until it is
-/// fixed. The princess bodice above gives its front no grain for this reason.
+/// (0.69 after one, 0.51 after 20, 0.43 at the stop). That start is the Tutte embedding:
+/// the draped start itself (net core and LSCM fill) has error_avg 5.8e-3 with the dart
+/// nearly closed (0.020 at the waist) but its legs cross in two places, so
+/// `make_start_injective` replaces it by Tutte's, whose convex outline opens the slit into a
+/// wide wedge. With `injective: false` the draped start converges to 3.39e-6 (the legs still
+/// crossing twice). The cause is outside the garment code (the solver's start choice);
+/// ignored until it is fixed. The princess bodice above gives its front no grain for this
+/// reason.
 #[test]
 #[ignore]
 fn darted_front_flattens_from_the_grain_as_well_as_without() {
