@@ -13,9 +13,16 @@ use weft::garment::{Garment, GarmentOptions};
 use weft::generate;
 
 fn main() {
-    let counts: Vec<u32> = std::env::args()
+    // NEWTON_ITERATIONS or NEWTON_ITERATIONS:MAX_ITERATIONS (the local–global cap).
+    let counts: Vec<(u32, Option<u32>)> = std::env::args()
         .skip(1)
-        .map(|a| a.parse().expect("NEWTON_ITERATIONS"))
+        .map(|a| match a.split_once(':') {
+            Some((n, m)) => (
+                n.parse().expect("NEWTON_ITERATIONS"),
+                Some(m.parse().expect("MAX_ITERATIONS")),
+            ),
+            None => (a.parse().expect("NEWTON_ITERATIONS"), None),
+        })
         .collect();
     let cuts: Vec<f64> = (0..10).map(|k| -PI + 0.2 * PI * k as f64).collect();
     let (nx, ny) = (50, 200);
@@ -34,10 +41,12 @@ fn main() {
     for k in 0..10 {
         g.add_seam((k, &col(nx)), ((k + 1) % 10, &col(0)), false);
     }
-    for newton_iterations in counts {
+    for (newton_iterations, max_iterations) in counts {
+        let defaults = GarmentOptions::default();
         let options = GarmentOptions {
             newton_iterations,
-            ..GarmentOptions::default()
+            max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
+            ..defaults
         };
         let s = g.solve(&options).expect("solve");
         let h = &s.objective_history;
