@@ -41,12 +41,9 @@ use super::shrinkage;
 use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::flatten::anderson::Anderson;
 use crate::flatten::face_hessian::Curvature;
 use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
-use crate::flatten::quasi_newton::QuasiNewton;
-use crate::flatten::stop::objective_settled;
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
 use crate::geometry::FaceGeometry;
 use crate::linalg::{deterministic_sum, Mat2, SparseCholesky};
@@ -55,6 +52,7 @@ use crate::metrics::ErrorSummary;
 use crate::parallel::prelude::*;
 use std::time::Instant;
 
+mod local_global;
 mod newton;
 mod seam_split;
 
@@ -68,16 +66,18 @@ pub struct GarmentOptions {
     pub seam_weight: f64,
     /// Most joint iterations (default 500).
     pub max_iterations: u32,
-    /// Stop once every seam's relative length difference |S_a − S_b| / max(S_a, S_b) is at
-    /// most this (default 1e-4, a tenth of a millimetre per metre of seam and ten times
-    /// below the 0.1 % a seam is allowed) and the joint objective E has settled by the
-    /// library's quality rule, [`objective_settled`]: the windowed relative-decrease test
-    /// of quasi-Newton codes (E fell by at most 2 % over the last 40 iterations, 0.05 %
-    /// per iteration on average) or E per unit of weighted area at rounding level. Both
-    /// are needed: the seams match within the first tens of iterations while the faces
-    /// are still giving up the separate solution's strain, and a settled E with open seams
-    /// is the penalty's equilibrium for a too small seam weight, which more iterations do
-    /// not close.
+    /// Stop the local–global phase once every seam's relative length difference
+    /// |S_a − S_b| / max(S_a, S_b) is at most this (default 1e-4, a tenth of a millimetre
+    /// per metre of seam and ten times below the 0.1 % a seam is allowed) and the joint
+    /// objective E has settled by the library's quality rule, `flatten::stop`'s
+    /// `objective_settled`: the windowed relative-decrease test of quasi-Newton codes (E
+    /// fell by at most 2 % over the last 40 iterations, 0.05 % per iteration on average)
+    /// or E per unit of weighted area at rounding level. With the Newton polish after it
+    /// (`newton_iterations` > 0, Chebyshev) the phase hands over earlier, once E no longer
+    /// halves over 10 iterations (see `joint::local_global`). Both parts are needed: the
+    /// seams match within the first tens of iterations while the faces are still giving up
+    /// the separate solution's strain, and a settled E with open seams is the penalty's
+    /// equilibrium for a too small seam weight, which more iterations do not close.
     pub seam_tolerance: f64,
     /// Balance the pieces' relative errors (default true): the faces of piece p are
     /// weighted by c_p = e_max / max(e_p, e_max / max_balance) (e_p its separate
@@ -148,9 +148,6 @@ pub const EXACT_PIECE: f64 = 1e-3;
 
 /// The largest face weight [`GarmentOptions::balance`] gives a piece.
 pub const MAX_BALANCE: f64 = 4.0;
-
-/// The sufficient-decrease fraction of the L-BFGS candidate's backtracking test.
-const ARMIJO: f64 = 1e-4;
 
 /// The per-piece face weights c_p (see [`GarmentOptions::balance`]).
 fn piece_weights(separate: &[ErrorSummary], balance: bool, max_balance: f64) -> Vec<f64> {
@@ -273,10 +270,65 @@ pub struct GarmentSolution {
     pub seconds_joint: f64,
 }
 
-/// Flattens `garment` (already validated) jointly.
+/// Flattens `garment` (already validated) jointly: the separate phase, the local–global
+/// phase, then the Newton polish.
 pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolution> {
     options.check()?;
     let clock = Instant::now();
+    let solvers = separate_phase(garment, options)?;
+    let separate_error: Vec<ErrorSummary> = solvers.iter().map(|(s, _)| s.error()).collect();
+    let seconds_separate = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let separate_uv: Vec<Vec<[f64; 2]>> = solvers.iter().map(|(s, _)| s.uv().to_vec()).collect();
+    let seams = SeamEdges::new(garment);
+    let piece_weight = piece_weights(&separate_error, options.balance, options.max_balance);
+    let mut systems = piece_systems(garment, &solvers, &seams, &piece_weight, options)?;
+    let joint = Joint {
+        garment,
+        seams: &seams,
+        piece_weight: &piece_weight,
+        seam_weight: options.seam_weight,
+        method: options.solver.method,
+        range: options.solver.yarn_angle_range(),
+    };
+    let polish = options.newton_iterations > 0 && options.solver.method == Method::Chebyshev;
+    let (energy, flipped) = joint.local_step(&separate_uv, &mut systems);
+    let mut state = State {
+        uv: separate_uv.clone(),
+        energy,
+        flipped,
+        history: vec![energy],
+    };
+    let (iterations, converged) =
+        local_global::run(&joint, options, polish, &mut state, &mut systems)?;
+    let newton_iterations = if polish {
+        polish_phase(&joint, options, &separate_error, &mut state, &mut systems)?
+    } else {
+        0
+    };
+    let seconds_joint = clock.elapsed().as_secs_f64();
+    let pieces = piece_solutions(garment, solvers, state.uv, separate_uv, &separate_error)?;
+    let reports = seam_reports(garment, &pieces);
+    let max_seam_mismatch = reports
+        .iter()
+        .map(|r| r.relative_difference)
+        .fold(0.0, f64::max);
+    Ok(GarmentSolution {
+        pieces,
+        seams: reports,
+        iterations,
+        newton_iterations,
+        converged,
+        objective_history: state.history,
+        max_seam_mismatch,
+        seconds_separate,
+        seconds_joint,
+    })
+}
+
+/// Every piece flattened on its own ([`Solver`], with its grain), in parallel: the joint
+/// solve's start and the reference of each piece's quality.
+fn separate_phase(garment: &Garment, options: &GarmentOptions) -> Result<Vec<(Solver, Report)>> {
     let separate: Vec<Result<(Solver, Report)>> = crate::parallel::install(|| {
         garment
             .pieces
@@ -292,155 +344,80 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
             })
             .collect()
     });
-    let mut solvers = Vec::with_capacity(separate.len());
-    for (piece, result) in garment.pieces.iter().zip(separate) {
-        solvers.push(result.map_err(|mut e| {
-            e.message = format!("piece {:?}: {}", piece.name, e.message);
-            e
-        })?);
-    }
-    let separate_error: Vec<ErrorSummary> = solvers.iter().map(|(s, _)| s.error()).collect();
-    let seconds_separate = clock.elapsed().as_secs_f64();
-    let clock = Instant::now();
-    let separate_uv: Vec<Vec<[f64; 2]>> = solvers.iter().map(|(s, _)| s.uv().to_vec()).collect();
-    let mut uv = separate_uv.clone();
-    let seams = SeamEdges::new(garment);
-    let w = options.seam_weight;
-    let piece_weight = piece_weights(&separate_error, options.balance, options.max_balance);
-    let mut systems: Vec<PieceSystem> = crate::parallel::install(|| {
+    garment
+        .pieces
+        .iter()
+        .zip(separate)
+        .map(|(piece, result)| {
+            result.map_err(|mut e| {
+                e.message = format!("piece {:?}: {}", piece.name, e.message);
+                e
+            })
+        })
+        .collect()
+}
+
+/// Each piece's prefactored joint system (faces weighted by `piece_weight`, its seam
+/// edges, the grain line of its separate solver).
+fn piece_systems(
+    garment: &Garment,
+    solvers: &[(Solver, Report)],
+    seams: &SeamEdges,
+    piece_weight: &[f64],
+    options: &GarmentOptions,
+) -> Result<Vec<PieceSystem>> {
+    crate::parallel::install(|| {
         garment
             .pieces
             .par_iter()
             .enumerate()
             .map(|(k, p)| {
                 let line = solvers[k].0.grain_line();
-                PieceSystem::new(&p.mesh, seams.edges_of(k), piece_weight[k], w, line)
+                let (c, w) = (piece_weight[k], options.seam_weight);
+                PieceSystem::new(&p.mesh, seams.edges_of(k), c, w, line)
             })
             .collect::<Result<Vec<_>>>()
-    })?;
-    let joint = Joint {
-        garment,
-        seams: &seams,
-        piece_weight: &piece_weight,
-        seam_weight: w,
-        method: options.solver.method,
-        range: options.solver.yarn_angle_range(),
-    };
-    // The area the objective's rounding floor is measured against: E weighs each face by
-    // its piece's c_p.
-    let weighted_area: f64 = systems
+    })
+}
+
+/// The Newton polish from `state` (see [`GarmentOptions::newton_iterations`]): each
+/// piece's allowed error is `piece_error_ratio` times its reference
+/// max(e_p, e_max · [`EXACT_PIECE`]). Returns the steps accepted.
+fn polish_phase(
+    joint: &Joint,
+    options: &GarmentOptions,
+    separate_error: &[ErrorSummary],
+    state: &mut State,
+    systems: &mut [PieceSystem],
+) -> Result<u32> {
+    let largest = separate_error
         .iter()
-        .map(|s| s.faces * s.geometry.total_area)
-        .sum();
-    let (mut energy, mut flipped) = joint.local_step(&uv, &mut systems);
-    let mut history = vec![energy];
-    let dim: usize = uv.iter().map(|u| 2 * u.len()).sum();
-    let mut anderson = (options.lbfgs_history == 0 && options.solver.anderson_history > 0)
-        .then(|| Anderson::new(options.solver.anderson_history as usize, dim));
-    let mut quasi_newton =
-        (options.lbfgs_history > 0).then(|| QuasiNewton::new(options.lbfgs_history as usize, dim));
-    let (mut flat_uv, mut flat_plain, mut flat_accelerated) =
-        (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
-    let (mut residual, mut gradient) = (vec![0.0; dim], vec![0.0; dim]);
-    let split = options.seam_split && options.lbfgs_history == 0;
-    let (split_count, split_sides) = seams.split_sides();
-    let mut converged = false;
-    let mut iterations = 0;
-    loop {
-        if seams.max_mismatch(&uv) <= options.seam_tolerance
-            && objective_settled(&history, weighted_area)
-        {
-            converged = true;
-            break;
-        }
-        if iterations >= options.max_iterations {
-            break;
-        }
-        let mut plain = uv.clone();
-        joint.global_step(&mut plain, &mut systems)?;
-        if split {
-            joint.split_step((split_count, &split_sides), &mut plain, &mut systems)?;
-        }
-        let mut accepted = false;
-        if let Some(qn) = &mut quasi_newton {
-            flatten_into(&uv, &mut flat_uv);
-            flatten_into(&plain, &mut flat_plain);
-            for ((r, p), x) in residual.iter_mut().zip(&flat_plain).zip(&flat_uv) {
-                *r = p - x;
-            }
-            joint.half_gradient(&residual, &systems, &mut gradient);
-            if let Some(slope) = qn.candidate(&flat_uv, &gradient, &residual, &mut flat_accelerated)
-            {
-                let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
-                for step in [1.0, 0.5] {
-                    if step < 1.0 {
-                        for (a, x) in flat_accelerated.iter_mut().zip(&flat_uv) {
-                            *a = 0.5 * (*a + x);
-                        }
-                    }
-                    if !flat_accelerated.iter().all(|x| x.is_finite()) {
-                        break;
-                    }
-                    let mut candidate = uv.clone();
-                    unflatten_from(&flat_accelerated, &mut candidate);
-                    let (e, f) = joint.local_step(&candidate, &mut systems);
-                    // ∇E = 2g, so the decrease of E promised along step·d is 2·step·gᵀd.
-                    if e <= energy + ARMIJO * 2.0 * step * slope && f <= flipped {
-                        (uv, energy, flipped, accepted) = (candidate, e, f, true);
-                        break;
-                    }
-                    for (s, y) in systems.iter_mut().zip(&saved) {
-                        s.yarn.clone_from(y);
-                    }
-                }
-            }
-        } else if let Some(aa) = &mut anderson {
-            flatten_into(&uv, &mut flat_uv);
-            flatten_into(&plain, &mut flat_plain);
-            aa.extrapolate(&flat_uv, &flat_plain, &mut flat_accelerated);
-            if flat_accelerated.iter().all(|x| x.is_finite()) {
-                let mut candidate = uv.clone();
-                unflatten_from(&flat_accelerated, &mut candidate);
-                let saved: Vec<Vec<YarnAngle>> = systems.iter().map(|s| s.yarn.clone()).collect();
-                let (e, f) = joint.local_step(&candidate, &mut systems);
-                if e < energy && f <= flipped {
-                    (uv, energy, flipped, accepted) = (candidate, e, f, true);
-                } else {
-                    for (s, y) in systems.iter_mut().zip(saved) {
-                        s.yarn = y;
-                    }
-                }
-            }
-        }
-        if !accepted {
-            uv = plain;
-            (energy, flipped) = joint.local_step(&uv, &mut systems);
-        }
-        history.push(energy);
-        iterations += 1;
-    }
-    let mut newton_iterations = 0;
-    if options.newton_iterations > 0 && options.solver.method == Method::Chebyshev {
-        let largest = separate_error
-            .iter()
-            .map(|e| e.error_avg)
-            .fold(0.0, f64::max);
-        let allowed: Vec<f64> = separate_error
-            .iter()
-            .map(|e| options.piece_error_ratio * e.error_avg.max(largest * EXACT_PIECE))
-            .collect();
-        let polish = newton::polish(
-            &joint,
-            Curvature::Exact,
-            (options.newton_iterations, &allowed),
-            &mut uv,
-            &mut systems,
-            (&mut energy, &mut flipped),
-            &mut history,
-        )?;
-        newton_iterations = polish.iterations;
-    }
-    let seconds_joint = clock.elapsed().as_secs_f64();
+        .map(|e| e.error_avg)
+        .fold(0.0, f64::max);
+    let allowed: Vec<f64> = separate_error
+        .iter()
+        .map(|e| options.piece_error_ratio * e.error_avg.max(largest * EXACT_PIECE))
+        .collect();
+    let polish = newton::polish(
+        joint,
+        Curvature::Exact,
+        (options.newton_iterations, &allowed),
+        &mut state.uv,
+        systems,
+        (&mut state.energy, &mut state.flipped),
+        &mut state.history,
+    )?;
+    Ok(polish.iterations)
+}
+
+/// The pieces of the solution at the joint `uv`, with their separate flattenings.
+fn piece_solutions(
+    garment: &Garment,
+    solvers: Vec<(Solver, Report)>,
+    uv: Vec<Vec<[f64; 2]>>,
+    separate_uv: Vec<Vec<[f64; 2]>>,
+    separate_error: &[ErrorSummary],
+) -> Result<Vec<PieceSolution>> {
     let mut pieces = Vec::with_capacity(garment.pieces.len());
     let finished = solvers.into_iter().zip(uv).zip(separate_uv);
     for (k, (((mut solver, report), uv), separate_uv)) in finished.enumerate() {
@@ -458,22 +435,16 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
             shrinkage: s,
         });
     }
-    let reports = seam_reports(garment, &pieces);
-    let max_seam_mismatch = reports
-        .iter()
-        .map(|r| r.relative_difference)
-        .fold(0.0, f64::max);
-    Ok(GarmentSolution {
-        pieces,
-        seams: reports,
-        iterations,
-        newton_iterations,
-        converged,
-        objective_history: history,
-        max_seam_mismatch,
-        seconds_separate,
-        seconds_joint,
-    })
+    Ok(pieces)
+}
+
+/// The joint state: the pieces' uv, and the objective and flipped faces of the local step
+/// the systems hold for it, with E's history.
+struct State {
+    uv: Vec<Vec<[f64; 2]>>,
+    energy: f64,
+    flipped: u32,
+    history: Vec<f64>,
 }
 
 fn flatten_into(uv: &[Vec<[f64; 2]>], out: &mut [f64]) {
