@@ -67,10 +67,31 @@ impl NewtonSystem {
         layouts: [&AxisLayout; 2],
         extra: &[(u32, u32)],
     ) -> Result<NewtonSystem> {
-        let unknown = numbering(layouts);
         let dim = layouts[0].free_count + layouts[1].free_count;
+        NewtonSystem::with_unknowns(triangles, numbering(layouts), dim, extra, 1)
+    }
+
+    /// [`new`](Self::new) on the caller's numbering: per vertex the unknowns of (u, v)
+    /// (`u32::MAX`: fixed or unused; each below `dim`), with solves of up to `max_rhs`
+    /// columns ([`solve_columns`](Self::solve_columns)). The garment's joint polish
+    /// numbers each piece's unknowns its own way.
+    pub(crate) fn with_unknowns(
+        triangles: &[[u32; 3]],
+        unknown: Vec<[u32; 2]>,
+        dim: usize,
+        extra: &[(u32, u32)],
+        max_rhs: usize,
+    ) -> Result<NewtonSystem> {
         if dim == 0 {
             return Err(Error::solve_failed("the Newton system has no unknowns"));
+        }
+        if let Some(v) = unknown
+            .iter()
+            .position(|u| u.iter().any(|&i| i != NONE && i as usize >= dim))
+        {
+            return Err(Error::invalid_argument(format!(
+                "vertex {v} has an unknown beyond the system's {dim}"
+            )));
         }
         if let Some(&(r, c)) = extra.iter().find(|&&(r, c)| r > c || c as usize >= dim) {
             return Err(Error::invalid_argument(format!(
@@ -125,7 +146,7 @@ impl NewtonSystem {
             debug_assert_eq!(matrix.row_idx[last] as usize, j);
             matrix.values[last] = 1.0;
         }
-        let (chol, _) = SparseCholesky::factor_csc(&matrix, None, 1)?;
+        let (chol, _) = SparseCholesky::factor_csc(&matrix, None, max_rhs.max(1))?;
         Ok(NewtonSystem {
             unknown,
             dim,
@@ -197,6 +218,13 @@ impl NewtonSystem {
     pub fn solve(&mut self, rhs: &mut [f64]) -> Result<()> {
         assert_eq!(rhs.len(), self.dim);
         self.chol.solve_in_place(rhs, 1)
+    }
+
+    /// Solves H X = `rhs` in place for `ncols` columns (column-major, `dim` entries each;
+    /// at most the `max_rhs` of [`with_unknowns`](Self::with_unknowns)).
+    pub(crate) fn solve_columns(&mut self, rhs: &mut [f64], ncols: usize) -> Result<()> {
+        assert_eq!(rhs.len(), self.dim * ncols);
+        self.chol.solve_in_place(rhs, ncols)
     }
 
     /// `out` = H x with the assembled matrix (`dim` entries each; symmetric product of

@@ -54,7 +54,10 @@ use std::time::Instant;
 
 mod local_global;
 mod newton;
+mod newton_block;
 mod seam_split;
+
+pub use local_global::{HANDOVER_DECREASE, HANDOVER_WINDOW};
 
 /// Options of [`Garment::solve`].
 #[derive(Debug, Clone, PartialEq)]

@@ -5,7 +5,9 @@
 use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::flatten::stop::objective_settled;
-use weft::garment::{Garment, GarmentOptions, GarmentSolution};
+use weft::garment::{
+    Garment, GarmentOptions, GarmentSolution, HANDOVER_DECREASE, HANDOVER_WINDOW,
+};
 use weft::{generate, ErrorKind, Mesh};
 
 const NX: usize = 16;
@@ -258,16 +260,26 @@ fn bodice_with_the_seam_split_step() {
 /// The joint phase stops at the first iteration where the seams match (within the seam
 /// tolerance) and the objective has settled by the quality rule — not hundreds of
 /// iterations later: one iteration earlier the objective had not settled yet, or the seams
-/// still differed.
+/// still differed. With the Newton polish after it (the default) it hands over as soon as
+/// the objective no longer halves over `HANDOVER_WINDOW` iterations, far earlier.
 #[test]
 fn joint_phase_stops_once_the_objective_settles() {
+    // E fell by at most HANDOVER_DECREASE over the last HANDOVER_WINDOW iterations.
+    let handed_over = |h: &[f64]| {
+        let w = HANDOVER_WINDOW;
+        h.len() > w && h[h.len() - 1 - w] - h[h.len() - 1] <= HANDOVER_DECREASE * h[h.len() - 1 - w]
+    };
     for g in [bodice(), {
         let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
         tube_garment(panels, &["front", "back_right", "back_left"])
     }] {
-        let s = g.solve(&GarmentOptions::default()).expect("solve");
-        // The local–global phase's part of the history (the Newton polish's steps follow).
-        let h = &s.objective_history[..s.iterations as usize + 1];
+        let settled = GarmentOptions {
+            newton_iterations: 0,
+            ..GarmentOptions::default()
+        };
+        let s = g.solve(&settled).expect("solve");
+        let h = &s.objective_history;
+        assert_eq!(h.len(), s.iterations as usize + 1);
         // The objective is far above the rounding floor, so the area does not matter.
         assert!(h[h.len() - 1] > 1e-12, "{}", h[h.len() - 1]);
         assert!(s.converged && objective_settled(h, 1.0));
@@ -277,6 +289,22 @@ fn joint_phase_stops_once_the_objective_settles() {
             s.iterations
         );
         assert!(s.iterations < 200, "{} iterations", s.iterations);
+        let polished = g.solve(&GarmentOptions::default()).expect("solve");
+        // The local–global phase's part of the history (the Newton polish's steps follow).
+        let h = &polished.objective_history[..polished.iterations as usize + 1];
+        assert!(polished.converged && (handed_over(h) || objective_settled(h, 1.0)));
+        let before = &h[..h.len() - 1];
+        assert!(
+            !handed_over(before) && !objective_settled(before, 1.0),
+            "{} iterations: could hand over before the last one",
+            polished.iterations
+        );
+        assert!(
+            polished.iterations < s.iterations / 2,
+            "{} against {} iterations",
+            polished.iterations,
+            s.iterations
+        );
     }
 }
 

@@ -43,12 +43,12 @@
 //! The per-piece assembly and factorisation here is a minimal one (a fresh
 //! `SparseCholesky::factor` per step and moved piece).
 
+use super::newton_block::{row, PieceBlock};
 use super::{Joint, PieceSystem, SeamEdges};
 use crate::error::{Error, Result};
-use crate::flatten::face_hessian::{distance_hessian, Curvature};
+use crate::flatten::face_hessian::Curvature;
 use crate::flatten::injective::{faces_max_step, STEP_FRACTION};
 use crate::flatten::local_step::YarnAngle;
-use crate::linalg::SparseCholesky;
 use crate::metrics::{face_metrics, summarize};
 use crate::parallel::prelude::*;
 use nalgebra::{DMatrix, DVector};
@@ -134,28 +134,6 @@ impl SeamTerm {
     }
 }
 
-/// The reduced layout of one piece: unknown i of `PieceSystem::unknown` owns rows 2i (u)
-/// and 2i + 1 (v).
-fn row(system: &PieceSystem, vertex: u32, axis: usize) -> Option<usize> {
-    match system.unknown[vertex as usize] {
-        u32::MAX => None,
-        i => Some(2 * i as usize + axis),
-    }
-}
-
-/// The yarn angle α of a face's (cos α, sin α) and the curvature form to use there: where
-/// the local step has given the face no projection (α unset or outside (0, π)), the
-/// unsheared net with the Gauss–Newton form, which needs only the target set's tangent
-/// plane and not the residual against a projection.
-fn yarn_alpha(y: &YarnAngle, curvature: Curvature) -> (f64, Curvature) {
-    let a = y[1].atan2(y[0]);
-    if a.is_finite() && a > 0.0 && a < std::f64::consts::PI {
-        (a, curvature)
-    } else {
-        (std::f64::consts::FRAC_PI_2, Curvature::GaussNewton)
-    }
-}
-
 /// A seam residual's gradient: (piece, vertex, [∂/∂u, ∂/∂v]) entries.
 type SeamGradient = Vec<(usize, u32, [f64; 2])>;
 
@@ -193,90 +171,11 @@ fn piece_gradient(system: &PieceSystem, triangles: &[[u32; 3]], uv: &[[f64; 2]])
     g
 }
 
-/// One piece's block of the model Hessian (faces, grain line, the seams' positive
-/// second-order edges `seam_edges` as (edge slot, coefficient), damping μ·2L) as upper
-/// triplets of the reduced layout.
-fn piece_hessian(
-    system: &PieceSystem,
-    triangles: &[[u32; 3]],
-    uv: &[[f64; 2]],
-    (range, curvature, mu): ((f64, f64), Curvature, f64),
-    seam_edges: &[(usize, f64)],
-) -> Vec<(u32, u32, f64)> {
-    let mut upper = Vec::with_capacity(21 * triangles.len() + 3 * system.upper.len());
-    let mut push = |a: Option<usize>, b: Option<usize>, value: f64| {
-        if let (Some(a), Some(b)) = (a, b) {
-            if a <= b {
-                upper.push((a as u32, b as u32, value));
-            }
-        }
-    };
-    for (t, tri) in triangles.iter().enumerate() {
-        let b = system.geometry.jacobian(t, tri, uv);
-        let (alpha, form) = yarn_alpha(&system.yarn[t], curvature);
-        let h = distance_hessian(&b, alpha, range, form);
-        let s = system.faces * system.geometry.area[t];
-        let gr = &system.geometry.grad[t];
-        for k in 0..3 {
-            for x in 0..2 {
-                for l in 0..3 {
-                    for y in 0..2 {
-                        let mut value = 0.0;
-                        for i in 0..2 {
-                            for j in 0..2 {
-                                value += gr[k][i] * h[2 * x + i][2 * y + j] * gr[l][j];
-                            }
-                        }
-                        push(row(system, tri[k], x), row(system, tri[l], y), s * value);
-                    }
-                }
-            }
-        }
-    }
-    if let Some(vs) = &system.v_system {
-        for (t, form) in vs.line.terms() {
-            let tri = triangles[t];
-            for i in 0..3 {
-                for j in 0..3 {
-                    let value = 2.0 * system.faces * form[i][j];
-                    push(row(system, tri[i], 1), row(system, tri[j], 1), value);
-                }
-            }
-        }
-    }
-    for &(slot, coefficient) in seam_edges {
-        let [p, q] = system.edges[slot];
-        let (a, b) = (uv[p as usize], uv[q as usize]);
-        let v = [b[0] - a[0], b[1] - a[1]];
-        let len = v[0].hypot(v[1]);
-        if len <= 0.0 {
-            continue;
-        }
-        let e = [v[0] / len, v[1] / len];
-        for x in 0..2 {
-            for y in 0..2 {
-                let identity = if x == y { 1.0 } else { 0.0 };
-                let value = coefficient * (identity - e[x] * e[y]) / len;
-                for (r, c, sign) in [(p, p, 1.0), (q, q, 1.0), (p, q, -1.0), (q, p, -1.0)] {
-                    push(row(system, r, x), row(system, c, y), sign * value);
-                }
-            }
-        }
-    }
-    for &(i, j, value) in &system.upper {
-        for axis in 0..2 {
-            let (a, b) = (2 * i as usize + axis, 2 * j as usize + axis);
-            upper.push((a as u32, b as u32, 2.0 * mu * value));
-        }
-    }
-    upper
-}
-
 /// The Newton direction's linear algebra: the pieces' factors and the seams' Woodbury
 /// coupling.
-struct JointSystem {
+struct JointSystem<'a> {
     /// None for a piece held fixed (its block removed from the system).
-    factors: Vec<Option<SparseCholesky>>,
+    factors: Vec<Option<&'a mut PieceBlock>>,
     /// Per seam term, the sparse column √(2wκ_j) ∇r_j as (piece, reduced row, value).
     columns: Vec<Vec<(usize, usize, f64)>>,
     /// Z = A⁻¹U per piece, column-major (reduced rows by seam terms).
@@ -284,15 +183,15 @@ struct JointSystem {
     capacitance: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>>,
 }
 
-impl JointSystem {
+impl<'a> JointSystem<'a> {
     fn solve_blocks(&mut self, x: &mut [Vec<f64>], ncols: usize) -> Result<()> {
         let solved: Vec<Result<()>> = crate::parallel::install(|| {
             self.factors
                 .par_iter_mut()
                 .zip(x.par_iter_mut())
                 .map(|(f, x)| match f {
-                    Some(f) if f.dim() > 0 => f.solve_in_place(x, ncols),
-                    _ => Ok(()),
+                    Some(f) => f.solve_columns(x, ncols),
+                    None => Ok(()),
                 })
                 .collect()
         });
@@ -300,10 +199,10 @@ impl JointSystem {
     }
 
     fn new(
-        factors: Vec<Option<SparseCholesky>>,
+        factors: Vec<Option<&'a mut PieceBlock>>,
         columns: Vec<Vec<(usize, usize, f64)>>,
         dims: &[usize],
-    ) -> Result<JointSystem> {
+    ) -> Result<JointSystem<'a>> {
         let r = columns.len();
         // Per piece, the seam terms touching it: only those columns of Z are non-zero.
         let mut touching: Vec<Vec<usize>> = vec![Vec::new(); dims.len()];
@@ -340,7 +239,7 @@ impl JointSystem {
                     .zip(local.par_iter_mut())
                     .zip(touching.par_iter())
                     .map(|((f, x), t)| match (f, t.len()) {
-                        (Some(f), k) if k > 0 => f.solve_in_place(x, k),
+                        (Some(f), k) if k > 0 => f.solve_columns(x, k),
                         _ => Ok(()),
                     })
                     .collect()
@@ -478,6 +377,7 @@ pub(super) fn polish(
     history: &mut Vec<f64>,
 ) -> Result<Polish> {
     let terms = seam_terms(joint.seams);
+    let mut blocks = Blocks::new(&terms, systems.len());
     let mut mu = MU_START;
     let mut iterations = 0;
     let mut errors = vec![0.0; systems.len()];
@@ -499,7 +399,7 @@ pub(super) fn polish(
             (mu, &active),
             &terms,
             uv,
-            systems,
+            (systems, &mut blocks),
             &g,
             &residuals,
         ) {
@@ -608,6 +508,30 @@ pub(super) fn polish(
     Ok(Polish { iterations })
 }
 
+/// The pieces' model Hessian blocks, each built on the first step that moves its piece
+/// and kept (pattern and symbolic analysis) for the later ones.
+pub(super) struct Blocks {
+    blocks: Vec<Option<PieceBlock>>,
+    /// Per piece, the seam terms touching it: the most columns of its Woodbury solve.
+    max_rhs: Vec<usize>,
+}
+
+impl Blocks {
+    pub(super) fn new(terms: &[SeamTerm], pieces: usize) -> Blocks {
+        let mut max_rhs = vec![0usize; pieces];
+        for term in terms {
+            let mut touched: Vec<usize> = term.edges.iter().map(|e| e.0).collect();
+            touched.sort_unstable();
+            touched.dedup();
+            touched.iter().for_each(|&p| max_rhs[p] += 1);
+        }
+        Blocks {
+            blocks: (0..pieces).map(|_| None).collect(),
+            max_rhs: max_rhs.into_iter().map(|k| k.max(1)).collect(),
+        }
+    }
+}
+
 /// −H⁻¹ ∇E for the model Hessian with damping `mu`, in the reduced layouts.
 #[allow(clippy::too_many_arguments)]
 fn newton_direction(
@@ -616,52 +540,51 @@ fn newton_direction(
     (mu, active): (f64, &[bool]),
     terms: &[SeamTerm],
     uv: &[Vec<[f64; 2]>],
-    systems: &[PieceSystem],
+    (systems, blocks): (&[PieceSystem], &mut Blocks),
     g: &[Vec<f64>],
     residuals: &[(f64, SeamGradient)],
 ) -> Result<Vec<Vec<f64>>> {
     let w = joint.seam_weight;
-    // The seams' second-order edges that keep the blocks positive semi-definite.
-    let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); systems.len()];
+    // Per piece and seam edge, the coefficient of the second-order term where it keeps
+    // the block positive semi-definite (zero elsewhere).
+    let mut coefficient: Vec<Vec<f64>> = systems.iter().map(|s| vec![0.0; s.edges.len()]).collect();
     for (term, (r, _)) in terms.iter().zip(residuals) {
         for &(p, e, sign) in &term.edges {
             let c = 2.0 * w * term.kappa * r * sign;
             if c > 0.0 && active[p] {
-                seam_edges[p].push((e, c));
+                coefficient[p][e] += c;
             }
         }
     }
-    // Per piece, how many seam terms touch it: the columns of its Woodbury solve.
-    let mut touch_count = vec![0usize; systems.len()];
-    for term in terms {
-        let mut pieces: Vec<usize> = term
-            .edges
-            .iter()
-            .map(|e| e.0)
-            .filter(|&p| active[p])
-            .collect();
-        pieces.dedup();
-        pieces.sort_unstable();
-        pieces.dedup();
-        pieces.iter().for_each(|&p| touch_count[p] += 1);
-    }
     let range = joint.range;
-    let factors: Vec<Result<Option<SparseCholesky>>> = crate::parallel::install(|| {
-        systems
-            .par_iter()
-            .zip(joint.garment.pieces.par_iter())
+    let max_rhs = &blocks.max_rhs;
+    let factored: Vec<Result<()>> = crate::parallel::install(|| {
+        blocks
+            .blocks
+            .par_iter_mut()
+            .zip(systems.par_iter().zip(joint.garment.pieces.par_iter()))
             .zip(uv.par_iter().zip(active.par_iter()))
-            .zip(seam_edges.par_iter().zip(touch_count.par_iter()))
-            .map(|(((s, p), (uv, &active)), (edges, &touching))| {
+            .zip(coefficient.par_iter().zip(max_rhs.par_iter()))
+            .map(|(((block, (s, p)), (uv, &active)), (coefficient, &max_rhs))| {
                 if !active || s.rhs.is_empty() {
-                    return Ok(None);
+                    return Ok(());
                 }
-                let upper = piece_hessian(s, p.mesh.triangles(), uv, (range, curvature, mu), edges);
-                SparseCholesky::factor(s.rhs.len(), upper, touching.max(1)).map(Some)
+                let triangles = p.mesh.triangles();
+                if block.is_none() {
+                    *block = Some(PieceBlock::new(s, triangles, max_rhs)?);
+                }
+                let block = block.as_mut().expect("built above");
+                block.factor(s, triangles, uv, (range, curvature, mu), coefficient)
             })
             .collect()
     });
-    let factors = factors.into_iter().collect::<Result<Vec<_>>>()?;
+    factored.into_iter().collect::<Result<()>>()?;
+    let factors: Vec<Option<&mut PieceBlock>> = blocks
+        .blocks
+        .iter_mut()
+        .zip(systems.iter().zip(active))
+        .map(|(b, (s, &active))| b.as_mut().filter(|_| active && !s.rhs.is_empty()))
+        .collect();
     let columns: Vec<Vec<(usize, usize, f64)>> = terms
         .iter()
         .zip(residuals)
@@ -695,6 +618,8 @@ mod tests {
     use crate::constraints::Constraints;
     use crate::flatten::{Solver, SolverOptions};
     use crate::garment::Garment;
+    use crate::flatten::face_hessian::distance_hessian;
+    use crate::flatten::local_step::YarnAngle;
     use crate::generate;
 
     /// A small bodice (both seams sewn, grain y), its separate flattenings, and the joint
@@ -775,6 +700,172 @@ mod tests {
             .collect()
     }
 
+    /// The seams' positive second-order edges (slot, coefficient) per piece of the
+    /// bodice, as the step uses them.
+    fn positive_seam_edges(
+        terms: &[SeamTerm],
+        residuals: &[(f64, SeamGradient)],
+    ) -> Vec<Vec<(usize, f64)>> {
+        let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 2];
+        for (term, (r, _)) in terms.iter().zip(residuals) {
+            for &(p, e, sign) in &term.edges {
+                let c = 2000.0 * term.kappa * r * sign;
+                if c > 0.0 {
+                    seam_edges[p].push((e, c));
+                }
+            }
+        }
+        seam_edges
+    }
+
+    /// The symmetric product of upper triplets with `x`.
+    fn apply_upper(upper: &[(u32, u32, f64)], x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; x.len()];
+        for &(i, j, v) in upper {
+            let (i, j) = (i as usize, j as usize);
+            y[i] += v * x[j];
+            if i != j {
+                y[j] += v * x[i];
+            }
+        }
+        y
+    }
+
+    /// The yarn angle α of a face's (cos α, sin α) and the curvature form to use there: where
+    /// the local step has given the face no projection (α unset or outside (0, π)), the
+    /// unsheared net with the Gauss–Newton form, which needs only the target set's tangent
+    /// plane and not the residual against a projection.
+    fn reference_yarn_alpha(y: &YarnAngle, curvature: Curvature) -> (f64, Curvature) {
+        let a = y[1].atan2(y[0]);
+        if a.is_finite() && a > 0.0 && a < std::f64::consts::PI {
+            (a, curvature)
+        } else {
+            (std::f64::consts::FRAC_PI_2, Curvature::GaussNewton)
+        }
+    }
+
+    /// One piece's block of the model Hessian (faces, grain line, the seams' positive
+    /// second-order edges `seam_edges` as (edge slot, coefficient), damping μ·2L) as upper
+    /// triplets of the reduced layout.
+    fn reference_hessian(
+        system: &PieceSystem,
+        triangles: &[[u32; 3]],
+        uv: &[[f64; 2]],
+        (range, curvature, mu): ((f64, f64), Curvature, f64),
+        seam_edges: &[(usize, f64)],
+    ) -> Vec<(u32, u32, f64)> {
+        let mut upper = Vec::with_capacity(21 * triangles.len() + 3 * system.upper.len());
+        let mut push = |a: Option<usize>, b: Option<usize>, value: f64| {
+            if let (Some(a), Some(b)) = (a, b) {
+                if a <= b {
+                    upper.push((a as u32, b as u32, value));
+                }
+            }
+        };
+        for (t, tri) in triangles.iter().enumerate() {
+            let b = system.geometry.jacobian(t, tri, uv);
+            let (alpha, form) = reference_yarn_alpha(&system.yarn[t], curvature);
+            let h = distance_hessian(&b, alpha, range, form);
+            let s = system.faces * system.geometry.area[t];
+            let gr = &system.geometry.grad[t];
+            for k in 0..3 {
+                for x in 0..2 {
+                    for l in 0..3 {
+                        for y in 0..2 {
+                            let mut value = 0.0;
+                            for i in 0..2 {
+                                for j in 0..2 {
+                                    value += gr[k][i] * h[2 * x + i][2 * y + j] * gr[l][j];
+                                }
+                            }
+                            push(row(system, tri[k], x), row(system, tri[l], y), s * value);
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(vs) = &system.v_system {
+            for (t, form) in vs.line.terms() {
+                let tri = triangles[t];
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let value = 2.0 * system.faces * form[i][j];
+                        push(row(system, tri[i], 1), row(system, tri[j], 1), value);
+                    }
+                }
+            }
+        }
+        for &(slot, coefficient) in seam_edges {
+            let [p, q] = system.edges[slot];
+            let (a, b) = (uv[p as usize], uv[q as usize]);
+            let v = [b[0] - a[0], b[1] - a[1]];
+            let len = v[0].hypot(v[1]);
+            if len <= 0.0 {
+                continue;
+            }
+            let e = [v[0] / len, v[1] / len];
+            for x in 0..2 {
+                for y in 0..2 {
+                    let identity = if x == y { 1.0 } else { 0.0 };
+                    let value = coefficient * (identity - e[x] * e[y]) / len;
+                    for (r, c, sign) in [(p, p, 1.0), (q, q, 1.0), (p, q, -1.0), (q, p, -1.0)] {
+                        push(row(system, r, x), row(system, c, y), sign * value);
+                    }
+                }
+            }
+        }
+        for &(i, j, value) in &system.upper {
+            for axis in 0..2 {
+                let (a, b) = (2 * i as usize + axis, 2 * j as usize + axis);
+                upper.push((a as u32, b as u32, 2.0 * mu * value));
+            }
+        }
+        upper
+    }
+
+    /// The fixed-pattern block (assembled into the pattern analysed once, refactored per
+    /// step) is the matrix of the triplet assembly, for two damping values in a row (the
+    /// second a refactorisation): products with a vector agree to rounding.
+    #[test]
+    fn piece_block_matches_the_triplet_assembly() {
+        for match_points in [false, true] {
+            let (g, uv, seams, weights) = small_bodice(match_points);
+            let mut systems = systems_of(&g, &seams, &weights);
+            let joint = joint(&g, &seams, &weights);
+            let terms = seam_terms(&seams);
+            let uv = perturbed(&uv);
+            joint.local_step(&uv, &mut systems);
+            let (_, residuals) = gradient(&joint, &terms, &uv, &systems);
+            let seam_edges = positive_seam_edges(&terms, &residuals);
+            assert!(seam_edges.iter().any(|e| !e.is_empty()), "a real test");
+            for p in 0..2 {
+                let s = &systems[p];
+                let triangles = g.pieces[p].mesh.triangles();
+                let mut block = PieceBlock::new(s, triangles, 1).unwrap();
+                let mut coefficient = vec![0.0; s.edges.len()];
+                for &(e, c) in &seam_edges[p] {
+                    coefficient[e] += c;
+                }
+                for mu in [1e-2, 1e-5] {
+                    let params = (joint.range, Curvature::Exact, mu);
+                    block.factor(s, triangles, &uv[p], params, &coefficient).unwrap();
+                    let upper = reference_hessian(s, triangles, &uv[p], params, &seam_edges[p]);
+                    let x: Vec<f64> = (0..s.rhs.len()).map(|i| (0.37 * i as f64).sin()).collect();
+                    let expected = apply_upper(&upper, &x);
+                    let mut got = vec![0.0; x.len()];
+                    block.apply(&x, &mut got);
+                    let scale = expected.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let worst = got
+                        .iter()
+                        .zip(&expected)
+                        .fold(0.0f64, |a, (g, e)| a.max((g - e).abs()));
+                    // The same sums in another order: a few ulps of the largest entry.
+                    assert!(worst <= 1e-12 * scale, "piece {p}, mu {mu}: {worst} of {scale}");
+                }
+            }
+        }
+    }
+
     /// ∇E against central differences of E (the local step's objective: faces with their
     /// exact projections, the grain line, the eliminated seam targets), for whole-length
     /// and point-matched seams.
@@ -830,45 +921,30 @@ mod tests {
         joint.local_step(&uv, &mut systems);
         let (grad, residuals) = gradient(&joint, &terms, &uv, &systems);
         let mu = 1e-3;
+        let mut blocks = Blocks::new(&terms, 2);
         let d = newton_direction(
             &joint,
             Curvature::Exact,
             (mu, &[true, true]),
             &terms,
             &uv,
-            &systems,
+            (&systems, &mut blocks),
             &grad,
             &residuals,
         )
         .unwrap();
-        // H d, block by block (the same seam second-order edges as the step uses) ...
-        let mut seam_edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 2];
-        for (term, (r, _)) in terms.iter().zip(&residuals) {
-            for &(p, e, sign) in &term.edges {
-                let c = 2000.0 * term.kappa * r * sign;
-                if c > 0.0 {
-                    seam_edges[p].push((e, c));
-                }
-            }
-        }
+        // H d, block by block (the independent triplet assembly of the same blocks) ...
+        let seam_edges = positive_seam_edges(&terms, &residuals);
         let mut hd: Vec<Vec<f64>> = Vec::new();
         for p in 0..2 {
-            let upper = piece_hessian(
+            let upper = reference_hessian(
                 &systems[p],
                 g.pieces[p].mesh.triangles(),
                 &uv[p],
                 (joint.range, Curvature::Exact, mu),
                 &seam_edges[p],
             );
-            let mut y = vec![0.0; d[p].len()];
-            for (i, j, v) in upper {
-                let (i, j) = (i as usize, j as usize);
-                y[i] += v * d[p][j];
-                if i != j {
-                    y[j] += v * d[p][i];
-                }
-            }
-            hd.push(y);
+            hd.push(apply_upper(&upper, &d[p]));
         }
         // ... plus the rank-one seam terms across the pieces.
         let mut coupled = 0.0f64;
