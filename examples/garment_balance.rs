@@ -124,9 +124,10 @@ fn main() {
         let ratios: Vec<String> = (0..k).map(|p| format!("{:.2}", ratio(p))).collect();
         let warps: Vec<String> = (0..k).map(|p| format!("{:.3}", warp(p))).collect();
         println!(
-            "| {max_balance} | {}+{} ({:.2}s) | {:.6e} | {:.2e} | {} | {} | {} |",
+            "| {max_balance} | {}+{} {:?} ({:.2}s) | {:.6e} | {:.2e} | {} | {} | {} |",
             s.iterations,
             s.newton_iterations,
+            s.newton_stop,
             s.seconds_joint,
             s.objective_history[s.objective_history.len() - 1],
             s.max_seam_mismatch,

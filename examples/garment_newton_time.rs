@@ -51,9 +51,10 @@ fn main() {
         let s = g.solve(&options).expect("solve");
         let h = &s.objective_history;
         println!(
-            "newton {newton_iterations}: {} + {} iterations, separate {:.3}s, joint {:.3}s, E {:.6e}, mismatch {:.2e}",
+            "newton {newton_iterations}: {} + {} iterations ({:?}), separate {:.3}s, joint {:.3}s, E {:.6e}, mismatch {:.2e}",
             s.iterations,
             s.newton_iterations,
+            s.newton_stop,
             s.seconds_separate,
             s.seconds_joint,
             h[h.len() - 1],

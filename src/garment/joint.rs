@@ -133,7 +133,34 @@ pub struct GarmentOptions {
     /// balance's floor e_max / max_balance was measured too lenient: the bodice's back,
     /// 13× its own error, is 1.35× of it) — and stops once every piece is within it.
     pub piece_error_ratio: f64,
+    /// The Newton polish's work budget (default [`NEWTON_WORK`]): the steps' face counts
+    /// (the faces of the pieces each step moves, failed attempts included) sum to at most
+    /// this. A step costs about its pieces' faces (their blocks' assembly, factorisation
+    /// and line search), so this bounds the polish's time on a garment of large pieces
+    /// where the step cap alone would not (a hundred steps on every piece of a garment of
+    /// 10 pieces of 100k faces would take many minutes), while keeping the result
+    /// independent of the machine and its load.
+    pub newton_work: u64,
 }
+
+/// Why the Newton polish stopped ([`GarmentSolution::newton_stop`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NewtonStop {
+    /// It did not run (`newton_iterations` 0, or a method other than Chebyshev).
+    Off,
+    /// Every piece within [`GarmentOptions::piece_error_ratio`] of its reference.
+    Quality,
+    /// A step lowered E by less than a 1e-12 fraction, or no descent step was found.
+    Stalled,
+    /// [`GarmentOptions::newton_iterations`] steps were taken.
+    Cap,
+    /// The next step would exceed [`GarmentOptions::newton_work`].
+    Budget,
+}
+
+/// The default of [`GarmentOptions::newton_work`]: a hundred steps on one piece of 20k
+/// faces, a few seconds on one core.
+pub const NEWTON_WORK: u64 = 2_000_000;
 
 /// The default cap on [`GarmentOptions::newton_iterations`]: reached only by a polish that
 /// keeps some piece over [`GarmentOptions::piece_error_ratio`] (the three-piece test
@@ -180,6 +207,7 @@ impl Default for GarmentOptions {
             seam_split: false,
             newton_iterations: NEWTON_ITERATIONS,
             piece_error_ratio: PIECE_ERROR_RATIO,
+            newton_work: NEWTON_WORK,
         }
     }
 }
@@ -262,6 +290,8 @@ pub struct GarmentSolution {
     pub iterations: u32,
     /// Joint Newton steps accepted after them (see [`GarmentOptions::newton_iterations`]).
     pub newton_iterations: u32,
+    /// Why the Newton polish stopped.
+    pub newton_stop: NewtonStop,
     /// Whether the stop rule was met (else `max_iterations` ended the run).
     pub converged: bool,
     /// E after each iteration's local step (non-increasing).
@@ -304,10 +334,10 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     };
     let (iterations, converged) =
         local_global::run(&joint, options, polish, &mut state, &mut systems)?;
-    let newton_iterations = if polish {
+    let (newton_iterations, newton_stop) = if polish {
         polish_phase(&joint, options, &separate_error, &mut state, &mut systems)?
     } else {
-        0
+        (0, NewtonStop::Off)
     };
     let seconds_joint = clock.elapsed().as_secs_f64();
     let pieces = piece_solutions(garment, solvers, state.uv, separate_uv, &separate_error)?;
@@ -321,6 +351,7 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         seams: reports,
         iterations,
         newton_iterations,
+        newton_stop,
         converged,
         objective_history: state.history,
         max_seam_mismatch,
@@ -385,14 +416,14 @@ fn piece_systems(
 
 /// The Newton polish from `state` (see [`GarmentOptions::newton_iterations`]): each
 /// piece's allowed error is `piece_error_ratio` times its reference
-/// max(e_p, e_max · [`EXACT_PIECE`]). Returns the steps accepted.
+/// max(e_p, e_max · [`EXACT_PIECE`]). Returns the steps accepted and why it stopped.
 fn polish_phase(
     joint: &Joint,
     options: &GarmentOptions,
     separate_error: &[ErrorSummary],
     state: &mut State,
     systems: &mut [PieceSystem],
-) -> Result<u32> {
+) -> Result<(u32, NewtonStop)> {
     let largest = separate_error
         .iter()
         .map(|e| e.error_avg)
@@ -404,13 +435,13 @@ fn polish_phase(
     let polish = newton::polish(
         joint,
         Curvature::Exact,
-        (options.newton_iterations, &allowed),
+        (options.newton_iterations, options.newton_work, &allowed),
         &mut state.uv,
         systems,
         (&mut state.energy, &mut state.flipped),
         &mut state.history,
     )?;
-    Ok(polish.iterations)
+    Ok((polish.iterations, polish.stop))
 }
 
 /// The pieces of the solution at the joint `uv`, with their separate flattenings.

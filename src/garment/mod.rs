@@ -35,8 +35,8 @@ mod shrinkage;
 mod validate;
 
 pub use joint::{
-    GarmentOptions, GarmentSolution, PieceSolution, EXACT_PIECE, HANDOVER_DECREASE,
-    HANDOVER_WINDOW, NEWTON_ITERATIONS, PIECE_ERROR_RATIO,
+    GarmentOptions, GarmentSolution, NewtonStop, PieceSolution, EXACT_PIECE, HANDOVER_DECREASE,
+    HANDOVER_WINDOW, NEWTON_ITERATIONS, NEWTON_WORK, PIECE_ERROR_RATIO,
 };
 pub use layout::{notches, sheet_layout, Notch};
 pub use report::SeamReport;

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::flatten::stop::objective_settled;
 use weft::garment::{
-    Garment, GarmentOptions, GarmentSolution, HANDOVER_DECREASE, HANDOVER_WINDOW,
+    Garment, GarmentOptions, GarmentSolution, NewtonStop, HANDOVER_DECREASE, HANDOVER_WINDOW,
 };
 use weft::{generate, ErrorKind, Mesh};
 
@@ -364,6 +364,41 @@ fn three_piece_garment_matches() {
         let ratio = p.error.error_avg / p.separate_error.error_avg;
         assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
     }
+}
+
+/// The Newton polish's work budget (`newton_work`) stops it deterministically: with room
+/// for ten steps on one bodice piece (each step costs the face count of the pieces it
+/// moves), the polish stops on the budget after 5 to 10 steps, where the default runs on
+/// to its quality; up to the stop both take the same steps, bit for bit. With no budget
+/// the local–global result is kept as it is.
+#[test]
+fn newton_polish_stops_on_its_work_budget() {
+    let g = bodice();
+    let full = g.solve(&GarmentOptions::default()).expect("solve");
+    assert_eq!(full.newton_stop, NewtonStop::Quality);
+    assert!(full.newton_iterations > 10, "{}", full.newton_iterations);
+    let faces = g.pieces[0].mesh.triangle_count() as u64;
+    assert_eq!(faces, g.pieces[1].mesh.triangle_count() as u64);
+    let budget = |newton_work: u64| GarmentOptions {
+        newton_work,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&budget(10 * faces)).expect("solve");
+    assert_eq!(s.newton_stop, NewtonStop::Budget);
+    assert!(
+        (5..=10).contains(&s.newton_iterations),
+        "{}",
+        s.newton_iterations
+    );
+    let h = &s.objective_history;
+    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
+    assert_eq!(h[..], full.objective_history[..h.len()]);
+    let none = g.solve(&budget(0)).expect("solve");
+    assert_eq!(
+        (none.newton_stop, none.newton_iterations),
+        (NewtonStop::Budget, 0)
+    );
+    assert_eq!(none.objective_history[..], h[..=s.iterations as usize]);
 }
 
 #[test]

@@ -44,7 +44,7 @@
 //! `SparseCholesky::factor` per step and moved piece).
 
 use super::newton_block::{row, PieceBlock};
-use super::{Joint, PieceSystem, SeamEdges};
+use super::{Joint, NewtonStop, PieceSystem, SeamEdges};
 use crate::error::{Error, Result};
 use crate::flatten::face_hessian::Curvature;
 use crate::flatten::injective::{faces_max_step, STEP_FRACTION};
@@ -333,6 +333,7 @@ pub(super) fn gradient(
 /// What the polish did.
 pub(super) struct Polish {
     pub iterations: u32,
+    pub stop: NewtonStop,
 }
 
 /// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
@@ -366,11 +367,16 @@ fn moved_by(uv: &[Vec<[f64; 2]>], motion: &[Vec<[f64; 2]>], step: f64) -> Vec<Ve
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
 /// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
 /// exceeds its `allowed` value, appending each accepted E to `history`.
+///
+/// Its work is bounded deterministically (never by a clock: the result stays the same
+/// bits on any machine): a step costs about the moved pieces' face count (assembly,
+/// factorisation, line search), and the steps' face counts, failed attempts included,
+/// sum to at most `work_budget`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn polish(
     joint: &Joint,
     curvature: Curvature,
-    (max_iterations, allowed): (u32, &[f64]),
+    (max_iterations, work_budget, allowed): (u32, u64, &[f64]),
     uv: &mut Vec<Vec<[f64; 2]>>,
     systems: &mut [PieceSystem],
     (energy, flipped): (&mut f64, &mut u32),
@@ -378,15 +384,30 @@ pub(super) fn polish(
 ) -> Result<Polish> {
     let terms = seam_terms(joint.seams);
     let mut blocks = Blocks::new(&terms, systems.len());
+    let faces: Vec<u64> = joint
+        .garment
+        .pieces
+        .iter()
+        .map(|p| p.mesh.triangle_count() as u64)
+        .collect();
     let mut mu = MU_START;
     let mut iterations = 0;
+    let mut work = 0u64;
     let mut errors = vec![0.0; systems.len()];
     piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
-    while iterations < max_iterations {
+    let stop = loop {
+        if iterations >= max_iterations {
+            break NewtonStop::Cap;
+        }
         let active: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
         if !active.contains(&true) {
-            break;
+            break NewtonStop::Quality;
         }
+        let step_work: u64 = faces.iter().zip(&active).filter(|x| *x.1).map(|x| x.0).sum();
+        if work + step_work > work_budget {
+            break NewtonStop::Budget;
+        }
+        work += step_work;
         let (mut g, residuals) = gradient(joint, &terms, uv, systems);
         // The pieces within their quality are held: a block Newton step on the others
         // (the principal submatrix of the model Hessian, the gradient restricted to them).
@@ -416,7 +437,7 @@ pub(super) fn polish(
             .map(|(g, d)| g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>())
             .sum();
         if slope.is_nan() || slope >= 0.0 {
-            break;
+            break NewtonStop::Stalled;
         }
         // Per piece, the uv motion of the full step.
         let motion: Vec<Vec<[f64; 2]>> = systems
@@ -492,20 +513,20 @@ pub(super) fn polish(
                     mu
                 };
                 if decrease <= MIN_DECREASE * e {
-                    break;
+                    break NewtonStop::Stalled;
                 }
             }
             None => {
                 // Restore the systems' local step at the unchanged uv.
                 joint.local_step_of(uv, systems, Some(&active));
                 if mu >= MU_MAX {
-                    break;
+                    break NewtonStop::Stalled;
                 }
                 mu *= 10.0;
             }
         }
-    }
-    Ok(Polish { iterations })
+    };
+    Ok(Polish { iterations, stop })
 }
 
 /// The pieces' model Hessian blocks, each built on the first step that moves its piece
