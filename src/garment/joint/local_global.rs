@@ -159,8 +159,12 @@ fn lbfgs_candidate(
         *r = p - x;
     }
     joint.half_gradient(&flat.residual, systems, &mut flat.gradient);
-    let Some(slope) = qn.candidate(&flat.uv, &flat.gradient, &flat.residual, &mut flat.accelerated)
-    else {
+    let Some(slope) = qn.candidate(
+        &flat.uv,
+        &flat.gradient,
+        &flat.residual,
+        &mut flat.accelerated,
+    ) else {
         return false;
     };
     let saved = saved_yarn(systems);

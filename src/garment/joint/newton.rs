@@ -403,7 +403,12 @@ pub(super) fn polish(
         if !active.contains(&true) {
             break NewtonStop::Quality;
         }
-        let step_work: u64 = faces.iter().zip(&active).filter(|x| *x.1).map(|x| x.0).sum();
+        let step_work: u64 = faces
+            .iter()
+            .zip(&active)
+            .filter(|x| *x.1)
+            .map(|x| x.0)
+            .sum();
         if work + step_work > work_budget {
             break NewtonStop::Budget;
         }
@@ -586,17 +591,19 @@ fn newton_direction(
             .zip(systems.par_iter().zip(joint.garment.pieces.par_iter()))
             .zip(uv.par_iter().zip(active.par_iter()))
             .zip(coefficient.par_iter().zip(max_rhs.par_iter()))
-            .map(|(((block, (s, p)), (uv, &active)), (coefficient, &max_rhs))| {
-                if !active || s.rhs.is_empty() {
-                    return Ok(());
-                }
-                let triangles = p.mesh.triangles();
-                if block.is_none() {
-                    *block = Some(PieceBlock::new(s, triangles, max_rhs)?);
-                }
-                let block = block.as_mut().expect("built above");
-                block.factor(s, triangles, uv, (range, curvature, mu), coefficient)
-            })
+            .map(
+                |(((block, (s, p)), (uv, &active)), (coefficient, &max_rhs))| {
+                    if !active || s.rhs.is_empty() {
+                        return Ok(());
+                    }
+                    let triangles = p.mesh.triangles();
+                    if block.is_none() {
+                        *block = Some(PieceBlock::new(s, triangles, max_rhs)?);
+                    }
+                    let block = block.as_mut().expect("built above");
+                    block.factor(s, triangles, uv, (range, curvature, mu), coefficient)
+                },
+            )
             .collect()
     });
     factored.into_iter().collect::<Result<()>>()?;
@@ -637,10 +644,10 @@ mod tests {
     use super::super::{piece_weights, Joint, PieceSystem, SeamEdges};
     use super::*;
     use crate::constraints::Constraints;
-    use crate::flatten::{Solver, SolverOptions};
-    use crate::garment::Garment;
     use crate::flatten::face_hessian::distance_hessian;
     use crate::flatten::local_step::YarnAngle;
+    use crate::flatten::{Solver, SolverOptions};
+    use crate::garment::Garment;
     use crate::generate;
 
     /// A small bodice (both seams sewn, grain y), its separate flattenings, and the joint
@@ -869,7 +876,9 @@ mod tests {
                 }
                 for mu in [1e-2, 1e-5] {
                     let params = (joint.range, Curvature::Exact, mu);
-                    block.factor(s, triangles, &uv[p], params, &coefficient).unwrap();
+                    block
+                        .factor(s, triangles, &uv[p], params, &coefficient)
+                        .unwrap();
                     let upper = reference_hessian(s, triangles, &uv[p], params, &seam_edges[p]);
                     let x: Vec<f64> = (0..s.rhs.len()).map(|i| (0.37 * i as f64).sin()).collect();
                     let expected = apply_upper(&upper, &x);
@@ -881,7 +890,10 @@ mod tests {
                         .zip(&expected)
                         .fold(0.0f64, |a, (g, e)| a.max((g - e).abs()));
                     // The same sums in another order: a few ulps of the largest entry.
-                    assert!(worst <= 1e-12 * scale, "piece {p}, mu {mu}: {worst} of {scale}");
+                    assert!(
+                        worst <= 1e-12 * scale,
+                        "piece {p}, mu {mu}: {worst} of {scale}"
+                    );
                 }
             }
         }

@@ -103,8 +103,7 @@ impl PieceBlock {
                 let tri = triangles[t];
                 for i in 0..3 {
                     for j in 0..3 {
-                        if let Some(pair) = upper(row(system, tri[i], 1), row(system, tri[j], 1))
-                        {
+                        if let Some(pair) = upper(row(system, tri[i], 1), row(system, tri[j], 1)) {
                             pattern.push(pair);
                             grain_values.push(2.0 * system.faces * form[i][j]);
                         }
