@@ -163,8 +163,8 @@ pub enum NewtonStop {
 pub const NEWTON_WORK: u64 = 2_000_000;
 
 /// The default cap on [`GarmentOptions::newton_iterations`]: reached only by a polish that
-/// keeps some piece over [`GarmentOptions::piece_error_ratio`] (the three-piece test
-/// garment; the bodice stops at 48 steps).
+/// keeps some piece over [`GarmentOptions::piece_error_ratio`] (the test garments stop on
+/// their quality before it: the bodice after 46 steps, the three-piece garment after 95).
 pub const NEWTON_ITERATIONS: u32 = 100;
 
 /// The default of [`GarmentOptions::piece_error_ratio`]: below the 3× of its own error a

@@ -129,11 +129,10 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
 
 /// The bodice target with the defaults: seams within 0.1 %, warp within 1°, no
 /// flips, E non-increasing, and each piece within 3× its own separate error with no floor.
-/// The local–global phase stops near a state that keeps the bodice's mirror symmetry (front
-/// 2.8×, back 13× its own error; docs/notes/2026-12-24-garment-split.md); the Newton polish
-/// then runs until every piece is within `piece_error_ratio` (2) of its own error, so that
-/// bound holds exactly when the polish stopped on it before its cap (measured 48 steps:
-/// front 1.99×, back 2.00×).
+/// The local–global phase hands over to the Newton polish after a few tens of iterations;
+/// the polish then runs until every piece is within `piece_error_ratio` (2) of its own
+/// error, so that bound holds exactly when the polish stopped on it before its cap
+/// (measured 16 + 46 steps: front 1.94×, back 1.99×; docs/notes/2026-12-24-garment-speed.md).
 #[test]
 fn bodice_side_seams_match() {
     let g = bodice();
@@ -349,10 +348,10 @@ fn sleeve_within_three_times_its_own_error_with_lbfgs() {
 }
 
 /// Three pieces, two of them nearly exact on their own (7e-9 against the front's 4e-6),
-/// with the defaults: after the local–global phase they are at 216× and 213× their own
-/// errors; the Newton polish, moving only the pieces over twice their own error, runs to its
-/// cap of 100 steps and leaves 1.86×, 1.99×, 2.46× (docs/notes/2026-12-24-garment-newton.md),
-/// within the 3× with no floor.
+/// with the defaults: after the local–global phase the backs are hundreds of times their own
+/// errors; the Newton polish, moving only the pieces over twice their own error, brings all
+/// within 2× (measured 18 + 95 steps: 1.87×, 2.00×, 1.99×;
+/// docs/notes/2026-12-24-garment-speed.md), within the 3× with no floor.
 #[test]
 fn three_piece_garment_matches() {
     let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);

@@ -40,8 +40,9 @@
 //! search), which still lowers E. A piece within its quality has nothing to gain for the
 //! rule, and on a large garment only the few pieces over it pay for a factorisation.
 //!
-//! The per-piece assembly and factorisation here is a minimal one (a fresh
-//! `SparseCholesky::factor` per step and moved piece).
+//! Each piece's block keeps its sparsity pattern and symbolic analysis from the first step
+//! that moves it and is refactored numerically after that (`joint::newton_block`). The
+//! polish's work is bounded by `GarmentOptions::newton_work`, counted in faces per step.
 
 use super::newton_block::{row, PieceBlock};
 use super::{Joint, NewtonStop, PieceSystem, SeamEdges};
