@@ -1,11 +1,12 @@
 //! Times the joint phases of the 10 pieces × 20k faces garment of the `garment_benchmark`
 //! test (tube panels 50 × 200, grain y), once per given `newton_iterations` value:
 //!
-//! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS...]
+//! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS[:MAX_ITERATIONS]...]
 //!
 //! Prints per run the local–global iterations, the Newton steps, the seconds of the
 //! separate and joint phases, the final E and the seam mismatch, then each piece's joint
-//! error_avg over its reference max(e_p, e_max / max_balance) and over its own e_p.
+//! error_avg over its reference max(e_p, e_max / max_balance) and over its own e_p, and the
+//! largest warp angle, the flipped faces and whether E ever rose.
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -82,5 +83,13 @@ fn main() {
             .map(|p| format!("{:.2}", p.error.error_avg / p.separate_error.error_avg))
             .collect();
         println!("  piece error / its own separate error: {}", own.join(" "));
+        let warp = s
+            .pieces
+            .iter()
+            .filter_map(|p| p.grain.map(|g| g.angle_deg.abs()))
+            .fold(0.0, f64::max);
+        let flipped: u32 = s.pieces.iter().map(|p| p.error.flipped).sum();
+        let rose = h.windows(2).any(|w| w[1] > w[0]);
+        println!("  largest warp {warp:.4}°, flipped faces {flipped}, E rose {rose}");
     }
 }
