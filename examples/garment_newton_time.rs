@@ -1,11 +1,12 @@
 //! Times the joint phases of the 10 pieces × 20k faces garment of the `garment_benchmark`
 //! test (tube panels 50 × 200, grain y), once per given `newton_iterations` value:
 //!
-//! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS...]
+//! cargo run --release --example garment_newton_time -- [NEWTON_ITERATIONS[:MAX_ITERATIONS]...]
 //!
 //! Prints per run the local–global iterations, the Newton steps, the seconds of the
 //! separate and joint phases, the final E and the seam mismatch, then each piece's joint
-//! error_avg over its reference max(e_p, e_max / max_balance) and over its own e_p.
+//! error_avg over its reference max(e_p, e_max / max_balance) and over its own e_p, and the
+//! largest warp angle, the flipped faces and whether E ever rose.
 
 use std::f64::consts::PI;
 use weft::constraints::Grain;
@@ -13,9 +14,16 @@ use weft::garment::{Garment, GarmentOptions};
 use weft::generate;
 
 fn main() {
-    let counts: Vec<u32> = std::env::args()
+    // NEWTON_ITERATIONS or NEWTON_ITERATIONS:MAX_ITERATIONS (the local–global cap).
+    let counts: Vec<(u32, Option<u32>)> = std::env::args()
         .skip(1)
-        .map(|a| a.parse().expect("NEWTON_ITERATIONS"))
+        .map(|a| match a.split_once(':') {
+            Some((n, m)) => (
+                n.parse().expect("NEWTON_ITERATIONS"),
+                Some(m.parse().expect("MAX_ITERATIONS")),
+            ),
+            None => (a.parse().expect("NEWTON_ITERATIONS"), None),
+        })
         .collect();
     let cuts: Vec<f64> = (0..10).map(|k| -PI + 0.2 * PI * k as f64).collect();
     let (nx, ny) = (50, 200);
@@ -34,17 +42,20 @@ fn main() {
     for k in 0..10 {
         g.add_seam((k, &col(nx)), ((k + 1) % 10, &col(0)), false);
     }
-    for newton_iterations in counts {
+    for (newton_iterations, max_iterations) in counts {
+        let defaults = GarmentOptions::default();
         let options = GarmentOptions {
             newton_iterations,
-            ..GarmentOptions::default()
+            max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
+            ..defaults
         };
         let s = g.solve(&options).expect("solve");
         let h = &s.objective_history;
         println!(
-            "newton {newton_iterations}: {} + {} iterations, separate {:.3}s, joint {:.3}s, E {:.6e}, mismatch {:.2e}",
+            "newton {newton_iterations}: {} + {} iterations ({:?}), separate {:.3}s, joint {:.3}s, E {:.6e}, mismatch {:.2e}",
             s.iterations,
             s.newton_iterations,
+            s.newton_stop,
             s.seconds_separate,
             s.seconds_joint,
             h[h.len() - 1],
@@ -72,5 +83,13 @@ fn main() {
             .map(|p| format!("{:.2}", p.error.error_avg / p.separate_error.error_avg))
             .collect();
         println!("  piece error / its own separate error: {}", own.join(" "));
+        let warp = s
+            .pieces
+            .iter()
+            .filter_map(|p| p.grain.map(|g| g.angle_deg.abs()))
+            .fold(0.0, f64::max);
+        let flipped: u32 = s.pieces.iter().map(|p| p.error.flipped).sum();
+        let rose = h.windows(2).any(|w| w[1] > w[0]);
+        println!("  largest warp {warp:.4}°, flipped faces {flipped}, E rose {rose}");
     }
 }

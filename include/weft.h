@@ -223,6 +223,32 @@ typedef enum weft_status {
 } weft_status;
 
 /**
+ * Why the joint Newton polish stopped (`weft_garment_report.newton_stop`).
+ */
+typedef enum weft_newton_stop {
+  /**
+   * It did not run (`newton_iterations` 0, or not `WEFT_METHOD_CHEBYSHEV`).
+   */
+  WEFT_NEWTON_STOP_OFF = 0,
+  /**
+   * Every piece within `piece_error_ratio` of its reference.
+   */
+  WEFT_NEWTON_STOP_QUALITY = 1,
+  /**
+   * A step lowered the objective by less than a 1e-12 fraction, or none descended.
+   */
+  WEFT_NEWTON_STOP_STALLED = 2,
+  /**
+   * `newton_iterations` steps were taken.
+   */
+  WEFT_NEWTON_STOP_CAP = 3,
+  /**
+   * The next step would have exceeded `newton_work`.
+   */
+  WEFT_NEWTON_STOP_BUDGET = 4,
+} weft_newton_stop;
+
+/**
  * The energy a solver minimises.
  */
 typedef enum weft_method {
@@ -553,6 +579,13 @@ typedef struct weft_garment_options {
    * every piece's `error_ratio` is at most this.
    */
   double piece_error_ratio;
+  /**
+   * The Newton polish's work budget (default 2000000): the steps' face counts, failed
+   * attempts included, sum to at most this, so a garment of large pieces stops in
+   * bounded time with a result independent of the machine (`newton_stop` of
+   * `weft_garment_report` says `WEFT_NEWTON_STOP_BUDGET` then).
+   */
+  uint64_t newton_work;
 } weft_garment_options;
 
 /**
@@ -585,6 +618,10 @@ typedef struct weft_garment_report {
    */
   double seconds_separate;
   double seconds_joint;
+  /**
+   * Why the Newton polish stopped.
+   */
+  enum weft_newton_stop newton_stop;
 } weft_garment_report;
 
 /**
@@ -1595,7 +1632,8 @@ enum weft_status weft_garment_seam_report(const struct weft_garment *garment,
  * The default garment options (those of the Rust `GarmentOptions::default()`): Chebyshev,
  * no shear limit, 1000 separate iterations, Anderson history 5, seam weight 1000, 500
  * joint iterations, seam tolerance 1e-4, balance on with at most 4, no L-BFGS, no seam
- * split, up to 100 Newton steps towards a piece error ratio of 2.
+ * split, up to 100 Newton steps towards a piece error ratio of 2 within a work of 2000000
+ * face steps.
  */
 struct weft_garment_options weft_garment_options_default(void);
 

@@ -51,12 +51,18 @@ pub struct weft_garment_options {
     /// The quality the Newton polish works towards (default 2; finite, >= 0): it stops once
     /// every piece's `error_ratio` is at most this.
     pub piece_error_ratio: f64,
+    /// The Newton polish's work budget (default 2000000): the steps' face counts, failed
+    /// attempts included, sum to at most this, so a garment of large pieces stops in
+    /// bounded time with a result independent of the machine (`newton_stop` of
+    /// `weft_garment_report` says `WEFT_NEWTON_STOP_BUDGET` then).
+    pub newton_work: u64,
 }
 
 /// The default garment options (those of the Rust `GarmentOptions::default()`): Chebyshev,
 /// no shear limit, 1000 separate iterations, Anderson history 5, seam weight 1000, 500
 /// joint iterations, seam tolerance 1e-4, balance on with at most 4, no L-BFGS, no seam
-/// split, up to 100 Newton steps towards a piece error ratio of 2.
+/// split, up to 100 Newton steps towards a piece error ratio of 2 within a work of 2000000
+/// face steps.
 #[no_mangle]
 pub extern "C" fn weft_garment_options_default() -> weft_garment_options {
     let fallback = options_from(&GarmentOptions::default());
@@ -77,6 +83,7 @@ pub(super) fn options_from(o: &GarmentOptions) -> weft_garment_options {
         seam_split,
         newton_iterations,
         piece_error_ratio,
+        newton_work,
     } = o;
     weft_garment_options {
         method: RawMethod(match solver.method {
@@ -96,6 +103,7 @@ pub(super) fn options_from(o: &GarmentOptions) -> weft_garment_options {
         seam_split: *seam_split,
         newton_iterations: *newton_iterations,
         piece_error_ratio: *piece_error_ratio,
+        newton_work: *newton_work,
     }
 }
 
@@ -155,6 +163,10 @@ const FIELDS: &[(&str, Setter)] = &[
     }),
     ("piece_error_ratio", |o, g| {
         g.piece_error_ratio = o.piece_error_ratio;
+        Ok(())
+    }),
+    ("newton_work", |o, g| {
+        g.newton_work = o.newton_work;
         Ok(())
     }),
 ];

@@ -1,7 +1,37 @@
 //! `weft_garment_report` (what one joint solve did) and `weft_piece_report` (one piece of
 //! the solved garment against its own separate flattening).
 
-use crate::garment::{GarmentSolution, PieceSolution, EXACT_PIECE};
+use crate::garment::{GarmentSolution, NewtonStop, PieceSolution, EXACT_PIECE};
+
+/// Why the joint Newton polish stopped (`weft_garment_report.newton_stop`).
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum weft_newton_stop {
+    /// It did not run (`newton_iterations` 0, or not `WEFT_METHOD_CHEBYSHEV`).
+    #[default]
+    Off = 0,
+    /// Every piece within `piece_error_ratio` of its reference.
+    Quality = 1,
+    /// A step lowered the objective by less than a 1e-12 fraction, or none descended.
+    Stalled = 2,
+    /// `newton_iterations` steps were taken.
+    Cap = 3,
+    /// The next step would have exceeded `newton_work`.
+    Budget = 4,
+}
+
+impl From<NewtonStop> for weft_newton_stop {
+    fn from(s: NewtonStop) -> weft_newton_stop {
+        match s {
+            NewtonStop::Off => weft_newton_stop::Off,
+            NewtonStop::Quality => weft_newton_stop::Quality,
+            NewtonStop::Stalled => weft_newton_stop::Stalled,
+            NewtonStop::Cap => weft_newton_stop::Cap,
+            NewtonStop::Budget => weft_newton_stop::Budget,
+        }
+    }
+}
 
 /// What `weft_garment_solve_with` did.
 #[repr(C)]
@@ -22,6 +52,8 @@ pub struct weft_garment_report {
     /// Wall time in seconds of the separate flattenings and of the joint phase.
     pub seconds_separate: f64,
     pub seconds_joint: f64,
+    /// Why the Newton polish stopped.
+    pub newton_stop: weft_newton_stop,
 }
 
 /// One piece of a solved garment: its Chebyshev error at finished size (paper Eq. 12, 3-D
@@ -78,6 +110,7 @@ impl From<&GarmentSolution> for weft_garment_report {
             objective: s.objective_history.last().copied().unwrap_or(0.0),
             seconds_separate: s.seconds_separate,
             seconds_joint: s.seconds_joint,
+            newton_stop: s.newton_stop.into(),
         }
     }
 }

@@ -5,7 +5,9 @@
 use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::flatten::stop::objective_settled;
-use weft::garment::{Garment, GarmentOptions, GarmentSolution};
+use weft::garment::{
+    Garment, GarmentOptions, GarmentSolution, NewtonStop, HANDOVER_DECREASE, HANDOVER_WINDOW,
+};
 use weft::{generate, ErrorKind, Mesh};
 
 const NX: usize = 16;
@@ -127,11 +129,10 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
 
 /// The bodice target with the defaults: seams within 0.1 %, warp within 1°, no
 /// flips, E non-increasing, and each piece within 3× its own separate error with no floor.
-/// The local–global phase stops near a state that keeps the bodice's mirror symmetry (front
-/// 2.8×, back 13× its own error; docs/notes/2026-12-24-garment-split.md); the Newton polish
-/// then runs until every piece is within `piece_error_ratio` (2) of its own error, so that
-/// bound holds exactly when the polish stopped on it before its cap (measured 48 steps:
-/// front 1.99×, back 2.00×).
+/// The local–global phase hands over to the Newton polish after a few tens of iterations;
+/// the polish then runs until every piece is within `piece_error_ratio` (2) of its own
+/// error, so that bound holds exactly when the polish stopped on it before its cap
+/// (measured 16 + 46 steps: front 1.94×, back 1.99×; docs/notes/2026-12-24-garment-speed.md).
 #[test]
 fn bodice_side_seams_match() {
     let g = bodice();
@@ -258,16 +259,26 @@ fn bodice_with_the_seam_split_step() {
 /// The joint phase stops at the first iteration where the seams match (within the seam
 /// tolerance) and the objective has settled by the quality rule — not hundreds of
 /// iterations later: one iteration earlier the objective had not settled yet, or the seams
-/// still differed.
+/// still differed. With the Newton polish after it (the default) it hands over as soon as
+/// the objective no longer halves over `HANDOVER_WINDOW` iterations, far earlier.
 #[test]
 fn joint_phase_stops_once_the_objective_settles() {
+    // E fell by at most HANDOVER_DECREASE over the last HANDOVER_WINDOW iterations.
+    let handed_over = |h: &[f64]| {
+        let w = HANDOVER_WINDOW;
+        h.len() > w && h[h.len() - 1 - w] - h[h.len() - 1] <= HANDOVER_DECREASE * h[h.len() - 1 - w]
+    };
     for g in [bodice(), {
         let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
         tube_garment(panels, &["front", "back_right", "back_left"])
     }] {
-        let s = g.solve(&GarmentOptions::default()).expect("solve");
-        // The local–global phase's part of the history (the Newton polish's steps follow).
-        let h = &s.objective_history[..s.iterations as usize + 1];
+        let settled = GarmentOptions {
+            newton_iterations: 0,
+            ..GarmentOptions::default()
+        };
+        let s = g.solve(&settled).expect("solve");
+        let h = &s.objective_history;
+        assert_eq!(h.len(), s.iterations as usize + 1);
         // The objective is far above the rounding floor, so the area does not matter.
         assert!(h[h.len() - 1] > 1e-12, "{}", h[h.len() - 1]);
         assert!(s.converged && objective_settled(h, 1.0));
@@ -277,6 +288,22 @@ fn joint_phase_stops_once_the_objective_settles() {
             s.iterations
         );
         assert!(s.iterations < 200, "{} iterations", s.iterations);
+        let polished = g.solve(&GarmentOptions::default()).expect("solve");
+        // The local–global phase's part of the history (the Newton polish's steps follow).
+        let h = &polished.objective_history[..polished.iterations as usize + 1];
+        assert!(polished.converged && (handed_over(h) || objective_settled(h, 1.0)));
+        let before = &h[..h.len() - 1];
+        assert!(
+            !handed_over(before) && !objective_settled(before, 1.0),
+            "{} iterations: could hand over before the last one",
+            polished.iterations
+        );
+        assert!(
+            polished.iterations < s.iterations / 2,
+            "{} against {} iterations",
+            polished.iterations,
+            s.iterations
+        );
     }
 }
 
@@ -321,10 +348,10 @@ fn sleeve_within_three_times_its_own_error_with_lbfgs() {
 }
 
 /// Three pieces, two of them nearly exact on their own (7e-9 against the front's 4e-6),
-/// with the defaults: after the local–global phase they are at 216× and 213× their own
-/// errors; the Newton polish, moving only the pieces over twice their own error, runs to its
-/// cap of 100 steps and leaves 1.86×, 1.99×, 2.46× (docs/notes/2026-12-24-garment-newton.md),
-/// within the 3× with no floor.
+/// with the defaults: after the local–global phase the backs are hundreds of times their own
+/// errors; the Newton polish, moving only the pieces over twice their own error, brings all
+/// within 2× (measured 18 + 95 steps: 1.87×, 2.00×, 1.99×;
+/// docs/notes/2026-12-24-garment-speed.md), within the 3× with no floor.
 #[test]
 fn three_piece_garment_matches() {
     let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
@@ -336,6 +363,41 @@ fn three_piece_garment_matches() {
         let ratio = p.error.error_avg / p.separate_error.error_avg;
         assert!(ratio <= 3.0, "{}: error ratio {ratio}", p.name);
     }
+}
+
+/// The Newton polish's work budget (`newton_work`) stops it deterministically: with room
+/// for ten steps on one bodice piece (each step costs the face count of the pieces it
+/// moves), the polish stops on the budget after 5 to 10 steps, where the default runs on
+/// to its quality; up to the stop both take the same steps, bit for bit. With no budget
+/// the local–global result is kept as it is.
+#[test]
+fn newton_polish_stops_on_its_work_budget() {
+    let g = bodice();
+    let full = g.solve(&GarmentOptions::default()).expect("solve");
+    assert_eq!(full.newton_stop, NewtonStop::Quality);
+    assert!(full.newton_iterations > 10, "{}", full.newton_iterations);
+    let faces = g.pieces[0].mesh.triangle_count() as u64;
+    assert_eq!(faces, g.pieces[1].mesh.triangle_count() as u64);
+    let budget = |newton_work: u64| GarmentOptions {
+        newton_work,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&budget(10 * faces)).expect("solve");
+    assert_eq!(s.newton_stop, NewtonStop::Budget);
+    assert!(
+        (5..=10).contains(&s.newton_iterations),
+        "{}",
+        s.newton_iterations
+    );
+    let h = &s.objective_history;
+    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
+    assert_eq!(h[..], full.objective_history[..h.len()]);
+    let none = g.solve(&budget(0)).expect("solve");
+    assert_eq!(
+        (none.newton_stop, none.newton_iterations),
+        (NewtonStop::Budget, 0)
+    );
+    assert_eq!(none.objective_history[..], h[..=s.iterations as usize]);
 }
 
 #[test]

@@ -24,6 +24,7 @@ from ctypes import (
     c_int64,
     c_size_t,
     c_uint32,
+    c_uint64,
     c_void_p,
 )
 from pathlib import Path
@@ -159,6 +160,7 @@ class GarmentOptions(Structure):
         ("seam_split", c_bool),
         ("newton_iterations", c_uint32),
         ("piece_error_ratio", c_double),
+        ("newton_work", c_uint64),
     ]
 
 
@@ -173,6 +175,7 @@ class GarmentReport(Structure):
         ("objective", c_double),
         ("seconds_separate", c_double),
         ("seconds_joint", c_double),
+        ("newton_stop", c_int),  # enum weft_newton_stop
     ]
 
 

@@ -23,6 +23,9 @@ _INT_OPTIONS = (
 )
 _FLOAT_OPTIONS = ("shear_limit_deg", "seam_weight", "seam_tolerance", "max_balance", "piece_error_ratio")
 _BOOL_OPTIONS = ("balance", "seam_split")
+_U64_OPTIONS = ("newton_work",)
+#: ``enum weft_newton_stop`` by value.
+NEWTON_STOPS = ("off", "quality", "stalled", "cap", "budget")
 
 
 def garment_options(**options: Any) -> _lib.GarmentOptions:
@@ -31,7 +34,7 @@ def garment_options(**options: Any) -> _lib.GarmentOptions:
     Keys (the C fields): ``method`` ("chebyshev", "arap"), ``shear_limit_deg``,
     ``piece_max_iterations``, ``anderson_history``, ``seam_weight``, ``max_iterations``,
     ``seam_tolerance``, ``balance``, ``max_balance``, ``lbfgs_history``, ``seam_split``,
-    ``newton_iterations``, ``piece_error_ratio``. An unknown key or a value of the wrong type
+    ``newton_iterations``, ``piece_error_ratio``, ``newton_work``. An unknown key or a value of the wrong type
     raises :class:`WeftError` (``INVALID_ARGUMENT``) here; a value out of range is refused by
     :meth:`Garment.solve`, the message naming the field (``options.seam_weight: ...``).
     """
@@ -41,6 +44,10 @@ def garment_options(**options: Any) -> _lib.GarmentOptions:
             o.method = _enum(value, METHODS, "method")
         elif key in _INT_OPTIONS:
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) <= 0xFFFFFFFF:
+                raise WeftError(Status.INVALID_ARGUMENT, f"{key}: expected a non-negative int, got {value!r}")
+            setattr(o, key, int(value))
+        elif key in _U64_OPTIONS:
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) < 1 << 64:
                 raise WeftError(Status.INVALID_ARGUMENT, f"{key}: expected a non-negative int, got {value!r}")
             setattr(o, key, int(value))
         elif key in _FLOAT_OPTIONS:
@@ -69,6 +76,8 @@ class GarmentReport(_DictLike):
     objective: float
     seconds_separate: float
     seconds_joint: float
+    #: Why the Newton polish stopped: "off", "quality", "stalled", "cap" or "budget".
+    newton_stop: str
 
 
 @dataclass(frozen=True)
@@ -196,7 +205,9 @@ class Garment(Handle):
         o = garment_options(**options)
         r = _lib.GarmentReport()
         _lib.call("weft_garment_solve_with", self._handle, byref(o), byref(r))
-        return GarmentReport(**{f: getattr(r, f) for f, _ in r._fields_})
+        fields = {f: getattr(r, f) for f, _ in r._fields_}
+        fields["newton_stop"] = NEWTON_STOPS[fields["newton_stop"]]
+        return GarmentReport(**fields)
 
     def piece_report(self, piece: int) -> PieceReport:
         """The report of piece ``piece`` of the solved garment."""
