@@ -214,7 +214,7 @@ mod tests {
         assert_eq!(options_to(&d).unwrap(), GarmentOptions::default());
         assert_eq!(d.newton_iterations, crate::garment::NEWTON_ITERATIONS);
         assert_eq!(d.piece_error_ratio, crate::garment::PIECE_ERROR_RATIO);
-        assert_eq!(FIELDS.len(), 13);
+        assert_eq!(FIELDS.len(), 14);
         // Each setter changes the Rust options: none is a no-op, so none was forgotten.
         let changed = weft_garment_options {
             method: RawMethod(weft_method::Arap as u32),
@@ -230,6 +230,7 @@ mod tests {
             seam_split: true,
             newton_iterations: 4,
             piece_error_ratio: 1.5,
+            newton_work: 11,
         };
         for (name, set) in FIELDS {
             let mut g = GarmentOptions::default();
