@@ -20,7 +20,7 @@ use super::injective::{
 };
 use super::layout::{check_no_collapse, check_no_forced_fold, AxisLayout};
 use super::local_step::{local_step, local_step_and_max_step, LocalOutputs, YarnAngle};
-use super::lscm::{lscm_assemble, lscm_start};
+use super::lscm::{lscm, lscm_assemble, lscm_start};
 use super::newton::NewtonPhase;
 use super::options::{Method, Report, SolverOptions, StopRule};
 use super::pins::geometric_anchor;
@@ -126,6 +126,17 @@ pub struct Solver {
     newton: Option<NewtonPhase>,
     /// Set when the Newton phase's damping grew past use; cleared on start.
     newton_off: bool,
+}
+
+/// What [`Solver::make_start_injective`] did with the start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Replaced {
+    /// The start was injective, or may not be replaced.
+    Kept,
+    /// By the LSCM start turned onto the grain.
+    Lscm,
+    /// By the Tutte embedding.
+    Tutte,
 }
 
 const PER_VERTEX: &str = "the solver's per-vertex state";
@@ -339,7 +350,7 @@ impl Solver {
         }
         self.timings.lscm += before + uv.1;
         self.start_from(uv.0?.0);
-        self.make_start_injective().map(|_| ())
+        self.make_start_injective(None).map(|_| ())
     }
 
     /// Starts from the draped net (see `grain`): a compass Chebyshev net walked on the
@@ -402,13 +413,17 @@ impl Solver {
         let start = start?;
         self.timings.lscm += seconds;
         self.start_from(start.uv);
-        let replaced = self.make_start_injective()?;
-        if replaced && self.constraints.pins().is_empty() {
+        // A start the net gave may be followed by the LSCM one; the drape's own fallback
+        // is that start already.
+        let next = start.net_reached.is_some().then_some(&seed);
+        let replaced = self.make_start_injective(next)?;
+        if replaced == Replaced::Tutte && self.constraints.pins().is_empty() {
             // The Tutte start, like the LSCM fallback, is turned onto the grain.
             let mesh = self.normalised.as_ref().unwrap_or(&self.mesh);
             turn_to_grain(mesh, &self.topology, &self.geometry, &seed, &mut self.uv);
             self.publish_uv();
         }
+        let replaced = replaced != Replaced::Kept;
         if with_line {
             // A start the net gave has the line as its warp yarn as far as the net
             // reached; any other start (LSCM or Tutte turned onto the grain) gets the
@@ -452,17 +467,47 @@ impl Solver {
         }
     }
 
-    /// With `injective` (not for the LSCM method), replaces a folding start by the Tutte
-    /// embedding when no constraint forbids it (arming the barrier when it is wanted);
-    /// returns whether it did.
-    fn make_start_injective(&mut self) -> Result<bool> {
+    /// With `injective` (not for the LSCM method), replaces a folding start when no
+    /// constraint forbids it; returns by what.
+    ///
+    /// With `lscm_next` (a draped start, from that seed) the LSCM start turned onto the
+    /// grain (as the drape's own fallback, [`turn_to_grain`]) is tried first and kept when
+    /// it is injective: it keeps the piece's own outline, where Tutte's embedding maps
+    /// the outline to a convex polygon and so opens every slit (a dart) into a wedge the
+    /// iterations must close again. Only when that start folds too is the Tutte embedding
+    /// taken (arming the barrier when it is wanted), which never folds (Tutte 1963;
+    /// Floater 1997).
+    fn make_start_injective(&mut self, lscm_next: Option<&Seed>) -> Result<Replaced> {
         if !self.options.injective || self.options.method == Method::Lscm {
-            return Ok(false);
+            return Ok(Replaced::Kept);
         }
         let c = &self.constraints;
         let constrained = !c.pins().is_empty() || !c.lines(0).is_empty() || !c.lines(1).is_empty();
         if constrained || self.start_is_injective() {
-            return Ok(false);
+            return Ok(Replaced::Kept);
+        }
+        if let Some(seed) = lscm_next {
+            let t = Instant::now();
+            // An LSCM system that cannot be solved leaves the choice to Tutte's.
+            let uv = lscm(
+                self.work_mesh(),
+                &self.geometry,
+                &self.topology,
+                &self.constraints,
+                self.options.lscm_weighting,
+            );
+            self.timings.lscm += t.elapsed().as_secs_f64();
+            if let Ok(mut uv) = uv {
+                let (mesh, topology) = (self.work_mesh(), &self.topology);
+                turn_to_grain(mesh, topology, &self.geometry, seed, &mut uv);
+                let draped = std::mem::replace(&mut self.uv, uv);
+                if self.start_is_injective() {
+                    let uv = std::mem::take(&mut self.uv);
+                    self.start_from(uv);
+                    return Ok(Replaced::Lscm);
+                }
+                self.uv = draped;
+            }
         }
         let t = Instant::now();
         let uv = tutte_embedding(self.work_mesh(), &self.topology, self.geometry.total_area)?;
@@ -476,7 +521,7 @@ impl Solver {
             ));
             self.load = vec![[0.0; 2]; self.mesh.vertex_count()];
         }
-        Ok(true)
+        Ok(Replaced::Tutte)
     }
 
     /// No face of `uv` is inverted or collapsed and no two outline edges meet (the count

@@ -937,23 +937,40 @@ fn unusual_garments_through_the_cli() {
 /// ignored until it is fixed. The princess bodice above gives its front no grain for this
 /// reason.
 #[test]
-#[ignore]
 fn darted_front_flattens_from_the_grain_as_well_as_without() {
     let front = generate::tube_panels(&[-0.5 * PI, 0.5 * PI], NX, NY, true).remove(0);
     let (darted, _) = generate::dart(&front, NX, NY, DART.0, DART.1);
-    let error = |grain: Option<Grain>| {
+    let run = |grain: Option<Grain>| {
         let mut c = weft::Constraints::new();
         if let Some(g) = grain {
             c.set_grain(g.direction, g.at_vertex);
         }
         let mut solver = weft::Solver::new(&darted, &c, &weft::SolverOptions::default()).unwrap();
-        solver.flatten().unwrap();
-        solver.error().error_avg
+        let report = solver.flatten().unwrap();
+        let error = solver.error();
+        let angle = solver.grain_report().map(|g| g.angle_deg);
+        println!(
+            "darted front, grain {}: {} iterations, error_avg {:.3e}, {} flipped, {} overlaps, \
+             warp {:?}°",
+            grain.is_some(),
+            report.iterations,
+            error.error_avg,
+            error.flipped,
+            error.overlaps,
+            angle
+        );
+        (error, angle)
     };
-    let (with_grain, without) = (error(warp()), error(None));
-    println!("darted front: grain {with_grain:.3e}, no grain {without:.3e}");
+    let ((with_grain, angle), (without, _)) = (run(warp()), run(None));
+    for e in [&with_grain, &without] {
+        assert_eq!((e.flipped, e.overlaps), (0, 0));
+    }
+    let angle = angle.unwrap();
+    assert!(angle.abs() <= 1.0, "warp {angle}° off the grain");
     assert!(
-        with_grain <= 3.0 * without,
-        "grain {with_grain:e}, none {without:e}"
+        with_grain.error_avg <= 3.0 * without.error_avg,
+        "grain {:e}, none {:e}",
+        with_grain.error_avg,
+        without.error_avg
     );
 }
