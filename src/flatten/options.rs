@@ -87,7 +87,8 @@ pub struct SolverOptions {
     pub lbfgs_history: u32,
     /// Keep the piece cuttable (default true): a flip-free start (the Tutte embedding when
     /// the LSCM or draped start folds or its outline crosses itself, and no pin or yarn
-    /// line constrains the start) and a line search that stops every step short of a
+    /// line constrains the start; a draped start is first replaced by the LSCM start
+    /// turned onto the grain when that one does neither) and a line search that stops every step short of a
     /// face inverting or the outline touching itself (see `injective`). False gives the
     /// paper's unconstrained iterations, which may fold.
     pub injective: bool,

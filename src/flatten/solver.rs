@@ -362,7 +362,10 @@ impl Solver {
     ///
     /// With `injective` (the default; not for the LSCM method) and no pin or yarn line, a
     /// start whose faces invert or collapse or whose outline crosses itself is replaced
-    /// by the Tutte embedding (see `tutte`), which does neither. Pins and yarn lines are
+    /// by the LSCM start turned onto the grain when that one does neither (a slit piece
+    /// whose legs cross in the net's start: see [`Solver::make_start_injective`]), else by
+    /// the Tutte embedding (see `tutte`), which does neither; either gets the whole grain
+    /// line. Pins and yarn lines are
     /// honoured by the draped start but not by Tutte's, so a constrained start
     /// is kept as it is; the line search then never adds an inverted face to it.
     pub fn init_drape(&mut self) -> Result<()> {

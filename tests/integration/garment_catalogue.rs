@@ -922,20 +922,15 @@ fn unusual_garments_through_the_cli() {
 }
 
 /// The princess front on its own (16 × 24, the dart of [`DART`]), flattened with the warp
-/// as its grain: 94× worse than without the slit (error_avg 3.81e-4 against 4.05e-6, shear
-/// up to 77°, the dart open 0.43 at the waist of a piece about 0.4 wide), while the same
-/// slit piece from the LSCM start (no grain) reaches 3.06e-6 (open 0.077). A slit can only
-/// lower the optimum (it frees the piece), so the start is at fault: the draped start of
-/// the slit piece has error_avg 7.6 (the plain piece's: 8.4e-3) and shear 86°, the flap
-/// right of the dart swung open by 0.41 at the waist, and the iterations never close it
-/// (0.69 after one, 0.51 after 20, 0.43 at the stop). That start is the Tutte embedding:
-/// the draped start itself (net core and LSCM fill) has error_avg 5.8e-3 with the dart
-/// nearly closed (0.020 at the waist) but its legs cross in two places, so
-/// `make_start_injective` replaces it by Tutte's, whose convex outline opens the slit into a
-/// wide wedge. With `injective: false` the draped start converges to 3.39e-6 (the legs still
-/// crossing twice). The cause is outside the garment code (the solver's start choice);
-/// ignored until it is fixed. The princess bodice above gives its front no grain for this
-/// reason.
+/// as its grain and without one (default options). The net's draped start has the dart's
+/// legs crossing in two places; `make_start_injective` replaced it by Tutte's embedding,
+/// whose convex outline opened the slit into a wedge, and the run ended at error_avg
+/// 3.81e-4, 124× the no-grain run's 3.06e-6 (shear 77°). Now the LSCM start turned onto the
+/// grain, which is injective here, is taken instead: 7.05e-6 in 88 iterations, no flip, no
+/// crossing, warp 1e-6° off the grain (docs/notes/2026-12-24-grain-start-fallback.md). The
+/// ratio 2.30 is the stop rule's: run to 3000 iterations the two reach 3.12e-6 and 2.35e-6
+/// (1.33×, the straight warp through the seed the grain adds); 3× leaves room for that and
+/// stays 40× below the Tutte start's ratio.
 #[test]
 fn darted_front_flattens_from_the_grain_as_well_as_without() {
     let front = generate::tube_panels(&[-0.5 * PI, 0.5 * PI], NX, NY, true).remove(0);
