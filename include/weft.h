@@ -2043,13 +2043,15 @@ enum weft_status weft_solver_set_progress(struct weft_solver *solver,
 
 /**
  * Switches the injectivity safeguards for the starts and iterations that follow (on by
- * default): a flip-free start (the Tutte embedding when the LSCM or draped start folds
- * and no pin or yarn line is set) and a line search that never lets a face invert or
+ * default): a flip-free start (when no pin or yarn line is set: for a draped start that
+ * folds, the LSCM start turned onto the grain if that one does not fold, else the Tutte
+ * embedding; the Tutte embedding when the LSCM start folds) and a line search that never lets a face invert or
  * the outline cross itself. `false` gives the paper's unconstrained iterations, which
  * may fold (the `--allow-overlap` of the CLI). Kept out of `weft_solver_options`, whose
  * layout is fixed within 0.1.
  */
-enum weft_status weft_solver_set_injective(struct weft_solver *solver, bool injective);
+enum weft_status weft_solver_set_injective(struct weft_solver *solver,
+                                           bool injective);
 
 /**
  * Starts (again) from the LSCM flattening, honouring the constraints. Optional: the first

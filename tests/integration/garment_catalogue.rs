@@ -75,8 +75,8 @@ fn mixed_resolution() -> Garment {
 const DART: (usize, usize) = (10, 14);
 
 /// A bodice in three pieces: the front (bust bulges, 16 × 24) with a dart sewn to itself
-/// (see [`DART`]) and no grain (a draped start does not cope with the slit: see
-/// `darted_front_flattens_from_the_grain_as_well_as_without`); the back in two pieces
+/// (see [`DART`]) and no grain (the catalogue's piece without one; the same front with a
+/// grain is `darted_front_flattens_from_the_grain_as_well_as_without`); the back in two pieces
 /// (10 × 24 each) joined at the centre back by a curved seam that bows out by 0.3 rad at
 /// mid-height, the right one without grain, the left one with grain_at an interior vertex. Shrinkage 3 % warp / 1.5 % weft for the
 /// garment, 5 / 2 % for the left back.
