@@ -41,7 +41,6 @@ use super::shrinkage;
 use super::Garment;
 use crate::constraints::Constraints;
 use crate::error::{Error, Result};
-use crate::flatten::face_hessian::Curvature;
 use crate::flatten::grain_line::GrainLine;
 use crate::flatten::local_step::{local_step, LocalOutputs, YarnAngle};
 use crate::flatten::{GrainReport, Method, Report, Solver, SolverOptions};
@@ -55,9 +54,11 @@ use std::time::Instant;
 mod local_global;
 mod newton;
 mod newton_block;
+mod reweight;
 mod seam_split;
 
 pub use local_global::{HANDOVER_DECREASE, HANDOVER_WINDOW};
+pub use reweight::LAWSON_ROUNDS;
 
 /// Options of [`Garment::solve`].
 #[derive(Debug, Clone, PartialEq)]
@@ -294,8 +295,20 @@ pub struct GarmentSolution {
     pub newton_stop: NewtonStop,
     /// Whether the stop rule was met (else `max_iterations` ended the run).
     pub converged: bool,
-    /// E after each iteration's local step (non-increasing).
+    /// E after each iteration's local step: non-increasing except at `reweighted_at`.
     pub objective_history: Vec<f64>,
+    /// Where the Newton polish changed the piece weights (Lawson's rounds, see
+    /// [`LAWSON_ROUNDS`]): each k is the index into `objective_history` of E at the same
+    /// uv as entry k − 1 under the new weights (an extra entry, no step). E is
+    /// non-increasing between them.
+    pub reweighted_at: Vec<usize>,
+    /// The index into `objective_history` of the returned state: the last entry, unless
+    /// the polish's last round did not lower the largest error ratio and its start (the
+    /// previous round's end) was kept.
+    pub kept_at: usize,
+    /// The face weight c_p of each piece in the returned state (the balance's, or as the
+    /// polish's rounds changed them).
+    pub piece_weights: Vec<f64>,
     /// The largest relative seam length difference of the result.
     pub max_seam_mismatch: f64,
     /// Seconds of the separate flattenings and of the joint iterations.
@@ -334,10 +347,16 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
     };
     let (iterations, converged) =
         local_global::run(&joint, options, polish, &mut state, &mut systems)?;
-    let (newton_iterations, newton_stop) = if polish {
+    let rounds = if polish {
         polish_phase(&joint, options, &separate_error, &mut state, &mut systems)?
     } else {
-        (0, NewtonStop::Off)
+        reweight::Rounds {
+            iterations: 0,
+            stop: NewtonStop::Off,
+            reweighted_at: Vec::new(),
+            weights: piece_weight.clone(),
+            kept_at: state.history.len() - 1,
+        }
     };
     let seconds_joint = clock.elapsed().as_secs_f64();
     let pieces = piece_solutions(garment, solvers, state.uv, separate_uv, &separate_error)?;
@@ -350,10 +369,13 @@ pub fn solve(garment: &Garment, options: &GarmentOptions) -> Result<GarmentSolut
         pieces,
         seams: reports,
         iterations,
-        newton_iterations,
-        newton_stop,
+        newton_iterations: rounds.iterations,
+        newton_stop: rounds.stop,
         converged,
         objective_history: state.history,
+        reweighted_at: rounds.reweighted_at,
+        kept_at: rounds.kept_at,
+        piece_weights: rounds.weights,
         max_seam_mismatch,
         seconds_separate,
         seconds_joint,
@@ -416,14 +438,15 @@ fn piece_systems(
 
 /// The Newton polish from `state` (see [`GarmentOptions::newton_iterations`]): each
 /// piece's allowed error is `piece_error_ratio` times its reference
-/// max(e_p, e_max · [`EXACT_PIECE`]). Returns the steps accepted and why it stopped.
+/// max(e_p, e_max · [`EXACT_PIECE`]), the piece weights adapted in Lawson rounds (see
+/// `joint::reweight`).
 fn polish_phase(
     joint: &Joint,
     options: &GarmentOptions,
     separate_error: &[ErrorSummary],
     state: &mut State,
     systems: &mut [PieceSystem],
-) -> Result<(u32, NewtonStop)> {
+) -> Result<reweight::Rounds> {
     let largest = separate_error
         .iter()
         .map(|e| e.error_avg)
@@ -432,16 +455,7 @@ fn polish_phase(
         .iter()
         .map(|e| options.piece_error_ratio * e.error_avg.max(largest * EXACT_PIECE))
         .collect();
-    let polish = newton::polish(
-        joint,
-        Curvature::Exact,
-        (options.newton_iterations, options.newton_work, &allowed),
-        &mut state.uv,
-        systems,
-        (&mut state.energy, &mut state.flipped),
-        &mut state.history,
-    )?;
-    Ok((polish.iterations, polish.stop))
+    reweight::polish_rounds(joint, options, &allowed, state, systems)
 }
 
 /// The pieces of the solution at the joint `uv`, with their separate flattenings.

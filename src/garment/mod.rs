@@ -36,7 +36,7 @@ mod validate;
 
 pub use joint::{
     GarmentOptions, GarmentSolution, NewtonStop, PieceSolution, EXACT_PIECE, HANDOVER_DECREASE,
-    HANDOVER_WINDOW, NEWTON_ITERATIONS, NEWTON_WORK, PIECE_ERROR_RATIO,
+    HANDOVER_WINDOW, LAWSON_ROUNDS, NEWTON_ITERATIONS, NEWTON_WORK, PIECE_ERROR_RATIO,
 };
 pub use layout::{notches, sheet_layout, Notch};
 pub use report::SeamReport;

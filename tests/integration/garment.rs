@@ -6,7 +6,8 @@ use std::f64::consts::PI;
 use weft::constraints::Grain;
 use weft::flatten::stop::objective_settled;
 use weft::garment::{
-    Garment, GarmentOptions, GarmentSolution, NewtonStop, HANDOVER_DECREASE, HANDOVER_WINDOW,
+    Garment, GarmentOptions, GarmentSolution, NewtonStop, EXACT_PIECE, HANDOVER_DECREASE,
+    HANDOVER_WINDOW, LAWSON_ROUNDS,
 };
 use weft::{generate, ErrorKind, Mesh};
 
@@ -118,11 +119,37 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
         assert_eq!(p.error.flipped, 0, "{name}: {}", p.name);
     }
     assert!(s.converged, "{name}");
+    check_history(name, s);
+}
+
+/// E non-increasing between the polish's reweightings (`reweighted_at`: there the weights
+/// change at the same uv, so E jumps either way), one entry per iteration and step plus
+/// one per reweighting, the kept state's index in range.
+fn check_history(name: &str, s: &GarmentSolution) {
     let h = &s.objective_history;
+    let r = &s.reweighted_at;
+    assert_eq!(
+        h.len(),
+        (s.iterations + s.newton_iterations) as usize + 1 + r.len(),
+        "{name}"
+    );
+    assert!(r.windows(2).all(|w| w[0] < w[1]), "{name}: {r:?}");
+    assert!(r.iter().all(|&k| k > s.iterations as usize && k < h.len()), "{name}: {r:?}");
+    assert!(r.len() <= LAWSON_ROUNDS as usize, "{name}: {r:?}");
+    assert!(
+        s.kept_at == h.len() - 1 || r.last() == Some(&(s.kept_at + 1)),
+        "{name}: kept {} of {}, reweighted at {r:?}",
+        s.kept_at,
+        h.len()
+    );
+    assert_eq!(s.piece_weights.len(), s.pieces.len(), "{name}");
     for k in 1..h.len() {
+        if r.contains(&k) {
+            continue;
+        }
         assert!(
             h[k] <= h[k - 1] * (1.0 + 1e-12),
-            "{name}: objective rose at {k}: {h:?}"
+            "{name}: objective rose at {k} (reweighted at {r:?}): {h:?}"
         );
     }
 }
@@ -154,8 +181,7 @@ fn bodice_side_seams_match() {
             p.name
         );
     }
-    let h = &s.objective_history;
-    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
+    assert!(s.reweighted_at.is_empty(), "{:?}", s.reweighted_at);
 }
 
 /// The bodice target asserted directly, each piece against its own separate
@@ -191,10 +217,7 @@ fn bodice_each_piece_within_three_times_its_own_error() {
         assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
         assert_eq!(p.error.flipped, 0, "{}", p.name);
     }
-    let h = &s.objective_history;
-    for k in 1..h.len() {
-        assert!(h[k] <= h[k - 1] * (1.0 + 1e-12), "objective rose at {k}");
-    }
+    check_history("bodice lbfgs", &s);
 }
 
 /// The sleeve with the Newton polish run to its other stops (`piece_error_ratio` 0; by
@@ -390,8 +413,8 @@ fn newton_polish_stops_on_its_work_budget() {
         "{}",
         s.newton_iterations
     );
+    check_history("bodice budget", &s);
     let h = &s.objective_history;
-    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
     assert_eq!(h[..], full.objective_history[..h.len()]);
     let none = g.solve(&budget(0)).expect("solve");
     assert_eq!(
@@ -694,4 +717,178 @@ fn garment_benchmark() {
         s.converged,
         s.max_seam_mismatch
     );
+}
+
+/// The garment of tests/python/test_garment.py: the two halves of a tube of radius 0.15
+/// around y (height 0.6) as 10 × 14 grids, the front (φ ∈ [−π/2, π/2]) with a small bulge
+/// near φ = 0.4, sewn at both sides; grain y. The back is exact to rounding on its own, so
+/// its reference is the floor `EXACT_PIECE` of the front's error.
+fn python_garment() -> Garment {
+    const NX: usize = 10;
+    const NY: usize = 14;
+    let panel = |phi0: f64, phi1: f64| {
+        let mut positions = Vec::new();
+        for j in 0..=NY {
+            for i in 0..=NX {
+                let (s, t) = (i as f64 / NX as f64, j as f64 / NY as f64);
+                let (phi, y) = (phi0 + s * (phi1 - phi0), 0.6 * t);
+                let d = 0.15 * (phi - 0.4);
+                let r = 0.15 + 0.03 * (-(d * d + (y - 0.4).powi(2)) / 0.004).exp();
+                positions.push([r * phi.sin(), y, r * phi.cos()]);
+            }
+        }
+        let mut triangles = Vec::new();
+        for j in 0..NY {
+            for i in 0..NX {
+                let a = (j * (NX + 1) + i) as u32;
+                let (b, c, d) = (a + 1, a + NX as u32 + 1, a + NX as u32 + 2);
+                triangles.push([a, b, c]);
+                triangles.push([b, d, c]);
+            }
+        }
+        Mesh::new(positions, triangles).expect("mesh")
+    };
+    let column = |i: usize| -> Vec<u32> { (0..=NY).map(|j| (j * (NX + 1) + i) as u32).collect() };
+    let mut g = Garment::new();
+    g.add_piece("front", panel(-0.5 * PI, 0.5 * PI), grain());
+    g.add_piece("back", panel(0.5 * PI, 1.5 * PI), grain());
+    g.add_seam((0, &column(NX)), (1, &column(0)), false);
+    g.add_seam((1, &column(NX)), (0, &column(0)), false);
+    g
+}
+
+/// The garment of tests/c/test_garment.c: two halves of a tube of radius 1 and height 1.5
+/// around z as 12 × 16 grids, the front (θ ∈ [−π/2, π/2]) bulged by up to 20 % in its
+/// middle, sewn at both sides; grain z.
+fn c_garment() -> Garment {
+    const NX: usize = 12;
+    const NY: usize = 16;
+    let half_tube = |theta0: f64, bulge: bool| {
+        let mut positions = Vec::new();
+        for j in 0..=NY {
+            for i in 0..=NX {
+                let (s, y) = (i as f64 / NX as f64, j as f64 / NY as f64);
+                let theta = theta0 + PI * s;
+                let r = 1.0
+                    + if bulge {
+                        0.2 * (PI * s).sin().powi(2) * (PI * y).sin()
+                    } else {
+                        0.0
+                    };
+                positions.push([r * theta.cos(), r * theta.sin(), 1.5 * y]);
+            }
+        }
+        let mut triangles = Vec::new();
+        for j in 0..NY {
+            for i in 0..NX {
+                let a = (j * (NX + 1) + i) as u32;
+                let (b, c) = (a + 1, a + NX as u32 + 1);
+                let d = c + 1;
+                triangles.push([a, b, d]);
+                triangles.push([a, d, c]);
+            }
+        }
+        Mesh::new(positions, triangles).expect("mesh")
+    };
+    let column = |i: usize| -> Vec<u32> { (0..=NY).map(|j| (j * (NX + 1) + i) as u32).collect() };
+    let grain = Some(Grain {
+        direction: [0.0, 0.0, 1.0],
+        at_vertex: None,
+    });
+    let mut g = Garment::new();
+    g.add_piece("front", half_tube(-0.5 * PI, true), grain);
+    g.add_piece("back", half_tube(0.5 * PI, false), grain);
+    g.add_seam((0, &column(NX)), (1, &column(0)), false);
+    g.add_seam((1, &column(NX)), (0, &column(0)), false);
+    g
+}
+
+fn three_pieces() -> Garment {
+    let panels = generate::tube_panels(&[-0.5 * PI, 0.5 * PI, PI], NX, NY, true);
+    tube_garment(panels, &["front", "back_right", "back_left"])
+}
+
+fn sleeve() -> Garment {
+    let mut g = Garment::new();
+    g.add_piece("sleeve", generate::sleeve_tube(NX, NY), grain());
+    g.add_seam((0, &column(0)), (0, &column(NX)), false);
+    g
+}
+
+/// Each piece's error_avg over the polish's reference max(e_p, EXACT_PIECE · e_max).
+fn reference_ratios(s: &GarmentSolution) -> Vec<f64> {
+    let largest = s
+        .pieces
+        .iter()
+        .map(|p| p.separate_error.error_avg)
+        .fold(0.0, f64::max);
+    s.pieces
+        .iter()
+        .map(|p| p.error.error_avg / p.separate_error.error_avg.max(EXACT_PIECE * largest))
+        .collect()
+}
+
+/// The Python garment with the defaults: the balance's weights (at most 4) leave the
+/// back at 14× its reference (gapi11's report); the polish's Lawson rounds raise the back's
+/// weight until both pieces are within the polish's 2× (`piece_error_ratio`), so within the
+/// issue's 3×, seams within 0.1 %, warp within 1°, no flips, E non-increasing between the
+/// reweightings.
+#[test]
+fn python_garment_pieces_within_three_times_with_the_defaults() {
+    let g = python_garment();
+    let options = GarmentOptions::default();
+    let s = g.solve(&options).expect("solve");
+    let ratios = reference_ratios(&s);
+    println!(
+        "python garment: {} + {} steps, reweighted at {:?}, weights {:?}, ratios {ratios:?}",
+        s.iterations, s.newton_iterations, s.reweighted_at, s.piece_weights
+    );
+    assert!(!s.reweighted_at.is_empty(), "a real test: the rounds ran");
+    for (p, ratio) in s.pieces.iter().zip(&ratios) {
+        assert!(*ratio <= 3.0, "{}: ratio {ratio}", p.name);
+        assert_eq!(p.error.flipped, 0, "{}", p.name);
+        let angle = p.grain.map(|g| g.angle_deg).unwrap_or(f64::NAN);
+        assert!(angle.abs() <= 1.0, "{}: warp {angle}°", p.name);
+    }
+    assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
+    check_history("python garment", &s);
+}
+
+/// Before/after numbers of docs/notes/2026-12-24-garment-lawson.md: per garment the steps,
+/// rounds, weights, ratios (to the reference and to the own separate error) and time.
+/// `cargo test --release --test integration -- --ignored --nocapture garment_lawson_table`
+#[test]
+#[ignore]
+fn garment_lawson_table() {
+    let garments: Vec<(&str, Garment)> = vec![
+        ("python", python_garment()),
+        ("c", c_garment()),
+        ("bodice", bodice()),
+        ("three pieces", three_pieces()),
+        ("sleeve", sleeve()),
+    ];
+    for (name, g) in garments {
+        let clock = std::time::Instant::now();
+        let s = g.solve(&GarmentOptions::default()).expect("solve");
+        let seconds = clock.elapsed().as_secs_f64();
+        let ratios = reference_ratios(&s);
+        let own: Vec<String> = s
+            .pieces
+            .iter()
+            .map(|p| format!("{:.3}", p.error.error_avg / p.separate_error.error_avg))
+            .collect();
+        let ratios: Vec<String> = ratios.iter().map(|r| format!("{r:.3}")).collect();
+        let weights: Vec<String> = s.piece_weights.iter().map(|c| format!("{c:.3}")).collect();
+        println!(
+            "| {name} | {} + {} | {:?} | {} | {} | {} | {} | {:.2e} | {seconds:.3} |",
+            s.iterations,
+            s.newton_iterations,
+            s.newton_stop,
+            s.reweighted_at.len(),
+            weights.join(" / "),
+            ratios.join(" / "),
+            own.join(" / "),
+            s.max_seam_mismatch
+        );
+    }
 }

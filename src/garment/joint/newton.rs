@@ -44,6 +44,7 @@
 //! `SparseCholesky::factor` per step and moved piece).
 
 use super::newton_block::{row, PieceBlock};
+use super::reweight;
 use super::{Joint, NewtonStop, PieceSystem, SeamEdges};
 use crate::error::{Error, Result};
 use crate::flatten::face_hessian::Curvature;
@@ -334,6 +335,19 @@ pub(super) fn gradient(
 pub(super) struct Polish {
     pub iterations: u32,
     pub stop: NewtonStop,
+    /// The work spent (face counts of the steps, failed attempts included).
+    pub work: u64,
+    /// Each piece's error_avg at the final uv.
+    pub errors: Vec<f64>,
+}
+
+/// Which pieces a polish moves and when it may end early (see `joint::reweight`).
+pub(super) struct Moving<'a> {
+    /// Pieces that move with those over their allowed error while any is over.
+    pub forced: &'a [bool],
+    /// Stop (as [`NewtonStop::Stalled`]) once the largest error over allowed fell by at
+    /// most `PLATEAU_GAIN` over the last `PLATEAU_WINDOW` accepted steps.
+    pub plateau: bool,
 }
 
 /// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
@@ -377,6 +391,7 @@ pub(super) fn polish(
     joint: &Joint,
     curvature: Curvature,
     (max_iterations, work_budget, allowed): (u32, u64, &[f64]),
+    moving: &Moving,
     uv: &mut Vec<Vec<[f64; 2]>>,
     systems: &mut [PieceSystem],
     (energy, flipped): (&mut f64, &mut u32),
@@ -395,14 +410,17 @@ pub(super) fn polish(
     let mut work = 0u64;
     let mut errors = vec![0.0; systems.len()];
     piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
+    // The largest error over allowed after each accepted step (the plateau test).
+    let mut worst = Vec::new();
     let stop = loop {
         if iterations >= max_iterations {
             break NewtonStop::Cap;
         }
-        let active: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
-        if !active.contains(&true) {
+        let over: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
+        if !over.contains(&true) {
             break NewtonStop::Quality;
         }
+        let active: Vec<bool> = over.iter().zip(moving.forced).map(|(o, f)| o | f).collect();
         let step_work: u64 = faces.iter().zip(&active).filter(|x| *x.1).map(|x| x.0).sum();
         if work + step_work > work_budget {
             break NewtonStop::Budget;
@@ -507,6 +525,10 @@ pub(super) fn polish(
                 (*energy, *flipped) = (e, f);
                 history.push(e);
                 iterations += 1;
+                worst.push(reweight::worst_ratio(&errors, allowed));
+                if moving.plateau && reweight::plateaued(&worst) {
+                    break NewtonStop::Stalled;
+                }
                 mu = if step >= 1.0 {
                     (mu * 0.25).max(MU_MIN)
                 } else {
@@ -526,7 +548,12 @@ pub(super) fn polish(
             }
         }
     };
-    Ok(Polish { iterations, stop })
+    Ok(Polish {
+        iterations,
+        stop,
+        work,
+        errors,
+    })
 }
 
 /// The pieces' model Hessian blocks, each built on the first step that moves its piece
