@@ -505,17 +505,24 @@ fn results_do_not_depend_on_the_thread_count() {
             (
                 g.solve(&GarmentOptions::default()).expect("solve"),
                 g.solve(&newton).expect("solve with newton"),
+                // The polish's Lawson rounds (it reweights: see its own test).
+                python_garment()
+                    .solve(&GarmentOptions::default())
+                    .expect("solve the python garment"),
             )
         })
     };
     let (one, two) = (run(1), run(2));
-    for (one, two) in [(&one.0, &two.0), (&one.1, &two.1)] {
+    for (one, two) in [(&one.0, &two.0), (&one.1, &two.1), (&one.2, &two.2)] {
         for (a, b) in one.pieces.iter().zip(&two.pieces) {
             assert_eq!(a.uv, b.uv, "{}", a.name);
         }
         assert_eq!(one.objective_history, two.objective_history);
+        assert_eq!(one.reweighted_at, two.reweighted_at);
+        assert_eq!(one.piece_weights, two.piece_weights);
     }
     assert_eq!(one.1.newton_iterations, 10);
+    assert!(!one.2.reweighted_at.is_empty());
 }
 
 /// A bodice garment file with `seams` (JSON text of the seams array) and its error.
@@ -852,6 +859,52 @@ fn python_garment_pieces_within_three_times_with_the_defaults() {
     }
     assert!(s.max_seam_mismatch <= 1e-3, "{}", s.max_seam_mismatch);
     check_history("python garment", &s);
+}
+
+/// Three pieces, two nearly exact on their own, with the defaults: the polish reaches its
+/// quality (every piece within `piece_error_ratio` = 2 of its own separate error, no
+/// floor: the backs' 7e-9 is above the floor 1e-3 × 4e-6) before its cap, with no
+/// reweighting needed (measured 95 steps: 1.87×, 2.00×, 1.99×).
+#[test]
+fn three_piece_garment_within_twice_its_own_errors() {
+    let g = three_pieces();
+    let options = GarmentOptions::default();
+    let s = g.solve(&options).expect("solve");
+    assert_eq!(s.newton_stop, NewtonStop::Quality);
+    for p in &s.pieces {
+        let ratio = p.error.error_avg / p.separate_error.error_avg;
+        assert!(ratio <= options.piece_error_ratio, "{}: ratio {ratio}", p.name);
+    }
+    check_history("three pieces", &s);
+}
+
+/// A stricter quality than the balance can give (every piece within 1.2× of its reference
+/// on the Python garment) takes several Lawson rounds: each kept state's largest ratio is
+/// the smallest seen at a round's end, so it is at most that of the defaults' first round
+/// end, and the history is non-increasing between the reweightings.
+#[test]
+fn lawson_rounds_keep_the_best_state() {
+    let g = python_garment();
+    let options = GarmentOptions {
+        piece_error_ratio: 1.2,
+        ..GarmentOptions::default()
+    };
+    let s = g.solve(&options).expect("solve");
+    let ratios = reference_ratios(&s);
+    println!(
+        "python garment at 1.2: {} + {} steps ({:?}), reweighted at {:?}, kept at {} of {}, weights {:?}, ratios {ratios:?}",
+        s.iterations,
+        s.newton_iterations,
+        s.newton_stop,
+        s.reweighted_at,
+        s.kept_at,
+        s.objective_history.len(),
+        s.piece_weights
+    );
+    assert!(!s.reweighted_at.is_empty());
+    check_history("python garment at 1.2", &s);
+    let worst = ratios.iter().fold(0.0f64, |a, r| a.max(*r));
+    assert!(worst <= 3.0, "{ratios:?}");
 }
 
 /// Before/after numbers of docs/notes/2026-12-24-garment-lawson.md: per garment the steps,
