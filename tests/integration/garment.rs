@@ -134,7 +134,10 @@ fn check_history(name: &str, s: &GarmentSolution) {
         "{name}"
     );
     assert!(r.windows(2).all(|w| w[0] < w[1]), "{name}: {r:?}");
-    assert!(r.iter().all(|&k| k > s.iterations as usize && k < h.len()), "{name}: {r:?}");
+    assert!(
+        r.iter().all(|&k| k > s.iterations as usize && k < h.len()),
+        "{name}: {r:?}"
+    );
     assert!(r.len() <= LAWSON_ROUNDS as usize, "{name}: {r:?}");
     assert!(
         s.kept_at == h.len() - 1 || r.last() == Some(&(s.kept_at + 1)),
@@ -873,7 +876,11 @@ fn three_piece_garment_within_twice_its_own_errors() {
     assert_eq!(s.newton_stop, NewtonStop::Quality);
     for p in &s.pieces {
         let ratio = p.error.error_avg / p.separate_error.error_avg;
-        assert!(ratio <= options.piece_error_ratio, "{}: ratio {ratio}", p.name);
+        assert!(
+            ratio <= options.piece_error_ratio,
+            "{}: ratio {ratio}",
+            p.name
+        );
     }
     check_history("three pieces", &s);
 }

@@ -245,7 +245,9 @@ mod tests {
         let falling: Vec<f64> = (0..20).map(|k| 10.0 * 0.99f64.powi(k)).collect();
         assert!(!plateaued(&falling[..PLATEAU_WINDOW]));
         assert!(!plateaued(&falling), "1 % per step is 10 % per window");
-        let flat: Vec<f64> = (0..=PLATEAU_WINDOW).map(|k| 5.0 - 1e-3 * k as f64).collect();
+        let flat: Vec<f64> = (0..=PLATEAU_WINDOW)
+            .map(|k| 5.0 - 1e-3 * k as f64)
+            .collect();
         assert!(plateaued(&flat));
         assert_eq!(worst_ratio(&[1.0, 6.0, 3.0], &[2.0, 3.0, 0.0]), 2.0);
     }
