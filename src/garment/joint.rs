@@ -90,7 +90,9 @@ pub struct GarmentOptions {
     /// piece's error. Without it (all c_p = 1, the least total error) the seams'
     /// compromise lands about equally on all pieces, which multiplies the error of a piece
     /// that is nearly exact on its own many times (the bodice's back: 34×); with weights
-    /// 1/e_p unbounded the distorted pieces take all of it.
+    /// 1/e_p unbounded the distorted pieces take all of it. These are the starting
+    /// weights: the Newton polish adapts them where they leave a piece over
+    /// `piece_error_ratio` (Lawson's rounds, see [`LAWSON_ROUNDS`]).
     pub balance: bool,
     /// The largest face weight the balance gives a piece, the bound on c_p above (default
     /// [`MAX_BALANCE`]; a finite number ≥ 1): how much more a nearly exact piece resists
@@ -133,6 +135,10 @@ pub struct GarmentOptions {
     /// exact to rounding on its own is not held to a multiple of its rounding error (the
     /// balance's floor e_max / max_balance was measured too lenient: the bodice's back,
     /// 13× its own error, is 1.35× of it) — and stops once every piece is within it.
+    /// Where the polish under the balance's weights stops short of it (E settled, or the
+    /// largest ratio no longer falling), it raises the weights of the pieces over it by
+    /// Lawson's update and continues, at most [`LAWSON_ROUNDS`] times (see
+    /// [`GarmentSolution::reweighted_at`]; 0 here turns the rounds off).
     pub piece_error_ratio: f64,
     /// The Newton polish's work budget (default [`NEWTON_WORK`]): the steps' face counts
     /// (the faces of the pieces each step moves, failed attempts included) sum to at most
@@ -151,7 +157,9 @@ pub enum NewtonStop {
     Off,
     /// Every piece within [`GarmentOptions::piece_error_ratio`] of its reference.
     Quality,
-    /// A step lowered E by less than a 1e-12 fraction, or no descent step was found.
+    /// A step lowered E by less than a 1e-12 fraction, or no descent step was found, in
+    /// the last Lawson round; or that round's largest ratio to the allowed error stopped
+    /// falling (over `PLATEAU_WINDOW` steps) and it was not lower than the round before.
     Stalled,
     /// [`GarmentOptions::newton_iterations`] steps were taken.
     Cap,

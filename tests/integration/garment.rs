@@ -693,11 +693,14 @@ fn garment_benchmark() {
         let s = g.solve(&GarmentOptions::default()).unwrap();
         joint.push(clock.elapsed().as_secs_f64());
         println!(
-            "faces {} per piece; one by one {:.3}s; joint {:.3}s ({} iterations, phases {:.3}s + {:.3}s, converged {}, mismatch {:.2e})",
+            "faces {} per piece; one by one {:.3}s; joint {:.3}s ({} iterations + {} Newton steps ({:?}, reweighted at {:?}), phases {:.3}s + {:.3}s, converged {}, mismatch {:.2e})",
             g.pieces[0].mesh.triangle_count(),
             separate[separate.len() - 1],
             joint[joint.len() - 1],
             s.iterations,
+            s.newton_iterations,
+            s.newton_stop,
+            s.reweighted_at,
             s.seconds_separate,
             s.seconds_joint,
             s.converged,

@@ -311,7 +311,7 @@ fn report_json(
         "seconds_separate": s.seconds_separate,
         "seconds_joint": s.seconds_joint,
         "objective_initial": s.objective_history.first(),
-        "objective": s.objective_history.last(),
+        "objective": s.objective_history.get(s.kept_at),
         "max_seam_mismatch": s.max_seam_mismatch,
         "pieces": pieces,
         "seams": s.seams,

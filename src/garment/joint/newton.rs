@@ -33,7 +33,8 @@
 //! bit-identical for any thread count.
 //!
 //! The polish runs while some piece's error_avg exceeds its allowed value (see
-//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it: a
+//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it (and,
+//! after a reweighting of `joint::reweight`, the `forced` ones: their seam neighbours): a
 //! block (Gauss–Seidel–) Newton step on the principal submatrix of the model Hessian for
 //! their unknowns, the other pieces held where they are (their gradient zeroed, their
 //! blocks neither assembled nor factored, their faces not re-projected in the line
@@ -380,7 +381,8 @@ fn moved_by(uv: &[Vec<[f64; 2]>], motion: &[Vec<[f64; 2]>], step: f64) -> Vec<Ve
 
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
 /// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
-/// exceeds its `allowed` value, appending each accepted E to `history`.
+/// exceeds its `allowed` value, appending each accepted E to `history`; the pieces over
+/// it move, and with them those `moving.forced` marks.
 ///
 /// Its work is bounded deterministically (never by a clock: the result stays the same
 /// bits on any machine): a step costs about the moved pieces' face count (assembly,
