@@ -161,14 +161,12 @@ def test_piece_reports_and_options():
         assert ei.value.status == weft.Status.INVALID_ARGUMENT
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="KNOWN LIMITATION of the defaults (max_balance 4): the back, exact to 5e-16 on its "
-    "own, ends at 2.6e-8 = 14.3x its reference (the front's 1.8e-6 times EXACT_PIECE); the "
-    "Newton polish stops at the joint optimum (72 of 100 steps). max_balance 32 gives 1.95x / 0.86x.",
-)
+# The back is exact to 5e-16 on its own, so its reference is the floor (the front's 1.8e-6
+# times EXACT_PIECE). Under the balance's fixed weights (at most 4) the polish's optimum left
+# it at 14x that floor; Lawson's reweighting rounds raise its weight until both are within
+# piece_error_ratio (measured 1.42x / 1.81x after one round).
 def test_defaults_keep_every_piece_within_3x():
     g = bodice()
     g.solve()
     ratios = [g.piece_report(k).error_ratio for k in range(2)]
-    assert max(ratios) <= 3, ratios
+    assert max(ratios) <= 2, ratios

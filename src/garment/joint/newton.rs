@@ -33,7 +33,8 @@
 //! bit-identical for any thread count.
 //!
 //! The polish runs while some piece's error_avg exceeds its allowed value (see
-//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it: a
+//! `GarmentOptions::piece_error_ratio`), and each step moves only the pieces over it (and,
+//! after a reweighting of `joint::reweight`, the `forced` ones: their seam neighbours): a
 //! block (Gauss–Seidel–) Newton step on the principal submatrix of the model Hessian for
 //! their unknowns, the other pieces held where they are (their gradient zeroed, their
 //! blocks neither assembled nor factored, their faces not re-projected in the line
@@ -45,6 +46,7 @@
 //! polish's work is bounded by `GarmentOptions::newton_work`, counted in faces per step.
 
 use super::newton_block::{row, PieceBlock};
+use super::reweight;
 use super::{Joint, NewtonStop, PieceSystem, SeamEdges};
 use crate::error::{Error, Result};
 use crate::flatten::face_hessian::Curvature;
@@ -335,6 +337,19 @@ pub(super) fn gradient(
 pub(super) struct Polish {
     pub iterations: u32,
     pub stop: NewtonStop,
+    /// The work spent (face counts of the steps, failed attempts included).
+    pub work: u64,
+    /// Each piece's error_avg at the final uv.
+    pub errors: Vec<f64>,
+}
+
+/// Which pieces a polish moves and when it may end early (see `joint::reweight`).
+pub(super) struct Moving<'a> {
+    /// Pieces that move with those over their allowed error while any is over.
+    pub forced: &'a [bool],
+    /// Stop (as [`NewtonStop::Stalled`]) once the largest error over allowed fell by at
+    /// most `PLATEAU_GAIN` over the last `PLATEAU_WINDOW` accepted steps.
+    pub plateau: bool,
 }
 
 /// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
@@ -367,7 +382,8 @@ fn moved_by(uv: &[Vec<[f64; 2]>], motion: &[Vec<[f64; 2]>], step: f64) -> Vec<Ve
 
 /// Runs at most `max_iterations` Newton steps from `uv` (whose local step the systems
 /// hold, with objective `energy` and `flipped` faces) while some piece's error_avg
-/// exceeds its `allowed` value, appending each accepted E to `history`.
+/// exceeds its `allowed` value, appending each accepted E to `history`; the pieces over
+/// it move, and with them those `moving.forced` marks.
 ///
 /// Its work is bounded deterministically (never by a clock: the result stays the same
 /// bits on any machine): a step costs about the moved pieces' face count (assembly,
@@ -378,6 +394,7 @@ pub(super) fn polish(
     joint: &Joint,
     curvature: Curvature,
     (max_iterations, work_budget, allowed): (u32, u64, &[f64]),
+    moving: &Moving,
     uv: &mut Vec<Vec<[f64; 2]>>,
     systems: &mut [PieceSystem],
     (energy, flipped): (&mut f64, &mut u32),
@@ -398,6 +415,8 @@ pub(super) fn polish(
     piece_errors(joint, systems, uv, &vec![true; systems.len()], &mut errors);
     // Set once a block step has stalled: from then on every piece moves.
     let mut move_all = false;
+    // The largest error over allowed after each accepted step (the plateau test).
+    let mut worst = Vec::new();
     let stop = loop {
         if iterations >= max_iterations {
             break NewtonStop::Cap;
@@ -406,11 +425,11 @@ pub(super) fn polish(
         if !over.contains(&true) {
             break NewtonStop::Quality;
         }
-        let active = if move_all {
-            vec![true; over.len()]
-        } else {
-            over
-        };
+        let active: Vec<bool> = over
+            .iter()
+            .zip(moving.forced)
+            .map(|(o, f)| o | f | move_all)
+            .collect();
         let step_work: u64 = faces
             .iter()
             .zip(&active)
@@ -520,6 +539,10 @@ pub(super) fn polish(
                 (*energy, *flipped) = (e, f);
                 history.push(e);
                 iterations += 1;
+                worst.push(reweight::worst_ratio(&errors, allowed));
+                if moving.plateau && reweight::plateaued(&worst) {
+                    break NewtonStop::Stalled;
+                }
                 mu = if step >= 1.0 {
                     (mu * 0.25).max(MU_MIN)
                 } else {
@@ -545,7 +568,12 @@ pub(super) fn polish(
             }
         }
     };
-    Ok(Polish { iterations, stop })
+    Ok(Polish {
+        iterations,
+        stop,
+        work,
+        errors,
+    })
 }
 
 /// The pieces' model Hessian blocks, each built on the first step that moves its piece
