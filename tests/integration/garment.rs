@@ -125,7 +125,7 @@ fn check_quality(name: &str, g: &Garment, s: &GarmentSolution, max_ratio: f64, m
 /// E non-increasing between the polish's reweightings (`reweighted_at`: there the weights
 /// change at the same uv, so E jumps either way), one entry per iteration and step plus
 /// one per reweighting, the kept state's index in range.
-fn check_history(name: &str, s: &GarmentSolution) {
+pub(crate) fn check_history(name: &str, s: &GarmentSolution) {
     let h = &s.objective_history;
     let r = &s.reweighted_at;
     assert_eq!(

@@ -283,18 +283,9 @@ fn solve_and_check(name: &str, g: &Garment) -> GarmentSolution {
             );
         }
     }
-    let h = &s.objective_history;
-    assert_eq!(h.len(), (s.iterations + s.newton_iterations) as usize + 1);
-    for k in 1..h.len() {
-        // Each step is an exact block minimiser or an accepted descent step: E never
-        // rises beyond the rounding of its own sum.
-        assert!(
-            h[k] <= h[k - 1] * (1.0 + 1e-12),
-            "{name}: E rose at {k}: {} -> {}",
-            h[k - 1],
-            h[k]
-        );
-    }
+    // Each step is an exact block minimiser or an accepted descent step: E never rises
+    // between the polish's reweightings beyond the rounding of its own sum.
+    super::garment::check_history(name, &s);
     s
 }
 
