@@ -45,7 +45,9 @@ fn bodice() -> Garment {
     tube_garment(vec![front, back], &["front", "back"])
 }
 
-fn separate_mismatch(s: &GarmentSolution, g: &Garment) -> f64 {
+/// The largest relative difference between the two sides of a seam in the pieces'
+/// separate flattenings (how much the joint solve had to do).
+pub(crate) fn separate_mismatch(s: &GarmentSolution, g: &Garment) -> f64 {
     g.seams
         .iter()
         .map(|seam| {

@@ -177,17 +177,7 @@ fn diagonal(staircase: bool) -> Garment {
 /// The largest relative difference between the two sides of a seam in the pieces'
 /// separate flattenings (how much the joint solve had to do).
 fn separate_mismatch(g: &Garment, s: &GarmentSolution) -> f64 {
-    g.seams
-        .iter()
-        .map(|seam| {
-            let len = |side: &weft::garment::SeamSide| {
-                let uv = &s.pieces[side.piece].separate_uv;
-                weft::garment::report::path_length(uv, &side.vertices)
-            };
-            let (a, b) = (len(&seam.a), len(&seam.b));
-            (a - b).abs() / a.max(b)
-        })
-        .fold(0.0, f64::max)
+    super::garment::separate_mismatch(s, g)
 }
 
 /// A piece's joint error_avg over its reference: its own separate error_avg, floored at
