@@ -167,6 +167,19 @@ pub enum NewtonStop {
     Budget,
 }
 
+impl NewtonStop {
+    /// The lower-case name reports use: "off", "quality", "stalled", "cap", "budget".
+    pub fn name(self) -> &'static str {
+        match self {
+            NewtonStop::Off => "off",
+            NewtonStop::Quality => "quality",
+            NewtonStop::Stalled => "stalled",
+            NewtonStop::Cap => "cap",
+            NewtonStop::Budget => "budget",
+        }
+    }
+}
+
 /// The default of [`GarmentOptions::newton_work`]: a hundred steps on one piece of 20k
 /// faces, a few seconds on one core.
 pub const NEWTON_WORK: u64 = 2_000_000;

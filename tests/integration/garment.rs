@@ -205,6 +205,8 @@ fn bodice_each_piece_within_three_times_its_own_error() {
         max_iterations: 2000,
         seam_tolerance: 0.0,
         max_balance: 8.0,
+        // The local–global path itself, to its fixed count.
+        newton_iterations: 0,
         ..GarmentOptions::default()
     };
     let s = g.solve(&options).expect("solve");
@@ -362,6 +364,7 @@ fn sleeve_within_three_times_its_own_error_with_lbfgs() {
         lbfgs_history: 10,
         max_iterations: 500,
         seam_tolerance: 0.0,
+        newton_iterations: 0,
         ..GarmentOptions::default()
     };
     let s = g.solve(&options).expect("solve");

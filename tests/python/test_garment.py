@@ -167,6 +167,11 @@ def test_piece_reports_and_options():
 # piece_error_ratio (measured 1.42x / 1.81x after one round).
 def test_defaults_keep_every_piece_within_3x():
     g = bodice()
-    g.solve()
+    report = g.solve()
     ratios = [g.piece_report(k).error_ratio for k in range(2)]
+    # The polish stops on quality exactly when every ratio is within piece_error_ratio (2).
+    assert report.newton_stop == "quality" and report.newton_iterations > 0, report
     assert max(ratios) <= 2, ratios
+    # A zero work budget keeps the local-global result, and says so.
+    budget = g.solve(newton_work=0)
+    assert (budget.newton_stop, budget.newton_iterations) == ("budget", 0), budget

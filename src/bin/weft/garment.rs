@@ -307,14 +307,16 @@ fn reversed_notes(garment: &Garment) -> Vec<String> {
 
 fn summary(args: &GarmentArgs, s: &GarmentSolution) -> String {
     let mut out = format!(
-        "weft: {} -> {}/ ({} pieces, {} seams)\n  joint iterations {} (converged {}), \
-         seconds {:.3} separate + {:.3} joint\n",
+        "weft: {} -> {}/ ({} pieces, {} seams)\n  joint iterations {} (converged {}) + {} \
+         Newton steps (stop: {}), seconds {:.3} separate + {:.3} joint\n",
         args.input.display(),
         args.output.display(),
         s.pieces.len(),
         s.seams.len(),
         s.iterations,
         s.converged,
+        s.newton_iterations,
+        s.newton_stop.name(),
         s.seconds_separate,
         s.seconds_joint
     );
@@ -392,6 +394,7 @@ fn report_json(
         "output": args.output.display().to_string(),
         "iterations": s.iterations,
         "newton_iterations": s.newton_iterations,
+        "newton_stop": s.newton_stop.name(),
         "converged": s.converged,
         "seconds_separate": s.seconds_separate,
         "seconds_joint": s.seconds_joint,

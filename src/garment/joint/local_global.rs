@@ -2,11 +2,17 @@
 //! accelerated by Anderson's extrapolation or an L-BFGS candidate, and the rule that ends
 //! the phase.
 //!
-//! Two stop rules, both only once the seams match within `seam_tolerance`:
-//! - without the Newton polish, the library's quality rule [`objective_settled`]: the
-//!   local–global result is the answer, so it runs until E has settled;
+//! Two stop rules:
+//! - without the Newton polish, once the seams match within `seam_tolerance`, the
+//!   library's quality rule [`objective_settled`]: the local–global result is the answer,
+//!   so it runs until E has settled;
 //! - with it, a hand-over once E has left its fast phase: E fell by at most
-//!   [`HANDOVER_DECREASE`] over the last [`HANDOVER_WINDOW`] iterations (or has settled).
+//!   [`HANDOVER_DECREASE`] over the last [`HANDOVER_WINDOW`] iterations (or has settled
+//!   with the seams matched), and the seams either match or creep as well (their largest
+//!   mismatch fell by at most that fraction over the window: a garment whose seams close
+//!   slowly, like the C test's half tubes at 1.1e-4 after 500 iterations, would otherwise
+//!   run to `max_iterations`; the polish closes them, moving every piece while one is
+//!   open).
 //!   The first iterations close the seams and give up the separate solutions' strain, E
 //!   falling by orders of magnitude; after that E creeps by a few per cent per iteration
 //!   along the pieces' in-plane bending, which a Newton step resolves in one move
@@ -38,17 +44,24 @@ const ARMIJO: f64 = 1e-4;
 /// Whether the phase may stop at `history` (see the module documentation): `hand_over`
 /// when the Newton polish follows.
 pub(super) fn may_stop(
-    mismatch: f64,
+    mismatches: &[f64],
     options: &GarmentOptions,
     hand_over: bool,
     history: &[f64],
     weighted_area: f64,
 ) -> bool {
-    mismatch <= options.seam_tolerance
-        && (objective_settled(history, weighted_area)
-            || (hand_over
-                && history.len() > HANDOVER_WINDOW
-                && fell_at_most(history, HANDOVER_WINDOW, HANDOVER_DECREASE)))
+    let matched = mismatches
+        .last()
+        .is_some_and(|&m| m <= options.seam_tolerance);
+    if hand_over && history.len() > HANDOVER_WINDOW {
+        // The seams too may creep: then the polish closes them (it moves every piece
+        // while a seam is open).
+        let seams_creep = matched || fell_at_most(mismatches, HANDOVER_WINDOW, HANDOVER_DECREASE);
+        if seams_creep && fell_at_most(history, HANDOVER_WINDOW, HANDOVER_DECREASE) {
+            return true;
+        }
+    }
+    matched && objective_settled(history, weighted_area)
 }
 
 /// The flattened vectors of the acceleration (all pieces' uv, vertex-interleaved).
@@ -101,9 +114,16 @@ pub(super) fn run(
     let split = options.seam_split && options.lbfgs_history == 0;
     let (split_count, split_sides) = joint.seams.split_sides();
     let mut iterations = 0;
+    let mut mismatches = Vec::new();
     loop {
-        let mismatch = joint.seams.max_mismatch(&state.uv);
-        if may_stop(mismatch, options, hand_over, &state.history, weighted_area) {
+        mismatches.push(joint.seams.max_mismatch(&state.uv));
+        if may_stop(
+            &mismatches,
+            options,
+            hand_over,
+            &state.history,
+            weighted_area,
+        ) {
             return Ok((iterations, true));
         }
         if iterations >= options.max_iterations {

@@ -350,6 +350,11 @@ pub(super) struct Moving<'a> {
     /// Stop (as [`NewtonStop::Stalled`]) once the largest error over allowed fell by at
     /// most `PLATEAU_GAIN` over the last `PLATEAU_WINDOW` accepted steps.
     pub plateau: bool,
+    /// The polish stops on quality only once every seam also matches within this
+    /// (`GarmentOptions::seam_tolerance`); while one does not and every piece is within
+    /// its quality, every piece moves (the local–global phase may hand over with seams
+    /// still closing, see `local_global`).
+    pub seam_tolerance: f64,
 }
 
 /// Into `errors`, the error_avg at `uv` (the measure of `Solver::error`, so the rule sees
@@ -422,13 +427,16 @@ pub(super) fn polish(
             break NewtonStop::Cap;
         }
         let over: Vec<bool> = errors.iter().zip(allowed).map(|(e, a)| e > a).collect();
-        if !over.contains(&true) {
+        let any_over = over.contains(&true);
+        // With every piece within its quality but a seam open, all pieces move.
+        let seams_only = !any_over && joint.seams.max_mismatch(uv) > moving.seam_tolerance;
+        if !any_over && !seams_only {
             break NewtonStop::Quality;
         }
         let active: Vec<bool> = over
             .iter()
             .zip(moving.forced)
-            .map(|(o, f)| o | f | move_all)
+            .map(|(o, f)| o | f | move_all | seams_only)
             .collect();
         let step_work: u64 = faces
             .iter()

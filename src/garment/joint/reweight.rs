@@ -149,6 +149,7 @@ pub(super) fn polish_rounds(
         let moving = Moving {
             forced: &forced,
             plateau: more,
+            seam_tolerance: options.seam_tolerance,
         };
         let polish = newton::polish(
             &round,
