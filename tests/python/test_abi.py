@@ -53,3 +53,14 @@ def test_status_enum_matches_header():
     for s in weft.Status:
         expected = "WEFT_OK" if s == 0 else f"WEFT_ERR_{s.name}"
         assert weft.status_name(s) == expected
+
+
+def test_newton_stop_names_match_header():
+    import re
+
+    from weft.garment import NEWTON_STOPS
+
+    header = (ROOT / "include" / "weft.h").read_text()
+    values = {int(v): n.lower() for n, v in re.findall(r"\bWEFT_NEWTON_STOP_([A-Z]+) = (\d+)", header)}
+    assert values, "enum weft_newton_stop not parsed"
+    assert {i: n for i, n in enumerate(NEWTON_STOPS)} == values
